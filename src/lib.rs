@@ -1,0 +1,21 @@
+//! armsim simulates planar robot arms from first principles (after *Robotic Arm Dynamics
+//! Simulation — A First Principles Analysis*) and renders what they do.
+//!
+//! Data flows one way:
+//!
+//! ```text
+//! scenario (TOML) ──► model (equations of motion) ──► ode (DOP853 / RK45 / RK4)
+//!     ──► trajectory (frames at t_k = k/fps by dense output) ──► simulate (frames, summary)
+//!     ──► csv / output (bytes, atomic files) ──► cli
+//! ```
+
+pub mod analysis;
+pub mod cli;
+pub mod csv;
+pub mod expr;
+pub mod model;
+pub mod ode;
+pub mod output;
+pub mod scenario;
+pub mod simulate;
+pub mod trajectory;
