@@ -1,0 +1,23 @@
+//! Equations of motion of a planar chain of point masses on massless rods.
+//!
+//! The state of an n-joint arm is y = [θ₁, θ₁', θ₂, θ₂', …, θₙ, θₙ'] with absolute angles
+//! (from the +x axis, counter-clockwise, rad) and angular velocities (rad/s). A model is an
+//! [`ode::System`](crate::ode::System) over that state plus the [`Arm`] it moves.
+
+mod arm;
+mod paper;
+pub mod trig;
+
+pub use arm::{Arm, Energy, Link};
+pub use paper::PaperModel;
+pub use trig::sin_cos;
+
+use crate::ode::System;
+
+/// An arm's equations of motion.
+pub trait ArmModel: System + Send + Sync {
+    /// The name used in scenario files and summaries.
+    fn name(&self) -> &'static str;
+    /// The links and gravity the model moves.
+    fn arm(&self) -> &Arm;
+}
