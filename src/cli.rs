@@ -1,0 +1,212 @@
+//! The command line: clap arguments → checked options → library calls → exit codes
+//! (0 success, 2 invalid input, 1 failure while running).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::{Parser, Subcommand};
+
+use crate::csv;
+use crate::output::Sink;
+use crate::scenario::{Scenario, ScenarioError};
+use crate::simulate::{self, RunError};
+
+#[derive(Parser)]
+#[command(
+    name = "armsim",
+    version,
+    about = "Simulates planar robot arms from first principles"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate one scenario: frames as CSV, and a JSON summary of the run.
+    Simulate {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// Write every frame as CSV to FILE (`-` for standard output).
+        #[arg(long, value_name = "FILE")]
+        csv: Option<PathBuf>,
+        /// Write the JSON summary to FILE (`-` for standard output; the default when
+        /// --csv is not given).
+        #[arg(long, value_name = "FILE")]
+        summary: Option<PathBuf>,
+        /// Averaging window of the terminal velocity, s.
+        #[arg(long, value_name = "SECONDS", default_value_t = 10.0, value_parser = positive_seconds)]
+        window: f64,
+    },
+    /// Check scenario files, or every .toml file in folders, and print each problem.
+    Check {
+        /// Scenario files or folders.
+        #[arg(required = true)]
+        paths: Vec<PathBuf>,
+    },
+}
+
+fn positive_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(value) if value.is_finite() && value > 0.0 => Ok(value),
+        _ => Err(format!("must be a number of seconds > 0 (got {text})")),
+    }
+}
+
+/// How a command failed.
+enum Failure {
+    /// Bad input: exit 2.
+    Invalid(anyhow::Error),
+    /// Failed while running: exit 1.
+    Runtime(anyhow::Error),
+}
+
+impl From<ScenarioError> for Failure {
+    fn from(error: ScenarioError) -> Self {
+        Failure::Invalid(error.into())
+    }
+}
+
+impl From<RunError> for Failure {
+    fn from(error: RunError) -> Self {
+        Failure::Runtime(error.into())
+    }
+}
+
+impl From<crate::output::OutputError> for Failure {
+    fn from(error: crate::output::OutputError) -> Self {
+        Failure::Runtime(error.into())
+    }
+}
+
+/// Parses the process arguments and runs the command.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate {
+            scenario,
+            csv,
+            summary,
+            window,
+        } => simulate_command(&scenario, csv.as_deref(), summary.as_deref(), window),
+        Command::Check { paths } => check_command(&paths),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Invalid(error)) => {
+            eprintln!("armsim: {error:#}");
+            ExitCode::from(2)
+        }
+        // A reader that stopped early (`armsim simulate … --csv - | head`) is not a failure.
+        Err(Failure::Runtime(error)) if is_broken_pipe(&error) => ExitCode::SUCCESS,
+        Err(Failure::Runtime(error)) => {
+            eprintln!("armsim: {error:#}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn is_broken_pipe(error: &anyhow::Error) -> bool {
+    error
+        .downcast_ref::<crate::output::OutputError>()
+        .is_some_and(|e| e.reason.kind() == std::io::ErrorKind::BrokenPipe)
+}
+
+fn simulate_command(
+    scenario_path: &Path,
+    csv_path: Option<&Path>,
+    summary_path: Option<&Path>,
+    window: f64,
+) -> Result<(), Failure> {
+    let scenario = Scenario::load(scenario_path)?;
+    let summary_path = match (csv_path, summary_path) {
+        (None, None) => Some(Path::new("-")),
+        (_, path) => path,
+    };
+    let mut csv_sink = csv_path.map(Sink::open).transpose()?;
+    let mut row = String::new();
+    if let Some(sink) = csv_sink.as_mut() {
+        sink.write_all(csv::header(scenario.arm.joint_count()).as_bytes())?;
+    }
+    let summary = simulate::simulate(&scenario, window, |frame| -> Result<(), Failure> {
+        if let Some(sink) = csv_sink.as_mut() {
+            row.clear();
+            csv::push_row(&mut row, frame.t, frame.state);
+            sink.write_all(row.as_bytes())?;
+        }
+        Ok(())
+    })?;
+    if let Some(sink) = csv_sink {
+        sink.finish()?;
+    }
+    if let Some(path) = summary_path {
+        let mut json = serde_json::to_string_pretty(&summary)
+            .context("cannot encode the summary")
+            .map_err(Failure::Runtime)?;
+        json.push('\n');
+        let mut sink = Sink::open(path)?;
+        sink.write_all(json.as_bytes())?;
+        sink.finish()?;
+    }
+    Ok(())
+}
+
+fn check_command(paths: &[PathBuf]) -> Result<(), Failure> {
+    let mut files = Vec::new();
+    let mut problems = Vec::new();
+    for path in paths {
+        match scenario_files(path) {
+            Ok(found) if found.is_empty() => {
+                problems.push(format!("{}: no .toml scenario files here", path.display()))
+            }
+            Ok(found) => files.extend(found),
+            Err(error) => problems.push(error),
+        }
+    }
+    for file in &files {
+        if let Err(error) = Scenario::load(file) {
+            problems.push(error.to_string());
+        }
+    }
+    for problem in &problems {
+        println!("{problem}");
+    }
+    if problems.is_empty() {
+        eprintln!("armsim: {} scenario files are valid", files.len());
+        Ok(())
+    } else {
+        Err(Failure::Invalid(anyhow::anyhow!(
+            "{} problems in {} scenario files",
+            problems.len(),
+            files.len()
+        )))
+    }
+}
+
+/// `path` itself if it is a file, else every `.toml` file below it, sorted.
+pub fn scenario_files(path: &Path) -> Result<Vec<PathBuf>, String> {
+    let metadata =
+        std::fs::metadata(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    if !metadata.is_dir() {
+        return Ok(vec![path.to_path_buf()]);
+    }
+    let mut files = Vec::new();
+    let mut folders = vec![path.to_path_buf()];
+    while let Some(folder) = folders.pop() {
+        let entries = std::fs::read_dir(&folder)
+            .map_err(|e| format!("{}: cannot read: {e}", folder.display()))?;
+        for entry in entries {
+            let entry = entry.map_err(|e| format!("{}: cannot read: {e}", folder.display()))?;
+            let entry_path = entry.path();
+            if entry_path.is_dir() {
+                folders.push(entry_path);
+            } else if entry_path.extension().is_some_and(|e| e == "toml") {
+                files.push(entry_path);
+            }
+        }
+    }
+    files.sort();
+    Ok(files)
+}

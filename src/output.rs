@@ -1,0 +1,142 @@
+//! All file output: artifacts are written to a temporary file beside their destination and
+//! renamed into place when complete, so no file ever appears truncated under its final name.
+
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use tempfile::NamedTempFile;
+
+/// Writing an output failed.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write {}: {reason}", path.display())]
+pub struct OutputError {
+    pub path: PathBuf,
+    pub reason: io::Error,
+}
+
+/// A destination given on the command line: a file, or `-` for standard output.
+pub enum Sink {
+    Stdout(BufWriter<io::Stdout>),
+    File(AtomicFile),
+}
+
+impl Sink {
+    /// Opens `path`, or standard output for `-`.
+    pub fn open(path: &Path) -> Result<Self, OutputError> {
+        if path == Path::new("-") {
+            Ok(Sink::Stdout(BufWriter::new(io::stdout())))
+        } else {
+            AtomicFile::create(path).map(Sink::File)
+        }
+    }
+
+    pub fn write_all(&mut self, bytes: &[u8]) -> Result<(), OutputError> {
+        match self {
+            Sink::Stdout(out) => out.write_all(bytes).map_err(|reason| OutputError {
+                path: PathBuf::from("<stdout>"),
+                reason,
+            }),
+            Sink::File(file) => file.write_all(bytes),
+        }
+    }
+
+    /// Flushes standard output, or puts the file in place.
+    pub fn finish(self) -> Result<(), OutputError> {
+        match self {
+            Sink::Stdout(mut out) => out.flush().map_err(|reason| OutputError {
+                path: PathBuf::from("<stdout>"),
+                reason,
+            }),
+            Sink::File(file) => file.commit(),
+        }
+    }
+}
+
+/// A file being written under a temporary name in its destination's folder; dropped
+/// without [`commit`](Self::commit), it is removed.
+pub struct AtomicFile {
+    path: PathBuf,
+    writer: BufWriter<NamedTempFile>,
+}
+
+impl AtomicFile {
+    pub fn create(path: &Path) -> Result<Self, OutputError> {
+        let fail = |reason| OutputError {
+            path: path.to_path_buf(),
+            reason,
+        };
+        let folder = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let temp = tempfile::Builder::new()
+            .prefix(&format!(".{name}."))
+            .suffix(".part")
+            .tempfile_in(folder)
+            .map_err(fail)?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            writer: BufWriter::with_capacity(1 << 16, temp),
+        })
+    }
+
+    pub fn write_all(&mut self, bytes: &[u8]) -> Result<(), OutputError> {
+        self.writer.write_all(bytes).map_err(|reason| OutputError {
+            path: self.path.clone(),
+            reason,
+        })
+    }
+
+    /// Flushes, syncs and renames the file to its destination.
+    pub fn commit(self) -> Result<(), OutputError> {
+        let path = self.path;
+        let fail = |reason| OutputError {
+            path: path.clone(),
+            reason,
+        };
+        let temp = self.writer.into_inner().map_err(|e| fail(e.into_error()))?;
+        temp.as_file().sync_all().map_err(fail)?;
+        temp.persist(&path).map_err(|e| fail(e.error))?;
+        Ok(())
+    }
+}
+
+/// Writes `bytes` to `path` atomically.
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let mut file = AtomicFile::create(path)?;
+    file.write_all(bytes)?;
+    file.commit()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nothing_appears_until_commit_and_a_dropped_file_leaves_nothing() {
+        let folder = tempfile::tempdir().unwrap();
+        let path = folder.path().join("a.csv");
+        let mut file = AtomicFile::create(&path).unwrap();
+        file.write_all(b"partial").unwrap();
+        assert!(!path.exists());
+        drop(file);
+        assert_eq!(std::fs::read_dir(folder.path()).unwrap().count(), 0);
+        write_file(&path, b"whole").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"whole");
+        assert_eq!(std::fs::read_dir(folder.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn unwritable_folder_names_the_path() {
+        let error = write_file(Path::new("/nonexistent-folder/a.csv"), b"x").unwrap_err();
+        assert!(
+            error
+                .to_string()
+                .starts_with("cannot write /nonexistent-folder/a.csv: ")
+        );
+    }
+}

@@ -1,0 +1,553 @@
+//! Scenario files (TOML): what is simulated. The raw file is read by serde into `Raw*`
+//! structs (unknown fields are errors), then checked field by field into a [`Scenario`].
+//! Every error is one line naming the file and the field: see [`ScenarioError`].
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::expr::{ExprError, Expression};
+use crate::model::{Arm, ArmModel, Link, PaperModel};
+use crate::ode::{Method, Settings};
+use crate::trajectory::FrameClock;
+
+/// The most frames one run may have.
+pub const MAX_FRAMES: u64 = 10_000_000;
+/// The most joints one arm may have.
+pub const MAX_JOINTS: usize = 10_000;
+/// The largest scenario file read, bytes.
+pub const MAX_FILE_BYTES: u64 = 10 * 1024 * 1024;
+/// The variables a torque expression may read.
+pub const TORQUE_VARIABLES: [&str; 1] = ["t"];
+
+/// A scenario that cannot be used, with the file and the field at fault.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub struct ScenarioError {
+    /// The scenario file.
+    pub file: PathBuf,
+    /// Where in the file: a field path such as `joints[2].mass`, or `line 3, column 7`.
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: ", self.file.display())?;
+        if !self.field.is_empty() {
+            write!(f, "{}: ", self.field)?;
+        }
+        write!(f, "{}", self.message)
+    }
+}
+
+/// Which equations of motion move the arm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModelKind {
+    /// The paper's chain of 1-joint problems.
+    #[default]
+    Paper,
+}
+
+impl ModelKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Paper => "paper",
+        }
+    }
+}
+
+/// A joint's parameters beyond its link.
+#[derive(Debug, Clone)]
+pub struct Joint {
+    /// The paper's B, 1/s.
+    pub friction: f64,
+    /// Applied torque τ_app(t), N·m.
+    pub torque: Expression,
+    /// Initial absolute angle, rad.
+    pub angle: f64,
+    /// Initial angular velocity, rad/s.
+    pub velocity: f64,
+}
+
+/// A checked scenario.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// Shown on figures.
+    pub title: Option<String>,
+    pub model: ModelKind,
+    pub arm: Arm,
+    pub joints: Vec<Joint>,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Frames per simulated second.
+    pub fps: f64,
+    pub solver: Settings,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    title: Option<String>,
+    #[serde(default)]
+    model: ModelKind,
+    gravity: Option<f64>,
+    duration: f64,
+    fps: Option<f64>,
+    solver: Option<RawSolver>,
+    joints: Vec<RawJoint>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields, rename_all = "lowercase")]
+enum RawMethod {
+    #[default]
+    Dop853,
+    Rk45,
+    Rk4,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawSolver {
+    #[serde(default)]
+    method: RawMethod,
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    max_step: Option<f64>,
+    first_step: Option<f64>,
+    dt: Option<f64>,
+    max_steps: Option<i64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawJoint {
+    length: f64,
+    mass: f64,
+    friction: Option<f64>,
+    torque: Option<toml::Value>,
+    angle: Option<f64>,
+    velocity: Option<f64>,
+}
+
+impl Scenario {
+    /// Reads and checks a scenario file.
+    pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        let fail = |message: String| ScenarioError {
+            file: path.to_path_buf(),
+            field: String::new(),
+            message,
+        };
+        let metadata = std::fs::metadata(path).map_err(|e| fail(format!("cannot read: {e}")))?;
+        if metadata.is_dir() {
+            return Err(fail("is a folder, not a scenario file".into()));
+        }
+        if metadata.len() > MAX_FILE_BYTES {
+            return Err(fail(format!(
+                "is {} bytes, more than the {MAX_FILE_BYTES} a scenario file may have",
+                metadata.len()
+            )));
+        }
+        let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read: {e}")))?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            fail(format!(
+                "is not UTF-8 text (invalid byte at offset {})",
+                e.utf8_error().valid_up_to()
+            ))
+        })?;
+        Self::parse(&text, path)
+    }
+
+    /// Checks the TOML `text` of a scenario; `path` names it in errors.
+    pub fn parse(text: &str, path: &Path) -> Result<Self, ScenarioError> {
+        let error = |field: String, message: String| ScenarioError {
+            file: path.to_path_buf(),
+            field,
+            message,
+        };
+        let deserializer = toml::Deserializer::parse(text)
+            .map_err(|e| error(location(text, e.span()), e.message().to_string()))?;
+        let raw: RawScenario = serde_path_to_error::deserialize(deserializer).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            let message = inner.message();
+            if let Some(name) = message
+                .strip_prefix("missing field `")
+                .and_then(|rest| rest.strip_suffix('`'))
+            {
+                let field = if path == "." {
+                    name.to_string()
+                } else {
+                    format!("{path}.{name}")
+                };
+                return error(field, "is required but missing".into());
+            }
+            let field = if path == "." {
+                location(text, inner.span())
+            } else {
+                path
+            };
+            error(field, message.to_string())
+        })?;
+        Checker {
+            path,
+            errors: error,
+        }
+        .scenario(raw)
+    }
+
+    /// The frames of a run: t_k = k / fps up to round(duration·fps).
+    pub fn frame_clock(&self) -> FrameClock {
+        FrameClock::new(self.duration, self.fps)
+    }
+
+    /// y₀ = [θ₁, θ₁', θ₂, θ₂', …].
+    pub fn initial_state(&self) -> Vec<f64> {
+        self.joints
+            .iter()
+            .flat_map(|j| [j.angle, j.velocity])
+            .collect()
+    }
+
+    /// The equations of motion this scenario asks for.
+    pub fn build_model(&self) -> Box<dyn ArmModel> {
+        match self.model {
+            ModelKind::Paper => Box::new(PaperModel::new(
+                self.arm.clone(),
+                self.joints.iter().map(|j| j.friction).collect(),
+                self.joints.iter().map(|j| j.torque.clone()).collect(),
+            )),
+        }
+    }
+}
+
+/// `line L, column C` of a byte span in `text`, or empty when there is none.
+fn location(text: &str, span: Option<std::ops::Range<usize>>) -> String {
+    let Some(span) = span else {
+        return String::new();
+    };
+    let before = &text[..span.start.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    format!("line {line}, column {column}")
+}
+
+/// Turns raw values into checked ones, one field at a time.
+struct Checker<'a, E: Fn(String, String) -> ScenarioError> {
+    path: &'a Path,
+    errors: E,
+}
+
+impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
+    fn fail<T>(
+        &self,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Result<T, ScenarioError> {
+        Err((self.errors)(field.into(), message.into()))
+    }
+
+    fn finite(&self, field: &str, value: f64) -> Result<f64, ScenarioError> {
+        if value.is_finite() {
+            Ok(value)
+        } else {
+            self.fail(field, format!("must be a finite number (got {value})"))
+        }
+    }
+
+    fn positive(&self, field: &str, value: f64) -> Result<f64, ScenarioError> {
+        if self.finite(field, value)? > 0.0 {
+            Ok(value)
+        } else {
+            self.fail(field, format!("must be > 0 (got {value})"))
+        }
+    }
+
+    fn non_negative(&self, field: &str, value: f64) -> Result<f64, ScenarioError> {
+        if self.finite(field, value)? >= 0.0 {
+            Ok(value)
+        } else {
+            self.fail(field, format!("must be >= 0 (got {value})"))
+        }
+    }
+
+    fn scenario(&self, raw: RawScenario) -> Result<Scenario, ScenarioError> {
+        let duration = self.positive("duration", raw.duration)?;
+        let fps = self.positive("fps", raw.fps.unwrap_or(30.0))?;
+        let frames = duration * fps;
+        if frames.round() + 1.0 > MAX_FRAMES as f64 {
+            return self.fail(
+                "fps",
+                format!(
+                    "duration × fps gives {:.0} frames, more than the {MAX_FRAMES} allowed",
+                    frames.round() + 1.0
+                ),
+            );
+        }
+        let gravity = self.finite("gravity", raw.gravity.unwrap_or(9.81))?;
+        if raw.joints.is_empty() {
+            return self.fail("joints", "needs at least one [[joints]] table");
+        }
+        if raw.joints.len() > MAX_JOINTS {
+            return self.fail(
+                "joints",
+                format!(
+                    "has {} joints, more than the {MAX_JOINTS} allowed",
+                    raw.joints.len()
+                ),
+            );
+        }
+        let mut links = Vec::with_capacity(raw.joints.len());
+        let mut joints = Vec::with_capacity(raw.joints.len());
+        for (i, joint) in raw.joints.into_iter().enumerate() {
+            let field = |name: &str| format!("joints[{i}].{name}");
+            links.push(Link {
+                length: self.positive(&field("length"), joint.length)?,
+                mass: self.positive(&field("mass"), joint.mass)?,
+            });
+            joints.push(Joint {
+                friction: self.non_negative(&field("friction"), joint.friction.unwrap_or(0.0))?,
+                torque: self.torque(&field("torque"), joint.torque)?,
+                angle: self.finite(&field("angle"), joint.angle.unwrap_or(0.0))?,
+                velocity: self.finite(&field("velocity"), joint.velocity.unwrap_or(0.0))?,
+            });
+        }
+        let solver = self.solver(raw.solver.unwrap_or_default(), duration)?;
+        Ok(Scenario {
+            path: self.path.to_path_buf(),
+            title: raw.title,
+            model: raw.model,
+            arm: Arm { links, gravity },
+            joints,
+            duration,
+            fps,
+            solver,
+        })
+    }
+
+    fn torque(&self, field: &str, value: Option<toml::Value>) -> Result<Expression, ScenarioError> {
+        let value = match value {
+            None => return Ok(Expression::constant(0.0)),
+            Some(toml::Value::Integer(i)) => i as f64,
+            Some(toml::Value::Float(x)) => x,
+            Some(toml::Value::String(text)) => {
+                return Expression::parse(&text, &TORQUE_VARIABLES).or_else(|e| match e {
+                    ExprError::UnknownName { name, .. } => self.fail(
+                        field,
+                        format!("unknown name '{name}' in \"{text}\" (a torque may read t, in s)"),
+                    ),
+                    other => self.fail(field, other.to_string()),
+                });
+            }
+            Some(other) => {
+                return self.fail(
+                    field,
+                    format!(
+                        "must be a number (N·m) or an expression of t in quotes (got a {})",
+                        other.type_str()
+                    ),
+                );
+            }
+        };
+        Ok(Expression::constant(self.finite(field, value)?))
+    }
+
+    fn solver(&self, raw: RawSolver, duration: f64) -> Result<Settings, ScenarioError> {
+        let defaults = Settings::default();
+        let method = match raw.method {
+            RawMethod::Dop853 => Method::Dop853,
+            RawMethod::Rk45 => Method::Rk45,
+            RawMethod::Rk4 => Method::Rk4,
+        };
+        let adaptive = method != Method::Rk4;
+        let only = |field: &str, used_by: &str| {
+            self.fail::<Settings>(
+                format!("solver.{field}"),
+                format!("is not used by method \"{}\" ({used_by})", method.name()),
+            )
+        };
+        if adaptive && raw.dt.is_some() {
+            return only("dt", "dt is the fixed step of \"rk4\"");
+        }
+        if !adaptive {
+            for (field, value) in [
+                ("rtol", raw.rtol),
+                ("atol", raw.atol),
+                ("max_step", raw.max_step),
+                ("first_step", raw.first_step),
+            ] {
+                if value.is_some() {
+                    return only(field, "a fixed-step method; set solver.dt");
+                }
+            }
+        }
+        let rtol = self.positive("solver.rtol", raw.rtol.unwrap_or(defaults.rtol))?;
+        if rtol < 1e-14 {
+            return self.fail(
+                "solver.rtol",
+                format!("must be >= 1e-14, near f64 precision (got {rtol})"),
+            );
+        }
+        let max_steps = match raw.max_steps {
+            None => defaults.max_steps,
+            Some(n) if n >= 1 => n as u64,
+            Some(n) => return self.fail("solver.max_steps", format!("must be >= 1 (got {n})")),
+        };
+        let dt = self.positive("solver.dt", raw.dt.unwrap_or(defaults.dt))?;
+        if !adaptive && (duration / dt).ceil() > max_steps as f64 {
+            return self.fail(
+                "solver.dt",
+                format!(
+                    "{dt} s takes {:.0} steps over {duration} s, more than solver.max_steps ({max_steps})",
+                    (duration / dt).ceil()
+                ),
+            );
+        }
+        Ok(Settings {
+            method,
+            rtol,
+            atol: self.positive("solver.atol", raw.atol.unwrap_or(defaults.atol))?,
+            max_step: match raw.max_step {
+                Some(h) => self.positive("solver.max_step", h)?,
+                None => defaults.max_step,
+            },
+            first_step: raw
+                .first_step
+                .map(|h| self.positive("solver.first_step", h))
+                .transpose()?,
+            dt,
+            max_steps,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Scenario, String> {
+        Scenario::parse(text, Path::new("x.toml")).map_err(|e| e.to_string())
+    }
+
+    const ONE_JOINT: &str = "duration = 2.0\n[[joints]]\nlength = 1.0\nmass = 1.0\n";
+
+    #[test]
+    fn defaults_fill_in() {
+        let s = parse(ONE_JOINT).unwrap();
+        assert_eq!(s.fps, 30.0);
+        assert_eq!(s.arm.gravity, 9.81);
+        assert_eq!(s.model, ModelKind::Paper);
+        assert_eq!(s.solver, Settings::default());
+        assert_eq!(s.initial_state(), vec![0.0, 0.0]);
+        assert_eq!(s.joints[0].torque.as_constant(), Some(0.0));
+    }
+
+    #[test]
+    fn integers_and_expressions_are_torques() {
+        let s = parse(&format!("{ONE_JOINT}torque = 50\n")).unwrap();
+        assert_eq!(s.joints[0].torque.as_constant(), Some(50.0));
+        let s = parse(&format!("{ONE_JOINT}torque = \"100*t\"\n")).unwrap();
+        assert_eq!(s.joints[0].torque.eval(&[2.0]), 200.0);
+    }
+
+    #[test]
+    fn errors_name_the_file_and_field() {
+        let cases = [
+            (
+                format!("{ONE_JOINT}[[joints]]\nlength = 1\nmass = -1\n"),
+                "x.toml: joints[1].mass: must be > 0 (got -1)",
+            ),
+            (
+                format!("{ONE_JOINT}mas = 3\n"),
+                "x.toml: joints[0].mas: unknown field `mas`, expected one of `length`, `mass`",
+            ),
+            (
+                format!("{ONE_JOINT}torque = \"10*x\"\n"),
+                "x.toml: joints[0].torque: unknown name 'x'",
+            ),
+            (
+                format!("{ONE_JOINT}torque = \"10*(t\"\n"),
+                "x.toml: joints[0].torque: cannot parse",
+            ),
+            (
+                format!("{ONE_JOINT}torque = true\n"),
+                "x.toml: joints[0].torque: must be a number",
+            ),
+            (
+                format!("{ONE_JOINT}angle = nan\n"),
+                "x.toml: joints[0].angle: must be a finite number",
+            ),
+            (
+                format!("{ONE_JOINT}friction = -0.1\n"),
+                "x.toml: joints[0].friction: must be >= 0",
+            ),
+            (
+                ONE_JOINT.replace("duration = 2.0", "duration = 0"),
+                "x.toml: duration: must be > 0",
+            ),
+            (format!("fps = 0\n{ONE_JOINT}"), "x.toml: fps: must be > 0"),
+            (
+                format!("fps = 1e6\n{ONE_JOINT}").replace("2.0", "1e3"),
+                "x.toml: fps: duration × fps gives",
+            ),
+            (
+                "duration = 1\njoints = []\n".into(),
+                "x.toml: joints: needs at least one",
+            ),
+            (
+                "[[joints]]\nlength = 1\nmass = 1\n".into(),
+                "x.toml: duration: is required but missing",
+            ),
+            (
+                format!("{ONE_JOINT}length = \"long\"\n"),
+                "x.toml: line 5, column 1: duplicate key",
+            ),
+            (
+                ONE_JOINT.replace("mass = 1.0", "mass = \"heavy\""),
+                "x.toml: joints[0].mass: invalid type: string",
+            ),
+            (
+                format!("{ONE_JOINT}[solver]\nmethod = \"euler\"\n"),
+                "x.toml: solver.method: unknown variant `euler`",
+            ),
+            (
+                format!("{ONE_JOINT}[solver]\ndt = 0.01\n"),
+                "x.toml: solver.dt: is not used by method \"dop853\"",
+            ),
+            (
+                format!("{ONE_JOINT}[solver]\nmethod = \"rk4\"\nrtol = 1e-6\n"),
+                "x.toml: solver.rtol: is not used by method \"rk4\"",
+            ),
+            (
+                format!("{ONE_JOINT}[solver]\nmethod = \"rk4\"\ndt = 1e-9\n"),
+                "x.toml: solver.dt: 0.000000001 s takes",
+            ),
+            (
+                format!("{ONE_JOINT}[solver]\nrtol = 0\n"),
+                "x.toml: solver.rtol: must be > 0",
+            ),
+            (
+                format!("model = \"rigid\"\n{ONE_JOINT}"),
+                "x.toml: model: unknown variant `rigid`",
+            ),
+            (
+                "duration = 1\n[[joints]]\nlength = 1\n".into(),
+                "x.toml: joints[0].mass: is required but missing",
+            ),
+            ("duration = = 1".into(), "x.toml: line 1, column 12:"),
+        ];
+        for (text, expected) in cases {
+            let message = parse(&text).map(|_| ()).unwrap_err();
+            assert!(
+                message.starts_with(expected),
+                "{text:?}\n gave {message:?}\n want {expected:?}"
+            );
+            assert!(!message.contains('\n'), "one line: {message:?}");
+        }
+    }
+}

@@ -1,0 +1,128 @@
+//! Running a scenario: frames streamed to a consumer, and a summary of the run.
+
+use std::path::PathBuf;
+
+use serde::Serialize;
+
+use crate::analysis::AveragingWindow;
+use crate::ode::SolverError;
+use crate::scenario::Scenario;
+use crate::trajectory::Trajectory;
+
+/// One sampled state: frame `index` at `t` = index / fps.
+#[derive(Debug, Clone, Copy)]
+pub struct Frame<'a> {
+    pub index: u64,
+    /// Simulated time, s.
+    pub t: f64,
+    /// [θ₁, θ₁', θ₂, θ₂', …], rad and rad/s.
+    pub state: &'a [f64],
+}
+
+/// Integration failed part way.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}: integration failed: {reason}", file.display())]
+pub struct RunError {
+    pub file: PathBuf,
+    pub reason: SolverError,
+}
+
+/// What a run did and where it ended: the `--summary` JSON contract.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// The scenario file.
+    pub scenario: String,
+    pub title: Option<String>,
+    pub model: &'static str,
+    pub method: &'static str,
+    /// Time of the last frame, where the run ends, s.
+    pub end_time: f64,
+    pub frames: u64,
+    pub rhs_evaluations: u64,
+    pub steps_accepted: u64,
+    pub steps_rejected: u64,
+    /// The averaging window of `terminal_velocity`, s.
+    pub window: f64,
+    pub joints: Vec<JointSummary>,
+    pub energy: EnergySummary,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct JointSummary {
+    /// Absolute angle at the end, rad.
+    pub final_angle: f64,
+    /// Angular velocity at the end, rad/s.
+    pub final_velocity: f64,
+    /// (θ(T) − θ(T − window)) / window, rad/s.
+    pub terminal_velocity: f64,
+}
+
+/// Kinetic plus potential energy of the point masses, J.
+#[derive(Debug, Clone, Serialize)]
+pub struct EnergySummary {
+    pub initial: f64,
+    #[serde(rename = "final")]
+    pub last: f64,
+}
+
+/// Runs `scenario`, handing each frame to `on_frame` in order; `window` (s) is the averaging
+/// window of the terminal velocity. Nothing is stored per frame.
+pub fn simulate<E: From<RunError>>(
+    scenario: &Scenario,
+    window: f64,
+    mut on_frame: impl FnMut(Frame<'_>) -> Result<(), E>,
+) -> Result<Summary, E> {
+    let model = scenario.build_model();
+    let system = model.as_ref();
+    let clock = scenario.frame_clock();
+    let y0 = scenario.initial_state();
+    let averaging = AveragingWindow::last(window, 0.0, clock.end());
+    let mut trajectory = Trajectory::new(system, &scenario.solver, 0.0, &y0, clock.end());
+    let fail = |reason| RunError {
+        file: scenario.path.clone(),
+        reason,
+    };
+    let mut window_start_angles: Option<Vec<f64>> = None;
+    let mut last_state = y0.clone();
+    for index in 0..clock.count {
+        let t = clock.time(index);
+        if window_start_angles.is_none() && averaging.start <= t {
+            let state = trajectory.state_at(averaging.start).map_err(fail)?;
+            window_start_angles = Some(state.iter().step_by(2).copied().collect());
+        }
+        let state = trajectory.state_at(t).map_err(fail)?;
+        on_frame(Frame { index, t, state })?;
+        if index + 1 == clock.count {
+            last_state.copy_from_slice(state);
+        }
+    }
+    let start_angles =
+        window_start_angles.unwrap_or_else(|| y0.iter().step_by(2).copied().collect());
+    let stats = trajectory.stats();
+    let arm = model.arm();
+    Ok(Summary {
+        scenario: scenario.path.display().to_string(),
+        title: scenario.title.clone(),
+        model: model.name(),
+        method: scenario.solver.method.name(),
+        end_time: clock.end(),
+        frames: clock.count,
+        rhs_evaluations: stats.rhs_evaluations,
+        steps_accepted: stats.steps_accepted,
+        steps_rejected: stats.steps_rejected,
+        window: averaging.length(),
+        joints: start_angles
+            .iter()
+            .enumerate()
+            .map(|(i, &start)| JointSummary {
+                final_angle: last_state[2 * i],
+                final_velocity: last_state[2 * i + 1],
+                terminal_velocity: averaging.average_velocity(start, last_state[2 * i]),
+            })
+            .collect(),
+        energy: EnergySummary {
+            initial: arm.energy(&y0).total(),
+            last: arm.energy(&last_state).total(),
+        },
+    })
+}
