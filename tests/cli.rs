@@ -1,0 +1,219 @@
+//! The `armsim` binary: its contract of arguments, outputs, error lines and exit codes.
+
+use std::path::{Path, PathBuf};
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+
+fn armsim() -> Command {
+    Command::cargo_bin("armsim").unwrap()
+}
+
+fn scenario_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(name)
+}
+
+fn files_in(folder: &Path) -> Vec<String> {
+    let mut names: Vec<_> = std::fs::read_dir(folder)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn simulate_writes_csv_and_summary() {
+    let out = tempfile::tempdir().unwrap();
+    let csv = out.path().join("run.csv");
+    let summary = out.path().join("summary.json");
+    armsim()
+        .arg("simulate")
+        .arg(scenario_path("four_joint.toml"))
+        .arg("--csv")
+        .arg(&csv)
+        .arg("--summary")
+        .arg(&summary)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t,theta1,omega1,theta2,omega2,theta3,omega3,theta4,omega4"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 601);
+    for (k, row) in rows.iter().enumerate() {
+        assert_eq!(row.len(), 9);
+        assert_eq!(row[0], k as f64 / 30.0, "frame {k} time");
+    }
+    // Initial state as written in the scenario.
+    assert_eq!(&rows[0][1..], &[0.1, 0.3, 0.1, 0.3, 0.1, 0.3, 0.0, 0.0]);
+
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    assert_eq!(summary["model"], "paper");
+    assert_eq!(summary["frames"], 601);
+    for key in ["rhs_evaluations", "steps_accepted", "steps_rejected"] {
+        assert!(summary[key].as_u64().is_some(), "{key}");
+    }
+    assert!(
+        summary["scenario"]
+            .as_str()
+            .unwrap()
+            .ends_with("four_joint.toml")
+    );
+    let joints = summary["joints"].as_array().unwrap();
+    assert_eq!(joints.len(), 4);
+    let last = rows.last().unwrap();
+    for (i, joint) in joints.iter().enumerate() {
+        assert_eq!(joint["final_angle"].as_f64().unwrap(), last[1 + 2 * i]);
+        assert_eq!(joint["final_velocity"].as_f64().unwrap(), last[2 + 2 * i]);
+        // (θ(20) − θ(10)) / 10, both of which are frames here (frame 300 is t = 10 s).
+        let expected = (last[1 + 2 * i] - rows[300][1 + 2 * i]) / 10.0;
+        assert!((joint["terminal_velocity"].as_f64().unwrap() - expected).abs() < 1e-12);
+    }
+    assert!(summary["energy"]["initial"].as_f64().is_some());
+    assert!(summary["energy"]["final"].as_f64().is_some());
+}
+
+#[test]
+fn summary_goes_to_stdout_by_default() {
+    let output = armsim()
+        .arg("simulate")
+        .arg(scenario_path("damped_driven.toml"))
+        .output()
+        .unwrap();
+    assert!(output.status.success());
+    let summary: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert!(summary["joints"][0]["final_velocity"].as_f64().is_some());
+}
+
+#[test]
+fn invalid_scenario_exits_2_with_one_line_and_writes_nothing() {
+    let folder = tempfile::tempdir().unwrap();
+    let bad = folder.path().join("bad.toml");
+    std::fs::write(&bad, "duration = 5\n[[joints]]\nlength = 1\nmass = -1\n").unwrap();
+    let out = folder.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    let assert = armsim()
+        .arg("simulate")
+        .arg(&bad)
+        .arg("--csv")
+        .arg(out.join("a.csv"))
+        .arg("--summary")
+        .arg(out.join("a.json"))
+        .assert()
+        .code(2);
+    let stderr = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains(&format!(
+            "{}: joints[0].mass: must be > 0 (got -1)",
+            bad.display()
+        )),
+        "{stderr}"
+    );
+    assert!(files_in(&out).is_empty());
+}
+
+#[test]
+fn failure_while_running_exits_1_and_leaves_no_partial_file() {
+    let folder = tempfile::tempdir().unwrap();
+    let singular = folder.path().join("singular.toml");
+    std::fs::write(
+        &singular,
+        "duration = 5\n[[joints]]\nlength = 1\nmass = 1\ntorque = \"1/(1 - t)\"\n",
+    )
+    .unwrap();
+    let out = folder.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    armsim()
+        .arg("simulate")
+        .arg(&singular)
+        .arg("--csv")
+        .arg(out.join("a.csv"))
+        .assert()
+        .code(1)
+        .stderr(
+            predicate::str::contains("integration failed")
+                .and(predicate::str::contains("at t = 0.99")),
+        );
+    assert!(files_in(&out).is_empty(), "{:?}", files_in(&out));
+}
+
+#[test]
+fn unwritable_output_exits_1_naming_the_path() {
+    armsim()
+        .arg("simulate")
+        .arg(scenario_path("one_joint.toml"))
+        .arg("--csv")
+        .arg("/nonexistent-folder/a.csv")
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains(
+            "cannot write /nonexistent-folder/a.csv",
+        ));
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    armsim().assert().code(2);
+    armsim().arg("simulate").assert().code(2);
+    armsim().arg("frobnicate").assert().code(2);
+    armsim()
+        .arg("simulate")
+        .arg("no-such-file.toml")
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("no-such-file.toml: cannot read"));
+    armsim()
+        .args(["simulate", "x.toml", "--window", "0"])
+        .assert()
+        .code(2);
+}
+
+#[test]
+fn check_accepts_the_shipped_scenarios() {
+    armsim()
+        .arg("check")
+        .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios"))
+        .assert()
+        .success()
+        .stdout("");
+}
+
+#[test]
+fn check_prints_one_line_per_problem() {
+    let folder = tempfile::tempdir().unwrap();
+    std::fs::write(
+        folder.path().join("a_good.toml"),
+        "duration = 1\n[[joints]]\nlength = 1\nmass = 1\n",
+    )
+    .unwrap();
+    std::fs::write(
+        folder.path().join("b_bad.toml"),
+        "duration = 1\n[[joints]]\nlength = 0\nmass = 1\n",
+    )
+    .unwrap();
+    std::fs::write(folder.path().join("c_bad.toml"), "duration = \n").unwrap();
+    let assert = armsim().arg("check").arg(folder.path()).assert().code(2);
+    let stdout = String::from_utf8(assert.get_output().stdout.clone()).unwrap();
+    let lines: Vec<_> = stdout.lines().collect();
+    assert_eq!(lines.len(), 2, "{stdout}");
+    assert!(
+        lines[0].ends_with("b_bad.toml: joints[0].length: must be > 0 (got 0)"),
+        "{}",
+        lines[0]
+    );
+    assert!(
+        lines[1].contains("c_bad.toml: line 1, column"),
+        "{}",
+        lines[1]
+    );
+}
