@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 
 use crate::csv;
 use crate::output::Sink;
+use crate::render::{self, ProgressEvent, Shard};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::simulate::{self, RunError};
 
@@ -40,12 +41,44 @@ enum Command {
         #[arg(long, value_name = "SECONDS", default_value_t = 10.0, value_parser = positive_seconds)]
         window: f64,
     },
+    /// Render every output of scenario files, or of every .toml file in folders, into
+    /// OUT/<scenario file stem>/, with OUT/manifest.json listing what was written.
+    Render {
+        /// Scenario files or folders.
+        #[arg(default_value = "scenarios")]
+        paths: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+        /// Scenarios rendered at once (and threads used); default: the number of cores.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+        jobs: Option<u16>,
+        /// Render only the K-th of N deterministic slices of the sorted scenario list.
+        #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+        shard: Option<Shard>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Check scenario files, or every .toml file in folders, and print each problem.
     Check {
         /// Scenario files or folders.
         #[arg(required = true)]
         paths: Vec<PathBuf>,
     },
+}
+
+fn parse_shard(text: &str) -> Result<Shard, String> {
+    let invalid = || format!("must be K/N with 1 <= K <= N (got {text})");
+    let (k, n) = text.split_once('/').ok_or_else(invalid)?;
+    let (index, count) = (
+        k.trim().parse::<usize>().map_err(|_| invalid())?,
+        n.trim().parse::<usize>().map_err(|_| invalid())?,
+    );
+    if index == 0 || index > count {
+        return Err(invalid());
+    }
+    Ok(Shard { index, count })
 }
 
 fn positive_seconds(text: &str) -> Result<f64, String> {
@@ -61,6 +94,8 @@ enum Failure {
     Invalid(anyhow::Error),
     /// Failed while running: exit 1.
     Runtime(anyhow::Error),
+    /// Already reported line by line: exit with this code.
+    Quiet(u8),
 }
 
 impl From<ScenarioError> for Failure {
@@ -91,6 +126,13 @@ pub fn main() -> ExitCode {
             summary,
             window,
         } => simulate_command(&scenario, csv.as_deref(), summary.as_deref(), window),
+        Command::Render {
+            paths,
+            out,
+            jobs,
+            shard,
+            quiet,
+        } => render_command(&paths, &out, jobs, shard, quiet),
         Command::Check { paths } => check_command(&paths),
     };
     match result {
@@ -105,6 +147,7 @@ pub fn main() -> ExitCode {
             eprintln!("armsim: {error:#}");
             ExitCode::from(1)
         }
+        Err(Failure::Quiet(code)) => ExitCode::from(code),
     }
 }
 
@@ -153,18 +196,75 @@ fn simulate_command(
     Ok(())
 }
 
-fn check_command(paths: &[PathBuf]) -> Result<(), Failure> {
-    let mut files = Vec::new();
-    let mut problems = Vec::new();
-    for path in paths {
-        match scenario_files(path) {
-            Ok(found) if found.is_empty() => {
-                problems.push(format!("{}: no .toml scenario files here", path.display()))
-            }
-            Ok(found) => files.extend(found),
-            Err(error) => problems.push(error),
+fn render_command(
+    paths: &[PathBuf],
+    out: &Path,
+    jobs: Option<u16>,
+    shard: Option<Shard>,
+    quiet: bool,
+) -> Result<(), Failure> {
+    use std::io::IsTerminal;
+    let (files, mut invalid) = collect_scenario_files(paths);
+    let threads = jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        usize::from,
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("cannot start worker threads")
+        .map_err(Failure::Runtime)?;
+    let bar = if quiet || !std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::hidden()
+    } else {
+        let bar = indicatif::ProgressBar::new(0);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{prefix} [{bar:30}] {pos}/{len} frames {elapsed}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        bar
+    };
+    let scenarios_done = std::sync::atomic::AtomicUsize::new(0);
+    let on_progress = |event: ProgressEvent| match event {
+        ProgressEvent::Total(total) => bar.set_length(total),
+        ProgressEvent::Done(done) => bar.inc(done),
+        ProgressEvent::ScenarioFinished => {
+            let done = scenarios_done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            bar.set_prefix(format!("{done} scenarios"));
         }
+    };
+    let report = pool
+        .install(|| render::render_batch(&files, out, shard, &on_progress))
+        .map_err(|e| Failure::Runtime(e.into()))?;
+    bar.finish_and_clear();
+    invalid.extend(report.invalid);
+    for line in invalid.iter().chain(&report.failed) {
+        eprintln!("armsim: {line}");
     }
+    if !quiet {
+        eprintln!(
+            "armsim: rendered {} scenarios ({} files) into {}; {} invalid, {} failed",
+            report.rendered,
+            report.artifacts.len(),
+            out.display(),
+            invalid.len(),
+            report.failed.len()
+        );
+    }
+    if !invalid.is_empty() {
+        Err(Failure::Quiet(2))
+    } else if !report.failed.is_empty() {
+        Err(Failure::Quiet(1))
+    } else {
+        Ok(())
+    }
+}
+
+fn check_command(paths: &[PathBuf]) -> Result<(), Failure> {
+    let (files, mut problems) = collect_scenario_files(paths);
     for file in &files {
         if let Err(error) = Scenario::load(file) {
             problems.push(error.to_string());
@@ -183,6 +283,22 @@ fn check_command(paths: &[PathBuf]) -> Result<(), Failure> {
             files.len()
         )))
     }
+}
+
+/// The scenario files that `paths` name, and one line per path that names none.
+fn collect_scenario_files(paths: &[PathBuf]) -> (Vec<PathBuf>, Vec<String>) {
+    let mut files = Vec::new();
+    let mut problems = Vec::new();
+    for path in paths {
+        match scenario_files(path) {
+            Ok(found) if found.is_empty() => {
+                problems.push(format!("{}: no .toml scenario files here", path.display()))
+            }
+            Ok(found) => files.extend(found),
+            Err(error) => problems.push(error),
+        }
+    }
+    (files, problems)
 }
 
 /// `path` itself if it is a file, else every `.toml` file below it, sorted.

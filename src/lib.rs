@@ -12,10 +12,14 @@
 pub mod analysis;
 pub mod cli;
 pub mod csv;
+pub mod draw;
+pub mod encode;
 pub mod expr;
 pub mod model;
 pub mod ode;
 pub mod output;
+pub mod phase;
+pub mod render;
 pub mod scenario;
 pub mod simulate;
 pub mod trajectory;

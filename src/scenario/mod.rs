@@ -12,6 +12,10 @@ use crate::model::{Arm, ArmModel, Link, PaperModel};
 use crate::ode::{Method, Settings};
 use crate::trajectory::FrameClock;
 
+mod outputs;
+
+pub use outputs::{Animation, Format, Output, OutputKind, Phase};
+
 /// The most frames one run may have.
 pub const MAX_FRAMES: u64 = 10_000_000;
 /// The most joints one arm may have.
@@ -87,6 +91,8 @@ pub struct Scenario {
     /// Frames per simulated second.
     pub fps: f64,
     pub solver: Settings,
+    /// What `armsim render` writes.
+    pub outputs: Vec<Output>,
 }
 
 #[derive(Deserialize)]
@@ -100,6 +106,7 @@ struct RawScenario {
     fps: Option<f64>,
     solver: Option<RawSolver>,
     joints: Vec<RawJoint>,
+    outputs: Option<Vec<outputs::RawOutput>>,
 }
 
 #[derive(Deserialize, Default)]
@@ -318,6 +325,15 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
             });
         }
         let solver = self.solver(raw.solver.unwrap_or_default(), duration)?;
+        let initial: Vec<(f64, f64)> = joints.iter().map(|j| (j.angle, j.velocity)).collect();
+        let context = outputs::Context {
+            joints: joints.len(),
+            fps,
+            end_time: FrameClock::new(duration, fps).end(),
+            initial: &initial,
+        };
+        let outputs = outputs::check_outputs(raw.outputs, &context)
+            .or_else(|(field, message)| self.fail(field, message))?;
         Ok(Scenario {
             path: self.path.to_path_buf(),
             title: raw.title,
@@ -327,6 +343,7 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
             duration,
             fps,
             solver,
+            outputs,
         })
     }
 
@@ -445,6 +462,32 @@ mod tests {
         assert_eq!(s.solver, Settings::default());
         assert_eq!(s.initial_state(), vec![0.0, 0.0]);
         assert_eq!(s.joints[0].torque.as_constant(), Some(0.0));
+        assert_eq!(s.outputs.len(), 1);
+        assert_eq!(s.outputs[0].file, Path::new("arm.gif"));
+        assert_eq!(s.outputs[0].size, (600, 600));
+    }
+
+    #[test]
+    fn outputs_take_their_fields() {
+        let s = parse(&format!(
+            "{ONE_JOINT}[[outputs]]\nkind = \"phase\"\nfile = \"fig/p.svg\"\ntheta = [-2, 30]\nomega = [-4, 7]\n\
+             arrows = [30, 20]\ntrajectories = [{{angle = 0, velocity = -3}}]\n\
+             [[outputs]]\nkind = \"animation\"\nfile = \"a.gif\"\nsize = [300, 200]\ntrail = true\nevery = 2\n"
+        ))
+        .unwrap();
+        assert_eq!(s.outputs[0].format, Format::Svg);
+        assert_eq!(
+            s.outputs[0].kind,
+            OutputKind::Phase(Phase {
+                joint: 0,
+                theta: (-2.0, 30.0),
+                omega: (-4.0, 7.0),
+                arrows: (30, 20),
+                trajectories: vec![(0.0, -3.0)],
+            })
+        );
+        assert_eq!(s.outputs[1].size, (300, 200));
+        assert!(matches!(&s.outputs[1].kind, OutputKind::Animation(a) if a.trail && a.every == 2));
     }
 
     #[test]
@@ -539,10 +582,74 @@ mod tests {
                 "duration = 1\n[[joints]]\nlength = 1\n".into(),
                 "x.toml: joints[0].mass: is required but missing",
             ),
+            (
+                format!("{ONE_JOINT}[[outputs]]\nkind = \"movie\"\nfile = \"a.gif\"\n"),
+                "x.toml: outputs[0].kind: unknown variant `movie`",
+            ),
+            (
+                format!("{ONE_JOINT}[[outputs]]\nkind = \"animation\"\nfile = \"a.png\"\n"),
+                "x.toml: outputs[0].file: an animation is a .gif",
+            ),
+            (
+                format!("{ONE_JOINT}[[outputs]]\nkind = \"phase\"\nfile = \"a.gif\"\n"),
+                "x.toml: outputs[0].file: a phase is a .png or .svg",
+            ),
+            (
+                format!("{ONE_JOINT}[[outputs]]\nkind = \"frame\"\nfile = \"../a.png\"\n"),
+                "x.toml: outputs[0].file: must be a relative path inside the output folder",
+            ),
+            (
+                format!("{ONE_JOINT}[[outputs]]\nkind = \"frame\"\nfile = \"/tmp/a.png\"\n"),
+                "x.toml: outputs[0].file: must be a relative path",
+            ),
+            (
+                format!("{ONE_JOINT}[[outputs]]\nkind = \"frame\"\nfile = \"a.png\"\nt = 3\n"),
+                "x.toml: outputs[0].t: must be within the run, 0 to 2 s",
+            ),
+            (
+                format!(
+                    "{ONE_JOINT}[[outputs]]\nkind = \"frame\"\nfile = \"a.png\"\ntrail = true\n"
+                ),
+                "x.toml: outputs[0].trail: belongs to kind = \"animation\"",
+            ),
+            (
+                format!("{ONE_JOINT}[[outputs]]\nkind = \"phase\"\nfile = \"a.png\"\njoint = 2\n"),
+                "x.toml: outputs[0].joint: must be 1 to 1",
+            ),
+            (
+                format!(
+                    "{ONE_JOINT}[[outputs]]\nkind = \"phase\"\nfile = \"a.png\"\ntheta = [3, 1]\n"
+                ),
+                "x.toml: outputs[0].theta: must be [low, high]",
+            ),
+            (
+                format!(
+                    "{ONE_JOINT}[[outputs]]\nkind = \"animation\"\nfile = \"a.gif\"\nsize = [10, 600]\n"
+                ),
+                "x.toml: outputs[0].size: sides must be 64 to 4096 px",
+            ),
+            (
+                format!(
+                    "{ONE_JOINT}[[outputs]]\nkind = \"animation\"\nfile = \"a.gif\"\nsize = [-1, 600]\n"
+                ),
+                "x.toml: outputs[0].size[0]: invalid value: integer `-1`",
+            ),
+            (
+                format!(
+                    "fps = 100\n{ONE_JOINT}[[outputs]]\nkind = \"animation\"\nfile = \"a.gif\"\n"
+                ),
+                "x.toml: outputs[0].every: frames would last 10.0 ms",
+            ),
+            (
+                format!(
+                    "{ONE_JOINT}[[outputs]]\nkind = \"timeseries\"\nfile = \"a.svg\"\n[[outputs]]\nkind = \"frame\"\nfile = \"./a.svg\"\n"
+                ),
+                "x.toml: outputs[1].file: \"a.svg\" is already written by outputs[0]",
+            ),
             ("duration = = 1".into(), "x.toml: line 1, column 12:"),
         ];
         for (text, expected) in cases {
-            let message = parse(&text).map(|_| ()).unwrap_err();
+            let message = parse(&text).map(|_| ()).expect_err(&text);
             assert!(
                 message.starts_with(expected),
                 "{text:?}\n gave {message:?}\n want {expected:?}"

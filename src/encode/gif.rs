@@ -1,0 +1,277 @@
+//! GIF animations: a fixed global palette, and each frame after the first reduced to the
+//! rectangle that changed, with unchanged pixels inside it transparent. Frames are
+//! compressed independently ([`encode_frame`], safe to run in parallel) and written in
+//! order by [`GifWriter`], which streams: nothing is kept per frame.
+
+use std::borrow::Cow;
+use std::io::Write;
+
+use gif::{DisposalMethod, Encoder, Frame, Repeat};
+
+use super::EncodeError;
+use super::palette::{Palette, TRANSPARENT};
+
+/// Frame delays in GIF's centiseconds, spread so that `count` frames last `total_cs` in
+/// all: frame i lasts round(T(i+1)/N) − round(Ti/N), so 30 fps gives 3, 3, 4, 3, 3, 4, …
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DelaySchedule {
+    pub count: u64,
+    pub total_cs: u64,
+}
+
+impl DelaySchedule {
+    /// `count` frames over `seconds` of playback.
+    pub fn new(count: u64, seconds: f64) -> Self {
+        Self {
+            count: count.max(1),
+            total_cs: (100.0 * seconds).round().max(1.0) as u64,
+        }
+    }
+
+    /// The delay of frame `i`, cs.
+    pub fn delay(&self, i: u64) -> u16 {
+        let boundary = |k: u64| (self.total_cs * k + self.count / 2) / self.count;
+        (boundary(i + 1) - boundary(i)).min(u64::from(u16::MAX)) as u16
+    }
+}
+
+/// Quantizes `current` (RGB, `width`×`height`) against the palette and compresses it: the
+/// whole image for the first frame, else the smallest rectangle holding every pixel that
+/// differs from `previous`, unchanged pixels in it transparent. `window` (left, top, right,
+/// bottom), when given, holds every pixel that can differ; nothing outside it is compared.
+pub fn encode_frame(
+    palette: &Palette,
+    previous: Option<&[u8]>,
+    current: &[u8],
+    (width, height): (u16, u16),
+    window: Option<(usize, usize, usize, usize)>,
+) -> Frame<'static> {
+    let (w, h) = (usize::from(width), usize::from(height));
+    let (window_left, window_top, window_right, window_bottom) = window.unwrap_or((0, 0, w, h));
+    let span = |y: usize| 3 * (y * w + window_left)..3 * (y * w + window_right);
+    // Which rows changed, and the columns of the first and last changed pixel of each.
+    let changes: Vec<Option<(usize, usize)>> = (0..h)
+        .map(|y| match previous {
+            None => Some((0, w)),
+            Some(_) if !(window_top..window_bottom).contains(&y) || window_left >= window_right => {
+                None
+            }
+            Some(previous) => changed_columns(&previous[span(y)], &current[span(y)])
+                .map(|(first, last)| (first + window_left, last + window_left)),
+        })
+        .collect();
+    let top = changes.iter().position(Option::is_some);
+    let (left, top, right, bottom) = match top {
+        None => (0, 0, 1, 1),
+        Some(top) => {
+            let bottom = changes.iter().rposition(Option::is_some).map_or(top, |b| b) + 1;
+            let (left, right) = changes[top..bottom]
+                .iter()
+                .flatten()
+                .fold((w, 0), |(l, r), &(a, b)| (l.min(a), r.max(b)));
+            (left, top, right, bottom)
+        }
+    };
+    let width_in_rect = right - left;
+    let mut indices = vec![TRANSPARENT; width_in_rect * (bottom - top)];
+    let mut cache = ([0u8; 3], palette.index([0, 0, 0]));
+    let mut lookup = |pixel: &[u8]| {
+        let color = [pixel[0], pixel[1], pixel[2]];
+        if color != cache.0 {
+            cache = (color, palette.index(color));
+        }
+        cache.1
+    };
+    for (y, out) in (top..bottom).zip(indices.chunks_exact_mut(width_in_rect)) {
+        let Some((first, last)) = changes[y] else {
+            continue;
+        };
+        let span = 3 * (y * w + left)..3 * (y * w + right);
+        let row = &current[span.clone()];
+        match previous {
+            None => {
+                for (index, pixel) in out.iter_mut().zip(row.chunks_exact(3)) {
+                    *index = lookup(pixel);
+                }
+            }
+            Some(previous) => {
+                let before = &previous[span];
+                // Only the changed stretch of the row; the rest stays transparent.
+                let (from, to) = (first - left, last - left);
+                for x in from..to {
+                    let pixel = &row[3 * x..3 * x + 3];
+                    if pixel != &before[3 * x..3 * x + 3] {
+                        out[x] = lookup(pixel);
+                    }
+                }
+            }
+        }
+    }
+    Frame {
+        left: left as u16,
+        top: top as u16,
+        width: width_in_rect as u16,
+        height: (bottom - top) as u16,
+        buffer: Cow::Owned(super::lzw::encode(&indices, TRANSPARENT)),
+        transparent: previous.map(|_| TRANSPARENT),
+        dispose: DisposalMethod::Keep,
+        ..Frame::default()
+    }
+}
+
+/// The first changed pixel and one past the last of an RGB row, or `None` if none changed.
+fn changed_columns(before: &[u8], after: &[u8]) -> Option<(usize, usize)> {
+    const CHUNK: usize = 32;
+    if before == after {
+        return None;
+    }
+    let chunks = before.len() / CHUNK;
+    let differs =
+        |i: usize| before[CHUNK * i..CHUNK * (i + 1)] != after[CHUNK * i..CHUNK * (i + 1)];
+    // Whole chunks compare as vectors; bytes only inside the first and last changed chunk.
+    let first_chunk = (0..chunks).find(|&i| differs(i)).unwrap_or(chunks);
+    let last_chunk = (first_chunk..chunks).rev().find(|&i| differs(i));
+    let from = CHUNK * first_chunk;
+    let first = from
+        + before[from..]
+            .iter()
+            .zip(&after[from..])
+            .position(|(a, b)| a != b)?;
+    let to = last_chunk
+        .map_or(before.len(), |i| CHUNK * (i + 1))
+        .max(first + 1);
+    let tail_start = if last_chunk.is_some() {
+        CHUNK * chunks
+    } else {
+        to
+    };
+    let tail_last = before[tail_start..]
+        .iter()
+        .zip(&after[tail_start..])
+        .rposition(|(a, b)| a != b);
+    let last = match tail_last {
+        Some(offset) => tail_start + offset,
+        None => {
+            first
+                + before[first..to]
+                    .iter()
+                    .zip(&after[first..to])
+                    .rposition(|(a, b)| a != b)?
+        }
+    };
+    Some((first / 3, last / 3 + 1))
+}
+
+/// Writes compressed frames, in order, as one looping GIF.
+pub struct GifWriter<W: Write> {
+    encoder: Encoder<W>,
+    delays: DelaySchedule,
+    written: u64,
+}
+
+impl<W: Write> GifWriter<W> {
+    /// Starts a `width`×`height` GIF with the palette's colour table, looping forever.
+    pub fn new(
+        out: W,
+        width: u16,
+        height: u16,
+        palette: &Palette,
+        delays: DelaySchedule,
+    ) -> Result<Self, EncodeError> {
+        let fail = |e: gif::EncodingError| EncodeError {
+            what: "GIF",
+            reason: e.to_string(),
+        };
+        let mut encoder = Encoder::new(out, width, height, &palette.table()).map_err(fail)?;
+        encoder.set_repeat(Repeat::Infinite).map_err(fail)?;
+        Ok(Self {
+            encoder,
+            delays,
+            written: 0,
+        })
+    }
+
+    /// Appends the next frame, with its delay from the schedule.
+    pub fn write(&mut self, mut frame: Frame<'_>) -> Result<(), gif::EncodingError> {
+        frame.delay = self.delays.delay(self.written);
+        self.encoder.write_lzw_pre_encoded_frame(&frame)?;
+        self.written += 1;
+        Ok(())
+    }
+
+    /// Writes the trailer and hands back the output.
+    pub fn finish(self) -> Result<W, gif::EncodingError> {
+        self.encoder.into_inner()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn delays_spread_the_rounding_and_sum_to_the_duration() {
+        let schedule = DelaySchedule::new(601, 20.0);
+        let delays: Vec<u16> = (0..601).map(|i| schedule.delay(i)).collect();
+        assert_eq!(delays.iter().map(|&d| u64::from(d)).sum::<u64>(), 2000);
+        assert!(delays.iter().all(|&d| d == 3 || d == 4));
+        // 30 fps: 3.33 cs per frame on average over any stretch.
+        let schedule = DelaySchedule::new(30, 1.0);
+        let first: Vec<u16> = (0..6).map(|i| schedule.delay(i)).collect();
+        assert_eq!(first, [3, 4, 3, 3, 4, 3]);
+    }
+
+    #[test]
+    fn later_frames_hold_only_the_changed_rectangle() {
+        let palette = Palette::new(vec![[255, 255, 255], [0, 0, 0]]);
+        let (w, h) = (8usize, 6usize);
+        let before = vec![255u8; w * h * 3];
+        let mut after = before.clone();
+        for (x, y) in [(2, 1), (5, 3)] {
+            after[3 * (y * w + x)..3 * (y * w + x) + 3].copy_from_slice(&[0, 0, 0]);
+        }
+        assert_eq!(changed_columns(&before[..3 * w], &after[..3 * w]), None);
+        assert_eq!(
+            changed_columns(&before[3 * w..6 * w], &after[3 * w..6 * w]),
+            Some((2, 3))
+        );
+        // Rows longer than the comparison chunks, changes at every position.
+        let long = vec![7u8; 3 * 100];
+        for first in [0, 1, 10, 11, 31, 50, 99] {
+            for last in [first, first + 1, 64, 99] {
+                if last < first || last >= 100 {
+                    continue;
+                }
+                let mut changed = long.clone();
+                changed[3 * first + 2] = 0;
+                changed[3 * last] = 0;
+                assert_eq!(
+                    changed_columns(&long, &changed),
+                    Some((first, last + 1)),
+                    "{first} {last}"
+                );
+            }
+        }
+        let unchanged = encode_frame(&palette, Some(&before), &before, (w as u16, h as u16), None);
+        assert_eq!((unchanged.width, unchanged.height), (1, 1));
+        let frame = encode_frame(&palette, Some(&before), &after, (w as u16, h as u16), None);
+        assert_eq!(
+            (frame.left, frame.top, frame.width, frame.height),
+            (2, 1, 4, 3)
+        );
+        assert_eq!(frame.transparent, Some(TRANSPARENT));
+        let first = encode_frame(&palette, None, &before, (w as u16, h as u16), None);
+        let windowed = encode_frame(
+            &palette,
+            Some(&before),
+            &after,
+            (w as u16, h as u16),
+            Some((0, 0, 4, 6)),
+        );
+        assert_eq!(
+            (windowed.left, windowed.top, windowed.width, windowed.height),
+            (2, 1, 1, 1)
+        );
+        assert_eq!((first.width, first.height, first.transparent), (8, 6, None));
+    }
+}

@@ -1,0 +1,241 @@
+//! Phase-plane portraits (the paper's Figures 1–5): the direction field of one joint's
+//! (θ, θ') plane, trajectories from chosen starts, and the equilibria on θ' = 0.
+//!
+//! For an arm of several joints the plane is a slice: the other joints are held at the
+//! scenario's initial state while the field is sampled, and the trajectories are full runs
+//! of the arm from that state with the chosen joint's start replaced.
+
+use crate::model::ArmModel;
+use crate::scenario::{Phase, Scenario};
+use crate::simulate::RunError;
+use crate::trajectory::Trajectory;
+
+/// One arrow of the field: its foot and the derivative (θ', θ'') there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Arrow {
+    /// θ, rad.
+    pub theta: f64,
+    /// θ', rad/s.
+    pub omega: f64,
+    /// dθ/dt, rad/s.
+    pub d_theta: f64,
+    /// dθ'/dt, rad/s².
+    pub d_omega: f64,
+}
+
+/// A point on θ' = 0 where θ'' = 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Equilibrium {
+    /// θ, rad.
+    pub theta: f64,
+    /// θ'' falls through zero here: a well's centre rather than a saddle.
+    pub stable: bool,
+}
+
+/// A trajectory in the plane.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PhaseCurve {
+    /// Initial (θ, θ'), rad and rad/s.
+    pub start: (f64, f64),
+    /// (θ, θ') samples in time order.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// Everything a phase-plane figure shows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PhasePortrait {
+    pub spec: Phase,
+    pub arrows: Vec<Arrow>,
+    pub curves: Vec<PhaseCurve>,
+    pub equilibria: Vec<Equilibrium>,
+}
+
+/// Samples of each trajectory per simulated second (at least).
+const CURVE_SAMPLES_PER_SECOND: f64 = 200.0;
+/// Points on θ' = 0 scanned for sign changes of θ''.
+const EQUILIBRIUM_SCAN: usize = 4000;
+
+/// Computes the portrait `spec` asks for, at t = 0 of `scenario`.
+pub fn portrait(scenario: &Scenario, spec: &Phase) -> Result<PhasePortrait, RunError> {
+    let model = scenario.build_model();
+    let model: &dyn ArmModel = model.as_ref();
+    let base = scenario.initial_state();
+    let j = spec.joint;
+    let mut state = base.clone();
+    let mut derivative = vec![0.0; base.len()];
+    let mut acceleration = |theta: f64, omega: f64| {
+        state[2 * j] = theta;
+        state[2 * j + 1] = omega;
+        model.rhs(0.0, &state, &mut derivative);
+        (derivative[2 * j], derivative[2 * j + 1])
+    };
+
+    let (columns, rows) = spec.arrows;
+    let mut arrows = Vec::with_capacity((columns * rows) as usize);
+    for row in 0..rows {
+        for column in 0..columns {
+            let theta = cell_centre(spec.theta, column, columns);
+            let omega = cell_centre(spec.omega, row, rows);
+            let (d_theta, d_omega) = acceleration(theta, omega);
+            arrows.push(Arrow {
+                theta,
+                omega,
+                d_theta,
+                d_omega,
+            });
+        }
+    }
+
+    let equilibria = equilibria_on_axis(spec.theta, |theta| acceleration(theta, 0.0).1);
+
+    let clock = scenario.frame_clock();
+    let end = clock.end();
+    let samples = ((end * CURVE_SAMPLES_PER_SECOND).ceil() as usize).clamp(2, 200_000);
+    let mut curves = Vec::with_capacity(spec.trajectories.len());
+    for &start in &spec.trajectories {
+        let mut y0 = base.clone();
+        y0[2 * j] = start.0;
+        y0[2 * j + 1] = start.1;
+        let mut trajectory = Trajectory::new(model, &scenario.solver, 0.0, &y0, end);
+        let mut points = Vec::with_capacity(samples + 1);
+        for k in 0..=samples {
+            let t = end * k as f64 / samples as f64;
+            let state = trajectory.state_at(t).map_err(|reason| RunError {
+                file: scenario.path.clone(),
+                reason,
+            })?;
+            points.push((state[2 * j], state[2 * j + 1]));
+        }
+        curves.push(PhaseCurve { start, points });
+    }
+    Ok(PhasePortrait {
+        spec: spec.clone(),
+        arrows,
+        curves,
+        equilibria,
+    })
+}
+
+/// The centre of cell `i` of `count` equal cells spanning `range`.
+fn cell_centre((low, high): (f64, f64), i: u32, count: u32) -> f64 {
+    low + (high - low) * (f64::from(i) + 0.5) / f64::from(count)
+}
+
+/// Zeros of `f` on `range`, by a scan for sign changes refined by bisection.
+fn equilibria_on_axis((low, high): (f64, f64), mut f: impl FnMut(f64) -> f64) -> Vec<Equilibrium> {
+    let at = |k: usize| low + (high - low) * k as f64 / EQUILIBRIUM_SCAN as f64;
+    let mut found = Vec::new();
+    let mut previous = f(at(0));
+    for k in 1..=EQUILIBRIUM_SCAN {
+        let (a, b) = (at(k - 1), at(k));
+        let value = f(b);
+        if previous == 0.0 && k == 1 {
+            found.push(Equilibrium {
+                theta: a,
+                stable: value < 0.0,
+            });
+        }
+        if previous * value < 0.0 || (value == 0.0 && previous != 0.0) {
+            let stable = previous > 0.0;
+            let (mut left, mut right) = (a, b);
+            let mut left_value = previous;
+            for _ in 0..100 {
+                let middle = 0.5 * (left + right);
+                if middle <= left || middle >= right {
+                    break;
+                }
+                let middle_value = f(middle);
+                if (middle_value < 0.0) == (left_value < 0.0) && middle_value != 0.0 {
+                    left = middle;
+                    left_value = middle_value;
+                } else {
+                    right = middle;
+                }
+            }
+            found.push(Equilibrium {
+                theta: 0.5 * (left + right),
+                stable,
+            });
+        }
+        previous = value;
+    }
+    found
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+    use std::path::Path;
+
+    fn one_joint(torque: f64) -> Scenario {
+        Scenario::parse(
+            &format!("duration = 2\n[[joints]]\nlength = 1\nmass = 1\nfriction = 0.2\ntorque = {torque}\n"),
+            Path::new("p.toml"),
+        )
+        .unwrap()
+    }
+
+    fn spec(theta: (f64, f64)) -> Phase {
+        Phase {
+            joint: 0,
+            theta,
+            omega: (-3.0, 3.0),
+            arrows: (4, 3),
+            trajectories: vec![(0.0, 1.0)],
+        }
+    }
+
+    #[test]
+    fn equilibria_are_where_torque_balances_gravity_in_every_period() {
+        // τ = m g L cos θ: θ = ±arccos(τ / (m g L)) + 2πk; stable below the horizontal.
+        let scenario = one_joint(4.0);
+        let portrait = portrait(&scenario, &spec((-7.0, 7.0))).unwrap();
+        let root = (4.0f64 / 9.81).acos();
+        let mut expected: Vec<(f64, bool)> = (-2..=2)
+            .flat_map(|k| {
+                [
+                    (root + 2.0 * PI * f64::from(k), false),
+                    (-root + 2.0 * PI * f64::from(k), true),
+                ]
+            })
+            .filter(|(theta, _)| (-7.0..=7.0).contains(theta))
+            .collect();
+        expected.sort_by(|a, b| a.0.total_cmp(&b.0));
+        assert_eq!(
+            portrait.equilibria.len(),
+            expected.len(),
+            "{:?}",
+            portrait.equilibria
+        );
+        for (found, (theta, stable)) in portrait.equilibria.iter().zip(&expected) {
+            assert!((found.theta - theta).abs() < 1e-9, "{found:?} vs {theta}");
+            assert_eq!(found.stable, *stable, "{found:?}");
+        }
+        // A motor stronger than m g L has none.
+        assert!(portrait_of(one_joint(50.0)).equilibria.is_empty());
+    }
+
+    fn portrait_of(scenario: Scenario) -> PhasePortrait {
+        portrait(&scenario, &spec((-7.0, 7.0))).unwrap()
+    }
+
+    #[test]
+    fn arrows_are_the_right_hand_side_on_a_centred_grid() {
+        let portrait = portrait(&one_joint(0.0), &spec((-2.0, 2.0))).unwrap();
+        assert_eq!(portrait.arrows.len(), 12);
+        let first = portrait.arrows[0];
+        assert_eq!((first.theta, first.omega), (-1.5, -2.0));
+        assert_eq!(first.d_theta, -2.0);
+        let expected = -9.81 * (-1.5f64).cos() - 0.2 * -2.0;
+        assert!((first.d_omega - expected).abs() < 1e-12);
+    }
+
+    #[test]
+    fn curves_start_where_asked_and_follow_the_run() {
+        let portrait = portrait(&one_joint(0.0), &spec((-2.0, 2.0))).unwrap();
+        let curve = &portrait.curves[0];
+        assert_eq!(curve.points[0], (0.0, 1.0));
+        assert_eq!(curve.points.len(), 401);
+    }
+}

@@ -1,0 +1,407 @@
+//! `[[outputs]]` tables: what a scenario renders. Each has a `kind` and a `file` (its
+//! extension picks the format); the other fields belong to one kind each.
+
+use std::path::{Component, Path, PathBuf};
+
+use serde::Deserialize;
+
+/// Smallest and largest image side, px.
+pub const IMAGE_SIDE: (u32, u32) = (64, 4096);
+/// Most arrows along one side of a phase-plane grid.
+pub const MAX_ARROWS: u32 = 200;
+/// Most trajectories on one phase plane.
+pub const MAX_TRAJECTORIES: usize = 20;
+/// GIF delays are whole centiseconds and viewers slow down frames shorter than 2 cs.
+pub const MIN_FRAME_DELAY: f64 = 0.02;
+
+/// Image formats, picked by the file's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Gif,
+    Png,
+    Svg,
+}
+
+/// One artifact a scenario renders.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Output {
+    /// Relative path below the scenario's output folder.
+    pub file: PathBuf,
+    pub format: Format,
+    /// Width and height, px.
+    pub size: (u32, u32),
+    pub kind: OutputKind,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum OutputKind {
+    /// The arm moving, as a GIF.
+    Animation(Animation),
+    /// θ' against θ for one joint: a vector field with trajectories.
+    Phase(Phase),
+    /// θᵢ(t), θᵢ'(t) and energy(t), one panel each.
+    TimeSeries,
+    /// One still of the arm at time `t`, s.
+    Frame { t: f64 },
+}
+
+impl OutputKind {
+    /// The name used in scenario files and the manifest.
+    pub fn name(&self) -> &'static str {
+        match self {
+            OutputKind::Animation(_) => "animation",
+            OutputKind::Phase(_) => "phase",
+            OutputKind::TimeSeries => "timeseries",
+            OutputKind::Frame { .. } => "frame",
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Animation {
+    /// Draw the path of the last mass over the last `trail_seconds`.
+    pub trail: bool,
+    /// Length of the trail, simulated s.
+    pub trail_seconds: f64,
+    /// Playback speed: simulated seconds per second of GIF.
+    pub speed: f64,
+    /// Every `every`-th frame of the run is drawn.
+    pub every: u64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Phase {
+    /// Index of the joint whose plane is drawn (0-based; `joint = 1` in the file is 0).
+    pub joint: usize,
+    /// θ range, rad.
+    pub theta: (f64, f64),
+    /// θ' range, rad/s.
+    pub omega: (f64, f64),
+    /// Arrow grid, columns × rows.
+    pub arrows: (u32, u32),
+    /// Initial (θ, θ') of each trajectory drawn, rad and rad/s.
+    pub trajectories: Vec<(f64, f64)>,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+enum RawKind {
+    Animation,
+    Phase,
+    Timeseries,
+    Frame,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawOutput {
+    kind: RawKind,
+    file: String,
+    size: Option<[u32; 2]>,
+    trail: Option<bool>,
+    trail_seconds: Option<f64>,
+    speed: Option<f64>,
+    every: Option<u64>,
+    joint: Option<u64>,
+    theta: Option<[f64; 2]>,
+    omega: Option<[f64; 2]>,
+    arrows: Option<[u32; 2]>,
+    trajectories: Option<Vec<RawInitial>>,
+    t: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInitial {
+    angle: f64,
+    velocity: f64,
+}
+
+/// What `check_outputs` needs to know of the rest of the scenario.
+pub(super) struct Context<'a> {
+    pub joints: usize,
+    pub fps: f64,
+    pub end_time: f64,
+    /// Initial (θ, θ') of each joint.
+    pub initial: &'a [(f64, f64)],
+}
+
+/// A field error: field path and message.
+pub(super) type FieldError = (String, String);
+
+/// Checks every `[[outputs]]` table; none gives the default animation `arm.gif`.
+pub(super) fn check_outputs(
+    raw: Option<Vec<RawOutput>>,
+    context: &Context,
+) -> Result<Vec<Output>, FieldError> {
+    let Some(raw) = raw else {
+        return Ok(vec![Output {
+            file: PathBuf::from("arm.gif"),
+            format: Format::Gif,
+            size: (600, 600),
+            kind: OutputKind::Animation(Animation {
+                trail: false,
+                trail_seconds: 2.0,
+                speed: 1.0,
+                every: 1,
+            }),
+        }]);
+    };
+    let mut outputs: Vec<Output> = Vec::with_capacity(raw.len());
+    for (i, output) in raw.into_iter().enumerate() {
+        let checked = check_output(output, context, &|name: &str| {
+            format!("outputs[{i}].{name}")
+        })?;
+        if let Some(other) = outputs.iter().position(|o| o.file == checked.file) {
+            return Err((
+                format!("outputs[{i}].file"),
+                format!(
+                    "\"{}\" is already written by outputs[{other}]",
+                    checked.file.display()
+                ),
+            ));
+        }
+        outputs.push(checked);
+    }
+    Ok(outputs)
+}
+
+fn check_output(
+    raw: RawOutput,
+    context: &Context,
+    field: &dyn Fn(&str) -> String,
+) -> Result<Output, FieldError> {
+    let fail = |name: &str, message: String| Err((field(name), message));
+    let kind_name = match raw.kind {
+        RawKind::Animation => "animation",
+        RawKind::Phase => "phase",
+        RawKind::Timeseries => "timeseries",
+        RawKind::Frame => "frame",
+    };
+    // Fields of the other kinds are mistakes, not silently ignored.
+    let owners: [(&str, bool, RawKind); 10] = [
+        ("trail", raw.trail.is_some(), RawKind::Animation),
+        (
+            "trail_seconds",
+            raw.trail_seconds.is_some(),
+            RawKind::Animation,
+        ),
+        ("speed", raw.speed.is_some(), RawKind::Animation),
+        ("every", raw.every.is_some(), RawKind::Animation),
+        ("joint", raw.joint.is_some(), RawKind::Phase),
+        ("theta", raw.theta.is_some(), RawKind::Phase),
+        ("omega", raw.omega.is_some(), RawKind::Phase),
+        ("arrows", raw.arrows.is_some(), RawKind::Phase),
+        ("trajectories", raw.trajectories.is_some(), RawKind::Phase),
+        ("t", raw.t.is_some(), RawKind::Frame),
+    ];
+    for (name, set, owner) in owners {
+        if set && owner != raw.kind {
+            let owner_name = match owner {
+                RawKind::Animation => "animation",
+                RawKind::Phase => "phase",
+                RawKind::Timeseries => "timeseries",
+                RawKind::Frame => "frame",
+            };
+            return fail(
+                name,
+                format!("belongs to kind = \"{owner_name}\", not \"{kind_name}\""),
+            );
+        }
+    }
+    let file = check_file(&raw.file).map_err(|message| (field("file"), message))?;
+    let extension = file
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    let format = match (raw.kind, extension.as_str()) {
+        (RawKind::Animation, "gif") => Format::Gif,
+        (RawKind::Animation, _) => {
+            return fail(
+                "file",
+                format!("an animation is a .gif (got \"{}\")", raw.file),
+            );
+        }
+        (_, "png") => Format::Png,
+        (_, "svg") => Format::Svg,
+        (_, _) => {
+            return fail(
+                "file",
+                format!("a {kind_name} is a .png or .svg (got \"{}\")", raw.file),
+            );
+        }
+    };
+    let size = match raw.size {
+        None => (600, 600),
+        Some([w, h]) => {
+            for value in [w, h] {
+                if !(IMAGE_SIDE.0..=IMAGE_SIDE.1).contains(&value) {
+                    return fail(
+                        "size",
+                        format!(
+                            "sides must be {} to {} px (got [{w}, {h}])",
+                            IMAGE_SIDE.0, IMAGE_SIDE.1
+                        ),
+                    );
+                }
+            }
+            (w, h)
+        }
+    };
+    let finite_range = |name: &str, [low, high]: [f64; 2]| -> Result<(f64, f64), FieldError> {
+        if low.is_finite() && high.is_finite() && low < high {
+            Ok((low, high))
+        } else {
+            Err((
+                field(name),
+                format!("must be [low, high] with low < high, both finite (got [{low}, {high}])"),
+            ))
+        }
+    };
+    let kind = match raw.kind {
+        RawKind::Animation => {
+            let speed = raw.speed.unwrap_or(1.0);
+            if !(speed.is_finite() && speed > 0.0) {
+                return fail("speed", format!("must be > 0 (got {speed})"));
+            }
+            let every = raw.every.unwrap_or(1);
+            if every == 0 {
+                return fail("every", "must be >= 1 (got 0)".into());
+            }
+            let delay = every as f64 / context.fps / speed;
+            if delay < MIN_FRAME_DELAY {
+                let needed = (MIN_FRAME_DELAY * context.fps * speed).ceil();
+                return fail(
+                    "every",
+                    format!(
+                        "frames would last {:.1} ms; GIF viewers slow down frames shorter than 20 ms, so set every >= {needed}",
+                        1000.0 * delay
+                    ),
+                );
+            }
+            let trail_seconds = raw.trail_seconds.unwrap_or(2.0);
+            if !(trail_seconds.is_finite() && trail_seconds > 0.0) {
+                return fail(
+                    "trail_seconds",
+                    format!("must be > 0 (got {trail_seconds})"),
+                );
+            }
+            OutputKind::Animation(Animation {
+                trail: raw.trail.unwrap_or(false),
+                trail_seconds,
+                speed,
+                every,
+            })
+        }
+        RawKind::Phase => {
+            let joint = raw.joint.unwrap_or(1);
+            if joint < 1 || joint as usize > context.joints {
+                return fail(
+                    "joint",
+                    format!(
+                        "must be 1 to {} (the scenario's joints; got {joint})",
+                        context.joints
+                    ),
+                );
+            }
+            let joint = joint as usize - 1;
+            let theta = finite_range(
+                "theta",
+                raw.theta
+                    .unwrap_or([-2.0 * std::f64::consts::PI, 2.0 * std::f64::consts::PI]),
+            )?;
+            let omega = finite_range("omega", raw.omega.unwrap_or([-10.0, 10.0]))?;
+            let arrows = match raw.arrows {
+                None => (30, 20),
+                Some([columns, rows]) => {
+                    if !(1..=MAX_ARROWS).contains(&columns) || !(1..=MAX_ARROWS).contains(&rows) {
+                        return fail(
+                            "arrows",
+                            format!("must be 1 to {MAX_ARROWS} each (got [{columns}, {rows}])"),
+                        );
+                    }
+                    (columns, rows)
+                }
+            };
+            let trajectories = match raw.trajectories {
+                None => vec![context.initial[joint]],
+                Some(list) => {
+                    if list.len() > MAX_TRAJECTORIES {
+                        return fail(
+                            "trajectories",
+                            format!(
+                                "has {} entries, more than the {MAX_TRAJECTORIES} allowed",
+                                list.len()
+                            ),
+                        );
+                    }
+                    let mut checked = Vec::with_capacity(list.len());
+                    for (k, start) in list.iter().enumerate() {
+                        for (name, value) in [("angle", start.angle), ("velocity", start.velocity)]
+                        {
+                            if !value.is_finite() {
+                                return fail(
+                                    &format!("trajectories[{k}].{name}"),
+                                    format!("must be a finite number (got {value})"),
+                                );
+                            }
+                        }
+                        checked.push((start.angle, start.velocity));
+                    }
+                    checked
+                }
+            };
+            OutputKind::Phase(Phase {
+                joint,
+                theta,
+                omega,
+                arrows,
+                trajectories,
+            })
+        }
+        RawKind::Timeseries => OutputKind::TimeSeries,
+        RawKind::Frame => {
+            let t = raw.t.unwrap_or(0.0);
+            if !(t.is_finite() && (0.0..=context.end_time).contains(&t)) {
+                return fail(
+                    "t",
+                    format!(
+                        "must be within the run, 0 to {} s (got {t})",
+                        context.end_time
+                    ),
+                );
+            }
+            OutputKind::Frame { t }
+        }
+    };
+    Ok(Output {
+        file,
+        format,
+        size,
+        kind,
+    })
+}
+
+/// A relative path that stays inside the output folder.
+fn check_file(file: &str) -> Result<PathBuf, String> {
+    let path = Path::new(file);
+    if file.is_empty() || path.file_name().is_none() {
+        return Err(format!("must name a file (got \"{file}\")"));
+    }
+    for component in path.components() {
+        match component {
+            Component::Normal(_) => {}
+            Component::CurDir => {}
+            _ => {
+                return Err(format!(
+                    "must be a relative path inside the output folder (got \"{file}\")"
+                ));
+            }
+        }
+    }
+    Ok(path
+        .components()
+        .filter(|c| *c != Component::CurDir)
+        .collect())
+}
