@@ -183,15 +183,14 @@ where
     DB::ErrorType: 'static,
 {
     register_font();
-    // Segments are drawn one by one: plotters joins a thick polyline with unbounded miters,
-    // which spike far out where the path turns sharply.
-    let trail: Vec<_> = pose.trail.iter().map(|&p| layout.to_pixel(p)).collect();
-    for segment in trail.windows(2) {
-        root.draw(&PathElement::new(
-            segment.to_vec(),
-            style::TRAIL.stroke_width(2),
-        ))?;
+    // The trail is a 1 px anti-aliased line; thick ones are filled polygons, several times
+    // slower, which dominated animations with long trails.
+    if pose.trail.len() > 1 {
+        let trail: Vec<_> = pose.trail.iter().map(|&p| layout.to_pixel(p)).collect();
+        root.draw(&PathElement::new(trail, style::TRAIL.stroke_width(1)))?;
     }
+    // Links are drawn one by one: plotters joins a thick polyline with unbounded miters,
+    // which spike far out where the path turns sharply.
     let pixels: Vec<_> = pose.points.iter().map(|&p| layout.to_pixel(p)).collect();
     for segment in pixels.windows(2) {
         root.draw(&PathElement::new(

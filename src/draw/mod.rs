@@ -63,7 +63,7 @@ where
     DB::ErrorType: 'static,
 {
     let mut mesh = chart.configure_mesh();
-    mesh.light_line_style(BACKGROUND)
+    mesh.max_light_lines(0)
         .bold_line_style(GRID)
         .axis_style(INK)
         .label_style(label_font())
