@@ -228,12 +228,18 @@ fn render_command(
         bar
     };
     let scenarios_done = std::sync::atomic::AtomicUsize::new(0);
+    let scenarios_total = std::sync::atomic::AtomicUsize::new(0);
     let on_progress = |event: ProgressEvent| match event {
-        ProgressEvent::Total(total) => bar.set_length(total),
+        ProgressEvent::Total { units, scenarios } => {
+            bar.set_length(units);
+            scenarios_total.store(scenarios, std::sync::atomic::Ordering::Relaxed);
+            bar.set_prefix(format!("0/{scenarios} scenarios"));
+        }
         ProgressEvent::Done(done) => bar.inc(done),
         ProgressEvent::ScenarioFinished => {
             let done = scenarios_done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            bar.set_prefix(format!("{done} scenarios"));
+            let total = scenarios_total.load(std::sync::atomic::Ordering::Relaxed);
+            bar.set_prefix(format!("{done}/{total} scenarios"));
         }
     };
     let report = pool

@@ -666,7 +666,10 @@ pub fn render_batch(
         path: out.to_path_buf(),
         reason,
     })?;
-    progress(ProgressEvent::Total(scenarios.iter().map(work_units).sum()));
+    progress(ProgressEvent::Total {
+        units: scenarios.iter().map(work_units).sum(),
+        scenarios: scenarios.len(),
+    });
     let results: Vec<Result<Vec<Artifact>, RenderError>> = scenarios
         .par_iter()
         .map(|scenario| {
@@ -710,8 +713,8 @@ pub fn manifest_name(shard: Option<Shard>) -> String {
 /// What a batch tells its progress display.
 #[derive(Debug, Clone, Copy)]
 pub enum ProgressEvent {
-    /// The work there is, in frames and stills.
-    Total(u64),
+    /// The work there is: frames and stills, in this many scenarios.
+    Total { units: u64, scenarios: usize },
     /// This much more is done.
     Done(u64),
     /// One more scenario is done.
