@@ -28,7 +28,7 @@ fn background(layout: &ArmLayout) -> Vec<u8> {
     let mut rgb = vec![0u8; 3 * 600 * 600];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
-        arm::draw_background(&root, layout, Some("1-joint problem")).unwrap();
+        arm::draw_background(&root, layout, Some("1-joint problem"), &[]).unwrap();
     }
     rgb
 }
@@ -43,6 +43,7 @@ fn frame(background: &[u8], layout: &ArmLayout, angle: f64) -> Vec<u8> {
             points: &points,
             trail: &[],
             caption: &caption,
+            ghosts: &[],
         };
         arm::draw_pose(&root, layout, &pose).unwrap();
     }
@@ -61,6 +62,7 @@ fn drawing_and_encoding(c: &mut Criterion) {
                 points: &points,
                 trail: &[],
                 caption: "Time = 12.3 s  Velocity: 4.0 rad/s",
+                ghosts: &[],
             };
             arm::draw_pose(&root, &layout, &pose).unwrap();
             drop(root);

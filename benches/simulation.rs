@@ -1,38 +1,55 @@
-//! Speed of the simulation core: the paper model's right-hand side, and a whole run.
+//! Speed of the simulation core: both models' right-hand sides, and a whole run.
 
 use std::hint::black_box;
 use std::path::Path;
 
 use armsim::expr::Expression;
-use armsim::model::{Arm, Link, PaperModel};
+use armsim::model::{Arm, Link, PaperModel, RigidModel};
 use armsim::ode::System;
 use armsim::scenario::Scenario;
 use armsim::simulate::{RunError, simulate};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
-fn arm_of(n: usize) -> PaperModel {
+fn chain(n: usize) -> Arm {
     let links = (0..n)
         .map(|i| Link {
             length: 0.5 + 0.1 * (i % 5) as f64,
             mass: 1.0 + (i % 3) as f64,
         })
         .collect();
-    PaperModel::new(
-        Arm {
-            links,
-            gravity: 9.81,
-        },
-        vec![0.3; n],
-        (0..n)
-            .map(|i| Expression::constant(10.0 + i as f64))
-            .collect(),
-    )
+    Arm {
+        links,
+        gravity: 9.81,
+    }
+}
+
+fn torques(n: usize) -> Vec<Expression> {
+    (0..n)
+        .map(|i| Expression::constant(10.0 + i as f64))
+        .collect()
+}
+
+fn arm_of(n: usize) -> PaperModel {
+    PaperModel::new(chain(n), vec![0.3; n], torques(n))
 }
 
 fn rhs(c: &mut Criterion) {
     let mut group = c.benchmark_group("paper_rhs");
     for n in [1, 4, 20, 100] {
         let model = arm_of(n);
+        let y: Vec<f64> = (0..2 * n).map(|i| 0.1 * i as f64).collect();
+        let mut dy = vec![0.0; 2 * n];
+        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| model.rhs(black_box(1.0), black_box(&y), &mut dy))
+        });
+    }
+    group.finish();
+}
+
+fn rigid_rhs(c: &mut Criterion) {
+    let mut group = c.benchmark_group("rigid_rhs");
+    for n in [1, 4, 7, 10, 100, 1000] {
+        let model = RigidModel::new(chain(n), vec![0.3; n], torques(n));
         let y: Vec<f64> = (0..2 * n).map(|i| 0.1 * i as f64).collect();
         let mut dy = vec![0.0; 2 * n];
         group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
@@ -58,5 +75,5 @@ fn whole_run(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, rhs, whole_run);
+criterion_group!(benches, rhs, rigid_rhs, whole_run);
 criterion_main!(benches);

@@ -22,10 +22,11 @@ use crate::encode::EncodeError;
 use crate::encode::gif::{DelaySchedule, GifWriter, encode_frame};
 use crate::encode::palette::Palette;
 use crate::encode::still;
-use crate::model::Arm;
+use crate::model::{Arm, ArmModel};
+use crate::ode::SolverError;
 use crate::output::{AtomicFile, Hashing, OutputError, sha256, write_file};
 use crate::phase::{PhasePortrait, portrait};
-use crate::scenario::{Animation, Format, Output, OutputKind, Scenario, ScenarioError};
+use crate::scenario::{Animation, Format, Output, OutputKind, Scenario, ScenarioError, Variant};
 use crate::simulate::{Frame, RunError, simulate};
 use crate::trajectory::Trajectory;
 
@@ -119,12 +120,34 @@ pub fn render_scenario(
     }
     if !animations.is_empty() || !series.is_empty() {
         let arm = &scenario.arm;
+        // The other runs (another model, another start) are sampled at the same frames.
+        let models = variant_models(scenario);
+        let end = scenario.frame_clock().end();
+        let mut variant_runs: Vec<_> = models
+            .iter()
+            .zip(&scenario.variants)
+            .map(|(model, variant)| {
+                let y0 = scenario.initial_state_of(variant);
+                (
+                    variant,
+                    Trajectory::new(model.as_ref(), &scenario.solver, 0.0, &y0, end),
+                )
+            })
+            .collect();
+        let mut variant_states = vec![Vec::new(); variant_runs.len()];
         simulate(scenario, WINDOW, |frame| -> Result<(), RenderError> {
+            for ((variant, run), state) in variant_runs.iter_mut().zip(&mut variant_states) {
+                let sampled = run
+                    .state_at(frame.t)
+                    .map_err(|reason| variant_failure(scenario, variant, reason))?;
+                state.clear();
+                state.extend_from_slice(sampled);
+            }
             for job in &mut animations {
-                job.push(&context, arm, &frame, progress)?;
+                job.push(&context, arm, &frame, &variant_states, progress)?;
             }
             for job in &mut series {
-                job.push(arm, &frame);
+                job.push(arm, &frame, &variant_states);
             }
             Ok(())
         })?;
@@ -144,16 +167,35 @@ pub fn render_scenario(
             OutputKind::Frame { t } => {
                 let layout =
                     ArmLayout::new(output.size, scenario.arm.reach(), scenario.title.is_some());
-                let state = state_at(scenario, *t)?;
+                let model = scenario.build_model();
+                let state = state_at(scenario, model.as_ref(), &scenario.initial_state(), *t)
+                    .map_err(|reason| RunError {
+                        file: scenario.path.clone(),
+                        reason,
+                    })?;
+                let mut ghosts = Vec::new();
+                for (model, variant) in variant_models(scenario).iter().zip(&scenario.variants) {
+                    let ghost = state_at(
+                        scenario,
+                        model.as_ref(),
+                        &scenario.initial_state_of(variant),
+                        *t,
+                    )
+                    .map_err(|reason| variant_failure(scenario, variant, reason))?;
+                    ghosts.push(arm_points(&scenario.arm, &ghost));
+                }
                 let points = arm_points(&scenario.arm, &state);
                 let caption = arm::caption(*t, state.iter().skip(1).step_by(2).copied());
+                let labels = ghost_labels(scenario);
                 let figure = Figure::Arm {
                     layout: &layout,
                     title: scenario.title.as_deref(),
+                    ghosts: &labels,
                     pose: ArmPose {
                         points: &points,
                         trail: &[],
                         caption: &caption,
+                        ghosts: &ghosts,
                     },
                 };
                 artifacts[i] = Some(context.still(output, &figure)?);
@@ -254,6 +296,8 @@ enum Figure<'a> {
     Arm {
         layout: &'a ArmLayout,
         title: Option<&'a str>,
+        /// Names of the faint arms.
+        ghosts: &'a [String],
         pose: ArmPose<'a>,
     },
     Phase(&'a PhasePortrait, Option<&'a str>),
@@ -269,9 +313,10 @@ impl Figure<'_> {
             Figure::Arm {
                 layout,
                 title,
+                ghosts,
                 pose,
             } => {
-                arm::draw_background(root, layout, *title)?;
+                arm::draw_background(root, layout, *title, ghosts)?;
                 arm::draw_pose(root, layout, pose)
             }
             Figure::Phase(portrait, title) => draw_phase(root, portrait, *title),
@@ -297,24 +342,39 @@ fn arm_points(arm: &Arm, state: &[f64]) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The state at `t` (s), by its own run.
-fn state_at(scenario: &Scenario, t: f64) -> Result<Vec<f64>, RunError> {
-    let model = scenario.build_model();
-    let y0 = scenario.initial_state();
+/// The equations of motion of each of the scenario's variants.
+fn variant_models(scenario: &Scenario) -> Vec<Box<dyn ArmModel>> {
+    scenario
+        .variants
+        .iter()
+        .map(|v| scenario.build_model_of(v.model))
+        .collect()
+}
+
+/// A variant's run failed: named by its label.
+fn variant_failure(scenario: &Scenario, variant: &Variant, reason: SolverError) -> RenderError {
+    RenderError::Artifact {
+        file: scenario.path.display().to_string(),
+        output: format!("variant \"{}\"", variant.label),
+        reason: format!("integration failed: {reason}"),
+    }
+}
+
+/// The state at `t` (s) of `model` started from `y0`, by its own run.
+fn state_at(
+    scenario: &Scenario,
+    model: &dyn ArmModel,
+    y0: &[f64],
+    t: f64,
+) -> Result<Vec<f64>, SolverError> {
     let mut trajectory = Trajectory::new(
-        model.as_ref(),
+        model,
         &scenario.solver,
         0.0,
-        &y0,
+        y0,
         scenario.frame_clock().end(),
     );
-    trajectory
-        .state_at(t)
-        .map(<[f64]>::to_vec)
-        .map_err(|reason| RunError {
-            file: scenario.path.clone(),
-            reason,
-        })
+    trajectory.state_at(t).map(<[f64]>::to_vec)
 }
 
 /// What one frame of an animation shows.
@@ -322,6 +382,7 @@ struct PoseData {
     points: Vec<(f64, f64)>,
     trail: Vec<(f64, f64)>,
     caption: String,
+    ghosts: Vec<Vec<(f64, f64)>>,
 }
 
 impl PoseData {
@@ -330,6 +391,7 @@ impl PoseData {
             points: &self.points,
             trail: &self.trail,
             caption: &self.caption,
+            ghosts: &self.ghosts,
         }
     }
 }
@@ -381,8 +443,13 @@ impl<'a> AnimationJob<'a> {
         let mut background = vec![0u8; 3 * output.size.0 as usize * output.size.1 as usize];
         {
             let root = BitMapBackend::with_buffer(&mut background, output.size).into_drawing_area();
-            arm::draw_background(&root, &layout, scenario.title.as_deref())
-                .map_err(|e| context.failure(output, e))?;
+            arm::draw_background(
+                &root,
+                &layout,
+                scenario.title.as_deref(),
+                &ghost_labels(scenario),
+            )
+            .map_err(|e| context.failure(output, e))?;
             root.present()
                 .map_err(|e| context.failure(output, DrawError(e.to_string())))?;
         }
@@ -412,6 +479,7 @@ impl<'a> AnimationJob<'a> {
         context: &Context<'_>,
         arm: &Arm,
         frame: &Frame<'_>,
+        variant_states: &[Vec<f64>],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<(), RenderError> {
         let points = arm_points(arm, frame.state);
@@ -433,6 +501,10 @@ impl<'a> AnimationJob<'a> {
             points,
             trail: self.trail.iter().map(|(_, p)| *p).collect(),
             caption: arm::caption(frame.t, frame.state.iter().skip(1).step_by(2).copied()),
+            ghosts: variant_states
+                .iter()
+                .map(|state| arm_points(arm, state))
+                .collect(),
         });
         if self.batch.len() == BATCH {
             self.flush(context, progress)?;
@@ -578,16 +650,36 @@ impl<'a> SeriesJob<'a> {
             output,
             stride: count.div_ceil(MAX_SERIES_POINTS).max(1),
             last: count - 1,
-            data: TimeSeries::new(scenario.arm.joint_count()),
+            data: TimeSeries::new(scenario.arm.joint_count(), run_labels(scenario)),
         }
     }
 
-    fn push(&mut self, arm: &Arm, frame: &Frame<'_>) {
+    fn push(&mut self, arm: &Arm, frame: &Frame<'_>, variant_states: &[Vec<f64>]) {
         if frame.index % self.stride == 0 || frame.index == self.last {
-            self.data
-                .push(frame.t, frame.state, arm.energy(frame.state).total());
+            let runs = std::iter::once(frame.state).chain(variant_states.iter().map(Vec::as_slice));
+            self.data.push(
+                frame.t,
+                runs.map(|state| (state, arm.energy(state).total())),
+            );
         }
     }
+}
+
+/// Names of the variants, drawn faint.
+fn ghost_labels(scenario: &Scenario) -> Vec<String> {
+    scenario.variants.iter().map(|v| v.label.clone()).collect()
+}
+
+/// Legend names of the scenario's own run and its variants.
+fn run_labels(scenario: &Scenario) -> Vec<String> {
+    let own = if scenario.variants.iter().all(|v| v.model == scenario.model) {
+        "as given".to_string()
+    } else {
+        format!("{} model", scenario.model.name())
+    };
+    std::iter::once(own)
+        .chain(scenario.variants.iter().map(|v| v.label.clone()))
+        .collect()
 }
 
 /// The K-th of N deterministic slices of a scenario list (K from 1).

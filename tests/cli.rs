@@ -217,3 +217,24 @@ fn check_prints_one_line_per_problem() {
         lines[1]
     );
 }
+
+#[test]
+fn simulate_runs_the_rigid_model_with_the_same_contract() {
+    // The free double pendulum conserves energy under the rigid model: the summary says so.
+    let output = armsim()
+        .arg("simulate")
+        .arg(scenario_path("double_pendulum.toml"))
+        .output()
+        .unwrap();
+    assert!(output.status.success());
+    let summary: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(summary["model"], "rigid");
+    assert_eq!(summary["joints"].as_array().unwrap().len(), 2);
+    let (initial, last) = (
+        summary["energy"]["initial"].as_f64().unwrap(),
+        summary["energy"]["final"].as_f64().unwrap(),
+    );
+    // Released from rest at the horizontal: E = 0; the scale is m g L of the chain (~30 J).
+    assert_eq!(initial, 0.0);
+    assert!(last.abs() < 1e-7, "final energy {last}");
+}

@@ -162,20 +162,7 @@ fn a_frame_puts_the_mass_where_the_simulation_puts_it() {
     let scenario = Scenario::load(&scenarios_folder().join("one_joint.toml")).unwrap();
     let frames = gif_frames(&out.join("one_joint/arm.gif"));
     // The state of frame 150 (t = 5 s), from the CSV of `armsim simulate`.
-    let csv = armsim()
-        .arg("simulate")
-        .arg(scenarios_folder().join("one_joint.toml"))
-        .args(["--csv", "-"])
-        .output()
-        .unwrap();
-    let text = String::from_utf8(csv.stdout).unwrap();
-    let row: Vec<f64> = text
-        .lines()
-        .nth(151)
-        .unwrap()
-        .split(',')
-        .map(|v| v.parse().unwrap())
-        .collect();
+    let row = simulated_frame(&scenarios_folder().join("one_joint.toml"), 150);
     assert_eq!(row[0], 5.0);
     let theta = row[1];
     let length = scenario.arm.links[0].length;
@@ -407,6 +394,54 @@ fn outputs_never_appear_half_written() {
     }
 }
 
+/// Row `k` of the frames CSV of `armsim simulate` for `scenario`: t, θ₁, θ₁', …
+fn simulated_frame(scenario: &Path, k: usize) -> Vec<f64> {
+    let csv = armsim()
+        .arg("simulate")
+        .arg(scenario)
+        .args(["--csv", "-"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(csv.stdout).unwrap();
+    text.lines()
+        .nth(1 + k)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect()
+}
+
 fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+#[test]
+fn a_variant_is_drawn_where_its_own_run_puts_it() {
+    // The sensitivity scenario draws a second run started 1e-6 rad away. Simulated on its
+    // own (the offset written into the file), its last mass must sit under a ghost dot.
+    let source = scenarios_folder().join("double_pendulum_sensitivity.toml");
+    let scenario = Scenario::load(&source).unwrap();
+    let text = std::fs::read_to_string(&source).unwrap();
+    let text = text[..text.find("[[variants]]").unwrap()].replace("angle = 0.0", "angle = 1e-6");
+    let folder = tempfile::tempdir().unwrap();
+    let shifted = folder.path().join("shifted.toml");
+    std::fs::write(&shifted, text).unwrap();
+    let row = simulated_frame(&shifted, 25 * 30);
+    assert_eq!(row[0], 25.0);
+    let mut tip = (0.0, 0.0);
+    for (i, link) in scenario.arm.links.iter().enumerate() {
+        tip.0 += link.length * row[1 + 2 * i].cos();
+        tip.1 += link.length * row[1 + 2 * i].sin();
+    }
+    let layout = ArmLayout::new((600, 600), scenario.arm.reach(), true);
+    let still = image::open(rendered().join("double_pendulum_sensitivity/t25.png"))
+        .unwrap()
+        .to_rgb8();
+    let (x, y) = layout.to_pixel(tip);
+    let pixel = still.get_pixel(x as u32, y as u32);
+    assert_eq!(
+        (pixel[0], pixel[1], pixel[2]),
+        (style::GHOST.0, style::GHOST.1, style::GHOST.2),
+        "ghost tip at ({x}, {y})"
+    );
 }

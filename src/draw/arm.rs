@@ -81,6 +81,8 @@ pub struct ArmPose<'a> {
     pub trail: &'a [(f64, f64)],
     /// For example `Time = 12.3 s  Velocity: 4.0 rad/s`.
     pub caption: &'a str,
+    /// Other runs' base and masses, m, drawn faintly behind (empty for none).
+    pub ghosts: &'a [Vec<(f64, f64)>],
 }
 
 /// The caption the paper shows: time and each joint's angular velocity.
@@ -100,11 +102,12 @@ fn one_decimal(v: f64) -> String {
     format!("{:.1}", if rounded == 0.0 { 0.0 } else { rounded })
 }
 
-/// Background, grid, axes and title.
+/// Background, grid, axes, title, and a note naming the faint arms (`ghosts`) if any.
 pub fn draw_background<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     layout: &ArmLayout,
     title: Option<&str>,
+    ghosts: &[String],
 ) -> Result<(), DrawError>
 where
     DB::ErrorType: 'static,
@@ -131,7 +134,18 @@ where
         )?;
     debug_assert_eq!(chart.plotting_area().get_pixel_range().0, left..right);
     debug_assert_eq!(chart.plotting_area().get_pixel_range().1, top..bottom);
-    draw_mesh(&mut chart, Some("x (m)"), "y (m)")
+    draw_mesh(&mut chart, Some("x (m)"), "y (m)")?;
+    if !ghosts.is_empty() {
+        let note = label_font()
+            .color(&style::GHOST)
+            .pos(Pos::new(HPos::Right, VPos::Bottom));
+        root.draw(&Text::new(
+            format!("faint: {}", ghosts.join(", ")),
+            (layout.plot.2 - 8, layout.plot.3 - 6),
+            note,
+        ))?;
+    }
+    Ok(())
 }
 
 /// A pixel rectangle: left, top, right, bottom (exclusive).
@@ -148,7 +162,12 @@ fn caption_origin(layout: &ArmLayout) -> (i32, i32) {
 pub fn pose_extent(layout: &ArmLayout, pose: &ArmPose<'_>) -> Extent {
     let margin = (style::DOT_RADIUS + style::LINK_WIDTH + 3) as i32;
     let (mut left, mut top, mut right, mut bottom) = (i32::MAX, i32::MAX, i32::MIN, i32::MIN);
-    for &point in pose.points.iter().chain(pose.trail) {
+    for &point in pose
+        .points
+        .iter()
+        .chain(pose.trail)
+        .chain(pose.ghosts.iter().flatten())
+    {
         let (x, y) = layout.to_pixel(point);
         (left, top, right, bottom) = (
             left.min(x - margin),
@@ -191,6 +210,22 @@ where
     }
     // Links are drawn one by one: plotters joins a thick polyline with unbounded miters,
     // which spike far out where the path turns sharply.
+    for ghost in pose.ghosts {
+        let pixels: Vec<_> = ghost.iter().map(|&p| layout.to_pixel(p)).collect();
+        for segment in pixels.windows(2) {
+            root.draw(&PathElement::new(
+                segment.to_vec(),
+                style::GHOST.stroke_width(2),
+            ))?;
+        }
+        for &pixel in &pixels[1..] {
+            root.draw(&Circle::new(
+                pixel,
+                style::DOT_RADIUS - 2,
+                style::GHOST.filled(),
+            ))?;
+        }
+    }
     let pixels: Vec<_> = pose.points.iter().map(|&p| layout.to_pixel(p)).collect();
     for segment in pixels.windows(2) {
         root.draw(&PathElement::new(
@@ -241,7 +276,7 @@ mod tests {
         let mut background = vec![0u8; 3 * 320 * 240];
         {
             let root = BitMapBackend::with_buffer(&mut background, size).into_drawing_area();
-            draw_background(&root, &layout, Some("title")).unwrap();
+            draw_background(&root, &layout, Some("title"), &[]).unwrap();
         }
         let mut state = 3u64;
         let mut random = || {
@@ -258,10 +293,12 @@ mod tests {
                 .map(|_| (5.0 * random() - 2.5, 5.0 * random() - 2.5))
                 .collect();
             let caption = caption(99.9 * random(), [-40.0 * random(), 1.0, 2.0].into_iter());
+            let ghosts = vec![points.iter().map(|(x, y)| (-y, *x)).collect::<Vec<_>>()];
             let pose = ArmPose {
                 points: &points,
                 trail: &trail,
                 caption: &caption,
+                ghosts: &ghosts,
             };
             let mut rgb = background.clone();
             {

@@ -6,11 +6,20 @@ use plotters::prelude::*;
 use super::style::{self, BACKGROUND};
 use super::{DrawError, draw_legend, draw_mesh, register_font, title_font};
 
-/// Sampled values over a run.
+/// Sampled values of one or more runs at common times.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TimeSeries {
     /// Sample times, s.
     pub t: Vec<f64>,
+    /// The scenario's own run first, then the others drawn beside it.
+    pub runs: Vec<SeriesRun>,
+}
+
+/// One run's samples.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SeriesRun {
+    /// Names the run in legends (empty for the scenario's own when it is alone).
+    pub label: String,
     /// `angles[i][k]`: θ of joint i at t[k], rad.
     pub angles: Vec<Vec<f64>>,
     /// `velocities[i][k]`: θ' of joint i at t[k], rad/s.
@@ -20,25 +29,34 @@ pub struct TimeSeries {
 }
 
 impl TimeSeries {
-    pub fn new(joints: usize) -> Self {
+    /// Empty series of runs named `labels`, for an arm of `joints` joints.
+    pub fn new(joints: usize, labels: Vec<String>) -> Self {
         Self {
             t: Vec::new(),
-            angles: vec![Vec::new(); joints],
-            velocities: vec![Vec::new(); joints],
-            energy: Vec::new(),
+            runs: labels
+                .into_iter()
+                .map(|label| SeriesRun {
+                    label,
+                    angles: vec![Vec::new(); joints],
+                    velocities: vec![Vec::new(); joints],
+                    energy: Vec::new(),
+                })
+                .collect(),
         }
     }
 
-    /// Adds the sample of state [θ₁, θ₁', …] at `t` with energy `energy`.
-    pub fn push(&mut self, t: f64, state: &[f64], energy: f64) {
+    /// Adds the samples at `t`: each run's state [θ₁, θ₁', …] and energy, in run order.
+    pub fn push<'a>(&mut self, t: f64, samples: impl IntoIterator<Item = (&'a [f64], f64)>) {
         self.t.push(t);
-        for (i, (angles, velocities)) in
-            self.angles.iter_mut().zip(&mut self.velocities).enumerate()
-        {
-            angles.push(state[2 * i]);
-            velocities.push(state[2 * i + 1]);
+        for (run, (state, energy)) in self.runs.iter_mut().zip(samples) {
+            for (i, (angles, velocities)) in
+                run.angles.iter_mut().zip(&mut run.velocities).enumerate()
+            {
+                angles.push(state[2 * i]);
+                velocities.push(state[2 * i + 1]);
+            }
+            run.energy.push(energy);
         }
-        self.energy.push(energy);
     }
 }
 
@@ -64,14 +82,39 @@ where
         .copied()
         .unwrap_or(1.0)
         .max(f64::MIN_POSITIVE);
-    let joints = series.angles.len();
-    let angle_lines: Vec<(String, &[f64])> = (0..joints)
-        .map(|i| (format!("θ{}", i + 1), series.angles[i].as_slice()))
-        .collect();
-    let velocity_lines: Vec<(String, &[f64])> = (0..joints)
-        .map(|i| (format!("θ{}'", i + 1), series.velocities[i].as_slice()))
-        .collect();
-    let energy_lines = vec![("E".to_string(), series.energy.as_slice())];
+    let several = series.runs.len() > 1;
+    // Joints keep their colour across runs; other runs are drawn lighter.
+    let name = |symbol: String, run: &SeriesRun| {
+        if several {
+            format!("{symbol} ({})", run.label)
+        } else {
+            symbol
+        }
+    };
+    let shade = |color: RGBColor, run: usize| if run == 0 { color } else { lighter(color) };
+    let mut angle_lines = Vec::new();
+    let mut velocity_lines = Vec::new();
+    let mut energy_lines = Vec::new();
+    for (r, run) in series.runs.iter().enumerate() {
+        for i in 0..run.angles.len() {
+            let color = shade(style::series_color(i), r);
+            angle_lines.push(Line {
+                name: name(format!("θ{}", i + 1), run),
+                values: &run.angles[i],
+                color,
+            });
+            velocity_lines.push(Line {
+                name: name(format!("θ{}'", i + 1), run),
+                values: &run.velocities[i],
+                color,
+            });
+        }
+        energy_lines.push(Line {
+            name: name("E".into(), run),
+            values: &run.energy,
+            color: style::series_color(r),
+        });
+    }
     for (panel, (description, lines, last)) in panels.iter().zip([
         ("θ (rad)", angle_lines, false),
         ("θ' (rad/s)", velocity_lines, false),
@@ -82,35 +125,46 @@ where
     Ok(())
 }
 
+/// One line of a panel.
+struct Line<'a> {
+    name: String,
+    values: &'a [f64],
+    color: RGBColor,
+}
+
+/// `color` halfway to white.
+fn lighter(color: RGBColor) -> RGBColor {
+    let half = |c: u8| ((u16::from(c) + 255) / 2) as u8;
+    RGBColor(half(color.0), half(color.1), half(color.2))
+}
+
 fn panel_chart<DB: DrawingBackend>(
     panel: &DrawingArea<DB, Shift>,
     t: &[f64],
     end: f64,
     description: &str,
-    lines: &[(String, &[f64])],
+    lines: &[Line<'_>],
     show_time_axis: bool,
 ) -> Result<(), DrawError>
 where
     DB::ErrorType: 'static,
 {
-    let (low, high) = padded_range(lines.iter().flat_map(|(_, values)| values.iter().copied()));
+    let (low, high) = padded_range(lines.iter().flat_map(|line| line.values.iter().copied()));
     let mut chart = ChartBuilder::on(panel)
         .margin(10)
         .x_label_area_size(if show_time_axis { 40 } else { 22 })
         .y_label_area_size(70)
         .build_cartesian_2d(0.0..end, low..high)?;
     draw_mesh(&mut chart, show_time_axis.then_some("t (s)"), description)?;
-    for (i, (name, values)) in lines.iter().enumerate() {
-        let color = style::series_color(i);
+    for line in lines {
+        let style = line.color.stroke_width(2);
         chart
             .draw_series(LineSeries::new(
-                t.iter().copied().zip(values.iter().copied()),
-                color.stroke_width(2),
+                t.iter().copied().zip(line.values.iter().copied()),
+                style,
             ))?
-            .label(name.clone())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
-            });
+            .label(line.name.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
     }
     draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)
 }

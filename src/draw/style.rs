@@ -14,6 +14,8 @@ pub const ARM: RGBColor = RGBColor(31, 119, 180);
 pub const MASS: RGBColor = RGBColor(214, 39, 40);
 /// The trail of the last mass.
 pub const TRAIL: RGBColor = RGBColor(255, 127, 14);
+/// Other runs drawn behind the arm (another model, another start).
+pub const GHOST: RGBColor = RGBColor(170, 182, 200);
 /// The fixed base.
 pub const BASE: RGBColor = RGBColor(34, 34, 34);
 /// Markers of equilibria on phase planes.

@@ -51,6 +51,9 @@ impl Palette {
                 (style::ARM, style::MASS),
                 (style::TRAIL, style::MASS),
                 (style::INK, style::ARM),
+                (style::GHOST, style::ARM),
+                (style::GHOST, style::MASS),
+                (style::GHOST, style::GRID),
             ] {
                 colors.extend(ramp(a, b, CROSS_RAMP));
             }
@@ -175,6 +178,16 @@ mod tests {
             let index = palette.index(rgb(color));
             assert_ne!(index, TRANSPARENT);
             assert_eq!(palette.color(index), rgb(color));
+        }
+    }
+
+    #[test]
+    fn every_ramp_fits_in_the_palette() {
+        // Palette::new drops colours past 256: the last ramp must still be there.
+        let palette = Palette::arm();
+        assert!(palette.len() <= 256, "{}", palette.len());
+        for color in ramp(style::GHOST, style::GRID, CROSS_RAMP) {
+            assert_eq!(palette.color(palette.index(color)), color);
         }
     }
 

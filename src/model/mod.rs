@@ -6,13 +6,20 @@
 
 mod arm;
 mod paper;
+mod rigid;
 pub mod trig;
 
 pub use arm::{Arm, Energy, Link};
 pub use paper::PaperModel;
+pub use rigid::RigidModel;
 pub use trig::sin_cos;
 
 use crate::ode::System;
+
+/// Arms with at least this many links compute their sines and cosines in SIMD-friendly
+/// blocks ([`trig::sin_cos_block`]); shorter ones one by one (measured: the block's set-up
+/// costs more than it saves below 8).
+const BLOCKED_TRIG_FROM: usize = 8;
 
 /// An arm's equations of motion.
 pub trait ArmModel: System + Send + Sync {

@@ -49,7 +49,7 @@ impl System for PaperModel {
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
         let mut sums = SuffixSums::default();
         let n = self.arm.links.len();
-        if n < BLOCKED_FROM {
+        if n < super::BLOCKED_TRIG_FROM {
             for a in (0..n).rev() {
                 let (sin, cos) = super::sin_cos(y[2 * a]);
                 self.joint(a, t, (sin, cos), &mut sums, y, dy);
@@ -117,8 +117,6 @@ impl PaperModel {
     }
 }
 
-/// Arms with at least this many links take the blocked path (measured: faster from 8 on).
-const BLOCKED_FROM: usize = 8;
 /// Links per block of the blocked path.
 const BLOCK: usize = 32;
 

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::expr::{ExprError, Expression};
-use crate::model::{Arm, ArmModel, Link, PaperModel};
+use crate::model::{Arm, ArmModel, Link, PaperModel, RigidModel};
 use crate::ode::{Method, Settings};
 use crate::trajectory::FrameClock;
 
@@ -53,21 +53,37 @@ pub enum ModelKind {
     /// The paper's chain of 1-joint problems.
     #[default]
     Paper,
+    /// The exact rigid-body dynamics of the chain.
+    Rigid,
 }
 
 impl ModelKind {
     pub fn name(self) -> &'static str {
         match self {
             ModelKind::Paper => "paper",
+            ModelKind::Rigid => "rigid",
         }
     }
+}
+
+/// Another run of the same arm drawn beside the scenario's own: a ghost in animations and
+/// stills, extra lines in time series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variant {
+    /// Names the run in legends.
+    pub label: String,
+    pub model: ModelKind,
+    /// Added to every joint's initial angle, rad.
+    pub angle_offset: f64,
 }
 
 /// A joint's parameters beyond its link.
 #[derive(Debug, Clone)]
 pub struct Joint {
-    /// The paper's B, 1/s.
+    /// The paper's B, 1/s (paper model).
     pub friction: f64,
+    /// Joint damping b in −b q̇, N·m·s/rad (rigid model).
+    pub damping: f64,
     /// Applied torque τ_app(t), N·m.
     pub torque: Expression,
     /// Initial absolute angle, rad.
@@ -93,6 +109,8 @@ pub struct Scenario {
     pub solver: Settings,
     /// What `armsim render` writes.
     pub outputs: Vec<Output>,
+    /// Other runs drawn beside this one (from `compare` and `[[variants]]`).
+    pub variants: Vec<Variant>,
 }
 
 #[derive(Deserialize)]
@@ -107,7 +125,20 @@ struct RawScenario {
     solver: Option<RawSolver>,
     joints: Vec<RawJoint>,
     outputs: Option<Vec<outputs::RawOutput>>,
+    compare: Option<Vec<ModelKind>>,
+    variants: Option<Vec<RawVariant>>,
 }
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawVariant {
+    label: Option<String>,
+    model: Option<ModelKind>,
+    angle_offset: Option<f64>,
+}
+
+/// The most variants one scenario may draw.
+pub const MAX_VARIANTS: usize = 8;
 
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields, rename_all = "lowercase")]
@@ -137,6 +168,7 @@ struct RawJoint {
     length: f64,
     mass: f64,
     friction: Option<f64>,
+    damping: Option<f64>,
     torque: Option<toml::Value>,
     angle: Option<f64>,
     velocity: Option<f64>,
@@ -223,13 +255,32 @@ impl Scenario {
 
     /// The equations of motion this scenario asks for.
     pub fn build_model(&self) -> Box<dyn ArmModel> {
-        match self.model {
+        self.build_model_of(self.model)
+    }
+
+    /// The arm of this scenario under the equations of motion `kind`.
+    pub fn build_model_of(&self, kind: ModelKind) -> Box<dyn ArmModel> {
+        let torques = self.joints.iter().map(|j| j.torque.clone()).collect();
+        match kind {
             ModelKind::Paper => Box::new(PaperModel::new(
                 self.arm.clone(),
                 self.joints.iter().map(|j| j.friction).collect(),
-                self.joints.iter().map(|j| j.torque.clone()).collect(),
+                torques,
+            )),
+            ModelKind::Rigid => Box::new(RigidModel::new(
+                self.arm.clone(),
+                self.joints.iter().map(|j| j.damping).collect(),
+                torques,
             )),
         }
+    }
+
+    /// The initial state of `variant`: the scenario's, every angle offset.
+    pub fn initial_state_of(&self, variant: &Variant) -> Vec<f64> {
+        self.joints
+            .iter()
+            .flat_map(|j| [j.angle + variant.angle_offset, j.velocity])
+            .collect()
     }
 }
 
@@ -309,16 +360,47 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
                 ),
             );
         }
+        let variants = self.variants(raw.model, raw.compare, raw.variants)?;
+        let models: Vec<ModelKind> = std::iter::once(raw.model)
+            .chain(variants.iter().map(|v| v.model))
+            .collect();
         let mut links = Vec::with_capacity(raw.joints.len());
         let mut joints = Vec::with_capacity(raw.joints.len());
         for (i, joint) in raw.joints.into_iter().enumerate() {
             let field = |name: &str| format!("joints[{i}].{name}");
+            // Each model's own friction parameter; the other's is a mistake, not ignored.
+            for (name, set, owner, other) in [
+                (
+                    "friction",
+                    joint.friction.is_some(),
+                    ModelKind::Paper,
+                    "damping (N·m·s/rad)",
+                ),
+                (
+                    "damping",
+                    joint.damping.is_some(),
+                    ModelKind::Rigid,
+                    "friction (the paper's B, 1/s)",
+                ),
+            ] {
+                if set && !models.contains(&owner) {
+                    return self.fail(
+                        field(name),
+                        format!(
+                            "belongs to model = \"{}\"; the {} model takes {other}",
+                            owner.name(),
+                            raw.model.name()
+                        ),
+                    );
+                }
+            }
             links.push(Link {
                 length: self.positive(&field("length"), joint.length)?,
                 mass: self.positive(&field("mass"), joint.mass)?,
             });
             joints.push(Joint {
                 friction: self.non_negative(&field("friction"), joint.friction.unwrap_or(0.0))?,
+                damping: self.non_negative(&field("damping"), joint.damping.unwrap_or(0.0))?,
                 torque: self.torque(&field("torque"), joint.torque)?,
                 angle: self.finite(&field("angle"), joint.angle.unwrap_or(0.0))?,
                 velocity: self.finite(&field("velocity"), joint.velocity.unwrap_or(0.0))?,
@@ -344,7 +426,56 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
             fps,
             solver,
             outputs,
+            variants,
         })
+    }
+
+    /// `compare` (other models, the scenario's own skipped) then `[[variants]]`.
+    fn variants(
+        &self,
+        model: ModelKind,
+        compare: Option<Vec<ModelKind>>,
+        raw: Option<Vec<RawVariant>>,
+    ) -> Result<Vec<Variant>, ScenarioError> {
+        let mut variants: Vec<Variant> = Vec::new();
+        for kind in compare.unwrap_or_default() {
+            if kind != model && !variants.iter().any(|v| v.model == kind) {
+                variants.push(Variant {
+                    label: format!("{} model", kind.name()),
+                    model: kind,
+                    angle_offset: 0.0,
+                });
+            }
+        }
+        for (i, variant) in raw.unwrap_or_default().into_iter().enumerate() {
+            let kind = variant.model.unwrap_or(model);
+            let angle_offset = self.finite(
+                &format!("variants[{i}].angle_offset"),
+                variant.angle_offset.unwrap_or(0.0),
+            )?;
+            let label = variant
+                .label
+                .unwrap_or_else(|| match (kind == model, angle_offset) {
+                    (true, offset) => format!("start + {offset} rad"),
+                    (false, 0.0) => format!("{} model", kind.name()),
+                    (false, offset) => format!("{} model, start + {offset} rad", kind.name()),
+                });
+            variants.push(Variant {
+                label,
+                model: kind,
+                angle_offset,
+            });
+        }
+        if variants.len() > MAX_VARIANTS {
+            return self.fail(
+                "variants",
+                format!(
+                    "{} runs to draw beside the scenario's, more than the {MAX_VARIANTS} allowed",
+                    variants.len()
+                ),
+            );
+        }
+        Ok(variants)
     }
 
     fn torque(&self, field: &str, value: Option<toml::Value>) -> Result<Expression, ScenarioError> {
@@ -468,6 +599,34 @@ mod tests {
     }
 
     #[test]
+    fn compare_and_variants_list_the_other_runs() {
+        let s = parse(&format!(
+            "model = \"rigid\"\ncompare = [\"paper\", \"rigid\"]\n{ONE_JOINT}friction = 0.2\ndamping = 0.2\n\
+             [[variants]]\nangle_offset = 1e-6\n"
+        ))
+        .unwrap();
+        assert_eq!(s.model, ModelKind::Rigid);
+        assert_eq!(
+            s.variants,
+            vec![
+                Variant {
+                    label: "paper model".into(),
+                    model: ModelKind::Paper,
+                    angle_offset: 0.0
+                },
+                Variant {
+                    label: "start + 0.000001 rad".into(),
+                    model: ModelKind::Rigid,
+                    angle_offset: 1e-6
+                },
+            ]
+        );
+        assert_eq!(s.initial_state_of(&s.variants[1])[0], 1e-6);
+        assert_eq!(s.build_model_of(ModelKind::Paper).name(), "paper");
+        assert_eq!(s.build_model().name(), "rigid");
+    }
+
+    #[test]
     fn outputs_take_their_fields() {
         let s = parse(&format!(
             "{ONE_JOINT}[[outputs]]\nkind = \"phase\"\nfile = \"fig/p.svg\"\ntheta = [-2, 30]\nomega = [-4, 7]\n\
@@ -575,8 +734,28 @@ mod tests {
                 "x.toml: solver.rtol: must be > 0",
             ),
             (
-                format!("model = \"rigid\"\n{ONE_JOINT}"),
-                "x.toml: model: unknown variant `rigid`",
+                format!("model = \"stiff\"\n{ONE_JOINT}"),
+                "x.toml: model: unknown variant `stiff`",
+            ),
+            (
+                format!("model = \"rigid\"\n{ONE_JOINT}friction = 0.2\n"),
+                "x.toml: joints[0].friction: belongs to model = \"paper\"; the rigid model takes damping",
+            ),
+            (
+                format!("{ONE_JOINT}damping = 0.2\n"),
+                "x.toml: joints[0].damping: belongs to model = \"rigid\"; the paper model takes friction",
+            ),
+            (
+                format!("model = \"rigid\"\n{ONE_JOINT}damping = -1\n"),
+                "x.toml: joints[0].damping: must be >= 0",
+            ),
+            (
+                format!("compare = [\"paper\", \"wobbly\"]\n{ONE_JOINT}"),
+                "x.toml: compare[1]: unknown variant `wobbly`",
+            ),
+            (
+                format!("{ONE_JOINT}[[variants]]\nangle_offset = nan\n"),
+                "x.toml: variants[0].angle_offset: must be a finite number",
             ),
             (
                 "duration = 1\n[[joints]]\nlength = 1\n".into(),

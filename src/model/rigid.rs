@@ -1,0 +1,354 @@
+//! The exact dynamics of the planar chain: the Lagrangian of the point masses, with the
+//! motors and joint damping acting at the joints,
+//!
+//!   M(q) q̈ + C(q, q̇) q̇ + G(q) = τ − b∘q̇,   q₁ = θ₁, qᵢ = θᵢ − θᵢ₋₁,
+//!
+//! where τᵢ acts between link i−1 (or the base) and link i, and the damping torque of joint
+//! i is −bᵢ q̇ᵢ (N·m·s/rad, the URDF and MuJoCo convention).
+//!
+//! # Algorithm: articulated-body recursion specialised to point masses, O(n)
+//!
+//! Let Fᵢ be the force the chain before joint i exerts on the sub-chain i…n through the pin
+//! at oᵢ (the base for i = 1, mass i−1 otherwise). Body i is mass mᵢ at pᵢ = oᵢ + Lᵢ eᵢ on a
+//! massless rod, eᵢ = (cos θᵢ, sin θᵢ), nᵢ = (−sin θᵢ, cos θᵢ). Then
+//!
+//! * Newton for mass i: mᵢ a(pᵢ) = Fᵢ − Fᵢ₊₁ + mᵢ g, with g = (0, −g);
+//! * moments about pᵢ (a point mass has no inertia about itself):
+//!   nᵢ·Fᵢ = sᵢ := (τᵢ − τᵢ₊₁)/Lᵢ, the τ being net joint torques (motor minus damping);
+//! * kinematics: a(pᵢ) = a(oᵢ) + Lᵢ θ̈ᵢ nᵢ − Lᵢ θ̇ᵢ² eᵢ.
+//!
+//! Going from the tip inwards, the sub-chain i…n answers an acceleration of its pin with
+//! Fᵢ = Aᵢ a(oᵢ) + Bᵢ (Aᵢ a symmetric 2×2 "articulated mass", F_{n+1} = 0). With
+//! K = mᵢ I + Aᵢ₊₁, d = Bᵢ₊₁ − mᵢ g and k = K nᵢ, the moment condition gives
+//!
+//!   θ̈ᵢ = (cᵢ − k·a(oᵢ)) / (Lᵢ nᵢ·k),   cᵢ = sᵢ − nᵢ·d + Lᵢ θ̇ᵢ² k·eᵢ,
+//!   Aᵢ = K − k kᵀ/(nᵢ·k),   Bᵢ = d − Lᵢ θ̇ᵢ² K eᵢ + k cᵢ/(nᵢ·k).
+//!
+//! A second pass from the base (a(o₁) = 0) yields every θ̈ᵢ. Each joint costs one sin/cos
+//! and a few dozen flops; no matrix is formed or factored. The state is kept in absolute
+//! angles θ, like the paper model's, so CSV, energy and drawing are shared.
+
+use std::cell::RefCell;
+
+use super::{Arm, ArmModel};
+use crate::expr::Expression;
+use crate::ode::System;
+
+/// The exact point-mass chain with joint motors and joint damping.
+#[derive(Debug, Clone)]
+pub struct RigidModel {
+    arm: Arm,
+    /// 1/Lᵢ, 1/m, so that the right-hand side divides once per joint.
+    inverse_lengths: Vec<f64>,
+    /// bᵢ in −bᵢ q̇ᵢ, N·m·s/rad.
+    damping: Vec<f64>,
+    /// τᵢ(t) at joint i, N·m.
+    torques: Vec<Expression>,
+}
+
+/// What the inward pass leaves for the outward one, per joint.
+#[derive(Debug, Clone, Copy, Default)]
+struct Joint {
+    /// k = K n.
+    kx: f64,
+    ky: f64,
+    /// cᵢ.
+    c: f64,
+    /// 1/(Lᵢ nᵢ·k).
+    inverse_denominator: f64,
+}
+
+/// Scratch of the passes, reused across calls (the right-hand side takes `&self`).
+#[derive(Default)]
+struct Scratch {
+    angles: Vec<f64>,
+    sines: Vec<f64>,
+    cosines: Vec<f64>,
+    joints: Vec<Joint>,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
+}
+
+impl RigidModel {
+    /// `damping` and `torques` have one entry per link.
+    pub fn new(arm: Arm, damping: Vec<f64>, torques: Vec<Expression>) -> Self {
+        assert_eq!(arm.links.len(), damping.len());
+        assert_eq!(arm.links.len(), torques.len());
+        Self {
+            inverse_lengths: arm.links.iter().map(|l| 1.0 / l.length).collect(),
+            arm,
+            damping,
+            torques,
+        }
+    }
+
+    /// θ̈ for absolute angles and velocities, writing the state derivative into `dy`.
+    fn accelerations(&self, t: f64, y: &[f64], dy: &mut [f64], scratch: &mut Scratch) {
+        let n = self.arm.links.len();
+        // Trigonometry first, for all joints at once (independent, so it pipelines).
+        scratch.sines.resize(n, 0.0);
+        scratch.cosines.resize(n, 0.0);
+        if n < super::BLOCKED_TRIG_FROM {
+            for (i, (sine, cosine)) in scratch
+                .sines
+                .iter_mut()
+                .zip(&mut scratch.cosines)
+                .enumerate()
+            {
+                (*sine, *cosine) = super::sin_cos(y[2 * i]);
+            }
+        } else {
+            scratch.angles.clear();
+            scratch.angles.extend(y.iter().step_by(2));
+            super::trig::sin_cos_block(&scratch.angles, &mut scratch.sines, &mut scratch.cosines);
+        }
+        scratch.joints.resize(n, Joint::default());
+        let context = [t];
+        let gravity = self.arm.gravity;
+        // Net torque of joint i+1 (motor minus damping), carried inwards.
+        let mut outer_torque = 0.0;
+        // A_{i+1} (symmetric: xx, xy, yy) and B_{i+1}.
+        let (mut axx, mut axy, mut ayy) = (0.0, 0.0, 0.0);
+        let (mut bx, mut by) = (0.0, 0.0);
+        for i in (0..n).rev() {
+            let link = self.arm.links[i];
+            let (sin, cos) = (scratch.sines[i], scratch.cosines[i]);
+            let omega = y[2 * i + 1];
+            let relative_velocity = omega - if i > 0 { y[2 * i - 1] } else { 0.0 };
+            let torque = self.torques[i].eval(&context) - self.damping[i] * relative_velocity;
+            let s = (torque - outer_torque) * self.inverse_lengths[i];
+            outer_torque = torque;
+            // K = m I + A, d = B − m g with g = (0, −gravity).
+            let (kxx, kxy, kyy) = (axx + link.mass, axy, ayy + link.mass);
+            let (dx, dy_) = (bx, by + link.mass * gravity);
+            // n = (−sin, cos), e = (cos, sin).
+            let (kx, ky) = (-kxx * sin + kxy * cos, -kxy * sin + kyy * cos);
+            let inverse_n_k = 1.0 / (-sin * kx + cos * ky);
+            let centripetal = link.length * omega * omega;
+            let c = s - (-sin * dx + cos * dy_) + centripetal * (kx * cos + ky * sin);
+            let (kex, key) = (kxx * cos + kxy * sin, kxy * cos + kyy * sin);
+            let (kx_scaled, ky_scaled) = (kx * inverse_n_k, ky * inverse_n_k);
+            axx = kxx - kx * kx_scaled;
+            axy = kxy - kx * ky_scaled;
+            ayy = kyy - ky * ky_scaled;
+            bx = dx - centripetal * kex + kx_scaled * c;
+            by = dy_ - centripetal * key + ky_scaled * c;
+            scratch.joints[i] = Joint {
+                kx,
+                ky,
+                c,
+                inverse_denominator: self.inverse_lengths[i] * inverse_n_k,
+            };
+        }
+        let (mut ax, mut ay) = (0.0, 0.0);
+        for (i, joint) in scratch.joints.iter().enumerate() {
+            let link = self.arm.links[i];
+            let (sin, cos) = (scratch.sines[i], scratch.cosines[i]);
+            let omega = y[2 * i + 1];
+            let theta_dd = (joint.c - (joint.kx * ax + joint.ky * ay)) * joint.inverse_denominator;
+            let centripetal = link.length * omega * omega;
+            ax += link.length * theta_dd * -sin - centripetal * cos;
+            ay += link.length * theta_dd * cos - centripetal * sin;
+            dy[2 * i] = omega;
+            dy[2 * i + 1] = theta_dd;
+        }
+    }
+}
+
+impl System for RigidModel {
+    fn dimension(&self) -> usize {
+        2 * self.arm.links.len()
+    }
+
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        SCRATCH.with(|scratch| match scratch.try_borrow_mut() {
+            Ok(mut scratch) => self.accelerations(t, y, dy, &mut scratch),
+            // Only if a right-hand side ever called another on the same thread.
+            Err(_) => self.accelerations(t, y, dy, &mut Scratch::default()),
+        });
+    }
+}
+
+impl ArmModel for RigidModel {
+    fn name(&self) -> &'static str {
+        "rigid"
+    }
+
+    fn arm(&self) -> &Arm {
+        &self.arm
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Link;
+    use nalgebra::DMatrix;
+
+    struct Random(u64);
+    impl Random {
+        fn between(&mut self, low: f64, high: f64) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            low + (high - low) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+        }
+    }
+
+    fn random_chain(random: &mut Random, n: usize, gravity: f64) -> Arm {
+        Arm {
+            links: (0..n)
+                .map(|_| Link {
+                    length: random.between(0.2, 2.0),
+                    mass: random.between(0.2, 5.0),
+                })
+                .collect(),
+            gravity,
+        }
+    }
+
+    fn model(arm: Arm, torques: &[f64], damping: &[f64]) -> RigidModel {
+        RigidModel::new(
+            arm,
+            damping.to_vec(),
+            torques.iter().map(|&t| Expression::constant(t)).collect(),
+        )
+    }
+
+    /// Absolute angles and velocities from relative q, q̇.
+    fn absolute(q: &[f64], q_dot: &[f64]) -> Vec<f64> {
+        let (mut theta, mut omega) = (0.0, 0.0);
+        q.iter()
+            .zip(q_dot)
+            .flat_map(|(a, b)| {
+                theta += a;
+                omega += b;
+                [theta, omega]
+            })
+            .collect()
+    }
+
+    /// q̈ (relative) from the model's θ̈ (absolute).
+    fn relative_accelerations(dy: &[f64]) -> Vec<f64> {
+        let theta_dd: Vec<f64> = dy.iter().skip(1).step_by(2).copied().collect();
+        (0..theta_dd.len())
+            .map(|i| theta_dd[i] - if i > 0 { theta_dd[i - 1] } else { 0.0 })
+            .collect()
+    }
+
+    #[test]
+    fn double_pendulum_matches_the_textbook_equations() {
+        // Angles φ from the downward vertical (φ = θ + π/2):
+        // (m1+m2) L1 φ1'' + m2 L2 φ2'' cos Δ + m2 L2 φ2'² sin Δ + (m1+m2) g sin φ1 = 0
+        // L2 φ2'' + L1 φ1'' cos Δ − L1 φ1'² sin Δ + g sin φ2 = 0,   Δ = φ1 − φ2.
+        let mut random = Random(11);
+        for _ in 0..200 {
+            let arm = random_chain(&mut random, 2, 9.81);
+            let (l1, m1, l2, m2, g) = (
+                arm.links[0].length,
+                arm.links[0].mass,
+                arm.links[1].length,
+                arm.links[1].mass,
+                9.81,
+            );
+            let state: Vec<f64> = (0..4).map(|_| random.between(-6.0, 6.0)).collect();
+            let mut dy = [0.0; 4];
+            model(arm, &[0.0, 0.0], &[0.0, 0.0]).rhs(0.0, &state, &mut dy);
+            let (p1, w1, p2, w2) = (
+                state[0] + std::f64::consts::FRAC_PI_2,
+                state[1],
+                state[2] + std::f64::consts::FRAC_PI_2,
+                state[3],
+            );
+            let delta = p1 - p2;
+            let a = [
+                [(m1 + m2) * l1, m2 * l2 * delta.cos()],
+                [l1 * delta.cos(), l2],
+            ];
+            let b = [
+                -m2 * l2 * w2 * w2 * delta.sin() - (m1 + m2) * g * p1.sin(),
+                l1 * w1 * w1 * delta.sin() - g * p2.sin(),
+            ];
+            let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+            let phi1 = (b[0] * a[1][1] - a[0][1] * b[1]) / det;
+            let phi2 = (a[0][0] * b[1] - a[1][0] * b[0]) / det;
+            for (got, want) in [(dy[1], phi1), (dy[3], phi2)] {
+                assert!(
+                    (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+                    "{got} vs {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn mass_matrix_is_spd_and_the_hessian_of_kinetic_energy() {
+        let mut random = Random(5);
+        for n in 1..=8 {
+            let arm = random_chain(&mut random, n, 0.0);
+            let q: Vec<f64> = (0..n).map(|_| random.between(-3.0, 3.0)).collect();
+            // M⁻¹ column by column: q̈ for a unit torque at one joint, at rest, no gravity.
+            let mut inverse = DMatrix::zeros(n, n);
+            for j in 0..n {
+                let mut torques = vec![0.0; n];
+                torques[j] = 1.0;
+                let mut dy = vec![0.0; 2 * n];
+                model(arm.clone(), &torques, &vec![0.0; n]).rhs(
+                    0.0,
+                    &absolute(&q, &vec![0.0; n]),
+                    &mut dy,
+                );
+                for (i, value) in relative_accelerations(&dy).into_iter().enumerate() {
+                    inverse[(i, j)] = value;
+                }
+            }
+            let mass = inverse.clone().try_inverse().unwrap();
+            // Kinetic energy as a function of q̇, by the geometry alone (Arm::energy); its
+            // Hessian by central differences (exact for a quadratic up to rounding).
+            let kinetic = |q_dot: &[f64]| arm.energy(&absolute(&q, q_dot)).kinetic;
+            let h = 1e-3;
+            for i in 0..n {
+                for j in 0..n {
+                    let at = |di: f64, dj: f64| {
+                        let mut v = vec![0.0; n];
+                        v[i] += di;
+                        v[j] += dj;
+                        kinetic(&v)
+                    };
+                    let hessian = (at(h, h) - at(h, -h) - at(-h, h) + at(-h, -h)) / (4.0 * h * h);
+                    let scale = mass.abs().max();
+                    assert!(
+                        (mass[(i, j)] - hessian).abs() <= 1e-7 * scale,
+                        "n = {n}: M[{i},{j}] = {} vs {hessian}",
+                        mass[(i, j)]
+                    );
+                    assert!((mass[(i, j)] - mass[(j, i)]).abs() <= 1e-9 * scale);
+                }
+            }
+            assert!(
+                mass.clone().cholesky().is_some(),
+                "n = {n}: not positive definite"
+            );
+        }
+    }
+
+    #[test]
+    fn damping_and_torque_enter_as_joint_torques() {
+        // One joint: θ'' = (τ − b θ' − m g L cos θ)/(m L²).
+        let arm = Arm {
+            links: vec![Link {
+                length: 1.3,
+                mass: 2.0,
+            }],
+            gravity: 9.81,
+        };
+        let mut dy = [0.0; 2];
+        model(arm, &[5.0], &[0.7]).rhs(0.0, &[0.4, -1.1], &mut dy);
+        let expected = (5.0 - 0.7 * -1.1 - 2.0 * 9.81 * 1.3 * 0.4f64.cos()) / (2.0 * 1.3 * 1.3);
+        assert!((dy[1] - expected).abs() < 1e-13);
+        assert_eq!(dy[0], -1.1);
+    }
+}
