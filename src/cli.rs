@@ -40,6 +40,9 @@ enum Command {
         /// Averaging window of the terminal velocity, s.
         #[arg(long, value_name = "SECONDS", default_value_t = 10.0, value_parser = positive_seconds)]
         window: f64,
+        /// Stop the run after this many seconds of wall-clock time (exit 1).
+        #[arg(long, value_name = "SECONDS", value_parser = positive_seconds)]
+        timeout: Option<f64>,
     },
     /// Render every output of scenario files, or of every .toml file in folders, into
     /// OUT/<scenario file stem>/, with OUT/manifest.json listing what was written.
@@ -56,6 +59,10 @@ enum Command {
         /// Render only the K-th of N deterministic slices of the sorted scenario list.
         #[arg(long, value_name = "K/N", value_parser = parse_shard)]
         shard: Option<Shard>,
+        /// Stop a scenario whose simulation takes longer than this many seconds of wall-clock
+        /// time (it is reported as failed; the others go on).
+        #[arg(long, value_name = "SECONDS", value_parser = positive_seconds)]
+        timeout: Option<f64>,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
@@ -83,8 +90,10 @@ fn parse_shard(text: &str) -> Result<Shard, String> {
 
 fn positive_seconds(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
-        Ok(value) if value.is_finite() && value > 0.0 => Ok(value),
-        _ => Err(format!("must be a number of seconds > 0 (got {text})")),
+        Ok(value) if value.is_finite() && value > 0.0 && value <= 1e9 => Ok(value),
+        _ => Err(format!(
+            "must be a number of seconds, > 0 and at most 1e9 (got {text})"
+        )),
     }
 }
 
@@ -125,14 +134,22 @@ pub fn main() -> ExitCode {
             csv,
             summary,
             window,
-        } => simulate_command(&scenario, csv.as_deref(), summary.as_deref(), window),
+            timeout,
+        } => simulate_command(
+            &scenario,
+            csv.as_deref(),
+            summary.as_deref(),
+            window,
+            timeout,
+        ),
         Command::Render {
             paths,
             out,
             jobs,
             shard,
+            timeout,
             quiet,
-        } => render_command(&paths, &out, jobs, shard, quiet),
+        } => render_command(&paths, &out, jobs, shard, timeout, quiet),
         Command::Check { paths } => check_command(&paths),
     };
     match result {
@@ -162,8 +179,11 @@ fn simulate_command(
     csv_path: Option<&Path>,
     summary_path: Option<&Path>,
     window: f64,
+    timeout: Option<f64>,
 ) -> Result<(), Failure> {
-    let scenario = Scenario::load(scenario_path)?;
+    let mut scenario = Scenario::load(scenario_path)?;
+    scenario.solver.deadline = timeout
+        .map(|seconds| std::time::Instant::now() + std::time::Duration::from_secs_f64(seconds));
     let summary_path = match (csv_path, summary_path) {
         (None, None) => Some(Path::new("-")),
         (_, path) => path,
@@ -201,9 +221,11 @@ fn render_command(
     out: &Path,
     jobs: Option<u16>,
     shard: Option<Shard>,
+    timeout: Option<f64>,
     quiet: bool,
 ) -> Result<(), Failure> {
     use std::io::IsTerminal;
+    let timeout = timeout.map(std::time::Duration::from_secs_f64);
     let (files, mut invalid) = collect_scenario_files(paths);
     let threads = jobs.map_or_else(
         || std::thread::available_parallelism().map_or(1, |n| n.get()),
@@ -243,14 +265,14 @@ fn render_command(
         }
     };
     let report = pool
-        .install(|| render::render_batch(&files, out, shard, &on_progress))
+        .install(|| render::render_batch(&files, out, shard, timeout, &on_progress))
         .map_err(|e| Failure::Runtime(e.into()))?;
     bar.finish_and_clear();
     invalid.extend(report.invalid);
     for line in invalid.iter().chain(&report.failed) {
         eprintln!("armsim: {line}");
     }
-    if !quiet {
+    if !quiet && report.rendered > 0 {
         eprintln!(
             "armsim: rendered {} scenarios ({} files) into {}; {} invalid, {} failed",
             report.rendered,

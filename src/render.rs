@@ -24,7 +24,7 @@ use crate::encode::palette::Palette;
 use crate::encode::still;
 use crate::model::{Arm, ArmModel};
 use crate::ode::SolverError;
-use crate::output::{AtomicFile, Hashing, OutputError, sha256, write_file};
+use crate::output::{AtomicFile, Hashing, OutputError, remove_stale_parts, sha256, write_file};
 use crate::phase::{PhasePortrait, portrait};
 use crate::scenario::{Animation, Format, Output, OutputKind, Scenario, ScenarioError, Variant};
 use crate::simulate::{Frame, RunError, simulate};
@@ -98,6 +98,7 @@ pub fn render_scenario(
         relative,
     };
     for output in &scenario.outputs {
+        remove_stale_parts(&folder.join(&output.file));
         if let Some(parent) = folder.join(&output.file).parent() {
             std::fs::create_dir_all(parent).map_err(|reason| OutputError {
                 path: parent.to_path_buf(),
@@ -715,6 +716,7 @@ pub fn render_batch(
     files: &[PathBuf],
     out: &Path,
     shard: Option<Shard>,
+    timeout: Option<std::time::Duration>,
     progress: &(dyn Fn(ProgressEvent) + Sync),
 ) -> Result<BatchReport, OutputError> {
     let mut files: Vec<PathBuf> = files.to_vec();
@@ -754,6 +756,10 @@ pub fn render_batch(
             }
         }
     }
+    if scenarios.is_empty() {
+        // Nothing valid to render: nothing is written, not even a manifest.
+        return Ok(report);
+    }
     std::fs::create_dir_all(out).map_err(|reason| OutputError {
         path: out.to_path_buf(),
         reason,
@@ -765,6 +771,10 @@ pub fn render_batch(
     let results: Vec<Result<Vec<Artifact>, RenderError>> = scenarios
         .par_iter()
         .map(|scenario| {
+            // Each scenario's time limit starts when its own rendering does.
+            let mut scenario = scenario.clone();
+            scenario.solver.deadline = timeout.map(|limit| std::time::Instant::now() + limit);
+            let scenario = &scenario;
             let folder = scenario_folder(out, &scenario.path);
             let relative = folder
                 .file_name()

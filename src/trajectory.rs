@@ -39,6 +39,7 @@ pub struct Trajectory<'s, S: System + ?Sized> {
     t_end: f64,
     last_sample: f64,
     buffer: Vec<f64>,
+    deadline: Option<std::time::Instant>,
 }
 
 impl<'s, S: System + ?Sized> Trajectory<'s, S> {
@@ -51,6 +52,7 @@ impl<'s, S: System + ?Sized> Trajectory<'s, S> {
             t_end,
             last_sample: t_start,
             buffer: vec![0.0; y0.len()],
+            deadline: settings.deadline,
         }
     }
 
@@ -58,8 +60,19 @@ impl<'s, S: System + ?Sized> Trajectory<'s, S> {
     /// `[t_start, t_end]`; others are clamped into that range.
     pub fn state_at(&mut self, t: f64) -> Result<&[f64], SolverError> {
         let t = t.clamp(self.last_sample.max(self.t_start), self.t_end);
+        let mut steps = 0u32;
         while self.stepper.t() < t {
             self.stepper.step(self.system)?;
+            steps = steps.wrapping_add(1);
+            // The clock is read every 64 steps, and once per sample.
+            if let Some(deadline) = self.deadline
+                && (steps % 64 == 1)
+                && std::time::Instant::now() > deadline
+            {
+                return Err(SolverError::TimedOut {
+                    t: self.stepper.t(),
+                });
+            }
         }
         self.stepper.interpolate(self.system, t, &mut self.buffer);
         self.last_sample = t;
@@ -98,6 +111,18 @@ mod tests {
         fn rhs(&self, _t: f64, _y: &[f64], dy: &mut [f64]) {
             dy[0] = 1.0;
         }
+    }
+
+    #[test]
+    fn a_passed_deadline_stops_the_run() {
+        let settings = Settings {
+            deadline: Some(std::time::Instant::now()),
+            first_step: Some(1e-3),
+            max_step: 1e-3,
+            ..Settings::default()
+        };
+        let mut trajectory = Trajectory::new(&Uniform, &settings, 0.0, &[0.0], 10.0);
+        assert!(matches!(trajectory.state_at(5.0), Err(SolverError::TimedOut { t }) if t < 1.0));
     }
 
     #[test]

@@ -35,13 +35,13 @@ impl ArmLayout {
     /// A square view of ±1.1·`reach` (m) centred on the base, widened along the longer
     /// side of the plot so that a metre is as long across as up.
     pub fn new(size: (u32, u32), reach: f64, has_title: bool) -> Self {
-        let top = TOP_MARGIN + if has_title { TITLE_BAND } else { 0 };
-        let plot = (
-            LEFT_LABELS,
-            top,
-            size.0 as i32 - RIGHT_MARGIN,
-            size.1 as i32 - BOTTOM_LABELS,
-        );
+        // Margins shrink on small images so that the plot keeps at least half of each side.
+        let (width, height) = (size.0 as i32, size.1 as i32);
+        let left = LEFT_LABELS.min(width / 5);
+        let right = RIGHT_MARGIN.min(width / 20);
+        let bottom = BOTTOM_LABELS.min(height / 6);
+        let top = (TOP_MARGIN + if has_title { TITLE_BAND } else { 0 }).min(height / 5);
+        let plot = (left, top, width - right, height - bottom);
         let (width, height) = (
             f64::from((plot.2 - plot.0).max(1)),
             f64::from((plot.3 - plot.1).max(1)),
@@ -123,17 +123,17 @@ where
         ))?;
     }
     let (left, top, right, bottom) = layout.plot;
+    let (width, height) = (layout.size.0 as i32, layout.size.1 as i32);
+    // The chart's plotting area is exactly the layout's plot rectangle.
     let mut chart = ChartBuilder::on(root)
         .margin_top(top as u32)
-        .margin_right(RIGHT_MARGIN as u32)
-        .x_label_area_size(BOTTOM_LABELS as u32)
-        .y_label_area_size(LEFT_LABELS as u32)
+        .margin_right((width - right) as u32)
+        .x_label_area_size((height - bottom) as u32)
+        .y_label_area_size(left as u32)
         .build_cartesian_2d(
             layout.x_range.0..layout.x_range.1,
             layout.y_range.0..layout.y_range.1,
         )?;
-    debug_assert_eq!(chart.plotting_area().get_pixel_range().0, left..right);
-    debug_assert_eq!(chart.plotting_area().get_pixel_range().1, top..bottom);
     draw_mesh(&mut chart, Some("x (m)"), "y (m)")?;
     if !ghosts.is_empty() {
         let note = label_font()
@@ -249,6 +249,31 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_chart_fills_exactly_the_layouts_plot_at_every_size() {
+        for size in [(64, 64), (64, 4096), (300, 200), (600, 600), (1000, 700)] {
+            for has_title in [false, true] {
+                let layout = ArmLayout::new(size, 1.0, has_title);
+                let mut rgb = vec![0u8; 3 * size.0 as usize * size.1 as usize];
+                let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+                let (left, top, right, bottom) = layout.plot;
+                let chart = ChartBuilder::on(&root)
+                    .margin_top(top as u32)
+                    .margin_right((size.0 as i32 - right) as u32)
+                    .x_label_area_size((size.1 as i32 - bottom) as u32)
+                    .y_label_area_size(left as u32)
+                    .build_cartesian_2d(0.0..1.0, 0.0..1.0)
+                    .unwrap();
+                assert_eq!(
+                    chart.plotting_area().get_pixel_range(),
+                    (left..right, top..bottom),
+                    "{size:?}"
+                );
+                assert!(right - left >= size.0 as i32 / 2 && bottom - top >= size.1 as i32 / 2);
+            }
+        }
+    }
 
     #[test]
     fn layout_has_equal_aspect_and_centres_the_base() {

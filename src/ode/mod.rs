@@ -67,6 +67,9 @@ pub struct Settings {
     pub dt: f64,
     /// Most step attempts (accepted plus rejected) before giving up.
     pub max_steps: u64,
+    /// Wall-clock instant after which a run stops (the command line's `--timeout`; not a
+    /// scenario field). Checked by [`crate::trajectory::Trajectory`] between steps.
+    pub deadline: Option<std::time::Instant>,
 }
 
 impl Default for Settings {
@@ -79,6 +82,7 @@ impl Default for Settings {
             first_step: None,
             dt: 1e-3,
             max_steps: 10_000_000,
+            deadline: None,
         }
     }
 }
@@ -102,6 +106,8 @@ pub enum SolverError {
     NonFinite { t: f64 },
     #[error("gave up at t = {t} s after {max_steps} steps (solver.max_steps)")]
     TooManySteps { t: f64, max_steps: u64 },
+    #[error("stopped at t = {t} s: the run took longer than its time limit (--timeout)")]
+    TimedOut { t: f64 },
 }
 
 /// An integrator in the middle of a run.

@@ -231,7 +231,7 @@ impl Scenario {
             } else {
                 path
             };
-            error(field, message.to_string())
+            error(field, with_suggestion(message))
         })?;
         Checker {
             path,
@@ -282,6 +282,49 @@ impl Scenario {
             .flat_map(|j| [j.angle + variant.angle_offset, j.velocity])
             .collect()
     }
+}
+
+/// serde's "unknown field `mas`, expected one of `length`, `mass`, …" (or "unknown
+/// variant"), with the closest expected name suggested when one is near.
+fn with_suggestion(message: &str) -> String {
+    let Some((head, expected)) = message.split_once(", expected ") else {
+        return message.to_string();
+    };
+    let unknown = head
+        .strip_prefix("unknown field `")
+        .or_else(|| head.strip_prefix("unknown variant `"))
+        .and_then(|rest| rest.strip_suffix('`'));
+    let Some(unknown) = unknown else {
+        return message.to_string();
+    };
+    let candidates = expected.split('`').skip(1).step_by(2);
+    let best = candidates
+        .map(|candidate| (edit_distance(&unknown.to_lowercase(), candidate), candidate))
+        .min_by_key(|(distance, _)| *distance);
+    match best {
+        Some((distance, candidate)) if distance <= 2.max(unknown.len() / 3) => {
+            format!("{message}; did you mean `{candidate}`?")
+        }
+        _ => message.to_string(),
+    }
+}
+
+/// Levenshtein distance between `a` and `b`, in characters.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let above = row[j + 1];
+            row[j + 1] = (above + 1)
+                .min(row[j] + 1)
+                .min(diagonal + usize::from(ca != *cb));
+            diagonal = above;
+        }
+    }
+    row[b.len()]
 }
 
 /// `line L, column C` of a byte span in `text`, or empty when there is none.
@@ -484,13 +527,23 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
             Some(toml::Value::Integer(i)) => i as f64,
             Some(toml::Value::Float(x)) => x,
             Some(toml::Value::String(text)) => {
-                return Expression::parse(&text, &TORQUE_VARIABLES).or_else(|e| match e {
-                    ExprError::UnknownName { name, .. } => self.fail(
-                        field,
-                        format!("unknown name '{name}' in \"{text}\" (a torque may read t, in s)"),
-                    ),
-                    other => self.fail(field, other.to_string()),
-                });
+                let expression =
+                    Expression::parse(&text, &TORQUE_VARIABLES).or_else(|e| match e {
+                        ExprError::UnknownName { name, .. } => self.fail(
+                            field,
+                            format!(
+                                "unknown name '{name}' in \"{text}\" (a torque may read t, in s)"
+                            ),
+                        ),
+                        other => self.fail(field, other.to_string()),
+                    })?;
+                // A formula that is already undefined where the run starts is a mistake in
+                // the file (later singularities are reported by the run, with their time).
+                let at_start = expression.eval(&[0.0]);
+                if !at_start.is_finite() {
+                    return self.fail(field, format!("\"{text}\" is {at_start} at t = 0 s"));
+                }
+                return Ok(expression);
             }
             Some(other) => {
                 return self.fail(
@@ -570,6 +623,7 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
                 .transpose()?,
             dt,
             max_steps,
+            deadline: None,
         })
     }
 }
@@ -663,6 +717,18 @@ mod tests {
             (
                 format!("{ONE_JOINT}[[joints]]\nlength = 1\nmass = -1\n"),
                 "x.toml: joints[1].mass: must be > 0 (got -1)",
+            ),
+            (
+                format!("{ONE_JOINT}torque = \"1/t\"\n"),
+                "x.toml: joints[0].torque: \"1/t\" is inf at t = 0 s",
+            ),
+            (
+                format!("{ONE_JOINT}lenght = 3\n"),
+                "x.toml: joints[0].lenght: unknown field `lenght`, expected one of `length`, `mass`, `friction`, `damping`, `torque`, `angle`, `velocity`; did you mean `length`?",
+            ),
+            (
+                format!("{ONE_JOINT}[solver]\nmethod = \"dop85\"\n"),
+                "x.toml: solver.method: unknown variant `dop85`, expected one of `dop853`, `rk45`, `rk4`; did you mean `dop853`?",
             ),
             (
                 format!("{ONE_JOINT}mas = 3\n"),
