@@ -3,8 +3,8 @@
 
 use super::tableau::{DOP853_A, DOP853_B, DOP853_C, DOP853_D, DOP853_E3, DOP853_E5};
 use super::{
-    Controller, Decision, Settings, SolverError, Stats, Stepper, System, initial_step,
-    step_underflows,
+    Controller, Decision, Settings, SolverError, Stats, Stepper, System, advance, initial_step,
+    next_attempt,
 };
 
 /// Stages of one step (the 13th, f(t+h, y_new), is the next step's first).
@@ -176,25 +176,20 @@ impl<S: System + ?Sized> Stepper<S> for Dop853 {
         }
         let mut y_new = std::mem::take(&mut self.y_new);
         loop {
-            if self.stats.steps_accepted + self.stats.steps_rejected >= self.settings.max_steps {
-                self.y_new = y_new;
-                return Err(SolverError::TooManySteps {
-                    t: self.t,
-                    max_steps: self.settings.max_steps,
-                });
-            }
-            let mut h = self.h.min(self.settings.max_step);
-            if self.t + 1.01 * h >= self.t_end {
-                h = self.t_end - self.t;
-            }
-            if step_underflows(self.t, h) || !h.is_finite() {
-                self.y_new = y_new;
-                return Err(if self.nonfinite {
-                    SolverError::NonFinite { t: self.t }
-                } else {
-                    SolverError::StepSizeUnderflow { t: self.t, h }
-                });
-            }
+            let h = match next_attempt(
+                &self.settings,
+                &self.stats,
+                self.t,
+                self.h,
+                self.t_end,
+                self.nonfinite,
+            ) {
+                Ok(h) => h,
+                Err(error) => {
+                    self.y_new = y_new;
+                    return Err(error);
+                }
+            };
             for s in 1..STAGES {
                 self.combine_stage(false, s, h);
                 let (_, rest) = self.k.split_at_mut(s * n);
@@ -223,12 +218,7 @@ impl<S: System + ?Sized> Stepper<S> for Dop853 {
                     std::mem::swap(&mut self.y, &mut y_new);
                     self.y_new = y_new;
                     self.t_previous = self.t;
-                    // Land exactly on the stop time rather than one rounding away from it.
-                    self.t = if h == self.t_end - self.t {
-                        self.t_end
-                    } else {
-                        self.t + h
-                    };
+                    self.t = advance(self.t, h, self.t_end);
                     self.h_last = h;
                     self.h = next;
                     self.dense_ready = false;

@@ -204,5 +204,43 @@ fn step_underflows(t: f64, h: f64) -> bool {
     h.abs() <= 16.0 * f64::EPSILON * t.abs().max(1.0)
 }
 
+/// The step an adaptive method attempts next from `t`: the controller's `h` capped by
+/// `max_step`, and stretched or cut to land on `t_end` when within 1 % of it (Hairer's
+/// rule); or why no step can be attempted: the step budget is spent, or the step has
+/// underflowed (reported as a non-finite state if the last attempt produced one).
+fn next_attempt(
+    settings: &Settings,
+    stats: &Stats,
+    t: f64,
+    h: f64,
+    t_end: f64,
+    nonfinite: bool,
+) -> Result<f64, SolverError> {
+    if stats.steps_accepted + stats.steps_rejected >= settings.max_steps {
+        return Err(SolverError::TooManySteps {
+            t,
+            max_steps: settings.max_steps,
+        });
+    }
+    let mut h = h.min(settings.max_step);
+    if t + 1.01 * h >= t_end {
+        h = t_end - t;
+    }
+    if step_underflows(t, h) || !h.is_finite() {
+        return Err(if nonfinite {
+            SolverError::NonFinite { t }
+        } else {
+            SolverError::StepSizeUnderflow { t, h }
+        });
+    }
+    Ok(h)
+}
+
+/// The time after an accepted step `h` from `t`: exactly `t_end` on the last step, rather
+/// than one rounding away from it.
+fn advance(t: f64, h: f64, t_end: f64) -> f64 {
+    if h == t_end - t { t_end } else { t + h }
+}
+
 #[cfg(test)]
 mod tests;

@@ -3,8 +3,8 @@
 
 use super::tableau::{DOPRI5_A, DOPRI5_B, DOPRI5_C, DOPRI5_E, DOPRI5_P};
 use super::{
-    Controller, Decision, Settings, SolverError, Stats, Stepper, System, initial_step, scaled_rms,
-    step_underflows,
+    Controller, Decision, Settings, SolverError, Stats, Stepper, System, advance, initial_step,
+    next_attempt, scaled_rms,
 };
 
 /// Stages of one step; the 7th, f(t+h, y_new), is the next step's first.
@@ -87,23 +87,14 @@ impl<S: System + ?Sized> Stepper<S> for Rk45 {
             self.k.copy_within(STAGES * n..(STAGES + 1) * n, 0);
         }
         loop {
-            if self.stats.steps_accepted + self.stats.steps_rejected >= self.settings.max_steps {
-                return Err(SolverError::TooManySteps {
-                    t: self.t,
-                    max_steps: self.settings.max_steps,
-                });
-            }
-            let mut h = self.h.min(self.settings.max_step);
-            if self.t + 1.01 * h >= self.t_end {
-                h = self.t_end - self.t;
-            }
-            if step_underflows(self.t, h) || !h.is_finite() {
-                return Err(if self.nonfinite {
-                    SolverError::NonFinite { t: self.t }
-                } else {
-                    SolverError::StepSizeUnderflow { t: self.t, h }
-                });
-            }
+            let h = next_attempt(
+                &self.settings,
+                &self.stats,
+                self.t,
+                self.h,
+                self.t_end,
+                self.nonfinite,
+            )?;
             for s in 1..STAGES {
                 for i in 0..n {
                     let mut sum = 0.0;
@@ -143,11 +134,7 @@ impl<S: System + ?Sized> Stepper<S> for Rk45 {
                     std::mem::swap(&mut self.y_previous, &mut self.y);
                     std::mem::swap(&mut self.y, &mut self.y_new);
                     self.t_previous = self.t;
-                    self.t = if h == self.t_end - self.t {
-                        self.t_end
-                    } else {
-                        self.t + h
-                    };
+                    self.t = advance(self.t, h, self.t_end);
                     self.h_last = h;
                     self.h = next;
                     return Ok(());
