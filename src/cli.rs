@@ -270,7 +270,7 @@ fn render_command(
     bar.finish_and_clear();
     invalid.extend(report.invalid);
     for line in invalid.iter().chain(&report.failed) {
-        eprintln!("armsim: {line}");
+        eprintln!("armsim: {}", crate::message::one_line(line));
     }
     if !quiet && report.rendered > 0 {
         eprintln!(
@@ -299,7 +299,7 @@ fn check_command(paths: &[PathBuf]) -> Result<(), Failure> {
         }
     }
     for problem in &problems {
-        println!("{problem}");
+        println!("{}", crate::message::one_line(problem));
     }
     if problems.is_empty() {
         eprintln!("armsim: {} scenario files are valid", files.len());

@@ -15,6 +15,7 @@ pub mod csv;
 pub mod draw;
 pub mod encode;
 pub mod expr;
+pub mod message;
 pub mod model;
 pub mod ode;
 pub mod output;

@@ -8,7 +8,7 @@ use tempfile::NamedTempFile;
 
 /// Writing an output failed.
 #[derive(Debug, thiserror::Error)]
-#[error("cannot write {}: {reason}", path.display())]
+#[error("cannot write {}: {reason}", crate::message::one_line(&path.display().to_string()))]
 pub struct OutputError {
     pub path: PathBuf,
     pub reason: io::Error,

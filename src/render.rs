@@ -65,7 +65,12 @@ pub enum RenderError {
     Run(#[from] RunError),
     #[error(transparent)]
     Output(#[from] OutputError),
-    #[error("{file}: {output}: {reason}")]
+    #[error(
+        "{}: {}: {}",
+        crate::message::one_line(file),
+        crate::message::one_line(output),
+        crate::message::one_line(reason)
+    )]
     Artifact {
         file: String,
         output: String,

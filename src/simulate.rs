@@ -21,7 +21,7 @@ pub struct Frame<'a> {
 
 /// Integration failed part way.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{}: integration failed: {reason}", file.display())]
+#[error("{}: integration failed: {reason}", crate::message::one_line(&file.display().to_string()))]
 pub struct RunError {
     pub file: PathBuf,
     pub reason: SolverError,

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::expr::{ExprError, Expression};
+use crate::message::one_line;
 use crate::model::{Arm, ArmModel, Link, PaperModel, RigidModel};
 use crate::ode::{Method, Settings};
 use crate::trajectory::FrameClock;
@@ -37,12 +38,13 @@ pub struct ScenarioError {
 }
 
 impl fmt::Display for ScenarioError {
+    /// One line, even when the message quotes a multi-line value from the file.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: ", self.file.display())?;
+        write!(f, "{}: ", one_line(&self.file.display().to_string()))?;
         if !self.field.is_empty() {
-            write!(f, "{}: ", self.field)?;
+            write!(f, "{}: ", one_line(&self.field))?;
         }
-        write!(f, "{}", self.message)
+        write!(f, "{}", one_line(&self.message))
     }
 }
 
@@ -717,6 +719,10 @@ mod tests {
             (
                 format!("{ONE_JOINT}[[joints]]\nlength = 1\nmass = -1\n"),
                 "x.toml: joints[1].mass: must be > 0 (got -1)",
+            ),
+            (
+                format!("model = \"\"\"ri\ngid\"\"\"\n{ONE_JOINT}"),
+                "x.toml: model: unknown variant `ri\\ngid`, expected `paper` or `rigid`",
             ),
             (
                 format!("{ONE_JOINT}torque = \"1/t\"\n"),
