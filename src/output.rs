@@ -18,16 +18,40 @@ pub struct OutputError {
 pub enum Sink {
     Stdout(BufWriter<io::Stdout>),
     File(AtomicFile),
+    /// An existing device, FIFO or socket (`/dev/null`, a named pipe): written in place,
+    /// never replaced by a rename.
+    Special {
+        path: PathBuf,
+        writer: BufWriter<std::fs::File>,
+    },
+}
+
+/// Whether `path` exists and is something other than a regular file or folder, following
+/// symbolic links (a device, a FIFO, a socket).
+fn is_special(path: &Path) -> bool {
+    std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
 
 impl Sink {
     /// Opens `path`, or standard output for `-`.
     pub fn open(path: &Path) -> Result<Self, OutputError> {
         if path == Path::new("-") {
-            Ok(Sink::Stdout(BufWriter::new(io::stdout())))
-        } else {
-            AtomicFile::create(path).map(Sink::File)
+            return Ok(Sink::Stdout(BufWriter::new(io::stdout())));
         }
+        if is_special(path) {
+            let file = std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .map_err(|reason| OutputError {
+                    path: path.to_path_buf(),
+                    reason,
+                })?;
+            return Ok(Sink::Special {
+                path: path.to_path_buf(),
+                writer: BufWriter::new(file),
+            });
+        }
+        AtomicFile::create(path).map(Sink::File)
     }
 
     pub fn write_all(&mut self, bytes: &[u8]) -> Result<(), OutputError> {
@@ -37,10 +61,16 @@ impl Sink {
                 reason,
             }),
             Sink::File(file) => file.write_all(bytes),
+            Sink::Special { path, writer } => {
+                writer.write_all(bytes).map_err(|reason| OutputError {
+                    path: path.clone(),
+                    reason,
+                })
+            }
         }
     }
 
-    /// Flushes standard output, or puts the file in place.
+    /// Flushes standard output or a special file, or puts the file in place.
     pub fn finish(self) -> Result<(), OutputError> {
         match self {
             Sink::Stdout(mut out) => out.flush().map_err(|reason| OutputError {
@@ -48,6 +78,9 @@ impl Sink {
                 reason,
             }),
             Sink::File(file) => file.commit(),
+            Sink::Special { path, mut writer } => writer
+                .flush()
+                .map_err(|reason| OutputError { path, reason }),
         }
     }
 }
@@ -60,10 +93,26 @@ pub struct AtomicFile {
 }
 
 impl AtomicFile {
+    /// Starts writing `path`. Renaming over anything but a regular file would replace it,
+    /// so an existing device, FIFO, socket or folder there is an error (a symbolic link is
+    /// followed, and its target replaced).
     pub fn create(path: &Path) -> Result<Self, OutputError> {
         let fail = |reason| OutputError {
             path: path.to_path_buf(),
             reason,
+        };
+        if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+            return Err(fail(io::Error::other(
+                "is not a regular file, and would be replaced",
+            )));
+        }
+        let resolved;
+        let path = match std::fs::symlink_metadata(path) {
+            Ok(m) if m.file_type().is_symlink() => {
+                resolved = std::fs::canonicalize(path).map_err(fail)?;
+                resolved.as_path()
+            }
+            _ => path,
         };
         let folder = match path.parent() {
             Some(p) if !p.as_os_str().is_empty() => p,
@@ -223,6 +272,45 @@ mod tests {
         write_file(&path, b"whole").unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), b"whole");
         assert_eq!(std::fs::read_dir(folder.path()).unwrap().count(), 1);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn devices_are_written_in_place_never_renamed_over() {
+        use std::os::unix::fs::FileTypeExt;
+        let mut sink = Sink::open(Path::new("/dev/null")).unwrap();
+        sink.write_all(b"discarded").unwrap();
+        sink.finish().unwrap();
+        assert!(
+            std::fs::metadata("/dev/null")
+                .unwrap()
+                .file_type()
+                .is_char_device()
+        );
+        assert!(AtomicFile::create(Path::new("/dev/null")).is_err());
+        let folder = tempfile::tempdir().unwrap();
+        assert!(
+            AtomicFile::create(folder.path()).is_err(),
+            "a folder is not replaced"
+        );
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_symbolic_link_is_followed() {
+        let folder = tempfile::tempdir().unwrap();
+        let target = folder.path().join("target.csv");
+        std::fs::write(&target, b"old").unwrap();
+        let link = folder.path().join("link.csv");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        write_file(&link, b"new").unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"new");
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
     }
 
     #[test]

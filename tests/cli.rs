@@ -238,3 +238,23 @@ fn simulate_runs_the_rigid_model_with_the_same_contract() {
     assert_eq!(initial, 0.0);
     assert!(last.abs() < 1e-7, "final energy {last}");
 }
+
+#[cfg(unix)]
+#[test]
+fn writing_to_dev_null_leaves_it_a_device() {
+    // Outputs are written by temporary file and rename; a device must be written in place,
+    // or the rename would replace /dev/null with a regular file for the whole machine.
+    use std::os::unix::fs::FileTypeExt;
+    armsim()
+        .arg("simulate")
+        .arg(scenario_path("one_joint.toml"))
+        .args(["--csv", "/dev/null", "--summary", "/dev/null"])
+        .assert()
+        .success();
+    assert!(
+        std::fs::metadata("/dev/null")
+            .unwrap()
+            .file_type()
+            .is_char_device()
+    );
+}
