@@ -3,8 +3,8 @@
 
 use super::tableau::{DOP853_A, DOP853_B, DOP853_C, DOP853_D, DOP853_E3, DOP853_E5};
 use super::{
-    Controller, Decision, Settings, SolverError, Stats, Stepper, System, advance, initial_step,
-    next_attempt,
+    Controller, Decision, Settings, SolverError, Stats, Stepper, System, advance, next_attempt,
+    start_adaptive,
 };
 
 /// Stages of one step (the 13th, f(t+h, y_new), is the next step's first).
@@ -49,14 +49,7 @@ impl Dop853 {
         t_end: f64,
     ) -> Self {
         let n = y0.len();
-        let mut k = vec![0.0; EXTENDED_STAGES * n];
-        system.rhs(t0, y0, &mut k[..n]);
-        let mut stats = Stats {
-            rhs_evaluations: 1,
-            ..Stats::default()
-        };
-        let (h, evaluations) = initial_step(system, settings, t0, y0, &k[..n], t_end, 8);
-        stats.rhs_evaluations += evaluations;
+        let (k, h, stats) = start_adaptive(system, settings, (t0, y0, t_end), EXTENDED_STAGES, 8);
         Self {
             settings: settings.clone(),
             controller: Controller::dop853(),

@@ -199,6 +199,26 @@ fn initial_step<S: System + ?Sized>(
     ((100.0 * h).min(h1).min(cap), 1)
 }
 
+/// The start of an adaptive run: stage storage of `rows` rows of n with f(t0, y0) in row
+/// 0, the first step for a method of order `order`, and the evaluations both took.
+fn start_adaptive<S: System + ?Sized>(
+    system: &S,
+    settings: &Settings,
+    (t0, y0, t_end): (f64, &[f64], f64),
+    rows: usize,
+    order: i32,
+) -> (Vec<f64>, f64, Stats) {
+    let n = y0.len();
+    let mut k = vec![0.0; rows * n];
+    system.rhs(t0, y0, &mut k[..n]);
+    let (h, evaluations) = initial_step(system, settings, t0, y0, &k[..n], t_end, order);
+    let stats = Stats {
+        rhs_evaluations: 1 + evaluations,
+        ..Stats::default()
+    };
+    (k, h, stats)
+}
+
 /// True when `h` is too small to move `t` meaningfully in floating point.
 fn step_underflows(t: f64, h: f64) -> bool {
     h.abs() <= 16.0 * f64::EPSILON * t.abs().max(1.0)

@@ -3,8 +3,8 @@
 
 use super::tableau::{DOPRI5_A, DOPRI5_B, DOPRI5_C, DOPRI5_E, DOPRI5_P};
 use super::{
-    Controller, Decision, Settings, SolverError, Stats, Stepper, System, advance, initial_step,
-    next_attempt, scaled_rms,
+    Controller, Decision, Settings, SolverError, Stats, Stepper, System, advance, next_attempt,
+    scaled_rms, start_adaptive,
 };
 
 /// Stages of one step; the 7th, f(t+h, y_new), is the next step's first.
@@ -40,14 +40,7 @@ impl Rk45 {
         t_end: f64,
     ) -> Self {
         let n = y0.len();
-        let mut k = vec![0.0; (STAGES + 1) * n];
-        system.rhs(t0, y0, &mut k[..n]);
-        let mut stats = Stats {
-            rhs_evaluations: 1,
-            ..Stats::default()
-        };
-        let (h, evaluations) = initial_step(system, settings, t0, y0, &k[..n], t_end, 5);
-        stats.rhs_evaluations += evaluations;
+        let (k, h, stats) = start_adaptive(system, settings, (t0, y0, t_end), STAGES + 1, 5);
         Self {
             settings: settings.clone(),
             controller: Controller::dopri5(),
