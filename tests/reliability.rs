@@ -1,15 +1,14 @@
 //! Bad input, faults while running, and batches: armsim never panics, never leaves a broken
 //! artifact, and always says in one line what is wrong.
 
+mod common;
+
+use common::{armsim, render};
+
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use assert_cmd::Command;
 use predicates::prelude::*;
-
-fn armsim() -> Command {
-    Command::cargo_bin("armsim").unwrap()
-}
 
 fn bad_folder() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -22,14 +21,7 @@ fn bad_folder() -> PathBuf {
 fn assert_rejected(file: &Path, expected: &str) {
     let out = tempfile::tempdir().unwrap();
     let target = out.path().join("out");
-    let assert = armsim()
-        .arg("render")
-        .arg(file)
-        .arg("--out")
-        .arg(&target)
-        .arg("--quiet")
-        .assert()
-        .code(2);
+    let assert = render(file, &target).assert().code(2);
     let stderr = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
     let lines: Vec<&str> = stderr.lines().collect();
     assert_eq!(lines.len(), 1, "{}: {stderr}", file.display());
@@ -151,12 +143,7 @@ fn an_unusable_output_folder_is_a_failure_naming_the_path() {
     );
     // A regular file where the output folder should be.
     let blocker = write_scenario(folder.path(), "blocker", "");
-    armsim()
-        .arg("render")
-        .arg(&file)
-        .arg("--out")
-        .arg(&blocker)
-        .arg("--quiet")
+    render(&file, &blocker)
         .assert()
         .code(1)
         .stderr(predicate::str::contains(format!(
@@ -185,13 +172,7 @@ fn a_full_disk_is_a_failure_and_leaves_no_partial_file() {
         "duration = 5\n[[joints]]\nlength = 1\nmass = 1\ntorque = 10\n[[outputs]]\nkind = \"animation\"\nfile = \"a.gif\"\ntrail = true\n",
     );
     let out = mount.path().join("out");
-    let result = armsim()
-        .arg("render")
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .arg("--quiet")
-        .assert();
+    let result = render(&file, &out).assert();
     let _ = std::process::Command::new("umount")
         .arg(mount.path())
         .status();
@@ -226,23 +207,9 @@ fn a_killed_render_leaves_no_truncated_file_and_a_rerun_gives_the_same_bytes() {
         // Only complete files ever carry their final name.
         image::open(&gif).expect("a file under its final name decodes");
     }
-    armsim()
-        .arg("render")
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .arg("--quiet")
-        .assert()
-        .success();
+    render(&file, &out).assert().success();
     let clean = folder.path().join("clean");
-    armsim()
-        .arg("render")
-        .arg(&file)
-        .arg("--out")
-        .arg(&clean)
-        .arg("--quiet")
-        .assert()
-        .success();
+    render(&file, &clean).assert().success();
     assert!(
         std::fs::read(&gif).unwrap() == std::fs::read(clean.join("long").join("a.gif")).unwrap()
     );
@@ -268,14 +235,7 @@ fn a_batch_of_200_with_5_broken_renders_195() {
         write_scenario(folder.path(), &format!("s{i:03}.toml"), text);
     }
     let out = folder.path().join("out");
-    let assert = armsim()
-        .arg("render")
-        .arg(folder.path())
-        .arg("--out")
-        .arg(&out)
-        .arg("--quiet")
-        .assert()
-        .code(1);
+    let assert = render(folder.path(), &out).assert().code(1);
     let stderr = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
     assert_eq!(stderr.lines().count(), 5, "{stderr}");
     assert!(

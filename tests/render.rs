@@ -1,6 +1,10 @@
 //! `armsim render`: every shipped scenario renders, artifacts decode with an independent
 //! decoder (the image crate) and say what the manifest says, and batches behave.
 
+mod common;
+
+use common::{armsim, render};
+
 use std::collections::BTreeSet;
 use std::fs::File;
 use std::io::BufReader;
@@ -11,14 +15,9 @@ use armsim::draw::arm::ArmLayout;
 use armsim::draw::style;
 use armsim::encode::palette::Palette;
 use armsim::scenario::{Format, OutputKind, Scenario};
-use assert_cmd::Command;
 use image::AnimationDecoder;
 use image::codecs::gif::GifDecoder;
 use sha2::{Digest, Sha256};
-
-fn armsim() -> Command {
-    Command::cargo_bin("armsim").unwrap()
-}
 
 fn scenarios_folder() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios")
@@ -31,14 +30,7 @@ fn rendered() -> &'static Path {
     OUT.get_or_init(|| {
         let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("rendered-scenarios");
         let _ = std::fs::remove_dir_all(&out);
-        armsim()
-            .arg("render")
-            .arg(scenarios_folder())
-            .arg("--out")
-            .arg(&out)
-            .arg("--quiet")
-            .assert()
-            .success();
+        render(&scenarios_folder(), &out).assert().success();
         out
     })
 }
@@ -214,14 +206,7 @@ fn animation_frames_equal_stills_of_the_same_time() {
     }
     std::fs::write(&scenario, text).unwrap();
     let out = folder.path().join("out");
-    armsim()
-        .arg("render")
-        .arg(&scenario)
-        .arg("--out")
-        .arg(&out)
-        .arg("--quiet")
-        .assert()
-        .success();
+    render(&scenario, &out).assert().success();
     let frames = gif_frames(&out.join("pair/a.gif"));
     let palette = Palette::arm();
     for k in [0, 1, 17, 33, 200, 600] {
@@ -286,14 +271,7 @@ fn one_failing_scenario_does_not_stop_the_rest() {
         "duration = 5\nfps = 10\n[[joints]]\nlength = 1\nmass = 1\ntorque = \"1/(1 - t)\"\n",
     )]);
     let out = folder.path().join("out");
-    let assert = armsim()
-        .arg("render")
-        .arg(folder.path())
-        .arg("--out")
-        .arg(&out)
-        .arg("--quiet")
-        .assert()
-        .code(1);
+    let assert = render(folder.path(), &out).assert().code(1);
     let stderr = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
     assert!(
@@ -317,12 +295,7 @@ fn an_invalid_scenario_exits_2_and_the_rest_render() {
         "duration = 1\n[[joints]]\nlength = -1\nmass = 1\n",
     )]);
     let out = folder.path().join("out");
-    armsim()
-        .arg("render")
-        .arg(folder.path())
-        .arg("--out")
-        .arg(&out)
-        .arg("--quiet")
+    render(folder.path(), &out)
         .assert()
         .code(2)
         .stderr(predicates::str::contains(
