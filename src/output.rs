@@ -169,13 +169,6 @@ impl Write for AtomicFile {
     }
 }
 
-impl AtomicFile {
-    /// The destination this file will be renamed to.
-    pub fn path(&self) -> &Path {
-        &self.path
-    }
-}
-
 /// Counts and hashes (SHA-256) what passes through to `inner`.
 pub struct Hashing<W> {
     pub inner: W,
