@@ -43,6 +43,10 @@ enum Command {
         /// Stop the run after this many seconds of wall-clock time (exit 1).
         #[arg(long, value_name = "SECONDS", value_parser = positive_seconds)]
         timeout: Option<f64>,
+        /// Append what each joint's drive does to every CSV row: torque, friction (N·m),
+        /// motor current (A) and voltage (V), as torque1,friction1,current1,voltage1,….
+        #[arg(long, requires = "csv")]
+        signals: bool,
     },
     /// Render every output of scenario files, or of every .toml file in folders, into
     /// OUT/<scenario file stem>/, with OUT/manifest.json listing what was written.
@@ -135,12 +139,14 @@ pub fn main() -> ExitCode {
             summary,
             window,
             timeout,
+            signals,
         } => simulate_command(
             &scenario,
             csv.as_deref(),
             summary.as_deref(),
             window,
             timeout,
+            signals,
         ),
         Command::Render {
             paths,
@@ -180,8 +186,10 @@ fn simulate_command(
     summary_path: Option<&Path>,
     window: f64,
     timeout: Option<f64>,
+    signals: bool,
 ) -> Result<(), Failure> {
     let mut scenario = Scenario::load(scenario_path)?;
+    let model = signals.then(|| scenario.build_model());
     scenario.solver.deadline = timeout
         .map(|seconds| std::time::Instant::now() + std::time::Duration::from_secs_f64(seconds));
     let summary_path = match (csv_path, summary_path) {
@@ -191,12 +199,21 @@ fn simulate_command(
     let mut csv_sink = csv_path.map(Sink::open).transpose()?;
     let mut row = String::new();
     if let Some(sink) = csv_sink.as_mut() {
-        sink.write_all(csv::header(scenario.arm.joint_count()).as_bytes())?;
+        let mut header = csv::header(scenario.arm.joint_count());
+        if signals {
+            header.pop();
+            header.push_str(&csv::signals_header(scenario.arm.joint_count()));
+        }
+        sink.write_all(header.as_bytes())?;
     }
     let summary = simulate::simulate(&scenario, window, |frame| -> Result<(), Failure> {
         if let Some(sink) = csv_sink.as_mut() {
             row.clear();
             csv::push_row(&mut row, frame.t, frame.state);
+            if let Some(model) = &model {
+                row.pop();
+                csv::push_signals(&mut row, &model.signals(frame.t, frame.full));
+            }
             sink.write_all(row.as_bytes())?;
         }
         Ok(())

@@ -1,7 +1,11 @@
 //! The frames CSV: header `t,theta1,omega1,theta2,omega2,…`, then one row per frame with
-//! absolute angles (rad) and angular velocities (rad/s) at full f64 precision.
+//! absolute angles (rad) and angular velocities (rad/s) at full f64 precision. With
+//! `--signals`, each row goes on with `torque1,friction1,current1,voltage1,…` (N·m, N·m, A,
+//! V; see [`Signals`]).
 
 use std::fmt::Write;
+
+use crate::drive::Signals;
 
 /// The header line for `joints` joints, with its newline.
 pub fn header(joints: usize) -> String {
@@ -11,6 +15,27 @@ pub fn header(joints: usize) -> String {
     }
     line.push('\n');
     line
+}
+
+/// The signal columns after the state's, starting with a comma, with the newline.
+pub fn signals_header(joints: usize) -> String {
+    let mut line = String::new();
+    for j in 1..=joints {
+        let _ = write!(line, ",torque{j},friction{j},current{j},voltage{j}");
+    }
+    line.push('\n');
+    line
+}
+
+/// Appends `,torque,friction,current,voltage` of each joint to `out`, with the newline.
+pub fn push_signals(out: &mut String, signals: &[Signals]) {
+    for s in signals {
+        for value in [s.torque, s.friction, s.current, s.voltage] {
+            out.push(',');
+            push_number(out, value);
+        }
+    }
+    out.push('\n');
 }
 
 /// Appends the row of time `t` (s) and `state` to `out`, with its newline.

@@ -158,6 +158,14 @@ impl Expression {
         }
     }
 
+    /// Whether the formula reads a variable after the first (for torques: anything but `t`).
+    pub fn reads_beyond_time(&self) -> bool {
+        match &self.kind {
+            Kind::Constant(_) => false,
+            Kind::Formula { slots, .. } => slots.iter().any(|&slot| slot > 0),
+        }
+    }
+
     /// The constant value, if the expression has no variables.
     pub fn as_constant(&self) -> Option<f64> {
         match self.kind {

@@ -13,6 +13,7 @@ pub mod analysis;
 pub mod cli;
 pub mod csv;
 pub mod draw;
+pub mod drive;
 pub mod encode;
 pub mod expr;
 pub mod message;

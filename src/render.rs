@@ -16,8 +16,9 @@ use serde::Serialize;
 
 use crate::draw::arm::{self, ArmLayout, ArmPose, Extent};
 use crate::draw::phase::draw_phase;
-use crate::draw::series::{TimeSeries, draw_series};
+use crate::draw::series::{Sample, TimeSeries, draw_series};
 use crate::draw::{DrawError, register_font};
+use crate::drive::Signals;
 use crate::encode::EncodeError;
 use crate::encode::gif::{DelaySchedule, GifWriter, encode_frame};
 use crate::encode::palette::Palette;
@@ -26,7 +27,9 @@ use crate::model::{Arm, ArmModel};
 use crate::ode::SolverError;
 use crate::output::{AtomicFile, Hashing, OutputError, remove_stale_parts, sha256, write_file};
 use crate::phase::{PhasePortrait, portrait};
-use crate::scenario::{Animation, Format, Output, OutputKind, Scenario, ScenarioError, Variant};
+use crate::scenario::{
+    Animation, Format, Output, OutputKind, Panel, Scenario, ScenarioError, Variant,
+};
 use crate::simulate::{Frame, RunError, simulate};
 use crate::trajectory::Trajectory;
 
@@ -120,7 +123,9 @@ pub fn render_scenario(
             OutputKind::Animation(spec) => {
                 animations.push(AnimationJob::start(&context, i, output, spec)?)
             }
-            OutputKind::TimeSeries => series.push(SeriesJob::new(i, output, scenario)),
+            OutputKind::TimeSeries { panels } => {
+                series.push(SeriesJob::new(i, output, panels, scenario))
+            }
             _ => {}
         }
     }
@@ -162,7 +167,7 @@ pub fn render_scenario(
             artifacts[index] = Some(job.finish(&context, progress)?);
         }
         for job in series {
-            let figure = Figure::Series(&job.data, scenario.title.as_deref());
+            let figure = Figure::Series(&job.data, job.panels, scenario.title.as_deref());
             artifacts[job.index] = Some(context.still(job.output, &figure)?);
             progress(1);
         }
@@ -191,7 +196,8 @@ pub fn render_scenario(
                     ghosts.push(arm_points(&scenario.arm, &ghost));
                 }
                 let points = arm_points(&scenario.arm, &state);
-                let caption = arm::caption(*t, state.iter().skip(1).step_by(2).copied());
+                let arm_state = &state[..2 * scenario.joints.len()];
+                let caption = arm::caption(*t, arm_state.iter().skip(1).step_by(2).copied());
                 let labels = ghost_labels(scenario);
                 let figure = Figure::Arm {
                     layout: &layout,
@@ -307,7 +313,7 @@ enum Figure<'a> {
         pose: ArmPose<'a>,
     },
     Phase(&'a PhasePortrait, Option<&'a str>),
-    Series(&'a TimeSeries, Option<&'a str>),
+    Series(&'a TimeSeries, &'a [Panel], Option<&'a str>),
 }
 
 impl Figure<'_> {
@@ -326,7 +332,7 @@ impl Figure<'_> {
                 arm::draw_pose(root, layout, pose)
             }
             Figure::Phase(portrait, title) => draw_phase(root, portrait, *title),
-            Figure::Series(series, title) => draw_series(root, series, *title),
+            Figure::Series(series, panels, title) => draw_series(root, series, panels, *title),
         }
     }
 
@@ -643,29 +649,59 @@ impl<'a> AnimationJob<'a> {
 struct SeriesJob<'a> {
     index: usize,
     output: &'a Output,
+    panels: &'a [Panel],
     stride: u64,
     last: u64,
     data: TimeSeries,
+    /// The scenario's own model and its variants', to sample what the drives do; empty
+    /// unless a panel shows that.
+    models: Vec<Box<dyn ArmModel>>,
 }
 
 impl<'a> SeriesJob<'a> {
-    fn new(index: usize, output: &'a Output, scenario: &Scenario) -> Self {
+    fn new(index: usize, output: &'a Output, panels: &'a [Panel], scenario: &Scenario) -> Self {
         let count = scenario.frame_clock().count;
+        let models = if panels.iter().any(|p| p.is_signal()) {
+            std::iter::once(scenario.build_model())
+                .chain(variant_models(scenario))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let motors = scenario
+            .joints
+            .iter()
+            .map(|j| j.drive.motor.is_some())
+            .collect();
         Self {
             index,
             output,
+            panels,
             stride: count.div_ceil(MAX_SERIES_POINTS).max(1),
             last: count - 1,
-            data: TimeSeries::new(scenario.arm.joint_count(), run_labels(scenario)),
+            data: TimeSeries::new(scenario.arm.joint_count(), run_labels(scenario), motors),
+            models,
         }
     }
 
     fn push(&mut self, arm: &Arm, frame: &Frame<'_>, variant_states: &[Vec<f64>]) {
         if frame.index % self.stride == 0 || frame.index == self.last {
-            let runs = std::iter::once(frame.state).chain(variant_states.iter().map(Vec::as_slice));
+            let runs: Vec<&[f64]> = std::iter::once(frame.full)
+                .chain(variant_states.iter().map(Vec::as_slice))
+                .collect();
+            let signals: Vec<Vec<Signals>> = self
+                .models
+                .iter()
+                .zip(&runs)
+                .map(|(model, state)| model.signals(frame.t, state))
+                .collect();
             self.data.push(
                 frame.t,
-                runs.map(|state| (state, arm.energy(state).total())),
+                runs.iter().enumerate().map(|(r, state)| Sample {
+                    state,
+                    energy: arm.energy(state).total(),
+                    signals: signals.get(r).map(Vec::as_slice),
+                }),
             );
         }
     }

@@ -17,6 +17,8 @@ pub struct Frame<'a> {
     pub t: f64,
     /// [θ₁, θ₁', θ₂, θ₂', …], rad and rad/s.
     pub state: &'a [f64],
+    /// The whole state: `state`, then the drives' entries (motor currents, integrals).
+    pub full: &'a [f64],
 }
 
 /// Integration failed part way.
@@ -83,21 +85,27 @@ pub fn simulate<E: From<RunError>>(
         reason,
     };
     let mut window_start_angles: Option<Vec<f64>> = None;
+    let arm_length = 2 * scenario.joints.len();
     let mut last_state = y0.clone();
     for index in 0..clock.count {
         let t = clock.time(index);
         if window_start_angles.is_none() && averaging.start <= t {
             let state = trajectory.state_at(averaging.start).map_err(fail)?;
-            window_start_angles = Some(state.iter().step_by(2).copied().collect());
+            window_start_angles = Some(state[..arm_length].iter().step_by(2).copied().collect());
         }
         let state = trajectory.state_at(t).map_err(fail)?;
-        on_frame(Frame { index, t, state })?;
+        on_frame(Frame {
+            index,
+            t,
+            state: &state[..arm_length],
+            full: state,
+        })?;
         if index + 1 == clock.count {
             last_state.copy_from_slice(state);
         }
     }
-    let start_angles =
-        window_start_angles.unwrap_or_else(|| y0.iter().step_by(2).copied().collect());
+    let start_angles = window_start_angles
+        .unwrap_or_else(|| y0[..arm_length].iter().step_by(2).copied().collect());
     let stats = trajectory.stats();
     let arm = model.arm();
     Ok(Summary {

@@ -1,10 +1,14 @@
-//! Time series: θᵢ(t), θᵢ'(t) and the total energy E(t), one panel each.
+//! Time series: quantities against time, one panel each: θᵢ(t), θᵢ'(t) and the total energy
+//! E(t) by default, and what the joints' drives do (torque, friction, motor current and
+//! voltage) when asked.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::style::{self, BACKGROUND};
 use super::{DrawError, draw_legend, draw_mesh, register_font, title_font};
+use crate::drive::Signals;
+use crate::scenario::Panel;
 
 /// Sampled values of one or more runs at common times.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -13,57 +17,91 @@ pub struct TimeSeries {
     pub t: Vec<f64>,
     /// The scenario's own run first, then the others drawn beside it.
     pub runs: Vec<SeriesRun>,
+    /// Which joints have a motor (their current and voltage are drawn).
+    pub motors: Vec<bool>,
 }
 
-/// One run's samples.
+/// One run's samples: `angles[i][k]` is θ of joint i at t[k], and so on.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SeriesRun {
     /// Names the run in legends (empty for the scenario's own when it is alone).
     pub label: String,
-    /// `angles[i][k]`: θ of joint i at t[k], rad.
+    /// θ, rad.
     pub angles: Vec<Vec<f64>>,
-    /// `velocities[i][k]`: θ' of joint i at t[k], rad/s.
+    /// θ', rad/s.
     pub velocities: Vec<Vec<f64>>,
-    /// Kinetic plus potential energy at t[k], J.
+    /// Kinetic plus potential energy, J (one per sample).
     pub energy: Vec<f64>,
+    /// Actuator torque, N·m (empty unless drives are sampled).
+    pub torque: Vec<Vec<f64>>,
+    /// Friction torque besides the viscous term, N·m.
+    pub friction: Vec<Vec<f64>>,
+    /// Motor current, A.
+    pub current: Vec<Vec<f64>>,
+    /// Motor voltage, V.
+    pub voltage: Vec<Vec<f64>>,
+}
+
+/// One run's values at one time: the state [θ₁, θ₁', …], its energy (J) and, if sampled,
+/// what each joint's drive does.
+pub struct Sample<'a> {
+    pub state: &'a [f64],
+    pub energy: f64,
+    pub signals: Option<&'a [Signals]>,
 }
 
 impl TimeSeries {
-    /// Empty series of runs named `labels`, for an arm of `joints` joints.
-    pub fn new(joints: usize, labels: Vec<String>) -> Self {
+    /// Empty series of runs named `labels`, for an arm of `joints` joints; `motors` says
+    /// which joints have a motor.
+    pub fn new(joints: usize, labels: Vec<String>, motors: Vec<bool>) -> Self {
+        let empty = || vec![Vec::new(); joints];
         Self {
             t: Vec::new(),
             runs: labels
                 .into_iter()
                 .map(|label| SeriesRun {
                     label,
-                    angles: vec![Vec::new(); joints],
-                    velocities: vec![Vec::new(); joints],
+                    angles: empty(),
+                    velocities: empty(),
                     energy: Vec::new(),
+                    torque: empty(),
+                    friction: empty(),
+                    current: empty(),
+                    voltage: empty(),
                 })
                 .collect(),
+            motors,
         }
     }
 
-    /// Adds the samples at `t`: each run's state [θ₁, θ₁', …] and energy, in run order.
-    pub fn push<'a>(&mut self, t: f64, samples: impl IntoIterator<Item = (&'a [f64], f64)>) {
+    /// Adds the samples at `t`, one per run in run order.
+    pub fn push<'a>(&mut self, t: f64, samples: impl IntoIterator<Item = Sample<'a>>) {
         self.t.push(t);
-        for (run, (state, energy)) in self.runs.iter_mut().zip(samples) {
+        for (run, sample) in self.runs.iter_mut().zip(samples) {
             for (i, (angles, velocities)) in
                 run.angles.iter_mut().zip(&mut run.velocities).enumerate()
             {
-                angles.push(state[2 * i]);
-                velocities.push(state[2 * i + 1]);
+                angles.push(sample.state[2 * i]);
+                velocities.push(sample.state[2 * i + 1]);
             }
-            run.energy.push(energy);
+            run.energy.push(sample.energy);
+            if let Some(signals) = sample.signals {
+                for (i, signal) in signals.iter().enumerate() {
+                    run.torque[i].push(signal.torque);
+                    run.friction[i].push(signal.friction);
+                    run.current[i].push(signal.current);
+                    run.voltage[i].push(signal.voltage);
+                }
+            }
         }
     }
 }
 
-/// Draws the three panels filling `root`.
+/// Draws `panels` stacked, filling `root`.
 pub fn draw_series<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     series: &TimeSeries,
+    panels: &[Panel],
     title: Option<&str>,
 ) -> Result<(), DrawError>
 where
@@ -75,7 +113,7 @@ where
         Some(title) => root.titled(title, title_font())?,
         None => root.clone(),
     };
-    let panels = area.split_evenly((3, 1));
+    let areas = area.split_evenly((panels.len(), 1));
     let end = series
         .t
         .last()
@@ -92,35 +130,54 @@ where
         }
     };
     let shade = |color: RGBColor, run: usize| if run == 0 { color } else { lighter(color) };
-    let mut angle_lines = Vec::new();
-    let mut velocity_lines = Vec::new();
-    let mut energy_lines = Vec::new();
-    for (r, run) in series.runs.iter().enumerate() {
-        for i in 0..run.angles.len() {
-            let color = shade(style::series_color(i), r);
-            angle_lines.push(Line {
-                name: name(format!("θ{}", i + 1), run),
-                values: &run.angles[i],
-                color,
-            });
-            velocity_lines.push(Line {
-                name: name(format!("θ{}'", i + 1), run),
-                values: &run.velocities[i],
-                color,
-            });
+    for (k, (area, panel)) in areas.iter().zip(panels).enumerate() {
+        let (description, symbol): (&str, fn(usize) -> String) = match panel {
+            Panel::Angle => ("θ (rad)", |i| format!("θ{i}")),
+            Panel::Velocity => ("θ' (rad/s)", |i| format!("θ{i}'")),
+            Panel::Energy => ("energy (J)", |_| "E".into()),
+            Panel::Torque => ("torque (N·m)", |i| format!("τ{i}")),
+            Panel::Friction => ("friction (N·m)", |i| format!("τf{i}")),
+            Panel::Current => ("current (A)", |i| format!("i{i}")),
+            Panel::Voltage => ("voltage (V)", |i| format!("V{i}")),
+        };
+        let mut lines = Vec::new();
+        for (r, run) in series.runs.iter().enumerate() {
+            if *panel == Panel::Energy {
+                lines.push(Line {
+                    name: name(symbol(0), run),
+                    values: &run.energy,
+                    color: style::series_color(r),
+                });
+                continue;
+            }
+            let values = match panel {
+                Panel::Angle => &run.angles,
+                Panel::Velocity => &run.velocities,
+                Panel::Torque => &run.torque,
+                Panel::Friction => &run.friction,
+                Panel::Current => &run.current,
+                Panel::Voltage | Panel::Energy => &run.voltage,
+            };
+            let motors_only = matches!(panel, Panel::Current | Panel::Voltage);
+            for (i, values) in values.iter().enumerate() {
+                if motors_only && !series.motors.get(i).copied().unwrap_or(false) {
+                    continue;
+                }
+                lines.push(Line {
+                    name: name(symbol(i + 1), run),
+                    values,
+                    color: shade(style::series_color(i), r),
+                });
+            }
         }
-        energy_lines.push(Line {
-            name: name("E".into(), run),
-            values: &run.energy,
-            color: style::series_color(r),
-        });
-    }
-    for (panel, (description, lines, last)) in panels.iter().zip([
-        ("θ (rad)", angle_lines, false),
-        ("θ' (rad/s)", velocity_lines, false),
-        ("energy (J)", energy_lines, true),
-    ]) {
-        panel_chart(panel, &series.t, end, description, &lines, last)?;
+        panel_chart(
+            area,
+            &series.t,
+            end,
+            description,
+            &lines,
+            k + 1 == panels.len(),
+        )?;
     }
     Ok(())
 }

@@ -56,6 +56,29 @@ impl Arm {
         })
     }
 
+    /// The torque gravity exerts about each joint, as the joint's motor feels it, N·m: joint a
+    /// holds up the masses beyond it, G_a = g Σ_{k≥a} m_k (x_k − x(o_a)), with o_a the joint's
+    /// position. This is the paper model's τ_grav,a and the rigid model's ∂V/∂q_a alike.
+    /// `out` is resized to one entry per joint.
+    pub fn gravity_torques(&self, state: &[f64], out: &mut Vec<f64>) {
+        let n = self.links.len();
+        out.clear();
+        out.resize(n, 0.0);
+        // x of each mass, written into `out` first.
+        let mut x = 0.0;
+        for (i, link) in self.links.iter().enumerate() {
+            x += link.length * super::sin_cos(state[2 * i]).1;
+            out[i] = x;
+        }
+        let (mut mass, mut moment) = (0.0, 0.0);
+        for i in (0..n).rev() {
+            mass += self.links[i].mass;
+            moment += self.links[i].mass * out[i];
+            let joint_x = if i > 0 { out[i - 1] } else { 0.0 };
+            out[i] = self.gravity * (moment - mass * joint_x);
+        }
+    }
+
     /// Kinetic and potential energy of the state y = [θ₁, θ₁', …].
     pub fn energy(&self, state: &[f64]) -> Energy {
         let (mut x_velocity, mut y_velocity, mut height) = (0.0, 0.0, 0.0);
@@ -106,5 +129,10 @@ mod tests {
         let positions: Vec<_> = arm.mass_positions(&state).collect();
         assert!((positions[1].0 - 0.5).abs() < 1e-12 && (positions[1].1 - 1.0).abs() < 1e-12);
         assert_eq!(arm.reach(), 1.5);
+        // Joint 2 holds mass 2, 0.5 m out: 3·9.81·0.5; joint 1 also mass 1, on the axis.
+        let mut gravity = Vec::new();
+        arm.gravity_torques(&state, &mut gravity);
+        assert!((gravity[1] - 3.0 * 9.81 * 0.5).abs() < 1e-12);
+        assert!((gravity[0] - 3.0 * 9.81 * 0.5).abs() < 1e-12);
     }
 }

@@ -1,7 +1,8 @@
 //! Equations of motion of a planar chain of point masses on massless rods.
 //!
 //! The state of an n-joint arm is y = [θ₁, θ₁', θ₂, θ₂', …, θₙ, θₙ'] with absolute angles
-//! (from the +x axis, counter-clockwise, rad) and angular velocities (rad/s). A model is an
+//! (from the +x axis, counter-clockwise, rad) and angular velocities (rad/s), followed by any
+//! state of the joints' drives ([`crate::drive`]). A model is an
 //! [`ode::System`](crate::ode::System) over that state plus the [`Arm`] it moves.
 
 mod arm;
@@ -14,6 +15,7 @@ pub use paper::PaperModel;
 pub use rigid::RigidModel;
 pub use trig::sin_cos;
 
+use crate::drive::Signals;
 use crate::ode::System;
 
 /// Arms with at least this many links compute their sines and cosines in SIMD-friendly
@@ -27,4 +29,6 @@ pub trait ArmModel: System + Send + Sync {
     fn name(&self) -> &'static str;
     /// The links and gravity the model moves.
     fn arm(&self) -> &Arm;
+    /// What each joint's drive does in state `y` at `t` (s).
+    fn signals(&self, t: f64, y: &[f64]) -> Vec<Signals>;
 }

@@ -8,36 +8,68 @@
 //! For one joint this is exact; for more it leaves out the coupling between links, so it
 //! does not conserve energy (see the rigid model for the exact dynamics).
 
-use super::{Arm, ArmModel};
+use super::{Arm, ArmModel, Link};
+use crate::drive::{Coordinates, Drive, Dynamics, Signals};
 use crate::expr::Expression;
 use crate::ode::System;
 
-/// The paper's n-joint model with viscous friction B and applied torques τ_app(t).
+/// The paper's n-joint model with viscous friction B, driven by [`Drive`]s.
 #[derive(Debug, Clone)]
 pub struct PaperModel {
     arm: Arm,
     /// B_a in θ_a'' + B_a θ_a' = …, 1/s.
     friction: Vec<f64>,
-    /// τ_app,a(t), N·m, as expressions of `t`.
-    torques: Vec<Expression>,
+    /// The motors' N² J_m added to I_a, kg·m².
+    armature: Vec<f64>,
+    drive: Drive,
 }
 
 impl PaperModel {
-    /// `friction` and `torques` have one entry per link.
+    /// Applied torques τ_app,a(t) only; `friction` and `torques` have one entry per link.
     pub fn new(arm: Arm, friction: Vec<f64>, torques: Vec<Expression>) -> Self {
+        Self::driven(arm, friction, Drive::from_torques(torques))
+    }
+
+    /// Any drives; `friction` and the drive have one entry per link.
+    pub fn driven(arm: Arm, friction: Vec<f64>, drive: Drive) -> Self {
         assert_eq!(arm.links.len(), friction.len());
-        assert_eq!(arm.links.len(), torques.len());
+        assert_eq!(arm.links.len(), drive.joints().len());
         Self {
             arm,
             friction,
-            torques,
+            armature: drive.reflected_inertia(),
+            drive,
         }
     }
 }
 
 impl System for PaperModel {
     fn dimension(&self) -> usize {
-        2 * self.arm.links.len()
+        self.drive.dimension()
+    }
+
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.drive.rhs(self, t, y, dy);
+    }
+}
+
+impl Dynamics for PaperModel {
+    fn arm(&self) -> &Arm {
+        &self.arm
+    }
+
+    fn coordinates(&self) -> Coordinates {
+        Coordinates::Absolute
+    }
+
+    /// 1/(I_a + N² J_m) at joint j: joints do not push on each other in this model.
+    fn response(&self, y: &[f64], j: usize, out: &mut [f64]) {
+        let mut sums = SuffixSums::default();
+        for a in (j..self.arm.links.len()).rev() {
+            sums.add(self.arm.links[a], super::sin_cos(y[2 * a]));
+        }
+        out.fill(0.0);
+        out[j] = 1.0 / (sums.s2 + self.armature[j]);
     }
 
     /// O(n): the sums over k ≥ a are carried from the tip inwards. Relative to joint a,
@@ -46,13 +78,13 @@ impl System for PaperModel {
     /// obey S0_a = m_a + S0_{a+1}, S1_a = S1_{a+1} + S0_a J_a and
     /// S2_a = S2_{a+1} + 2 J_a·S1_{a+1} + S0_a |J_a|², since u_{a,k} = J_a + u_{a+1,k}.
     /// Then I_a = S2_a and τ_grav,a = g x(S1_a).
-    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+    fn accelerations(&self, y: &[f64], torques: &[f64], dy: &mut [f64]) {
         let mut sums = SuffixSums::default();
         let n = self.arm.links.len();
         if n < super::BLOCKED_TRIG_FROM {
             for a in (0..n).rev() {
                 let (sin, cos) = super::sin_cos(y[2 * a]);
-                self.joint(a, t, (sin, cos), &mut sums, y, dy);
+                self.joint(a, torques[a], (sin, cos), &mut sums, y, dy);
             }
             return;
         }
@@ -75,7 +107,7 @@ impl System for PaperModel {
             super::trig::sin_cos_block(&angles[..size], &mut sines[..size], &mut cosines[..size]);
             for a in (block_start..block_end).rev() {
                 let i = a - block_start;
-                self.joint(a, t, (sines[i], cosines[i]), &mut sums, y, dy);
+                self.joint(a, torques[a], (sines[i], cosines[i]), &mut sums, y, dy);
             }
             block_end = block_start;
         }
@@ -91,29 +123,37 @@ struct SuffixSums {
     s2: f64,
 }
 
+impl SuffixSums {
+    /// Moves the sums from joint a+1 to joint a, whose link is `link` at angle `(sin, cos)`.
+    #[inline(always)]
+    fn add(&mut self, link: Link, (sin, cos): (f64, f64)) {
+        let (jx, jy) = (link.length * cos, link.length * sin);
+        self.s0 += link.mass;
+        self.s2 += 2.0 * (jx * self.s1x + jy * self.s1y) + self.s0 * link.length * link.length;
+        self.s1x += self.s0 * jx;
+        self.s1y += self.s0 * jy;
+    }
+}
+
 impl PaperModel {
-    /// One step of the recurrence: joint `a`, whose angle has sine and cosine `sin_cos`.
+    /// One step of the recurrence: joint `a` with net applied torque `applied` (N·m), whose
+    /// angle has sine and cosine `sin_cos`.
     #[inline(always)]
     fn joint(
         &self,
         a: usize,
-        t: f64,
-        (sin, cos): (f64, f64),
+        applied: f64,
+        sin_cos: (f64, f64),
         sums: &mut SuffixSums,
         y: &[f64],
         dy: &mut [f64],
     ) {
-        let link = self.arm.links[a];
-        let (jx, jy) = (link.length * cos, link.length * sin);
-        sums.s0 += link.mass;
-        sums.s2 += 2.0 * (jx * sums.s1x + jy * sums.s1y) + sums.s0 * link.length * link.length;
-        sums.s1x += sums.s0 * jx;
-        sums.s1y += sums.s0 * jy;
+        sums.add(self.arm.links[a], sin_cos);
         let gravity_torque = self.arm.gravity * sums.s1x;
         let velocity = y[2 * a + 1];
-        let applied = self.torques[a].eval(&[t]);
         dy[2 * a] = velocity;
-        dy[2 * a + 1] = (applied - gravity_torque) / sums.s2 - self.friction[a] * velocity;
+        dy[2 * a + 1] =
+            (applied - gravity_torque) / (sums.s2 + self.armature[a]) - self.friction[a] * velocity;
     }
 }
 
@@ -127,6 +167,10 @@ impl ArmModel for PaperModel {
 
     fn arm(&self) -> &Arm {
         &self.arm
+    }
+
+    fn signals(&self, t: f64, y: &[f64]) -> Vec<Signals> {
+        self.drive.signals(self, t, y)
     }
 }
 

@@ -31,10 +31,11 @@
 use std::cell::RefCell;
 
 use super::{Arm, ArmModel};
+use crate::drive::{Coordinates, Drive, Dynamics, Signals};
 use crate::expr::Expression;
 use crate::ode::System;
 
-/// The exact point-mass chain with joint motors and joint damping.
+/// The exact point-mass chain with joint damping, driven by [`Drive`]s.
 #[derive(Debug, Clone)]
 pub struct RigidModel {
     arm: Arm,
@@ -42,8 +43,11 @@ pub struct RigidModel {
     inverse_lengths: Vec<f64>,
     /// bᵢ in −bᵢ q̇ᵢ, N·m·s/rad.
     damping: Vec<f64>,
-    /// τᵢ(t) at joint i, N·m.
-    torques: Vec<Expression>,
+    /// The motors' N² J_m at each joint, kg·m².
+    armature: Vec<f64>,
+    /// The joints with a rotor inertia.
+    armature_joints: Vec<usize>,
+    drive: Drive,
 }
 
 /// What the inward pass leaves for the outward one, per joint.
@@ -65,6 +69,9 @@ struct Scratch {
     sines: Vec<f64>,
     cosines: Vec<f64>,
     joints: Vec<Joint>,
+    /// Unit torque of a response, and columns of responses.
+    unit: Vec<f64>,
+    columns: Vec<Vec<f64>>,
 }
 
 thread_local! {
@@ -72,20 +79,94 @@ thread_local! {
 }
 
 impl RigidModel {
-    /// `damping` and `torques` have one entry per link.
+    /// Applied torques τᵢ(t) only; `damping` and `torques` have one entry per link.
     pub fn new(arm: Arm, damping: Vec<f64>, torques: Vec<Expression>) -> Self {
+        Self::driven(arm, damping, Drive::from_torques(torques))
+    }
+
+    /// Any drives; `damping` and the drive have one entry per link.
+    pub fn driven(arm: Arm, damping: Vec<f64>, drive: Drive) -> Self {
         assert_eq!(arm.links.len(), damping.len());
-        assert_eq!(arm.links.len(), torques.len());
+        assert_eq!(arm.links.len(), drive.joints().len());
+        let armature = drive.reflected_inertia();
         Self {
             inverse_lengths: arm.links.iter().map(|l| 1.0 / l.length).collect(),
             arm,
             damping,
-            torques,
+            armature_joints: (0..armature.len()).filter(|&i| armature[i] > 0.0).collect(),
+            armature,
+            drive,
         }
     }
 
-    /// θ̈ for absolute angles and velocities, writing the state derivative into `dy`.
-    fn accelerations(&self, t: f64, y: &[f64], dy: &mut [f64], scratch: &mut Scratch) {
+    /// With scratch space of this thread.
+    fn with_scratch<R>(&self, f: impl FnOnce(&mut Scratch) -> R) -> R {
+        SCRATCH.with(|scratch| match scratch.try_borrow_mut() {
+            Ok(mut scratch) => f(&mut scratch),
+            // Only if a right-hand side ever called another on the same thread.
+            Err(_) => f(&mut Scratch::default()),
+        })
+    }
+
+    /// θ̈ at 1 N·m at joint `j` alone, at rest, no gravity, without rotor inertia, into `out`.
+    fn base_response(&self, y: &[f64], j: usize, out: &mut [f64], scratch: &mut Scratch) {
+        let n = self.arm.links.len();
+        let mut unit = std::mem::take(&mut scratch.unit);
+        unit.clear();
+        unit.resize(n, 0.0);
+        unit[j] = 1.0;
+        let mut dy = vec![0.0; 2 * n];
+        self.recursion::<false>(y, &unit, 0.0, &mut dy, scratch);
+        for (value, acceleration) in out.iter_mut().zip(dy.iter().skip(1).step_by(2)) {
+            *value = *acceleration;
+        }
+        scratch.unit = unit;
+    }
+
+    /// Adds the rotor inertias to absolute accelerations `theta_dd` computed without them.
+    ///
+    /// Rotor inertia Jᵢ = N² J_m turns joint torque τᵢ into τᵢ − Jᵢ q̈ᵢ (the armature term of
+    /// M(q) + diag(J)). Accelerations are affine in joint torques with the inverse mass
+    /// matrix W as slope, so with R the joints that have a rotor, q̈_R solves
+    /// (I + W_RR J_R) q̈_R = q̈₀_R, and θ̈ = θ̈₀ − Σ_{b∈R} J_b q̈_b W e_b. This costs one
+    /// response per rotor joint, O(n |R|) (a 3×3 articulated recursion would make it O(n)).
+    fn add_armature(&self, y: &[f64], theta_dd: &mut [f64], scratch: &mut Scratch) {
+        let joints = &self.armature_joints;
+        let r = joints.len();
+        let mut columns = std::mem::take(&mut scratch.columns);
+        columns.resize_with(r, Vec::new);
+        for (column, &j) in columns.iter_mut().zip(joints) {
+            column.resize(theta_dd.len(), 0.0);
+            self.base_response(y, j, column, scratch);
+        }
+        let relative = |values: &[f64], i: usize| Coordinates::Relative.of(values, i);
+        let matrix = nalgebra::DMatrix::from_fn(r, r, |a, b| {
+            f64::from(u8::from(a == b))
+                + relative(&columns[b], joints[a]) * self.armature[joints[b]]
+        });
+        let right = nalgebra::DVector::from_fn(r, |a, _| relative(theta_dd, joints[a]));
+        if let Some(q_dd) = matrix.lu().solve(&right) {
+            for (b, column) in columns.iter().enumerate() {
+                let scale = self.armature[joints[b]] * q_dd[b];
+                for (value, response) in theta_dd.iter_mut().zip(column) {
+                    *value -= scale * response;
+                }
+            }
+        }
+        scratch.columns = columns;
+    }
+
+    /// The inward and outward passes for net joint torques `torques` (before damping) and
+    /// gravity `gravity` (m/s²), writing dy = [θ', θ'']; at rest (`MOVING` false) every
+    /// velocity is taken as zero.
+    fn recursion<const MOVING: bool>(
+        &self,
+        y: &[f64],
+        torques: &[f64],
+        gravity: f64,
+        dy: &mut [f64],
+        scratch: &mut Scratch,
+    ) {
         let n = self.arm.links.len();
         // Trigonometry first, for all joints at once (independent, so it pipelines).
         scratch.sines.resize(n, 0.0);
@@ -105,8 +186,7 @@ impl RigidModel {
             super::trig::sin_cos_block(&scratch.angles, &mut scratch.sines, &mut scratch.cosines);
         }
         scratch.joints.resize(n, Joint::default());
-        let context = [t];
-        let gravity = self.arm.gravity;
+        let velocity = |i: usize| if MOVING { y[2 * i + 1] } else { 0.0 };
         // Net torque of joint i+1 (motor minus damping), carried inwards.
         let mut outer_torque = 0.0;
         // A_{i+1} (symmetric: xx, xy, yy) and B_{i+1}.
@@ -115,9 +195,9 @@ impl RigidModel {
         for i in (0..n).rev() {
             let link = self.arm.links[i];
             let (sin, cos) = (scratch.sines[i], scratch.cosines[i]);
-            let omega = y[2 * i + 1];
-            let relative_velocity = omega - if i > 0 { y[2 * i - 1] } else { 0.0 };
-            let torque = self.torques[i].eval(&context) - self.damping[i] * relative_velocity;
+            let omega = velocity(i);
+            let relative_velocity = omega - if i > 0 { velocity(i - 1) } else { 0.0 };
+            let torque = torques[i] - self.damping[i] * relative_velocity;
             let s = (torque - outer_torque) * self.inverse_lengths[i];
             outer_torque = torque;
             // K = m I + A, d = B − m g with g = (0, −gravity).
@@ -146,7 +226,7 @@ impl RigidModel {
         for (i, joint) in scratch.joints.iter().enumerate() {
             let link = self.arm.links[i];
             let (sin, cos) = (scratch.sines[i], scratch.cosines[i]);
-            let omega = y[2 * i + 1];
+            let omega = velocity(i);
             let theta_dd = (joint.c - (joint.kx * ax + joint.ky * ay)) * joint.inverse_denominator;
             let centripetal = link.length * omega * omega;
             ax += link.length * theta_dd * -sin - centripetal * cos;
@@ -159,14 +239,47 @@ impl RigidModel {
 
 impl System for RigidModel {
     fn dimension(&self) -> usize {
-        2 * self.arm.links.len()
+        self.drive.dimension()
     }
 
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
-        SCRATCH.with(|scratch| match scratch.try_borrow_mut() {
-            Ok(mut scratch) => self.accelerations(t, y, dy, &mut scratch),
-            // Only if a right-hand side ever called another on the same thread.
-            Err(_) => self.accelerations(t, y, dy, &mut Scratch::default()),
+        self.drive.rhs(self, t, y, dy);
+    }
+}
+
+impl Dynamics for RigidModel {
+    fn arm(&self) -> &Arm {
+        &self.arm
+    }
+
+    fn coordinates(&self) -> Coordinates {
+        Coordinates::Relative
+    }
+
+    fn accelerations(&self, y: &[f64], torques: &[f64], dy: &mut [f64]) {
+        self.with_scratch(|scratch| {
+            self.recursion::<true>(y, torques, self.arm.gravity, dy, scratch);
+            if !self.armature_joints.is_empty() {
+                let mut theta_dd: Vec<f64> = dy[..2 * torques.len()]
+                    .iter()
+                    .skip(1)
+                    .step_by(2)
+                    .copied()
+                    .collect();
+                self.add_armature(y, &mut theta_dd, scratch);
+                for (i, value) in theta_dd.into_iter().enumerate() {
+                    dy[2 * i + 1] = value;
+                }
+            }
+        });
+    }
+
+    fn response(&self, y: &[f64], j: usize, out: &mut [f64]) {
+        self.with_scratch(|scratch| {
+            self.base_response(y, j, out, scratch);
+            if !self.armature_joints.is_empty() {
+                self.add_armature(y, out, scratch);
+            }
         });
     }
 }
@@ -178,6 +291,10 @@ impl ArmModel for RigidModel {
 
     fn arm(&self) -> &Arm {
         &self.arm
+    }
+
+    fn signals(&self, t: f64, y: &[f64]) -> Vec<Signals> {
+        self.drive.signals(self, t, y)
     }
 }
 

@@ -7,15 +7,16 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::expr::{ExprError, Expression};
+use crate::drive::{Drive, JointDrive};
 use crate::message::one_line;
 use crate::model::{Arm, ArmModel, Link, PaperModel, RigidModel};
 use crate::ode::{Method, Settings};
 use crate::trajectory::FrameClock;
 
+mod joints;
 mod outputs;
 
-pub use outputs::{Animation, Format, Output, OutputKind, Phase};
+pub use outputs::{Animation, Format, Output, OutputKind, Panel, Phase};
 
 /// The most frames one run may have.
 pub const MAX_FRAMES: u64 = 10_000_000;
@@ -23,8 +24,6 @@ pub const MAX_FRAMES: u64 = 10_000_000;
 pub const MAX_JOINTS: usize = 10_000;
 /// The largest scenario file read, bytes.
 pub const MAX_FILE_BYTES: u64 = 10 * 1024 * 1024;
-/// The variables a torque expression may read.
-pub const TORQUE_VARIABLES: [&str; 1] = ["t"];
 
 /// A scenario that cannot be used, with the file and the field at fault.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -86,8 +85,8 @@ pub struct Joint {
     pub friction: f64,
     /// Joint damping b in −b q̇, N·m·s/rad (rigid model).
     pub damping: f64,
-    /// Applied torque τ_app(t), N·m.
-    pub torque: Expression,
+    /// Applied torque, motor, controller and friction beyond `friction`/`damping`.
+    pub drive: JointDrive,
     /// Initial absolute angle, rad.
     pub angle: f64,
     /// Initial angular velocity, rad/s.
@@ -174,6 +173,13 @@ struct RawJoint {
     torque: Option<toml::Value>,
     angle: Option<f64>,
     velocity: Option<f64>,
+    coulomb: Option<f64>,
+    breakaway: Option<f64>,
+    stribeck_velocity: Option<f64>,
+    drag: Option<f64>,
+    stick_velocity: Option<f64>,
+    motor: Option<joints::RawMotor>,
+    controller: Option<joints::RawController>,
 }
 
 impl Scenario {
@@ -247,12 +253,25 @@ impl Scenario {
         FrameClock::new(self.duration, self.fps)
     }
 
-    /// y₀ = [θ₁, θ₁', θ₂, θ₂', …].
+    /// y₀ = [θ₁, θ₁', θ₂, θ₂', …], then the drives' state (motor currents and controller
+    /// integrals), which starts at zero.
     pub fn initial_state(&self) -> Vec<f64> {
-        self.joints
+        self.initial_state_with_offset(0.0)
+    }
+
+    fn initial_state_with_offset(&self, angle_offset: f64) -> Vec<f64> {
+        let mut state: Vec<f64> = self
+            .joints
             .iter()
-            .flat_map(|j| [j.angle, j.velocity])
-            .collect()
+            .flat_map(|j| [j.angle + angle_offset, j.velocity])
+            .collect();
+        state.resize(self.drive().dimension(), 0.0);
+        state
+    }
+
+    /// The joints' drives.
+    pub fn drive(&self) -> Drive {
+        Drive::new(self.joints.iter().map(|j| j.drive.clone()).collect())
     }
 
     /// The equations of motion this scenario asks for.
@@ -262,27 +281,24 @@ impl Scenario {
 
     /// The arm of this scenario under the equations of motion `kind`.
     pub fn build_model_of(&self, kind: ModelKind) -> Box<dyn ArmModel> {
-        let torques = self.joints.iter().map(|j| j.torque.clone()).collect();
+        let drive = self.drive();
         match kind {
-            ModelKind::Paper => Box::new(PaperModel::new(
+            ModelKind::Paper => Box::new(PaperModel::driven(
                 self.arm.clone(),
                 self.joints.iter().map(|j| j.friction).collect(),
-                torques,
+                drive,
             )),
-            ModelKind::Rigid => Box::new(RigidModel::new(
+            ModelKind::Rigid => Box::new(RigidModel::driven(
                 self.arm.clone(),
                 self.joints.iter().map(|j| j.damping).collect(),
-                torques,
+                drive,
             )),
         }
     }
 
     /// The initial state of `variant`: the scenario's, every angle offset.
     pub fn initial_state_of(&self, variant: &Variant) -> Vec<f64> {
-        self.joints
-            .iter()
-            .flat_map(|j| [j.angle + variant.angle_offset, j.velocity])
-            .collect()
+        self.initial_state_with_offset(variant.angle_offset)
     }
 }
 
@@ -409,6 +425,15 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
         let models: Vec<ModelKind> = std::iter::once(raw.model)
             .chain(variants.iter().map(|v| v.model))
             .collect();
+        let mut initial = Vec::with_capacity(raw.joints.len());
+        for (i, joint) in raw.joints.iter().enumerate() {
+            let field = |name: &str| format!("joints[{i}].{name}");
+            initial.push((
+                self.finite(&field("angle"), joint.angle.unwrap_or(0.0))?,
+                self.finite(&field("velocity"), joint.velocity.unwrap_or(0.0))?,
+            ));
+        }
+        let formulas = joints::FormulaContext::new(&initial);
         let mut links = Vec::with_capacity(raw.joints.len());
         let mut joints = Vec::with_capacity(raw.joints.len());
         for (i, joint) in raw.joints.into_iter().enumerate() {
@@ -446,18 +471,31 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
             joints.push(Joint {
                 friction: self.non_negative(&field("friction"), joint.friction.unwrap_or(0.0))?,
                 damping: self.non_negative(&field("damping"), joint.damping.unwrap_or(0.0))?,
-                torque: self.torque(&field("torque"), joint.torque)?,
-                angle: self.finite(&field("angle"), joint.angle.unwrap_or(0.0))?,
-                velocity: self.finite(&field("velocity"), joint.velocity.unwrap_or(0.0))?,
+                drive: self.drive(
+                    i,
+                    joint.torque,
+                    joint.motor,
+                    joint.controller,
+                    joints::RawFriction {
+                        coulomb: joint.coulomb,
+                        breakaway: joint.breakaway,
+                        stribeck_velocity: joint.stribeck_velocity,
+                        drag: joint.drag,
+                        stick_velocity: joint.stick_velocity,
+                    },
+                    &formulas,
+                )?,
+                angle: initial[i].0,
+                velocity: initial[i].1,
             });
         }
         let solver = self.solver(raw.solver.unwrap_or_default(), duration)?;
-        let initial: Vec<(f64, f64)> = joints.iter().map(|j| (j.angle, j.velocity)).collect();
         let context = outputs::Context {
             joints: joints.len(),
             fps,
             end_time: FrameClock::new(duration, fps).end(),
             initial: &initial,
+            motors: joints.iter().any(|j| j.drive.motor.is_some()),
         };
         let outputs = outputs::check_outputs(raw.outputs, &context)
             .or_else(|(field, message)| self.fail(field, message))?;
@@ -521,43 +559,6 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
             );
         }
         Ok(variants)
-    }
-
-    fn torque(&self, field: &str, value: Option<toml::Value>) -> Result<Expression, ScenarioError> {
-        let value = match value {
-            None => return Ok(Expression::constant(0.0)),
-            Some(toml::Value::Integer(i)) => i as f64,
-            Some(toml::Value::Float(x)) => x,
-            Some(toml::Value::String(text)) => {
-                let expression =
-                    Expression::parse(&text, &TORQUE_VARIABLES).or_else(|e| match e {
-                        ExprError::UnknownName { name, .. } => self.fail(
-                            field,
-                            format!(
-                                "unknown name '{name}' in \"{text}\" (a torque may read t, in s)"
-                            ),
-                        ),
-                        other => self.fail(field, other.to_string()),
-                    })?;
-                // A formula that is already undefined where the run starts is a mistake in
-                // the file (later singularities are reported by the run, with their time).
-                let at_start = expression.eval(&[0.0]);
-                if !at_start.is_finite() {
-                    return self.fail(field, format!("\"{text}\" is {at_start} at t = 0 s"));
-                }
-                return Ok(expression);
-            }
-            Some(other) => {
-                return self.fail(
-                    field,
-                    format!(
-                        "must be a number (N·m) or an expression of t in quotes (got a {})",
-                        other.type_str()
-                    ),
-                );
-            }
-        };
-        Ok(Expression::constant(self.finite(field, value)?))
     }
 
     fn solver(&self, raw: RawSolver, duration: f64) -> Result<Settings, ScenarioError> {
@@ -648,7 +649,7 @@ mod tests {
         assert_eq!(s.model, ModelKind::Paper);
         assert_eq!(s.solver, Settings::default());
         assert_eq!(s.initial_state(), vec![0.0, 0.0]);
-        assert_eq!(s.joints[0].torque.as_constant(), Some(0.0));
+        assert_eq!(s.joints[0].drive.torque.as_constant(), Some(0.0));
         assert_eq!(s.outputs.len(), 1);
         assert_eq!(s.outputs[0].file, Path::new("arm.gif"));
         assert_eq!(s.outputs[0].size, (600, 600));
@@ -708,9 +709,9 @@ mod tests {
     #[test]
     fn integers_and_expressions_are_torques() {
         let s = parse(&format!("{ONE_JOINT}torque = 50\n")).unwrap();
-        assert_eq!(s.joints[0].torque.as_constant(), Some(50.0));
+        assert_eq!(s.joints[0].drive.torque.as_constant(), Some(50.0));
         let s = parse(&format!("{ONE_JOINT}torque = \"100*t\"\n")).unwrap();
-        assert_eq!(s.joints[0].torque.eval(&[2.0]), 200.0);
+        assert_eq!(s.joints[0].drive.torque.eval(&[2.0]), 200.0);
     }
 
     #[test]
@@ -730,7 +731,7 @@ mod tests {
             ),
             (
                 format!("{ONE_JOINT}lenght = 3\n"),
-                "x.toml: joints[0].lenght: unknown field `lenght`, expected one of `length`, `mass`, `friction`, `damping`, `torque`, `angle`, `velocity`; did you mean `length`?",
+                "x.toml: joints[0].lenght: unknown field `lenght`, expected one of `length`, `mass`, `friction`, `damping`, `torque`, `angle`, `velocity`, `coulomb`, `breakaway`, `stribeck_velocity`, `drag`, `stick_velocity`, `motor`, `controller`; did you mean `length`?",
             ),
             (
                 format!("{ONE_JOINT}[solver]\nmethod = \"dop85\"\n"),

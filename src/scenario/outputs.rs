@@ -39,8 +39,8 @@ pub enum OutputKind {
     Animation(Animation),
     /// θ' against θ for one joint: a vector field with trajectories.
     Phase(Phase),
-    /// θᵢ(t), θᵢ'(t) and energy(t), one panel each.
-    TimeSeries,
+    /// Quantities against time, one panel each (θᵢ, θᵢ' and energy unless `panels` says).
+    TimeSeries { panels: Vec<Panel> },
     /// One still of the arm at time `t`, s.
     Frame { t: f64 },
 }
@@ -51,7 +51,7 @@ impl OutputKind {
         match self {
             OutputKind::Animation(_) => "animation",
             OutputKind::Phase(_) => "phase",
-            OutputKind::TimeSeries => "timeseries",
+            OutputKind::TimeSeries { .. } => "timeseries",
             OutputKind::Frame { .. } => "frame",
         }
     }
@@ -83,6 +83,39 @@ pub struct Phase {
     pub trajectories: Vec<(f64, f64)>,
 }
 
+/// One panel of a time series: a quantity per joint (or of the whole arm) against t.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Panel {
+    /// θᵢ, rad.
+    Angle,
+    /// θᵢ', rad/s.
+    Velocity,
+    /// Kinetic plus potential energy, J.
+    Energy,
+    /// Actuator torque (formula, motor and controller), N·m.
+    Torque,
+    /// Friction torque besides the viscous term, N·m.
+    Friction,
+    /// Motor current, A.
+    Current,
+    /// Motor voltage, V.
+    Voltage,
+}
+
+impl Panel {
+    /// The panels of a time series that does not say.
+    pub const DEFAULT: [Panel; 3] = [Panel::Angle, Panel::Velocity, Panel::Energy];
+
+    /// Whether the panel shows what a joint's drive does (not the state).
+    pub fn is_signal(self) -> bool {
+        !matches!(self, Panel::Angle | Panel::Velocity | Panel::Energy)
+    }
+}
+
+/// The most panels one time series draws.
+pub const MAX_PANELS: usize = 7;
+
 #[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 enum RawKind {
@@ -108,6 +141,7 @@ pub(super) struct RawOutput {
     arrows: Option<[u32; 2]>,
     trajectories: Option<Vec<RawInitial>>,
     t: Option<f64>,
+    panels: Option<Vec<Panel>>,
 }
 
 #[derive(Deserialize)]
@@ -124,6 +158,8 @@ pub(super) struct Context<'a> {
     pub end_time: f64,
     /// Initial (θ, θ') of each joint.
     pub initial: &'a [(f64, f64)],
+    /// Whether some joint has a motor.
+    pub motors: bool,
 }
 
 /// A field error: field path and message.
@@ -179,7 +215,7 @@ fn check_output(
         RawKind::Frame => "frame",
     };
     // Fields of the other kinds are mistakes, not silently ignored.
-    let owners: [(&str, bool, RawKind); 10] = [
+    let owners: [(&str, bool, RawKind); 11] = [
         ("trail", raw.trail.is_some(), RawKind::Animation),
         (
             "trail_seconds",
@@ -194,6 +230,7 @@ fn check_output(
         ("arrows", raw.arrows.is_some(), RawKind::Phase),
         ("trajectories", raw.trajectories.is_some(), RawKind::Phase),
         ("t", raw.t.is_some(), RawKind::Frame),
+        ("panels", raw.panels.is_some(), RawKind::Timeseries),
     ];
     for (name, set, owner) in owners {
         if set && owner != raw.kind {
@@ -360,7 +397,30 @@ fn check_output(
                 trajectories,
             })
         }
-        RawKind::Timeseries => OutputKind::TimeSeries,
+        RawKind::Timeseries => {
+            let panels = raw.panels.unwrap_or_else(|| Panel::DEFAULT.to_vec());
+            if panels.is_empty() || panels.len() > MAX_PANELS {
+                return fail(
+                    "panels",
+                    format!("must list 1 to {MAX_PANELS} panels (got {})", panels.len()),
+                );
+            }
+            for (k, panel) in panels.iter().enumerate() {
+                if panels[..k].contains(panel) {
+                    return fail(
+                        &format!("panels[{k}]"),
+                        format!("{panel:?} is listed twice").to_lowercase(),
+                    );
+                }
+                if matches!(panel, Panel::Current | Panel::Voltage) && !context.motors {
+                    return fail(
+                        &format!("panels[{k}]"),
+                        format!("{panel:?} needs a joint with a [joints.motor]").to_lowercase(),
+                    );
+                }
+            }
+            OutputKind::TimeSeries { panels }
+        }
         RawKind::Frame => {
             let t = raw.t.unwrap_or(0.0);
             if !(t.is_finite() && (0.0..=context.end_time).contains(&t)) {
