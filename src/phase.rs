@@ -1,5 +1,7 @@
 //! Phase-plane portraits (the paper's Figures 1–5): the direction field of one joint's
-//! (θ, θ') plane, trajectories from chosen starts, and the equilibria on θ' = 0.
+//! (θ, θ') plane, trajectories from chosen starts, and the equilibria on θ' = 0 (with static
+//! friction at the joint, the stretches of θ' = 0 where it holds the arm instead: dry
+//! friction turns isolated equilibria into intervals).
 //!
 //! For an arm of several joints the plane is a slice: the other joints are held at the
 //! scenario's initial state while the field is sampled, and the trajectories are full runs
@@ -48,6 +50,8 @@ pub struct PhasePortrait {
     pub arrows: Vec<Arrow>,
     pub curves: Vec<PhaseCurve>,
     pub equilibria: Vec<Equilibrium>,
+    /// Intervals [θ_low, θ_high] of θ' = 0 where static friction holds the joint, rad.
+    pub held: Vec<(f64, f64)>,
 }
 
 /// Samples of each trajectory per simulated second (at least).
@@ -86,7 +90,21 @@ pub fn portrait(scenario: &Scenario, spec: &Phase) -> Result<PhasePortrait, RunE
         }
     }
 
-    let equilibria = equilibria_on_axis(spec.theta, |theta| acceleration(theta, 0.0).1);
+    let sticks = scenario.joints[j].drive.friction.sticks();
+    let (equilibria, held) = if sticks {
+        let breakaway = scenario.joints[j].drive.friction.breakaway;
+        let mut at_rest = base.clone();
+        let held = intervals_on_axis(spec.theta, |theta| {
+            at_rest[2 * j] = theta;
+            at_rest[2 * j + 1] = 0.0;
+            let holding = model.signals(0.0, &at_rest)[j].friction;
+            holding.abs() < breakaway * (1.0 - 1e-9)
+        });
+        (Vec::new(), held)
+    } else {
+        let equilibria = equilibria_on_axis(spec.theta, |theta| acceleration(theta, 0.0).1);
+        (equilibria, Vec::new())
+    };
 
     let clock = scenario.frame_clock();
     let end = clock.end();
@@ -113,7 +131,45 @@ pub fn portrait(scenario: &Scenario, spec: &Phase) -> Result<PhasePortrait, RunE
         arrows,
         curves,
         equilibria,
+        held,
     })
+}
+
+/// The intervals of `range` where `inside` holds, by a scan refined by bisection at the ends.
+fn intervals_on_axis(
+    (low, high): (f64, f64),
+    mut inside: impl FnMut(f64) -> bool,
+) -> Vec<(f64, f64)> {
+    let at = |k: usize| low + (high - low) * k as f64 / EQUILIBRIUM_SCAN as f64;
+    let edge = |mut outside: f64, mut within: f64, inside: &mut dyn FnMut(f64) -> bool| {
+        for _ in 0..60 {
+            let middle = 0.5 * (outside + within);
+            if inside(middle) {
+                within = middle;
+            } else {
+                outside = middle;
+            }
+        }
+        within
+    };
+    let mut found = Vec::new();
+    let mut start: Option<f64> = inside(low).then_some(low);
+    for k in 1..=EQUILIBRIUM_SCAN {
+        let (a, b) = (at(k - 1), at(k));
+        let now = inside(b);
+        match (start, now) {
+            (None, true) => start = Some(edge(a, b, &mut inside)),
+            (Some(from), false) => {
+                found.push((from, edge(b, a, &mut inside)));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(from) = start {
+        found.push((from, high));
+    }
+    found
 }
 
 /// The centre of cell `i` of `count` equal cells spanning `range`.

@@ -97,6 +97,18 @@ where
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
     }
 
+    if !portrait.held.is_empty() {
+        let style = style::EQUILIBRIUM.stroke_width(5);
+        chart
+            .draw_series(
+                portrait
+                    .held
+                    .iter()
+                    .map(|&(low, high)| PathElement::new(vec![(low, 0.0), (high, 0.0)], style)),
+            )?
+            .label("held by static friction")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
+    }
     if !portrait.equilibria.is_empty() {
         let stable = portrait.equilibria.iter().filter(|e| e.stable);
         let unstable = portrait.equilibria.iter().filter(|e| !e.stable);

@@ -124,6 +124,8 @@ pub struct Drive {
     dimension: usize,
     /// Only applied torques of t: the fast path.
     plain: bool,
+    /// Only constant applied torques: these, N·m.
+    constants: Option<Vec<f64>>,
     /// Some formula reads the state.
     reads_state: bool,
     /// Some controller compensates gravity.
@@ -182,7 +184,13 @@ impl Drive {
             && joints
                 .iter()
                 .all(|j| j.motor.is_none() && j.controller.is_none() && j.friction.is_none());
+        let constants = if plain {
+            joints.iter().map(|j| j.torque.as_constant()).collect()
+        } else {
+            None
+        };
         Self {
+            constants,
             gravity: joints.iter().any(|j| {
                 j.controller
                     .as_ref()
@@ -222,6 +230,10 @@ impl Drive {
     /// The state derivative of `model` driven by these drives.
     pub fn rhs<D: Dynamics + ?Sized>(&self, model: &D, t: f64, y: &[f64], dy: &mut [f64]) {
         let n = self.joints.len();
+        if let Some(torques) = &self.constants {
+            model.accelerations(y, torques, dy);
+            return;
+        }
         if self.plain && n <= STACK_JOINTS {
             let mut torques = [0.0; STACK_JOINTS];
             let context = [t];

@@ -67,8 +67,14 @@ impl FormulaContext {
 
     fn available(&self) -> String {
         let n = (self.names.len() - 1) / 2;
-        if n == 1 {
-            "t (s), theta1 (rad), omega1 (rad/s)".into()
+        if n <= 2 {
+            let list = |name: &str| {
+                (1..=n)
+                    .map(|j| format!("{name}{j}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            format!("t (s), {} (rad), {} (rad/s)", list("theta"), list("omega"))
         } else {
             format!("t (s), theta1…theta{n} (rad), omega1…omega{n} (rad/s)")
         }
