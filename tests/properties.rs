@@ -15,6 +15,59 @@ fn torque() -> impl Strategy<Value = String> {
         (-100.0..100.0f64, 0.1..10.0f64).prop_map(|(a, w)| format!("\"{a}*sin({w}*t)\"")),
         (-100.0..100.0f64).prop_map(|a| format!("\"{a}*t\"")),
         (0.0..50.0f64, 0.0..2.0f64).prop_map(|(a, s)| format!("\"{a}*(t < {s})\"")),
+        (-50.0..50.0f64, 0.0..10.0f64).prop_map(|(k, c)| format!("\"{k}*sin(theta1) - {c}*omega1\"")),
+    ]
+}
+
+/// What else drives a joint: nothing, dry friction, a DC motor or a controller (the TOML
+/// keys that go in the joint's table, then any sub-table).
+fn drive() -> impl Strategy<Value = (String, String)> {
+    prop_oneof![
+        Just((String::new(), String::new())),
+        (0.0..20.0f64, 0.0..10.0f64, 0.01..1.0f64, 0.0..2.0f64).prop_map(|(c, extra, v, drag)| (
+            format!("coulomb = {c}\nbreakaway = {}\nstribeck_velocity = {v}\ndrag = {drag}\n", c + extra),
+            String::new()
+        )),
+        (
+            -50.0..50.0f64,
+            0.1..10.0f64,
+            0.001..1.0f64,
+            0.0..1.0f64,
+            1.0..100.0f64,
+            proptest::option::of(1e-4..0.1f64),
+            proptest::option::of(0.1..10.0f64),
+        )
+            .prop_map(|(v, r, k, ke, n, l, limit)| {
+                let mut motor = format!(
+                    "[joints.motor]\nvoltage = {v}\nresistance = {r}\ntorque_constant = {k}\n\
+                     back_emf = {ke}\ngear_ratio = {n}\nrotor_inertia = 1e-5\n"
+                );
+                if let Some(l) = l {
+                    motor += &format!("inductance = {l}\n");
+                }
+                if let Some(limit) = limit {
+                    motor += &format!("current_limit = {limit}\n");
+                }
+                (String::new(), motor)
+            }),
+        (
+            -3.0..3.0f64,
+            0.0..500.0f64,
+            0.0..50.0f64,
+            0.0..50.0f64,
+            proptest::option::of(0.1..100.0f64),
+            any::<bool>(),
+        )
+            .prop_map(|(target, kp, ki, kd, limit, gravity)| {
+                let mut controller = format!(
+                    "[joints.controller]\ntarget = \"{target}*sin(t)\"\nkp = {kp}\nki = {ki}\nkd = {kd}\n\
+                     gravity_compensation = {gravity}\n"
+                );
+                if let Some(limit) = limit {
+                    controller += &format!("torque_limit = {limit}\n");
+                }
+                (String::new(), controller)
+            }),
     ]
 }
 
@@ -26,9 +79,10 @@ prop_compose! {
         torque in torque(),
         angle in -10.0..10.0f64,
         velocity in -20.0..20.0f64,
+        (keys, table) in drive(),
     ) -> String {
         let resistance = if model == "paper" { format!("friction = {resistance}") } else { format!("damping = {resistance}") };
-        format!("[[joints]]\nlength = {length}\nmass = {mass}\n{resistance}\ntorque = {torque}\nangle = {angle}\nvelocity = {velocity}\n")
+        format!("[[joints]]\nlength = {length}\nmass = {mass}\n{resistance}\ntorque = {torque}\nangle = {angle}\nvelocity = {velocity}\n{keys}{table}")
     }
 }
 
@@ -74,7 +128,7 @@ proptest! {
     fn valid_scenarios_give_finite_states_or_an_error(text in scenario_text()) {
         let scenario = Scenario::parse(&text, Path::new("random.toml")).map_err(|e| TestCaseError::fail(e.to_string()))?;
         let result = simulate(&scenario, 10.0, |frame| {
-            assert!(frame.state.iter().all(|v| v.is_finite()), "non-finite state at t = {}", frame.t);
+            assert!(frame.full.iter().all(|v| v.is_finite()), "non-finite state at t = {}", frame.t);
             Ok::<(), RunError>(())
         });
         if let Err(error) = result {
@@ -92,21 +146,23 @@ proptest! {
         let title = title.map(|t| format!("title = \"{t}\"\n")).unwrap_or_default();
         let mut text = format!("{title}duration = 0.3\nfps = 10\n");
         for i in 0..joints {
-            text.push_str(&format!("[[joints]]\nlength = {}\nmass = 1\ntorque = 5\nangle = {}\n", 0.5 + i as f64, 0.3 * i as f64));
+            text.push_str(&format!("[[joints]]\nlength = {}\nmass = 1\ntorque = 5\nangle = {}\ncoulomb = 1\n", 0.5 + i as f64, 0.3 * i as f64));
         }
+        text.push_str("[joints.motor]\nvoltage = 12\nresistance = 2\ntorque_constant = 0.1\nback_emf = 0.1\n");
         for (kind, file, extra) in [
             ("animation", "a.gif", "trail = true\n"),
             ("frame", "f.png", "t = 0.2\n"),
             ("frame", "f.svg", ""),
             ("phase", "p.png", "arrows = [7, 5]\n"),
             ("timeseries", "s.png", ""),
+            ("timeseries", "d.svg", "panels = [\"angle\", \"velocity\", \"energy\", \"torque\", \"friction\", \"current\", \"voltage\"]\n"),
         ] {
             text.push_str(&format!("[[outputs]]\nkind = \"{kind}\"\nfile = \"{file}\"\nsize = [{width}, {height}]\n{extra}"));
         }
         let scenario = Scenario::parse(&text, Path::new("sizes.toml")).map_err(|e| TestCaseError::fail(e.to_string()))?;
         let folder = tempfile::tempdir().unwrap();
         let artifacts = render_scenario(&scenario, folder.path(), "sizes", &|_| {}).map_err(|e| TestCaseError::fail(e.to_string()))?;
-        prop_assert_eq!(artifacts.len(), 5);
+        prop_assert_eq!(artifacts.len(), 6);
     }
 }
 
