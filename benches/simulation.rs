@@ -75,5 +75,75 @@ fn whole_run(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, rhs, rigid_rhs, whole_run);
+/// The right-hand side with drives: formula torques of t (the evaluated path), then DC
+/// motors, PD controllers with gravity compensation and sliding friction, then every joint
+/// held by static friction (the stick solve).
+fn driven_rhs(c: &mut Criterion) {
+    let mut group = c.benchmark_group("driven_rhs");
+    for (label, joint) in [
+        ("formula", "torque = \"10*sin(t)\"\n"),
+        (
+            "motor",
+            "[joints.motor]\nvoltage = 12\nresistance = 2\ntorque_constant = 0.05\n\
+             back_emf = 0.05\ngear_ratio = 10\nrotor_inertia = 1e-5\ninductance = 1e-3\n",
+        ),
+        (
+            "pid",
+            "coulomb = 0.5\n[joints.controller]\ntarget = 1\nkp = 50\nki = 5\nkd = 10\n\
+             gravity_compensation = true\n",
+        ),
+        ("stuck", "coulomb = 100\n"),
+    ] {
+        for model in ["paper", "rigid"] {
+            for n in [2, 7] {
+                let text = format!(
+                    "model = \"{model}\"\nduration = 1\n{}",
+                    format!("[[joints]]\nlength = 0.5\nmass = 1\n{joint}").repeat(n)
+                );
+                let scenario = Scenario::parse(&text, Path::new("bench.toml")).unwrap();
+                let model_box = scenario.build_model();
+                let y = scenario.initial_state();
+                let mut dy = vec![0.0; y.len()];
+                // Moving, except when measuring the stuck arm.
+                let y: Vec<f64> = if label == "stuck" {
+                    y
+                } else {
+                    y.iter()
+                        .enumerate()
+                        .map(|(i, v)| v + 0.1 * i as f64)
+                        .collect()
+                };
+                group.bench_function(BenchmarkId::new(format!("{label}/{model}"), n), |b| {
+                    b.iter(|| model_box.rhs(black_box(1.0), black_box(&y), &mut dy))
+                });
+            }
+        }
+    }
+    group.finish();
+}
+
+/// Whole runs of the drive scenarios shipped.
+fn drive_runs(c: &mut Criterion) {
+    for name in [
+        "dc_motor_spinup",
+        "underpowered_stiction",
+        "two_joint_pd_swing_up",
+    ] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("scenarios/{name}.toml"));
+        let scenario = Scenario::load(&path).unwrap();
+        c.bench_function(&format!("run/{name}"), |b| {
+            b.iter(|| {
+                let mut checksum = 0.0;
+                simulate(&scenario, 10.0, |frame| {
+                    checksum += frame.state[0];
+                    Ok::<(), RunError>(())
+                })
+                .unwrap();
+                black_box(checksum)
+            })
+        });
+    }
+}
+
+criterion_group!(benches, rhs, rigid_rhs, whole_run, driven_rhs, drive_runs);
 criterion_main!(benches);
