@@ -15,7 +15,8 @@ fn torque() -> impl Strategy<Value = String> {
         (-100.0..100.0f64, 0.1..10.0f64).prop_map(|(a, w)| format!("\"{a}*sin({w}*t)\"")),
         (-100.0..100.0f64).prop_map(|a| format!("\"{a}*t\"")),
         (0.0..50.0f64, 0.0..2.0f64).prop_map(|(a, s)| format!("\"{a}*(t < {s})\"")),
-        (-50.0..50.0f64, 0.0..10.0f64).prop_map(|(k, c)| format!("\"{k}*sin(theta1) - {c}*omega1\"")),
+        (-50.0..50.0f64, 0.0..10.0f64)
+            .prop_map(|(k, c)| format!("\"{k}*sin(theta1) - {c}*omega1\"")),
     ]
 }
 
