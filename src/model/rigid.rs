@@ -24,7 +24,23 @@
 //!   θ̈ᵢ = (cᵢ − k·a(oᵢ)) / (Lᵢ nᵢ·k),   cᵢ = sᵢ − nᵢ·d + Lᵢ θ̇ᵢ² k·eᵢ,
 //!   Aᵢ = K − k kᵀ/(nᵢ·k),   Bᵢ = d − Lᵢ θ̇ᵢ² K eᵢ + k cᵢ/(nᵢ·k).
 //!
-//! A second pass from the base (a(o₁) = 0) yields every θ̈ᵢ. Each joint costs one sin/cos
+//! A second pass from the base (a(o₁) = 0) yields every θ̈ᵢ.
+//!
+//! # Rotor inertia (armature)
+//!
+//! A motor's rotor inertia Jᵢ = N² J_m adds ½ Jᵢ q̇ᵢ² to the kinetic energy (the armature
+//! term of M(q) + diag(J)), so joint i passes on τᵢ − Jᵢ q̈ᵢ, q̈ᵢ = θ̈ᵢ − θ̈ᵢ₋₁: the joint
+//! torque now depends on the parent link's angular acceleration. The sub-chain's answer
+//! then needs it too: Fᵢ = Aᵢ a(oᵢ) + bᵢ θ̈ᵢ₋₁ + Bᵢ, and the net torque of joint i is
+//! αᵢ·a(oᵢ) + βᵢ θ̈ᵢ₋₁ + γᵢ, with bᵢ = αᵢ (the planar articulated inertia is symmetric).
+//! With u = k + α/Lᵢ (α, β, γ of joint i+1) the same moment condition gives
+//!
+//!   θ̈ᵢ = (cᵢ − u·a(oᵢ) + (Jᵢ/Lᵢ) θ̈ᵢ₋₁) / Dᵢ,   Dᵢ = Lᵢ nᵢ·u + nᵢ·α + (Jᵢ + β)/Lᵢ,
+//!   cᵢ = (τᵢ − γ)/Lᵢ − nᵢ·d + Lᵢ θ̇ᵢ² u·eᵢ,
+//!   Aᵢ = K − Lᵢ u uᵀ/Dᵢ,  Bᵢ = d − Lᵢ θ̇ᵢ² K eᵢ + Lᵢ u cᵢ/Dᵢ,
+//!   αᵢ = Jᵢ u/Dᵢ,  βᵢ = Jᵢ − Jᵢ²/(Lᵢ Dᵢ),  γᵢ = τᵢ − Jᵢ cᵢ/Dᵢ,
+//!
+//! which is the recursion above when every J is zero. Still O(n). Each joint costs one sin/cos
 //! and a few dozen flops; no matrix is formed or factored. The state is kept in absolute
 //! angles θ, like the paper model's, so CSV, energy and drawing are shared.
 
@@ -45,8 +61,8 @@ pub struct RigidModel {
     damping: Vec<f64>,
     /// The motors' N² J_m at each joint, kg·m².
     armature: Vec<f64>,
-    /// The joints with a rotor inertia.
-    armature_joints: Vec<usize>,
+    /// Whether any joint has a rotor inertia.
+    rotors: bool,
     drive: Drive,
 }
 
@@ -58,8 +74,10 @@ struct Joint {
     ky: f64,
     /// cᵢ.
     c: f64,
-    /// 1/(Lᵢ nᵢ·k).
+    /// 1/(Lᵢ nᵢ·k) (its generalisation with rotors).
     inverse_denominator: f64,
+    /// Jᵢ/Lᵢ: how θ̈ᵢ₋₁ enters θ̈ᵢ through the rotor (zero without).
+    coupling: f64,
 }
 
 /// Scratch of the passes, reused across calls (the right-hand side takes `&self`).
@@ -69,9 +87,9 @@ struct Scratch {
     sines: Vec<f64>,
     cosines: Vec<f64>,
     joints: Vec<Joint>,
-    /// Unit torque of a response, and columns of responses.
+    /// Unit torque and state derivative of a response.
     unit: Vec<f64>,
-    columns: Vec<Vec<f64>>,
+    response: Vec<f64>,
 }
 
 thread_local! {
@@ -93,7 +111,7 @@ impl RigidModel {
             inverse_lengths: arm.links.iter().map(|l| 1.0 / l.length).collect(),
             arm,
             damping,
-            armature_joints: (0..armature.len()).filter(|&i| armature[i] > 0.0).collect(),
+            rotors: armature.iter().any(|&j| j > 0.0),
             armature,
             drive,
         }
@@ -108,58 +126,32 @@ impl RigidModel {
         })
     }
 
-    /// θ̈ at 1 N·m at joint `j` alone, at rest, no gravity, without rotor inertia, into `out`.
-    fn base_response(&self, y: &[f64], j: usize, out: &mut [f64], scratch: &mut Scratch) {
+    /// θ̈ at 1 N·m at joint `j` alone, at rest, no gravity, into `out`.
+    fn unit_response(&self, y: &[f64], j: usize, out: &mut [f64], scratch: &mut Scratch) {
         let n = self.arm.links.len();
         let mut unit = std::mem::take(&mut scratch.unit);
         unit.clear();
         unit.resize(n, 0.0);
         unit[j] = 1.0;
-        let mut dy = vec![0.0; 2 * n];
-        self.recursion::<false>(y, &unit, 0.0, &mut dy, scratch);
+        let mut dy = std::mem::take(&mut scratch.response);
+        dy.resize(2 * n, 0.0);
+        if !self.rotors {
+            self.recursion::<false, false>(y, &unit, 0.0, &mut dy, scratch);
+        } else {
+            self.recursion::<false, true>(y, &unit, 0.0, &mut dy, scratch);
+        }
         for (value, acceleration) in out.iter_mut().zip(dy.iter().skip(1).step_by(2)) {
             *value = *acceleration;
         }
         scratch.unit = unit;
-    }
-
-    /// Adds the rotor inertias to absolute accelerations `theta_dd` computed without them.
-    ///
-    /// Rotor inertia Jᵢ = N² J_m turns joint torque τᵢ into τᵢ − Jᵢ q̈ᵢ (the armature term of
-    /// M(q) + diag(J)). Accelerations are affine in joint torques with the inverse mass
-    /// matrix W as slope, so with R the joints that have a rotor, q̈_R solves
-    /// (I + W_RR J_R) q̈_R = q̈₀_R, and θ̈ = θ̈₀ − Σ_{b∈R} J_b q̈_b W e_b. This costs one
-    /// response per rotor joint, O(n |R|) (a 3×3 articulated recursion would make it O(n)).
-    fn add_armature(&self, y: &[f64], theta_dd: &mut [f64], scratch: &mut Scratch) {
-        let joints = &self.armature_joints;
-        let r = joints.len();
-        let mut columns = std::mem::take(&mut scratch.columns);
-        columns.resize_with(r, Vec::new);
-        for (column, &j) in columns.iter_mut().zip(joints) {
-            column.resize(theta_dd.len(), 0.0);
-            self.base_response(y, j, column, scratch);
-        }
-        let relative = |values: &[f64], i: usize| Coordinates::Relative.of(values, i);
-        let matrix = nalgebra::DMatrix::from_fn(r, r, |a, b| {
-            f64::from(u8::from(a == b))
-                + relative(&columns[b], joints[a]) * self.armature[joints[b]]
-        });
-        let right = nalgebra::DVector::from_fn(r, |a, _| relative(theta_dd, joints[a]));
-        if let Some(q_dd) = matrix.lu().solve(&right) {
-            for (b, column) in columns.iter().enumerate() {
-                let scale = self.armature[joints[b]] * q_dd[b];
-                for (value, response) in theta_dd.iter_mut().zip(column) {
-                    *value -= scale * response;
-                }
-            }
-        }
-        scratch.columns = columns;
+        scratch.response = dy;
     }
 
     /// The inward and outward passes for net joint torques `torques` (before damping) and
     /// gravity `gravity` (m/s²), writing dy = [θ', θ'']; at rest (`MOVING` false) every
-    /// velocity is taken as zero.
-    fn recursion<const MOVING: bool>(
+    /// velocity is taken as zero. With `ARMATURE` the motors' rotor inertias are included
+    /// (see the module documentation); without, they are taken as zero.
+    fn recursion<const MOVING: bool, const ARMATURE: bool>(
         &self,
         y: &[f64],
         torques: &[f64],
@@ -187,47 +179,77 @@ impl RigidModel {
         }
         scratch.joints.resize(n, Joint::default());
         let velocity = |i: usize| if MOVING { y[2 * i + 1] } else { 0.0 };
-        // Net torque of joint i+1 (motor minus damping), carried inwards.
-        let mut outer_torque = 0.0;
+        // Joint i+1's net torque as the link before it feels it, α·a(oᵢ₊₁) + β θ̈ᵢ + γ: just
+        // γ (motor minus damping) without rotor inertia.
+        let (mut alpha_x, mut alpha_y, mut beta, mut gamma) = (0.0, 0.0, 0.0, 0.0);
         // A_{i+1} (symmetric: xx, xy, yy) and B_{i+1}.
         let (mut axx, mut axy, mut ayy) = (0.0, 0.0, 0.0);
         let (mut bx, mut by) = (0.0, 0.0);
         for i in (0..n).rev() {
             let link = self.arm.links[i];
+            let inverse_length = self.inverse_lengths[i];
             let (sin, cos) = (scratch.sines[i], scratch.cosines[i]);
             let omega = velocity(i);
             let relative_velocity = omega - if i > 0 { velocity(i - 1) } else { 0.0 };
             let torque = torques[i] - self.damping[i] * relative_velocity;
-            let s = (torque - outer_torque) * self.inverse_lengths[i];
-            outer_torque = torque;
+            let s = (torque - gamma) * inverse_length;
             // K = m I + A, d = B − m g with g = (0, −gravity).
             let (kxx, kxy, kyy) = (axx + link.mass, axy, ayy + link.mass);
             let (dx, dy_) = (bx, by + link.mass * gravity);
-            // n = (−sin, cos), e = (cos, sin).
+            // n = (−sin, cos), e = (cos, sin); k = K n, and u = k + α/L with rotors.
             let (kx, ky) = (-kxx * sin + kxy * cos, -kxy * sin + kyy * cos);
-            let inverse_n_k = 1.0 / (-sin * kx + cos * ky);
+            let (ux, uy) = if ARMATURE {
+                (kx + alpha_x * inverse_length, ky + alpha_y * inverse_length)
+            } else {
+                (kx, ky)
+            };
+            let mut denominator = link.length * (-sin * ux + cos * uy);
+            if ARMATURE {
+                denominator +=
+                    (-sin * alpha_x + cos * alpha_y) + (self.armature[i] + beta) * inverse_length;
+            }
+            let inverse_denominator = 1.0 / denominator;
             let centripetal = link.length * omega * omega;
-            let c = s - (-sin * dx + cos * dy_) + centripetal * (kx * cos + ky * sin);
+            let c = s - (-sin * dx + cos * dy_) + centripetal * (ux * cos + uy * sin);
             let (kex, key) = (kxx * cos + kxy * sin, kxy * cos + kyy * sin);
-            let (kx_scaled, ky_scaled) = (kx * inverse_n_k, ky * inverse_n_k);
-            axx = kxx - kx * kx_scaled;
-            axy = kxy - kx * ky_scaled;
-            ayy = kyy - ky * ky_scaled;
-            bx = dx - centripetal * kex + kx_scaled * c;
-            by = dy_ - centripetal * key + ky_scaled * c;
+            let scale = link.length * inverse_denominator;
+            let (ux_scaled, uy_scaled) = (ux * scale, uy * scale);
+            axx = kxx - ux * ux_scaled;
+            axy = kxy - ux * uy_scaled;
+            ayy = kyy - uy * uy_scaled;
+            bx = dx - centripetal * kex + ux_scaled * c;
+            by = dy_ - centripetal * key + uy_scaled * c;
+            let coupling = if ARMATURE {
+                let rotor = self.armature[i];
+                alpha_x = rotor * ux * inverse_denominator;
+                alpha_y = rotor * uy * inverse_denominator;
+                beta = rotor - rotor * rotor * inverse_denominator * inverse_length;
+                gamma = torque - rotor * c * inverse_denominator;
+                rotor * inverse_length
+            } else {
+                gamma = torque;
+                0.0
+            };
             scratch.joints[i] = Joint {
-                kx,
-                ky,
+                kx: ux,
+                ky: uy,
                 c,
-                inverse_denominator: self.inverse_lengths[i] * inverse_n_k,
+                inverse_denominator,
+                coupling,
             };
         }
         let (mut ax, mut ay) = (0.0, 0.0);
+        let mut previous = 0.0;
         for (i, joint) in scratch.joints.iter().enumerate() {
             let link = self.arm.links[i];
             let (sin, cos) = (scratch.sines[i], scratch.cosines[i]);
             let omega = velocity(i);
-            let theta_dd = (joint.c - (joint.kx * ax + joint.ky * ay)) * joint.inverse_denominator;
+            let mut numerator = joint.c - (joint.kx * ax + joint.ky * ay);
+            if ARMATURE {
+                numerator += joint.coupling * previous;
+            }
+            let theta_dd = numerator * joint.inverse_denominator;
+            previous = theta_dd;
             let centripetal = link.length * omega * omega;
             ax += link.length * theta_dd * -sin - centripetal * cos;
             ay += link.length * theta_dd * cos - centripetal * sin;
@@ -257,30 +279,18 @@ impl Dynamics for RigidModel {
     }
 
     fn accelerations(&self, y: &[f64], torques: &[f64], dy: &mut [f64]) {
+        let gravity = self.arm.gravity;
         self.with_scratch(|scratch| {
-            self.recursion::<true>(y, torques, self.arm.gravity, dy, scratch);
-            if !self.armature_joints.is_empty() {
-                let mut theta_dd: Vec<f64> = dy[..2 * torques.len()]
-                    .iter()
-                    .skip(1)
-                    .step_by(2)
-                    .copied()
-                    .collect();
-                self.add_armature(y, &mut theta_dd, scratch);
-                for (i, value) in theta_dd.into_iter().enumerate() {
-                    dy[2 * i + 1] = value;
-                }
+            if !self.rotors {
+                self.recursion::<true, false>(y, torques, gravity, dy, scratch);
+            } else {
+                self.recursion::<true, true>(y, torques, gravity, dy, scratch);
             }
         });
     }
 
     fn response(&self, y: &[f64], j: usize, out: &mut [f64]) {
-        self.with_scratch(|scratch| {
-            self.base_response(y, j, out, scratch);
-            if !self.armature_joints.is_empty() {
-                self.add_armature(y, out, scratch);
-            }
-        });
+        self.with_scratch(|scratch| self.unit_response(y, j, out, scratch));
     }
 }
 
@@ -396,6 +406,87 @@ mod tests {
                 assert!(
                     (got - want).abs() <= 1e-9 * want.abs().max(1.0),
                     "{got} vs {want}"
+                );
+            }
+        }
+    }
+
+    /// M(q)⁻¹ of `model` (relative coordinates) from its responses to unit joint torques.
+    fn inverse_mass(model: &RigidModel, q: &[f64]) -> DMatrix<f64> {
+        let n = q.len();
+        let state = absolute(q, &vec![0.0; n]);
+        let mut inverse = DMatrix::zeros(n, n);
+        let mut column = vec![0.0; n];
+        for j in 0..n {
+            model.response(&state, j, &mut column);
+            for i in 0..n {
+                inverse[(i, j)] = Coordinates::Relative.of(&column, i);
+            }
+        }
+        inverse
+    }
+
+    #[test]
+    fn rotor_inertia_adds_its_armature_to_the_mass_matrix_and_nothing_else() {
+        use crate::drive::{JointDrive, Motor};
+        let mut random = Random(9);
+        for n in 1..=7 {
+            let arm = random_chain(&mut random, n, 9.81);
+            let rotors: Vec<f64> = (0..n)
+                .map(|i| {
+                    if i % 3 == 1 {
+                        0.0
+                    } else {
+                        random.between(0.01, 2.0)
+                    }
+                })
+                .collect();
+            let drives = rotors
+                .iter()
+                .map(|&j| {
+                    let mut drive = JointDrive::torque(Expression::constant(0.0));
+                    drive.motor = Some(Motor {
+                        voltage: Expression::constant(0.0),
+                        resistance: 1.0,
+                        torque_constant: 1.0,
+                        back_emf: 0.0,
+                        gear_ratio: 1.0,
+                        rotor_inertia: j,
+                        inductance: None,
+                        current_limit: None,
+                        voltage_limit: None,
+                    });
+                    drive
+                })
+                .collect();
+            let damping = vec![0.2; n];
+            let with = RigidModel::driven(arm.clone(), damping.clone(), Drive::new(drives));
+            let torques: Vec<f64> = (0..n).map(|_| random.between(-5.0, 5.0)).collect();
+            let without = model(arm.clone(), &torques, &damping);
+            let q: Vec<f64> = (0..n).map(|_| random.between(-3.0, 3.0)).collect();
+            let q_dot: Vec<f64> = (0..n).map(|_| random.between(-2.0, 2.0)).collect();
+            // (M + J)⁻¹ from the recursion with rotors against M⁻¹ from the one without.
+            let mass = inverse_mass(&without, &q).try_inverse().unwrap();
+            let expected = (mass.clone() + DMatrix::from_diagonal(&rotors.clone().into()))
+                .try_inverse()
+                .unwrap();
+            let got = inverse_mass(&with, &q);
+            let scale = expected.abs().max();
+            assert!((got - &expected).abs().max() < 1e-10 * scale, "n = {n}");
+            // And in motion: (M + J) q̈ = τ − b q̇ − h(q, q̇) with h from the model without.
+            let state = absolute(&q, &q_dot);
+            let mut free = vec![0.0; 2 * n];
+            without.accelerations(&state, &vec![0.0; n], &mut free);
+            // M q̈₀ = −b q̇ − h at zero torque.
+            let bias = -(&mass * nalgebra::DVector::from_vec(relative_accelerations(&free)));
+            let rhs = nalgebra::DVector::from_vec(torques.clone()) - bias;
+            let q_dd = &expected * rhs;
+            let mut dy = vec![0.0; 2 * n];
+            with.accelerations(&state, &torques, &mut dy);
+            for (i, value) in relative_accelerations(&dy).into_iter().enumerate() {
+                assert!(
+                    (value - q_dd[i]).abs() < 1e-9 * q_dd.abs().max().max(1.0),
+                    "n = {n}"
                 );
             }
         }
