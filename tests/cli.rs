@@ -258,3 +258,37 @@ fn writing_to_dev_null_leaves_it_a_device() {
             .is_char_device()
     );
 }
+
+#[test]
+fn signals_extend_each_csv_row_after_the_state() {
+    let output = armsim()
+        .arg("simulate")
+        .arg(scenario_path("dc_motor_spinup.toml"))
+        .args(["--csv", "-", "--signals"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let text = String::from_utf8(output).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t,theta1,omega1,torque1,friction1,current1,voltage1"
+    );
+    // At rest at t = 0 the inductive motor has no current yet; the voltage is applied.
+    assert_eq!(lines.next().unwrap(), "0,0,0,0,0,0,12");
+    // Every row: the same seven columns, torque = N k_t i = 0.5 i.
+    for line in lines {
+        let values: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        assert_eq!(values.len(), 7);
+        assert!((values[3] - 0.5 * values[5]).abs() < 1e-12, "{line}");
+    }
+    // Without --csv the flag has nothing to extend: a usage error.
+    armsim()
+        .arg("simulate")
+        .arg(scenario_path("dc_motor_spinup.toml"))
+        .arg("--signals")
+        .assert()
+        .code(2);
+}

@@ -63,10 +63,10 @@ impl Friction {
         !self.sticks() && self.drag == 0.0
     }
 
-    /// Quadratic drag at joint rate `rate`, N·m.
+    /// Quadratic drag at joint rate `rate`, N·m (+0, not −0, at rest).
     #[inline]
     pub fn drag_torque(&self, rate: f64) -> f64 {
-        -self.drag * rate.abs() * rate
+        -self.drag * rate.abs() * rate + 0.0
     }
 
     /// The friction torque while sliding at `rate` (N·m), drag included, or `None` inside the
