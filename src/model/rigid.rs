@@ -74,10 +74,8 @@ struct Joint {
     ky: f64,
     /// cᵢ.
     c: f64,
-    /// 1/(Lᵢ nᵢ·k) (its generalisation with rotors).
+    /// 1/(Lᵢ nᵢ·k) (1/Dᵢ with rotors).
     inverse_denominator: f64,
-    /// Jᵢ/Lᵢ: how θ̈ᵢ₋₁ enters θ̈ᵢ through the rotor (zero without).
-    coupling: f64,
 }
 
 /// Scratch of the passes, reused across calls (the right-hand side takes `&self`).
@@ -87,6 +85,8 @@ struct Scratch {
     sines: Vec<f64>,
     cosines: Vec<f64>,
     joints: Vec<Joint>,
+    /// Jᵢ/Lᵢ: how θ̈ᵢ₋₁ enters θ̈ᵢ through the rotor (with rotors only).
+    couplings: Vec<f64>,
     /// Unit torque and state derivative of a response.
     unit: Vec<f64>,
     response: Vec<f64>,
@@ -178,6 +178,9 @@ impl RigidModel {
             super::trig::sin_cos_block(&scratch.angles, &mut scratch.sines, &mut scratch.cosines);
         }
         scratch.joints.resize(n, Joint::default());
+        if ARMATURE {
+            scratch.couplings.resize(n, 0.0);
+        }
         let velocity = |i: usize| if MOVING { y[2 * i + 1] } else { 0.0 };
         // Joint i+1's net torque as the link before it feels it, α·a(oᵢ₊₁) + β θ̈ᵢ + γ: just
         // γ (motor minus damping) without rotor inertia.
@@ -203,39 +206,42 @@ impl RigidModel {
             } else {
                 (kx, ky)
             };
-            let mut denominator = link.length * (-sin * ux + cos * uy);
-            if ARMATURE {
-                denominator +=
-                    (-sin * alpha_x + cos * alpha_y) + (self.armature[i] + beta) * inverse_length;
-            }
-            let inverse_denominator = 1.0 / denominator;
+            // 1/Dᵢ, and Lᵢ/Dᵢ for the updates (one division either way).
+            let n_u = -sin * ux + cos * uy;
+            let (inverse_denominator, scale) = if ARMATURE {
+                let denominator = link.length * n_u
+                    + (-sin * alpha_x + cos * alpha_y)
+                    + (self.armature[i] + beta) * inverse_length;
+                let inverse = 1.0 / denominator;
+                (inverse, link.length * inverse)
+            } else {
+                let inverse_n_u = 1.0 / n_u;
+                (inverse_length * inverse_n_u, inverse_n_u)
+            };
             let centripetal = link.length * omega * omega;
             let c = s - (-sin * dx + cos * dy_) + centripetal * (ux * cos + uy * sin);
             let (kex, key) = (kxx * cos + kxy * sin, kxy * cos + kyy * sin);
-            let scale = link.length * inverse_denominator;
             let (ux_scaled, uy_scaled) = (ux * scale, uy * scale);
             axx = kxx - ux * ux_scaled;
             axy = kxy - ux * uy_scaled;
             ayy = kyy - uy * uy_scaled;
             bx = dx - centripetal * kex + ux_scaled * c;
             by = dy_ - centripetal * key + uy_scaled * c;
-            let coupling = if ARMATURE {
+            if ARMATURE {
                 let rotor = self.armature[i];
                 alpha_x = rotor * ux * inverse_denominator;
                 alpha_y = rotor * uy * inverse_denominator;
                 beta = rotor - rotor * rotor * inverse_denominator * inverse_length;
                 gamma = torque - rotor * c * inverse_denominator;
-                rotor * inverse_length
+                scratch.couplings[i] = rotor * inverse_length;
             } else {
                 gamma = torque;
-                0.0
-            };
+            }
             scratch.joints[i] = Joint {
                 kx: ux,
                 ky: uy,
                 c,
                 inverse_denominator,
-                coupling,
             };
         }
         let (mut ax, mut ay) = (0.0, 0.0);
@@ -246,7 +252,7 @@ impl RigidModel {
             let omega = velocity(i);
             let mut numerator = joint.c - (joint.kx * ax + joint.ky * ay);
             if ARMATURE {
-                numerator += joint.coupling * previous;
+                numerator += scratch.couplings[i] * previous;
             }
             let theta_dd = numerator * joint.inverse_denominator;
             previous = theta_dd;
