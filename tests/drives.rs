@@ -1,25 +1,14 @@
 //! Motors, friction and controllers (issue 5) against analytic results and conservation
 //! laws worked out here, independently of the program.
 
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_6};
-use std::path::Path;
+mod common;
+
+use std::f64::consts::{FRAC_PI_3, FRAC_PI_6};
 
 use armsim::drive::Signals;
 use armsim::scenario::Scenario;
 use armsim::simulate::{RunError, Summary, simulate};
-
-fn scenario(text: &str) -> Scenario {
-    Scenario::parse(text, Path::new("test.toml")).unwrap()
-}
-
-fn load(name: &str) -> Scenario {
-    Scenario::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("scenarios")
-            .join(name),
-    )
-    .unwrap()
-}
+use common::{load, scenario};
 
 /// Every frame of a run: times, whole states and what the drives did.
 struct Run {
@@ -442,7 +431,6 @@ fn rotor_inertia_stores_energy_as_half_n2_jm_q_dot_squared() {
         .map(|state| (s.arm.energy(state).total() - start).abs())
         .fold(0.0, f64::max);
     assert!(swing > 1e-3, "{swing}");
-    let _ = FRAC_PI_2;
 }
 
 #[test]

@@ -1,23 +1,12 @@
 //! The paper's cases against independent numbers: a reference integration written here,
 //! an analytic equilibrium, and conservation of energy.
 
+mod common;
+
 use std::path::Path;
 
-use armsim::scenario::Scenario;
 use armsim::simulate::{RunError, simulate};
-
-fn scenario(text: &str) -> Scenario {
-    Scenario::parse(text, Path::new("test.toml")).unwrap()
-}
-
-fn load(name: &str) -> Scenario {
-    Scenario::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("scenarios")
-            .join(name),
-    )
-    .unwrap()
-}
+use common::{load, scenario};
 
 /// θ'' = (τ − m g L cos θ)/(m L²) − B θ', by classical RK4 with step `dt`, written out here
 /// independently of armsim's integrators. Returns θ at each multiple of `every` steps.

@@ -1,9 +1,26 @@
-//! What the integration tests share: the binary, and `render` into a folder.
+//! What the integration tests share: the binary, `render` into a folder, and scenarios
+//! from text or from `scenarios/`.
 #![allow(dead_code)] // each test file uses its own subset
 
 use std::path::Path;
 
+use armsim::scenario::Scenario;
 use assert_cmd::Command;
+
+/// A scenario from TOML text (named `test.toml` in errors); it must be valid.
+pub fn scenario(text: &str) -> Scenario {
+    Scenario::parse(text, Path::new("test.toml")).unwrap()
+}
+
+/// A shipped scenario, `scenarios/<name>`.
+pub fn load(name: &str) -> Scenario {
+    Scenario::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenarios")
+            .join(name),
+    )
+    .unwrap()
+}
 
 /// The `armsim` binary built for these tests.
 pub fn armsim() -> Command {
