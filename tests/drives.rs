@@ -468,3 +468,54 @@ fn the_phase_plane_marks_where_static_friction_holds() {
         "{last}"
     );
 }
+
+/// A one-link servo under gravity: motor R = 1 Ω, k_t = k_e = 0.1, N = 10 (1 N·m per volt
+/// at rest) with a position loop whose output is the motor voltage.
+fn servo(model: &str, controller: &str, motor: &str) -> Scenario {
+    scenario(&format!(
+        "model = \"{model}\"\nduration = 30.0\nfps = 10\n\
+         [[joints]]\nlength = 0.5\nmass = 1.0\n\
+         [joints.motor]\nresistance = 1.0\ntorque_constant = 0.1\nback_emf = 0.1\n\
+         gear_ratio = 10.0\n{motor}\n\
+         [joints.controller]\ntarget = 0.6\n{controller}\n"
+    ))
+}
+
+#[test]
+fn a_servo_holds_with_the_voltage_that_balances_gravity() {
+    for model in MODELS {
+        // With compensation the loop adds R G / (N k_t) volts: no error at all.
+        let exact = run(&servo(
+            model,
+            "kp = 40\nkd = 4\ngravity_compensation = true",
+            "",
+        ));
+        let last = exact.states.last().unwrap();
+        assert!((last[0] - 0.6).abs() < 1e-7, "{model}: {}", last[0]);
+        // G = m g L cos θ, and V = G / (N k_t / R) = G volts here.
+        let signals = exact.signals.last().unwrap();
+        let gravity = 9.81 * 0.5 * 0.6f64.cos();
+        assert!((signals[0].voltage - gravity).abs() < 1e-6, "{signals:?}");
+        assert!((signals[0].torque - gravity).abs() < 1e-6, "{signals:?}");
+        // Without it, the rest point solves k_p (0.6 − θ) · N k_t / R = m g L cos θ.
+        let mut theta: f64 = 0.6;
+        for _ in 0..50 {
+            let f = 40.0 * (0.6 - theta) - 9.81 * 0.5 * theta.cos();
+            theta -= f / (-40.0 + 9.81 * 0.5 * theta.sin());
+        }
+        let sags = run(&servo(model, "kp = 40\nkd = 4", ""));
+        let last = sags.summary.joints[0].final_angle;
+        assert!((last - theta).abs() < 1e-7, "{model}: {last} vs {theta}");
+        // An integral takes the sag out, with inductance and a voltage limit too; the
+        // voltage never exceeds the limit and reaches it at the start.
+        let pid = run(&servo(
+            model,
+            "kp = 40\nki = 20\nkd = 4",
+            "inductance = 1e-3\nvoltage_limit = 5.0",
+        ));
+        let last = pid.states.last().unwrap();
+        assert!((last[0] - 0.6).abs() < 1e-6, "{model}: {}", last[0]);
+        assert!(pid.signals.iter().all(|s| s[0].voltage.abs() <= 5.0));
+        assert_eq!(pid.signals[1][0].voltage, 5.0);
+    }
+}

@@ -69,6 +69,19 @@ fn drive() -> impl Strategy<Value = (String, String)> {
                 }
                 (String::new(), controller)
             }),
+        (0.0..300.0f64, 0.0..30.0f64, 0.0..30.0f64, proptest::option::of(1.0..48.0f64), any::<bool>())
+            .prop_map(|(kp, ki, kd, limit, gravity)| {
+                let mut servo = "[joints.motor]\nresistance = 1\ntorque_constant = 0.1\nback_emf = 0.1\n\
+                                 gear_ratio = 20\ninductance = 1e-3\n"
+                    .to_string();
+                if let Some(limit) = limit {
+                    servo += &format!("voltage_limit = {limit}\n");
+                }
+                servo += &format!(
+                    "[joints.controller]\ntarget = 1\nkp = {kp}\nki = {ki}\nkd = {kd}\ngravity_compensation = {gravity}\n"
+                );
+                (String::new(), servo)
+            }),
     ]
 }
 

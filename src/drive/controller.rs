@@ -3,6 +3,11 @@
 //!
 //!   u = k_p e + k_i ∫e dt + k_d (ṙ − q̇) [+ G(q)],   e = r(t) − q,   τ = sat(u, ±τ_max),
 //!
+//! Alone at a joint its output is a torque (N·m). With a motor at the joint it is a servo
+//! loop: the output is the motor's voltage command (V, gains in V/rad …), saturated at the
+//! motor's voltage limit, and gravity compensation adds the voltage R G / (N k_t) that makes
+//! the motor hold G at rest.
+//!
 //! where r is the target, ṙ its rate (`target_rate`, zero unless given, so by default the
 //! derivative acts on the measured rate and a set-point step gives no derivative kick), and
 //! G(q) the model's own gravity torque at the joint (`gravity_compensation`). The integral is
@@ -24,7 +29,8 @@ pub struct Controller {
     pub ki: f64,
     /// Derivative gain k_d, N·m·s/rad.
     pub kd: f64,
-    /// Largest output magnitude τ_max, N·m.
+    /// Largest output torque magnitude τ_max, N·m (alone at a joint; a servo's limit is the
+    /// motor's voltage limit).
     pub torque_limit: Option<f64>,
     /// Add the model's gravity torque at this joint to the output.
     pub gravity_compensation: bool,
@@ -33,7 +39,7 @@ pub struct Controller {
 /// What the controller does at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerOutput {
-    /// Torque at the joint after saturation, N·m.
+    /// Output after saturation: torque at the joint (N·m), or the motor voltage (V).
     pub torque: f64,
     /// d/dt of the error integral, rad.
     pub integral_rate: f64,
@@ -46,14 +52,14 @@ impl Controller {
     }
 
     /// The output at joint angle `angle` (rad) and rate `rate` (rad/s), with `integral` the
-    /// error integral (rad·s) and `gravity` the model's gravity torque at the joint (N·m).
+    /// error integral (rad·s), `gravity` the gravity compensation (added when asked for) and
+    /// `limit` the saturation, both in the output's unit.
     pub fn output(
         &self,
         context: &[f64],
-        angle: f64,
-        rate: f64,
-        integral: f64,
+        (angle, rate, integral): (f64, f64, f64),
         gravity: f64,
+        limit: Option<f64>,
     ) -> ControllerOutput {
         let error = self.target.eval(context) - angle;
         let target_rate = self.target_rate.as_ref().map_or(0.0, |r| r.eval(context));
@@ -61,7 +67,7 @@ impl Controller {
         if self.gravity_compensation {
             raw += gravity;
         }
-        let torque = match self.torque_limit {
+        let torque = match limit {
             Some(limit) => raw.clamp(-limit, limit),
             None => raw,
         };
@@ -89,15 +95,16 @@ mod tests {
             gravity_compensation: true,
         };
         // u = 10·0.5 + 2·0.1 + 3·(0 − 0.2) + 0.3 = 4.9, inside the limit.
-        let inside = controller.output(&[0.0], 0.5, 0.2, 0.1, 0.3);
+        let limit = controller.torque_limit;
+        let inside = controller.output(&[0.0], (0.5, 0.2, 0.1), 0.3, limit);
         assert!((inside.torque - 4.9).abs() < 1e-12);
         assert_eq!(inside.integral_rate, 0.5);
         // u = 10 at e = 1: saturated, and the integral stops growing.
-        let saturated = controller.output(&[0.0], 0.0, 0.0, 0.0, 0.0);
+        let saturated = controller.output(&[0.0], (0.0, 0.0, 0.0), 0.0, limit);
         assert_eq!(saturated.torque, 5.0);
         assert_eq!(saturated.integral_rate, 0.0);
         // Saturated the other way by the integral while the error is positive: it unwinds.
-        let unwinding = controller.output(&[0.0], 0.9, 0.0, -10.0, 0.0);
+        let unwinding = controller.output(&[0.0], (0.9, 0.0, -10.0), 0.0, limit);
         assert_eq!(unwinding.torque, -5.0);
         assert!((unwinding.integral_rate - 0.1).abs() < 1e-12);
     }

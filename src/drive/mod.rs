@@ -78,7 +78,8 @@ pub trait Dynamics {
     fn response(&self, y: &[f64], j: usize, out: &mut [f64]);
 }
 
-/// What drives one joint. The torques of the formula, the motor and the controller add up.
+/// What drives one joint. The torques of the formula, the motor and the controller add up;
+/// a controller with a motor commands the motor's voltage instead (a servo).
 #[derive(Debug, Clone)]
 pub struct JointDrive {
     /// An applied torque, N·m (a load or disturbance when there is also a motor or controller).
@@ -290,15 +291,8 @@ impl Drive {
         for (i, joint) in self.joints.iter().enumerate() {
             let rate = coordinates.rate(y, i);
             let mut actuator = joint.torque.eval(context);
-            let mut motor_output = None;
-            if let Some(motor) = &joint.motor {
-                let output = motor.output(context, rate, self.current_index[i].map(|k| y[k]));
-                if let Some(k) = self.current_index[i] {
-                    dy[k] = output.current_rate;
-                }
-                actuator += output.torque;
-                motor_output = Some(output);
-            }
+            // A controller either commands the motor's voltage (a servo) or adds a torque.
+            let mut command = None;
             if let Some(controller) = &joint.controller {
                 let integral = self.integral_index[i].map_or(0.0, |k| y[k]);
                 let gravity = if controller.gravity_compensation {
@@ -306,12 +300,33 @@ impl Drive {
                 } else {
                     0.0
                 };
-                let output =
-                    controller.output(context, coordinates.angle(y, i), rate, integral, gravity);
+                let measured = (coordinates.angle(y, i), rate, integral);
+                let output = match &joint.motor {
+                    Some(motor) => controller.output(
+                        context,
+                        measured,
+                        gravity / motor.torque_per_volt(),
+                        motor.voltage_limit,
+                    ),
+                    None => controller.output(context, measured, gravity, controller.torque_limit),
+                };
                 if let Some(k) = self.integral_index[i] {
                     dy[k] = output.integral_rate;
                 }
+                match joint.motor {
+                    Some(_) => command = Some(output.torque),
+                    None => actuator += output.torque,
+                }
+            }
+            let mut motor_output = None;
+            if let Some(motor) = &joint.motor {
+                let current = self.current_index[i].map(|k| y[k]);
+                let output = motor.output(context, rate, current, command);
+                if let Some(k) = self.current_index[i] {
+                    dy[k] = output.current_rate;
+                }
                 actuator += output.torque;
+                motor_output = Some(output);
             }
             let friction = match joint.friction.sliding(rate) {
                 Some(friction) => friction,

@@ -15,7 +15,8 @@ use crate::expr::Expression;
 /// One joint's DC motor.
 #[derive(Debug, Clone)]
 pub struct Motor {
-    /// Terminal voltage before the limit, V: a number or a formula of t and the state.
+    /// Terminal voltage before the limit, V: a number or a formula of t and the state
+    /// (ignored when a controller at the joint commands the voltage).
     pub voltage: Expression,
     /// Armature resistance R, Ω.
     pub resistance: f64,
@@ -61,10 +62,23 @@ impl Motor {
         self.gear_ratio * self.gear_ratio * self.rotor_inertia
     }
 
+    /// N k_t / R: the torque per volt at rest, N·m/V.
+    pub fn torque_per_volt(&self) -> f64 {
+        self.gear_ratio * self.torque_constant / self.resistance
+    }
+
     /// The motor at joint rate `rate` (rad/s), with `current` (A) its state when it has
-    /// inductance; `context` is the formula context [t, θ₁, θ₁', …].
-    pub fn output(&self, context: &[f64], rate: f64, current: Option<f64>) -> MotorOutput {
-        let voltage = limited(self.voltage.eval(context), self.voltage_limit);
+    /// inductance; `context` is the formula context [t, θ₁, θ₁', …]. `command` (V), when
+    /// given, replaces the `voltage` formula (a servo's controller).
+    pub fn output(
+        &self,
+        context: &[f64],
+        rate: f64,
+        current: Option<f64>,
+        command: Option<f64>,
+    ) -> MotorOutput {
+        let asked = command.unwrap_or_else(|| self.voltage.eval(context));
+        let voltage = limited(asked, self.voltage_limit);
         let back_emf = self.back_emf * self.gear_ratio * rate;
         let (current, current_rate) = match (current, self.inductance) {
             (Some(current), Some(inductance)) => {
@@ -111,11 +125,11 @@ mod tests {
     #[test]
     fn stall_and_no_load_by_hand() {
         let m = motor();
-        let stall = m.output(&[0.0], 0.0, None);
+        let stall = m.output(&[0.0], 0.0, None, None);
         assert!((stall.current - 6.0).abs() < 1e-12);
         assert!((stall.torque - 10.0 * 0.05 * 6.0).abs() < 1e-12);
         // At V / (k_e N) = 24 rad/s the back-EMF cancels the voltage.
-        let free = m.output(&[0.0], 24.0, None);
+        let free = m.output(&[0.0], 24.0, None, None);
         assert!(free.current.abs() < 1e-12 && free.torque.abs() < 1e-12);
         assert!((m.reflected_inertia() - 1e-3).abs() < 1e-15);
     }
@@ -127,18 +141,21 @@ mod tests {
             current_limit: Some(2.0),
             ..motor()
         };
-        let out = m.output(&[0.0], 0.0, None);
+        let out = m.output(&[0.0], 0.0, None, None);
         assert_eq!((out.voltage, out.current), (6.0, 2.0));
         let inductive = Motor {
             inductance: Some(0.01),
             ..m
         };
         // At the limit the current may fall but not rise.
-        assert_eq!(inductive.output(&[0.0], 0.0, Some(2.0)).current_rate, 0.0);
-        let falling = inductive.output(&[0.0], 100.0, Some(2.0));
+        assert_eq!(
+            inductive.output(&[0.0], 0.0, Some(2.0), None).current_rate,
+            0.0
+        );
+        let falling = inductive.output(&[0.0], 100.0, Some(2.0), None);
         assert!(falling.current_rate < 0.0);
         // di/dt = (V − R i − k_e N q̇)/L.
-        let free = inductive.output(&[0.0], 0.0, Some(1.0));
+        let free = inductive.output(&[0.0], 0.0, Some(1.0), None);
         assert!((free.current_rate - (6.0 - 2.0) / 0.01).abs() < 1e-9);
     }
 }

@@ -22,7 +22,7 @@ pub(super) struct RawFriction {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawMotor {
-    voltage: toml::Value,
+    voltage: Option<toml::Value>,
     resistance: f64,
     torque_constant: f64,
     back_emf: f64,
@@ -139,15 +139,24 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
     ) -> Result<JointDrive, ScenarioError> {
         let field = |name: &str| format!("joints[{index}].{name}");
         let torque = self.formula(&field("torque"), torque, "N·m", context)?;
-        if motor.is_some() && controller.is_some() {
-            return self.fail(
-                field("controller"),
-                "a controller sets the joint's torque itself, so it cannot share the joint with a motor; \
-                 to control a motor, write its voltage as a formula of the state",
-            );
+        // With a controller the motor is a servo: the controller commands its voltage.
+        let servo = controller.is_some();
+        if let (Some(motor), Some(controller)) = (&motor, &controller) {
+            if motor.voltage.is_some() {
+                return self.fail(
+                    field("motor.voltage"),
+                    "the joint's controller sets the motor's voltage; remove one of the two",
+                );
+            }
+            if controller.torque_limit.is_some() {
+                return self.fail(
+                    field("controller.torque_limit"),
+                    "with a motor the controller's output is the motor's voltage; limit it with motor.voltage_limit",
+                );
+            }
         }
         let motor = motor
-            .map(|raw| self.motor(&field("motor"), raw, context))
+            .map(|raw| self.motor(&field("motor"), raw, servo, context))
             .transpose()?;
         let controller = controller
             .map(|raw| self.controller(&field("controller"), raw, context))
@@ -189,18 +198,26 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
         })
     }
 
+    /// A `[joints.motor]`; a servo's voltage comes from the joint's controller.
     fn motor(
         &self,
         field: &str,
         raw: RawMotor,
+        servo: bool,
         context: &FormulaContext,
     ) -> Result<Motor, ScenarioError> {
         let field = |name: &str| format!("{field}.{name}");
         let optional_positive = |name: &str, value: Option<f64>| {
             value.map(|v| self.positive(&field(name), v)).transpose()
         };
+        if raw.voltage.is_none() && !servo {
+            return self.fail(
+                field("voltage"),
+                "is required but missing (or add a [joints.controller] to command it)",
+            );
+        }
         Ok(Motor {
-            voltage: self.formula(&field("voltage"), Some(raw.voltage), "V", context)?,
+            voltage: self.formula(&field("voltage"), raw.voltage, "V", context)?,
             resistance: self.positive(&field("resistance"), raw.resistance)?,
             torque_constant: self.positive(&field("torque_constant"), raw.torque_constant)?,
             back_emf: self.non_negative(&field("back_emf"), raw.back_emf)?,
