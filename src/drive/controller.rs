@@ -54,6 +54,7 @@ impl Controller {
     /// The output at joint angle `angle` (rad) and rate `rate` (rad/s), with `integral` the
     /// error integral (rad·s), `gravity` the gravity compensation (added when asked for) and
     /// `limit` the saturation, both in the output's unit.
+    #[inline]
     pub fn output(
         &self,
         context: &[f64],

@@ -101,6 +101,71 @@ impl JointDrive {
     }
 }
 
+/// What a joint's actuators read: the joint coordinate and the drive's own state.
+#[derive(Debug, Clone, Copy)]
+struct JointState {
+    /// q, rad.
+    angle: f64,
+    /// q̇, rad/s.
+    rate: f64,
+    /// The controller's error integral, rad·s (zero without one).
+    integral: f64,
+    /// The motor current, A, when the motor has inductance.
+    current: Option<f64>,
+}
+
+/// What a joint's actuators do: torque and the rates of the drive's state.
+#[derive(Debug, Clone, Copy, Default)]
+struct Actuation {
+    /// Formula, motor and controller torque together, N·m.
+    torque: f64,
+    /// Motor current and voltage, A and V (zero without a motor).
+    current: f64,
+    voltage: f64,
+    /// d/dt of the error integral and of the current.
+    integral_rate: f64,
+    current_rate: f64,
+}
+
+impl JointDrive {
+    /// The actuators at `state`, with `gravity` the model's gravity torque at the joint (N·m,
+    /// used when the controller compensates it). A controller alone adds a torque; with a
+    /// motor it commands the motor's voltage (a servo).
+    #[inline]
+    fn actuate(&self, context: &[f64], state: JointState, gravity: f64) -> Actuation {
+        let mut actuation = Actuation {
+            torque: self.torque.eval(context),
+            ..Actuation::default()
+        };
+        let measured = (state.angle, state.rate, state.integral);
+        let mut command = None;
+        if let Some(controller) = &self.controller {
+            let output = match &self.motor {
+                Some(motor) => controller.output(
+                    context,
+                    measured,
+                    gravity / motor.torque_per_volt(),
+                    motor.voltage_limit,
+                ),
+                None => controller.output(context, measured, gravity, controller.torque_limit),
+            };
+            actuation.integral_rate = output.integral_rate;
+            match self.motor {
+                Some(_) => command = Some(output.torque),
+                None => actuation.torque += output.torque,
+            }
+        }
+        if let Some(motor) = &self.motor {
+            let output = motor.output(context, state.rate, state.current, command);
+            actuation.torque += output.torque;
+            actuation.current = output.current;
+            actuation.voltage = output.voltage;
+            actuation.current_rate = output.current_rate;
+        }
+        actuation
+    }
+}
+
 /// What one joint's drive does at an instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Signals {
@@ -290,44 +355,21 @@ impl Drive {
         let context = &work.context;
         for (i, joint) in self.joints.iter().enumerate() {
             let rate = coordinates.rate(y, i);
-            let mut actuator = joint.torque.eval(context);
-            // A controller either commands the motor's voltage (a servo) or adds a torque.
-            let mut command = None;
-            if let Some(controller) = &joint.controller {
-                let integral = self.integral_index[i].map_or(0.0, |k| y[k]);
-                let gravity = if controller.gravity_compensation {
-                    work.gravity[i]
-                } else {
-                    0.0
-                };
-                let measured = (coordinates.angle(y, i), rate, integral);
-                let output = match &joint.motor {
-                    Some(motor) => controller.output(
-                        context,
-                        measured,
-                        gravity / motor.torque_per_volt(),
-                        motor.voltage_limit,
-                    ),
-                    None => controller.output(context, measured, gravity, controller.torque_limit),
-                };
-                if let Some(k) = self.integral_index[i] {
-                    dy[k] = output.integral_rate;
-                }
-                match joint.motor {
-                    Some(_) => command = Some(output.torque),
-                    None => actuator += output.torque,
-                }
+            let gravity = if self.gravity { work.gravity[i] } else { 0.0 };
+            let measured = JointState {
+                angle: coordinates.angle(y, i),
+                rate,
+                integral: self.integral_index[i].map_or(0.0, |k| y[k]),
+                current: self.current_index[i].map(|k| y[k]),
+            };
+            let actuation = joint.actuate(context, measured, gravity);
+            if let Some(k) = self.integral_index[i] {
+                dy[k] = actuation.integral_rate;
             }
-            let mut motor_output = None;
-            if let Some(motor) = &joint.motor {
-                let current = self.current_index[i].map(|k| y[k]);
-                let output = motor.output(context, rate, current, command);
-                if let Some(k) = self.current_index[i] {
-                    dy[k] = output.current_rate;
-                }
-                actuator += output.torque;
-                motor_output = Some(output);
+            if let Some(k) = self.current_index[i] {
+                dy[k] = actuation.current_rate;
             }
+            let actuator = actuation.torque;
             let friction = match joint.friction.sliding(rate) {
                 Some(friction) => friction,
                 None => {
@@ -341,8 +383,8 @@ impl Drive {
                 signals[i] = Signals {
                     torque: actuator,
                     friction,
-                    current: motor_output.map_or(0.0, |m| m.current),
-                    voltage: motor_output.map_or(0.0, |m| m.voltage),
+                    current: actuation.current,
+                    voltage: actuation.voltage,
                 };
             }
         }

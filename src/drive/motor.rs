@@ -70,6 +70,7 @@ impl Motor {
     /// The motor at joint rate `rate` (rad/s), with `current` (A) its state when it has
     /// inductance; `context` is the formula context [t, θ₁, θ₁', …]. `command` (V), when
     /// given, replaces the `voltage` formula (a servo's controller).
+    #[inline]
     pub fn output(
         &self,
         context: &[f64],
