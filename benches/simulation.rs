@@ -95,7 +95,7 @@ fn driven_rhs(c: &mut Criterion) {
         ("stuck", "coulomb = 100\n"),
     ] {
         for model in ["paper", "rigid"] {
-            for n in [2, 7] {
+            for n in [1, 2, 7] {
                 let text = format!(
                     "model = \"{model}\"\nduration = 1\n{}",
                     format!("[[joints]]\nlength = 0.5\nmass = 1\n{joint}").repeat(n)

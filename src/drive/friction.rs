@@ -115,15 +115,24 @@ pub(super) fn hold<D: Dynamics + ?Sized>(
     let n = torques.len();
     let s = stuck.joints.len();
     let coordinates = model.coordinates();
-    let absolute: Vec<f64> = dy[..2 * n].iter().skip(1).step_by(2).copied().collect();
     // target − q̈₀ for each stuck joint.
     let need: Vec<f64> = stuck
         .joints
         .iter()
-        .map(|&j| -coordinates.rate(y, j) / STICK_TIME - coordinates.of(&absolute, j))
+        .map(|&j| -coordinates.rate(y, j) / STICK_TIME - coordinates.acceleration(dy, j))
         .collect();
-    // W_ab = q̈ of stuck joint a per unit torque at stuck joint b.
     let mut column = vec![0.0; n];
+    held.clear();
+    if let [joint] = *stuck.joints {
+        // One stuck joint: a scalar.
+        model.response(y, joint, &mut column);
+        let limit = stuck.limits[0];
+        held.push((need[0] / coordinates.of(&column, joint)).clamp(-limit, limit));
+        torques[joint] += held[0];
+        model.accelerations(y, torques, dy);
+        return;
+    }
+    // W_ab = q̈ of stuck joint a per unit torque at stuck joint b.
     let mut w = nalgebra::DMatrix::<f64>::zeros(s, s);
     for (b, &jb) in stuck.joints.iter().enumerate() {
         model.response(y, jb, &mut column);
@@ -131,7 +140,6 @@ pub(super) fn hold<D: Dynamics + ?Sized>(
             w[(a, b)] = coordinates.of(&column, ja);
         }
     }
-    held.clear();
     held.resize(s, 0.0);
     let mut pinned = vec![false; s];
     for _ in 0..=s {

@@ -50,6 +50,12 @@ impl Coordinates {
         self.difference(y, 2 * i + 1, 2)
     }
 
+    /// q̈ᵢ, rad/s², from a state derivative dy = [θ₁', θ₁'', …].
+    #[inline]
+    pub fn acceleration(self, dy: &[f64], i: usize) -> f64 {
+        self.rate(dy, i)
+    }
+
     /// Joint value i from absolute values [v₁, v₂, …] (one per joint, e.g. θ̈).
     #[inline]
     pub fn of(self, values: &[f64], i: usize) -> f64 {
