@@ -223,7 +223,46 @@ where
             .label(line.name.clone())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
     }
-    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)
+    let corner = quietest_corner(t, end, (low, high), lines);
+    draw_legend(&mut chart, corner)
+}
+
+/// The corner of a panel where the legend hides the fewest samples: the legend covers about
+/// the left or right 30 % of the width and a height that grows with its lines. Ties go to
+/// the upper left, then upper right, lower left, lower right.
+fn quietest_corner(
+    t: &[f64],
+    end: f64,
+    (low, high): (f64, f64),
+    lines: &[Line<'_>],
+) -> SeriesLabelPosition {
+    let height = (0.12 + 0.09 * lines.len() as f64).min(0.9);
+    let width = 0.3;
+    // (right, upper), in the order ties are broken.
+    const CORNERS: [(bool, bool); 4] = [(false, true), (true, true), (false, false), (true, false)];
+    let mut counts = [0usize; 4];
+    for line in lines {
+        for (&time, &value) in t.iter().zip(line.values) {
+            let x = time / end;
+            let y = (value - low) / (high - low);
+            for (count, &(right, upper)) in counts.iter_mut().zip(&CORNERS) {
+                let in_x = if right { x >= 1.0 - width } else { x <= width };
+                let in_y = if upper {
+                    y >= 1.0 - height
+                } else {
+                    y <= height
+                };
+                *count += usize::from(in_x && in_y);
+            }
+        }
+    }
+    let best = (0..4).min_by_key(|&k| counts[k]).unwrap_or(0);
+    match CORNERS[best] {
+        (false, true) => SeriesLabelPosition::UpperLeft,
+        (true, true) => SeriesLabelPosition::UpperRight,
+        (false, false) => SeriesLabelPosition::LowerLeft,
+        (true, false) => SeriesLabelPosition::LowerRight,
+    }
 }
 
 /// The range of finite `values` with 5 % padding; a unit range around a constant.
