@@ -58,8 +58,8 @@ impl Friction {
         self.breakaway > 0.0
     }
 
-    /// Whether there is anything beyond viscous friction at all.
-    pub fn is_none(&self) -> bool {
+    /// Whether there is nothing beyond the model's viscous friction.
+    pub fn is_viscous_only(&self) -> bool {
         !self.sticks() && self.drag == 0.0
     }
 

@@ -253,9 +253,9 @@ impl Drive {
                 })
         });
         let plain = !reads_state
-            && joints
-                .iter()
-                .all(|j| j.motor.is_none() && j.controller.is_none() && j.friction.is_none());
+            && joints.iter().all(|j| {
+                j.motor.is_none() && j.controller.is_none() && j.friction.is_viscous_only()
+            });
         let constants = if plain {
             joints.iter().map(|j| j.torque.as_constant()).collect()
         } else {
