@@ -103,41 +103,40 @@ pub(super) struct Stuck<'a> {
 /// recomputes `dy`. Accelerations are affine in the joint torques, q̈ = q̈₀ + W h, with W the
 /// joint-space response of the model (its inverse mass matrix); the free torques solve
 /// W_FF h_F = target − q̈₀ − W_FX h_X, and any that exceed τ_s are pinned at ±τ_s (the joint
-/// breaks away) and the rest solved again.
+/// breaks away) and the rest solved again. `column` is scratch space.
 pub(super) fn hold<D: Dynamics + ?Sized>(
     model: &D,
     y: &[f64],
     stuck: Stuck<'_>,
     torques: &mut [f64],
     dy: &mut [f64],
-    held: &mut Vec<f64>,
+    (held, column): (&mut Vec<f64>, &mut Vec<f64>),
 ) {
     let n = torques.len();
     let s = stuck.joints.len();
     let coordinates = model.coordinates();
-    // target − q̈₀ for each stuck joint.
-    let need: Vec<f64> = stuck
-        .joints
-        .iter()
-        .map(|&j| -coordinates.rate(y, j) / STICK_TIME - coordinates.acceleration(dy, j))
-        .collect();
-    let mut column = vec![0.0; n];
+    // target − q̈₀ of stuck joint j.
+    let need_of = |j: usize| -coordinates.rate(y, j) / STICK_TIME - coordinates.acceleration(dy, j);
+    column.clear();
+    column.resize(n, 0.0);
     held.clear();
     if let [joint] = *stuck.joints {
-        // One stuck joint: a scalar.
-        model.response(y, joint, &mut column);
+        // One stuck joint: a scalar, without allocating.
+        let need = need_of(joint);
+        model.response(y, joint, column);
         let limit = stuck.limits[0];
-        held.push((need[0] / coordinates.of(&column, joint)).clamp(-limit, limit));
+        held.push((need / coordinates.of(column, joint)).clamp(-limit, limit));
         torques[joint] += held[0];
         model.accelerations(y, torques, dy);
         return;
     }
+    let need: Vec<f64> = stuck.joints.iter().map(|&j| need_of(j)).collect();
     // W_ab = q̈ of stuck joint a per unit torque at stuck joint b.
     let mut w = nalgebra::DMatrix::<f64>::zeros(s, s);
     for (b, &jb) in stuck.joints.iter().enumerate() {
-        model.response(y, jb, &mut column);
+        model.response(y, jb, column);
         for (a, &ja) in stuck.joints.iter().enumerate() {
-            w[(a, b)] = coordinates.of(&column, ja);
+            w[(a, b)] = coordinates.of(column, ja);
         }
     }
     held.resize(s, 0.0);

@@ -213,6 +213,7 @@ struct Work {
     stuck: Vec<usize>,
     limits: Vec<f64>,
     held: Vec<f64>,
+    column: Vec<f64>,
 }
 
 thread_local! {
@@ -405,7 +406,7 @@ impl Drive {
                 },
                 &mut work.torques,
                 dy,
-                &mut work.held,
+                (&mut work.held, &mut work.column),
             );
             if let Some(signals) = signals {
                 for (&j, &h) in work.stuck.iter().zip(&work.held) {

@@ -15,7 +15,7 @@ pub use paper::PaperModel;
 pub use rigid::RigidModel;
 pub use trig::sin_cos;
 
-use crate::drive::Signals;
+use crate::drive::{Drive, Dynamics, Signals};
 use crate::ode::System;
 
 /// Arms with at least this many links compute their sines and cosines in SIMD-friendly
@@ -23,12 +23,15 @@ use crate::ode::System;
 /// costs more than it saves below 8).
 const BLOCKED_TRIG_FROM: usize = 8;
 
-/// An arm's equations of motion.
-pub trait ArmModel: System + Send + Sync {
+/// An arm's equations of motion: its [`Dynamics`] (the links and gravity it moves, through
+/// `arm()`) driven by its joints' [`Drive`].
+pub trait ArmModel: System + Dynamics + Send + Sync {
     /// The name used in scenario files and summaries.
     fn name(&self) -> &'static str;
-    /// The links and gravity the model moves.
-    fn arm(&self) -> &Arm;
+    /// What turns the joints.
+    fn drive(&self) -> &Drive;
     /// What each joint's drive does in state `y` at `t` (s).
-    fn signals(&self, t: f64, y: &[f64]) -> Vec<Signals>;
+    fn signals(&self, t: f64, y: &[f64]) -> Vec<Signals> {
+        self.drive().signals(self, t, y)
+    }
 }

@@ -9,7 +9,7 @@
 //! does not conserve energy (see the rigid model for the exact dynamics).
 
 use super::{Arm, ArmModel, Link};
-use crate::drive::{Coordinates, Drive, Dynamics, Signals};
+use crate::drive::{Coordinates, Drive, Dynamics};
 use crate::expr::Expression;
 use crate::ode::System;
 
@@ -165,12 +165,8 @@ impl ArmModel for PaperModel {
         "paper"
     }
 
-    fn arm(&self) -> &Arm {
-        &self.arm
-    }
-
-    fn signals(&self, t: f64, y: &[f64]) -> Vec<Signals> {
-        self.drive.signals(self, t, y)
+    fn drive(&self) -> &Drive {
+        &self.drive
     }
 }
 

@@ -47,7 +47,7 @@
 use std::cell::RefCell;
 
 use super::{Arm, ArmModel};
-use crate::drive::{Coordinates, Drive, Dynamics, Signals};
+use crate::drive::{Coordinates, Drive, Dynamics};
 use crate::expr::Expression;
 use crate::ode::System;
 
@@ -305,12 +305,8 @@ impl ArmModel for RigidModel {
         "rigid"
     }
 
-    fn arm(&self) -> &Arm {
-        &self.arm
-    }
-
-    fn signals(&self, t: f64, y: &[f64]) -> Vec<Signals> {
-        self.drive.signals(self, t, y)
+    fn drive(&self) -> &Drive {
+        &self.drive
     }
 }
 
