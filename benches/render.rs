@@ -1,73 +1,57 @@
-//! Speed of the renderer: one arm frame drawn, one frame compressed, a phase plane, and
-//! the §3.2 animation end to end (minus process start-up).
+//! Speed of the renderer: one arm frame drawn, one frame compressed, a phase plane, the
+//! §3.2 animation in process, and whole processes: the 8 s spin with a trail and every
+//! shipped scenario on one core.
 
 use std::hint::black_box;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 
 use armsim::draw::arm::{self, ArmLayout, ArmPose};
+use armsim::draw::canvas::Canvas;
 use armsim::encode::gif::encode_frame;
 use armsim::encode::palette::Palette;
+use armsim::encode::raster;
 use armsim::phase::portrait;
+use armsim::render::animation::draw_pose_pixels;
 use armsim::render::render_scenario;
 use armsim::scenario::{OutputKind, Scenario};
 use criterion::{Criterion, criterion_group, criterion_main};
-use plotters::prelude::*;
 
 const SIZE: (u32, u32) = (600, 600);
 
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
 fn scenario(name: &str) -> Scenario {
-    Scenario::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("scenarios")
-            .join(name),
-    )
-    .unwrap()
+    Scenario::load(&root().join("scenarios").join(name)).unwrap()
 }
 
 fn background(layout: &ArmLayout) -> Vec<u8> {
-    let mut rgb = vec![0u8; 3 * 600 * 600];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
-        arm::draw_background(&root, layout, Some("1-joint problem"), &[]).unwrap();
-    }
-    rgb
+    let canvas = Canvas::new(SIZE);
+    arm::draw_background(&canvas, layout, Some("1-joint problem"), &[]).unwrap();
+    raster::render(&canvas.take(), 1.0).take()
 }
 
 fn frame(background: &[u8], layout: &ArmLayout, angle: f64) -> Vec<u8> {
-    let mut rgb = background.to_vec();
+    let mut rgba = background.to_vec();
     let points = [(0.0, 0.0), (angle.cos(), angle.sin())];
     let caption = arm::caption(angle, [4.0].into_iter());
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
-        let pose = ArmPose {
-            points: &points,
-            trail: &[],
-            caption: &caption,
-            ghosts: &[],
-        };
-        arm::draw_pose(&root, layout, &pose).unwrap();
-    }
-    rgb
+    let pose = ArmPose {
+        points: &points,
+        trail: &[],
+        caption: &caption,
+        ghosts: &[],
+    };
+    draw_pose_pixels(&mut rgba, SIZE, layout, &pose);
+    rgba
 }
 
 fn drawing_and_encoding(c: &mut Criterion) {
-    let layout = ArmLayout::new(SIZE, 1.0, true);
+    let layout = ArmLayout::new(SIZE, 1.0, 1.0, Some("1-joint problem"));
     let background = background(&layout);
     c.bench_function("arm_pose_600x600", |b| {
-        b.iter(|| {
-            let points = [(0.0, 0.0), (0.6, 0.8)];
-            let mut rgb = background.clone();
-            let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
-            let pose = ArmPose {
-                points: &points,
-                trail: &[],
-                caption: "Time = 12.3 s  Velocity: 4.0 rad/s",
-                ghosts: &[],
-            };
-            arm::draw_pose(&root, &layout, &pose).unwrap();
-            drop(root);
-            black_box(rgb)
-        })
+        b.iter(|| black_box(frame(&background, &layout, 0.93)))
     });
     // Consecutive frames 0.15 rad apart, as at 4.5 rad/s and 30 fps.
     let (first, second) = (
@@ -135,5 +119,70 @@ fn whole_animation(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, drawing_and_encoding, phase_plane, whole_animation);
+/// The 1-joint arm of §3.2 for 8 s at 30 fps (241 frames, 600 × 600) with a trail.
+const SPIN: &str = r#"title = "1-joint problem (paper §3.2)"
+duration = 8.0
+fps = 30
+
+[[joints]]
+length = 1.0
+mass = 1.0
+friction = 0.2
+torque = 10.0
+
+[[outputs]]
+kind = "animation"
+file = "arm.gif"
+trail = true
+"#;
+
+fn armsim(arguments: &[&str], folder: &Path) {
+    let status = Command::new(env!("CARGO_BIN_EXE_armsim"))
+        .args(arguments)
+        .current_dir(folder)
+        .status()
+        .unwrap();
+    assert!(status.success());
+}
+
+fn whole_process(c: &mut Criterion) {
+    let folder = tempfile::tempdir().unwrap();
+    std::fs::write(folder.path().join("spin.toml"), SPIN).unwrap();
+    let mut group = c.benchmark_group("process");
+    group.sample_size(20);
+    group.bench_function("spin_8s_241_frames_trail_600x600", |b| {
+        b.iter(|| {
+            armsim(
+                &["render", "spin.toml", "--out", "out", "--quiet"],
+                folder.path(),
+            )
+        })
+    });
+    let size = std::fs::metadata(folder.path().join("out/spin/arm.gif"))
+        .unwrap()
+        .len();
+    println!("spin_8s GIF: {size} bytes");
+    let scenarios = root().join("scenarios");
+    let scenarios = scenarios.to_str().unwrap();
+    group.sample_size(10);
+    group.bench_function("every_shipped_scenario_one_core", |b| {
+        b.iter(|| {
+            armsim(
+                &[
+                    "render", scenarios, "--out", "all", "--quiet", "--jobs", "1",
+                ],
+                folder.path(),
+            )
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    drawing_and_encoding,
+    phase_plane,
+    whole_animation,
+    whole_process
+);
 criterion_main!(benches);

@@ -166,6 +166,14 @@ impl Expression {
         }
     }
 
+    /// Whether the formula reads `t` (the first variable).
+    pub fn reads_time(&self) -> bool {
+        match &self.kind {
+            Kind::Constant(_) => false,
+            Kind::Formula { slots, .. } => slots.contains(&0),
+        }
+    }
+
     /// The constant value, if the expression has no variables.
     pub fn as_constant(&self) -> Option<f64> {
         match self.kind {

@@ -1,5 +1,5 @@
 //! Phase-plane portraits (the paper's Figures 1–5): the direction field of one joint's
-//! (θ, θ') plane, trajectories from chosen starts, and the equilibria on θ' = 0 (with static
+//! (θ, θ̇) plane, trajectories from chosen starts, and the equilibria on θ' = 0 (with static
 //! friction at the joint, the stretches of θ' = 0 where it holds the arm instead: dry
 //! friction turns isolated equilibria into intervals).
 //!
@@ -52,6 +52,9 @@ pub struct PhasePortrait {
     pub equilibria: Vec<Equilibrium>,
     /// Intervals [θ_low, θ_high] of θ' = 0 where static friction holds the joint, rad.
     pub held: Vec<(f64, f64)>,
+    /// What the field is a slice of, when it is one ("field at t = 0 s; joint 2 held at
+    /// its start"): a time-varying drive, other joints, or a drive's own state.
+    pub slice: Option<String>,
 }
 
 /// Samples of each trajectory per simulated second (at least).
@@ -132,7 +135,31 @@ pub fn portrait(scenario: &Scenario, spec: &Phase) -> Result<PhasePortrait, RunE
         curves,
         equilibria,
         held,
+        slice: slice_note(scenario, j),
     })
+}
+
+/// Says what the plane of joint `j` holds fixed, or `None` when the field is the whole
+/// autonomous state of a one-joint arm.
+fn slice_note(scenario: &Scenario, j: usize) -> Option<String> {
+    let mut parts = Vec::new();
+    let reads_time = scenario.joints.iter().any(|joint| joint.drive.reads_time());
+    if reads_time {
+        parts.push("field at t = 0 s".to_string());
+    }
+    let joints = scenario.joints.len();
+    if joints > 1 {
+        let others: Vec<String> = (0..joints)
+            .filter(|&i| i != j)
+            .map(|i| (i + 1).to_string())
+            .collect();
+        let noun = if others.len() == 1 { "joint" } else { "joints" };
+        parts.push(format!("{noun} {} held at the start", others.join(", ")));
+    }
+    if scenario.joints.iter().any(|joint| joint.drive.has_state()) {
+        parts.push("drive state (current, integral) held at the start".to_string());
+    }
+    (!parts.is_empty()).then(|| format!("slice: {}", parts.join("; ")))
 }
 
 /// The intervals of `range` where `inside` holds, by a scan refined by bisection at the ends.

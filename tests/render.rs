@@ -158,20 +158,25 @@ fn a_frame_puts_the_mass_where_the_simulation_puts_it() {
     assert_eq!(row[0], 5.0);
     let theta = row[1];
     let length = scenario.arm.links[0].length;
-    let layout = ArmLayout::new((600, 600), scenario.arm.reach(), scenario.title.is_some());
+    let layout = ArmLayout::new(
+        (600, 600),
+        1.0,
+        scenario.arm.reach(),
+        scenario.title.as_deref(),
+    );
     let image = frames[150].buffer();
-    let pixel = |(x, y): (i32, i32)| {
+    let pixel = |(x, y): (f64, f64)| {
         let p = image.get_pixel(x as u32, y as u32);
         (p[0], p[1], p[2])
     };
-    let mass = layout.to_pixel((length * theta.cos(), length * theta.sin()));
+    let mass = layout.to_px((length * theta.cos(), length * theta.sin()));
     assert_eq!(
         pixel(mass),
         (style::MASS.0, style::MASS.1, style::MASS.2),
         "mass dot at {mass:?}"
     );
     // Half a reach away on the opposite side, off the grid lines: background.
-    let far = layout.to_pixel((
+    let far = layout.to_px((
         -0.5 * length * theta.cos() + 0.013,
         -0.5 * length * theta.sin() + 0.017,
     ));
@@ -185,7 +190,7 @@ fn a_frame_puts_the_mass_where_the_simulation_puts_it() {
         "far pixel at {far:?}"
     );
     // The base sits at the origin.
-    let base = layout.to_pixel((0.0, 0.0));
+    let base = layout.to_px((0.0, 0.0));
     assert_eq!(pixel(base), (style::BASE.0, style::BASE.1, style::BASE.2));
 }
 
@@ -406,11 +411,16 @@ fn a_variant_is_drawn_where_its_own_run_puts_it() {
         tip.0 += link.length * row[1 + 2 * i].cos();
         tip.1 += link.length * row[1 + 2 * i].sin();
     }
-    let layout = ArmLayout::new((600, 600), scenario.arm.reach(), true);
+    let layout = ArmLayout::new(
+        (600, 600),
+        1.0,
+        scenario.arm.reach(),
+        scenario.title.as_deref(),
+    );
     let still = image::open(rendered().join("double_pendulum_sensitivity/t25.png"))
         .unwrap()
         .to_rgb8();
-    let (x, y) = layout.to_pixel(tip);
+    let (x, y) = layout.to_px(tip);
     let pixel = still.get_pixel(x as u32, y as u32);
     assert_eq!(
         (pixel[0], pixel[1], pixel[2]),

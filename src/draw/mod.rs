@@ -1,31 +1,21 @@
-//! Drawing with plotters, against any `DrawingBackend`: the same functions draw a GIF frame
-//! into an RGB buffer, a PNG or an SVG. Nothing here integrates: drawers take sampled data.
+//! Figures drawn onto a [`canvas::Canvas`]: plotters composes the charts through the
+//! canvas' `DrawingBackend`, data goes onto it in f64 pixels, and the resulting
+//! [`scene::Scene`] becomes a PNG, a GIF frame, an SVG or a PDF in [`crate::encode`].
+//! Nothing here integrates: drawers take sampled data.
 
 pub mod arm;
+pub mod axes;
+pub mod canvas;
 pub mod phase;
+pub mod scene;
 pub mod series;
 pub mod style;
+pub mod text;
+pub mod ticks;
 
-use std::sync::Once;
-
-use plotters::coord::types::RangedCoordf64;
-use plotters::prelude::*;
-use plotters::style::FontStyle;
-
-use style::{BACKGROUND, GRID, INK};
-
-/// The font every text is set in, compiled into the binary (no system fonts).
-pub const FONT_FAMILY: &str = "sans-serif";
-static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
-
-/// Registers the shipped font with plotters; cheap after the first call.
-pub fn register_font() {
-    static REGISTER: Once = Once::new();
-    REGISTER.call_once(|| {
-        // The font is compiled in and known to parse (tests draw text with it).
-        let _ = plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, FONT);
-    });
-}
+/// The family name plotters' text styles carry; every text is set in the shipped font
+/// ([`text`]) whatever the name.
+pub const FONT_FAMILY: &str = "DejaVu Sans";
 
 /// Drawing failed (a backend error: nothing a scenario can cause).
 #[derive(Debug, thiserror::Error)]
@@ -40,56 +30,12 @@ impl<E: std::error::Error + Send + Sync> From<plotters::drawing::DrawingAreaErro
     }
 }
 
-/// Labels, legends and captions.
-pub fn label_font() -> TextStyle<'static> {
-    (FONT_FAMILY, style::LABEL_SIZE).into_font().color(&INK)
-}
-
-/// Figure titles.
-pub fn title_font() -> TextStyle<'static> {
-    (FONT_FAMILY, style::TITLE_SIZE).into_font().color(&INK)
-}
-
-/// A chart over f64 axes, as every figure here has.
-pub type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
-
-/// The grid, axes and axis descriptions every figure shares.
-pub fn draw_mesh<'a, DB: DrawingBackend + 'a>(
-    chart: &mut Chart<'a, DB>,
-    x_desc: Option<&str>,
-    y_desc: &str,
-) -> Result<(), DrawError>
-where
-    DB::ErrorType: 'static,
-{
-    let mut mesh = chart.configure_mesh();
-    mesh.max_light_lines(0)
-        .bold_line_style(GRID)
-        .axis_style(INK)
-        .label_style(label_font())
-        .axis_desc_style(label_font())
-        .y_desc(y_desc);
-    if let Some(x_desc) = x_desc {
-        mesh.x_desc(x_desc);
+/// Legend names and notes that read "θ̇" where the font has the combining dot, else "θ'".
+pub fn dotted(symbol: &str) -> String {
+    let dotted = format!("{symbol}\u{307}");
+    if text::covers(&dotted) {
+        dotted
+    } else {
+        format!("{symbol}'")
     }
-    mesh.draw()?;
-    Ok(())
-}
-
-/// The legend of the labelled series, framed, at `position`.
-pub fn draw_legend<'a, DB: DrawingBackend + 'a>(
-    chart: &mut Chart<'a, DB>,
-    position: SeriesLabelPosition,
-) -> Result<(), DrawError>
-where
-    DB::ErrorType: 'static,
-{
-    chart
-        .configure_series_labels()
-        .position(position)
-        .background_style(BACKGROUND.mix(0.85))
-        .border_style(INK)
-        .label_font(label_font())
-        .draw()?;
-    Ok(())
 }

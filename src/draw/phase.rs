@@ -1,157 +1,474 @@
-//! Phase planes as in the paper's Figures 1–5: normalized arrows coloured by magnitude,
-//! one colour per trajectory with its start in the legend, and the equilibria marked.
+//! Phase planes as in the paper's Figures 1–5: arrows of one length coloured by the field's
+//! magnitude with a colour bar saying so, one colour per trajectory with its start in the
+//! legend, the equilibria marked, and a note when the plane is a slice of a larger state.
 
-use plotters::coord::Shift;
-use plotters::prelude::*;
-
-use super::style::{self, BACKGROUND};
-use super::{DrawError, draw_legend, draw_mesh, register_font, title_font};
+use super::axes::{self, AxesSpec, Entry, Frame, LegendPlace, Rect, Swatch};
+use super::canvas::Canvas;
+use super::scene::{Cap, Color, Path, Point, Stroke};
+use super::style::{self, Theme};
+use super::text::{self, Align, Baseline};
+use super::ticks;
+use super::{DrawError, dotted};
 use crate::phase::PhasePortrait;
 
-/// Draws `portrait` filling `root`.
-pub fn draw_phase<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    portrait: &PhasePortrait,
-    title: Option<&str>,
-) -> Result<(), DrawError>
-where
-    DB::ErrorType: 'static,
-{
-    register_font();
-    root.fill(&BACKGROUND)?;
-    let spec = &portrait.spec;
-    let mut builder = ChartBuilder::on(root);
-    builder
-        .margin(14)
-        .x_label_area_size(42)
-        .y_label_area_size(58);
-    if let Some(title) = title {
-        builder.caption(title, title_font());
-    }
-    let mut chart =
-        builder.build_cartesian_2d(spec.theta.0..spec.theta.1, spec.omega.0..spec.omega.1)?;
-    draw_mesh(&mut chart, Some("θ (rad)"), "θ' (rad/s)")?;
+/// How a phase plane is drawn besides its data.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhaseLook<'a> {
+    pub title: Option<&'a str>,
+    pub legend: LegendPlace,
+}
 
-    // Arrows have one length on screen: direction from the field in pixel space.
-    let (x_pixels, y_pixels) = chart.plotting_area().get_pixel_range();
-    let pixels_per_theta = f64::from(x_pixels.end - x_pixels.start) / (spec.theta.1 - spec.theta.0);
-    let pixels_per_omega = f64::from(y_pixels.end - y_pixels.start) / (spec.omega.1 - spec.omega.0);
-    let cell = (f64::from(x_pixels.end - x_pixels.start) / f64::from(spec.arrows.0))
-        .min(f64::from(y_pixels.end - y_pixels.start) / f64::from(spec.arrows.1));
-    let length = 0.75 * cell;
-    let on_screen: Vec<(f64, f64)> = portrait
+/// Draws `portrait` filling a canvas of `size` logical px.
+pub fn draw_phase(
+    canvas: &Canvas,
+    portrait: &PhasePortrait,
+    look: &PhaseLook<'_>,
+) -> Result<(), DrawError> {
+    let (width, height) = canvas.size();
+    let theme = Theme::for_size((width as u32, height as u32));
+    canvas.clear(style::BACKGROUND.into());
+    let spec = &portrait.spec;
+    let mut top = theme.pad;
+    if let Some(title) = look.title {
+        canvas.text(
+            title,
+            (0.5 * width, top),
+            theme.title,
+            style::INK.into(),
+            (Align::Centre, Baseline::Top),
+            0,
+        );
+        top += text::line_height(theme.title) + theme.gap;
+    }
+    if let Some(note) = &portrait.slice {
+        canvas.text(
+            note,
+            (0.5 * width, top),
+            theme.font,
+            style::GHOST_TEXT.into(),
+            (Align::Centre, Baseline::Top),
+            0,
+        );
+        top += text::line_height(theme.font) + theme.gap;
+    }
+
+    let magnitudes: Vec<f64> = portrait
         .arrows
         .iter()
-        .map(|a| (a.d_theta * pixels_per_theta, -a.d_omega * pixels_per_omega))
+        .map(|a| a.d_theta.hypot(a.d_omega))
         .collect();
-    let magnitudes: Vec<f64> = on_screen.iter().map(|(x, y)| x.hypot(*y)).collect();
-    let (low, high) = log_range(&magnitudes);
-    for ((arrow, (dx, dy)), magnitude) in portrait.arrows.iter().zip(&on_screen).zip(&magnitudes) {
-        if !(*magnitude > 0.0 && magnitude.is_finite()) {
+    let (low, high) = finite_range(&magnitudes);
+    let bar = ColourBar::new(low, high, &theme, height - top - theme.pad);
+    let outer: Rect = (
+        theme.pad,
+        top,
+        width - theme.pad - bar.width,
+        height - theme.pad,
+    );
+    let theta = dotted("θ");
+    let y_title = format!("{theta} (rad/s)");
+    let axes_spec = AxesSpec {
+        x_range: spec.theta,
+        y_range: spec.omega,
+        x_title: Some("θ (rad)"),
+        y_title: &y_title,
+        x_tick_labels: true,
+    };
+    let entries = legend_entries(portrait, &theme);
+    let mut frame = Frame::layout(outer, &axes_spec, &theme, None);
+    let legend_size = axes::legend_size(&entries, &theme);
+    let mut legend_at = None;
+    if !entries.is_empty() && look.legend != LegendPlace::None {
+        let data = data_points(portrait, &frame);
+        legend_at = axes::legend_corner(frame.plot, legend_size, look.legend, &data, &theme, false);
+        if legend_at.is_none() {
+            let narrowed = (
+                outer.0,
+                outer.1,
+                outer.2 - legend_size.0 - theme.gap,
+                outer.3,
+            );
+            frame = Frame::layout(narrowed, &axes_spec, &theme, None);
+            legend_at = Some((frame.outer.2 + theme.gap, frame.plot.1));
+        }
+    }
+    frame.draw(canvas, &theme)?;
+    let (l, t, r, b) = frame.plot;
+    canvas.clip(Some((l, t, r, b)));
+    draw_arrows(canvas, portrait, &frame, &magnitudes, (low, high), &theme);
+    for (i, curve) in portrait.curves.iter().enumerate() {
+        let pixels: Vec<Point> = curve.points.iter().map(|&p| frame.to_px(p)).collect();
+        canvas.stroke(
+            Path::polyline(simplify(&pixels, 0.05)),
+            style::series_color(i).into(),
+            Stroke::round(theme.line),
+        );
+    }
+    for &(from, to) in &portrait.held {
+        canvas.stroke(
+            Path::polyline([frame.to_px((from, 0.0)), frame.to_px((to, 0.0))]),
+            style::EQUILIBRIUM.into(),
+            Stroke {
+                width: 2.5 * theme.line,
+                cap: Cap::Butt,
+                dash: None,
+            },
+        );
+    }
+    for equilibrium in &portrait.equilibria {
+        let at = frame.to_px((equilibrium.theta, 0.0));
+        if equilibrium.stable {
+            canvas.fill(Path::circle(at, theme.marker), style::EQUILIBRIUM.into());
+        } else {
+            canvas.fill(Path::circle(at, theme.marker), style::BACKGROUND.into());
+            canvas.stroke(
+                Path::circle(at, theme.marker),
+                style::EQUILIBRIUM.into(),
+                Stroke::round(0.75 * theme.line),
+            );
+        }
+    }
+    canvas.clip(None);
+    bar.draw(canvas, &frame, &theme);
+    if let Some(at) = legend_at {
+        axes::draw_legend(canvas, &entries, at, &theme);
+    }
+    Ok(())
+}
+
+fn legend_entries(portrait: &PhasePortrait, theme: &Theme) -> Vec<Entry> {
+    let mut entries: Vec<Entry> = portrait
+        .curves
+        .iter()
+        .enumerate()
+        .map(|(i, curve)| Entry {
+            swatch: Swatch::Line(style::series_color(i).into(), theme.line, None),
+            label: format!(
+                "θ₀ = {}, {}₀ = {}",
+                ticks::number(curve.start.0),
+                dotted("θ"),
+                ticks::number(curve.start.1)
+            ),
+        })
+        .collect();
+    if !portrait.held.is_empty() {
+        entries.push(Entry {
+            swatch: Swatch::Line(style::EQUILIBRIUM.into(), 2.5 * theme.line, None),
+            label: "held by static friction".into(),
+        });
+    }
+    if portrait.equilibria.iter().any(|e| e.stable) {
+        entries.push(Entry {
+            swatch: Swatch::Disc(style::EQUILIBRIUM.into()),
+            label: "stable equilibrium".into(),
+        });
+    }
+    if portrait.equilibria.iter().any(|e| !e.stable) {
+        entries.push(Entry {
+            swatch: Swatch::Ring(style::EQUILIBRIUM.into()),
+            label: "unstable equilibrium".into(),
+        });
+    }
+    entries
+}
+
+/// The pixels a legend must not hide: trajectories and equilibria (the arrows fill the
+/// whole plane; they are its background).
+fn data_points(portrait: &PhasePortrait, frame: &Frame) -> Vec<Point> {
+    let mut points: Vec<Point> = portrait
+        .curves
+        .iter()
+        .flat_map(|c| c.points.iter())
+        .filter(|&&p| frame.contains(p))
+        .map(|&p| frame.to_px(p))
+        .collect();
+    points.extend(
+        portrait
+            .equilibria
+            .iter()
+            .map(|e| frame.to_px((e.theta, 0.0))),
+    );
+    for &(from, to) in &portrait.held {
+        for k in 0..=20 {
+            let theta = from + (to - from) * f64::from(k) / 20.0;
+            points.push(frame.to_px((theta, 0.0)));
+        }
+    }
+    points
+}
+
+/// Normalized arrows, centred on their grid points, coloured by |(θ̇, θ̈)|.
+fn draw_arrows(
+    canvas: &Canvas,
+    portrait: &PhasePortrait,
+    frame: &Frame,
+    magnitudes: &[f64],
+    (low, high): (f64, f64),
+    theme: &Theme,
+) {
+    let spec = &portrait.spec;
+    let (l, t, r, b) = frame.plot;
+    let pixels_per_theta = (r - l) / (spec.theta.1 - spec.theta.0);
+    let pixels_per_omega = (b - t) / (spec.omega.1 - spec.omega.0);
+    let cell = ((r - l) / f64::from(spec.arrows.0)).min((b - t) / f64::from(spec.arrows.1));
+    let length = 0.75 * cell;
+    let shaft = (0.09 * cell).clamp(0.6, 0.5 * theme.line);
+    for (arrow, &magnitude) in portrait.arrows.iter().zip(magnitudes) {
+        // Direction on screen (y down).
+        let (dx, dy) = (
+            arrow.d_theta * pixels_per_theta,
+            -arrow.d_omega * pixels_per_omega,
+        );
+        let norm = dx.hypot(dy);
+        if !(norm > 0.0 && norm.is_finite() && magnitude.is_finite()) {
             continue;
         }
-        let color = magnitude_color(*magnitude, low, high);
-        let foot = chart.backend_coord(&(arrow.theta, arrow.omega));
-        let (ux, uy) = (dx / magnitude, dy / magnitude);
-        let tail = (
-            f64::from(foot.0) - 0.5 * length * ux,
-            f64::from(foot.1) - 0.5 * length * uy,
+        let color = viridis(if high > low {
+            (magnitude - low) / (high - low)
+        } else {
+            0.5
+        });
+        let (ux, uy) = (dx / norm, dy / norm);
+        let (cx, cy) = frame.to_px((arrow.theta, arrow.omega));
+        let tail = (cx - 0.5 * length * ux, cy - 0.5 * length * uy);
+        let tip = (cx + 0.5 * length * ux, cy + 0.5 * length * uy);
+        let head = 0.35 * length;
+        let neck = (tip.0 - head * ux, tip.1 - head * uy);
+        let half = 0.45 * head;
+        canvas.stroke(
+            Path::polyline([tail, neck]),
+            color,
+            Stroke {
+                width: shaft,
+                cap: Cap::Butt,
+                dash: None,
+            },
         );
-        let tip = (tail.0 + length * ux, tail.1 + length * uy);
-        let head = 0.3 * length;
-        let barb = |angle: f64| {
-            let (s, c) = angle.sin_cos();
-            let (bx, by) = (ux * c - uy * s, ux * s + uy * c);
-            (round(tip.0 - head * bx), round(tip.1 - head * by))
-        };
-        let tip_pixel = (round(tip.0), round(tip.1));
-        root.draw(&PathElement::new(
-            vec![(round(tail.0), round(tail.1)), tip_pixel],
-            color.stroke_width(1),
-        ))?;
-        root.draw(&PathElement::new(
-            vec![barb(0.45), tip_pixel, barb(-0.45)],
-            color.stroke_width(1),
-        ))?;
+        canvas.fill(
+            Path::polygon([
+                tip,
+                (neck.0 - half * uy, neck.1 + half * ux),
+                (neck.0 + half * uy, neck.1 - half * ux),
+            ]),
+            color,
+        );
     }
-
-    // Curves are cut where they leave the view: plotters would draw the outside parts
-    // squashed onto the frame.
-    let inside = |&(theta, omega): &(f64, f64)| {
-        (spec.theta.0..=spec.theta.1).contains(&theta)
-            && (spec.omega.0..=spec.omega.1).contains(&omega)
-    };
-    for (i, curve) in portrait.curves.iter().enumerate() {
-        let color = style::series_color(i);
-        let style = color.stroke_width(2);
-        let pieces = curve
-            .points
-            .chunk_by(|a, b| inside(a) == inside(b))
-            .filter(|piece| inside(&piece[0]));
-        chart
-            .draw_series(pieces.map(|piece| PathElement::new(piece.to_vec(), style)))?
-            .label(format!(
-                "θ₀ = {:.2}, θ'₀ = {:.2}",
-                curve.start.0, curve.start.1
-            ))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
-    }
-
-    if !portrait.held.is_empty() {
-        let style = style::EQUILIBRIUM.stroke_width(5);
-        chart
-            .draw_series(
-                portrait
-                    .held
-                    .iter()
-                    .map(|&(low, high)| PathElement::new(vec![(low, 0.0), (high, 0.0)], style)),
-            )?
-            .label("held by static friction")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
-    }
-    if !portrait.equilibria.is_empty() {
-        let stable = portrait.equilibria.iter().filter(|e| e.stable);
-        let unstable = portrait.equilibria.iter().filter(|e| !e.stable);
-        chart
-            .draw_series(
-                stable.map(|e| Circle::new((e.theta, 0.0), 5, style::EQUILIBRIUM.filled())),
-            )?
-            .label("equilibrium (τ = m g L cos θ)")
-            .legend(|(x, y)| Circle::new((x + 9, y), 5, style::EQUILIBRIUM.filled()));
-        chart.draw_series(
-            unstable.map(|e| Circle::new((e.theta, 0.0), 5, style::EQUILIBRIUM.stroke_width(2))),
-        )?;
-    }
-    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
 }
 
-fn round(value: f64) -> i32 {
-    value.round() as i32
+/// A vertical colour bar of the arrows' magnitude, right of the plot.
+struct ColourBar {
+    low: f64,
+    high: f64,
+    ticks: Vec<f64>,
+    labels: Vec<String>,
+    /// Room it takes right of the plot, px.
+    width: f64,
+    bar: f64,
 }
 
-/// The smallest and largest positive finite magnitudes, as logarithms.
-fn log_range(magnitudes: &[f64]) -> (f64, f64) {
-    let logs = magnitudes
+impl ColourBar {
+    fn new(low: f64, high: f64, theme: &Theme, length: f64) -> Self {
+        let bins = ((length / (2.0 * theme.font)).floor() as usize).clamp(1, 9);
+        let ticks = ticks::locate(low, high, bins);
+        let written = ticks::format(&ticks, low, high);
+        let widest = written
+            .labels
+            .iter()
+            .map(|l| text::measure(l, theme.font).0)
+            .fold(0.0, f64::max);
+        let bar = 1.4 * theme.font;
+        Self {
+            low,
+            high,
+            ticks,
+            labels: written.labels,
+            width: 2.0 * theme.gap
+                + bar
+                + 2.0 * theme.tick
+                + widest
+                + theme.gap
+                + text::line_height(theme.font),
+            bar,
+        }
+    }
+
+    fn draw(&self, canvas: &Canvas, frame: &Frame, theme: &Theme) {
+        let (_, top, _, bottom) = frame.plot;
+        let left = frame.outer.2 + 2.0 * theme.gap;
+        let right = left + self.bar;
+        const STEPS: usize = 64;
+        for k in 0..STEPS {
+            let (a, b) = (k as f64 / STEPS as f64, (k + 1) as f64 / STEPS as f64);
+            let y = |f: f64| bottom - f * (bottom - top);
+            // Each band overlaps the next by a hair so that no seam shows.
+            let overlap = if k + 1 < STEPS { 1.0 } else { 0.0 };
+            canvas.fill(
+                Path::rect(left, y(b) - overlap, right, y(a)),
+                viridis((a + b) / 2.0),
+            );
+        }
+        let ink: Color = style::INK.into();
+        canvas.stroke(
+            Path::rect(left, top, right, bottom),
+            ink,
+            Stroke {
+                width: theme.axis,
+                cap: Cap::Square,
+                dash: None,
+            },
+        );
+        let mut widest: f64 = 0.0;
+        for (&value, label) in self.ticks.iter().zip(&self.labels) {
+            if self.high <= self.low {
+                break;
+            }
+            let y = bottom - (value - self.low) / (self.high - self.low) * (bottom - top);
+            canvas.stroke(
+                Path::polyline([(right, y), (right + theme.tick, y)]),
+                ink,
+                Stroke {
+                    width: theme.axis,
+                    cap: Cap::Butt,
+                    dash: None,
+                },
+            );
+            widest = widest.max(canvas.text(
+                label,
+                (right + 2.0 * theme.tick, y),
+                theme.font,
+                ink,
+                (Align::Start, Baseline::Middle),
+                0,
+            ));
+        }
+        let theta = dotted("θ");
+        canvas.text(
+            &format!("|({theta}, {})|", double_dotted()),
+            (
+                right + 2.0 * theme.tick + widest + theme.gap,
+                0.5 * (top + bottom),
+            ),
+            theme.font,
+            ink,
+            (Align::Centre, Baseline::Top),
+            1,
+        );
+    }
+}
+
+/// "θ̈" where the font has the combining diaeresis, else "θ''".
+fn double_dotted() -> String {
+    let text = "θ\u{308}";
+    if text::covers(text) {
+        text.into()
+    } else {
+        "θ''".into()
+    }
+}
+
+/// The smallest and largest finite values (0, 1 for none).
+fn finite_range(values: &[f64]) -> (f64, f64) {
+    let (low, high) = values
         .iter()
-        .filter(|m| **m > 0.0 && m.is_finite())
-        .map(|m| m.ln());
-    let (low, high) = logs.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-        (lo.min(v), hi.max(v))
-    });
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
     if low.is_finite() {
         (low, high)
     } else {
-        (0.0, 0.0)
+        (0.0, 1.0)
     }
 }
 
-/// A colour from the magnitude ramp, by where `magnitude` falls on a log scale.
-fn magnitude_color(magnitude: f64, low: f64, high: f64) -> RGBColor {
-    let fraction = if high > low {
-        (magnitude.ln() - low) / (high - low)
-    } else {
-        0.5
-    };
-    let last = style::MAGNITUDE.len() - 1;
-    style::MAGNITUDE[((fraction * last as f64).round() as usize).min(last)]
+/// matplotlib's viridis at `fraction` (0 to 1), interpolated between 8 stops.
+pub fn viridis(fraction: f64) -> Color {
+    let stops = &style::MAGNITUDE;
+    let f = fraction.clamp(0.0, 1.0) * (stops.len() - 1) as f64;
+    let i = (f.floor() as usize).min(stops.len() - 2);
+    let w = f - i as f64;
+    let (a, b) = (stops[i], stops[i + 1]);
+    let mix = |x: u8, y: u8| (f64::from(x) * (1.0 - w) + f64::from(y) * w).round() as u8;
+    Color::rgb(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// `points` with those dropped that lie within `tolerance` px of the line through their
+/// kept neighbours (Douglas–Peucker): dense samples keep their shape and lose their bulk.
+pub fn simplify(points: &[Point], tolerance: f64) -> Vec<Point> {
+    if points.len() < 3 {
+        return points.to_vec();
+    }
+    let mut keep = vec![false; points.len()];
+    keep[0] = true;
+    keep[points.len() - 1] = true;
+    let mut stack = vec![(0usize, points.len() - 1)];
+    while let Some((first, last)) = stack.pop() {
+        if last <= first + 1 {
+            continue;
+        }
+        let (a, b) = (points[first], points[last]);
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let length = dx.hypot(dy);
+        let (mut worst, mut at) = (-1.0, first);
+        for (k, p) in points.iter().enumerate().take(last).skip(first + 1) {
+            let distance = if length > 0.0 {
+                ((p.0 - a.0) * dy - (p.1 - a.1) * dx).abs() / length
+            } else {
+                (p.0 - a.0).hypot(p.1 - a.1)
+            };
+            if distance > worst {
+                (worst, at) = (distance, k);
+            }
+        }
+        if worst > tolerance {
+            keep[at] = true;
+            stack.push((first, at));
+            stack.push((at, last));
+        }
+    }
+    points
+        .iter()
+        .zip(&keep)
+        .filter(|(_, k)| **k)
+        .map(|(p, _)| *p)
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn simplifying_keeps_corners_and_drops_collinear_points() {
+        let line: Vec<Point> = (0..100)
+            .map(|k| (f64::from(k), 2.0 * f64::from(k)))
+            .collect();
+        assert_eq!(simplify(&line, 0.05), vec![(0.0, 0.0), (99.0, 198.0)]);
+        let corner = [
+            (0.0, 0.0),
+            (5.0, 0.0),
+            (10.0, 0.0),
+            (10.0, 5.0),
+            (10.0, 10.0),
+        ];
+        assert_eq!(
+            simplify(&corner, 0.05),
+            vec![(0.0, 0.0), (10.0, 0.0), (10.0, 10.0)]
+        );
+        // A circle keeps within the tolerance of every dropped sample.
+        let circle: Vec<Point> = (0..=2000)
+            .map(|k| {
+                let a = f64::from(k) / 2000.0 * std::f64::consts::TAU;
+                (100.0 * a.cos(), 100.0 * a.sin())
+            })
+            .collect();
+        let kept = simplify(&circle, 0.05);
+        assert!(kept.len() < 300 && kept.len() > 20, "{}", kept.len());
+    }
+
+    #[test]
+    fn viridis_ends_are_matplotlibs() {
+        assert_eq!(viridis(0.0), Color::rgb(68, 1, 84));
+        assert_eq!(viridis(1.0), Color::rgb(253, 231, 37));
+    }
 }

@@ -1,12 +1,14 @@
-//! Time series: quantities against time, one panel each: θᵢ(t), θᵢ'(t) and the total energy
+//! Time series: quantities against time, one panel each: θᵢ(t), θ̇ᵢ(t) and the total energy
 //! E(t) by default, and what the joints' drives do (torque, friction, motor current and
 //! voltage) when asked.
 
-use plotters::coord::Shift;
-use plotters::prelude::*;
-
-use super::style::{self, BACKGROUND};
-use super::{DrawError, draw_legend, draw_mesh, register_font, title_font};
+use super::axes::{self, AxesSpec, Entry, Frame, LegendPlace, Rect, Swatch};
+use super::canvas::Canvas;
+use super::phase::simplify;
+use super::scene::{Color, Path, Point, Stroke};
+use super::style::{self, Theme};
+use super::text::{self, Align, Baseline};
+use super::{DrawError, dotted};
 use crate::drive::Signals;
 use crate::scenario::Panel;
 
@@ -97,31 +99,196 @@ impl TimeSeries {
     }
 }
 
-/// Draws `panels` stacked, filling `root`.
-pub fn draw_series<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
+/// How a time series is drawn besides its data.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeriesLook<'a> {
+    pub title: Option<&'a str>,
+    pub legend: LegendPlace,
+}
+
+/// One line of a panel.
+struct Line<'a> {
+    name: String,
+    values: &'a [f64],
+    color: Color,
+}
+
+/// One panel's axis title and lines.
+struct PanelData<'a> {
+    title: String,
+    lines: Vec<Line<'a>>,
+    range: (f64, f64),
+}
+
+/// Draws `panels` stacked on one time axis, filling the canvas.
+pub fn draw_series(
+    canvas: &Canvas,
     series: &TimeSeries,
     panels: &[Panel],
-    title: Option<&str>,
-) -> Result<(), DrawError>
-where
-    DB::ErrorType: 'static,
-{
-    register_font();
-    root.fill(&BACKGROUND)?;
-    let area = match title {
-        Some(title) => root.titled(title, title_font())?,
-        None => root.clone(),
-    };
-    let areas = area.split_evenly((panels.len(), 1));
+    look: &SeriesLook<'_>,
+) -> Result<(), DrawError> {
+    let (width, height) = canvas.size();
+    let theme = Theme::for_size((width as u32, height as u32));
+    canvas.clear(style::BACKGROUND.into());
+    let mut top = theme.pad;
+    if let Some(title) = look.title {
+        canvas.text(
+            title,
+            (0.5 * width, top),
+            theme.title,
+            style::INK.into(),
+            (Align::Centre, Baseline::Top),
+            0,
+        );
+        top += text::line_height(theme.title) + theme.gap;
+    }
     let end = series
         .t
         .last()
         .copied()
         .unwrap_or(1.0)
         .max(f64::MIN_POSITIVE);
+    let data: Vec<PanelData<'_>> = panels.iter().map(|&p| panel_data(series, p)).collect();
+    let count = data.len().max(1) as f64;
+    let slot = (height - theme.pad - top) / count;
+    let outer_of = |k: usize, right: f64| -> Rect {
+        (
+            theme.pad,
+            top + slot * k as f64,
+            right,
+            top + slot * (k + 1) as f64 - if k + 1 < data.len() { theme.gap } else { 0.0 },
+        )
+    };
+    let spec_of = |k: usize| AxesSpec {
+        x_range: (0.0, end),
+        y_range: data[k].range,
+        x_title: (k + 1 == data.len()).then_some("t (s)"),
+        y_title: &data[k].title,
+        x_tick_labels: k + 1 == data.len(),
+    };
+    let lay_out = |right: f64| -> Vec<Frame> {
+        let first: Vec<Frame> = (0..data.len())
+            .map(|k| Frame::layout(outer_of(k, right), &spec_of(k), &theme, None))
+            .collect();
+        // One left edge for all, so that the panels line up.
+        let left = first.iter().map(|f| f.plot.0).fold(0.0, f64::max);
+        (0..data.len())
+            .map(|k| Frame::layout(outer_of(k, right), &spec_of(k), &theme, Some(left)))
+            .collect()
+    };
+    let entries: Vec<Vec<Entry>> = data
+        .iter()
+        .map(|panel| {
+            panel
+                .lines
+                .iter()
+                .map(|line| Entry {
+                    swatch: Swatch::Line(line.color, theme.line, None),
+                    label: line.name.clone(),
+                })
+                .collect()
+        })
+        .collect();
+    let sizes: Vec<(f64, f64)> = entries
+        .iter()
+        .map(|e| axes::legend_size(e, &theme))
+        .collect();
+    let mut frames = lay_out(width - theme.pad);
+    let mut corners: Vec<Option<Point>> = vec![None; data.len()];
+    let mut outside = false;
+    if look.legend != LegendPlace::None {
+        for (k, frame) in frames.iter().enumerate() {
+            let points = pixels(series, &data[k], frame);
+            corners[k] =
+                axes::legend_corner(frame.plot, sizes[k], look.legend, &points, &theme, false);
+            outside |= corners[k].is_none();
+        }
+        if outside {
+            let widest = sizes.iter().map(|s| s.0).fold(0.0, f64::max);
+            frames = lay_out(width - theme.pad - widest - theme.gap);
+            for (k, frame) in frames.iter().enumerate() {
+                corners[k] = Some((frame.outer.2 + theme.gap, frame.plot.1));
+            }
+        }
+    }
+    for (k, frame) in frames.iter().enumerate() {
+        frame.draw(canvas, &theme)?;
+        canvas.clip(Some(frame.plot));
+        for line in &data[k].lines {
+            let points: Vec<Point> = series
+                .t
+                .iter()
+                .zip(line.values)
+                .filter(|(_, v)| v.is_finite())
+                .map(|(&t, &v)| frame.to_px((t, v)))
+                .collect();
+            canvas.stroke(
+                Path::polyline(simplify(&points, 0.05)),
+                line.color,
+                Stroke::round(theme.line),
+            );
+        }
+        canvas.clip(None);
+        if let Some(at) = corners[k] {
+            axes::draw_legend(canvas, &entries[k], at, &theme);
+        }
+    }
+    Ok(())
+}
+
+/// Every sample of a panel, px.
+fn pixels(series: &TimeSeries, panel: &PanelData<'_>, frame: &Frame) -> Vec<Point> {
+    panel
+        .lines
+        .iter()
+        .flat_map(|line| {
+            series
+                .t
+                .iter()
+                .zip(line.values)
+                .filter(|(_, v)| v.is_finite())
+                .map(|(&t, &v)| frame.to_px((t, v)))
+        })
+        .collect()
+}
+
+/// Subscript digits of `n`.
+fn subscript(n: usize) -> String {
+    const DIGITS: [char; 10] = ['₀', '₁', '₂', '₃', '₄', '₅', '₆', '₇', '₈', '₉'];
+    n.to_string()
+        .chars()
+        .map(|c| DIGITS[c as usize - '0' as usize])
+        .collect()
+}
+
+/// The lines and axis of one panel.
+fn panel_data(series: &TimeSeries, panel: Panel) -> PanelData<'_> {
+    let theta_dot = dotted("θ");
+    let (title, symbol): (String, Box<dyn Fn(usize) -> String>) = match panel {
+        Panel::Angle => ("θ (rad)".into(), Box::new(|i| format!("θ{}", subscript(i)))),
+        Panel::Velocity => (
+            format!("{theta_dot} (rad/s)"),
+            Box::new(move |i| format!("{theta_dot}{}", subscript(i))),
+        ),
+        Panel::Energy => ("energy (J)".into(), Box::new(|_| "E".into())),
+        Panel::Torque => (
+            "torque (N·m)".into(),
+            Box::new(|i| format!("τ{}", subscript(i))),
+        ),
+        Panel::Friction => (
+            "friction (N·m)".into(),
+            Box::new(|i| format!("τf{}", subscript(i))),
+        ),
+        Panel::Current => (
+            "current (A)".into(),
+            Box::new(|i| format!("i{}", subscript(i))),
+        ),
+        Panel::Voltage => (
+            "voltage (V)".into(),
+            Box::new(|i| format!("V{}", subscript(i))),
+        ),
+    };
     let several = series.runs.len() > 1;
-    // Joints keep their colour across runs; other runs are drawn lighter.
     let name = |symbol: String, run: &SeriesRun| {
         if several {
             format!("{symbol} ({})", run.label)
@@ -129,143 +296,53 @@ where
             symbol
         }
     };
-    let shade = |color: RGBColor, run: usize| if run == 0 { color } else { lighter(color) };
-    for (k, (area, panel)) in areas.iter().zip(panels).enumerate() {
-        let (description, symbol): (&str, fn(usize) -> String) = match panel {
-            Panel::Angle => ("θ (rad)", |i| format!("θ{i}")),
-            Panel::Velocity => ("θ' (rad/s)", |i| format!("θ{i}'")),
-            Panel::Energy => ("energy (J)", |_| "E".into()),
-            Panel::Torque => ("torque (N·m)", |i| format!("τ{i}")),
-            Panel::Friction => ("friction (N·m)", |i| format!("τf{i}")),
-            Panel::Current => ("current (A)", |i| format!("i{i}")),
-            Panel::Voltage => ("voltage (V)", |i| format!("V{i}")),
+    let shade = |color: Color, run: usize| if run == 0 { color } else { lighter(color) };
+    let mut lines = Vec::new();
+    for (r, run) in series.runs.iter().enumerate() {
+        if panel == Panel::Energy {
+            lines.push(Line {
+                name: name(symbol(0), run),
+                values: &run.energy,
+                color: style::series_color(r).into(),
+            });
+            continue;
+        }
+        let values = match panel {
+            Panel::Angle => &run.angles,
+            Panel::Velocity => &run.velocities,
+            Panel::Torque => &run.torque,
+            Panel::Friction => &run.friction,
+            Panel::Current => &run.current,
+            Panel::Voltage | Panel::Energy => &run.voltage,
         };
-        let mut lines = Vec::new();
-        for (r, run) in series.runs.iter().enumerate() {
-            if *panel == Panel::Energy {
-                lines.push(Line {
-                    name: name(symbol(0), run),
-                    values: &run.energy,
-                    color: style::series_color(r),
-                });
+        let motors_only = matches!(panel, Panel::Current | Panel::Voltage);
+        for (i, values) in values.iter().enumerate() {
+            if motors_only && !series.motors.get(i).copied().unwrap_or(false) {
                 continue;
             }
-            let values = match panel {
-                Panel::Angle => &run.angles,
-                Panel::Velocity => &run.velocities,
-                Panel::Torque => &run.torque,
-                Panel::Friction => &run.friction,
-                Panel::Current => &run.current,
-                Panel::Voltage | Panel::Energy => &run.voltage,
-            };
-            let motors_only = matches!(panel, Panel::Current | Panel::Voltage);
-            for (i, values) in values.iter().enumerate() {
-                if motors_only && !series.motors.get(i).copied().unwrap_or(false) {
-                    continue;
-                }
-                lines.push(Line {
-                    name: name(symbol(i + 1), run),
-                    values,
-                    color: shade(style::series_color(i), r),
-                });
-            }
+            lines.push(Line {
+                name: name(symbol(i + 1), run),
+                values,
+                color: shade(style::series_color(i).into(), r),
+            });
         }
-        panel_chart(
-            area,
-            &series.t,
-            end,
-            description,
-            &lines,
-            k + 1 == panels.len(),
-        )?;
     }
-    Ok(())
-}
-
-/// One line of a panel.
-struct Line<'a> {
-    name: String,
-    values: &'a [f64],
-    color: RGBColor,
+    let range = padded_range(lines.iter().flat_map(|line| line.values.iter().copied()));
+    PanelData {
+        title,
+        lines,
+        range,
+    }
 }
 
 /// `color` halfway to white.
-fn lighter(color: RGBColor) -> RGBColor {
+fn lighter(color: Color) -> Color {
     let half = |c: u8| ((u16::from(c) + 255) / 2) as u8;
-    RGBColor(half(color.0), half(color.1), half(color.2))
+    Color::rgb(half(color.r), half(color.g), half(color.b))
 }
 
-fn panel_chart<DB: DrawingBackend>(
-    panel: &DrawingArea<DB, Shift>,
-    t: &[f64],
-    end: f64,
-    description: &str,
-    lines: &[Line<'_>],
-    show_time_axis: bool,
-) -> Result<(), DrawError>
-where
-    DB::ErrorType: 'static,
-{
-    let (low, high) = padded_range(lines.iter().flat_map(|line| line.values.iter().copied()));
-    let mut chart = ChartBuilder::on(panel)
-        .margin(10)
-        .x_label_area_size(if show_time_axis { 40 } else { 22 })
-        .y_label_area_size(70)
-        .build_cartesian_2d(0.0..end, low..high)?;
-    draw_mesh(&mut chart, show_time_axis.then_some("t (s)"), description)?;
-    for line in lines {
-        let style = line.color.stroke_width(2);
-        chart
-            .draw_series(LineSeries::new(
-                t.iter().copied().zip(line.values.iter().copied()),
-                style,
-            ))?
-            .label(line.name.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
-    }
-    let corner = quietest_corner(t, end, (low, high), lines);
-    draw_legend(&mut chart, corner)
-}
-
-/// The corner of a panel where the legend hides the fewest samples: the legend covers about
-/// the left or right 30 % of the width and a height that grows with its lines. Ties go to
-/// the upper left, then upper right, lower left, lower right.
-fn quietest_corner(
-    t: &[f64],
-    end: f64,
-    (low, high): (f64, f64),
-    lines: &[Line<'_>],
-) -> SeriesLabelPosition {
-    let height = (0.12 + 0.09 * lines.len() as f64).min(0.9);
-    let width = 0.3;
-    // (right, upper), in the order ties are broken.
-    const CORNERS: [(bool, bool); 4] = [(false, true), (true, true), (false, false), (true, false)];
-    let mut counts = [0usize; 4];
-    for line in lines {
-        for (&time, &value) in t.iter().zip(line.values) {
-            let x = time / end;
-            let y = (value - low) / (high - low);
-            for (count, &(right, upper)) in counts.iter_mut().zip(&CORNERS) {
-                let in_x = if right { x >= 1.0 - width } else { x <= width };
-                let in_y = if upper {
-                    y >= 1.0 - height
-                } else {
-                    y <= height
-                };
-                *count += usize::from(in_x && in_y);
-            }
-        }
-    }
-    let best = (0..4).min_by_key(|&k| counts[k]).unwrap_or(0);
-    match CORNERS[best] {
-        (false, true) => SeriesLabelPosition::UpperLeft,
-        (true, true) => SeriesLabelPosition::UpperRight,
-        (false, false) => SeriesLabelPosition::LowerLeft,
-        (true, false) => SeriesLabelPosition::LowerRight,
-    }
-}
-
-/// The range of finite `values` with 5 % padding; a unit range around a constant.
+/// The range of finite `values` with 5 % padding (matplotlib's margins); a unit range
+/// around a constant.
 fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (low, high) = values
         .filter(|v| v.is_finite())
@@ -276,7 +353,8 @@ fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
         return (-1.0, 1.0);
     }
     let span = high - low;
-    if span <= 1e-12 * low.abs().max(1.0) {
+    // Below what f64 can tell apart at this size, the values are one constant.
+    if span <= 1e-13 * low.abs().max(high.abs()).max(1e-300) {
         return (
             low - 0.5 * low.abs().max(1.0),
             high + 0.5 * high.abs().max(1.0),

@@ -16,6 +16,8 @@ pub const MASS: RGBColor = RGBColor(214, 39, 40);
 pub const TRAIL: RGBColor = RGBColor(255, 127, 14);
 /// Other runs drawn behind the arm (another model, another start).
 pub const GHOST: RGBColor = RGBColor(170, 182, 200);
+/// The note naming the faint arms (readable on white).
+pub const GHOST_TEXT: RGBColor = RGBColor(88, 99, 116);
 /// The fixed base.
 pub const BASE: RGBColor = RGBColor(34, 34, 34);
 /// Markers of equilibria on phase planes.
@@ -51,11 +53,57 @@ pub const MAGNITUDE: [RGBColor; 8] = [
     RGBColor(253, 231, 37),
 ];
 
-/// Text size of titles, px.
-pub const TITLE_SIZE: f64 = 20.0;
-/// Text size of captions, labels and legends, px.
-pub const LABEL_SIZE: f64 = 15.0;
-/// Width of the arm's links, px.
-pub const LINK_WIDTH: u32 = 3;
-/// Radius of the dots at joints and masses, px.
-pub const DOT_RADIUS: u32 = 6;
+/// The edge of legend boxes (matplotlib's 0.8 grey).
+pub const LEGEND_EDGE: RGBColor = RGBColor(204, 204, 204);
+
+/// Sizes of everything drawn on one figure, logical px. They follow matplotlib's defaults
+/// at 100 dpi (10 pt text, 1.5 pt lines) on a figure whose shorter side is 600 px, and grow
+/// or shrink with the square root of that side, so that text stays readable on small
+/// images and in proportion on large ones. An output's `scale` multiplies all of them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Theme {
+    /// Em size of labels, tick labels, legends and captions.
+    pub font: f64,
+    /// Em size of titles.
+    pub title: f64,
+    /// Width of data lines.
+    pub line: f64,
+    /// Width of the frame and ticks.
+    pub axis: f64,
+    /// Width of grid lines.
+    pub grid: f64,
+    /// Length of ticks.
+    pub tick: f64,
+    /// Room between neighbouring texts and between text and frame.
+    pub gap: f64,
+    /// Clear border around the figure: no ink within it.
+    pub pad: f64,
+    /// Radius of markers (equilibria, legend discs).
+    pub marker: f64,
+    /// Width of the arm's links.
+    pub link: f64,
+    /// Radius of the dots at joints and masses.
+    pub dot: f64,
+}
+
+impl Theme {
+    /// The sizes for a figure of `size` logical px.
+    pub fn for_size((width, height): (u32, u32)) -> Self {
+        let fit = (f64::from(width.min(height)) / 600.0)
+            .sqrt()
+            .clamp(0.7, 2.0);
+        Self {
+            font: 13.9 * fit,
+            title: 16.7 * fit,
+            line: 2.1 * fit,
+            axis: 1.1 * fit,
+            grid: 0.8 * fit,
+            tick: 4.9 * fit,
+            gap: 5.0 * fit,
+            pad: (6.0 * fit).max(3.0),
+            marker: 4.5 * fit,
+            link: 3.0 * fit,
+            dot: 6.0 * fit,
+        }
+    }
+}

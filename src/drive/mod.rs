@@ -107,6 +107,25 @@ impl JointDrive {
     }
 }
 
+impl JointDrive {
+    /// Whether what the drive does depends on time itself (a formula of `t`), not only on
+    /// the state.
+    pub fn reads_time(&self) -> bool {
+        self.torque.reads_time()
+            || self.motor.as_ref().is_some_and(|m| m.voltage.reads_time())
+            || self.controller.as_ref().is_some_and(|c| {
+                c.target.reads_time() || c.target_rate.as_ref().is_some_and(|r| r.reads_time())
+            })
+    }
+
+    /// Whether the drive has state of its own beside the arm's (an inductive motor's
+    /// current, a controller's error integral).
+    pub fn has_state(&self) -> bool {
+        self.motor.as_ref().is_some_and(|m| m.inductance.is_some())
+            || self.controller.as_ref().is_some_and(|c| c.integrates())
+    }
+}
+
 /// What a joint's actuators read: the joint coordinate and the drive's own state.
 #[derive(Debug, Clone, Copy)]
 struct JointState {

@@ -35,7 +35,11 @@ impl DelaySchedule {
     }
 }
 
-/// Quantizes `current` (RGB, `width`×`height`) against the palette and compresses it: the
+/// Bytes per pixel of the frames given to [`encode_frame`]: RGBA, as tiny-skia draws them
+/// (opaque, so premultiplied equals straight).
+pub const BYTES: usize = 4;
+
+/// Quantizes `current` (RGBA, `width`×`height`) against the palette and compresses it: the
 /// whole image for the first frame, else the smallest rectangle holding every pixel that
 /// differs from `previous`, unchanged pixels in it transparent. `window` (left, top, right,
 /// bottom), when given, holds every pixel that can differ; nothing outside it is compared.
@@ -48,7 +52,7 @@ pub fn encode_frame(
 ) -> Frame<'static> {
     let (w, h) = (usize::from(width), usize::from(height));
     let (window_left, window_top, window_right, window_bottom) = window.unwrap_or((0, 0, w, h));
-    let span = |y: usize| 3 * (y * w + window_left)..3 * (y * w + window_right);
+    let span = |y: usize| BYTES * (y * w + window_left)..BYTES * (y * w + window_right);
     // Which rows changed, and the columns of the first and last changed pixel of each.
     let changes: Vec<Option<(usize, usize)>> = (0..h)
         .map(|y| match previous {
@@ -86,11 +90,11 @@ pub fn encode_frame(
         let Some((first, last)) = changes[y] else {
             continue;
         };
-        let span = 3 * (y * w + left)..3 * (y * w + right);
+        let span = BYTES * (y * w + left)..BYTES * (y * w + right);
         let row = &current[span.clone()];
         match previous {
             None => {
-                for (index, pixel) in out.iter_mut().zip(row.chunks_exact(3)) {
+                for (index, pixel) in out.iter_mut().zip(row.chunks_exact(BYTES)) {
                     *index = lookup(pixel);
                 }
             }
@@ -99,8 +103,8 @@ pub fn encode_frame(
                 // Only the changed stretch of the row; the rest stays transparent.
                 let (from, to) = (first - left, last - left);
                 for x in from..to {
-                    let pixel = &row[3 * x..3 * x + 3];
-                    if pixel != &before[3 * x..3 * x + 3] {
+                    let pixel = &row[BYTES * x..BYTES * x + BYTES];
+                    if pixel != &before[BYTES * x..BYTES * x + BYTES] {
                         out[x] = lookup(pixel);
                     }
                 }
@@ -119,7 +123,7 @@ pub fn encode_frame(
     }
 }
 
-/// The first changed pixel and one past the last of an RGB row, or `None` if none changed.
+/// The first changed pixel and one past the last of an RGBA row, or `None` if none changed.
 fn changed_columns(before: &[u8], after: &[u8]) -> Option<(usize, usize)> {
     const CHUNK: usize = 32;
     if before == after {
@@ -159,7 +163,7 @@ fn changed_columns(before: &[u8], after: &[u8]) -> Option<(usize, usize)> {
                     .rposition(|(a, b)| a != b)?
         }
     };
-    Some((first / 3, last / 3 + 1))
+    Some((first / BYTES, last / BYTES + 1))
 }
 
 /// Writes compressed frames, in order, as one looping GIF.
@@ -225,26 +229,32 @@ mod tests {
     fn later_frames_hold_only_the_changed_rectangle() {
         let palette = Palette::new(vec![[255, 255, 255], [0, 0, 0]]);
         let (w, h) = (8usize, 6usize);
-        let before = vec![255u8; w * h * 3];
+        let before = vec![255u8; w * h * BYTES];
         let mut after = before.clone();
         for (x, y) in [(2, 1), (5, 3)] {
-            after[3 * (y * w + x)..3 * (y * w + x) + 3].copy_from_slice(&[0, 0, 0]);
+            after[BYTES * (y * w + x)..BYTES * (y * w + x) + 3].copy_from_slice(&[0, 0, 0]);
         }
-        assert_eq!(changed_columns(&before[..3 * w], &after[..3 * w]), None);
         assert_eq!(
-            changed_columns(&before[3 * w..6 * w], &after[3 * w..6 * w]),
+            changed_columns(&before[..BYTES * w], &after[..BYTES * w]),
+            None
+        );
+        assert_eq!(
+            changed_columns(
+                &before[BYTES * w..2 * BYTES * w],
+                &after[BYTES * w..2 * BYTES * w]
+            ),
             Some((2, 3))
         );
         // Rows longer than the comparison chunks, changes at every position.
-        let long = vec![7u8; 3 * 100];
+        let long = vec![7u8; BYTES * 100];
         for first in [0, 1, 10, 11, 31, 50, 99] {
             for last in [first, first + 1, 64, 99] {
                 if last < first || last >= 100 {
                     continue;
                 }
                 let mut changed = long.clone();
-                changed[3 * first + 2] = 0;
-                changed[3 * last] = 0;
+                changed[BYTES * first + 2] = 0;
+                changed[BYTES * last] = 0;
                 assert_eq!(
                     changed_columns(&long, &changed),
                     Some((first, last + 1)),

@@ -1,11 +1,14 @@
-//! Turning drawn pixels into file bytes: GIF animations with a fixed palette and changed
-//! rectangles, PNG and SVG stills. Pure functions over buffers; files are written by
-//! [`crate::output`].
+//! Turning drawn scenes into file bytes: pixels with tiny-skia ([`raster`]), GIF
+//! animations with a fixed palette and changed rectangles, PNG, SVG and PDF stills. Pure
+//! functions over buffers; files are written by [`crate::output`].
 
 pub mod gif;
 pub mod lzw;
 pub mod palette;
+pub mod pdf;
+pub mod raster;
 pub mod still;
+pub mod svg;
 
 /// Encoding failed.
 #[derive(Debug, thiserror::Error)]

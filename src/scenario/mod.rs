@@ -16,7 +16,7 @@ use crate::trajectory::FrameClock;
 mod joints;
 mod outputs;
 
-pub use outputs::{Animation, Format, Output, OutputKind, Panel, Phase};
+pub use outputs::{Animation, Format, Legend, Output, OutputKind, Panel, Phase};
 
 /// The most frames one run may have.
 pub const MAX_FRAMES: u64 = 10_000_000;
@@ -844,7 +844,7 @@ mod tests {
             ),
             (
                 format!("{ONE_JOINT}[[outputs]]\nkind = \"phase\"\nfile = \"a.gif\"\n"),
-                "x.toml: outputs[0].file: a phase is a .png or .svg",
+                "x.toml: outputs[0].file: a phase is a .png, .svg or .pdf",
             ),
             (
                 format!("{ONE_JOINT}[[outputs]]\nkind = \"frame\"\nfile = \"../a.png\"\n"),

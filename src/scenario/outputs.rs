@@ -20,6 +20,27 @@ pub enum Format {
     Gif,
     Png,
     Svg,
+    Pdf,
+}
+
+/// Smallest and largest `scale`.
+pub const SCALE: (f64, f64) = (0.5, 8.0);
+/// Largest side of an image in device pixels (`size × scale`).
+pub const MAX_PIXEL_SIDE: f64 = 16384.0;
+
+/// Where a figure's legend goes.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Legend {
+    /// A corner that hides no data, else outside the axes.
+    Best,
+    UpperLeft,
+    UpperRight,
+    LowerLeft,
+    LowerRight,
+    /// Right of the axes.
+    Outside,
+    None,
 }
 
 /// One artifact a scenario renders.
@@ -28,8 +49,15 @@ pub struct Output {
     /// Relative path below the scenario's output folder.
     pub file: PathBuf,
     pub format: Format,
-    /// Width and height, px.
+    /// Width and height, logical px.
     pub size: (u32, u32),
+    /// Device pixels per logical pixel: the image is `size × scale` px, and every length
+    /// in it scales together (matplotlib's dpi / 100).
+    pub scale: f64,
+    /// Where the legend goes (phase planes and time series).
+    pub legend: Legend,
+    /// Whether arm figures show the time and velocity caption.
+    pub caption: bool,
     pub kind: OutputKind,
 }
 
@@ -142,6 +170,9 @@ pub(super) struct RawOutput {
     trajectories: Option<Vec<RawInitial>>,
     t: Option<f64>,
     panels: Option<Vec<Panel>>,
+    scale: Option<f64>,
+    legend: Option<Legend>,
+    caption: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -175,6 +206,9 @@ pub(super) fn check_outputs(
             file: PathBuf::from("arm.gif"),
             format: Format::Gif,
             size: (600, 600),
+            scale: 1.0,
+            legend: Legend::Best,
+            caption: true,
             kind: OutputKind::Animation(Animation {
                 trail: false,
                 trail_seconds: 2.0,
@@ -232,6 +266,36 @@ fn check_output(
         ("t", raw.t.is_some(), RawKind::Frame),
         ("panels", raw.panels.is_some(), RawKind::Timeseries),
     ];
+    // Fields two kinds share.
+    let shared: [(&str, bool, [RawKind; 2]); 2] = [
+        (
+            "legend",
+            raw.legend.is_some(),
+            [RawKind::Phase, RawKind::Timeseries],
+        ),
+        (
+            "caption",
+            raw.caption.is_some(),
+            [RawKind::Animation, RawKind::Frame],
+        ),
+    ];
+    for (name, set, kinds) in shared {
+        if set && !kinds.contains(&raw.kind) {
+            let names = kinds.map(|k| match k {
+                RawKind::Animation => "animation",
+                RawKind::Phase => "phase",
+                RawKind::Timeseries => "timeseries",
+                RawKind::Frame => "frame",
+            });
+            return fail(
+                name,
+                format!(
+                    "belongs to kind = \"{}\" or \"{}\", not \"{kind_name}\"",
+                    names[0], names[1]
+                ),
+            );
+        }
+    }
     for (name, set, owner) in owners {
         if set && owner != raw.kind {
             let owner_name = match owner {
@@ -262,10 +326,14 @@ fn check_output(
         }
         (_, "png") => Format::Png,
         (_, "svg") => Format::Svg,
+        (_, "pdf") => Format::Pdf,
         (_, _) => {
             return fail(
                 "file",
-                format!("a {kind_name} is a .png or .svg (got \"{}\")", raw.file),
+                format!(
+                    "a {kind_name} is a .png, .svg or .pdf (got \"{}\")",
+                    raw.file
+                ),
             );
         }
     };
@@ -286,6 +354,22 @@ fn check_output(
             (w, h)
         }
     };
+    let scale = raw.scale.unwrap_or(1.0);
+    if !(scale.is_finite() && (SCALE.0..=SCALE.1).contains(&scale)) {
+        return fail(
+            "scale",
+            format!("must be {} to {} (got {scale})", SCALE.0, SCALE.1),
+        );
+    }
+    if f64::from(size.0.max(size.1)) * scale > MAX_PIXEL_SIDE {
+        return fail(
+            "scale",
+            format!(
+                "size × scale must be at most {MAX_PIXEL_SIDE} px a side (got {} × {scale})",
+                size.0.max(size.1)
+            ),
+        );
+    }
     let finite_range = |name: &str, [low, high]: [f64; 2]| -> Result<(f64, f64), FieldError> {
         if low.is_finite() && high.is_finite() && low < high {
             Ok((low, high))
@@ -439,6 +523,9 @@ fn check_output(
         file,
         format,
         size,
+        scale,
+        legend: raw.legend.unwrap_or(Legend::Best),
+        caption: raw.caption.unwrap_or(true),
         kind,
     })
 }

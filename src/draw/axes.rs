@@ -1,0 +1,486 @@
+//! Axes laid out like a careful matplotlib figure: margins from the measured extents of the
+//! tick labels and axis titles, ticks from [`super::ticks`] and never more than their
+//! labels' widths allow, and plotters drawing the grid, ticks and labels through the
+//! [`Canvas`] backend. Data is mapped to f64 pixels by [`Frame::to_px`].
+
+use std::ops::Range;
+
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+use plotters::style::Color as _;
+
+use super::canvas::{Canvas, SUB, px, units};
+use super::scene::{Cap, Color, Path, Point, Stroke};
+use super::style::{self, Theme};
+use super::text::{self, Align, Baseline};
+use super::ticks::{self, Labels};
+use super::{DrawError, FONT_FAMILY};
+
+/// A rectangle: left, top, right, bottom, logical px.
+pub type Rect = (f64, f64, f64, f64);
+
+/// One axis of a frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// Values at the two ends, low then high.
+    pub range: (f64, f64),
+    pub ticks: Vec<f64>,
+    pub labels: Labels,
+    /// Title beside the axis ("θ (rad)"), if drawn.
+    pub title: Option<String>,
+}
+
+/// What a frame's layout is asked to show.
+#[derive(Debug, Clone, Copy)]
+pub struct AxesSpec<'a> {
+    pub x_range: (f64, f64),
+    pub y_range: (f64, f64),
+    pub x_title: Option<&'a str>,
+    pub y_title: &'a str,
+    /// Tick labels under the x axis (panels stacked on one time axis show them once).
+    pub x_tick_labels: bool,
+}
+
+/// A laid-out pair of axes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// The plot's rectangle, px, on whole plotters units.
+    pub plot: Rect,
+    /// Everything the frame draws, plot and labels, px.
+    pub outer: Rect,
+    pub x: Axis,
+    pub y: Axis,
+    /// Whether tick labels are drawn (dropped on images too small for them).
+    pub tick_labels: (bool, bool),
+}
+
+/// The smallest share of the space a plot keeps before labels are dropped to make room.
+const MIN_PLOT_SHARE: f64 = 0.4;
+
+impl Frame {
+    /// Lays out `spec` inside `outer` (px). With `left` given, the plot starts there (to
+    /// line up stacked panels).
+    pub fn layout(outer: Rect, spec: &AxesSpec<'_>, theme: &Theme, left: Option<f64>) -> Self {
+        // Drop what does not fit, least important first: axis titles, then tick labels.
+        let attempts = [(true, true), (false, true), (false, false)];
+        let mut frame = None;
+        for (titles, labels) in attempts {
+            let candidate = Self::try_layout(outer, spec, theme, left, titles, labels);
+            let (l, t, r, b) = candidate.plot;
+            let fits = (r - l) >= MIN_PLOT_SHARE * (outer.2 - outer.0)
+                && (b - t) >= MIN_PLOT_SHARE * (outer.3 - outer.1);
+            frame = Some(candidate);
+            if fits {
+                break;
+            }
+        }
+        frame.expect("three attempts")
+    }
+
+    fn try_layout(
+        outer: Rect,
+        spec: &AxesSpec<'_>,
+        theme: &Theme,
+        left: Option<f64>,
+        titles: bool,
+        labels: bool,
+    ) -> Self {
+        let line = text::line_height(theme.font);
+        let tick_room = 2.0 * theme.tick;
+        let x_labels = labels && spec.x_tick_labels;
+        // Vertical: x tick labels and the x title below, half a label above.
+        let bottom = outer.3
+            - if x_labels {
+                tick_room + line
+            } else {
+                theme.tick
+            }
+            - if titles && spec.x_title.is_some() {
+                theme.gap + line
+            } else {
+                0.0
+            };
+        let mut top = outer.1 + if labels { 0.5 * line } else { 0.0 };
+        let mut y = Self::axis(spec.y_range, bottom - top, theme, false, labels);
+        if labels && !y.labels.offset.is_empty() {
+            // The offset is written above the axis.
+            top = outer.1 + line + 0.5 * theme.gap;
+            y = Self::axis(spec.y_range, bottom - top, theme, false, labels);
+        }
+        let widest = if labels {
+            y.labels
+                .labels
+                .iter()
+                .map(|l| text::measure(l, theme.font).0)
+                .fold(0.0, f64::max)
+        } else {
+            0.0
+        };
+        let plot_left = left.unwrap_or(
+            outer.0
+                + if titles { line + theme.gap } else { 0.0 }
+                + if labels {
+                    widest + tick_room
+                } else {
+                    theme.tick
+                },
+        );
+        // Horizontal: the last x label may stand out past the plot's right edge.
+        let mut right = outer.2;
+        let mut x = Self::axis(spec.x_range, right - plot_left, theme, true, x_labels);
+        for _ in 0..3 {
+            let overhang = Self::x_overhang(&x, plot_left, right, theme);
+            let wanted = outer.2 - overhang.max(0.0);
+            if (wanted - right).abs() < 0.25 {
+                break;
+            }
+            right = wanted;
+            x = Self::axis(spec.x_range, right - plot_left, theme, true, x_labels);
+        }
+        x.title = titles.then(|| spec.x_title.map(str::to_string)).flatten();
+        y.title = titles.then(|| spec.y_title.to_string());
+        let snap = |v: f64| px(units(v));
+        Self {
+            plot: (snap(plot_left), snap(top), snap(right), snap(bottom)),
+            outer: (snap(outer.0), snap(outer.1), snap(outer.2), snap(outer.3)),
+            x,
+            y,
+            tick_labels: (x_labels, labels),
+        }
+    }
+
+    /// How far the last x tick label reaches past `right`, px.
+    fn x_overhang(x: &Axis, left: f64, right: f64, theme: &Theme) -> f64 {
+        let (Some(&last), Some(label)) = (x.ticks.last(), x.labels.labels.last()) else {
+            return 0.0;
+        };
+        let at = left + (last - x.range.0) / (x.range.1 - x.range.0) * (right - left);
+        at + 0.5 * text::measure(label, theme.font).0 - right
+    }
+
+    /// Ticks for an axis `length` px long: matplotlib's count for the length and font,
+    /// fewer while neighbouring labels would touch.
+    fn axis(range: (f64, f64), length: f64, theme: &Theme, horizontal: bool, labels: bool) -> Axis {
+        let per_tick = if horizontal { 3.0 } else { 2.0 } * theme.font;
+        let mut bins = ((length / per_tick).floor() as usize).clamp(1, 9);
+        loop {
+            let ticks = ticks::locate(range.0, range.1, bins);
+            let written = ticks::format(&ticks, range.0, range.1);
+            let spacing = if ticks.len() > 1 {
+                (ticks[1] - ticks[0]) / (range.1 - range.0) * length
+            } else {
+                f64::INFINITY
+            };
+            let needed = if !labels {
+                0.0
+            } else if horizontal {
+                written
+                    .labels
+                    .iter()
+                    .map(|l| text::measure(l, theme.font).0)
+                    .fold(0.0, f64::max)
+                    + 0.5 * theme.font
+            } else {
+                text::line_height(theme.font) + 0.2 * theme.font
+            };
+            if spacing >= needed || bins == 1 {
+                return Axis {
+                    range,
+                    ticks,
+                    labels: written,
+                    title: None,
+                };
+            }
+            bins -= 1;
+        }
+    }
+
+    /// The pixel of the data point (x, y).
+    pub fn to_px(&self, (x, y): (f64, f64)) -> Point {
+        let (l, t, r, b) = self.plot;
+        (
+            l + (x - self.x.range.0) / (self.x.range.1 - self.x.range.0) * (r - l),
+            b - (y - self.y.range.0) / (self.y.range.1 - self.y.range.0) * (b - t),
+        )
+    }
+
+    /// Whether a data point is inside the axes' ranges.
+    pub fn contains(&self, (x, y): (f64, f64)) -> bool {
+        let (x0, x1) = self.x.range;
+        let (y0, y1) = self.y.range;
+        (x0..=x1).contains(&x) && (y0..=y1).contains(&y)
+    }
+
+    /// Grid, ticks, tick labels and axis titles (through plotters), then the frame and the
+    /// axes' offset notes. Data drawn after this goes over the grid.
+    pub fn draw(&self, canvas: &Canvas, theme: &Theme) -> Result<(), DrawError> {
+        let root = canvas.area();
+        let (width, height) = canvas.size();
+        let (l, t, r, b) = self.plot;
+        let u = |v: f64| units(v).max(0) as u32;
+        let x_ticks = self.x.ticks.clone();
+        let y_ticks = self.y.ticks.clone();
+        let mut chart = ChartBuilder::on(&root)
+            .margin_left(u(self.outer.0))
+            .margin_top(u(t))
+            .margin_right(u(width - r))
+            .margin_bottom(u(height - self.outer.3))
+            .x_label_area_size(u(self.outer.3 - b))
+            .y_label_area_size(u(l - self.outer.0))
+            .build_cartesian_2d(
+                Ticked::new(self.x.range, x_ticks),
+                Ticked::new(self.y.range, y_ticks),
+            )?;
+        let label_of = |axis: &Axis, value: f64| -> String {
+            axis.ticks
+                .iter()
+                .position(|&t| t == value)
+                .and_then(|i| axis.labels.labels.get(i).cloned())
+                .unwrap_or_default()
+        };
+        let x_label = |v: &f64| {
+            if self.tick_labels.0 {
+                label_of(&self.x, *v)
+            } else {
+                String::new()
+            }
+        };
+        let y_label = |v: &f64| {
+            if self.tick_labels.1 {
+                label_of(&self.y, *v)
+            } else {
+                String::new()
+            }
+        };
+        let font = (FONT_FAMILY, theme.font * SUB)
+            .into_font()
+            .color(&style::INK);
+        let grid = style::GRID.stroke_width(u(theme.grid).max(1));
+        let axis = style::INK.stroke_width(u(theme.axis).max(1));
+        let mut mesh = chart.configure_mesh();
+        mesh.max_light_lines(0)
+            .bold_line_style(grid)
+            .axis_style(axis)
+            .set_all_tick_mark_size(units(theme.tick))
+            .x_label_formatter(&x_label)
+            .y_label_formatter(&y_label)
+            .label_style(font.clone())
+            .axis_desc_style(font);
+        if let Some(title) = &self.x.title {
+            mesh.x_desc(title.as_str());
+        }
+        if let Some(title) = &self.y.title {
+            mesh.y_desc(title.as_str());
+        }
+        mesh.draw()?;
+        canvas.stroke(
+            Path::rect(l, t, r, b),
+            Color::from(style::INK),
+            Stroke {
+                width: theme.axis,
+                cap: Cap::Square,
+                dash: None,
+            },
+        );
+        let ink = Color::from(style::INK);
+        if self.tick_labels.1 && !self.y.labels.offset.is_empty() {
+            canvas.text(
+                &self.y.labels.offset,
+                (l, t - 0.5 * theme.gap),
+                theme.font,
+                ink,
+                (Align::Start, Baseline::Bottom),
+                0,
+            );
+        }
+        if self.tick_labels.0 && !self.x.labels.offset.is_empty() {
+            canvas.text(
+                &self.x.labels.offset,
+                (r, self.outer.3),
+                theme.font,
+                ink,
+                (Align::End, Baseline::Bottom),
+                0,
+            );
+        }
+        Ok(())
+    }
+}
+
+/// An f64 axis whose ticks are the ones given (plotters' own would pick others).
+struct Ticked {
+    inner: RangedCoordf64,
+    ticks: Vec<f64>,
+}
+
+impl Ticked {
+    fn new((low, high): (f64, f64), ticks: Vec<f64>) -> Self {
+        Self {
+            inner: (low..high).into(),
+            ticks,
+        }
+    }
+}
+
+impl Ranged for Ticked {
+    type ValueType = f64;
+    type FormatOption = DefaultFormatting;
+
+    fn range(&self) -> Range<f64> {
+        self.inner.range()
+    }
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.inner.map(value, limit)
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
+    }
+}
+
+/// What a legend entry shows beside its text.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Swatch {
+    /// A line of this colour, width (px) and dash.
+    Line(Color, f64, Option<(f64, f64)>),
+    /// A filled disc.
+    Disc(Color),
+    /// An open ring.
+    Ring(Color),
+}
+
+/// One legend entry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Entry {
+    pub swatch: Swatch,
+    pub label: String,
+}
+
+/// Where a legend goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LegendPlace {
+    /// The corner that hides no data, else outside.
+    Best,
+    UpperLeft,
+    UpperRight,
+    LowerLeft,
+    LowerRight,
+    /// Right of the axes.
+    Outside,
+    None,
+}
+
+/// A legend's size, px.
+pub fn legend_size(entries: &[Entry], theme: &Theme) -> (f64, f64) {
+    let line = text::line_height(theme.font);
+    let widest = entries
+        .iter()
+        .map(|e| text::measure(&e.label, theme.font).0)
+        .fold(0.0, f64::max);
+    (
+        widest + 2.0 * theme.font + 1.2 * theme.font,
+        entries.len() as f64 * line + 0.8 * theme.font,
+    )
+}
+
+/// Draws a legend with its top-left corner at `at`, px.
+pub fn draw_legend(canvas: &Canvas, entries: &[Entry], at: Point, theme: &Theme) {
+    let (w, h) = legend_size(entries, theme);
+    let line = text::line_height(theme.font);
+    let box_path = Path::rect(at.0, at.1, at.0 + w, at.1 + h);
+    canvas.fill(box_path.clone(), Color::from(style::BACKGROUND).alpha(0.8));
+    canvas.stroke(
+        box_path,
+        Color::from(style::LEGEND_EDGE),
+        Stroke::round(theme.axis),
+    );
+    let swatch_x = at.0 + 0.4 * theme.font;
+    let swatch_w = 1.6 * theme.font;
+    for (k, entry) in entries.iter().enumerate() {
+        let middle = at.1 + 0.4 * theme.font + (k as f64 + 0.5) * line;
+        match &entry.swatch {
+            Swatch::Line(color, width, dash) => canvas.stroke(
+                Path::polyline([(swatch_x, middle), (swatch_x + swatch_w, middle)]),
+                *color,
+                Stroke {
+                    width: *width,
+                    cap: Cap::Butt,
+                    dash: *dash,
+                },
+            ),
+            Swatch::Disc(color) => canvas.fill(
+                Path::circle((swatch_x + 0.5 * swatch_w, middle), theme.marker),
+                *color,
+            ),
+            Swatch::Ring(color) => canvas.stroke(
+                Path::circle((swatch_x + 0.5 * swatch_w, middle), theme.marker),
+                *color,
+                Stroke::round(theme.line * 0.75),
+            ),
+        }
+        canvas.text(
+            &entry.label,
+            (swatch_x + swatch_w + 0.4 * theme.font, middle),
+            theme.font,
+            Color::from(style::INK),
+            (Align::Start, Baseline::Middle),
+            0,
+        );
+    }
+}
+
+/// The top-left corner for a legend of `size` in `plot` at `place`, or `None` when it must
+/// go outside: for `Best`, the first corner (upper right, upper left, lower left, lower
+/// right) whose box holds none of `data` (px), else the one holding fewest if `fallback`.
+pub fn legend_corner(
+    plot: Rect,
+    size: (f64, f64),
+    place: LegendPlace,
+    data: &[Point],
+    theme: &Theme,
+    fallback: bool,
+) -> Option<Point> {
+    let inset = 0.5 * theme.font;
+    let (l, t, r, b) = plot;
+    let corner = |right: bool, lower: bool| {
+        (
+            if right { r - inset - size.0 } else { l + inset },
+            if lower { b - inset - size.1 } else { t + inset },
+        )
+    };
+    match place {
+        LegendPlace::UpperLeft => Some(corner(false, false)),
+        LegendPlace::UpperRight => Some(corner(true, false)),
+        LegendPlace::LowerLeft => Some(corner(false, true)),
+        LegendPlace::LowerRight => Some(corner(true, true)),
+        LegendPlace::Outside | LegendPlace::None => None,
+        LegendPlace::Best => {
+            let margin = 0.25 * theme.font;
+            let covered = |(x, y): Point| {
+                data.iter()
+                    .filter(|&&(px, py)| {
+                        px >= x - margin
+                            && px <= x + size.0 + margin
+                            && py >= y - margin
+                            && py <= y + size.1 + margin
+                    })
+                    .count()
+            };
+            let corners = [(true, false), (false, false), (false, true), (true, true)]
+                .map(|(right, lower)| corner(right, lower));
+            let counts = corners.map(covered);
+            let best = (0..4).min_by_key(|&k| counts[k]).unwrap_or(0);
+            if counts[best] == 0 || fallback {
+                Some(corners[best])
+            } else {
+                None
+            }
+        }
+    }
+}

@@ -1,0 +1,308 @@
+//! The one canvas every figure is drawn on, and the plotters `DrawingBackend` over it.
+//!
+//! Plotters composes charts (axes, grid, ticks, tick labels) through the backend; data
+//! (links, discs, trails, trajectories, lines, arrows) is drawn straight onto the canvas in
+//! f64 logical pixels. Both end up, in drawing order, in one [`Scene`], which
+//! [`crate::encode::raster`] turns into anti-aliased pixels with tiny-skia and
+//! [`crate::encode::svg`] / [`crate::encode::pdf`] into vector files.
+//!
+//! Plotters' coordinates are whole numbers; so that its marks are not rounded to whole
+//! pixels, the backend counts [`SUB`] units per logical pixel.
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use plotters::prelude::{DrawingArea, IntoDrawingArea};
+use plotters_backend::{
+    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend, DrawingErrorKind,
+    FontTransform,
+    text_anchor::{HPos, VPos},
+};
+
+use super::scene::{Cap, Color, Item, Path, Point, Scene, Stroke};
+use super::text::{self, Align, Baseline};
+
+/// Plotters backend units per logical pixel.
+pub const SUB: f64 = 16.0;
+
+/// logical px → plotters units.
+pub fn units(px: f64) -> i32 {
+    (px * SUB).round() as i32
+}
+
+/// plotters units → logical px.
+pub fn px(units: i32) -> f64 {
+    f64::from(units) / SUB
+}
+
+/// A figure being drawn. Cloning gives another handle on the same drawing.
+#[derive(Clone)]
+pub struct Canvas {
+    scene: Rc<RefCell<Scene>>,
+}
+
+impl Canvas {
+    /// An empty canvas of `size` logical px.
+    pub fn new(size: (u32, u32)) -> Self {
+        Self {
+            scene: Rc::new(RefCell::new(Scene::new(
+                f64::from(size.0),
+                f64::from(size.1),
+            ))),
+        }
+    }
+
+    /// The whole canvas as a plotters drawing area (in [`SUB`] units).
+    pub fn area(&self) -> DrawingArea<Canvas, plotters::coord::Shift> {
+        self.clone().into_drawing_area()
+    }
+
+    /// Logical size, px.
+    pub fn size(&self) -> (f64, f64) {
+        let scene = self.scene.borrow();
+        (scene.width, scene.height)
+    }
+
+    /// What has been drawn so far.
+    pub fn scene(&self) -> Scene {
+        self.scene.borrow().clone()
+    }
+
+    /// The drawing, taken out (the canvas is left empty).
+    pub fn take(&self) -> Scene {
+        let mut scene = self.scene.borrow_mut();
+        let empty = Scene::new(scene.width, scene.height);
+        std::mem::replace(&mut *scene, empty)
+    }
+
+    pub fn push(&self, item: Item) {
+        self.scene.borrow_mut().items.push(item);
+    }
+
+    pub fn fill(&self, path: Path, color: Color) {
+        if !path.is_empty() && color.a > 0.0 {
+            self.push(Item::Fill { path, color });
+        }
+    }
+
+    pub fn stroke(&self, path: Path, color: Color, stroke: Stroke) {
+        if !path.is_empty() && color.a > 0.0 && stroke.width > 0.0 {
+            self.push(Item::Stroke {
+                path,
+                color,
+                stroke,
+            });
+        }
+    }
+
+    /// Fills the whole canvas.
+    pub fn clear(&self, color: Color) {
+        let (w, h) = self.size();
+        self.fill(Path::rect(0.0, 0.0, w, h), color);
+    }
+
+    /// Clips what follows to (left, top, right, bottom) px, or stops clipping.
+    pub fn clip(&self, rect: Option<(f64, f64, f64, f64)>) {
+        self.push(Item::Clip(rect));
+    }
+
+    /// `text` at em `size` px with its `align` end and `baseline` at `anchor`, turned
+    /// `quarter_turns` counter-clockwise; returns its width, px.
+    pub fn text(
+        &self,
+        text: &str,
+        anchor: Point,
+        size: f64,
+        color: Color,
+        (align, baseline): (Align, Baseline),
+        quarter_turns: u8,
+    ) -> f64 {
+        let shaped = text::shape(text, size);
+        let width = shaped.width;
+        if !shaped.glyphs.is_empty() {
+            self.push(Item::Text(shaped.place(
+                anchor,
+                align,
+                baseline,
+                quarter_turns,
+                color,
+            )));
+        }
+        width
+    }
+}
+
+/// Never happens: recording cannot fail.
+#[derive(Debug, thiserror::Error)]
+#[error("canvas error")]
+pub struct CanvasError;
+
+fn color(c: BackendColor) -> Color {
+    Color::rgb(c.rgb.0, c.rgb.1, c.rgb.2).alpha(c.alpha)
+}
+
+/// A plotters coordinate in logical px.
+fn to_px((x, y): BackendCoord) -> Point {
+    (px(x), px(y))
+}
+
+impl DrawingBackend for Canvas {
+    type ErrorType = CanvasError;
+
+    fn get_size(&self) -> (u32, u32) {
+        let (w, h) = self.size();
+        (units(w) as u32, units(h) as u32)
+    }
+
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<CanvasError>> {
+        Ok(())
+    }
+
+    fn present(&mut self) -> Result<(), DrawingErrorKind<CanvasError>> {
+        Ok(())
+    }
+
+    fn draw_pixel(
+        &mut self,
+        point: BackendCoord,
+        c: BackendColor,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+        let (x, y) = to_px(point);
+        let half = 0.5 / SUB;
+        self.fill(Path::rect(x - half, y - half, x + half, y + half), color(c));
+        Ok(())
+    }
+
+    fn draw_line<S: BackendStyle>(
+        &mut self,
+        from: BackendCoord,
+        to: BackendCoord,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+        self.stroke(
+            Path::polyline([to_px(from), to_px(to)]),
+            color(style.color()),
+            Stroke {
+                width: style.stroke_width() as f64 / SUB,
+                cap: Cap::Square,
+                dash: None,
+            },
+        );
+        Ok(())
+    }
+
+    fn draw_rect<S: BackendStyle>(
+        &mut self,
+        upper_left: BackendCoord,
+        bottom_right: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+        let (l, t) = to_px(upper_left);
+        let (r, b) = to_px(bottom_right);
+        let path = Path::rect(l, t, r, b);
+        if fill {
+            self.fill(path, color(style.color()));
+        } else {
+            self.stroke(
+                path,
+                color(style.color()),
+                Stroke {
+                    width: style.stroke_width() as f64 / SUB,
+                    cap: Cap::Square,
+                    dash: None,
+                },
+            );
+        }
+        Ok(())
+    }
+
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+        self.stroke(
+            Path::polyline(path.into_iter().map(to_px)),
+            color(style.color()),
+            Stroke::round(style.stroke_width() as f64 / SUB),
+        );
+        Ok(())
+    }
+
+    fn draw_circle<S: BackendStyle>(
+        &mut self,
+        center: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+        let path = Path::circle(to_px(center), f64::from(radius) / SUB);
+        if fill {
+            self.fill(path, color(style.color()));
+        } else {
+            self.stroke(
+                path,
+                color(style.color()),
+                Stroke::round(style.stroke_width() as f64 / SUB),
+            );
+        }
+        Ok(())
+    }
+
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vert: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+        self.fill(
+            Path::polygon(vert.into_iter().map(to_px)),
+            color(style.color()),
+        );
+        Ok(())
+    }
+
+    fn draw_text<TStyle: BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &TStyle,
+        pos: BackendCoord,
+    ) -> Result<(), DrawingErrorKind<CanvasError>> {
+        let anchor = style.anchor();
+        let align = match anchor.h_pos {
+            HPos::Left => Align::Start,
+            HPos::Center => Align::Centre,
+            HPos::Right => Align::End,
+        };
+        let baseline = match anchor.v_pos {
+            VPos::Top => Baseline::Top,
+            VPos::Center => Baseline::Middle,
+            VPos::Bottom => Baseline::Bottom,
+        };
+        // Plotters turns text clockwise (on screen) for Rotate90.
+        let quarter_turns = match style.transform() {
+            FontTransform::None => 0,
+            FontTransform::Rotate90 => 3,
+            FontTransform::Rotate180 => 2,
+            FontTransform::Rotate270 => 1,
+        };
+        self.text(
+            text,
+            to_px(pos),
+            style.size() / SUB,
+            color(style.color()),
+            (align, baseline),
+            quarter_turns,
+        );
+        Ok(())
+    }
+
+    fn estimate_text_size<TStyle: BackendTextStyle>(
+        &self,
+        text: &str,
+        style: &TStyle,
+    ) -> Result<(u32, u32), DrawingErrorKind<CanvasError>> {
+        let (w, h) = text::measure(text, style.size() / SUB);
+        Ok((units(w).max(0) as u32, units(h).max(0) as u32))
+    }
+}

@@ -1,0 +1,273 @@
+//! What a figure is made of, independent of any format: filled and stroked paths and runs
+//! of glyphs, in order, in logical pixels (f64, +y down). A PNG, a GIF frame, an SVG and a
+//! PDF of one figure are all made from the same `Scene`, so they are the same picture.
+//!
+//! Logical pixels are the figure's `size`; an output's `scale` multiplies them only when
+//! the scene is turned into pixels or page units, so every length scales together.
+
+/// A colour with straight (not premultiplied) alpha.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Color {
+    pub r: u8,
+    pub g: u8,
+    pub b: u8,
+    /// Opacity, 0 to 1.
+    pub a: f64,
+}
+
+impl Color {
+    pub const fn rgb(r: u8, g: u8, b: u8) -> Self {
+        Self { r, g, b, a: 1.0 }
+    }
+
+    /// The same colour at opacity `a` (0 to 1).
+    pub fn alpha(self, a: f64) -> Self {
+        Self { a, ..self }
+    }
+
+    /// `#rrggbb`.
+    pub fn hex(self) -> String {
+        format!("#{:02x}{:02x}{:02x}", self.r, self.g, self.b)
+    }
+
+    /// This colour painted over `base` at its opacity, as an opaque colour.
+    pub fn over(self, base: Color) -> Color {
+        let mix = |top: u8, bottom: u8| {
+            (f64::from(top) * self.a + f64::from(bottom) * (1.0 - self.a)).round() as u8
+        };
+        Color::rgb(
+            mix(self.r, base.r),
+            mix(self.g, base.g),
+            mix(self.b, base.b),
+        )
+    }
+}
+
+impl From<plotters::style::RGBColor> for Color {
+    fn from(c: plotters::style::RGBColor) -> Self {
+        Color::rgb(c.0, c.1, c.2)
+    }
+}
+
+/// A point in logical px.
+pub type Point = (f64, f64);
+
+/// One piece of a path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Segment {
+    Move(Point),
+    Line(Point),
+    /// Control point, end.
+    Quad(Point, Point),
+    /// Two control points, end.
+    Cubic(Point, Point, Point),
+    Close,
+}
+
+/// A path of lines and Bézier curves.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Path {
+    pub segments: Vec<Segment>,
+}
+
+/// Cubic Bézier handle length of a quarter circle, as a fraction of the radius.
+const KAPPA: f64 = 0.552_284_749_830_793_4;
+
+impl Path {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// A polyline through `points` (nothing for fewer than two).
+    pub fn polyline(points: impl IntoIterator<Item = Point>) -> Self {
+        let mut path = Self::new();
+        for (i, p) in points.into_iter().enumerate() {
+            if i == 0 {
+                path.move_to(p);
+            } else {
+                path.line_to(p);
+            }
+        }
+        if path.segments.len() < 2 {
+            path.segments.clear();
+        }
+        path
+    }
+
+    /// A closed polygon through `points`.
+    pub fn polygon(points: impl IntoIterator<Item = Point>) -> Self {
+        let mut path = Self::polyline(points);
+        if !path.segments.is_empty() {
+            path.close();
+        }
+        path
+    }
+
+    /// A circle of `radius` px about `centre`, as four cubic arcs.
+    pub fn circle((x, y): Point, radius: f64) -> Self {
+        let k = KAPPA * radius;
+        let r = radius;
+        let mut path = Self::new();
+        path.move_to((x + r, y));
+        path.cubic_to((x + r, y + k), (x + k, y + r), (x, y + r));
+        path.cubic_to((x - k, y + r), (x - r, y + k), (x - r, y));
+        path.cubic_to((x - r, y - k), (x - k, y - r), (x, y - r));
+        path.cubic_to((x + k, y - r), (x + r, y - k), (x + r, y));
+        path.close();
+        path
+    }
+
+    /// An axis-aligned rectangle from its left, top, right and bottom, px.
+    pub fn rect(left: f64, top: f64, right: f64, bottom: f64) -> Self {
+        Self::polygon([(left, top), (right, top), (right, bottom), (left, bottom)])
+    }
+
+    pub fn move_to(&mut self, p: Point) {
+        self.segments.push(Segment::Move(p));
+    }
+
+    pub fn line_to(&mut self, p: Point) {
+        self.segments.push(Segment::Line(p));
+    }
+
+    pub fn quad_to(&mut self, c: Point, p: Point) {
+        self.segments.push(Segment::Quad(c, p));
+    }
+
+    pub fn cubic_to(&mut self, c1: Point, c2: Point, p: Point) {
+        self.segments.push(Segment::Cubic(c1, c2, p));
+    }
+
+    pub fn close(&mut self) {
+        self.segments.push(Segment::Close);
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.segments.is_empty()
+    }
+
+    /// Every point the path names (ends and control points): its hull holds the path.
+    pub fn points(&self) -> impl Iterator<Item = Point> + '_ {
+        self.segments.iter().flat_map(|s| {
+            let (a, b, c) = match *s {
+                Segment::Move(p) | Segment::Line(p) => (Some(p), None, None),
+                Segment::Quad(c, p) => (Some(c), Some(p), None),
+                Segment::Cubic(c1, c2, p) => (Some(c1), Some(c2), Some(p)),
+                Segment::Close => (None, None, None),
+            };
+            a.into_iter().chain(b).chain(c)
+        })
+    }
+}
+
+/// How a path's ends are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cap {
+    Butt,
+    Round,
+    /// Extends half the width past each end (covers whole pixels on pixel-centred lines).
+    Square,
+}
+
+/// How a path is stroked. Joins are always round: no miter spikes at sharp turns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stroke {
+    /// Line width, logical px.
+    pub width: f64,
+    pub cap: Cap,
+    /// Dash and gap lengths, logical px (none: solid).
+    pub dash: Option<(f64, f64)>,
+}
+
+impl Stroke {
+    /// A solid line of `width` px with round ends.
+    pub fn round(width: f64) -> Self {
+        Self {
+            width,
+            cap: Cap::Round,
+            dash: None,
+        }
+    }
+}
+
+/// A glyph of the shipped font at a place on the baseline.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlacedGlyph {
+    /// Glyph index in the font.
+    pub id: u16,
+    /// Offset of the glyph's origin from the run's origin along the baseline and down, px.
+    pub offset: Point,
+}
+
+/// Shaped text: glyphs of the shipped font laid out from an origin on the baseline.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TextRun {
+    pub glyphs: Vec<PlacedGlyph>,
+    /// Baseline origin, px.
+    pub origin: Point,
+    /// Em size, px.
+    pub size: f64,
+    /// Rotation about the origin, in quarter turns counter-clockwise on screen (1: reads
+    /// upwards, as a y-axis label).
+    pub quarter_turns: u8,
+    pub color: Color,
+}
+
+impl TextRun {
+    /// The affine map (a, b, c, d, e, f) from a glyph's font units (y up) to logical px:
+    /// x' = a x + c y + e, y' = b x + d y + f.
+    pub fn glyph_transform(&self, glyph: &PlacedGlyph, units_per_em: f64) -> [f64; 6] {
+        let s = self.size / units_per_em;
+        let (ox, oy) = self.origin;
+        let (gx, gy) = glyph.offset;
+        // Unrotated: x' = ox + gx + s x, y' = oy + gy − s y; then a rotation about the origin.
+        let (cos, sin) = match self.quarter_turns % 4 {
+            0 => (1.0, 0.0),
+            1 => (0.0, -1.0),
+            2 => (-1.0, 0.0),
+            _ => (0.0, 1.0),
+        };
+        // Screen rotation by the angle whose (cos, sin) these are, with +y down.
+        let rotate = |x: f64, y: f64| (cos * x - sin * y, sin * x + cos * y);
+        let (ax, ay) = rotate(s, 0.0);
+        let (cx, cy) = rotate(0.0, -s);
+        let (ex, ey) = rotate(gx, gy);
+        [ax, ay, cx, cy, ox + ex, oy + ey]
+    }
+}
+
+/// One thing drawn.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Item {
+    Fill {
+        path: Path,
+        color: Color,
+    },
+    Stroke {
+        path: Path,
+        color: Color,
+        stroke: Stroke,
+    },
+    Text(TextRun),
+    /// Items after this are clipped to the rectangle (left, top, right, bottom), px, or no
+    /// longer clipped for `None`.
+    Clip(Option<(f64, f64, f64, f64)>),
+}
+
+/// A figure: its logical size (px) and what is drawn on it, first to last.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Scene {
+    pub width: f64,
+    pub height: f64,
+    pub items: Vec<Item>,
+}
+
+impl Scene {
+    pub fn new(width: f64, height: f64) -> Self {
+        Self {
+            width,
+            height,
+            items: Vec::new(),
+        }
+    }
+}

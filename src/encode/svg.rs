@@ -1,0 +1,179 @@
+//! A [`Scene`] as SVG text: paths for everything, glyphs as outlines (defined once in
+//! `<defs>`, placed with `<use>`) as matplotlib writes them, so every viewer shows the
+//! shipped font with the PNG's layout. The width and height are the PNG's pixel size; the
+//! view box is the figure's logical size.
+
+use std::collections::BTreeSet;
+use std::fmt::Write;
+
+use crate::draw::scene::{Cap, Color, Item, Path, Scene, Segment};
+use crate::draw::text;
+
+/// SVG text of `scene` at `scale` device pixels per logical pixel.
+pub fn svg(scene: &Scene, scale: f64) -> String {
+    let mut out = String::new();
+    let (width, height) = crate::encode::raster::pixel_size(scene, scale);
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width="{width}" height="{height}" viewBox="0 0 {} {}">"#,
+        number(scene.width),
+        number(scene.height)
+    );
+    // Glyph outlines and clip rectangles, defined once.
+    let glyphs: BTreeSet<u16> = scene
+        .items
+        .iter()
+        .filter_map(|item| match item {
+            Item::Text(run) => Some(run.glyphs.iter().map(|g| g.id)),
+            _ => None,
+        })
+        .flatten()
+        .collect();
+    out.push_str("<defs>\n");
+    for id in glyphs {
+        if let Some(outline) = text::outline(id) {
+            let _ = writeln!(out, r#"<path id="g{id}" d="{}"/>"#, path_data(outline));
+        }
+    }
+    let mut clips = 0usize;
+    for item in &scene.items {
+        if let Item::Clip(Some((l, t, r, b))) = item {
+            let _ = writeln!(
+                out,
+                r#"<clipPath id="c{clips}"><rect x="{}" y="{}" width="{}" height="{}"/></clipPath>"#,
+                number(*l),
+                number(*t),
+                number(r - l),
+                number(b - t)
+            );
+            clips += 1;
+        }
+    }
+    out.push_str("</defs>\n");
+    let mut clip = 0usize;
+    let mut clipped = false;
+    let units = text::units_per_em();
+    for item in &scene.items {
+        match item {
+            Item::Fill { path, color } => {
+                let _ = writeln!(
+                    out,
+                    r#"<path d="{}" fill="{}"{}/>"#,
+                    path_data(path),
+                    color.hex(),
+                    opacity("fill-opacity", *color)
+                );
+            }
+            Item::Stroke {
+                path,
+                color,
+                stroke,
+            } => {
+                let cap = match stroke.cap {
+                    Cap::Butt => "butt",
+                    Cap::Round => "round",
+                    Cap::Square => "square",
+                };
+                let dash = stroke
+                    .dash
+                    .map(|(on, off)| {
+                        format!(r#" stroke-dasharray="{} {}""#, number(on), number(off))
+                    })
+                    .unwrap_or_default();
+                let _ = writeln!(
+                    out,
+                    r#"<path d="{}" fill="none" stroke="{}" stroke-width="{}" stroke-linecap="{cap}" stroke-linejoin="round"{dash}{}/>"#,
+                    path_data(path),
+                    color.hex(),
+                    number(stroke.width),
+                    opacity("stroke-opacity", *color)
+                );
+            }
+            Item::Text(run) => {
+                let _ = writeln!(
+                    out,
+                    r#"<g fill="{}"{}>"#,
+                    run.color.hex(),
+                    opacity("fill-opacity", run.color)
+                );
+                for glyph in &run.glyphs {
+                    if text::outline(glyph.id).is_none() {
+                        continue;
+                    }
+                    let m = run.glyph_transform(glyph, units);
+                    let _ = writeln!(
+                        out,
+                        r##"<use xlink:href="#g{}" transform="matrix({} {} {} {} {} {})"/>"##,
+                        glyph.id,
+                        fine(m[0]),
+                        fine(m[1]),
+                        fine(m[2]),
+                        fine(m[3]),
+                        number(m[4]),
+                        number(m[5])
+                    );
+                }
+                out.push_str("</g>\n");
+            }
+            Item::Clip(rect) => {
+                if clipped {
+                    out.push_str("</g>\n");
+                    clipped = false;
+                }
+                if rect.is_some() {
+                    let _ = writeln!(out, r#"<g clip-path="url(#c{clip})">"#);
+                    clip += 1;
+                    clipped = true;
+                }
+            }
+        }
+    }
+    if clipped {
+        out.push_str("</g>\n");
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+fn opacity(name: &str, color: Color) -> String {
+    if color.a < 1.0 {
+        format!(r#" {name}="{}""#, fine(color.a))
+    } else {
+        String::new()
+    }
+}
+
+/// A path's `d` attribute.
+fn path_data(path: &Path) -> String {
+    let mut d = String::new();
+    for segment in &path.segments {
+        let p = |(x, y): (f64, f64)| format!("{} {}", number(x), number(y));
+        let _ = match *segment {
+            Segment::Move(a) => write!(d, "M{}", p(a)),
+            Segment::Line(a) => write!(d, "L{}", p(a)),
+            Segment::Quad(c, a) => write!(d, "Q{} {}", p(c), p(a)),
+            Segment::Cubic(c1, c2, a) => write!(d, "C{} {} {}", p(c1), p(c2), p(a)),
+            Segment::Close => write!(d, "Z"),
+        };
+    }
+    d
+}
+
+/// A coordinate to a thousandth of a pixel, without trailing zeros.
+fn number(v: f64) -> String {
+    trim(format!("{:.3}", v))
+}
+
+/// A matrix coefficient or opacity to six decimals.
+fn fine(v: f64) -> String {
+    trim(format!("{:.6}", v))
+}
+
+fn trim(text: String) -> String {
+    let text = if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    };
+    if text == "-0" { "0".into() } else { text }
+}

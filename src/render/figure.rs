@@ -1,0 +1,103 @@
+//! Still figures: what each kind shows, drawn onto a canvas, and the scene written as the
+//! PNG, SVG or PDF an output names. One scene serves every format.
+
+use crate::draw::DrawError;
+use crate::draw::arm::{self, ArmLayout, ArmPose};
+use crate::draw::axes::LegendPlace;
+use crate::draw::canvas::Canvas;
+use crate::draw::phase::{PhaseLook, draw_phase};
+use crate::draw::scene::Scene;
+use crate::draw::series::{SeriesLook, TimeSeries, draw_series};
+use crate::encode::{pdf, raster, still, svg};
+use crate::output::{sha256, write_file};
+use crate::phase::PhasePortrait;
+use crate::scenario::{Format, Legend, Output, Panel};
+
+use super::{Artifact, Context, RenderError};
+
+/// A still figure.
+pub enum Figure<'a> {
+    Arm {
+        layout: &'a ArmLayout,
+        title: Option<&'a str>,
+        /// Names of the faint arms.
+        ghosts: &'a [String],
+        pose: ArmPose<'a>,
+    },
+    Phase(&'a PhasePortrait, Option<&'a str>),
+    Series(&'a TimeSeries, &'a [Panel], Option<&'a str>),
+}
+
+/// The drawing's legend placement for a scenario's.
+pub fn legend_place(legend: Legend) -> LegendPlace {
+    match legend {
+        Legend::Best => LegendPlace::Best,
+        Legend::UpperLeft => LegendPlace::UpperLeft,
+        Legend::UpperRight => LegendPlace::UpperRight,
+        Legend::LowerLeft => LegendPlace::LowerLeft,
+        Legend::LowerRight => LegendPlace::LowerRight,
+        Legend::Outside => LegendPlace::Outside,
+        Legend::None => LegendPlace::None,
+    }
+}
+
+impl Figure<'_> {
+    /// The figure as a scene of `output`'s logical size.
+    pub fn scene(&self, output: &Output) -> Result<Scene, DrawError> {
+        let canvas = Canvas::new(output.size);
+        let legend = legend_place(output.legend);
+        match self {
+            Figure::Arm {
+                layout,
+                title,
+                ghosts,
+                pose,
+            } => {
+                arm::draw_background(&canvas, layout, *title, ghosts)?;
+                arm::draw_pose(&canvas, layout, pose);
+            }
+            Figure::Phase(portrait, title) => draw_phase(
+                &canvas,
+                portrait,
+                &PhaseLook {
+                    title: *title,
+                    legend,
+                },
+            )?,
+            Figure::Series(series, panels, title) => draw_series(
+                &canvas,
+                series,
+                panels,
+                &SeriesLook {
+                    title: *title,
+                    legend,
+                },
+            )?,
+        }
+        Ok(canvas.take())
+    }
+}
+
+/// The bytes of `scene` in `format` at `scale`.
+pub fn encode(scene: &Scene, format: Format, scale: f64) -> Result<Vec<u8>, String> {
+    match format {
+        Format::Svg => Ok(svg::svg(scene, scale).into_bytes()),
+        Format::Pdf => Ok(pdf::pdf(scene)),
+        Format::Png | Format::Gif => {
+            let pixmap = raster::render(scene, scale);
+            still::png(&raster::rgb(&pixmap), (pixmap.width(), pixmap.height()))
+                .map_err(|e| e.to_string())
+        }
+    }
+}
+
+impl Context<'_> {
+    /// Draws `figure` as the PNG, SVG or PDF `output` names and writes it.
+    pub fn still(&self, output: &Output, figure: &Figure<'_>) -> Result<Artifact, RenderError> {
+        let scene = figure.scene(output).map_err(|e| self.failure(output, e))?;
+        let bytes =
+            encode(&scene, output.format, output.scale).map_err(|e| self.failure(output, e))?;
+        write_file(&self.folder.join(&output.file), &bytes)?;
+        Ok(self.artifact(output, bytes.len() as u64, sha256(&bytes), None))
+    }
+}

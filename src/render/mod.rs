@@ -1,0 +1,119 @@
+//! A scenario's `[[outputs]]` → artifacts on disk: one run of the simulation sampled for
+//! every animation and time series ([`scenario`]), the animation job ([`animation`]), the
+//! time-series job ([`series`]), still figures in any format ([`figure`]), and folders of
+//! scenarios in parallel with shards and the manifest ([`batch`]).
+
+pub mod animation;
+pub mod batch;
+pub mod figure;
+pub mod scenario;
+pub mod series;
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+pub use batch::{BatchReport, ProgressEvent, Shard, manifest_name, render_batch};
+pub use scenario::{render_scenario, work_units};
+
+use crate::output::OutputError;
+use crate::scenario::{Output, Scenario};
+use crate::simulate::RunError;
+
+/// One file written: the manifest's entries.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct Artifact {
+    /// The scenario file.
+    pub scenario: String,
+    /// `animation`, `phase`, `timeseries` or `frame`.
+    pub kind: &'static str,
+    /// Relative to the output folder, with `/` separators.
+    pub path: String,
+    pub bytes: u64,
+    /// Device px (`size × scale`; for a PDF, the PNG it would be).
+    pub width: u32,
+    /// Device px.
+    pub height: u32,
+    /// Frames of an animation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frames: Option<u64>,
+    /// SHA-256 of the file, lowercase hex.
+    pub sha256: String,
+}
+
+/// Rendering a scenario failed part way.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    #[error(transparent)]
+    Run(#[from] RunError),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    #[error(
+        "{}: {}: {}",
+        crate::message::one_line(file),
+        crate::message::one_line(output),
+        crate::message::one_line(reason)
+    )]
+    Artifact {
+        file: String,
+        output: String,
+        reason: String,
+    },
+}
+
+/// Where a scenario's artifacts go: `out/<file stem>/`.
+pub fn scenario_folder(out: &Path, scenario_file: &Path) -> PathBuf {
+    let stem = scenario_file
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    out.join(stem)
+}
+
+/// The pixel size of an output: `size × scale`, rounded.
+pub fn pixel_size(output: &Output) -> (u32, u32) {
+    let side = |v: u32| (f64::from(v) * output.scale).round().max(1.0) as u32;
+    (side(output.size.0), side(output.size.1))
+}
+
+/// What every artifact of one scenario shares.
+pub struct Context<'a> {
+    pub scenario: &'a Scenario,
+    pub folder: &'a Path,
+    pub relative: &'a str,
+}
+
+impl Context<'_> {
+    pub fn artifact(
+        &self,
+        output: &Output,
+        bytes: u64,
+        sha256: String,
+        frames: Option<u64>,
+    ) -> Artifact {
+        let file: Vec<String> = output
+            .file
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect();
+        let (width, height) = pixel_size(output);
+        Artifact {
+            scenario: self.scenario.path.display().to_string(),
+            kind: output.kind.name(),
+            path: format!("{}/{}", self.relative, file.join("/")),
+            bytes,
+            width,
+            height,
+            frames,
+            sha256,
+        }
+    }
+
+    pub fn failure(&self, output: &Output, reason: impl std::fmt::Display) -> RenderError {
+        RenderError::Artifact {
+            file: self.scenario.path.display().to_string(),
+            output: output.file.display().to_string(),
+            reason: reason.to_string(),
+        }
+    }
+}

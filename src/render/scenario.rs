@@ -1,0 +1,301 @@
+//! One scenario's outputs: a single run of the simulation (and of its variants) sampled at
+//! every frame and, where a trail or a time series asks, between frames by dense output,
+//! feeding every animation and time series; then the stills.
+
+use crate::draw::arm::{self, ArmLayout, ArmPose};
+use crate::model::{Arm, ArmModel};
+use crate::ode::SolverError;
+use crate::output::{OutputError, remove_stale_parts};
+use crate::phase::portrait;
+use crate::scenario::{OutputKind, Scenario, Variant};
+use crate::simulate::RunError;
+use crate::trajectory::Trajectory;
+
+use super::animation::AnimationJob;
+use super::figure::Figure;
+use super::series::SeriesJob;
+use super::{Artifact, Context, RenderError};
+
+/// One sampled instant of the run and its variants.
+pub struct RunSample<'a> {
+    /// Simulated time, s.
+    pub t: f64,
+    /// [θ₁, θ₁', …] of the scenario's own run.
+    pub state: &'a [f64],
+    /// Its whole state, the drives' entries included.
+    pub full: &'a [f64],
+    /// Each variant's whole state.
+    pub variants: &'a [Vec<f64>],
+    /// The frame index, for samples on a frame (`None` between frames).
+    pub frame: Option<u64>,
+}
+
+/// Renders every output of `scenario` into `folder`; `progress` is told of each frame or
+/// still done. `relative` is the folder's name in the manifest's paths.
+pub fn render_scenario(
+    scenario: &Scenario,
+    folder: &std::path::Path,
+    relative: &str,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Vec<Artifact>, RenderError> {
+    let mut artifacts: Vec<Option<Artifact>> = vec![None; scenario.outputs.len()];
+    let context = Context {
+        scenario,
+        folder,
+        relative,
+    };
+    for output in &scenario.outputs {
+        remove_stale_parts(&folder.join(&output.file));
+        if let Some(parent) = folder.join(&output.file).parent() {
+            std::fs::create_dir_all(parent).map_err(|reason| OutputError {
+                path: parent.to_path_buf(),
+                reason,
+            })?;
+        }
+    }
+
+    let mut animations = Vec::new();
+    let mut series = Vec::new();
+    for (i, output) in scenario.outputs.iter().enumerate() {
+        match &output.kind {
+            OutputKind::Animation(spec) => {
+                animations.push(AnimationJob::start(&context, i, output, spec)?)
+            }
+            OutputKind::TimeSeries { panels } => {
+                series.push(SeriesJob::new(i, output, panels, scenario))
+            }
+            _ => {}
+        }
+    }
+    if !animations.is_empty() || !series.is_empty() {
+        run(scenario, &context, &mut animations, &mut series, progress)?;
+        for job in animations {
+            let index = job.index;
+            artifacts[index] = Some(job.finish(&context, progress)?);
+        }
+        for job in series {
+            let figure = Figure::Series(&job.data, job.panels, scenario.title.as_deref());
+            artifacts[job.index] = Some(context.still(job.output, &figure)?);
+            progress(1);
+        }
+    }
+
+    for (i, output) in scenario.outputs.iter().enumerate() {
+        match &output.kind {
+            OutputKind::Frame { t } => {
+                let layout = ArmLayout::new(
+                    output.size,
+                    output.scale,
+                    scenario.arm.reach(),
+                    scenario.title.as_deref(),
+                );
+                let model = scenario.build_model();
+                let state = state_at(scenario, model.as_ref(), &scenario.initial_state(), *t)
+                    .map_err(|reason| RunError {
+                        file: scenario.path.clone(),
+                        reason,
+                    })?;
+                let mut ghosts = Vec::new();
+                for (model, variant) in variant_models(scenario).iter().zip(&scenario.variants) {
+                    let ghost = state_at(
+                        scenario,
+                        model.as_ref(),
+                        &scenario.initial_state_of(variant),
+                        *t,
+                    )
+                    .map_err(|reason| variant_failure(scenario, variant, reason))?;
+                    ghosts.push(arm_points(&scenario.arm, &ghost));
+                }
+                let points = arm_points(&scenario.arm, &state);
+                let arm_state = &state[..2 * scenario.joints.len()];
+                let caption = if output.caption {
+                    arm::caption(*t, arm_state.iter().skip(1).step_by(2).copied())
+                } else {
+                    String::new()
+                };
+                let labels = ghost_labels(scenario);
+                let figure = Figure::Arm {
+                    layout: &layout,
+                    title: scenario.title.as_deref(),
+                    ghosts: &labels,
+                    pose: ArmPose {
+                        points: &points,
+                        trail: &[],
+                        caption: &caption,
+                        ghosts: &ghosts,
+                    },
+                };
+                artifacts[i] = Some(context.still(output, &figure)?);
+                progress(1);
+            }
+            OutputKind::Phase(spec) => {
+                let portrait = portrait(scenario, spec)?;
+                artifacts[i] = Some(
+                    context.still(output, &Figure::Phase(&portrait, scenario.title.as_deref()))?,
+                );
+                progress(1);
+            }
+            _ => {}
+        }
+    }
+    Ok(artifacts.into_iter().flatten().collect())
+}
+
+/// Runs the scenario and its variants once, handing every frame and every sample between
+/// frames that some job asks for to the jobs, in time order.
+fn run(
+    scenario: &Scenario,
+    context: &Context<'_>,
+    animations: &mut [AnimationJob<'_>],
+    series: &mut [SeriesJob<'_>],
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<(), RenderError> {
+    let arm = &scenario.arm;
+    let clock = scenario.frame_clock();
+    let end = clock.end();
+    let model = scenario.build_model();
+    let y0 = scenario.initial_state();
+    let mut own = Trajectory::new(model.as_ref(), &scenario.solver, 0.0, &y0, end);
+    let models = variant_models(scenario);
+    let mut variant_runs: Vec<_> = models
+        .iter()
+        .zip(&scenario.variants)
+        .map(|(model, variant)| {
+            let y0 = scenario.initial_state_of(variant);
+            (
+                variant,
+                Trajectory::new(model.as_ref(), &scenario.solver, 0.0, &y0, end),
+            )
+        })
+        .collect();
+    let mut variant_states = vec![Vec::new(); variant_runs.len()];
+    let arm_length = 2 * scenario.joints.len();
+    let mut previous = y0.clone();
+    for k in 0..clock.count {
+        let t_k = clock.time(k);
+        let between = if k == 0 {
+            1
+        } else {
+            let dt = t_k - clock.time(k - 1);
+            let state = &previous[..arm_length];
+            animations
+                .iter()
+                .map(|job| job.samples_between(arm, state, dt))
+                .chain(series.iter().map(|job| job.samples_between(clock.count)))
+                .max()
+                .unwrap_or(1)
+        };
+        for s in 1..=between {
+            let (t, frame) = if s == between {
+                (t_k, Some(k))
+            } else {
+                let t_previous = clock.time(k - 1);
+                (
+                    t_previous + (t_k - t_previous) * f64::from(s) / f64::from(between),
+                    None,
+                )
+            };
+            for ((variant, run), state) in variant_runs.iter_mut().zip(&mut variant_states) {
+                let sampled = run
+                    .state_at(t)
+                    .map_err(|reason| variant_failure(scenario, variant, reason))?;
+                state.clear();
+                state.extend_from_slice(sampled);
+            }
+            let full = own.state_at(t).map_err(|reason| RunError {
+                file: scenario.path.clone(),
+                reason,
+            })?;
+            let sample = RunSample {
+                t,
+                state: &full[..arm_length],
+                full,
+                variants: &variant_states,
+                frame,
+            };
+            for job in animations.iter_mut() {
+                job.push(context, arm, &sample, progress)?;
+            }
+            let last = frame == Some(clock.count - 1);
+            for job in series.iter_mut() {
+                job.push(arm, &sample, last);
+            }
+            if frame.is_some() {
+                previous.copy_from_slice(full);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// How much progress `render_scenario` reports for `scenario`.
+pub fn work_units(scenario: &Scenario) -> u64 {
+    let frames = scenario.frame_clock().count;
+    scenario
+        .outputs
+        .iter()
+        .map(|output| match &output.kind {
+            OutputKind::Animation(spec) => (frames - 1) / spec.every + 1,
+            _ => 1,
+        })
+        .sum()
+}
+
+/// Base and mass positions, m.
+pub fn arm_points(arm: &Arm, state: &[f64]) -> Vec<(f64, f64)> {
+    std::iter::once((0.0, 0.0))
+        .chain(arm.mass_positions(state))
+        .collect()
+}
+
+/// The equations of motion of each of the scenario's variants.
+pub fn variant_models(scenario: &Scenario) -> Vec<Box<dyn ArmModel>> {
+    scenario
+        .variants
+        .iter()
+        .map(|v| scenario.build_model_of(v.model))
+        .collect()
+}
+
+/// A variant's run failed: named by its label.
+fn variant_failure(scenario: &Scenario, variant: &Variant, reason: SolverError) -> RenderError {
+    RenderError::Artifact {
+        file: scenario.path.display().to_string(),
+        output: format!("variant \"{}\"", variant.label),
+        reason: format!("integration failed: {reason}"),
+    }
+}
+
+/// The state at `t` (s) of `model` started from `y0`, by its own run.
+fn state_at(
+    scenario: &Scenario,
+    model: &dyn ArmModel,
+    y0: &[f64],
+    t: f64,
+) -> Result<Vec<f64>, SolverError> {
+    let mut trajectory = Trajectory::new(
+        model,
+        &scenario.solver,
+        0.0,
+        y0,
+        scenario.frame_clock().end(),
+    );
+    trajectory.state_at(t).map(<[f64]>::to_vec)
+}
+
+/// Names of the variants, drawn faint.
+pub fn ghost_labels(scenario: &Scenario) -> Vec<String> {
+    scenario.variants.iter().map(|v| v.label.clone()).collect()
+}
+
+/// Legend names of the scenario's own run and its variants.
+pub fn run_labels(scenario: &Scenario) -> Vec<String> {
+    let own = if scenario.variants.iter().all(|v| v.model == scenario.model) {
+        "as given".to_string()
+    } else {
+        format!("{} model", scenario.model.name())
+    };
+    std::iter::once(own)
+        .chain(scenario.variants.iter().map(|v| v.label.clone()))
+        .collect()
+}

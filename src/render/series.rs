@@ -1,0 +1,90 @@
+//! The time-series job: samples of every run collected at a rate set by the figure's
+//! width (at least one per pixel column, whatever the fps), then drawn once.
+
+use crate::draw::series::{Sample, TimeSeries};
+use crate::drive::Signals;
+use crate::model::{Arm, ArmModel};
+use crate::scenario::{Output, Panel, Scenario};
+
+use super::pixel_size;
+use super::scenario::{RunSample, run_labels, variant_models};
+
+/// Most samples kept per line of a time series.
+const MAX_SERIES_POINTS: f64 = 20_000.0;
+
+/// A time series being collected.
+pub struct SeriesJob<'a> {
+    pub index: usize,
+    pub output: &'a Output,
+    pub panels: &'a [Panel],
+    /// Samples wanted over the run.
+    wanted: f64,
+    end: f64,
+    /// The next sample is kept at or after this time, s.
+    next_due: f64,
+    pub data: TimeSeries,
+    /// The scenario's own model and its variants', to sample what the drives do; empty
+    /// unless a panel shows that.
+    models: Vec<Box<dyn ArmModel>>,
+}
+
+impl<'a> SeriesJob<'a> {
+    pub fn new(index: usize, output: &'a Output, panels: &'a [Panel], scenario: &Scenario) -> Self {
+        let models = if panels.iter().any(|p| p.is_signal()) {
+            std::iter::once(scenario.build_model())
+                .chain(variant_models(scenario))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let motors = scenario
+            .joints
+            .iter()
+            .map(|j| j.drive.motor.is_some())
+            .collect();
+        // One sample per device pixel column of the whole image bounds the plot's.
+        let columns = f64::from(pixel_size(output).0);
+        Self {
+            index,
+            output,
+            panels,
+            wanted: columns.min(MAX_SERIES_POINTS),
+            end: scenario.frame_clock().end(),
+            next_due: 0.0,
+            data: TimeSeries::new(scenario.arm.joint_count(), run_labels(scenario), motors),
+            models,
+        }
+    }
+
+    /// Samples it wants between two frames when the run has `frames` frames.
+    pub fn samples_between(&self, frames: u64) -> u32 {
+        let intervals = (frames.max(2) - 1) as f64;
+        ((self.wanted / intervals).ceil() as u32).clamp(1, 512)
+    }
+
+    pub fn push(&mut self, arm: &Arm, sample: &RunSample<'_>, last: bool) {
+        let step = self.end / self.wanted;
+        // A sample is kept once its time comes, less a hair for rounding.
+        if !(sample.t >= self.next_due - 1e-9 * step || last) {
+            return;
+        }
+        self.next_due = sample.t + step;
+        let runs: Vec<&[f64]> = std::iter::once(sample.full)
+            .chain(sample.variants.iter().map(Vec::as_slice))
+            .collect();
+        let signals: Vec<Vec<Signals>> = self
+            .models
+            .iter()
+            .zip(&runs)
+            .map(|(model, state)| model.signals(sample.t, state))
+            .collect();
+        self.data.push(
+            sample.t,
+            runs.iter().enumerate().map(|(r, state)| Sample {
+                state,
+                energy: arm.energy(state).total(),
+                signals: signals.get(r).map(Vec::as_slice),
+            }),
+        );
+    }
+}
