@@ -5,6 +5,7 @@
 
 use std::collections::HashMap;
 use std::sync::OnceLock;
+use std::sync::atomic::{AtomicU8, Ordering};
 
 use plotters::style::RGBColor;
 
@@ -17,8 +18,10 @@ pub const TRANSPARENT: u8 = 0;
 pub struct Palette {
     colors: Vec<[u8; 3]>,
     exact: HashMap<[u8; 3], u8>,
-    /// Nearest colour of each 5-bit-per-channel cell.
-    nearest: Vec<u8>,
+    /// Nearest colour of each 5-bit-per-channel cell, found on first use (0: not yet).
+    /// Anti-aliased frames touch a few hundred of the 32 768 cells; filling all of them
+    /// up front was an eighth of a short render.
+    nearest: Vec<AtomicU8>,
 }
 
 /// Steps of a ramp from the background to a foreground colour, endpoints excluded.
@@ -75,16 +78,7 @@ impl Palette {
                 unique.push(color);
             }
         }
-        let mut nearest = vec![0u8; 1 << 15];
-        use rayon::prelude::*;
-        nearest.par_iter_mut().enumerate().for_each(|(cell, slot)| {
-            let centre = [
-                ((cell >> 10) as u8) << 3 | 4,
-                (((cell >> 5) & 31) as u8) << 3 | 4,
-                ((cell & 31) as u8) << 3 | 4,
-            ];
-            *slot = closest(&unique, centre);
-        });
+        let nearest = (0..1 << 15).map(|_| AtomicU8::new(0)).collect();
         Self {
             colors: unique,
             exact,
@@ -108,7 +102,20 @@ impl Palette {
                 let cell = (usize::from(color[0] >> 3) << 10)
                     | (usize::from(color[1] >> 3) << 5)
                     | usize::from(color[2] >> 3);
-                self.nearest[cell]
+                match self.nearest[cell].load(Ordering::Relaxed) {
+                    0 => {
+                        let centre = [
+                            ((cell >> 10) as u8) << 3 | 4,
+                            (((cell >> 5) & 31) as u8) << 3 | 4,
+                            ((cell & 31) as u8) << 3 | 4,
+                        ];
+                        // The same answer whichever thread finds it first.
+                        let found = closest(&self.colors, centre);
+                        self.nearest[cell].store(found, Ordering::Relaxed);
+                        found
+                    }
+                    found => found,
+                }
             }
         }
     }

@@ -1,14 +1,16 @@
 //! A [`Scene`] into pixels with tiny-skia: anti-aliased fills and strokes at sub-pixel
-//! positions, round joins, glyph outlines filled like any other path. The one place where
-//! geometry leaves f64.
+//! positions, round joins, glyph outlines filled by the same rasterizer (once per glyph,
+//! size and quarter-pixel offset, then copied). The one place where geometry leaves f64.
 
-use std::sync::OnceLock;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
 
 use tiny_skia::{
-    FillRule, LineCap, LineJoin, Mask, Paint, PathBuilder, Pixmap, PixmapMut, StrokeDash, Transform,
+    FillRule, LineCap, LineJoin, Mask, Paint, PathBuilder, Pixmap, PixmapMut, PixmapPaint,
+    StrokeDash, Transform,
 };
 
-use crate::draw::scene::{Cap, Color, Item, Path, Scene, Segment};
+use crate::draw::scene::{Cap, Color, Item, Path, Point, Scene, Segment};
 use crate::draw::text;
 
 /// Pixel size of `scene` drawn at `scale`.
@@ -50,7 +52,9 @@ pub fn draw(items: &[Item], target: &mut PixmapMut<'_>, scale: f64) {
                 color,
                 stroke,
             } => {
-                if let Some(path) = skia_path(path) {
+                if stroke.width * scale < 1.0 && stroke.dash.is_none() && clip.is_none() {
+                    hairline(target, path, *color, stroke.width * scale, scale);
+                } else if let Some(path) = skia_path(path) {
                     let skia = tiny_skia::Stroke {
                         width: stroke.width as f32,
                         line_cap: match stroke.cap {
@@ -68,18 +72,37 @@ pub fn draw(items: &[Item], target: &mut PixmapMut<'_>, scale: f64) {
                 }
             }
             Item::Text(run) => {
-                let paint = paint(run.color);
                 let units = text::units_per_em();
                 for glyph in &run.glyphs {
-                    let Some(outline) = glyph_path(glyph.id) else {
+                    let m = run.glyph_transform(glyph, units);
+                    let (x, y) = (m[4] * scale, m[5] * scale);
+                    // Quarter-pixel bins: a glyph is rasterized once per bin and copied.
+                    let (ix, iy) = (x.floor(), y.floor());
+                    let (fx, fy) = (
+                        ((x - ix) * 4.0).round() as i32,
+                        ((y - iy) * 4.0).round() as i32,
+                    );
+                    let key = GlyphKey {
+                        id: glyph.id,
+                        matrix: [m[0], m[1], m[2], m[3]].map(|v| (v * scale).to_bits()),
+                        fraction: (fx as u8, fy as u8),
+                        color: [run.color.r, run.color.g, run.color.b, alpha_byte(run.color)],
+                    };
+                    let Some(image) = glyph_image(&key, run.color) else {
                         continue;
                     };
-                    let [a, b, c, d, e, f] = run.glyph_transform(glyph, units);
-                    let transform = Transform::from_row(
-                        a as f32, b as f32, c as f32, d as f32, e as f32, f as f32,
-                    )
-                    .post_concat(base);
-                    target.fill_path(outline, &paint, FillRule::Winding, transform, clip.as_ref());
+                    let (left, top) = (ix as i32 + image.left, iy as i32 + image.top);
+                    match &clip {
+                        None => blit(target, &image.pixels, left, top),
+                        Some(mask) => target.draw_pixmap(
+                            left,
+                            top,
+                            image.pixels.as_ref(),
+                            &PixmapPaint::default(),
+                            Transform::identity(),
+                            Some(mask),
+                        ),
+                    }
                 }
             }
             Item::Clip(rect) => {
@@ -94,9 +117,121 @@ pub fn draw(items: &[Item], target: &mut PixmapMut<'_>, scale: f64) {
     }
 }
 
+/// Draws premultiplied `image` over `target` with its top-left corner at (`left`, `top`):
+/// source-over, what tiny-skia's `draw_pixmap` does at whole-pixel offsets, without its
+/// float pipeline (glyphs are copied thousands of times a render).
+fn blit(target: &mut PixmapMut<'_>, image: &Pixmap, left: i32, top: i32) {
+    let (w, h) = (target.width() as i32, target.height() as i32);
+    let (iw, ih) = (image.width() as i32, image.height() as i32);
+    let source = image.data();
+    let pixels = target.data_mut();
+    for y in top.max(0)..(top + ih).min(h) {
+        for x in left.max(0)..(left + iw).min(w) {
+            let s = 4 * ((y - top) * iw + (x - left)) as usize;
+            let alpha = u32::from(source[s + 3]);
+            if alpha == 0 {
+                continue;
+            }
+            let d = 4 * (y * w + x) as usize;
+            for c in 0..4 {
+                let below = u32::from(pixels[d + c]) * (255 - alpha);
+                pixels[d + c] = (u32::from(source[s + c]) + (below + 127) / 255) as u8;
+            }
+        }
+    }
+}
+
+/// Strokes `path` thinner than a device pixel as anti-aliased lines (Wu's: each step
+/// along the major axis shares `width` of coverage between the two pixels across the
+/// line). tiny-skia sends each such pixel through its whole pipeline, 8× slower here,
+/// and a trail is thousands of pixels long every frame.
+fn hairline(target: &mut PixmapMut<'_>, path: &Path, color: Color, width: f64, scale: f64) {
+    let (w, h) = (target.width() as i64, target.height() as i64);
+    let strength = width.clamp(0.0, 1.0) * color.a;
+    let source = [f64::from(color.r), f64::from(color.g), f64::from(color.b)];
+    let pixels = target.data_mut();
+    let mut plot = |x: i64, y: i64, coverage: f64| {
+        if x < 0 || y < 0 || x >= w || y >= h {
+            return;
+        }
+        let a = coverage * strength;
+        let i = 4 * (y * w + x) as usize;
+        // Premultiplied source over destination.
+        for c in 0..3 {
+            let d = f64::from(pixels[i + c]);
+            pixels[i + c] = (source[c] * a + d * (1.0 - a) + 0.5) as u8;
+        }
+        let d = f64::from(pixels[i + 3]);
+        pixels[i + 3] = (255.0 * a + d * (1.0 - a) + 0.5) as u8;
+    };
+    let mut segment = |(x0, y0): Point, (x1, y1): Point| {
+        // Pixel centres are at i + ½.
+        let (x0, y0, x1, y1) = (
+            x0 * scale - 0.5,
+            y0 * scale - 0.5,
+            x1 * scale - 0.5,
+            y1 * scale - 0.5,
+        );
+        let steep = (y1 - y0).abs() > (x1 - x0).abs();
+        let (a0, b0, a1, b1) = if steep {
+            (y0, x0, y1, x1)
+        } else {
+            (x0, y0, x1, y1)
+        };
+        let (a0, b0, a1, b1) = if a0 > a1 {
+            (a1, b1, a0, b0)
+        } else {
+            (a0, b0, a1, b1)
+        };
+        let slope = if a1 > a0 { (b1 - b0) / (a1 - a0) } else { 0.0 };
+        // Steps at whole major coordinates in [a0, a1): joined segments share no pixel.
+        let first = a0.ceil() as i64;
+        let last = a1.ceil() as i64;
+        for a in first..last {
+            let b = b0 + slope * (a as f64 - a0);
+            let below = b.floor();
+            let fraction = b - below;
+            let (b_low, b_high) = (below as i64, below as i64 + 1);
+            if steep {
+                plot(b_low, a, 1.0 - fraction);
+                plot(b_high, a, fraction);
+            } else {
+                plot(a, b_low, 1.0 - fraction);
+                plot(a, b_high, fraction);
+            }
+        }
+    };
+    let mut current: Option<Point> = None;
+    let mut start: Option<Point> = None;
+    for s in &path.segments {
+        match *s {
+            Segment::Move(p) => {
+                current = Some(p);
+                start = Some(p);
+            }
+            Segment::Line(p) | Segment::Quad(_, p) | Segment::Cubic(_, _, p) => {
+                if let Some(c) = current {
+                    segment(c, p);
+                }
+                current = Some(p);
+            }
+            Segment::Close => {
+                if let (Some(c), Some(s)) = (current, start) {
+                    segment(c, s);
+                }
+                current = start;
+            }
+        }
+    }
+}
+
+fn alpha_byte(color: Color) -> u8 {
+    (color.a * 255.0).round() as u8
+}
+
 fn paint(color: Color) -> Paint<'static> {
     let mut paint = Paint::default();
-    paint.set_color_rgba8(color.r, color.g, color.b, (color.a * 255.0).round() as u8);
+    paint.set_color_rgba8(color.r, color.g, color.b, alpha_byte(color));
     paint.anti_alias = true;
     paint
 }
@@ -117,6 +252,64 @@ fn skia_path(path: &Path) -> Option<tiny_skia::Path> {
         }
     }
     builder.finish()
+}
+
+/// A glyph drawn at one size, turn, colour and quarter-pixel offset.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+struct GlyphKey {
+    id: u16,
+    /// The linear part of font units → device px, as f64 bits.
+    matrix: [u64; 4],
+    /// Offset of the origin inside its pixel, quarters.
+    fraction: (u8, u8),
+    color: [u8; 4],
+}
+
+/// A rasterized glyph and where its image sits from the origin's pixel.
+struct GlyphImage {
+    pixels: Pixmap,
+    left: i32,
+    top: i32,
+}
+
+/// The glyph of `key`, rasterized once (text repeats: a caption per frame, tick labels).
+fn glyph_image(key: &GlyphKey, color: Color) -> Option<Arc<GlyphImage>> {
+    type Cache = Mutex<HashMap<GlyphKey, Option<Arc<GlyphImage>>>>;
+    static CACHE: OnceLock<Cache> = OnceLock::new();
+    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
+    if let Some(found) = cache.lock().ok()?.get(key) {
+        return found.clone();
+    }
+    let image = rasterize_glyph(key, color).map(Arc::new);
+    cache.lock().ok()?.insert(key.clone(), image.clone());
+    image
+}
+
+fn rasterize_glyph(key: &GlyphKey, color: Color) -> Option<GlyphImage> {
+    let outline = glyph_path(key.id)?;
+    let [a, b, c, d] = key.matrix.map(f64::from_bits);
+    let (fx, fy) = (
+        f64::from(key.fraction.0) / 4.0,
+        f64::from(key.fraction.1) / 4.0,
+    );
+    let at_origin = Transform::from_row(a as f32, b as f32, c as f32, d as f32, 0.0, 0.0);
+    let bounds = outline.clone().transform(at_origin)?.bounds();
+    // One pixel of room for anti-aliasing on every side.
+    let left = (f64::from(bounds.left()) + fx).floor() as i32 - 1;
+    let top = (f64::from(bounds.top()) + fy).floor() as i32 - 1;
+    let right = (f64::from(bounds.right()) + fx).ceil() as i32 + 1;
+    let bottom = (f64::from(bounds.bottom()) + fy).ceil() as i32 + 1;
+    let mut pixels = Pixmap::new((right - left).max(1) as u32, (bottom - top).max(1) as u32)?;
+    let transform = Transform::from_row(
+        a as f32,
+        b as f32,
+        c as f32,
+        d as f32,
+        (fx - f64::from(left)) as f32,
+        (fy - f64::from(top)) as f32,
+    );
+    pixels.fill_path(outline, &paint(color), FillRule::Winding, transform, None);
+    Some(GlyphImage { pixels, left, top })
 }
 
 /// A glyph's outline as a tiny-skia path in font units, built once.

@@ -70,6 +70,30 @@ pub fn draw_pose_pixels(rgba: &mut [u8], size: (u32, u32), layout: &ArmLayout, p
     }
 }
 
+/// The newest stretch of a one-joint arm's trail that goes once round the base: the tip
+/// of one link moves on a circle, so older laps only draw the same pixels again (a 2 s
+/// trail at 40 rad/s is 13 laps).
+fn one_lap(trail: &VecDeque<(f64, (f64, f64))>) -> Vec<(f64, f64)> {
+    let mut kept = Vec::new();
+    let mut turned = 0.0f64;
+    let mut last_angle: Option<f64> = None;
+    for &(_, point) in trail.iter().rev() {
+        let angle = point.1.atan2(point.0);
+        if let Some(last) = last_angle {
+            let mut step = angle - last;
+            step -= std::f64::consts::TAU * (step / std::f64::consts::TAU).round();
+            turned += step;
+        }
+        last_angle = Some(angle);
+        kept.push(point);
+        if turned.abs() >= std::f64::consts::TAU {
+            break;
+        }
+    }
+    kept.reverse();
+    kept
+}
+
 /// An animation being written.
 pub struct AnimationJob<'a> {
     pub index: usize,
@@ -143,19 +167,24 @@ impl<'a> AnimationJob<'a> {
     }
 
     /// How many samples it wants between frame `k − 1` (state `state`) and frame k, `dt`
-    /// s apart: enough that the trail's chords stay within half a pixel of the arc at the
-    /// arm's current turning rate (a chord of angle φ on radius R px sags R φ²/8).
+    /// s apart: enough that the trail's chords stay within half a pixel of the path. A
+    /// chord over time h sags at most |p''| h²/8, and the tip's acceleration is
+    /// |p''| ≤ Σ Lᵢ θ̇ᵢ² (the angular accelerations left out; the margin covers them).
     pub fn samples_between(&self, arm: &Arm, state: &[f64], dt: f64) -> u32 {
         if !self.spec.trail {
             return 1;
         }
         let (l, _, r, _) = self.layout.frame.plot;
-        let metres_per_px = (self.layout.frame.x.range.1 - self.layout.frame.x.range.0) / (r - l);
-        let reach = arm.reach() / metres_per_px * self.layout.scale;
-        let turning: f64 = state.iter().skip(1).step_by(2).map(|w| w.abs()).sum();
-        let largest_angle = 2.0 / reach.max(1.0).sqrt();
-        // 1.25: room for the rate to grow within the interval.
-        ((1.25 * turning * dt / largest_angle).ceil() as u32).clamp(1, 512)
+        let px_per_metre = (r - l) / (self.layout.frame.x.range.1 - self.layout.frame.x.range.0)
+            * self.layout.scale;
+        let acceleration: f64 = arm
+            .links
+            .iter()
+            .zip(state.iter().skip(1).step_by(2))
+            .map(|(link, rate)| link.length * px_per_metre * rate * rate)
+            .sum();
+        // Sag ≤ ½ px: h ≤ √(4 / |p''|); 1.25 is room for the rates to grow.
+        ((1.25 * dt * (acceleration / 4.0).sqrt()).ceil() as u32).clamp(1, 512)
     }
 
     pub fn push(
@@ -183,9 +212,14 @@ impl<'a> AnimationJob<'a> {
         if frame % self.spec.every != 0 {
             return Ok(());
         }
+        let trail = if arm.joint_count() == 1 {
+            one_lap(&self.trail)
+        } else {
+            self.trail.iter().map(|(_, p)| *p).collect()
+        };
         self.batch.push(PoseData {
             points,
-            trail: self.trail.iter().map(|(_, p)| *p).collect(),
+            trail,
             caption: if self.output.caption {
                 arm::caption(sample.t, sample.state.iter().skip(1).step_by(2).copied())
             } else {
