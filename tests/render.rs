@@ -428,3 +428,38 @@ fn a_variant_is_drawn_where_its_own_run_puts_it() {
         "ghost tip at ({x}, {y})"
     );
 }
+
+#[test]
+fn no_shipped_image_has_ink_at_its_border() {
+    // Every PNG, and the first and last frame of every GIF: two pixels clear all round.
+    let out = rendered();
+    let mut checked = 0;
+    for entry in manifest(out) {
+        let path = out.join(entry["path"].as_str().unwrap());
+        let images: Vec<image::RgbImage> = match path.extension().and_then(|e| e.to_str()) {
+            Some("png") => vec![image::open(&path).unwrap().to_rgb8()],
+            Some("gif") => {
+                let frames = gif_frames(&path);
+                [frames.first(), frames.last()]
+                    .into_iter()
+                    .flatten()
+                    .map(|f| image::DynamicImage::ImageRgba8(f.buffer().clone()).to_rgb8())
+                    .collect()
+            }
+            _ => continue,
+        };
+        for image in images {
+            let (w, h) = image.dimensions();
+            for (x, y, p) in image.enumerate_pixels() {
+                let near = x < 2 || y < 2 || x + 2 >= w || y + 2 >= h;
+                assert!(
+                    !near || p.0 == [255, 255, 255],
+                    "{}: ink at ({x}, {y})",
+                    path.display()
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 30, "{checked}");
+}

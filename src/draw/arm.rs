@@ -24,7 +24,8 @@ pub struct ArmLayout {
     pub theme: Theme,
     /// The axes: x and y in metres, equal aspect.
     pub frame: Frame,
-    title: Option<(f64, f64)>,
+    /// Where the title is anchored (top centre, px) and its em size.
+    title: Option<(f64, f64, f64)>,
 }
 
 impl ArmLayout {
@@ -34,9 +35,12 @@ impl ArmLayout {
     pub fn new(size: (u32, u32), scale: f64, reach: f64, title: Option<&str>) -> Self {
         let theme = Theme::for_size(size);
         let (width, height) = (f64::from(size.0), f64::from(size.1));
-        let title_band = title.map(|_| text::line_height(theme.title) + theme.gap);
-        // Small images drop the title before the plot gets too small.
-        let title_band = title_band.filter(|band| *band < 0.2 * height);
+        // Small images shrink the title, or drop it before the plot gets too small.
+        let title_size =
+            title.and_then(|t| text::fitting_size(t, theme.title, width - 2.0 * theme.pad));
+        let title_band = title_size
+            .map(|size| text::line_height(size) + theme.gap)
+            .filter(|band| *band < 0.2 * height);
         let outer: Rect = (
             theme.pad,
             theme.pad + title_band.unwrap_or(0.0),
@@ -76,7 +80,9 @@ impl ArmLayout {
             scale,
             theme,
             frame,
-            title: title_band.map(|_| (0.5 * width, theme.pad)),
+            title: title_band
+                .and(title_size)
+                .map(|size| (0.5 * width, theme.pad, size)),
         }
     }
 
@@ -139,11 +145,11 @@ pub fn draw_background(
 ) -> Result<(), DrawError> {
     let theme = &layout.theme;
     canvas.clear(style::BACKGROUND.into());
-    if let (Some(title), Some(anchor)) = (title, layout.title) {
+    if let (Some(title), Some((x, y, size))) = (title, layout.title) {
         canvas.text(
             title,
-            anchor,
-            theme.title,
+            (x, y),
+            size,
             style::INK.into(),
             (Align::Centre, Baseline::Top),
             0,
@@ -186,6 +192,20 @@ fn caption_origin(layout: &ArmLayout) -> Point {
     (left + layout.theme.gap, top + layout.theme.gap)
 }
 
+/// The em size the caption is drawn at: the label size, smaller on a narrow plot, none
+/// when it does not fit at all.
+fn caption_size(layout: &ArmLayout, caption: &str) -> Option<f64> {
+    if caption.is_empty() {
+        return None;
+    }
+    let (left, _, right, _) = layout.frame.plot;
+    text::fitting_size(
+        caption,
+        layout.theme.font,
+        right - left - 2.0 * layout.theme.gap,
+    )
+}
+
 /// A rectangle (device px) holding every pixel [`draw_pose`] can touch, clipped to the
 /// image: the points and trail with room for the dots, line widths and anti-aliasing, and
 /// the caption's box. Frames of an animation restore and compare only this much.
@@ -212,9 +232,9 @@ pub fn pose_extent(layout: &ArmLayout, pose: &ArmPose<'_>) -> Extent {
     {
         include(layout.to_px(point), margin);
     }
-    if !pose.caption.is_empty() {
+    if let Some(size) = caption_size(layout, pose.caption) {
         let (x, y) = caption_origin(layout);
-        let (width, height) = text::measure(pose.caption, theme.font);
+        let (width, height) = text::measure(pose.caption, size);
         include((x, y), 2.0);
         include((x + width, y + height), 2.0);
     }
@@ -270,11 +290,11 @@ pub fn draw_pose(canvas: &Canvas, layout: &ArmLayout, pose: &ArmPose<'_>) {
         let color = if i == 0 { style::BASE } else { style::MASS };
         canvas.fill(Path::circle(pixel, theme.dot), color.into());
     }
-    if !pose.caption.is_empty() {
+    if let Some(size) = caption_size(layout, pose.caption) {
         canvas.text(
             pose.caption,
             caption_origin(layout),
-            theme.font,
+            size,
             style::INK.into(),
             (Align::Start, Baseline::Top),
             0,
@@ -309,6 +329,59 @@ mod tests {
                         .iter()
                         .all(|t| (axis.range.0..=axis.range.1).contains(t))
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn pose_extent_holds_every_pixel_the_pose_draws() {
+        use crate::encode::raster;
+        for scale in [1.0, 1.5] {
+            let size = (320u32, 240u32);
+            let layout = ArmLayout::new(size, scale, 2.5, Some("title"));
+            let canvas = Canvas::new(size);
+            draw_background(&canvas, &layout, Some("title"), &[]).unwrap();
+            let background = raster::render(&canvas.take(), scale);
+            let mut state = 3u64;
+            let mut random = || {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (state >> 11) as f64 / (1u64 << 53) as f64
+            };
+            for _ in 0..30 {
+                let points: Vec<(f64, f64)> = (0..4)
+                    .map(|_| (5.0 * random() - 2.5, 5.0 * random() - 2.5))
+                    .collect();
+                let trail: Vec<(f64, f64)> = (0..5)
+                    .map(|_| (5.0 * random() - 2.5, 5.0 * random() - 2.5))
+                    .collect();
+                let caption = caption(99.9 * random(), [-40.0 * random(), 1.0, 2.0].into_iter());
+                let ghosts = vec![points.iter().map(|(x, y)| (-y, *x)).collect::<Vec<_>>()];
+                let pose = ArmPose {
+                    points: &points,
+                    trail: &trail,
+                    caption: &caption,
+                    ghosts: &ghosts,
+                };
+                let mut pixmap = background.clone();
+                let canvas = Canvas::new(size);
+                draw_pose(&canvas, &layout, &pose);
+                raster::draw(&canvas.take().items, &mut pixmap.as_mut(), scale);
+                let (left, top, right, bottom) = pose_extent(&layout, &pose);
+                let (w, h) = (pixmap.width() as usize, pixmap.height() as usize);
+                for y in 0..h {
+                    for x in 0..w {
+                        let i = 4 * (y * w + x);
+                        if pixmap.data()[i..i + 4] != background.data()[i..i + 4] {
+                            assert!(
+                                (left..right).contains(&x) && (top..bottom).contains(&y),
+                                "scale {scale}: pixel ({x}, {y}) outside {:?}",
+                                (left, top, right, bottom)
+                            );
+                        }
+                    }
+                }
             }
         }
     }

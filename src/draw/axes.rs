@@ -68,8 +68,15 @@ impl Frame {
         for (titles, labels) in attempts {
             let candidate = Self::try_layout(outer, spec, theme, left, titles, labels);
             let (l, t, r, b) = candidate.plot;
+            // A title longer than its side would stand out past the frame.
+            let title_fits = !titles
+                || (text::measure(spec.y_title, theme.font).0 <= b - t + 2.0 * theme.gap
+                    && spec
+                        .x_title
+                        .is_none_or(|x| text::measure(x, theme.font).0 <= r - l));
             let fits = (r - l) >= MIN_PLOT_SHARE * (outer.2 - outer.0)
-                && (b - t) >= MIN_PLOT_SHARE * (outer.3 - outer.1);
+                && (b - t) >= MIN_PLOT_SHARE * (outer.3 - outer.1)
+                && title_fits;
             frame = Some(candidate);
             if fits {
                 break;
@@ -448,6 +455,9 @@ pub fn legend_corner(
 ) -> Option<Point> {
     let inset = 0.5 * theme.font;
     let (l, t, r, b) = plot;
+    if size.0 > r - l - 2.0 * inset || size.1 > b - t - 2.0 * inset {
+        return None;
+    }
     let corner = |right: bool, lower: bool| {
         (
             if right { r - inset - size.0 } else { l + inset },

@@ -29,27 +29,31 @@ pub fn draw_phase(
     canvas.clear(style::BACKGROUND.into());
     let spec = &portrait.spec;
     let mut top = theme.pad;
-    if let Some(title) = look.title {
+    if let Some((title, size)) = look.title.and_then(|title| {
+        text::fitting_size(title, theme.title, width - 2.0 * theme.pad).map(|size| (title, size))
+    }) {
         canvas.text(
             title,
             (0.5 * width, top),
-            theme.title,
+            size,
             style::INK.into(),
             (Align::Centre, Baseline::Top),
             0,
         );
-        top += text::line_height(theme.title) + theme.gap;
+        top += text::line_height(size) + theme.gap;
     }
-    if let Some(note) = &portrait.slice {
+    if let Some((note, size)) = portrait.slice.as_ref().and_then(|note| {
+        text::fitting_size(note, theme.font, width - 2.0 * theme.pad).map(|size| (note, size))
+    }) {
         canvas.text(
             note,
             (0.5 * width, top),
-            theme.font,
+            size,
             style::GHOST_TEXT.into(),
             (Align::Centre, Baseline::Top),
             0,
         );
-        top += text::line_height(theme.font) + theme.gap;
+        top += text::line_height(size) + theme.gap;
     }
 
     let magnitudes: Vec<f64> = portrait
@@ -58,11 +62,14 @@ pub fn draw_phase(
         .map(|a| a.d_theta.hypot(a.d_omega))
         .collect();
     let (low, high) = finite_range(&magnitudes);
-    let bar = ColourBar::new(low, high, &theme, height - top - theme.pad);
+    // A colour bar needs room; on thumbnails the arrows' colours go unexplained.
+    let bar = Some(ColourBar::new(low, high, &theme, height - top - theme.pad))
+        .filter(|bar| bar.width < 0.25 * width);
+    let bar_width = bar.as_ref().map_or(0.0, |bar| bar.width);
     let outer: Rect = (
         theme.pad,
         top,
-        width - theme.pad - bar.width,
+        width - theme.pad - bar_width,
         height - theme.pad,
     );
     let theta = dotted("θ");
@@ -81,7 +88,10 @@ pub fn draw_phase(
     if !entries.is_empty() && look.legend != LegendPlace::None {
         let data = data_points(portrait, &frame);
         legend_at = axes::legend_corner(frame.plot, legend_size, look.legend, &data, &theme, false);
-        if legend_at.is_none() {
+        // Outside only where there is room for it (thumbnails go without a legend).
+        let fits = legend_size.0 < 0.4 * (outer.2 - outer.0)
+            && legend_size.1 < frame.plot.3 - frame.plot.1;
+        if legend_at.is_none() && fits {
             let narrowed = (
                 outer.0,
                 outer.1,
@@ -129,7 +139,9 @@ pub fn draw_phase(
         }
     }
     canvas.clip(None);
-    bar.draw(canvas, &frame, &theme);
+    if let Some(bar) = bar {
+        bar.draw(canvas, &frame, &theme);
+    }
     if let Some(at) = legend_at {
         axes::draw_legend(canvas, &entries, at, &theme);
     }

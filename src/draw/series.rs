@@ -131,16 +131,18 @@ pub fn draw_series(
     let theme = Theme::for_size((width as u32, height as u32));
     canvas.clear(style::BACKGROUND.into());
     let mut top = theme.pad;
-    if let Some(title) = look.title {
+    if let Some((title, size)) = look.title.and_then(|title| {
+        text::fitting_size(title, theme.title, width - 2.0 * theme.pad).map(|size| (title, size))
+    }) {
         canvas.text(
             title,
             (0.5 * width, top),
-            theme.title,
+            size,
             style::INK.into(),
             (Align::Centre, Baseline::Top),
             0,
         );
-        top += text::line_height(theme.title) + theme.gap;
+        top += text::line_height(size) + theme.gap;
     }
     let end = series
         .t
@@ -203,8 +205,15 @@ pub fn draw_series(
                 axes::legend_corner(frame.plot, sizes[k], look.legend, &points, &theme, false);
             outside |= corners[k].is_none();
         }
-        if outside {
-            let widest = sizes.iter().map(|s| s.0).fold(0.0, f64::max);
+        let widest = sizes.iter().map(|s| s.0).fold(0.0, f64::max);
+        let fits = widest < 0.4 * (width - 2.0 * theme.pad)
+            && frames
+                .iter()
+                .zip(&sizes)
+                .all(|(frame, size)| size.1 < frame.plot.3 - frame.plot.1);
+        if outside && !fits {
+            corners = vec![None; data.len()];
+        } else if outside {
             frames = lay_out(width - theme.pad - widest - theme.gap);
             for (k, frame) in frames.iter().enumerate() {
                 corners[k] = Some((frame.outer.2 + theme.gap, frame.plot.1));

@@ -189,6 +189,17 @@ impl OutlineBuilder for Outline {
     }
 }
 
+/// The em size at which `text` fits in `width` px: `size`, or smaller down to 60 % of it;
+/// `None` when it does not fit even then.
+pub fn fitting_size(text: &str, size: f64, width: f64) -> Option<f64> {
+    let natural = shape(text, size).width;
+    if natural <= width {
+        return Some(size);
+    }
+    let smaller = size * width / natural;
+    (smaller >= 0.6 * size).then_some(smaller)
+}
+
 /// Whether the font has a glyph for every character of `text`.
 pub fn covers(text: &str) -> bool {
     text.chars().all(|c| face().glyph_index(c).is_some())
