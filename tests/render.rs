@@ -137,6 +137,10 @@ fn every_artifact_decodes_as_asked_and_matches_the_manifest() {
                         Some(output.size.0.to_string().as_str())
                     );
                 }
+                (_, Format::Pdf) => {
+                    assert!(bytes.starts_with(b"%PDF-"), "{relative}");
+                    assert!(bytes.ends_with(b"%%EOF") || bytes.ends_with(b"%%EOF\n"));
+                }
                 (kind, format) => panic!("{relative}: unexpected {kind:?} as {format:?}"),
             }
         }

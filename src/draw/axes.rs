@@ -351,6 +351,31 @@ impl Ranged for Ticked {
     }
 }
 
+/// A centred line across the top of the figure at `top` (px), shrunk to fit its width or
+/// left out; returns where the next one goes.
+pub fn heading(
+    canvas: &Canvas,
+    line: &str,
+    size: f64,
+    color: Color,
+    top: f64,
+    theme: &Theme,
+) -> f64 {
+    let width = canvas.size().0;
+    let Some(size) = text::fitting_size(line, size, width - 2.0 * theme.pad) else {
+        return top;
+    };
+    canvas.text(
+        line,
+        (0.5 * width, top),
+        size,
+        color,
+        (Align::Centre, Baseline::Top),
+        0,
+    );
+    top + text::line_height(size) + theme.gap
+}
+
 /// What a legend entry shows beside its text.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Swatch {

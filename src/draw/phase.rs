@@ -29,31 +29,18 @@ pub fn draw_phase(
     canvas.clear(style::BACKGROUND.into());
     let spec = &portrait.spec;
     let mut top = theme.pad;
-    if let Some((title, size)) = look.title.and_then(|title| {
-        text::fitting_size(title, theme.title, width - 2.0 * theme.pad).map(|size| (title, size))
-    }) {
-        canvas.text(
-            title,
-            (0.5 * width, top),
-            size,
-            style::INK.into(),
-            (Align::Centre, Baseline::Top),
-            0,
-        );
-        top += text::line_height(size) + theme.gap;
+    if let Some(title) = look.title {
+        top = axes::heading(canvas, title, theme.title, style::INK.into(), top, &theme);
     }
-    if let Some((note, size)) = portrait.slice.as_ref().and_then(|note| {
-        text::fitting_size(note, theme.font, width - 2.0 * theme.pad).map(|size| (note, size))
-    }) {
-        canvas.text(
+    if let Some(note) = &portrait.slice {
+        top = axes::heading(
+            canvas,
             note,
-            (0.5 * width, top),
-            size,
+            theme.font,
             style::GHOST_TEXT.into(),
-            (Align::Centre, Baseline::Top),
-            0,
+            top,
+            &theme,
         );
-        top += text::line_height(size) + theme.gap;
     }
 
     let magnitudes: Vec<f64> = portrait

@@ -7,7 +7,6 @@ use super::canvas::Canvas;
 use super::phase::simplify;
 use super::scene::{Color, Path, Point, Stroke};
 use super::style::{self, Theme};
-use super::text::{self, Align, Baseline};
 use super::{DrawError, dotted};
 use crate::drive::Signals;
 use crate::scenario::Panel;
@@ -131,18 +130,8 @@ pub fn draw_series(
     let theme = Theme::for_size((width as u32, height as u32));
     canvas.clear(style::BACKGROUND.into());
     let mut top = theme.pad;
-    if let Some((title, size)) = look.title.and_then(|title| {
-        text::fitting_size(title, theme.title, width - 2.0 * theme.pad).map(|size| (title, size))
-    }) {
-        canvas.text(
-            title,
-            (0.5 * width, top),
-            size,
-            style::INK.into(),
-            (Align::Centre, Baseline::Top),
-            0,
-        );
-        top += text::line_height(size) + theme.gap;
+    if let Some(title) = look.title {
+        top = axes::heading(canvas, title, theme.title, style::INK.into(), top, &theme);
     }
     let end = series
         .t
