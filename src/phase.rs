@@ -39,8 +39,10 @@ pub struct Equilibrium {
 pub struct PhaseCurve {
     /// Initial (θ, θ'), rad and rad/s.
     pub start: (f64, f64),
-    /// (θ, θ') samples in time order.
+    /// (θ, θ̇) samples in time order.
     pub points: Vec<(f64, f64)>,
+    /// The time of each sample, s.
+    pub times: Vec<f64>,
 }
 
 /// Everything a phase-plane figure shows.
@@ -57,13 +59,77 @@ pub struct PhasePortrait {
     pub slice: Option<String>,
 }
 
-/// Samples of each trajectory per simulated second (at least).
+/// Samples of each trajectory per simulated second, at least.
 const CURVE_SAMPLES_PER_SECOND: f64 = 200.0;
+/// Most samples of one trajectory.
+const MAX_CURVE_SAMPLES: f64 = 1_000_000.0;
+
+/// Times and (θ, θ̇) of joint `j` from `y0` over [0, `end`], at steps h that keep the sag
+/// of a chord, |p''| h² / 8 with p the point in pixels (`per_unit` px per rad and per
+/// rad/s), within a quarter pixel; |p''| is estimated from the last step's change of
+/// velocity.
+fn sample_curve(
+    scenario: &Scenario,
+    model: &dyn ArmModel,
+    y0: &[f64],
+    j: usize,
+    end: f64,
+    per_unit: (f64, f64),
+) -> Result<(Vec<f64>, Vec<(f64, f64)>), RunError> {
+    let fail = |reason| RunError {
+        file: scenario.path.clone(),
+        reason,
+    };
+    let (shortest, longest) = (end / MAX_CURVE_SAMPLES, 1.0 / CURVE_SAMPLES_PER_SECOND);
+    let mut trajectory = Trajectory::new(model, &scenario.solver, 0.0, y0, end);
+    let mut derivative = vec![0.0; y0.len()];
+    // Velocity on screen, px/s.
+    let mut velocity = |t: f64, state: &[f64]| {
+        model.rhs(t, state, &mut derivative);
+        (
+            derivative[2 * j] * per_unit.0,
+            derivative[2 * j + 1] * per_unit.1,
+        )
+    };
+    let first = trajectory.state_at(0.0).map_err(fail)?;
+    let mut points = vec![(first[2 * j], first[2 * j + 1])];
+    let mut times = vec![0.0];
+    let mut last_velocity = velocity(0.0, first);
+    let (mut t, mut h) = (0.0, shortest.max(1e-4 * longest));
+    while t < end {
+        let next = (t + h).min(end);
+        let state = trajectory.state_at(next).map_err(fail)?;
+        points.push((state[2 * j], state[2 * j + 1]));
+        times.push(next);
+        let v = velocity(next, state);
+        let step = next - t;
+        let acceleration = (v.0 - last_velocity.0).hypot(v.1 - last_velocity.1) / step;
+        // Sag ≤ ¼ px: h ≤ √(2 / |p''|), growing by at most 2× a step.
+        let allowed = if acceleration > 0.0 {
+            (2.0 / acceleration).sqrt()
+        } else {
+            longest
+        };
+        h = allowed.min(2.0 * step).clamp(shortest, longest);
+        (t, last_velocity) = (next, v);
+    }
+    Ok((times, points))
+}
 /// Points on θ' = 0 scanned for sign changes of θ''.
 const EQUILIBRIUM_SCAN: usize = 4000;
 
 /// Computes the portrait `spec` asks for, at t = 0 of `scenario`.
 pub fn portrait(scenario: &Scenario, spec: &Phase) -> Result<PhasePortrait, RunError> {
+    portrait_at(scenario, spec, (4096.0, 4096.0))
+}
+
+/// The portrait for a plane drawn at most `pixels` (device px across θ and θ̇) large: its
+/// trajectories are sampled so that chords stay within a quarter pixel of the curve there.
+pub fn portrait_at(
+    scenario: &Scenario,
+    spec: &Phase,
+    pixels: (f64, f64),
+) -> Result<PhasePortrait, RunError> {
     let model = scenario.build_model();
     let model: &dyn ArmModel = model.as_ref();
     let base = scenario.initial_state();
@@ -109,25 +175,22 @@ pub fn portrait(scenario: &Scenario, spec: &Phase) -> Result<PhasePortrait, RunE
         (equilibria, Vec::new())
     };
 
-    let clock = scenario.frame_clock();
-    let end = clock.end();
-    let samples = ((end * CURVE_SAMPLES_PER_SECOND).ceil() as usize).clamp(2, 200_000);
+    let end = scenario.frame_clock().end();
     let mut curves = Vec::with_capacity(spec.trajectories.len());
+    let per_unit = (
+        pixels.0 / (spec.theta.1 - spec.theta.0),
+        pixels.1 / (spec.omega.1 - spec.omega.0),
+    );
     for &start in &spec.trajectories {
         let mut y0 = base.clone();
         y0[2 * j] = start.0;
         y0[2 * j + 1] = start.1;
-        let mut trajectory = Trajectory::new(model, &scenario.solver, 0.0, &y0, end);
-        let mut points = Vec::with_capacity(samples + 1);
-        for k in 0..=samples {
-            let t = end * k as f64 / samples as f64;
-            let state = trajectory.state_at(t).map_err(|reason| RunError {
-                file: scenario.path.clone(),
-                reason,
-            })?;
-            points.push((state[2 * j], state[2 * j + 1]));
-        }
-        curves.push(PhaseCurve { start, points });
+        let (times, points) = sample_curve(scenario, model, &y0, j, end, per_unit)?;
+        curves.push(PhaseCurve {
+            start,
+            points,
+            times,
+        });
     }
     Ok(PhasePortrait {
         spec: spec.clone(),

@@ -396,3 +396,73 @@ fn a_scale_2_render_box_filtered_is_the_scale_1_render() {
         assert!(rms < 6.0, "{name}: RMS {rms:.2}");
     }
 }
+
+#[test]
+fn phase_trajectories_stay_within_half_a_pixel_of_their_chords() {
+    // A fast spin (about 50 rad/s) seen whole and zoomed into its velocity ripple (where a
+    // fixed 200 samples per second strays a pixel), and Figure 2's arm, on 800 × 600.
+    for (text, theta, omega) in [
+        (
+            "duration = 30.0\n[[joints]]\nlength = 1.0\nmass = 1.0\nfriction = 0.2\ntorque = 10.0\n",
+            (0.0, 1400.0),
+            (49.5, 50.5),
+        ),
+        (
+            "duration = 6.0\n[[joints]]\nlength = 1.0\nmass = 1.0\nfriction = 0.2\ntorque = 10.0\n",
+            (-2.0, 250.0),
+            (-5.0, 55.0),
+        ),
+        (
+            "duration = 20.0\n[[joints]]\nlength = 5.0\nmass = 1.0\nfriction = 0.5\ntorque = 50.0\n",
+            (-2.0, 30.0),
+            (-4.0, 7.0),
+        ),
+    ] {
+        let scenario = common::scenario(text);
+        let spec = armsim::scenario::Phase {
+            joint: 0,
+            theta,
+            omega,
+            arrows: (4, 4),
+            trajectories: vec![(0.0, 0.0)],
+        };
+        let pixels = (800.0, 600.0);
+        let portrait = armsim::phase::portrait_at(&scenario, &spec, pixels).unwrap();
+        let curve = &portrait.curves[0];
+        let to_px = |(th, om): (f64, f64)| {
+            (
+                (th - theta.0) / (theta.1 - theta.0) * pixels.0,
+                (om - omega.0) / (omega.1 - omega.0) * pixels.1,
+            )
+        };
+        // The curve halfway between samples, from a run of its own.
+        let model = scenario.build_model();
+        let end = scenario.frame_clock().end();
+        let mut reference = armsim::trajectory::Trajectory::new(
+            model.as_ref(),
+            &scenario.solver,
+            0.0,
+            &scenario.initial_state(),
+            end,
+        );
+        let mut worst: f64 = 0.0;
+        for k in 1..curve.points.len() {
+            let middle = 0.5 * (curve.times[k - 1] + curve.times[k]);
+            let state = reference.state_at(middle).unwrap();
+            let (a, b, m) = (
+                to_px(curve.points[k - 1]),
+                to_px(curve.points[k]),
+                to_px((state[0], state[1])),
+            );
+            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+            let length = dx.hypot(dy);
+            let distance = if length > 0.0 {
+                ((m.0 - a.0) * dy - (m.1 - a.1) * dx).abs() / length
+            } else {
+                (m.0 - a.0).hypot(m.1 - a.1)
+            };
+            worst = worst.max(distance);
+        }
+        assert!(worst < 0.5, "a chord strays {worst:.3} px from the curve");
+    }
+}

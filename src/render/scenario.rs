@@ -6,7 +6,7 @@ use crate::draw::arm::{self, ArmLayout, ArmPose};
 use crate::model::{Arm, ArmModel};
 use crate::ode::SolverError;
 use crate::output::{OutputError, remove_stale_parts};
-use crate::phase::portrait;
+use crate::phase::portrait_at;
 use crate::scenario::{OutputKind, Scenario, Variant};
 use crate::simulate::RunError;
 use crate::trajectory::Trajectory;
@@ -129,7 +129,8 @@ pub fn render_scenario(
                 progress(1);
             }
             OutputKind::Phase(spec) => {
-                let portrait = portrait(scenario, spec)?;
+                let (width, height) = super::pixel_size(output);
+                let portrait = portrait_at(scenario, spec, (f64::from(width), f64::from(height)))?;
                 artifacts[i] = Some(
                     context.still(output, &Figure::Phase(&portrait, scenario.title.as_deref()))?,
                 );
