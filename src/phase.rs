@@ -61,6 +61,9 @@ pub struct PhasePortrait {
 
 /// Samples of each trajectory per simulated second, at least.
 const CURVE_SAMPLES_PER_SECOND: f64 = 200.0;
+/// Sample times (s) and (θ, θ̇) of a trajectory.
+type Samples = (Vec<f64>, Vec<(f64, f64)>);
+
 /// Most samples of one trajectory.
 const MAX_CURVE_SAMPLES: f64 = 1_000_000.0;
 
@@ -75,7 +78,7 @@ fn sample_curve(
     j: usize,
     end: f64,
     per_unit: (f64, f64),
-) -> Result<(Vec<f64>, Vec<(f64, f64)>), RunError> {
+) -> Result<Samples, RunError> {
     let fail = |reason| RunError {
         file: scenario.path.clone(),
         reason,
