@@ -6,7 +6,9 @@
 //! ```text
 //! scenario (TOML) ──► model (equations of motion) ──► ode (DOP853 / RK45 / RK4)
 //!     ──► trajectory (frames at t_k = k/fps by dense output) ──► simulate (frames, summary)
-//!     ──► csv / output (bytes, atomic files) ──► cli
+//!     ──► draw (plotters charts and f64 data onto one scene of paths and glyph outlines)
+//!     ──► encode (tiny-skia pixels → PNG / GIF; the same scene → SVG / PDF)
+//!     ──► render (a scenario's outputs, batches) ──► csv / output (atomic files) ──► cli
 //! ```
 
 pub mod analysis;
