@@ -385,6 +385,11 @@ mod tests {
         let portrait = portrait(&one_joint(0.0), &spec((-2.0, 2.0))).unwrap();
         let curve = &portrait.curves[0];
         assert_eq!(curve.points[0], (0.0, 1.0));
-        assert_eq!(curve.points.len(), 401);
+        // At least 200 samples a second, in time order, to the end of the run.
+        assert!(curve.points.len() >= 401, "{}", curve.points.len());
+        assert_eq!(curve.times.len(), curve.points.len());
+        assert!(curve.times.windows(2).all(|w| w[0] < w[1]));
+        assert!(curve.times.windows(2).all(|w| w[1] - w[0] <= 1.0 / 200.0 + 1e-12));
+        assert_eq!(*curve.times.last().unwrap(), 2.0);
     }
 }

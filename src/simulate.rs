@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use serde::Serialize;
 
 use crate::analysis::AveragingWindow;
+use crate::analysis::rotation::{Rotation, steady_rotation};
 use crate::ode::SolverError;
 use crate::scenario::Scenario;
 use crate::trajectory::Trajectory;
@@ -57,6 +58,9 @@ pub struct JointSummary {
     pub final_velocity: f64,
     /// (θ(T) − θ(T − window)) / window, rad/s.
     pub terminal_velocity: f64,
+    /// The steady rotation the run ends in, exactly (one-joint arms whose drive does not
+    /// depend on time); `null` otherwise.
+    pub rotation: Option<Rotation>,
 }
 
 /// Kinetic plus potential energy of the point masses, J.
@@ -126,6 +130,7 @@ pub fn simulate<E: From<RunError>>(
                 final_angle: last_state[2 * i],
                 final_velocity: last_state[2 * i + 1],
                 terminal_velocity: averaging.average_velocity(start, last_state[2 * i]),
+                rotation: steady_rotation(system, &last_state, clock.end()),
             })
             .collect(),
         energy: EnergySummary {

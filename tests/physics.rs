@@ -197,3 +197,96 @@ fn blow_up_is_reported_with_the_time_reached() {
         "{message}"
     );
 }
+
+#[test]
+fn the_steady_rotation_matches_a_reference_integration() {
+    // Figure 2's arm: RK4 (dt = 1e-4 s, written here) for 200 s, so the transient has
+    // died out (it decays like e^{−B t}), then the times θ passes 2πk, each found by cubic
+    // Hermite interpolation within its step; the period is their spacing.
+    let (length, mass, friction, torque, gravity) = (5.0, 1.0, 0.5, 50.0, 9.81);
+    let f = |theta: f64, omega: f64| {
+        (
+            omega,
+            (torque - mass * gravity * length * theta.cos()) / (mass * length * length)
+                - friction * omega,
+        )
+    };
+    let dt = 1e-4;
+    let (mut theta, mut omega, mut t) = (0.0f64, 0.0f64, 0.0f64);
+    let mut crossings = Vec::new();
+    while t < 230.0 {
+        let (a1, b1) = f(theta, omega);
+        let (a2, b2) = f(theta + 0.5 * dt * a1, omega + 0.5 * dt * b1);
+        let (a3, b3) = f(theta + 0.5 * dt * a2, omega + 0.5 * dt * b2);
+        let (a4, b4) = f(theta + dt * a3, omega + dt * b3);
+        let (next_theta, next_omega) = (
+            theta + dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4),
+            omega + dt / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4),
+        );
+        let turn = std::f64::consts::TAU;
+        let k = (next_theta / turn).floor();
+        if t > 200.0 && k > (theta / turn).floor() {
+            // Hermite cubic through (θ, ω) at both ends, solved for θ = 2πk by bisection.
+            let target = k * turn;
+            let h = |s: f64| {
+                let (s2, s3) = (s * s, s * s * s);
+                (2.0 * s3 - 3.0 * s2 + 1.0) * theta
+                    + (s3 - 2.0 * s2 + s) * dt * omega
+                    + (-2.0 * s3 + 3.0 * s2) * next_theta
+                    + (s3 - s2) * dt * next_omega
+            };
+            let (mut low, mut high) = (0.0, 1.0);
+            for _ in 0..80 {
+                let middle = 0.5 * (low + high);
+                if h(middle) < target {
+                    low = middle;
+                } else {
+                    high = middle;
+                }
+            }
+            crossings.push(t + low * dt);
+        }
+        (theta, omega, t) = (next_theta, next_omega, t + dt);
+    }
+    let periods: Vec<f64> = crossings.windows(2).map(|w| w[1] - w[0]).collect();
+    let reference = periods.iter().sum::<f64>() / periods.len() as f64;
+    assert!(
+        periods.iter().all(|p| (p - reference).abs() < 1e-9),
+        "{periods:?}"
+    );
+
+    let scenario = load("damped_driven.toml");
+    let summary = simulate(&scenario, 10.0, |_| Ok::<(), RunError>(())).unwrap();
+    let rotation = summary.joints[0]
+        .rotation
+        .expect("Figure 2's arm ends rotating");
+    assert!(
+        (rotation.period - reference).abs() < 1e-9 * reference,
+        "period {} vs reference {reference}",
+        rotation.period
+    );
+    let mean = std::f64::consts::TAU / reference;
+    assert!((rotation.mean_velocity - mean).abs() < 1e-9 * mean);
+    // The paper's τ/(B m L²) = 4.0 rad/s is 0.76 % high; the 10 s window average from rest
+    // (3.82) still holds the transient.
+    assert!((4.0 / rotation.mean_velocity - 1.0 - 0.0076).abs() < 1e-4);
+    assert!((summary.joints[0].terminal_velocity - rotation.mean_velocity).abs() > 0.1);
+}
+
+#[test]
+fn runs_that_do_not_end_rotating_have_no_rotation() {
+    // Figure 3's arm settles in its well; a damped free pendulum swings down; two joints are
+    // not claimed.
+    for name in [
+        "underpowered.toml",
+        "free_pendulum.toml",
+        "double_pendulum.toml",
+    ] {
+        let scenario = load(name);
+        let summary = simulate(&scenario, 10.0, |_| Ok::<(), RunError>(())).unwrap();
+        assert!(
+            summary.joints.iter().all(|j| j.rotation.is_none()),
+            "{name}"
+        );
+    }
+}

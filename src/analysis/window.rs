@@ -1,4 +1,4 @@
-//! Quantities the paper reads off a run.
+//! The paper's averaging window of the terminal velocity.
 
 /// The paper's terminal velocity (§3.3): the average velocity over the last `window` seconds
 /// of a run that ends at `t_end`, (θ(T) − θ(T − window)) / window. A run shorter than the
