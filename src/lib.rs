@@ -12,6 +12,7 @@
 //! ```
 
 pub mod analysis;
+pub mod arm;
 pub mod cli;
 pub mod csv;
 pub mod draw;

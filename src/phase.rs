@@ -7,6 +7,7 @@
 //! scenario's initial state while the field is sampled, and the trajectories are full runs
 //! of the arm from that state with the chosen joint's start replaced.
 
+use crate::analysis::rotation::{Rotation, orbit, steady_rotation};
 use crate::model::ArmModel;
 use crate::scenario::{Phase, Scenario};
 use crate::simulate::RunError;
@@ -54,6 +55,8 @@ pub struct PhasePortrait {
     pub equilibria: Vec<Equilibrium>,
     /// Intervals [θ_low, θ_high] of θ' = 0 where static friction holds the joint, rad.
     pub held: Vec<(f64, f64)>,
+    /// One turn (θ, θ̇) of each steady rotation the trajectories end in (one-joint arms).
+    pub rotations: Vec<(Rotation, Vec<(f64, f64)>)>,
     /// What the field is a slice of, when it is one ("field at t = 0 s; joint 2 held at
     /// its start"): a time-varying drive, other joints, or a drive's own state.
     pub slice: Option<String>,
@@ -64,6 +67,8 @@ const CURVE_SAMPLES_PER_SECOND: f64 = 200.0;
 /// Sample times (s) and (θ, θ̇) of a trajectory.
 type Samples = (Vec<f64>, Vec<(f64, f64)>);
 
+/// Samples of one turn of a steady rotation.
+const ORBIT_SAMPLES: usize = 2000;
 /// Most samples of one trajectory.
 const MAX_CURVE_SAMPLES: f64 = 1_000_000.0;
 
@@ -180,6 +185,7 @@ pub fn portrait_at(
 
     let end = scenario.frame_clock().end();
     let mut curves = Vec::with_capacity(spec.trajectories.len());
+    let mut rotations = Vec::new();
     let per_unit = (
         pixels.0 / (spec.theta.1 - spec.theta.0),
         pixels.1 / (spec.omega.1 - spec.omega.0),
@@ -189,6 +195,17 @@ pub fn portrait_at(
         y0[2 * j] = start.0;
         y0[2 * j + 1] = start.1;
         let (times, points) = sample_curve(scenario, model, &y0, j, end, per_unit)?;
+        let mut last = y0.clone();
+        if let Some(&(theta, omega)) = points.last() {
+            (last[2 * j], last[2 * j + 1]) = (theta, omega);
+        }
+        if let Some(rotation) = steady_rotation(model, &last, end)
+            && !rotations.iter().any(|(r, _): &(Rotation, _)| {
+                r.mean_velocity.signum() == rotation.mean_velocity.signum()
+            })
+        {
+            rotations.push((rotation, orbit(model, &rotation, ORBIT_SAMPLES)));
+        }
         curves.push(PhaseCurve {
             start,
             points,
@@ -202,6 +219,7 @@ pub fn portrait_at(
         equilibria,
         held,
         slice: slice_note(scenario, j),
+        rotations,
     })
 }
 
@@ -389,7 +407,12 @@ mod tests {
         assert!(curve.points.len() >= 401, "{}", curve.points.len());
         assert_eq!(curve.times.len(), curve.points.len());
         assert!(curve.times.windows(2).all(|w| w[0] < w[1]));
-        assert!(curve.times.windows(2).all(|w| w[1] - w[0] <= 1.0 / 200.0 + 1e-12));
+        assert!(
+            curve
+                .times
+                .windows(2)
+                .all(|w| w[1] - w[0] <= 1.0 / 200.0 + 1e-12)
+        );
         assert_eq!(*curve.times.last().unwrap(), 2.0);
     }
 }

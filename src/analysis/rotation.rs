@@ -15,6 +15,11 @@ pub struct Rotation {
     pub period: f64,
     /// 2π / period with the turn's sign, rad/s.
     pub mean_velocity: f64,
+    /// A point (θ, θ̇) of the orbit, rad and rad/s, at `time` s (not in the summary).
+    #[serde(skip)]
+    pub point: (f64, f64),
+    #[serde(skip)]
+    pub time: f64,
 }
 
 /// Tolerances of the orbit's own runs: tighter than any scenario's.
@@ -61,7 +66,27 @@ pub fn steady_rotation(model: &dyn ArmModel, y: &[f64], t: f64) -> Option<Rotati
     Some(Rotation {
         period: pb.1,
         mean_velocity: sign * std::f64::consts::TAU / pb.1,
+        point: (theta, b),
+        time: t,
     })
+}
+
+/// `count` + 1 points (θ, θ̇) of one turn of `rotation`, evenly spaced in time.
+pub fn orbit(model: &dyn ArmModel, rotation: &Rotation, count: usize) -> Vec<(f64, f64)> {
+    let settings = Settings {
+        rtol: TOLERANCE,
+        atol: TOLERANCE,
+        ..Settings::default()
+    };
+    let (t0, t1) = (rotation.time, rotation.time + rotation.period);
+    let start = [rotation.point.0, rotation.point.1];
+    let mut run = crate::trajectory::Trajectory::new(model, &settings, t0, &start, t1);
+    (0..=count)
+        .filter_map(|k| {
+            let t = t0 + (t1 - t0) * k as f64 / count as f64;
+            run.state_at(t).ok().map(|s| (s[0], s[1]))
+        })
+        .collect()
 }
 
 /// From (θ₀, ω) at `t0`, the velocity and the time when θ first reaches θ₀ + 2π·`sign`;

@@ -101,6 +101,20 @@ pub fn draw_phase(
             Stroke::round(theme.line),
         );
     }
+    for (_, turn) in &portrait.rotations {
+        for copy in orbit_copies(turn, portrait.spec.theta) {
+            let pixels: Vec<Point> = copy.iter().map(|&p| frame.to_px(p)).collect();
+            canvas.stroke(
+                Path::polyline(simplify(&pixels, 0.05)),
+                style::INK.into(),
+                Stroke {
+                    width: 0.75 * theme.line,
+                    cap: Cap::Butt,
+                    dash: Some((3.0 * theme.line, 2.0 * theme.line)),
+                },
+            );
+        }
+    }
     for &(from, to) in &portrait.held {
         canvas.stroke(
             Path::polyline([frame.to_px((from, 0.0)), frame.to_px((to, 0.0))]),
@@ -150,6 +164,19 @@ fn legend_entries(portrait: &PhasePortrait, theme: &Theme) -> Vec<Entry> {
             ),
         })
         .collect();
+    for (rotation, _) in &portrait.rotations {
+        entries.push(Entry {
+            swatch: Swatch::Line(
+                style::INK.into(),
+                0.75 * theme.line,
+                Some((3.0 * theme.line, 2.0 * theme.line)),
+            ),
+            label: format!(
+                "steady rotation, T = {} s",
+                ticks::number((rotation.period * 1e4).round() / 1e4)
+            ),
+        });
+    }
     if !portrait.held.is_empty() {
         entries.push(Entry {
             swatch: Swatch::Line(style::EQUILIBRIUM.into(), 2.5 * theme.line, None),
@@ -181,6 +208,15 @@ fn data_points(portrait: &PhasePortrait, frame: &Frame) -> Vec<Point> {
         .filter(|&&p| frame.contains(p))
         .map(|&p| frame.to_px(p))
         .collect();
+    for (_, turn) in &portrait.rotations {
+        for copy in orbit_copies(turn, portrait.spec.theta) {
+            points.extend(
+                copy.iter()
+                    .filter(|&&p| frame.contains(p))
+                    .map(|&p| frame.to_px(p)),
+            );
+        }
+    }
     points.extend(
         portrait
             .equilibria
@@ -194,6 +230,28 @@ fn data_points(portrait: &PhasePortrait, frame: &Frame) -> Vec<Point> {
         }
     }
     points
+}
+
+/// One turn of a rotation shifted by whole turns to cover the θ range `view` (rad).
+fn orbit_copies(turn: &[(f64, f64)], view: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
+    let (Some(first), Some(last)) = (turn.first(), turn.last()) else {
+        return Vec::new();
+    };
+    let (low, high) = (first.0.min(last.0), first.0.max(last.0));
+    let span = high - low;
+    if !(span > 0.0 && span.is_finite()) {
+        return Vec::new();
+    }
+    let from = ((view.0 - high) / span).floor() as i64;
+    let to = ((view.1 - low) / span).ceil() as i64;
+    (from..=to.min(from + 10_000))
+        .map(|k| {
+            let shift = k as f64 * span;
+            turn.iter()
+                .map(|&(theta, omega)| (theta + shift, omega))
+                .collect()
+        })
+        .collect()
 }
 
 /// Normalized arrows, centred on their grid points, coloured by |(θ̇, θ̈)|.

@@ -24,8 +24,8 @@ pub use controller::{Controller, ControllerOutput};
 pub use friction::{DEFAULT_STICK_VELOCITY, DEFAULT_STRIBECK_VELOCITY, Friction, STICK_TIME};
 pub use motor::{Motor, MotorOutput};
 
+use crate::arm::Arm;
 use crate::expr::Expression;
-use crate::model::Arm;
 
 /// The coordinate a model's joint turns: what its motor drives, its controller measures and
 /// its friction resists.

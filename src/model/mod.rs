@@ -3,14 +3,14 @@
 //! The state of an n-joint arm is y = [θ₁, θ₁', θ₂, θ₂', …, θₙ, θₙ'] with absolute angles
 //! (from the +x axis, counter-clockwise, rad) and angular velocities (rad/s), followed by any
 //! state of the joints' drives ([`crate::drive`]). A model is an
-//! [`ode::System`](crate::ode::System) over that state plus the [`Arm`] it moves.
+//! [`ode::System`](crate::ode::System) over that state plus the [`Arm`] it moves. The
+//! geometry ([`crate::arm`]) sits below both the models and the drives.
 
-mod arm;
 mod paper;
 mod rigid;
-pub mod trig;
 
-pub use arm::{Arm, Energy, Link};
+pub use crate::arm::trig;
+pub use crate::arm::{Arm, Energy, Link};
 pub use paper::PaperModel;
 pub use rigid::RigidModel;
 pub use trig::sin_cos;

@@ -1,5 +1,8 @@
 //! The chain itself: link lengths, masses and gravity, and what follows from geometry alone
-//! (positions, velocities, energy), whatever the equations of motion.
+//! (positions, velocities, energy), whatever the equations of motion. Models and drives
+//! both build on it; it depends on neither.
+
+pub mod trig;
 
 /// One link: a massless rod with a point mass at its far end.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,7 +70,7 @@ impl Arm {
         // x of each mass, written into `out` first.
         let mut x = 0.0;
         for (i, link) in self.links.iter().enumerate() {
-            x += link.length * super::sin_cos(state[2 * i]).1;
+            x += link.length * trig::sin_cos(state[2 * i]).1;
             out[i] = x;
         }
         let (mut mass, mut moment) = (0.0, 0.0);
