@@ -13,6 +13,7 @@
 
 pub mod analysis;
 pub mod arm;
+pub mod basins;
 pub mod cli;
 pub mod csv;
 pub mod draw;
@@ -26,5 +27,6 @@ pub mod output;
 pub mod phase;
 pub mod render;
 pub mod scenario;
+pub mod separatrix;
 pub mod simulate;
 pub mod trajectory;

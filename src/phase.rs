@@ -10,6 +10,7 @@
 use crate::analysis::rotation::{Rotation, orbit, steady_rotation};
 use crate::model::ArmModel;
 use crate::scenario::{Phase, Scenario};
+use crate::separatrix::{Separatrix, separatrices};
 use crate::simulate::RunError;
 use crate::trajectory::Trajectory;
 
@@ -55,6 +56,8 @@ pub struct PhasePortrait {
     pub equilibria: Vec<Equilibrium>,
     /// Intervals [θ_low, θ_high] of θ' = 0 where static friction holds the joint, rad.
     pub held: Vec<(f64, f64)>,
+    /// Stable and unstable manifolds of the saddles in view (one-joint arms).
+    pub separatrices: Vec<Separatrix>,
     /// One turn (θ, θ̇) of each steady rotation the trajectories end in (one-joint arms).
     pub rotations: Vec<(Rotation, Vec<(f64, f64)>)>,
     /// What the field is a slice of, when it is one ("field at t = 0 s; joint 2 held at
@@ -184,6 +187,7 @@ pub fn portrait_at(
     };
 
     let end = scenario.frame_clock().end();
+    let time_varying = scenario.joints.iter().any(|joint| joint.drive.reads_time());
     let mut curves = Vec::with_capacity(spec.trajectories.len());
     let mut rotations = Vec::new();
     let per_unit = (
@@ -212,6 +216,16 @@ pub fn portrait_at(
             times,
         });
     }
+    let manifolds = if spec.separatrices && scenario.joints.len() == 1 && !time_varying {
+        let saddles: Vec<f64> = equilibria
+            .iter()
+            .filter(|e| !e.stable)
+            .map(|e| e.theta)
+            .collect();
+        separatrices(model, &saddles, (spec.theta, spec.omega), end)
+    } else {
+        Vec::new()
+    };
     Ok(PhasePortrait {
         spec: spec.clone(),
         arrows,
@@ -220,6 +234,7 @@ pub fn portrait_at(
         held,
         slice: slice_note(scenario, j),
         rotations,
+        separatrices: manifolds,
     })
 }
 
@@ -350,6 +365,7 @@ mod tests {
             omega: (-3.0, 3.0),
             arrows: (4, 3),
             trajectories: vec![(0.0, 1.0)],
+            separatrices: true,
         }
     }
 

@@ -425,6 +425,7 @@ fn phase_trajectories_stay_within_half_a_pixel_of_their_chords() {
             omega,
             arrows: (4, 4),
             trajectories: vec![(0.0, 0.0)],
+            separatrices: false,
         };
         let pixels = (800.0, 600.0);
         let portrait = armsim::phase::portrait_at(&scenario, &spec, pixels).unwrap();

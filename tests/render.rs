@@ -68,6 +68,24 @@ fn every_artifact_decodes_as_asked_and_matches_the_manifest() {
             .into_owned();
         let clock = scenario.frame_clock();
         for output in &scenario.outputs {
+            if let OutputKind::Basins(spec) = &output.kind
+                && let Some(data) = &spec.data
+            {
+                // The CSV beside a basin map is listed as data.
+                let relative = format!("{stem}/{}", data.display());
+                let bytes = std::fs::read(out.join(&relative)).unwrap();
+                let entry = entries
+                    .iter()
+                    .find(|e| e["path"] == relative.as_str())
+                    .unwrap_or_else(|| panic!("{relative} is not in the manifest"));
+                assert_eq!(entry["kind"], "data");
+                assert_eq!(
+                    entry["sha256"].as_str().unwrap(),
+                    hex(&Sha256::digest(&bytes))
+                );
+                assert!(bytes.starts_with(b"theta0,omega0,attractor,final_angle,final_velocity\n"));
+                expected_paths.insert(relative);
+            }
             let relative = format!("{stem}/{}", output.file.display());
             expected_paths.insert(relative.clone());
             let path = out.join(&relative);

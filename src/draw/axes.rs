@@ -385,6 +385,8 @@ pub enum Swatch {
     Disc(Color),
     /// An open ring.
     Ring(Color),
+    /// A filled square (a map's colour).
+    Block(Color),
 }
 
 /// One legend entry.
@@ -450,6 +452,17 @@ pub fn draw_legend(canvas: &Canvas, entries: &[Entry], at: Point, theme: &Theme)
                 Path::circle((swatch_x + 0.5 * swatch_w, middle), theme.marker),
                 *color,
             ),
+            Swatch::Block(color) => {
+                let half = 0.45 * line;
+                let centre = swatch_x + 0.5 * swatch_w;
+                let square = Path::rect(centre - half, middle - half, centre + half, middle + half);
+                canvas.fill(square.clone(), *color);
+                canvas.stroke(
+                    square,
+                    Color::from(style::LEGEND_EDGE),
+                    Stroke::round(0.5 * theme.axis),
+                );
+            }
             Swatch::Ring(color) => canvas.stroke(
                 Path::circle((swatch_x + 0.5 * swatch_w, middle), theme.marker),
                 *color,

@@ -5,6 +5,7 @@
 
 pub mod arm;
 pub mod axes;
+pub mod basins;
 pub mod canvas;
 pub mod phase;
 pub mod scene;

@@ -10,6 +10,7 @@ use super::text::{self, Align, Baseline};
 use super::ticks;
 use super::{DrawError, dotted};
 use crate::phase::PhasePortrait;
+use crate::separatrix::Separatrix;
 
 /// How a phase plane is drawn besides its data.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -101,6 +102,7 @@ pub fn draw_phase(
             Stroke::round(theme.line),
         );
     }
+    draw_separatrices(canvas, &portrait.separatrices, &frame, &theme);
     for (_, turn) in &portrait.rotations {
         for copy in orbit_copies(turn, portrait.spec.theta) {
             let pixels: Vec<Point> = copy.iter().map(|&p| frame.to_px(p)).collect();
@@ -177,6 +179,7 @@ fn legend_entries(portrait: &PhasePortrait, theme: &Theme) -> Vec<Entry> {
             ),
         });
     }
+    entries.extend(separatrix_entries(&portrait.separatrices, theme));
     if !portrait.held.is_empty() {
         entries.push(Entry {
             swatch: Swatch::Line(style::EQUILIBRIUM.into(), 2.5 * theme.line, None),
@@ -230,6 +233,55 @@ fn data_points(portrait: &PhasePortrait, frame: &Frame) -> Vec<Point> {
         }
     }
     points
+}
+
+/// The stroke of stable manifolds (basin boundaries) and of unstable ones.
+fn manifold_style(stable: bool, theme: &Theme) -> (Color, Stroke) {
+    let (color, dash) = if stable {
+        (style::INK, (2.0 * theme.line, 1.5 * theme.line))
+    } else {
+        (style::MANIFOLD, (0.8 * theme.line, 1.2 * theme.line))
+    };
+    (
+        color.into(),
+        Stroke {
+            width: 0.8 * theme.line,
+            cap: Cap::Butt,
+            dash: Some(dash),
+        },
+    )
+}
+
+/// Draws stable and unstable manifolds, dashed.
+pub fn draw_separatrices(
+    canvas: &Canvas,
+    separatrices: &[Separatrix],
+    frame: &Frame,
+    theme: &Theme,
+) {
+    for separatrix in separatrices {
+        let pixels: Vec<Point> = separatrix.points.iter().map(|&p| frame.to_px(p)).collect();
+        let (color, stroke) = manifold_style(separatrix.stable, theme);
+        canvas.stroke(Path::polyline(simplify(&pixels, 0.05)), color, stroke);
+    }
+}
+
+/// Legend entries for the kinds of manifold drawn.
+pub fn separatrix_entries(separatrices: &[Separatrix], theme: &Theme) -> Vec<Entry> {
+    let mut entries = Vec::new();
+    for (stable, label) in [
+        (true, "stable manifold (basin boundary)"),
+        (false, "unstable manifold"),
+    ] {
+        if separatrices.iter().any(|s| s.stable == stable) {
+            let (color, stroke) = manifold_style(stable, theme);
+            entries.push(Entry {
+                swatch: Swatch::Line(color, stroke.width, stroke.dash),
+                label: label.into(),
+            });
+        }
+    }
+    entries
 }
 
 /// One turn of a rotation shifted by whole turns to cover the θ range `view` (rad).

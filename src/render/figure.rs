@@ -1,9 +1,11 @@
 //! Still figures: what each kind shows, drawn onto a canvas, and the scene written as the
 //! PNG, SVG or PDF an output names. One scene serves every format.
 
+use crate::basins::BasinMap;
 use crate::draw::DrawError;
 use crate::draw::arm::{self, ArmLayout, ArmPose};
 use crate::draw::axes::LegendPlace;
+use crate::draw::basins::{BasinLook, draw_basins};
 use crate::draw::canvas::Canvas;
 use crate::draw::phase::{PhaseLook, draw_phase};
 use crate::draw::scene::Scene;
@@ -25,6 +27,8 @@ pub enum Figure<'a> {
         pose: ArmPose<'a>,
     },
     Phase(&'a PhasePortrait, Option<&'a str>),
+    /// A basin map with the trajectories and separatrices of a portrait over it.
+    Basins(&'a BasinMap, &'a PhasePortrait, Option<&'a str>),
     Series(&'a TimeSeries, &'a [Panel], Option<&'a str>),
 }
 
@@ -60,6 +64,16 @@ impl Figure<'_> {
                 &canvas,
                 portrait,
                 &PhaseLook {
+                    title: *title,
+                    legend,
+                },
+            )?,
+            Figure::Basins(map, portrait, title) => draw_basins(
+                &canvas,
+                map,
+                &portrait.curves,
+                &portrait.separatrices,
+                &BasinLook {
                     title: *title,
                     legend,
                 },

@@ -25,7 +25,8 @@ use crate::simulate::RunError;
 pub struct Artifact {
     /// The scenario file.
     pub scenario: String,
-    /// `animation`, `phase`, `timeseries` or `frame`.
+    /// `animation`, `phase`, `timeseries`, `frame`, `basins`, or `data` for a CSV written
+    /// beside a figure.
     pub kind: &'static str,
     /// Relative to the output folder, with `/` separators.
     pub path: String,
@@ -106,6 +107,25 @@ impl Context<'_> {
             height,
             frames,
             sha256,
+        }
+    }
+
+    /// The manifest entry of a data file written beside an output (`kind = "data"`, no
+    /// pixel size).
+    pub fn data_artifact(&self, file: &Path, bytes: &[u8]) -> Artifact {
+        let file: Vec<String> = file
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect();
+        Artifact {
+            scenario: self.scenario.path.display().to_string(),
+            kind: "data",
+            path: format!("{}/{}", self.relative, file.join("/")),
+            bytes: bytes.len() as u64,
+            width: 0,
+            height: 0,
+            frames: None,
+            sha256: crate::output::sha256(bytes),
         }
     }
 

@@ -2,12 +2,14 @@
 //! every frame and, where a trail or a time series asks, between frames by dense output,
 //! feeding every animation and time series; then the stills.
 
+use crate::basins::{self, basin_map};
 use crate::draw::arm::{self, ArmLayout, ArmPose};
 use crate::model::{Arm, ArmModel};
 use crate::ode::SolverError;
-use crate::output::{OutputError, remove_stale_parts};
+use crate::output::{OutputError, remove_stale_parts, write_file};
 use crate::phase::portrait_at;
-use crate::scenario::{OutputKind, Scenario, Variant};
+use crate::scenario::{OutputKind, Phase, Scenario, Variant};
+use crate::separatrix::separatrices;
 use crate::simulate::RunError;
 use crate::trajectory::Trajectory;
 
@@ -39,6 +41,8 @@ pub fn render_scenario(
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Vec<Artifact>, RenderError> {
     let mut artifacts: Vec<Option<Artifact>> = vec![None; scenario.outputs.len()];
+    // CSV files written beside figures (basin maps' `data`).
+    let mut data_artifacts = Vec::new();
     let context = Context {
         scenario,
         folder,
@@ -128,6 +132,45 @@ pub fn render_scenario(
                 artifacts[i] = Some(context.still(output, &figure)?);
                 progress(1);
             }
+            OutputKind::Basins(spec) => {
+                let map = basin_map(scenario, spec)?;
+                // Trajectories and separatrices as a phase plane of the same view has them.
+                let plane = Phase {
+                    joint: spec.joint,
+                    theta: spec.theta,
+                    omega: spec.omega,
+                    arrows: (1, 1),
+                    trajectories: spec.trajectories.clone(),
+                    separatrices: false,
+                };
+                let (width, height) = super::pixel_size(output);
+                let mut portrait =
+                    portrait_at(scenario, &plane, (f64::from(width), f64::from(height)))?;
+                if spec.separatrices {
+                    let model = scenario.build_model();
+                    portrait.separatrices = separatrices(
+                        model.as_ref(),
+                        &map.nearby_saddles,
+                        (spec.theta, spec.omega),
+                        spec.horizon,
+                    );
+                }
+                let figure = Figure::Basins(&map, &portrait, scenario.title.as_deref());
+                artifacts[i] = Some(context.still(output, &figure)?);
+                if let Some(data) = &spec.data {
+                    let bytes = basins::csv(&map).into_bytes();
+                    let path = folder.join(data);
+                    if let Some(parent) = path.parent() {
+                        std::fs::create_dir_all(parent).map_err(|reason| OutputError {
+                            path: parent.to_path_buf(),
+                            reason,
+                        })?;
+                    }
+                    write_file(&path, &bytes)?;
+                    data_artifacts.push(context.data_artifact(data, &bytes));
+                }
+                progress(1);
+            }
             OutputKind::Phase(spec) => {
                 let (width, height) = super::pixel_size(output);
                 let portrait = portrait_at(scenario, spec, (f64::from(width), f64::from(height)))?;
@@ -139,7 +182,11 @@ pub fn render_scenario(
             _ => {}
         }
     }
-    Ok(artifacts.into_iter().flatten().collect())
+    Ok(artifacts
+        .into_iter()
+        .flatten()
+        .chain(data_artifacts)
+        .collect())
 }
 
 /// Runs the scenario and its variants once, handing every frame and every sample between

@@ -16,7 +16,7 @@ use crate::trajectory::FrameClock;
 mod joints;
 mod outputs;
 
-pub use outputs::{Animation, Format, Legend, Output, OutputKind, Panel, Phase};
+pub use outputs::{Animation, Basins, Format, Legend, Output, OutputKind, Panel, Phase};
 
 /// The most frames one run may have.
 pub const MAX_FRAMES: u64 = 10_000_000;
@@ -700,6 +700,7 @@ mod tests {
                 omega: (-4.0, 7.0),
                 arrows: (30, 20),
                 trajectories: vec![(0.0, -3.0)],
+                separatrices: true,
             })
         );
         assert_eq!(s.outputs[1].size, (300, 200));

@@ -71,6 +71,8 @@ pub enum OutputKind {
     TimeSeries { panels: Vec<Panel> },
     /// One still of the arm at time `t`, s.
     Frame { t: f64 },
+    /// Where each start (θ₀, θ̇₀) of one joint ends, as a map coloured by attractor.
+    Basins(Basins),
 }
 
 impl OutputKind {
@@ -81,6 +83,7 @@ impl OutputKind {
             OutputKind::Phase(_) => "phase",
             OutputKind::TimeSeries { .. } => "timeseries",
             OutputKind::Frame { .. } => "frame",
+            OutputKind::Basins(_) => "basins",
         }
     }
 }
@@ -109,6 +112,32 @@ pub struct Phase {
     pub arrows: (u32, u32),
     /// Initial (θ, θ') of each trajectory drawn, rad and rad/s.
     pub trajectories: Vec<(f64, f64)>,
+    /// Draw the stable and unstable manifolds of the saddles in view (one-joint arms).
+    pub separatrices: bool,
+}
+
+/// Most cells along one side of a basin map.
+pub const MAX_RESOLUTION: u32 = 2000;
+
+/// A basin map: for a grid of starts of one joint, where each run ends.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Basins {
+    /// Index of the joint (0-based).
+    pub joint: usize,
+    /// θ₀ range, rad.
+    pub theta: (f64, f64),
+    /// θ̇₀ range, rad/s.
+    pub omega: (f64, f64),
+    /// Cells, columns × rows; starts are cell centres, rows from the low end of `omega`.
+    pub resolution: (u32, u32),
+    /// How long a start may be followed, s.
+    pub horizon: f64,
+    /// Trajectories drawn on top, as on phase planes.
+    pub trajectories: Vec<(f64, f64)>,
+    /// A CSV file beside the figure with one row per start.
+    pub data: Option<PathBuf>,
+    /// Draw the stable and unstable manifolds of the saddles in view.
+    pub separatrices: bool,
 }
 
 /// One panel of a time series: a quantity per joint (or of the whole arm) against t.
@@ -151,6 +180,19 @@ enum RawKind {
     Phase,
     Timeseries,
     Frame,
+    Basins,
+}
+
+impl RawKind {
+    fn name(self) -> &'static str {
+        match self {
+            RawKind::Animation => "animation",
+            RawKind::Phase => "phase",
+            RawKind::Timeseries => "timeseries",
+            RawKind::Frame => "frame",
+            RawKind::Basins => "basins",
+        }
+    }
 }
 
 #[derive(Deserialize)]
@@ -173,6 +215,10 @@ pub(super) struct RawOutput {
     scale: Option<f64>,
     legend: Option<Legend>,
     caption: Option<bool>,
+    resolution: Option<[u32; 2]>,
+    horizon: Option<f64>,
+    data: Option<String>,
+    separatrices: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -242,71 +288,37 @@ fn check_output(
     field: &dyn Fn(&str) -> String,
 ) -> Result<Output, FieldError> {
     let fail = |name: &str, message: String| Err((field(name), message));
-    let kind_name = match raw.kind {
-        RawKind::Animation => "animation",
-        RawKind::Phase => "phase",
-        RawKind::Timeseries => "timeseries",
-        RawKind::Frame => "frame",
-    };
+    let kind_name = raw.kind.name();
     // Fields of the other kinds are mistakes, not silently ignored.
-    let owners: [(&str, bool, RawKind); 11] = [
-        ("trail", raw.trail.is_some(), RawKind::Animation),
-        (
-            "trail_seconds",
-            raw.trail_seconds.is_some(),
-            RawKind::Animation,
-        ),
-        ("speed", raw.speed.is_some(), RawKind::Animation),
-        ("every", raw.every.is_some(), RawKind::Animation),
-        ("joint", raw.joint.is_some(), RawKind::Phase),
-        ("theta", raw.theta.is_some(), RawKind::Phase),
-        ("omega", raw.omega.is_some(), RawKind::Phase),
-        ("arrows", raw.arrows.is_some(), RawKind::Phase),
-        ("trajectories", raw.trajectories.is_some(), RawKind::Phase),
-        ("t", raw.t.is_some(), RawKind::Frame),
-        ("panels", raw.panels.is_some(), RawKind::Timeseries),
+    use RawKind::{Animation as A, Basins as B, Frame as F, Phase as P, Timeseries as T};
+    let owners: [(&str, bool, &[RawKind]); 17] = [
+        ("trail", raw.trail.is_some(), &[A]),
+        ("trail_seconds", raw.trail_seconds.is_some(), &[A]),
+        ("speed", raw.speed.is_some(), &[A]),
+        ("every", raw.every.is_some(), &[A]),
+        ("joint", raw.joint.is_some(), &[P, B]),
+        ("theta", raw.theta.is_some(), &[P, B]),
+        ("omega", raw.omega.is_some(), &[P, B]),
+        ("arrows", raw.arrows.is_some(), &[P]),
+        ("trajectories", raw.trajectories.is_some(), &[P, B]),
+        ("t", raw.t.is_some(), &[F]),
+        ("panels", raw.panels.is_some(), &[T]),
+        ("legend", raw.legend.is_some(), &[P, T, B]),
+        ("caption", raw.caption.is_some(), &[A, F]),
+        ("resolution", raw.resolution.is_some(), &[B]),
+        ("horizon", raw.horizon.is_some(), &[B]),
+        ("data", raw.data.is_some(), &[B]),
+        ("separatrices", raw.separatrices.is_some(), &[P, B]),
     ];
-    // Fields two kinds share.
-    let shared: [(&str, bool, [RawKind; 2]); 2] = [
-        (
-            "legend",
-            raw.legend.is_some(),
-            [RawKind::Phase, RawKind::Timeseries],
-        ),
-        (
-            "caption",
-            raw.caption.is_some(),
-            [RawKind::Animation, RawKind::Frame],
-        ),
-    ];
-    for (name, set, kinds) in shared {
+    for (name, set, kinds) in owners {
         if set && !kinds.contains(&raw.kind) {
-            let names = kinds.map(|k| match k {
-                RawKind::Animation => "animation",
-                RawKind::Phase => "phase",
-                RawKind::Timeseries => "timeseries",
-                RawKind::Frame => "frame",
-            });
+            let names: Vec<String> = kinds.iter().map(|k| format!("\"{}\"", k.name())).collect();
             return fail(
                 name,
                 format!(
-                    "belongs to kind = \"{}\" or \"{}\", not \"{kind_name}\"",
-                    names[0], names[1]
+                    "belongs to kind = {}, not \"{kind_name}\"",
+                    names.join(" or ")
                 ),
-            );
-        }
-    }
-    for (name, set, owner) in owners {
-        if set && owner != raw.kind {
-            let owner_name = match owner {
-                RawKind::Animation => "animation",
-                RawKind::Phase => "phase",
-                RawKind::Timeseries => "timeseries",
-                RawKind::Frame => "frame",
-            };
-            return fail(
-                name,
-                format!("belongs to kind = \"{owner_name}\", not \"{kind_name}\""),
             );
         }
     }
@@ -415,7 +427,7 @@ fn check_output(
                 every,
             })
         }
-        RawKind::Phase => {
+        RawKind::Phase | RawKind::Basins => {
             let joint = raw.joint.unwrap_or(1);
             if joint < 1 || joint as usize > context.joints {
                 return fail(
@@ -473,13 +485,58 @@ fn check_output(
                     checked
                 }
             };
-            OutputKind::Phase(Phase {
-                joint,
-                theta,
-                omega,
-                arrows,
-                trajectories,
-            })
+            let separatrices = raw.separatrices.unwrap_or(true);
+            if raw.kind == RawKind::Basins {
+                let resolution = match raw.resolution {
+                    None => (200, 150),
+                    Some([columns, rows]) => {
+                        if !(1..=MAX_RESOLUTION).contains(&columns)
+                            || !(1..=MAX_RESOLUTION).contains(&rows)
+                        {
+                            return fail(
+                                "resolution",
+                                format!(
+                                    "must be 1 to {MAX_RESOLUTION} each (got [{columns}, {rows}])"
+                                ),
+                            );
+                        }
+                        (columns, rows)
+                    }
+                };
+                let horizon = raw.horizon.unwrap_or(context.end_time);
+                if !(horizon.is_finite() && horizon > 0.0) {
+                    return fail("horizon", format!("must be > 0 s (got {horizon})"));
+                }
+                let data = match &raw.data {
+                    None => None,
+                    Some(text) => {
+                        let path = check_file(text).map_err(|m| (field("data"), m))?;
+                        if path.extension().and_then(|e| e.to_str()) != Some("csv") {
+                            return fail("data", format!("must name a .csv file (got \"{text}\")"));
+                        }
+                        Some(path)
+                    }
+                };
+                OutputKind::Basins(Basins {
+                    joint,
+                    theta,
+                    omega,
+                    resolution,
+                    horizon,
+                    trajectories,
+                    data,
+                    separatrices,
+                })
+            } else {
+                OutputKind::Phase(Phase {
+                    joint,
+                    theta,
+                    omega,
+                    arrows,
+                    trajectories,
+                    separatrices,
+                })
+            }
         }
         RawKind::Timeseries => {
             let panels = raw.panels.unwrap_or_else(|| Panel::DEFAULT.to_vec());

@@ -1,0 +1,228 @@
+//! Basin maps: every start of a grid coloured by where it ends (the well it rests in, the
+//! direction it turns, or unsettled), the separatrices that bound the basins, and chosen
+//! trajectories on top.
+
+use super::axes::{self, AxesSpec, Entry, Frame, LegendPlace, Rect, Swatch};
+use super::canvas::Canvas;
+use super::phase::{draw_separatrices, separatrix_entries, simplify};
+use super::scene::{Color, Path, Point, Stroke};
+use super::style::{self, Theme};
+use super::{DrawError, dotted};
+use crate::basins::{Attractor, BasinMap};
+use crate::phase::PhaseCurve;
+use crate::separatrix::Separatrix;
+
+/// How a basin map is drawn besides its data.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BasinLook<'a> {
+    pub title: Option<&'a str>,
+    pub legend: LegendPlace,
+}
+
+/// Pale fills: wells in blues and purples, rotations in orange and green.
+const WELLS: [Color; 5] = [
+    Color::rgb(166, 206, 227),
+    Color::rgb(202, 178, 214),
+    Color::rgb(178, 223, 212),
+    Color::rgb(251, 216, 235),
+    Color::rgb(210, 210, 160),
+];
+const FORWARD: Color = Color::rgb(253, 191, 111);
+const BACKWARD: Color = Color::rgb(178, 223, 138);
+const UNSETTLED: Color = Color::rgb(200, 200, 200);
+
+/// The fill of an attractor.
+pub fn attractor_color(attractor: Attractor) -> Color {
+    match attractor {
+        Attractor::Rest(k) => WELLS[k.rem_euclid(WELLS.len() as i64) as usize],
+        Attractor::Rotating(s) if s > 0 => FORWARD,
+        Attractor::Rotating(_) => BACKWARD,
+        Attractor::Unsettled => UNSETTLED,
+    }
+}
+
+/// How the legend names an attractor.
+fn attractor_name(attractor: Attractor) -> String {
+    match attractor {
+        Attractor::Rest(0) => "rest in the well at θ*".into(),
+        Attractor::Rest(k) => format!(
+            "rest in the well at θ* {} 2π·{}",
+            if k < 0 { "−" } else { "+" },
+            k.abs()
+        ),
+        Attractor::Rotating(s) if s > 0 => "steady rotation, θ̇ > 0".into(),
+        Attractor::Rotating(_) => "steady rotation, θ̇ < 0".into(),
+        Attractor::Unsettled => "unsettled within the horizon".into(),
+    }
+}
+
+/// Draws `map` with `curves` and `separatrices` over it, filling the canvas.
+pub fn draw_basins(
+    canvas: &Canvas,
+    map: &BasinMap,
+    curves: &[PhaseCurve],
+    separatrices: &[Separatrix],
+    look: &BasinLook<'_>,
+) -> Result<(), DrawError> {
+    let (width, height) = canvas.size();
+    let theme = Theme::for_size((width as u32, height as u32));
+    canvas.clear(style::BACKGROUND.into());
+    let mut top = theme.pad;
+    if let Some(title) = look.title {
+        top = axes::heading(canvas, title, theme.title, style::INK.into(), top, &theme);
+    }
+    let spec = &map.spec;
+    let theta_dot = dotted("θ");
+    let y_title = format!("{theta_dot}₀ (rad/s)");
+    let axes_spec = AxesSpec {
+        x_range: spec.theta,
+        y_range: spec.omega,
+        x_title: Some("θ₀ (rad)"),
+        y_title: &y_title,
+        x_tick_labels: true,
+    };
+    // Attractors by how many starts end there, most first.
+    let mut counts: Vec<(Attractor, usize)> = Vec::new();
+    for fate in &map.fates {
+        match counts.iter_mut().find(|(a, _)| *a == fate.attractor) {
+            Some((_, n)) => *n += 1,
+            None => counts.push((fate.attractor, 1)),
+        }
+    }
+    counts.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+    let total = map.fates.len().max(1) as f64;
+    let mut entries: Vec<Entry> = counts
+        .iter()
+        .map(|&(attractor, n)| Entry {
+            swatch: Swatch::Block(attractor_color(attractor)),
+            label: format!(
+                "{} ({})",
+                attractor_name(attractor),
+                share(n as f64 / total)
+            ),
+        })
+        .collect();
+    entries.extend(separatrix_entries(separatrices, &theme));
+    for (i, curve) in curves.iter().enumerate() {
+        entries.push(Entry {
+            swatch: Swatch::Line(style::series_color(i).into(), theme.line, None),
+            label: format!(
+                "θ₀ = {}, {theta_dot}₀ = {}",
+                super::ticks::number(curve.start.0),
+                super::ticks::number(curve.start.1)
+            ),
+        });
+    }
+    let outer: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
+    let mut frame = Frame::layout(outer, &axes_spec, &theme, None);
+    let size = axes::legend_size(&entries, &theme);
+    // The map fills the plot: the legend goes beside it where there is room.
+    let mut legend_at = None;
+    if look.legend != LegendPlace::None && size.0 < 0.45 * (outer.2 - outer.0) {
+        let narrowed = (outer.0, outer.1, outer.2 - size.0 - theme.gap, outer.3);
+        frame = Frame::layout(narrowed, &axes_spec, &theme, None);
+        if size.1 < frame.plot.3 - frame.plot.1 {
+            legend_at = Some((frame.outer.2 + theme.gap, frame.plot.1));
+        }
+    }
+    frame.draw(canvas, &theme)?;
+    let (l, t, r, b) = frame.plot;
+    canvas.clip(Some((l, t, r, b)));
+    draw_cells(canvas, map, &frame);
+    draw_separatrices(canvas, separatrices, &frame, &theme);
+    for (i, curve) in curves.iter().enumerate() {
+        let pixels: Vec<Point> = curve.points.iter().map(|&p| frame.to_px(p)).collect();
+        canvas.stroke(
+            Path::polyline(simplify(&pixels, 0.05)),
+            style::series_color(i).into(),
+            Stroke::round(theme.line),
+        );
+    }
+    if let Some(theta) = map.equilibrium {
+        let turns = ((spec.theta.0 - theta) / std::f64::consts::TAU).ceil() as i64;
+        let mut k = turns;
+        while theta + std::f64::consts::TAU * k as f64 <= spec.theta.1 {
+            let at = frame.to_px((theta + std::f64::consts::TAU * k as f64, 0.0));
+            canvas.fill(Path::circle(at, theme.marker), style::EQUILIBRIUM.into());
+            k += 1;
+        }
+    }
+    for &saddle in &map.saddles {
+        let at = frame.to_px((saddle, 0.0));
+        canvas.fill(Path::circle(at, theme.marker), style::BACKGROUND.into());
+        canvas.stroke(
+            Path::circle(at, theme.marker),
+            style::EQUILIBRIUM.into(),
+            Stroke::round(0.75 * theme.line),
+        );
+    }
+    canvas.clip(None);
+    canvas.stroke(
+        Path::rect(l, t, r, b),
+        style::INK.into(),
+        Stroke::round(theme.axis),
+    );
+    if let Some(at) = legend_at {
+        axes::draw_legend(canvas, &entries, at, &theme);
+    }
+    Ok(())
+}
+
+fn most_common(map: &BasinMap) -> Attractor {
+    let mut counts: Vec<(Attractor, usize)> = Vec::new();
+    for fate in &map.fates {
+        match counts.iter_mut().find(|(a, _)| *a == fate.attractor) {
+            Some((_, n)) => *n += 1,
+            None => counts.push((fate.attractor, 1)),
+        }
+    }
+    counts
+        .into_iter()
+        .max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))
+        .map_or(Attractor::Unsettled, |(a, _)| a)
+}
+
+/// A share of starts: whole percent, one decimal below 1 %.
+fn share(fraction: f64) -> String {
+    let percent = 100.0 * fraction;
+    if percent > 0.0 && percent < 0.95 {
+        format!("{percent:.1} %")
+    } else {
+        format!("{percent:.0} %")
+    }
+}
+
+/// The cells, one rectangle per run of equal fates along a row.
+fn draw_cells(canvas: &Canvas, map: &BasinMap, frame: &Frame) {
+    let (columns, rows) = map.spec.resolution;
+    let (t0, t1) = map.spec.theta;
+    let (w0, w1) = map.spec.omega;
+    let x = |i: u32| t0 + (t1 - t0) * f64::from(i) / f64::from(columns);
+    let y = |j: u32| w0 + (w1 - w0) * f64::from(j) / f64::from(rows);
+    // The commonest fate fills the whole plot first; only the others are drawn as cells.
+    let common = most_common(map);
+    let (l, t, r, b) = frame.plot;
+    canvas.fill(Path::rect(l, t, r, b), attractor_color(common));
+    for j in 0..rows {
+        let row = &map.fates[(j * columns) as usize..((j + 1) * columns) as usize];
+        let mut i = 0;
+        while i < columns {
+            let attractor = row[i as usize].attractor;
+            let mut end = i + 1;
+            while end < columns && row[end as usize].attractor == attractor {
+                end += 1;
+            }
+            let (left, bottom) = frame.to_px((x(i), y(j)));
+            let (right, top) = frame.to_px((x(end), y(j + 1)));
+            // A pixel of overlap upwards and rightwards: the next cell's anti-aliased edge
+            // then falls on this colour, not on white, and no seam shows.
+            if attractor != common {
+                canvas.fill(
+                    Path::rect(left, top - 1.0, right + 1.0, bottom),
+                    attractor_color(attractor),
+                );
+            }
+            i = end;
+        }
+    }
+}
