@@ -29,4 +29,5 @@ pub mod render;
 pub mod scenario;
 pub mod separatrix;
 pub mod simulate;
+pub mod sweep;
 pub mod trajectory;

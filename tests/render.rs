@@ -68,10 +68,21 @@ fn every_artifact_decodes_as_asked_and_matches_the_manifest() {
             .into_owned();
         let clock = scenario.frame_clock();
         for output in &scenario.outputs {
-            if let OutputKind::Basins(spec) = &output.kind
-                && let Some(data) = &spec.data
-            {
-                // The CSV beside a basin map is listed as data.
+            let data = match &output.kind {
+                OutputKind::Basins(spec) => spec
+                    .data
+                    .as_ref()
+                    .map(|d| (d, "theta0,omega0,attractor,final_angle,final_velocity\n")),
+                OutputKind::Sweep(spec) => spec.data.as_ref().map(|d| {
+                    (
+                        d,
+                        "direction,value,terminal_velocity,final_angle,final_velocity\n",
+                    )
+                }),
+                _ => None,
+            };
+            if let Some((data, header)) = data {
+                // The CSV beside a basin map or a sweep is listed as data.
                 let relative = format!("{stem}/{}", data.display());
                 let bytes = std::fs::read(out.join(&relative)).unwrap();
                 let entry = entries
@@ -83,7 +94,7 @@ fn every_artifact_decodes_as_asked_and_matches_the_manifest() {
                     entry["sha256"].as_str().unwrap(),
                     hex(&Sha256::digest(&bytes))
                 );
-                assert!(bytes.starts_with(b"theta0,omega0,attractor,final_angle,final_velocity\n"));
+                assert!(bytes.starts_with(header.as_bytes()), "{relative}");
                 expected_paths.insert(relative);
             }
             let relative = format!("{stem}/{}", output.file.display());

@@ -11,6 +11,7 @@ pub mod phase;
 pub mod scene;
 pub mod series;
 pub mod style;
+pub mod sweep;
 pub mod text;
 pub mod ticks;
 

@@ -10,10 +10,12 @@ use crate::draw::canvas::Canvas;
 use crate::draw::phase::{PhaseLook, draw_phase};
 use crate::draw::scene::Scene;
 use crate::draw::series::{SeriesLook, TimeSeries, draw_series};
+use crate::draw::sweep::{SweepLook, draw_sweep};
 use crate::encode::{pdf, raster, still, svg};
 use crate::output::{sha256, write_file};
 use crate::phase::PhasePortrait;
 use crate::scenario::{Format, Legend, Output, Panel};
+use crate::sweep::Step;
 
 use super::{Artifact, Context, RenderError};
 
@@ -30,6 +32,8 @@ pub enum Figure<'a> {
     /// A basin map with the trajectories and separatrices of a portrait over it.
     Basins(&'a BasinMap, &'a PhasePortrait, Option<&'a str>),
     Series(&'a TimeSeries, &'a [Panel], Option<&'a str>),
+    /// A sweep's steps and how to label them.
+    Sweep(&'a [Step], SweepLook<'a>),
 }
 
 /// The drawing's legend placement for a scenario's.
@@ -76,6 +80,14 @@ impl Figure<'_> {
                 &BasinLook {
                     title: *title,
                     legend,
+                },
+            )?,
+            Figure::Sweep(steps, look) => draw_sweep(
+                &canvas,
+                steps,
+                &SweepLook {
+                    legend,
+                    ..look.clone()
                 },
             )?,
             Figure::Series(series, panels, title) => draw_series(

@@ -4,13 +4,16 @@
 
 use crate::basins::{self, basin_map};
 use crate::draw::arm::{self, ArmLayout, ArmPose};
+use crate::draw::axes::LegendPlace;
+use crate::draw::sweep::SweepLook;
 use crate::model::{Arm, ArmModel};
 use crate::ode::SolverError;
 use crate::output::{OutputError, remove_stale_parts, write_file};
 use crate::phase::portrait_at;
-use crate::scenario::{OutputKind, Phase, Scenario, Variant};
+use crate::scenario::{OutputKind, Parameter, Phase, Scenario, Variant};
 use crate::separatrix::separatrices;
 use crate::simulate::RunError;
+use crate::sweep::sweep;
 use crate::trajectory::Trajectory;
 
 use super::animation::AnimationJob;
@@ -159,14 +162,23 @@ pub fn render_scenario(
                 artifacts[i] = Some(context.still(output, &figure)?);
                 if let Some(data) = &spec.data {
                     let bytes = basins::csv(&map).into_bytes();
-                    let path = folder.join(data);
-                    if let Some(parent) = path.parent() {
-                        std::fs::create_dir_all(parent).map_err(|reason| OutputError {
-                            path: parent.to_path_buf(),
-                            reason,
-                        })?;
-                    }
-                    write_file(&path, &bytes)?;
+                    write_data(folder, data, &bytes)?;
+                    data_artifacts.push(context.data_artifact(data, &bytes));
+                }
+                progress(1);
+            }
+            OutputKind::Sweep(spec) => {
+                let steps = sweep(scenario, spec)?;
+                let look = SweepLook {
+                    title: scenario.title.as_deref(),
+                    legend: LegendPlace::Best,
+                    parameter: format!("{} ({})", spec.parameter.path(), spec.parameter.unit()),
+                    estimate_slope: paper_estimate(scenario, spec),
+                };
+                artifacts[i] = Some(context.still(output, &Figure::Sweep(&steps, look))?);
+                if let Some(data) = &spec.data {
+                    let bytes = crate::sweep::csv(&steps).into_bytes();
+                    write_data(folder, data, &bytes)?;
                     data_artifacts.push(context.data_artifact(data, &bytes));
                 }
                 progress(1);
@@ -274,6 +286,37 @@ fn run(
         }
     }
     Ok(())
+}
+
+/// Writes a data file beside a figure, making its folder.
+fn write_data(
+    folder: &std::path::Path,
+    file: &std::path::Path,
+    bytes: &[u8],
+) -> Result<(), RenderError> {
+    let path = folder.join(file);
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent).map_err(|reason| OutputError {
+            path: parent.to_path_buf(),
+            reason,
+        })?;
+    }
+    write_file(&path, bytes)?;
+    Ok(())
+}
+
+/// The paper's terminal velocity τ/(B m L²) per unit torque, for a torque sweep of a
+/// one-joint paper-model arm.
+fn paper_estimate(scenario: &Scenario, spec: &crate::scenario::Sweep) -> Option<f64> {
+    let one_joint_paper =
+        scenario.joints.len() == 1 && scenario.model == crate::scenario::ModelKind::Paper;
+    match spec.parameter {
+        Parameter::Torque(0) if one_joint_paper && scenario.joints[0].friction > 0.0 => {
+            let link = scenario.arm.links[0];
+            Some(1.0 / (scenario.joints[0].friction * link.mass * link.length * link.length))
+        }
+        _ => None,
+    }
 }
 
 /// How much progress `render_scenario` reports for `scenario`.

@@ -16,7 +16,10 @@ use crate::trajectory::FrameClock;
 mod joints;
 mod outputs;
 
-pub use outputs::{Animation, Basins, Format, Legend, Output, OutputKind, Panel, Phase};
+pub use outputs::{
+    Animation, Basins, Direction, Format, Legend, Output, OutputKind, Panel, Parameter, Phase,
+    Sweep,
+};
 
 /// The most frames one run may have.
 pub const MAX_FRAMES: u64 = 10_000_000;
@@ -296,6 +299,22 @@ impl Scenario {
         }
     }
 
+    /// This scenario with `parameter` set to `value` (a torque becomes that constant).
+    pub fn with_parameter(&self, parameter: Parameter, value: f64) -> Scenario {
+        let mut scenario = self.clone();
+        match parameter {
+            Parameter::Gravity => scenario.arm.gravity = value,
+            Parameter::Torque(i) => {
+                scenario.joints[i].drive.torque = crate::expr::Expression::constant(value)
+            }
+            Parameter::Mass(i) => scenario.arm.links[i].mass = value,
+            Parameter::Length(i) => scenario.arm.links[i].length = value,
+            Parameter::Friction(i) => scenario.joints[i].friction = value,
+            Parameter::Damping(i) => scenario.joints[i].damping = value,
+        }
+        scenario
+    }
+
     /// The initial state of `variant`: the scenario's, every angle offset.
     pub fn initial_state_of(&self, variant: &Variant) -> Vec<f64> {
         self.initial_state_with_offset(variant.angle_offset)
@@ -496,6 +515,11 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
             end_time: FrameClock::new(duration, fps).end(),
             initial: &initial,
             motors: joints.iter().any(|j| j.drive.motor.is_some()),
+            formula_torques: joints
+                .iter()
+                .map(|j| j.drive.torque.as_constant().is_none())
+                .collect(),
+            duration,
         };
         let outputs = outputs::check_outputs(raw.outputs, &context)
             .or_else(|(field, message)| self.fail(field, message))?;

@@ -73,6 +73,116 @@ pub enum OutputKind {
     Frame { t: f64 },
     /// Where each start (θ₀, θ̇₀) of one joint ends, as a map coloured by attractor.
     Basins(Basins),
+    /// Terminal velocity of one joint against a parameter, by continuation.
+    Sweep(Sweep),
+}
+
+/// A scenario field a sweep varies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Parameter {
+    /// g, m/s².
+    Gravity,
+    /// `joints[i].torque`, N·m (a number, not a formula).
+    Torque(usize),
+    /// `joints[i].mass`, kg.
+    Mass(usize),
+    /// `joints[i].length`, m.
+    Length(usize),
+    /// `joints[i].friction`, the paper's B, 1/s.
+    Friction(usize),
+    /// `joints[i].damping`, N·m·s/rad.
+    Damping(usize),
+}
+
+impl Parameter {
+    /// The path as written in scenario files and error messages.
+    pub fn path(&self) -> String {
+        match self {
+            Parameter::Gravity => "gravity".into(),
+            Parameter::Torque(i) => format!("joints[{i}].torque"),
+            Parameter::Mass(i) => format!("joints[{i}].mass"),
+            Parameter::Length(i) => format!("joints[{i}].length"),
+            Parameter::Friction(i) => format!("joints[{i}].friction"),
+            Parameter::Damping(i) => format!("joints[{i}].damping"),
+        }
+    }
+
+    /// The unit of its values.
+    pub fn unit(&self) -> &'static str {
+        match self {
+            Parameter::Gravity => "m/s²",
+            Parameter::Torque(_) => "N·m",
+            Parameter::Mass(_) => "kg",
+            Parameter::Length(_) => "m",
+            Parameter::Friction(_) => "1/s",
+            Parameter::Damping(_) => "N·m·s/rad",
+        }
+    }
+
+    /// Reads `text` ("joints[0].torque", "gravity") against `joints` joints.
+    fn parse(text: &str, joints: usize) -> Result<Self, String> {
+        let known = "gravity, joints[i].torque, .mass, .length, .friction or .damping";
+        if text == "gravity" {
+            return Ok(Parameter::Gravity);
+        }
+        let parsed = text
+            .strip_prefix("joints[")
+            .and_then(|rest| rest.split_once("]."))
+            .and_then(|(index, field)| index.parse::<usize>().ok().map(|i| (i, field)));
+        let Some((i, field)) = parsed else {
+            return Err(format!(
+                "\"{text}\" is not a field a sweep can vary ({known})"
+            ));
+        };
+        if i >= joints {
+            return Err(format!(
+                "\"{text}\" names joints[{i}], but the scenario has joints[0] to joints[{}]",
+                joints - 1
+            ));
+        }
+        Ok(match field {
+            "torque" => Parameter::Torque(i),
+            "mass" => Parameter::Mass(i),
+            "length" => Parameter::Length(i),
+            "friction" => Parameter::Friction(i),
+            "damping" => Parameter::Damping(i),
+            _ => {
+                return Err(format!(
+                    "\"{text}\" is not a field a sweep can vary ({known})"
+                ));
+            }
+        })
+    }
+}
+
+/// Which way a sweep goes.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Direction {
+    Up,
+    Down,
+    /// Up, then down from where up ended: the hysteresis loop.
+    Both,
+}
+
+/// Most steps of a sweep.
+pub const MAX_STEPS: u64 = 10_000;
+
+/// A bifurcation diagram: terminal velocity of `joint` against `parameter`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sweep {
+    pub parameter: Parameter,
+    /// From and to.
+    pub values: (f64, f64),
+    /// Evenly spaced values, ≥ 2.
+    pub steps: u64,
+    pub direction: Direction,
+    /// Averaging window of each step's terminal velocity, s.
+    pub window: f64,
+    /// Index of the joint (0-based).
+    pub joint: usize,
+    /// A CSV file beside the figure with one row per step.
+    pub data: Option<PathBuf>,
 }
 
 impl OutputKind {
@@ -84,6 +194,7 @@ impl OutputKind {
             OutputKind::TimeSeries { .. } => "timeseries",
             OutputKind::Frame { .. } => "frame",
             OutputKind::Basins(_) => "basins",
+            OutputKind::Sweep(_) => "sweep",
         }
     }
 }
@@ -181,6 +292,7 @@ enum RawKind {
     Timeseries,
     Frame,
     Basins,
+    Sweep,
 }
 
 impl RawKind {
@@ -191,6 +303,7 @@ impl RawKind {
             RawKind::Timeseries => "timeseries",
             RawKind::Frame => "frame",
             RawKind::Basins => "basins",
+            RawKind::Sweep => "sweep",
         }
     }
 }
@@ -219,6 +332,11 @@ pub(super) struct RawOutput {
     horizon: Option<f64>,
     data: Option<String>,
     separatrices: Option<bool>,
+    parameter: Option<String>,
+    values: Option<[f64; 2]>,
+    steps: Option<u64>,
+    direction: Option<Direction>,
+    window: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -237,6 +355,10 @@ pub(super) struct Context<'a> {
     pub initial: &'a [(f64, f64)],
     /// Whether some joint has a motor.
     pub motors: bool,
+    /// Whether each joint's applied torque is a formula (a sweep cannot vary it).
+    pub formula_torques: Vec<bool>,
+    /// Simulated time, s.
+    pub duration: f64,
 }
 
 /// A field error: field path and message.
@@ -290,24 +412,31 @@ fn check_output(
     let fail = |name: &str, message: String| Err((field(name), message));
     let kind_name = raw.kind.name();
     // Fields of the other kinds are mistakes, not silently ignored.
-    use RawKind::{Animation as A, Basins as B, Frame as F, Phase as P, Timeseries as T};
-    let owners: [(&str, bool, &[RawKind]); 17] = [
+    use RawKind::{
+        Animation as A, Basins as B, Frame as F, Phase as P, Sweep as S, Timeseries as T,
+    };
+    let owners: [(&str, bool, &[RawKind]); 22] = [
         ("trail", raw.trail.is_some(), &[A]),
         ("trail_seconds", raw.trail_seconds.is_some(), &[A]),
         ("speed", raw.speed.is_some(), &[A]),
         ("every", raw.every.is_some(), &[A]),
-        ("joint", raw.joint.is_some(), &[P, B]),
+        ("joint", raw.joint.is_some(), &[P, B, S]),
         ("theta", raw.theta.is_some(), &[P, B]),
         ("omega", raw.omega.is_some(), &[P, B]),
         ("arrows", raw.arrows.is_some(), &[P]),
         ("trajectories", raw.trajectories.is_some(), &[P, B]),
         ("t", raw.t.is_some(), &[F]),
         ("panels", raw.panels.is_some(), &[T]),
-        ("legend", raw.legend.is_some(), &[P, T, B]),
+        ("legend", raw.legend.is_some(), &[P, T, B, S]),
         ("caption", raw.caption.is_some(), &[A, F]),
         ("resolution", raw.resolution.is_some(), &[B]),
         ("horizon", raw.horizon.is_some(), &[B]),
-        ("data", raw.data.is_some(), &[B]),
+        ("data", raw.data.is_some(), &[B, S]),
+        ("parameter", raw.parameter.is_some(), &[S]),
+        ("values", raw.values.is_some(), &[S]),
+        ("steps", raw.steps.is_some(), &[S]),
+        ("direction", raw.direction.is_some(), &[S]),
+        ("window", raw.window.is_some(), &[S]),
         ("separatrices", raw.separatrices.is_some(), &[P, B]),
     ];
     for (name, set, kinds) in owners {
@@ -537,6 +666,90 @@ fn check_output(
                     separatrices,
                 })
             }
+        }
+        RawKind::Sweep => {
+            let Some(text) = &raw.parameter else {
+                return fail(
+                    "parameter",
+                    "is needed: the field to vary, e.g. \"joints[0].torque\"".into(),
+                );
+            };
+            let parameter =
+                Parameter::parse(text, context.joints).map_err(|m| (field("parameter"), m))?;
+            if let Parameter::Torque(i) = parameter
+                && context.formula_torques[i]
+            {
+                return fail(
+                    "parameter",
+                    format!("joints[{i}].torque is a formula; a sweep varies a number"),
+                );
+            }
+            let Some([from, to]) = raw.values else {
+                return fail("values", "is needed: [from, to]".into());
+            };
+            if !(from.is_finite() && to.is_finite() && from != to) {
+                return fail(
+                    "values",
+                    format!(
+                        "must be [from, to], two different finite numbers (got [{from}, {to}])"
+                    ),
+                );
+            }
+            let positive = matches!(parameter, Parameter::Mass(_) | Parameter::Length(_));
+            let non_negative = matches!(parameter, Parameter::Friction(_) | Parameter::Damping(_));
+            if (positive && from.min(to) <= 0.0) || (non_negative && from.min(to) < 0.0) {
+                return fail(
+                    "values",
+                    format!(
+                        "{} must stay {} (got [{from}, {to}])",
+                        parameter.path(),
+                        if positive { "> 0" } else { ">= 0" }
+                    ),
+                );
+            }
+            let steps = raw.steps.unwrap_or(21);
+            if !(2..=MAX_STEPS).contains(&steps) {
+                return fail("steps", format!("must be 2 to {MAX_STEPS} (got {steps})"));
+            }
+            let window = raw.window.unwrap_or(10.0_f64.min(context.duration));
+            if !(window.is_finite() && window > 0.0 && window <= context.duration) {
+                return fail(
+                    "window",
+                    format!(
+                        "must be > 0 and at most the duration, {} s (got {window})",
+                        context.duration
+                    ),
+                );
+            }
+            let joint = raw.joint.unwrap_or(1);
+            if joint < 1 || joint as usize > context.joints {
+                return fail(
+                    "joint",
+                    format!(
+                        "must be 1 to {} (the scenario's joints; got {joint})",
+                        context.joints
+                    ),
+                );
+            }
+            let data = match &raw.data {
+                None => None,
+                Some(text) => {
+                    let path = check_file(text).map_err(|m| (field("data"), m))?;
+                    if path.extension().and_then(|e| e.to_str()) != Some("csv") {
+                        return fail("data", format!("must name a .csv file (got \"{text}\")"));
+                    }
+                    Some(path)
+                }
+            };
+            OutputKind::Sweep(Sweep {
+                parameter,
+                values: (from, to),
+                steps,
+                direction: raw.direction.unwrap_or(Direction::Both),
+                window,
+                joint: joint as usize - 1,
+                data,
+            })
         }
         RawKind::Timeseries => {
             let panels = raw.panels.unwrap_or_else(|| Panel::DEFAULT.to_vec());

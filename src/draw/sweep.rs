@@ -1,0 +1,199 @@
+//! Bifurcation diagrams: terminal velocity against the swept parameter, the upward and
+//! downward passes in two colours with arrowheads along their way, their jumps dashed, and
+//! the paper's estimate τ/(B m L²) where it applies.
+
+use super::axes::{self, AxesSpec, Entry, Frame, LegendPlace, Rect, Swatch};
+use super::canvas::Canvas;
+use super::scene::{Cap, Color, Path, Point, Stroke};
+use super::style::{self, Theme};
+use super::{DrawError, dotted};
+use crate::sweep::{Step, jumps};
+
+/// What a sweep figure shows besides its steps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepLook<'a> {
+    pub title: Option<&'a str>,
+    pub legend: LegendPlace,
+    /// The x axis' title, e.g. "joints[0].torque (N·m)".
+    pub parameter: String,
+    /// The paper's estimate as terminal velocity per unit of the parameter (τ/(B m L²) is
+    /// 1/(B m L²) times τ), drawn dashed.
+    pub estimate_slope: Option<f64>,
+}
+
+/// Draws `steps` filling the canvas.
+pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Result<(), DrawError> {
+    let (width, height) = canvas.size();
+    let theme = Theme::for_size((width as u32, height as u32));
+    canvas.clear(style::BACKGROUND.into());
+    let mut top = theme.pad;
+    if let Some(title) = look.title {
+        top = axes::heading(canvas, title, theme.title, style::INK.into(), top, &theme);
+    }
+    let (x_low, x_high) = steps
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
+            (a.min(s.value), b.max(s.value))
+        });
+    let values = steps.iter().map(|s| s.terminal_velocity).chain(
+        look.estimate_slope
+            .into_iter()
+            .flat_map(|k| [k * x_low, k * x_high]),
+    );
+    let (mut y_low, mut y_high) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    if y_high.partial_cmp(&y_low) != Some(std::cmp::Ordering::Greater) {
+        (y_low, y_high) = (y_low - 1.0, y_high + 1.0);
+    }
+    let pad_x = 0.03 * (x_high - x_low).max(f64::MIN_POSITIVE);
+    let pad_y = 0.05 * (y_high - y_low);
+    let theta_dot = dotted("θ");
+    let y_title = format!("terminal {theta_dot} (rad/s)");
+    let spec = AxesSpec {
+        x_range: (x_low - pad_x, x_high + pad_x),
+        y_range: (y_low - pad_y, y_high + pad_y),
+        x_title: Some(&look.parameter),
+        y_title: &y_title,
+        x_tick_labels: true,
+    };
+    let up: Color = style::series_color(0).into();
+    let down: Color = style::series_color(1).into();
+    let mut entries = Vec::new();
+    for (is_up, color, label) in [(true, up, "going up"), (false, down, "going down")] {
+        if steps.iter().any(|s| s.up == is_up) {
+            entries.push(Entry {
+                swatch: Swatch::Line(color, theme.line, None),
+                label: label.into(),
+            });
+        }
+    }
+    let found = jumps(steps);
+    if !found.is_empty() {
+        entries.push(Entry {
+            swatch: Swatch::Line(
+                style::INK.into(),
+                0.75 * theme.line,
+                Some((2.0 * theme.line, 1.5 * theme.line)),
+            ),
+            label: "jump".into(),
+        });
+    }
+    if look.estimate_slope.is_some() {
+        entries.push(Entry {
+            swatch: Swatch::Line(style::MANIFOLD.into(), theme.line, Some((6.0, 3.0))),
+            label: "paper's estimate τ/(B m L²)".into(),
+        });
+    }
+    let outer: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
+    let mut frame = Frame::layout(outer, &spec, &theme, None);
+    let size = axes::legend_size(&entries, &theme);
+    let points: Vec<Point> = steps
+        .iter()
+        .map(|s| frame.to_px((s.value, s.terminal_velocity)))
+        .collect();
+    let mut legend_at = axes::legend_corner(frame.plot, size, look.legend, &points, &theme, false);
+    if legend_at.is_none() && look.legend != LegendPlace::None && size.0 < 0.4 * (outer.2 - outer.0)
+    {
+        frame = Frame::layout(
+            (outer.0, outer.1, outer.2 - size.0 - theme.gap, outer.3),
+            &spec,
+            &theme,
+            None,
+        );
+        legend_at = Some((frame.outer.2 + theme.gap, frame.plot.1));
+    }
+    frame.draw(canvas, &theme)?;
+    let (l, t, r, b) = frame.plot;
+    canvas.clip(Some((l, t, r, b)));
+    if let Some(slope) = look.estimate_slope {
+        canvas.stroke(
+            Path::polyline([
+                frame.to_px((x_low, slope * x_low)),
+                frame.to_px((x_high, slope * x_high)),
+            ]),
+            style::MANIFOLD.into(),
+            Stroke {
+                width: theme.line,
+                cap: Cap::Butt,
+                dash: Some((3.0 * theme.line, 1.5 * theme.line)),
+            },
+        );
+    }
+    // Down first and wider: where the passes agree, both stay visible.
+    for (is_up, color, width) in [(false, down, 2.2 * theme.line), (true, up, theme.line)] {
+        // A branch is drawn between its steps except across its jumps.
+        let branch: Vec<&Step> = steps.iter().filter(|s| s.up == is_up).collect();
+        let mut piece: Vec<Point> = Vec::new();
+        for (k, step) in branch.iter().enumerate() {
+            let jumped = k > 0 && found.iter().any(|(a, b)| a == branch[k - 1] && b == *step);
+            if jumped {
+                canvas.stroke(Path::polyline(piece.drain(..)), color, Stroke::round(width));
+            }
+            piece.push(frame.to_px((step.value, step.terminal_velocity)));
+        }
+        canvas.stroke(Path::polyline(piece), color, Stroke::round(width));
+        // Arrowheads along the way, about every eighth of the branch.
+        let every = (branch.len() / 8).max(1);
+        for k in (every / 2..branch.len().saturating_sub(1)).step_by(every) {
+            let (a, b) = (branch[k], branch[k + 1]);
+            if found.iter().any(|(x, y)| x == a && y == b) {
+                continue;
+            }
+            let (p, q) = (
+                frame.to_px((a.value, a.terminal_velocity)),
+                frame.to_px((b.value, b.terminal_velocity)),
+            );
+            arrowhead(canvas, p, q, color, 3.0 * theme.line);
+        }
+        for step in &branch {
+            let at = frame.to_px((step.value, step.terminal_velocity));
+            canvas.fill(Path::circle(at, 0.3 * width + 0.3 * theme.marker), color);
+        }
+    }
+    for (a, b) in &found {
+        let (p, q) = (
+            frame.to_px((a.value, a.terminal_velocity)),
+            frame.to_px((b.value, b.terminal_velocity)),
+        );
+        canvas.stroke(
+            Path::polyline([p, q]),
+            style::INK.into(),
+            Stroke {
+                width: 0.75 * theme.line,
+                cap: Cap::Butt,
+                dash: Some((2.0 * theme.line, 1.5 * theme.line)),
+            },
+        );
+        arrowhead(canvas, p, q, style::INK.into(), 3.0 * theme.line);
+    }
+    canvas.clip(None);
+    if let Some(at) = legend_at {
+        axes::draw_legend(canvas, &entries, at, &theme);
+    }
+    Ok(())
+}
+
+/// A filled arrowhead at the middle of p → q, pointing towards q.
+fn arrowhead(canvas: &Canvas, p: Point, q: Point, color: Color, size: f64) {
+    let (dx, dy) = (q.0 - p.0, q.1 - p.1);
+    let length = dx.hypot(dy);
+    if length < 1e-9 {
+        return;
+    }
+    let (ux, uy) = (dx / length, dy / length);
+    let tip = (
+        0.5 * (p.0 + q.0) + 0.5 * size * ux,
+        0.5 * (p.1 + q.1) + 0.5 * size * uy,
+    );
+    let neck = (tip.0 - size * ux, tip.1 - size * uy);
+    let half = 0.45 * size;
+    canvas.fill(
+        Path::polygon([
+            tip,
+            (neck.0 - half * uy, neck.1 + half * ux),
+            (neck.0 + half * uy, neck.1 - half * ux),
+        ]),
+        color,
+    );
+}

@@ -1,0 +1,109 @@
+//! Bifurcation diagrams by continuation: a parameter stepped from one end to the other,
+//! each step running the scenario's duration from where the previous step ended, and the
+//! joint's terminal velocity (θ(T) − θ(T − window)) / window read off each run. Up then
+//! down shows hysteresis: Figures 3–5's arm stays at rest up to τ = m g L, and keeps
+//! rotating down to the homoclinic torque (≈ 0.797 N·m).
+
+use crate::scenario::{Direction, Scenario, Sweep};
+use crate::simulate::RunError;
+use crate::trajectory::Trajectory;
+
+/// One step of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step {
+    /// Whether the step belongs to the upward pass.
+    pub up: bool,
+    /// The parameter's value.
+    pub value: f64,
+    /// (θ(T) − θ(T − window)) / window over this step's run, rad/s.
+    pub terminal_velocity: f64,
+    /// The joint's state at the end of the step, rad and rad/s.
+    pub final_angle: f64,
+    pub final_velocity: f64,
+}
+
+/// Every step of `spec` in run order: up (from the scenario's initial state), down (from
+/// it, or from where up ended for `both`).
+pub fn sweep(scenario: &Scenario, spec: &Sweep) -> Result<Vec<Step>, RunError> {
+    let count = spec.steps as usize;
+    let (from, to) = spec.values;
+    let value = |k: usize| from + (to - from) * k as f64 / (count - 1) as f64;
+    let runs: Vec<(bool, Vec<f64>)> = match spec.direction {
+        Direction::Up => vec![(true, (0..count).map(value).collect())],
+        Direction::Down => vec![(false, (0..count).rev().map(value).collect())],
+        Direction::Both => vec![
+            (true, (0..count).map(value).collect()),
+            (false, (0..count).rev().map(value).collect()),
+        ],
+    };
+    let duration = scenario.frame_clock().end();
+    let mut state = scenario.initial_state();
+    let mut steps = Vec::with_capacity(count * runs.len());
+    for (up, values) in runs {
+        if !up && spec.direction == Direction::Down {
+            state = scenario.initial_state();
+        }
+        for value in values {
+            let stepped = scenario.with_parameter(spec.parameter, value);
+            let model = stepped.build_model();
+            let mut run = Trajectory::new(model.as_ref(), &stepped.solver, 0.0, &state, duration);
+            let fail = |reason| RunError {
+                file: scenario.path.clone(),
+                reason,
+            };
+            let j = spec.joint;
+            let before = run.state_at(duration - spec.window).map_err(fail)?[2 * j];
+            let end = run.state_at(duration).map_err(fail)?.to_vec();
+            steps.push(Step {
+                up,
+                value,
+                terminal_velocity: (end[2 * j] - before) / spec.window,
+                final_angle: end[2 * j],
+                final_velocity: end[2 * j + 1],
+            });
+            state = end;
+        }
+    }
+    Ok(steps)
+}
+
+/// The CSV of a sweep: `direction,value,terminal_velocity,final_angle,final_velocity`,
+/// rows in run order.
+pub fn csv(steps: &[Step]) -> String {
+    let mut text = String::from("direction,value,terminal_velocity,final_angle,final_velocity\n");
+    for step in steps {
+        text.push_str(&format!(
+            "{},{},{},{},{}\n",
+            if step.up { "up" } else { "down" },
+            step.value,
+            step.terminal_velocity,
+            step.final_angle,
+            step.final_velocity
+        ));
+    }
+    text
+}
+
+/// Where a pass jumps: consecutive steps of which one is at rest (terminal velocity below
+/// 0.01 rad/s) and the other turning (above 0.1 rad/s), or whose terminal velocities differ
+/// by more than a quarter of the whole diagram's range.
+pub fn jumps(steps: &[Step]) -> Vec<(Step, Step)> {
+    let (low, high) = steps
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
+            (a.min(s.terminal_velocity), b.max(s.terminal_velocity))
+        });
+    let threshold = (0.25 * (high - low)).max(0.5);
+    let resting = |s: &Step| s.terminal_velocity.abs() < 0.01;
+    let turning = |s: &Step| s.terminal_velocity.abs() > 0.1;
+    steps
+        .windows(2)
+        .filter(|w| w[0].up == w[1].up)
+        .filter(|w| {
+            (resting(&w[0]) && turning(&w[1]))
+                || (turning(&w[0]) && resting(&w[1]))
+                || (w[1].terminal_velocity - w[0].terminal_velocity).abs() > threshold
+        })
+        .map(|w| (w[0], w[1]))
+        .collect()
+}
