@@ -1,6 +1,6 @@
 //! Speed of the renderer: one arm frame drawn, one frame compressed, a phase plane, the
-//! §3.2 animation in process, and whole processes: the 8 s spin with a trail and every
-//! shipped scenario on one core.
+//! §3.2 animation in process, and whole processes: the 8 s spin with a trail, the basin
+//! map of Figures 3–5's arm and every shipped scenario on one core.
 
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -162,6 +162,17 @@ fn whole_process(c: &mut Criterion) {
         .unwrap()
         .len();
     println!("spin_8s GIF: {size} bytes");
+    // Figures 3–5's arm: 200 × 150 starts followed up to 80 s (target ≤ 1 s).
+    let basins = root().join("scenarios/underpowered_basins.toml");
+    let basins = basins.to_str().unwrap();
+    group.bench_function("basins_200x150_horizon_80", |b| {
+        b.iter(|| {
+            armsim(
+                &["render", basins, "--out", "basins", "--quiet"],
+                folder.path(),
+            )
+        })
+    });
     let scenarios = root().join("scenarios");
     let scenarios = scenarios.to_str().unwrap();
     group.sample_size(10);

@@ -108,9 +108,9 @@ pub fn draw_phase(
             let pixels: Vec<Point> = copy.iter().map(|&p| frame.to_px(p)).collect();
             canvas.stroke(
                 Path::polyline(simplify(&pixels, 0.05)),
-                style::INK.into(),
+                style::ORBIT.into(),
                 Stroke {
-                    width: 0.75 * theme.line,
+                    width: 0.9 * theme.line,
                     cap: Cap::Butt,
                     dash: Some((3.0 * theme.line, 2.0 * theme.line)),
                 },
@@ -143,7 +143,8 @@ pub fn draw_phase(
     }
     canvas.clip(None);
     if let Some(bar) = bar {
-        bar.draw(canvas, &frame, &theme);
+        // Right of everything else, the legend included.
+        bar.draw(canvas, &frame, outer.2 + 2.0 * theme.gap, &theme);
     }
     if let Some(at) = legend_at {
         axes::draw_legend(canvas, &entries, at, &theme);
@@ -169,8 +170,8 @@ fn legend_entries(portrait: &PhasePortrait, theme: &Theme) -> Vec<Entry> {
     for (rotation, _) in &portrait.rotations {
         entries.push(Entry {
             swatch: Swatch::Line(
-                style::INK.into(),
-                0.75 * theme.line,
+                style::ORBIT.into(),
+                0.9 * theme.line,
                 Some((3.0 * theme.line, 2.0 * theme.line)),
             ),
             label: format!(
@@ -401,9 +402,9 @@ impl ColourBar {
         }
     }
 
-    fn draw(&self, canvas: &Canvas, frame: &Frame, theme: &Theme) {
+    /// Draws the bar with its left edge at `left` px, as tall as the plot of `frame`.
+    fn draw(&self, canvas: &Canvas, frame: &Frame, left: f64, theme: &Theme) {
         let (_, top, _, bottom) = frame.plot;
-        let left = frame.outer.2 + 2.0 * theme.gap;
         let right = left + self.bar;
         const STEPS: usize = 64;
         for k in 0..STEPS {

@@ -20,6 +20,8 @@ pub const GHOST: RGBColor = RGBColor(170, 182, 200);
 pub const GHOST_TEXT: RGBColor = RGBColor(88, 99, 116);
 /// The fixed base.
 pub const BASE: RGBColor = RGBColor(34, 34, 34);
+/// Steady rotation orbits on phase planes (apart from the trajectories' colours).
+pub const ORBIT: RGBColor = RGBColor(170, 0, 120);
 /// Unstable manifolds of saddles.
 pub const MANIFOLD: RGBColor = RGBColor(110, 110, 110);
 /// Markers of equilibria on phase planes.
