@@ -4,7 +4,7 @@
 
 use super::axes::{self, AxesSpec, Entry, Frame, LegendPlace, Rect, Swatch};
 use super::canvas::Canvas;
-use super::phase::{draw_separatrices, separatrix_entries, simplify};
+use super::phase::{draw_equilibrium, draw_separatrices, separatrix_entries, simplify};
 use super::scene::{Color, Path, Point, Stroke};
 use super::style::{self, Theme};
 use super::{DrawError, dotted};
@@ -143,18 +143,12 @@ pub fn draw_basins(
         let mut k = turns;
         while theta + std::f64::consts::TAU * k as f64 <= spec.theta.1 {
             let at = frame.to_px((theta + std::f64::consts::TAU * k as f64, 0.0));
-            canvas.fill(Path::circle(at, theme.marker), style::EQUILIBRIUM.into());
+            draw_equilibrium(canvas, at, true, &theme);
             k += 1;
         }
     }
     for &saddle in &map.saddles {
-        let at = frame.to_px((saddle, 0.0));
-        canvas.fill(Path::circle(at, theme.marker), style::BACKGROUND.into());
-        canvas.stroke(
-            Path::circle(at, theme.marker),
-            style::EQUILIBRIUM.into(),
-            Stroke::round(0.75 * theme.line),
-        );
+        draw_equilibrium(canvas, frame.to_px((saddle, 0.0)), false, &theme);
     }
     canvas.clip(None);
     canvas.stroke(

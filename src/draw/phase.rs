@@ -130,16 +130,7 @@ pub fn draw_phase(
     }
     for equilibrium in &portrait.equilibria {
         let at = frame.to_px((equilibrium.theta, 0.0));
-        if equilibrium.stable {
-            canvas.fill(Path::circle(at, theme.marker), style::EQUILIBRIUM.into());
-        } else {
-            canvas.fill(Path::circle(at, theme.marker), style::BACKGROUND.into());
-            canvas.stroke(
-                Path::circle(at, theme.marker),
-                style::EQUILIBRIUM.into(),
-                Stroke::round(0.75 * theme.line),
-            );
-        }
+        draw_equilibrium(canvas, at, equilibrium.stable, &theme);
     }
     canvas.clip(None);
     if let Some(bar) = bar {
@@ -234,6 +225,20 @@ fn data_points(portrait: &PhasePortrait, frame: &Frame) -> Vec<Point> {
         }
     }
     points
+}
+
+/// An equilibrium's marker at `at` px: filled where stable, a ring where not.
+pub fn draw_equilibrium(canvas: &Canvas, at: Point, stable: bool, theme: &Theme) {
+    if stable {
+        canvas.fill(Path::circle(at, theme.marker), style::EQUILIBRIUM.into());
+    } else {
+        canvas.fill(Path::circle(at, theme.marker), style::BACKGROUND.into());
+        canvas.stroke(
+            Path::circle(at, theme.marker),
+            style::EQUILIBRIUM.into(),
+            Stroke::round(0.75 * theme.line),
+        );
+    }
 }
 
 /// The stroke of stable manifolds (basin boundaries) and of unstable ones.

@@ -636,16 +636,7 @@ fn check_output(
                 if !(horizon.is_finite() && horizon > 0.0) {
                     return fail("horizon", format!("must be > 0 s (got {horizon})"));
                 }
-                let data = match &raw.data {
-                    None => None,
-                    Some(text) => {
-                        let path = check_file(text).map_err(|m| (field("data"), m))?;
-                        if path.extension().and_then(|e| e.to_str()) != Some("csv") {
-                            return fail("data", format!("must name a .csv file (got \"{text}\")"));
-                        }
-                        Some(path)
-                    }
-                };
+                let data = check_data(raw.data.as_deref()).map_err(|m| (field("data"), m))?;
                 OutputKind::Basins(Basins {
                     joint,
                     theta,
@@ -731,16 +722,7 @@ fn check_output(
                     ),
                 );
             }
-            let data = match &raw.data {
-                None => None,
-                Some(text) => {
-                    let path = check_file(text).map_err(|m| (field("data"), m))?;
-                    if path.extension().and_then(|e| e.to_str()) != Some("csv") {
-                        return fail("data", format!("must name a .csv file (got \"{text}\")"));
-                    }
-                    Some(path)
-                }
-            };
+            let data = check_data(raw.data.as_deref()).map_err(|m| (field("data"), m))?;
             OutputKind::Sweep(Sweep {
                 parameter,
                 values: (from, to),
@@ -798,6 +780,18 @@ fn check_output(
         caption: raw.caption.unwrap_or(true),
         kind,
     })
+}
+
+/// A `data` file: a `.csv` path inside the output folder, if given.
+fn check_data(file: Option<&str>) -> Result<Option<PathBuf>, String> {
+    let Some(text) = file else {
+        return Ok(None);
+    };
+    let path = check_file(text)?;
+    if path.extension().and_then(|e| e.to_str()) != Some("csv") {
+        return Err(format!("must name a .csv file (got \"{text}\")"));
+    }
+    Ok(Some(path))
 }
 
 /// A relative path that stays inside the output folder.
