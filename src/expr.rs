@@ -20,6 +20,9 @@ pub enum ExprError {
         name: String,
         available: String,
     },
+    /// A mistake found before parsing, said in the writer's words with its column.
+    #[error("\"{text}\": {reason}")]
+    Mistake { text: String, reason: String },
     /// The formula is a constant that is not a finite number.
     #[error("\"{text}\" evaluates to {value}, not a finite number")]
     NotFinite { text: String, value: f64 },
@@ -85,6 +88,31 @@ enum Kind {
 /// The most variables one formula reads; values are gathered on the stack.
 const MAX_VARIABLES: usize = 16;
 
+/// The functions a formula may call and the constants it may read, by name.
+fn vocabulary() -> (&'static [&'static str], &'static [&'static str]) {
+    type Names = (Vec<&'static str>, Vec<&'static str>);
+    static NAMES: std::sync::OnceLock<Names> = std::sync::OnceLock::new();
+    let (functions, constants) = NAMES.get_or_init(|| {
+        let mut functions = Vec::new();
+        let mut constants = Vec::new();
+        for op in ArmOps::make() {
+            let name = op.repr();
+            if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+                || !name.starts_with(|c: char| c.is_ascii_alphabetic())
+            {
+                continue;
+            }
+            if op.constant().is_some() {
+                constants.push(name);
+            } else {
+                functions.push(name);
+            }
+        }
+        (functions, constants)
+    });
+    (functions, constants)
+}
+
 impl Expression {
     /// A constant.
     pub fn constant(value: f64) -> Self {
@@ -97,9 +125,28 @@ impl Expression {
     /// [`eval`](Self::eval) in the same order). A formula without variables is folded into a
     /// constant.
     pub fn parse(text: &str, variables: &[&str]) -> Result<Self, ExprError> {
-        let formula = Formula::parse(text).map_err(|e| ExprError::Syntax {
+        Self::parse_described(text, variables, &variables.join(", "))
+    }
+
+    /// [`parse`](Self::parse), with `available` describing the variables in errors.
+    pub fn parse_described(
+        text: &str,
+        variables: &[&str],
+        available: &str,
+    ) -> Result<Self, ExprError> {
+        let (functions, constants) = vocabulary();
+        let names: Vec<&str> = variables.iter().chain(constants).copied().collect();
+        if let Some(reason) = crate::expr_lint::lint(text, functions, &names, available) {
+            return Err(ExprError::Mistake {
+                text: text.to_string(),
+                reason,
+            });
+        }
+        // What the checks above let through and the parser still refuses.
+        let formula = Formula::parse(text).map_err(|_| ExprError::Syntax {
             text: text.to_string(),
-            reason: e.msg().to_string(),
+            reason: "it is not a formula armsim can read (operators: + - * / ^ and comparisons)"
+                .into(),
         })?;
         let mut slots = Vec::with_capacity(formula.var_names().len());
         for name in formula.var_names() {
@@ -219,14 +266,20 @@ mod tests {
 
     #[test]
     fn unknown_names_and_syntax_errors_are_refused() {
-        assert!(matches!(
-            Expression::parse("100*x", &["t"]),
-            Err(ExprError::UnknownName { name, .. }) if name == "x"
-        ));
-        assert!(matches!(
-            Expression::parse("100*(t", &["t"]),
-            Err(ExprError::Syntax { .. })
-        ));
+        assert_eq!(
+            Expression::parse("100*x", &["t"]).unwrap_err().to_string(),
+            "\"100*x\": unknown name `x` at column 5 (a formula may read t)"
+        );
+        assert_eq!(
+            Expression::parse("100*(t", &["t"]).unwrap_err().to_string(),
+            "\"100*(t\": the '(' at column 5 is never closed"
+        );
+        // What the checks let through and the parser refuses, without its vocabulary.
+        let refused = Expression::parse("t+*t", &["t"]).unwrap_err().to_string();
+        assert!(
+            refused.contains("not a formula armsim can read"),
+            "{refused}"
+        );
         assert!(matches!(
             Expression::parse("1/0", &["t"]),
             Err(ExprError::NotFinite { .. })

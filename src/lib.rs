@@ -20,6 +20,7 @@ pub mod draw;
 pub mod drive;
 pub mod encode;
 pub mod expr;
+pub mod expr_lint;
 pub mod message;
 pub mod model;
 pub mod ode;

@@ -96,7 +96,8 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
             Some(toml::Value::Float(x)) => x,
             Some(toml::Value::String(text)) => {
                 let names: Vec<&str> = context.names.iter().map(String::as_str).collect();
-                let expression = Expression::parse(&text, &names).or_else(|e| match e {
+                let expression = Expression::parse_described(&text, &names, &context.available())
+                    .or_else(|e| match e {
                     ExprError::UnknownName { name, .. } => self.fail(
                         field,
                         format!(

@@ -336,7 +336,12 @@ fn with_suggestion(message: &str) -> String {
     };
     let candidates = expected.split('`').skip(1).step_by(2);
     let best = candidates
-        .map(|candidate| (edit_distance(&unknown.to_lowercase(), candidate), candidate))
+        .map(|candidate| {
+            (
+                crate::message::edit_distance(&unknown.to_lowercase(), candidate),
+                candidate,
+            )
+        })
         .min_by_key(|(distance, _)| *distance);
     match best {
         Some((distance, candidate)) if distance <= 2.max(unknown.len() / 3) => {
@@ -344,24 +349,6 @@ fn with_suggestion(message: &str) -> String {
         }
         _ => message.to_string(),
     }
-}
-
-/// Levenshtein distance between `a` and `b`, in characters.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let above = row[j + 1];
-            row[j + 1] = (above + 1)
-                .min(row[j] + 1)
-                .min(diagonal + usize::from(ca != *cb));
-            diagonal = above;
-        }
-    }
-    row[b.len()]
 }
 
 /// `line L, column C` of a byte span in `text`, or empty when there is none.
@@ -768,11 +755,11 @@ mod tests {
             ),
             (
                 format!("{ONE_JOINT}torque = \"10*x\"\n"),
-                "x.toml: joints[0].torque: unknown name 'x'",
+                "x.toml: joints[0].torque: \"10*x\": unknown name `x` at column 4",
             ),
             (
                 format!("{ONE_JOINT}torque = \"10*(t\"\n"),
-                "x.toml: joints[0].torque: cannot parse",
+                "x.toml: joints[0].torque: \"10*(t\": the '(' at column 4 is never closed",
             ),
             (
                 format!("{ONE_JOINT}torque = true\n"),
