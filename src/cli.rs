@@ -74,7 +74,7 @@ enum Command {
     /// Check scenario files, or every .toml file in folders, and print each problem.
     Check {
         /// Scenario files or folders.
-        #[arg(required = true)]
+        #[arg(default_value = "scenarios")]
         paths: Vec<PathBuf>,
     },
 }
@@ -291,9 +291,9 @@ fn render_command(
     }
     if !quiet && report.rendered > 0 {
         eprintln!(
-            "armsim: rendered {} scenarios ({} files) into {}; {} invalid, {} failed",
-            report.rendered,
-            report.artifacts.len(),
+            "armsim: rendered {} ({}) into {}; {} invalid, {} failed",
+            count(report.rendered, "scenario"),
+            count(report.artifacts.len(), "file"),
             out.display(),
             invalid.len(),
             report.failed.len()
@@ -319,14 +319,27 @@ fn check_command(paths: &[PathBuf]) -> Result<(), Failure> {
         println!("{}", crate::message::one_line(problem));
     }
     if problems.is_empty() {
-        eprintln!("armsim: {} scenario files are valid", files.len());
+        let valid = if files.len() == 1 { "is" } else { "are" };
+        eprintln!(
+            "armsim: {} {valid} valid",
+            count(files.len(), "scenario file")
+        );
         Ok(())
     } else {
         Err(Failure::Invalid(anyhow::anyhow!(
-            "{} problems in {} scenario files",
-            problems.len(),
-            files.len()
+            "{} in {}",
+            count(problems.len(), "problem"),
+            count(files.len(), "scenario file")
         )))
+    }
+}
+
+/// "1 problem", "2 problems", "0 scenario files".
+fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
     }
 }
 

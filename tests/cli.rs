@@ -292,3 +292,37 @@ fn signals_extend_each_csv_row_after_the_state() {
         .assert()
         .code(2);
 }
+
+#[test]
+fn check_reads_scenarios_by_default_and_counts_in_english() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let shipped = std::fs::read_dir(root.join("scenarios"))
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "toml")
+        })
+        .count();
+    armsim()
+        .current_dir(root)
+        .arg("check")
+        .assert()
+        .success()
+        .stderr(format!("armsim: {shipped} scenario files are valid\n"));
+    armsim()
+        .current_dir(root)
+        .args(["check", "scenarios/one_joint.toml"])
+        .assert()
+        .success()
+        .stderr("armsim: 1 scenario file is valid\n");
+    let bad = root.join("tests/bad/formula_sinn.toml");
+    armsim()
+        .arg("check")
+        .arg(&bad)
+        .assert()
+        .code(2)
+        .stderr("armsim: 1 problem in 1 scenario file\n");
+}

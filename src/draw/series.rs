@@ -41,6 +41,9 @@ pub struct SeriesRun {
     pub current: Vec<Vec<f64>>,
     /// Motor voltage, V.
     pub voltage: Vec<Vec<f64>>,
+    /// Said beside the run's energy: the paper's model of two or more joints leaves out
+    /// the coupling forces and does not conserve energy.
+    pub energy_note: Option<String>,
 }
 
 /// One run's values at one time: the state [θ₁, θ₁', …], its energy (J) and, if sampled,
@@ -69,6 +72,7 @@ impl TimeSeries {
                     friction: empty(),
                     current: empty(),
                     voltage: empty(),
+                    energy_note: None,
                 })
                 .collect(),
             motors,
@@ -200,9 +204,9 @@ pub fn draw_series(
                 .iter()
                 .zip(&sizes)
                 .all(|(frame, size)| size.1 < frame.plot.3 - frame.plot.1);
-        if outside && !fits {
-            corners = vec![None; data.len()];
-        } else if outside {
+        // Without room outside, the panels whose legend found a free corner keep it there;
+        // the others go without.
+        if outside && fits {
             frames = lay_out(width - theme.pad - widest - theme.gap);
             for (k, frame) in frames.iter().enumerate() {
                 corners[k] = Some((frame.outer.2 + theme.gap, frame.plot.1));
@@ -298,8 +302,12 @@ fn panel_data(series: &TimeSeries, panel: Panel) -> PanelData<'_> {
     let mut lines = Vec::new();
     for (r, run) in series.runs.iter().enumerate() {
         if panel == Panel::Energy {
+            let symbol = match &run.energy_note {
+                Some(note) => format!("{}, {note}", symbol(0)),
+                None => symbol(0),
+            };
             lines.push(Line {
-                name: name(symbol(0), run),
+                name: name(symbol, run),
                 values: &run.energy,
                 color: style::series_color(r).into(),
             });

@@ -42,6 +42,14 @@ impl<'a> SeriesJob<'a> {
             .iter()
             .map(|j| j.drive.motor.is_some())
             .collect();
+        let mut data = TimeSeries::new(scenario.arm.joint_count(), run_labels(scenario), motors);
+        let kinds =
+            std::iter::once(scenario.model).chain(scenario.variants.iter().map(|v| v.model));
+        for (run, model) in data.runs.iter_mut().zip(kinds) {
+            if model == crate::scenario::ModelKind::Paper && scenario.joints.len() > 1 {
+                run.energy_note = Some("not conserved (paper model)".into());
+            }
+        }
         // One sample per device pixel column of the whole image bounds the plot's.
         let columns = f64::from(pixel_size(output).0);
         Self {
@@ -51,7 +59,7 @@ impl<'a> SeriesJob<'a> {
             wanted: columns.min(MAX_SERIES_POINTS),
             end: scenario.frame_clock().end(),
             next_due: 0.0,
-            data: TimeSeries::new(scenario.arm.joint_count(), run_labels(scenario), motors),
+            data,
             models,
         }
     }

@@ -242,7 +242,8 @@ impl Scenario {
             } else {
                 path
             };
-            error(field, with_suggestion(message))
+            let hint = layout_hint(&field, message);
+            error(field, with_suggestion(message) + &hint)
         })?;
         Checker {
             path,
@@ -319,6 +320,45 @@ impl Scenario {
     pub fn initial_state_of(&self, variant: &Variant) -> Vec<f64> {
         self.initial_state_with_offset(variant.angle_offset)
     }
+}
+
+/// The top-level fields of a scenario file.
+const TOP_LEVEL: [&str; 10] = [
+    "title", "model", "gravity", "duration", "fps", "solver", "joints", "outputs", "compare",
+    "variants",
+];
+
+/// A hint for the TOML layout slips people make: a top-level field written after a
+/// `[[joints]]` header (TOML reads it as part of that joint), or `[outputs]` with single
+/// brackets (one table where a list of tables is wanted).
+fn layout_hint(field: &str, message: &str) -> String {
+    if let Some(name) = message
+        .strip_prefix("unknown field `")
+        .and_then(|rest| rest.split_once('`'))
+        .map(|(name, _)| name)
+    {
+        let table = field.split('.').next().unwrap_or_default();
+        let in_array = ["joints[", "outputs[", "variants["]
+            .iter()
+            .any(|prefix| table.starts_with(prefix));
+        if in_array
+            && TOP_LEVEL.contains(&name)
+            && !field.contains(".motor")
+            && !field.contains(".controller")
+        {
+            let header = table.split('[').next().unwrap_or_default();
+            return format!(
+                "; `{name}` belongs at the top of the file, before the first [[{header}]] \
+                 (after it, TOML reads it as part of {table})"
+            );
+        }
+    }
+    for list in ["joints", "outputs", "variants"] {
+        if field == list && message.contains("expected a sequence") {
+            return format!("; write [[{list}]] with double brackets, one table per entry");
+        }
+    }
+    String::new()
 }
 
 /// serde's "unknown field `mas`, expected one of `length`, `mass`, …" (or "unknown
