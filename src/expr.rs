@@ -61,6 +61,8 @@ impl MakeOperators<f64> for ArmOps {
             comparison("<", |a, b| truth(a < b)),
             comparison(">", |a, b| truth(a > b)),
             Operator::make_constant("pi", std::f64::consts::PI),
+            // Degrees: `45*deg` is π/4.
+            Operator::make_constant("deg", std::f64::consts::PI / 180.0),
         ]);
         operators
     }

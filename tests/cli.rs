@@ -326,3 +326,45 @@ fn check_reads_scenarios_by_default_and_counts_in_english() {
         .code(2)
         .stderr("armsim: 1 problem in 1 scenario file\n");
 }
+
+#[test]
+fn degrees_and_radians_give_the_same_run() {
+    let folder = tempfile::tempdir().unwrap();
+    let write = |name: &str, angle: &str, target: &str| {
+        let path = folder.path().join(name);
+        std::fs::write(
+            &path,
+            format!(
+                "duration = 3.0\nmodel = \"rigid\"\n[[joints]]\nlength = 1.0\nmass = 1.0\n\
+                 angle = {angle}\nvelocity = \"-30*deg\"\n\
+                 [joints.controller]\ntarget = {target}\nkp = 60.0\nkd = 12.0\n"
+            ),
+        )
+        .unwrap();
+        path
+    };
+    let degrees = write("deg.toml", "\"90*deg\"", "\"45*deg*(t >= 1)\"");
+    let radians = write(
+        "rad.toml",
+        "1.5707963267948966",
+        "\"0.7853981633974483*(t >= 1)\"",
+    );
+    let summary = |path: &Path| {
+        let output = armsim()
+            .args(["simulate"])
+            .arg(path)
+            .args(["--summary", "-"])
+            .output()
+            .unwrap();
+        assert!(output.status.success(), "{output:?}");
+        let mut value: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+        value["scenario"] = serde_json::Value::Null;
+        value
+    };
+    let (a, b) = (summary(&degrees), summary(&radians));
+    assert_eq!(a, b);
+    let start = a["energy"]["initial"].as_f64().unwrap();
+    // m g L sin(90°) + ½ m L² (30°/s)²: the angle was read in degrees.
+    let expected = 9.81 + 0.5 * (30f64.to_radians()).powi(2);
+    assert!((start - expected).abs() < 1e-9, "{start} vs {expected}");
+}

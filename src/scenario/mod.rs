@@ -13,6 +13,7 @@ use crate::model::{Arm, ArmModel, Link, PaperModel, RigidModel};
 use crate::ode::{Method, Settings};
 use crate::trajectory::FrameClock;
 
+mod constant;
 mod joints;
 mod outputs;
 
@@ -138,7 +139,7 @@ struct RawScenario {
 struct RawVariant {
     label: Option<String>,
     model: Option<ModelKind>,
-    angle_offset: Option<f64>,
+    angle_offset: Option<constant::Constant>,
 }
 
 /// The most variants one scenario may draw.
@@ -174,8 +175,8 @@ struct RawJoint {
     friction: Option<f64>,
     damping: Option<f64>,
     torque: Option<toml::Value>,
-    angle: Option<f64>,
-    velocity: Option<f64>,
+    angle: Option<constant::Constant>,
+    velocity: Option<constant::Constant>,
     coulomb: Option<f64>,
     breakaway: Option<f64>,
     stribeck_velocity: Option<f64>,
@@ -425,6 +426,18 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
         }
     }
 
+    /// A number or constant formula (`"90*deg"`); 0 when left out.
+    fn constant(
+        &self,
+        field: &str,
+        value: Option<&constant::Constant>,
+    ) -> Result<f64, ScenarioError> {
+        match value {
+            None => Ok(0.0),
+            Some(value) => value.value().or_else(|message| self.fail(field, message)),
+        }
+    }
+
     fn positive(&self, field: &str, value: f64) -> Result<f64, ScenarioError> {
         if self.finite(field, value)? > 0.0 {
             Ok(value)
@@ -475,8 +488,8 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
         for (i, joint) in raw.joints.iter().enumerate() {
             let field = |name: &str| format!("joints[{i}].{name}");
             initial.push((
-                self.finite(&field("angle"), joint.angle.unwrap_or(0.0))?,
-                self.finite(&field("velocity"), joint.velocity.unwrap_or(0.0))?,
+                self.constant(&field("angle"), joint.angle.as_ref())?,
+                self.constant(&field("velocity"), joint.velocity.as_ref())?,
             ));
         }
         let formulas = joints::FormulaContext::new(&initial);
@@ -583,9 +596,9 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
         }
         for (i, variant) in raw.unwrap_or_default().into_iter().enumerate() {
             let kind = variant.model.unwrap_or(model);
-            let angle_offset = self.finite(
+            let angle_offset = self.constant(
                 &format!("variants[{i}].angle_offset"),
-                variant.angle_offset.unwrap_or(0.0),
+                variant.angle_offset.as_ref(),
             )?;
             let label = variant
                 .label

@@ -5,6 +5,8 @@ use std::path::{Component, Path, PathBuf};
 
 use serde::Deserialize;
 
+use super::constant::Constant;
+
 /// Smallest and largest image side, px.
 pub const IMAGE_SIDE: (u32, u32) = (64, 4096);
 /// Most arrows along one side of a phase-plane grid.
@@ -319,8 +321,8 @@ pub(super) struct RawOutput {
     speed: Option<f64>,
     every: Option<u64>,
     joint: Option<u64>,
-    theta: Option<[f64; 2]>,
-    omega: Option<[f64; 2]>,
+    theta: Option<[Constant; 2]>,
+    omega: Option<[Constant; 2]>,
     arrows: Option<[u32; 2]>,
     trajectories: Option<Vec<RawInitial>>,
     t: Option<f64>,
@@ -342,8 +344,8 @@ pub(super) struct RawOutput {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawInitial {
-    angle: f64,
-    velocity: f64,
+    angle: Constant,
+    velocity: Constant,
 }
 
 /// What `check_outputs` needs to know of the rest of the scenario.
@@ -568,12 +570,23 @@ fn check_output(
                 );
             }
             let joint = joint as usize - 1;
+            let ends = |name: &str, given: &Option<[Constant; 2]>, default: [f64; 2]| match given {
+                None => Ok::<[f64; 2], FieldError>(default),
+                Some([low, high]) => Ok([
+                    low.value().map_err(|m| (field(&format!("{name}[0]")), m))?,
+                    high.value()
+                        .map_err(|m| (field(&format!("{name}[1]")), m))?,
+                ]),
+            };
             let theta = finite_range(
                 "theta",
-                raw.theta
-                    .unwrap_or([-2.0 * std::f64::consts::PI, 2.0 * std::f64::consts::PI]),
+                ends(
+                    "theta",
+                    &raw.theta,
+                    [-2.0 * std::f64::consts::PI, 2.0 * std::f64::consts::PI],
+                )?,
             )?;
-            let omega = finite_range("omega", raw.omega.unwrap_or([-10.0, 10.0]))?;
+            let omega = finite_range("omega", ends("omega", &raw.omega, [-10.0, 10.0])?)?;
             let arrows = match raw.arrows {
                 None => (30, 20),
                 Some([columns, rows]) => {
@@ -600,16 +613,14 @@ fn check_output(
                     }
                     let mut checked = Vec::with_capacity(list.len());
                     for (k, start) in list.iter().enumerate() {
-                        for (name, value) in [("angle", start.angle), ("velocity", start.velocity)]
-                        {
-                            if !value.is_finite() {
-                                return fail(
-                                    &format!("trajectories[{k}].{name}"),
-                                    format!("must be a finite number (got {value})"),
-                                );
-                            }
-                        }
-                        checked.push((start.angle, start.velocity));
+                        let value = |name: &str, c: &Constant| {
+                            c.value()
+                                .map_err(|m| (field(&format!("trajectories[{k}].{name}")), m))
+                        };
+                        checked.push((
+                            value("angle", &start.angle)?,
+                            value("velocity", &start.velocity)?,
+                        ));
                     }
                     checked
                 }
