@@ -20,6 +20,13 @@ pub struct TimeSeries {
     pub runs: Vec<SeriesRun>,
     /// Which joints have a motor (their current and voltage are drawn).
     pub motors: Vec<bool>,
+    /// The joints drawn (0-based); all when empty.
+    pub shown: Vec<usize>,
+    /// The stretch of time shown, s; all of it when `None`.
+    pub span: Option<(f64, f64)>,
+    /// A controller's target of each joint's angle at each sample, rad (empty for joints
+    /// without a controller), drawn dashed on the angle panel.
+    pub targets: Vec<Vec<f64>>,
 }
 
 /// One run's samples: `angles[i][k]` is θ of joint i at t[k], and so on.
@@ -76,7 +83,15 @@ impl TimeSeries {
                 })
                 .collect(),
             motors,
+            shown: Vec::new(),
+            span: None,
+            targets: vec![Vec::new(); joints],
         }
+    }
+
+    /// Whether joint `i` (0-based) is drawn.
+    fn shows(&self, i: usize) -> bool {
+        self.shown.is_empty() || self.shown.contains(&i)
     }
 
     /// Adds the samples at `t`, one per run in run order.
@@ -114,6 +129,8 @@ struct Line<'a> {
     name: String,
     values: &'a [f64],
     color: Color,
+    /// A target, not a measured quantity.
+    dashed: bool,
 }
 
 /// One panel's axis title and lines.
@@ -143,6 +160,7 @@ pub fn draw_series(
         .copied()
         .unwrap_or(1.0)
         .max(f64::MIN_POSITIVE);
+    let (start, end) = series.span.unwrap_or((0.0, end));
     let data: Vec<PanelData<'_>> = panels.iter().map(|&p| panel_data(series, p)).collect();
     let count = data.len().max(1) as f64;
     let slot = (height - theme.pad - top) / count;
@@ -155,7 +173,7 @@ pub fn draw_series(
         )
     };
     let spec_of = |k: usize| AxesSpec {
-        x_range: (0.0, end),
+        x_range: (start, end),
         y_range: data[k].range,
         x_title: (k + 1 == data.len()).then_some("t (s)"),
         y_title: &data[k].title,
@@ -178,7 +196,7 @@ pub fn draw_series(
                 .lines
                 .iter()
                 .map(|line| Entry {
-                    swatch: Swatch::Line(line.color, theme.line, None),
+                    swatch: Swatch::Line(line.color, theme.line, dash(line, &theme)),
                     label: line.name.clone(),
                 })
                 .collect()
@@ -227,7 +245,10 @@ pub fn draw_series(
             canvas.stroke(
                 Path::polyline(simplify(&points, 0.05)),
                 line.color,
-                Stroke::round(theme.line),
+                Stroke {
+                    dash: dash(line, &theme),
+                    ..Stroke::round(theme.line)
+                },
             );
         }
         canvas.clip(None);
@@ -236,6 +257,11 @@ pub fn draw_series(
         }
     }
     Ok(())
+}
+
+/// The dash of a target line.
+fn dash(line: &Line<'_>, theme: &Theme) -> Option<(f64, f64)> {
+    line.dashed.then_some((3.0 * theme.line, 2.0 * theme.line))
 }
 
 /// Every sample of a panel, px.
@@ -310,6 +336,7 @@ fn panel_data(series: &TimeSeries, panel: Panel) -> PanelData<'_> {
                 name: name(symbol, run),
                 values: &run.energy,
                 color: style::series_color(r).into(),
+                dashed: false,
             });
             continue;
         }
@@ -326,14 +353,34 @@ fn panel_data(series: &TimeSeries, panel: Panel) -> PanelData<'_> {
             if motors_only && !series.motors.get(i).copied().unwrap_or(false) {
                 continue;
             }
+            if !series.shows(i) {
+                continue;
+            }
             lines.push(Line {
                 name: name(symbol(i + 1), run),
                 values,
                 color: shade(style::series_color(i).into(), r),
+                dashed: false,
             });
+            if panel == Panel::Angle && r == 0 && !series.targets[i].is_empty() {
+                lines.push(Line {
+                    name: format!("r{} (target)", subscript(i + 1)),
+                    values: &series.targets[i],
+                    color: style::series_color(i).into(),
+                    dashed: true,
+                });
+            }
         }
     }
-    let range = padded_range(lines.iter().flat_map(|line| line.values.iter().copied()));
+    let (from, to) = series.span.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+    let range = padded_range(lines.iter().flat_map(|line| {
+        series
+            .t
+            .iter()
+            .zip(line.values.iter())
+            .filter(move |(t, _)| **t >= from && **t <= to)
+            .map(|(_, v)| *v)
+    }));
     PanelData {
         title,
         lines,

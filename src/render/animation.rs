@@ -127,13 +127,13 @@ impl<'a> AnimationJob<'a> {
             output.size,
             output.scale,
             scenario.arm.reach(),
-            scenario.title.as_deref(),
+            output.title.as_deref().or(scenario.title.as_deref()),
         );
         let canvas = Canvas::new(output.size);
         arm::draw_background(
             &canvas,
             &layout,
-            scenario.title.as_deref(),
+            output.title.as_deref().or(scenario.title.as_deref()),
             &ghost_labels(scenario),
         )
         .map_err(|e| context.failure(output, e))?;

@@ -68,9 +68,11 @@ pub fn render_scenario(
             OutputKind::Animation(spec) => {
                 animations.push(AnimationJob::start(&context, i, output, spec)?)
             }
-            OutputKind::TimeSeries { panels } => {
-                series.push(SeriesJob::new(i, output, panels, scenario))
-            }
+            OutputKind::TimeSeries {
+                panels,
+                joints,
+                span,
+            } => series.push(SeriesJob::new(i, output, panels, joints, *span, scenario)),
             _ => {}
         }
     }
@@ -81,7 +83,8 @@ pub fn render_scenario(
             artifacts[index] = Some(job.finish(&context, progress)?);
         }
         for job in series {
-            let figure = Figure::Series(&job.data, job.panels, scenario.title.as_deref());
+            let title = job.output.title.as_deref().or(scenario.title.as_deref());
+            let figure = Figure::Series(&job.data, job.panels, title);
             artifacts[job.index] = Some(context.still(job.output, &figure)?);
             progress(1);
         }
@@ -94,7 +97,7 @@ pub fn render_scenario(
                     output.size,
                     output.scale,
                     scenario.arm.reach(),
-                    scenario.title.as_deref(),
+                    output.title.as_deref().or(scenario.title.as_deref()),
                 );
                 let model = scenario.build_model();
                 let state = state_at(scenario, model.as_ref(), &scenario.initial_state(), *t)
@@ -123,7 +126,7 @@ pub fn render_scenario(
                 let labels = ghost_labels(scenario);
                 let figure = Figure::Arm {
                     layout: &layout,
-                    title: scenario.title.as_deref(),
+                    title: output.title.as_deref().or(scenario.title.as_deref()),
                     ghosts: &labels,
                     pose: ArmPose {
                         points: &points,
@@ -158,7 +161,11 @@ pub fn render_scenario(
                         spec.horizon,
                     );
                 }
-                let figure = Figure::Basins(&map, &portrait, scenario.title.as_deref());
+                let figure = Figure::Basins(
+                    &map,
+                    &portrait,
+                    output.title.as_deref().or(scenario.title.as_deref()),
+                );
                 artifacts[i] = Some(context.still(output, &figure)?);
                 if let Some(data) = &spec.data {
                     let bytes = basins::csv(&map).into_bytes();
@@ -170,7 +177,7 @@ pub fn render_scenario(
             OutputKind::Sweep(spec) => {
                 let steps = sweep(scenario, spec)?;
                 let look = SweepLook {
-                    title: scenario.title.as_deref(),
+                    title: output.title.as_deref().or(scenario.title.as_deref()),
                     legend: LegendPlace::Best,
                     parameter: format!("{} ({})", spec.parameter.path(), spec.parameter.unit()),
                     estimate_slope: paper_estimate(scenario, spec),
@@ -186,9 +193,13 @@ pub fn render_scenario(
             OutputKind::Phase(spec) => {
                 let (width, height) = super::pixel_size(output);
                 let portrait = portrait_at(scenario, spec, (f64::from(width), f64::from(height)))?;
-                artifacts[i] = Some(
-                    context.still(output, &Figure::Phase(&portrait, scenario.title.as_deref()))?,
-                );
+                artifacts[i] = Some(context.still(
+                    output,
+                    &Figure::Phase(
+                        &portrait,
+                        output.title.as_deref().or(scenario.title.as_deref()),
+                    ),
+                )?);
                 progress(1);
             }
             _ => {}

@@ -26,10 +26,18 @@ pub struct SeriesJob<'a> {
     /// The scenario's own model and its variants', to sample what the drives do; empty
     /// unless a panel shows that.
     models: Vec<Box<dyn ArmModel>>,
+    scenario: &'a Scenario,
 }
 
 impl<'a> SeriesJob<'a> {
-    pub fn new(index: usize, output: &'a Output, panels: &'a [Panel], scenario: &Scenario) -> Self {
+    pub fn new(
+        index: usize,
+        output: &'a Output,
+        panels: &'a [Panel],
+        shown: &[usize],
+        span: Option<(f64, f64)>,
+        scenario: &'a Scenario,
+    ) -> Self {
         let models = if panels.iter().any(|p| p.is_signal()) {
             std::iter::once(scenario.build_model())
                 .chain(variant_models(scenario))
@@ -50,6 +58,8 @@ impl<'a> SeriesJob<'a> {
                 run.energy_note = Some("not conserved (paper model)".into());
             }
         }
+        data.shown = shown.to_vec();
+        data.span = span;
         // One sample per device pixel column of the whole image bounds the plot's.
         let columns = f64::from(pixel_size(output).0);
         Self {
@@ -61,6 +71,7 @@ impl<'a> SeriesJob<'a> {
             next_due: 0.0,
             data,
             models,
+            scenario,
         }
     }
 
@@ -86,6 +97,23 @@ impl<'a> SeriesJob<'a> {
             .zip(&runs)
             .map(|(model, state)| model.signals(sample.t, state))
             .collect();
+        // Controllers' targets of the joint coordinate, as absolute angles: the rigid
+        // model's q is relative to the parent link.
+        let joints = self.scenario.joints.len();
+        let mut context = Vec::with_capacity(1 + 2 * joints);
+        context.push(sample.t);
+        context.extend_from_slice(&sample.full[..2 * joints]);
+        for (i, joint) in self.scenario.joints.iter().enumerate() {
+            if let Some(controller) = &joint.drive.controller {
+                let relative = self.scenario.model == crate::scenario::ModelKind::Rigid && i > 0;
+                let parent = if relative {
+                    sample.full[2 * (i - 1)]
+                } else {
+                    0.0
+                };
+                self.data.targets[i].push(controller.target.eval(&context) + parent);
+            }
+        }
         self.data.push(
             sample.t,
             runs.iter().enumerate().map(|(r, state)| Sample {

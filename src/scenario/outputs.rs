@@ -60,6 +60,8 @@ pub struct Output {
     pub legend: Legend,
     /// Whether arm figures show the time and velocity caption.
     pub caption: bool,
+    /// The figure's title, instead of the scenario's.
+    pub title: Option<String>,
     pub kind: OutputKind,
 }
 
@@ -70,7 +72,13 @@ pub enum OutputKind {
     /// θ' against θ for one joint: a vector field with trajectories.
     Phase(Phase),
     /// Quantities against time, one panel each (θᵢ, θᵢ' and energy unless `panels` says).
-    TimeSeries { panels: Vec<Panel> },
+    TimeSeries {
+        panels: Vec<Panel>,
+        /// The joints drawn (0-based, in the order given); all when empty.
+        joints: Vec<usize>,
+        /// The stretch of time shown, s; the whole run when `None`.
+        span: Option<(f64, f64)>,
+    },
     /// One still of the arm at time `t`, s.
     Frame { t: f64 },
     /// Where each start (θ₀, θ̇₀) of one joint ends, as a map coloured by attractor.
@@ -325,8 +333,10 @@ pub(super) struct RawOutput {
     omega: Option<[Constant; 2]>,
     arrows: Option<[u32; 2]>,
     trajectories: Option<Vec<RawInitial>>,
-    t: Option<f64>,
+    t: Option<toml::Value>,
     panels: Option<Vec<Panel>>,
+    joints: Option<Vec<u64>>,
+    title: Option<String>,
     scale: Option<f64>,
     legend: Option<Legend>,
     caption: Option<bool>,
@@ -379,6 +389,7 @@ pub(super) fn check_outputs(
             scale: 1.0,
             legend: Legend::Best,
             caption: true,
+            title: None,
             kind: OutputKind::Animation(Animation {
                 trail: false,
                 trail_seconds: 2.0,
@@ -417,7 +428,7 @@ fn check_output(
     use RawKind::{
         Animation as A, Basins as B, Frame as F, Phase as P, Sweep as S, Timeseries as T,
     };
-    let owners: [(&str, bool, &[RawKind]); 22] = [
+    let owners: [(&str, bool, &[RawKind]); 23] = [
         ("trail", raw.trail.is_some(), &[A]),
         ("trail_seconds", raw.trail_seconds.is_some(), &[A]),
         ("speed", raw.speed.is_some(), &[A]),
@@ -427,7 +438,8 @@ fn check_output(
         ("omega", raw.omega.is_some(), &[P, B]),
         ("arrows", raw.arrows.is_some(), &[P]),
         ("trajectories", raw.trajectories.is_some(), &[P, B]),
-        ("t", raw.t.is_some(), &[F]),
+        ("t", raw.t.is_some(), &[F, T]),
+        ("joints", raw.joints.is_some(), &[T]),
         ("panels", raw.panels.is_some(), &[T]),
         ("legend", raw.legend.is_some(), &[P, T, B, S]),
         ("caption", raw.caption.is_some(), &[A, F]),
@@ -766,10 +778,72 @@ fn check_output(
                     );
                 }
             }
-            OutputKind::TimeSeries { panels }
+            let joints = match &raw.joints {
+                None => Vec::new(),
+                Some(list) => {
+                    if list.is_empty() {
+                        return fail("joints", "must list at least one joint".into());
+                    }
+                    let mut checked = Vec::with_capacity(list.len());
+                    for (k, &joint) in list.iter().enumerate() {
+                        if joint < 1 || joint as usize > context.joints {
+                            return fail(
+                                &format!("joints[{k}]"),
+                                format!(
+                                    "must be 1 to {} (the scenario's joints; got {joint})",
+                                    context.joints
+                                ),
+                            );
+                        }
+                        checked.push(joint as usize - 1);
+                    }
+                    checked
+                }
+            };
+            let span = match &raw.t {
+                None => None,
+                Some(value) => {
+                    let ends = value
+                        .as_array()
+                        .filter(|a| a.len() == 2)
+                        .and_then(|a| Some((number(&a[0])?, number(&a[1])?)));
+                    match ends {
+                        Some((from, to))
+                            if from < to && from >= 0.0 && to <= context.end_time + 1e-9 =>
+                        {
+                            Some((from, to))
+                        }
+                        _ => {
+                            return fail(
+                                "t",
+                                format!(
+                                    "must be [from, to] within the run, 0 to {} s, from < to (got {value})",
+                                    context.end_time
+                                ),
+                            );
+                        }
+                    }
+                }
+            };
+            OutputKind::TimeSeries {
+                panels,
+                joints,
+                span,
+            }
         }
         RawKind::Frame => {
-            let t = raw.t.unwrap_or(0.0);
+            let t = match &raw.t {
+                None => 0.0,
+                Some(value) => match number(value) {
+                    Some(t) => t,
+                    None => {
+                        return fail(
+                            "t",
+                            format!("must be a time in s (got a {})", value.type_str()),
+                        );
+                    }
+                },
+            };
             if !(t.is_finite() && (0.0..=context.end_time).contains(&t)) {
                 return fail(
                     "t",
@@ -789,8 +863,18 @@ fn check_output(
         scale,
         legend: raw.legend.unwrap_or(Legend::Best),
         caption: raw.caption.unwrap_or(true),
+        title: raw.title,
         kind,
     })
+}
+
+/// A TOML number as f64.
+fn number(value: &toml::Value) -> Option<f64> {
+    match value {
+        toml::Value::Integer(i) => Some(*i as f64),
+        toml::Value::Float(x) => Some(*x),
+        _ => None,
+    }
 }
 
 /// A `data` file: a `.csv` path inside the output folder, if given.
