@@ -467,3 +467,25 @@ fn phase_trajectories_stay_within_half_a_pixel_of_their_chords() {
         assert!(worst < 0.5, "a chord strays {worst:.3} px from the curve");
     }
 }
+
+#[test]
+fn degrees_on_the_axes_draw_the_same_figure_with_other_labels() {
+    // The same phase plane in rad and in deg: the data land on the same pixels, only the
+    // tick labels and axis titles differ, so most of the image is the same.
+    let (scenario, stills) = still_outputs();
+    let base = &stills[0].1;
+    let folder = tempfile::tempdir().unwrap();
+    let rad = output_like(base, "rad.png", (500, 400), 1.0);
+    let deg = Output {
+        degrees: true,
+        ..output_like(base, "deg.png", (500, 400), 1.0)
+    };
+    let scenario = with_outputs(scenario, vec![rad, deg]);
+    render_scenario(&scenario, folder.path(), "x", &|_| {}).unwrap();
+    let (a, b) = (
+        Image::open(&folder.path().join("rad.png")),
+        Image::open(&folder.path().join("deg.png")),
+    );
+    assert!(a.rms(&b) > 0.5, "the labels differ");
+    assert!(a.structure_rms(&b) < 25.0, "{}", a.structure_rms(&b));
+}

@@ -55,6 +55,7 @@ impl ArmLayout {
             x_title: Some("x (m)"),
             y_title: "y (m)",
             x_tick_labels: true,
+            units: (1.0, 1.0),
         };
         let mut frame = Frame::layout(outer, &spec(ranges), &theme, None);
         for _ in 0..2 {

@@ -40,6 +40,9 @@ pub struct AxesSpec<'a> {
     pub y_title: &'a str,
     /// Tick labels under the x axis (panels stacked on one time axis show them once).
     pub x_tick_labels: bool,
+    /// Axis units per data unit along x and y (180/π to show radians as degrees); the
+    /// ranges above are in data units.
+    pub units: (f64, f64),
 }
 
 /// A laid-out pair of axes.
@@ -51,6 +54,8 @@ pub struct Frame {
     pub outer: Rect,
     pub x: Axis,
     pub y: Axis,
+    /// Axis units per data unit, x and y.
+    pub units: (f64, f64),
     /// Whether tick labels are drawn (dropped on images too small for them).
     pub tick_labels: (bool, bool),
 }
@@ -96,6 +101,9 @@ impl Frame {
         let line = text::line_height(theme.font);
         let tick_room = 2.0 * theme.tick;
         let x_labels = labels && spec.x_tick_labels;
+        // Ranges in the axes' own units.
+        let x_range = (spec.x_range.0 * spec.units.0, spec.x_range.1 * spec.units.0);
+        let y_range = (spec.y_range.0 * spec.units.1, spec.y_range.1 * spec.units.1);
         // Vertical: x tick labels and the x title below, half a label above.
         let bottom = outer.3
             - if x_labels {
@@ -109,11 +117,11 @@ impl Frame {
                 0.0
             };
         let mut top = outer.1 + if labels { 0.5 * line } else { 0.0 };
-        let mut y = Self::axis(spec.y_range, bottom - top, theme, false, labels);
+        let mut y = Self::axis(y_range, bottom - top, theme, false, labels);
         if labels && !y.labels.offset.is_empty() {
             // The offset is written above the axis.
             top = outer.1 + line + 0.5 * theme.gap;
-            y = Self::axis(spec.y_range, bottom - top, theme, false, labels);
+            y = Self::axis(y_range, bottom - top, theme, false, labels);
         }
         let widest = if labels {
             y.labels
@@ -135,7 +143,7 @@ impl Frame {
         );
         // Horizontal: the last x label may stand out past the plot's right edge.
         let mut right = outer.2;
-        let mut x = Self::axis(spec.x_range, right - plot_left, theme, true, x_labels);
+        let mut x = Self::axis(x_range, right - plot_left, theme, true, x_labels);
         for _ in 0..3 {
             let overhang = Self::x_overhang(&x, plot_left, right, theme);
             let wanted = outer.2 - overhang.max(0.0);
@@ -143,7 +151,7 @@ impl Frame {
                 break;
             }
             right = wanted;
-            x = Self::axis(spec.x_range, right - plot_left, theme, true, x_labels);
+            x = Self::axis(x_range, right - plot_left, theme, true, x_labels);
         }
         x.title = titles.then(|| spec.x_title.map(str::to_string)).flatten();
         y.title = titles.then(|| spec.y_title.to_string());
@@ -153,6 +161,7 @@ impl Frame {
             outer: (snap(outer.0), snap(outer.1), snap(outer.2), snap(outer.3)),
             x,
             y,
+            units: spec.units,
             tick_labels: (x_labels, labels),
         }
     }
@@ -205,6 +214,7 @@ impl Frame {
 
     /// The pixel of the data point (x, y).
     pub fn to_px(&self, (x, y): (f64, f64)) -> Point {
+        let (x, y) = (x * self.units.0, y * self.units.1);
         let (l, t, r, b) = self.plot;
         (
             l + (x - self.x.range.0) / (self.x.range.1 - self.x.range.0) * (r - l),
@@ -214,6 +224,7 @@ impl Frame {
 
     /// Whether a data point is inside the axes' ranges.
     pub fn contains(&self, (x, y): (f64, f64)) -> bool {
+        let (x, y) = (x * self.units.0, y * self.units.1);
         let (x0, x1) = self.x.range;
         let (y0, y1) = self.y.range;
         (x0..=x1).contains(&x) && (y0..=y1).contains(&y)

@@ -4,7 +4,7 @@
 
 use super::axes::{self, AxesSpec, Entry, Frame, LegendPlace, Rect, Swatch};
 use super::canvas::Canvas;
-use super::phase::{draw_equilibrium, draw_separatrices, separatrix_entries, simplify};
+use super::phase::{angle_unit, draw_equilibrium, draw_separatrices, separatrix_entries, simplify};
 use super::scene::{Color, Path, Point, Stroke};
 use super::style::{self, Theme};
 use super::{DrawError, dotted};
@@ -17,6 +17,8 @@ use crate::separatrix::Separatrix;
 pub struct BasinLook<'a> {
     pub title: Option<&'a str>,
     pub legend: LegendPlace,
+    /// Angles in degrees on the axes.
+    pub degrees: bool,
 }
 
 /// Pale fills: wells in blues and purples, rotations in orange and green.
@@ -73,13 +75,16 @@ pub fn draw_basins(
     }
     let spec = &map.spec;
     let theta_dot = dotted("θ");
-    let y_title = format!("{theta_dot}₀ (rad/s)");
+    let (unit, factor) = angle_unit(look.degrees);
+    let y_title = format!("{theta_dot}₀ ({unit}/s)");
+    let x_title = format!("θ₀ ({unit})");
     let axes_spec = AxesSpec {
         x_range: spec.theta,
         y_range: spec.omega,
-        x_title: Some("θ₀ (rad)"),
+        x_title: Some(&x_title),
         y_title: &y_title,
         x_tick_labels: true,
+        units: (factor, factor),
     };
     // Attractors by how many starts end there, most first.
     let mut counts: Vec<(Attractor, usize)> = Vec::new();

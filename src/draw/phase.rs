@@ -17,6 +17,17 @@ use crate::separatrix::Separatrix;
 pub struct PhaseLook<'a> {
     pub title: Option<&'a str>,
     pub legend: LegendPlace,
+    /// Angles in degrees on the axes (the data stay in radians).
+    pub degrees: bool,
+}
+
+/// The angle unit's name and its size per radian.
+pub fn angle_unit(degrees: bool) -> (&'static str, f64) {
+    if degrees {
+        ("deg", 180.0 / std::f64::consts::PI)
+    } else {
+        ("rad", 1.0)
+    }
 }
 
 /// Draws `portrait` filling a canvas of `size` logical px.
@@ -61,15 +72,18 @@ pub fn draw_phase(
         height - theme.pad,
     );
     let theta = dotted("θ");
-    let y_title = format!("{theta} (rad/s)");
+    let (unit, factor) = angle_unit(look.degrees);
+    let y_title = format!("{theta} ({unit}/s)");
+    let x_title = format!("θ ({unit})");
     let axes_spec = AxesSpec {
         x_range: spec.theta,
         y_range: spec.omega,
-        x_title: Some("θ (rad)"),
+        x_title: Some(&x_title),
         y_title: &y_title,
         x_tick_labels: true,
+        units: (factor, factor),
     };
-    let entries = legend_entries(portrait, &theme);
+    let entries = legend_entries(portrait, &theme, look.degrees);
     let mut frame = Frame::layout(outer, &axes_spec, &theme, None);
     let legend_size = axes::legend_size(&entries, &theme);
     let mut legend_at = None;
@@ -143,7 +157,9 @@ pub fn draw_phase(
     Ok(())
 }
 
-fn legend_entries(portrait: &PhasePortrait, theme: &Theme) -> Vec<Entry> {
+fn legend_entries(portrait: &PhasePortrait, theme: &Theme, degrees: bool) -> Vec<Entry> {
+    let (_, factor) = angle_unit(degrees);
+    let sign = if degrees { "°" } else { "" };
     let mut entries: Vec<Entry> = portrait
         .curves
         .iter()
@@ -151,10 +167,11 @@ fn legend_entries(portrait: &PhasePortrait, theme: &Theme) -> Vec<Entry> {
         .map(|(i, curve)| Entry {
             swatch: Swatch::Line(style::series_color(i).into(), theme.line, None),
             label: format!(
-                "θ₀ = {}, {}₀ = {}",
-                ticks::number(curve.start.0),
+                "θ₀ = {}{sign}, {}₀ = {}{}",
+                ticks::number(factor * curve.start.0),
                 dotted("θ"),
-                ticks::number(curve.start.1)
+                ticks::number(factor * curve.start.1),
+                if degrees { "°/s" } else { "" }
             ),
         })
         .collect();

@@ -122,6 +122,8 @@ impl TimeSeries {
 pub struct SeriesLook<'a> {
     pub title: Option<&'a str>,
     pub legend: LegendPlace,
+    /// Angle and velocity panels in degrees (the data stay in radians).
+    pub degrees: bool,
 }
 
 /// One line of a panel.
@@ -138,6 +140,8 @@ struct PanelData<'a> {
     title: String,
     lines: Vec<Line<'a>>,
     range: (f64, f64),
+    /// Axis units per data unit (degrees per radian on angle panels in degrees).
+    factor: f64,
 }
 
 /// Draws `panels` stacked on one time axis, filling the canvas.
@@ -161,7 +165,10 @@ pub fn draw_series(
         .unwrap_or(1.0)
         .max(f64::MIN_POSITIVE);
     let (start, end) = series.span.unwrap_or((0.0, end));
-    let data: Vec<PanelData<'_>> = panels.iter().map(|&p| panel_data(series, p)).collect();
+    let data: Vec<PanelData<'_>> = panels
+        .iter()
+        .map(|&p| panel_data(series, p, look.degrees))
+        .collect();
     let count = data.len().max(1) as f64;
     let slot = (height - theme.pad - top) / count;
     let outer_of = |k: usize, right: f64| -> Rect {
@@ -178,6 +185,7 @@ pub fn draw_series(
         x_title: (k + 1 == data.len()).then_some("t (s)"),
         y_title: &data[k].title,
         x_tick_labels: k + 1 == data.len(),
+        units: (1.0, data[k].factor),
     };
     let lay_out = |right: f64| -> Vec<Frame> {
         let first: Vec<Frame> = (0..data.len())
@@ -290,12 +298,21 @@ fn subscript(n: usize) -> String {
 }
 
 /// The lines and axis of one panel.
-fn panel_data(series: &TimeSeries, panel: Panel) -> PanelData<'_> {
+fn panel_data(series: &TimeSeries, panel: Panel, degrees: bool) -> PanelData<'_> {
     let theta_dot = dotted("θ");
+    let (unit, angle_factor) = super::phase::angle_unit(degrees);
+    let factor = if matches!(panel, Panel::Angle | Panel::Velocity) {
+        angle_factor
+    } else {
+        1.0
+    };
     let (title, symbol): (String, Box<dyn Fn(usize) -> String>) = match panel {
-        Panel::Angle => ("θ (rad)".into(), Box::new(|i| format!("θ{}", subscript(i)))),
+        Panel::Angle => (
+            format!("θ ({unit})"),
+            Box::new(|i| format!("θ{}", subscript(i))),
+        ),
         Panel::Velocity => (
-            format!("{theta_dot} (rad/s)"),
+            format!("{theta_dot} ({unit}/s)"),
             Box::new(move |i| format!("{theta_dot}{}", subscript(i))),
         ),
         Panel::Energy => ("energy (J)".into(), Box::new(|_| "E".into())),
@@ -385,6 +402,7 @@ fn panel_data(series: &TimeSeries, panel: Panel) -> PanelData<'_> {
         title,
         lines,
         range,
+        factor,
     }
 }
 

@@ -56,6 +56,7 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
         x_title: Some(&look.parameter),
         y_title: &y_title,
         x_tick_labels: true,
+        units: (1.0, 1.0),
     };
     let up: Color = style::series_color(0).into();
     let down: Color = style::series_color(1).into();

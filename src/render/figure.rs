@@ -70,6 +70,7 @@ impl Figure<'_> {
                 &PhaseLook {
                     title: *title,
                     legend,
+                    degrees: output.degrees,
                 },
             )?,
             Figure::Basins(map, portrait, title) => draw_basins(
@@ -80,6 +81,7 @@ impl Figure<'_> {
                 &BasinLook {
                     title: *title,
                     legend,
+                    degrees: output.degrees,
                 },
             )?,
             Figure::Sweep(steps, look) => draw_sweep(
@@ -97,6 +99,7 @@ impl Figure<'_> {
                 &SeriesLook {
                     title: *title,
                     legend,
+                    degrees: output.degrees,
                 },
             )?,
         }

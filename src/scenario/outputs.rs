@@ -62,6 +62,8 @@ pub struct Output {
     pub caption: bool,
     /// The figure's title, instead of the scenario's.
     pub title: Option<String>,
+    /// Angle axes in degrees (`angle_unit = "deg"`; phase planes, basin maps, time series).
+    pub degrees: bool,
     pub kind: OutputKind,
 }
 
@@ -163,6 +165,14 @@ impl Parameter {
             }
         })
     }
+}
+
+/// The unit figures label angles in.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum AngleUnit {
+    Rad,
+    Deg,
 }
 
 /// Which way a sweep goes.
@@ -337,6 +347,7 @@ pub(super) struct RawOutput {
     panels: Option<Vec<Panel>>,
     joints: Option<Vec<u64>>,
     title: Option<String>,
+    angle_unit: Option<AngleUnit>,
     scale: Option<f64>,
     legend: Option<Legend>,
     caption: Option<bool>,
@@ -390,6 +401,7 @@ pub(super) fn check_outputs(
             legend: Legend::Best,
             caption: true,
             title: None,
+            degrees: false,
             kind: OutputKind::Animation(Animation {
                 trail: false,
                 trail_seconds: 2.0,
@@ -428,7 +440,7 @@ fn check_output(
     use RawKind::{
         Animation as A, Basins as B, Frame as F, Phase as P, Sweep as S, Timeseries as T,
     };
-    let owners: [(&str, bool, &[RawKind]); 23] = [
+    let owners: [(&str, bool, &[RawKind]); 24] = [
         ("trail", raw.trail.is_some(), &[A]),
         ("trail_seconds", raw.trail_seconds.is_some(), &[A]),
         ("speed", raw.speed.is_some(), &[A]),
@@ -440,6 +452,7 @@ fn check_output(
         ("trajectories", raw.trajectories.is_some(), &[P, B]),
         ("t", raw.t.is_some(), &[F, T]),
         ("joints", raw.joints.is_some(), &[T]),
+        ("angle_unit", raw.angle_unit.is_some(), &[P, B, T]),
         ("panels", raw.panels.is_some(), &[T]),
         ("legend", raw.legend.is_some(), &[P, T, B, S]),
         ("caption", raw.caption.is_some(), &[A, F]),
@@ -864,6 +877,7 @@ fn check_output(
         legend: raw.legend.unwrap_or(Legend::Best),
         caption: raw.caption.unwrap_or(true),
         title: raw.title,
+        degrees: raw.angle_unit == Some(AngleUnit::Deg),
         kind,
     })
 }
