@@ -311,8 +311,16 @@ fn render_command(
 fn check_command(paths: &[PathBuf]) -> Result<(), Failure> {
     let (files, mut problems) = collect_scenario_files(paths);
     for file in &files {
-        if let Err(error) = Scenario::load(file) {
-            problems.push(error.to_string());
+        if let Err(errors) = Scenario::load_all(file) {
+            let shown = errors.len().min(crate::scenario::MAX_PROBLEMS);
+            problems.extend(errors[..shown].iter().map(ToString::to_string));
+            if errors.len() > shown {
+                problems.push(format!(
+                    "{}: … and {} more",
+                    file.display(),
+                    errors.len() - shown
+                ));
+            }
         }
     }
     for problem in &problems {

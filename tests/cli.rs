@@ -368,3 +368,30 @@ fn degrees_and_radians_give_the_same_run() {
     let expected = 9.81 + 0.5 * (30f64.to_radians()).powi(2);
     assert!((start - expected).abs() < 1e-9, "{start} vs {expected}");
 }
+
+#[test]
+fn check_reports_every_independent_problem_of_a_file() {
+    let folder = tempfile::tempdir().unwrap();
+    let file = folder.path().join("three.toml");
+    std::fs::write(
+        &file,
+        "duration = 2.0\n[[joints]]\nlenght = 1.0\nmass = 1.0\ntorque = \"10*sinn(2*t)\"\n\
+         [[outputs]]\nkind = \"phase\"\nfile = \"x.jpg\"\n",
+    )
+    .unwrap();
+    let output = armsim().arg("check").arg(&file).output().unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    let stdout = String::from_utf8(output.stdout).unwrap();
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert_eq!(lines.len(), 3, "{stdout}");
+    assert!(
+        lines[0].contains("joints[0].lenght: unknown field"),
+        "{stdout}"
+    );
+    assert!(lines[1].contains("joints[0].torque: \"10*sinn(2*t)\": unknown function `sinn`"));
+    assert!(lines[2].contains("outputs[0].file: a phase is a .png, .svg or .pdf"));
+    assert_eq!(
+        String::from_utf8(output.stderr).unwrap(),
+        "armsim: 3 problems in 1 scenario file\n"
+    );
+}

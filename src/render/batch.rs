@@ -59,8 +59,10 @@ pub fn render_batch(
     let mut scenarios = Vec::new();
     let mut folders: HashMap<PathBuf, PathBuf> = HashMap::new();
     for file in &selected {
-        match Scenario::load(file) {
-            Err(error) => report.invalid.push(error.to_string()),
+        match Scenario::load_all(file) {
+            Err(errors) => report
+                .invalid
+                .extend(errors.iter().map(ToString::to_string)),
             Ok(scenario) => {
                 let folder = scenario_folder(out, file);
                 if let Some(first) = folders.get(&folder) {
