@@ -362,6 +362,26 @@ impl Ranged for Ticked {
     }
 }
 
+/// Starts a chart figure on `canvas`: the sizes for its size, the background, and the
+/// title if any. Returns the sizes and where the content below the title starts, px.
+pub fn begin(canvas: &Canvas, title: Option<&str>) -> (Theme, f64) {
+    let (width, height) = canvas.size();
+    let theme = Theme::for_size((width as u32, height as u32));
+    canvas.clear(style::BACKGROUND.into());
+    let top = match title {
+        Some(title) => heading(
+            canvas,
+            title,
+            theme.title,
+            style::INK.into(),
+            theme.pad,
+            &theme,
+        ),
+        None => theme.pad,
+    };
+    (theme, top)
+}
+
 /// A centred line across the top of the figure at `top` (px), shrunk to fit its width or
 /// left out; returns where the next one goes.
 pub fn heading(
@@ -541,5 +561,40 @@ pub fn legend_corner(
                 None
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn axes_in_degrees_count_degrees_and_place_radians() {
+        let theme = Theme::for_size((600, 400));
+        let spec = AxesSpec {
+            x_range: (-PI, PI),
+            y_range: (-1.0, 1.0),
+            x_title: Some("θ (deg)"),
+            y_title: "y",
+            x_tick_labels: true,
+            units: (180.0 / PI, 1.0),
+        };
+        let frame = Frame::layout((5.0, 5.0, 595.0, 395.0), &spec, &theme, None);
+        assert_eq!(frame.x.range, (-180.0, 180.0));
+        // Ticks are whole degrees, written without decimals.
+        assert!(frame.x.ticks.len() >= 3);
+        for (tick, label) in frame.x.ticks.iter().zip(&frame.x.labels.labels) {
+            assert!(
+                (-180.0..=180.0).contains(tick) && tick.fract() == 0.0,
+                "{tick}"
+            );
+            assert!(!label.contains('.'), "{label}");
+        }
+        // Data stay in radians: π lands on the right edge, 0 in the middle.
+        let (l, _, r, _) = frame.plot;
+        assert!((frame.to_px((PI, 0.0)).0 - r).abs() < 1e-9);
+        assert!((frame.to_px((0.0, 0.0)).0 - 0.5 * (l + r)).abs() < 1e-9);
+        assert!(frame.contains((PI, 0.0)) && !frame.contains((3.2, 0.0)));
     }
 }

@@ -6,7 +6,7 @@ use super::axes::{self, AxesSpec, Entry, Frame, LegendPlace, Rect, Swatch};
 use super::canvas::Canvas;
 use super::phase::{angle_unit, draw_equilibrium, draw_separatrices, separatrix_entries, simplify};
 use super::scene::{Color, Path, Point, Stroke};
-use super::style::{self, Theme};
+use super::style;
 use super::{DrawError, dotted};
 use crate::basins::{Attractor, BasinMap};
 use crate::phase::PhaseCurve;
@@ -67,12 +67,7 @@ pub fn draw_basins(
     look: &BasinLook<'_>,
 ) -> Result<(), DrawError> {
     let (width, height) = canvas.size();
-    let theme = Theme::for_size((width as u32, height as u32));
-    canvas.clear(style::BACKGROUND.into());
-    let mut top = theme.pad;
-    if let Some(title) = look.title {
-        top = axes::heading(canvas, title, theme.title, style::INK.into(), top, &theme);
-    }
+    let (theme, top) = axes::begin(canvas, look.title);
     let spec = &map.spec;
     let theta_dot = dotted("θ");
     let (unit, factor) = angle_unit(look.degrees);
@@ -133,7 +128,9 @@ pub fn draw_basins(
     frame.draw(canvas, &theme)?;
     let (l, t, r, b) = frame.plot;
     canvas.clip(Some((l, t, r, b)));
-    draw_cells(canvas, map, &frame);
+    // The commonest fate (counts are sorted, most first) fills the plot under the cells.
+    let common = counts.first().map_or(Attractor::Unsettled, |(a, _)| *a);
+    draw_cells(canvas, map, &frame, common);
     draw_separatrices(canvas, separatrices, &frame, &theme);
     for (i, curve) in curves.iter().enumerate() {
         let pixels: Vec<Point> = curve.points.iter().map(|&p| frame.to_px(p)).collect();
@@ -167,20 +164,6 @@ pub fn draw_basins(
     Ok(())
 }
 
-fn most_common(map: &BasinMap) -> Attractor {
-    let mut counts: Vec<(Attractor, usize)> = Vec::new();
-    for fate in &map.fates {
-        match counts.iter_mut().find(|(a, _)| *a == fate.attractor) {
-            Some((_, n)) => *n += 1,
-            None => counts.push((fate.attractor, 1)),
-        }
-    }
-    counts
-        .into_iter()
-        .max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))
-        .map_or(Attractor::Unsettled, |(a, _)| a)
-}
-
 /// A share of starts: whole percent, one decimal below 1 %.
 fn share(fraction: f64) -> String {
     let percent = 100.0 * fraction;
@@ -192,14 +175,13 @@ fn share(fraction: f64) -> String {
 }
 
 /// The cells, one rectangle per run of equal fates along a row.
-fn draw_cells(canvas: &Canvas, map: &BasinMap, frame: &Frame) {
+fn draw_cells(canvas: &Canvas, map: &BasinMap, frame: &Frame, common: Attractor) {
     let (columns, rows) = map.spec.resolution;
     let (t0, t1) = map.spec.theta;
     let (w0, w1) = map.spec.omega;
     let x = |i: u32| t0 + (t1 - t0) * f64::from(i) / f64::from(columns);
     let y = |j: u32| w0 + (w1 - w0) * f64::from(j) / f64::from(rows);
-    // The commonest fate fills the whole plot first; only the others are drawn as cells.
-    let common = most_common(map);
+    // `common` fills the whole plot first; only the other fates are drawn as cells.
     let (l, t, r, b) = frame.plot;
     canvas.fill(Path::rect(l, t, r, b), attractor_color(common));
     for j in 0..rows {

@@ -37,13 +37,8 @@ pub fn draw_phase(
     look: &PhaseLook<'_>,
 ) -> Result<(), DrawError> {
     let (width, height) = canvas.size();
-    let theme = Theme::for_size((width as u32, height as u32));
-    canvas.clear(style::BACKGROUND.into());
+    let (theme, mut top) = axes::begin(canvas, look.title);
     let spec = &portrait.spec;
-    let mut top = theme.pad;
-    if let Some(title) = look.title {
-        top = axes::heading(canvas, title, theme.title, style::INK.into(), top, &theme);
-    }
     if let Some(note) = &portrait.slice {
         top = axes::heading(
             canvas,

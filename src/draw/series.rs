@@ -152,12 +152,7 @@ pub fn draw_series(
     look: &SeriesLook<'_>,
 ) -> Result<(), DrawError> {
     let (width, height) = canvas.size();
-    let theme = Theme::for_size((width as u32, height as u32));
-    canvas.clear(style::BACKGROUND.into());
-    let mut top = theme.pad;
-    if let Some(title) = look.title {
-        top = axes::heading(canvas, title, theme.title, style::INK.into(), top, &theme);
-    }
+    let (theme, top) = axes::begin(canvas, look.title);
     let end = series
         .t
         .last()

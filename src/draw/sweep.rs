@@ -5,7 +5,7 @@
 use super::axes::{self, AxesSpec, Entry, Frame, LegendPlace, Rect, Swatch};
 use super::canvas::Canvas;
 use super::scene::{Cap, Color, Path, Point, Stroke};
-use super::style::{self, Theme};
+use super::style;
 use super::{DrawError, dotted};
 use crate::sweep::{Step, jumps};
 
@@ -24,12 +24,7 @@ pub struct SweepLook<'a> {
 /// Draws `steps` filling the canvas.
 pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Result<(), DrawError> {
     let (width, height) = canvas.size();
-    let theme = Theme::for_size((width as u32, height as u32));
-    canvas.clear(style::BACKGROUND.into());
-    let mut top = theme.pad;
-    if let Some(title) = look.title {
-        top = axes::heading(canvas, title, theme.title, style::INK.into(), top, &theme);
-    }
+    let (theme, top) = axes::begin(canvas, look.title);
     let (x_low, x_high) = steps
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {

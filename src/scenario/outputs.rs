@@ -585,15 +585,7 @@ fn check_output(
         }
         RawKind::Phase | RawKind::Basins => {
             let joint = raw.joint.unwrap_or(1);
-            if joint < 1 || joint as usize > context.joints {
-                return fail(
-                    "joint",
-                    format!(
-                        "must be 1 to {} (the scenario's joints; got {joint})",
-                        context.joints
-                    ),
-                );
-            }
+            check_joint(joint, context.joints).map_err(|m| (field("joint"), m))?;
             let joint = joint as usize - 1;
             let ends = |name: &str, given: &Option<[Constant; 2]>, default: [f64; 2]| match given {
                 None => Ok::<[f64; 2], FieldError>(default),
@@ -749,15 +741,7 @@ fn check_output(
                 );
             }
             let joint = raw.joint.unwrap_or(1);
-            if joint < 1 || joint as usize > context.joints {
-                return fail(
-                    "joint",
-                    format!(
-                        "must be 1 to {} (the scenario's joints; got {joint})",
-                        context.joints
-                    ),
-                );
-            }
+            check_joint(joint, context.joints).map_err(|m| (field("joint"), m))?;
             let data = check_data(raw.data.as_deref()).map_err(|m| (field("data"), m))?;
             OutputKind::Sweep(Sweep {
                 parameter,
@@ -799,15 +783,8 @@ fn check_output(
                     }
                     let mut checked = Vec::with_capacity(list.len());
                     for (k, &joint) in list.iter().enumerate() {
-                        if joint < 1 || joint as usize > context.joints {
-                            return fail(
-                                &format!("joints[{k}]"),
-                                format!(
-                                    "must be 1 to {} (the scenario's joints; got {joint})",
-                                    context.joints
-                                ),
-                            );
-                        }
+                        check_joint(joint, context.joints)
+                            .map_err(|m| (field(&format!("joints[{k}]")), m))?;
                         checked.push(joint as usize - 1);
                     }
                     checked
@@ -880,6 +857,16 @@ fn check_output(
         degrees: raw.angle_unit == Some(AngleUnit::Deg),
         kind,
     })
+}
+
+/// A joint number as written (from 1) of an arm of `joints` joints.
+fn check_joint(joint: u64, joints: usize) -> Result<(), String> {
+    if joint < 1 || joint as usize > joints {
+        return Err(format!(
+            "must be 1 to {joints} (the scenario's joints; got {joint})"
+        ));
+    }
+    Ok(())
 }
 
 /// A TOML number as f64.
