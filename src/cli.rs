@@ -70,6 +70,41 @@ enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Append a GitHub-flavoured Markdown summary (a table of the folder's scenarios and
+        /// files, then any problems) to FILE, e.g. "$GITHUB_STEP_SUMMARY" (`-`: standard
+        /// output).
+        #[arg(long, value_name = "FILE")]
+        markdown: Option<PathBuf>,
+    },
+    /// Compare two output folders through their manifests: identical, within-tolerance,
+    /// changed, missing or added, per artifact. Exit 0 when nothing is changed or missing,
+    /// 1 otherwise, 2 for invalid input.
+    Diff {
+        /// The output folder to compare against (e.g. the main branch's).
+        baseline: PathBuf,
+        /// The output folder to check.
+        new: PathBuf,
+        /// Largest RMS difference over channels, on 0–255, that still matches (rasters).
+        #[arg(long, value_name = "RMS", default_value_t = crate::diff::DEFAULT_TOLERANCE, value_parser = tolerance)]
+        tolerance: f64,
+        /// Write report.json, baseline/new/difference pictures of every changed raster and
+        /// an index.html showing them side by side into DIR.
+        #[arg(long, value_name = "DIR")]
+        report: Option<PathBuf>,
+        /// Append a GitHub-flavoured Markdown summary of the differences to FILE (`-`:
+        /// standard output).
+        #[arg(long, value_name = "FILE")]
+        markdown: Option<PathBuf>,
+    },
+    /// Rebuild DIR/index.html from every manifest in DIR (after copying shards' outputs into
+    /// one folder, say).
+    Gallery {
+        /// The output folder.
+        #[arg(default_value = "out")]
+        out: PathBuf,
+        /// Append the Markdown summary of the folder to FILE (`-`: standard output).
+        #[arg(long, value_name = "FILE")]
+        markdown: Option<PathBuf>,
     },
     /// Check scenario files, or every .toml file in folders, and print each problem.
     Check {
@@ -90,6 +125,15 @@ fn parse_shard(text: &str) -> Result<Shard, String> {
         return Err(invalid());
     }
     Ok(Shard { index, count })
+}
+
+fn tolerance(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(value) if value.is_finite() && (0.0..=255.0).contains(&value) => Ok(value),
+        _ => Err(format!(
+            "must be an RMS on 0–255, from 0 to 255 (got {text})"
+        )),
+    }
 }
 
 fn positive_seconds(text: &str) -> Result<f64, String> {
@@ -155,7 +199,30 @@ pub fn main() -> ExitCode {
             shard,
             timeout,
             quiet,
-        } => render_command(&paths, &out, jobs, shard, timeout, quiet),
+            markdown,
+        } => render_command(
+            &paths,
+            &out,
+            jobs,
+            shard,
+            timeout,
+            quiet,
+            markdown.as_deref(),
+        ),
+        Command::Diff {
+            baseline,
+            new,
+            tolerance,
+            report,
+            markdown,
+        } => diff_command(
+            &baseline,
+            &new,
+            tolerance,
+            report.as_deref(),
+            markdown.as_deref(),
+        ),
+        Command::Gallery { out, markdown } => gallery_command(&out, markdown.as_deref()),
         Command::Check { paths } => check_command(&paths),
     };
     match result {
@@ -240,6 +307,7 @@ fn render_command(
     shard: Option<Shard>,
     timeout: Option<f64>,
     quiet: bool,
+    markdown: Option<&Path>,
 ) -> Result<(), Failure> {
     use std::io::IsTerminal;
     let timeout = timeout.map(std::time::Duration::from_secs_f64);
@@ -267,6 +335,7 @@ fn render_command(
         bar
     };
     let scenarios_done = std::sync::atomic::AtomicUsize::new(0);
+    let waited = std::sync::atomic::AtomicBool::new(false);
     let scenarios_total = std::sync::atomic::AtomicUsize::new(0);
     let on_progress = |event: ProgressEvent| match event {
         ProgressEvent::Total { units, scenarios } => {
@@ -275,6 +344,16 @@ fn render_command(
             bar.set_prefix(format!("0/{scenarios} scenarios"));
         }
         ProgressEvent::Done(done) => bar.inc(done),
+        ProgressEvent::Waiting(folder) => {
+            if !waited.swap(true, std::sync::atomic::Ordering::Relaxed) {
+                bar.suspend(|| {
+                    eprintln!(
+                        "armsim: another render is writing {}; waiting for it to finish",
+                        folder.display()
+                    )
+                });
+            }
+        }
         ProgressEvent::ScenarioFinished => {
             let done = scenarios_done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             let total = scenarios_total.load(std::sync::atomic::Ordering::Relaxed);
@@ -288,6 +367,15 @@ fn render_command(
     invalid.extend(report.invalid);
     for line in invalid.iter().chain(&report.failed) {
         eprintln!("armsim: {}", crate::message::one_line(line));
+    }
+    if let Some(file) = markdown {
+        let problems: Vec<String> = invalid
+            .iter()
+            .chain(&report.failed)
+            .map(|line| crate::message::one_line(line).into_owned())
+            .collect();
+        let text = crate::markdown::render_summary(out, &report.gallery.cards, &problems);
+        crate::markdown::append(file, &text)?;
     }
     if !quiet && report.rendered > 0 {
         eprintln!(
@@ -306,6 +394,75 @@ fn render_command(
     } else {
         Ok(())
     }
+}
+
+fn diff_command(
+    baseline: &Path,
+    new: &Path,
+    tolerance: f64,
+    report: Option<&Path>,
+    markdown: Option<&Path>,
+) -> Result<(), Failure> {
+    let mut differences = match crate::diff::compare_folders(baseline, new, tolerance) {
+        Ok(differences) => differences,
+        Err(problems) => {
+            for problem in &problems {
+                eprintln!("armsim: {problem}");
+            }
+            return Err(Failure::Quiet(2));
+        }
+    };
+    for d in differences
+        .iter()
+        .filter(|d| d.status != crate::diff::Status::Identical)
+    {
+        let rms = d.rms.map(|r| format!(" rms {r:.3}")).unwrap_or_default();
+        let note = crate::diff::report::note(d);
+        let note = if note.is_empty() {
+            note
+        } else {
+            format!(" ({note})")
+        };
+        println!(
+            "{:<16} {}{rms}{note}",
+            d.status.name(),
+            crate::message::one_line(&d.path)
+        );
+    }
+    let counts: Vec<String> = crate::diff::counts(&differences)
+        .into_iter()
+        .map(|(status, n)| format!("{} {n}", status.name()))
+        .collect();
+    println!("{}", counts.join(", "));
+    if let Some(folder) = report {
+        crate::diff::report::write_report(folder, &mut differences, baseline, new, tolerance)?;
+    }
+    if let Some(file) = markdown {
+        crate::markdown::append(
+            file,
+            &crate::markdown::diff_summary(&differences, tolerance),
+        )?;
+    }
+    if differences.iter().any(|d| d.status.fails()) {
+        Err(Failure::Quiet(1))
+    } else {
+        Ok(())
+    }
+}
+
+fn gallery_command(out: &Path, markdown: Option<&Path>) -> Result<(), Failure> {
+    let cards = crate::gallery::collect(out).map_err(|e| Failure::Invalid(e.into()))?;
+    let _lock = crate::lock::acquire(&crate::lock::folder_lock(out), |_| {})?;
+    let report = crate::gallery::write_gallery(out).map_err(|e| Failure::Runtime(e.into()))?;
+    if let Some(file) = markdown {
+        crate::markdown::append(file, &crate::markdown::render_summary(out, &cards, &[]))?;
+    }
+    eprintln!(
+        "armsim: wrote {} ({})",
+        report.path.unwrap_or_default().display(),
+        count(report.cards.len(), "scenario")
+    );
+    Ok(())
 }
 
 fn check_command(paths: &[PathBuf]) -> Result<(), Failure> {

@@ -217,9 +217,11 @@ fn a_killed_render_leaves_no_truncated_file_and_a_rerun_gives_the_same_bytes() {
         .unwrap()
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .collect();
+    let mut names = names;
+    names.sort();
     assert_eq!(
         names,
-        ["a.gif"],
+        ["a.gif", "summary.json"],
         "the rerun cleared what the killed run left"
     );
 }
@@ -244,7 +246,9 @@ fn a_batch_of_200_with_5_broken_renders_195() {
     );
     let manifest: Vec<serde_json::Value> =
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
-    assert_eq!(manifest.len(), 195);
+    let images = manifest.iter().filter(|e| e["kind"] == "animation").count();
+    let summaries = manifest.iter().filter(|e| e["kind"] == "summary").count();
+    assert_eq!((images, summaries, manifest.len()), (195, 195, 390));
 }
 
 #[test]

@@ -39,6 +39,31 @@ fn manifest(out: &Path) -> Vec<serde_json::Value> {
     serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap()
 }
 
+/// The scenario folders `out`'s manifest lists, each with its animation and summary.
+fn scenarios_listed(out: &Path) -> Vec<String> {
+    let entries = manifest(out);
+    let folders: BTreeSet<String> = entries
+        .iter()
+        .map(|e| {
+            e["path"]
+                .as_str()
+                .unwrap()
+                .split('/')
+                .next()
+                .unwrap()
+                .to_string()
+        })
+        .collect();
+    for folder in &folders {
+        for file in ["a.gif", "summary.json"] {
+            let path = format!("{folder}/{file}");
+            assert!(entries.iter().any(|e| e["path"] == path.as_str()), "{path}");
+        }
+    }
+    assert_eq!(entries.len(), 2 * folders.len());
+    folders.into_iter().collect()
+}
+
 fn shipped() -> Vec<Scenario> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(scenarios_folder())
         .unwrap()
@@ -67,6 +92,26 @@ fn every_artifact_decodes_as_asked_and_matches_the_manifest() {
             .to_string_lossy()
             .into_owned();
         let clock = scenario.frame_clock();
+        // Every scenario's summary.json is `simulate --summary`'s, the scenario named
+        // relative to the current directory although the render was given an absolute path.
+        let relative = format!("{stem}/summary.json");
+        let entry = entries
+            .iter()
+            .find(|e| e["path"] == relative.as_str())
+            .unwrap_or_else(|| panic!("{relative} is not in the manifest"));
+        assert_eq!(entry["kind"], "summary");
+        let written: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join(&relative)).unwrap()).unwrap();
+        let simulated = armsim()
+            .arg("simulate")
+            .arg(&scenario.path)
+            .output()
+            .unwrap();
+        let mut simulated: serde_json::Value = serde_json::from_slice(&simulated.stdout).unwrap();
+        simulated["scenario"] = format!("scenarios/{stem}.toml").into();
+        assert_eq!(written, simulated, "{relative}");
+        assert_eq!(entry["scenario"], simulated["scenario"]);
+        expected_paths.insert(relative);
         for output in &scenario.outputs {
             let data = match &output.kind {
                 OutputKind::Basins(spec) => spec
@@ -323,7 +368,7 @@ fn one_failing_scenario_does_not_stop_the_rest() {
         );
     }
     assert!(!out.join("broken").join("arm.gif").exists());
-    assert_eq!(manifest(&out).len(), 5);
+    assert_eq!(scenarios_listed(&out), ["a", "b", "c", "d", "e"]);
 }
 
 #[test]
@@ -343,7 +388,7 @@ fn an_invalid_scenario_exits_2_and_the_rest_render() {
         !out.join("invalid").exists(),
         "nothing is written for an invalid scenario"
     );
-    assert_eq!(manifest(&out).len(), 5);
+    assert_eq!(scenarios_listed(&out), ["a", "b", "c", "d", "e"]);
 }
 
 #[test]
@@ -367,6 +412,7 @@ fn shards_are_disjoint_and_cover_the_batch() {
         seen.extend(
             entries
                 .iter()
+                .filter(|e| e["kind"] == "animation")
                 .map(|e| e["scenario"].as_str().unwrap().to_string()),
         );
     }

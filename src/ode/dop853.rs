@@ -240,7 +240,7 @@ impl<S: System + ?Sized> Stepper<S> for Dop853 {
             for term in (0..DENSE_TERMS).rev() {
                 value += self.dense[term * n + i];
                 // Terms alternate factors x and (1 − x), highest first.
-                value *= if (DENSE_TERMS - 1 - term) % 2 == 0 {
+                value *= if (DENSE_TERMS - 1 - term).is_multiple_of(2) {
                     x
                 } else {
                     1.0 - x

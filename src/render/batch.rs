@@ -7,8 +7,11 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use super::{Artifact, RenderError, render_scenario, scenario_folder, work_units};
-use crate::output::{OutputError, write_file};
+use crate::lock;
+use crate::manifest::{manifest_files, read_manifest, scenario_name, write_manifest};
+use crate::output::{OutputError, sha256, write_file};
 use crate::scenario::{Scenario, ScenarioError};
+use crate::simulate::{RunError, simulate};
 
 /// The K-th of N deterministic slices of a scenario list (K from 1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -35,17 +38,19 @@ pub struct BatchReport {
     pub failed: Vec<String>,
     /// Every artifact of the scenarios rendered, in scenario and output order.
     pub artifacts: Vec<Artifact>,
+    /// The gallery written: its file and the scenarios it shows.
+    pub gallery: crate::gallery::GalleryReport,
 }
 
 /// Renders `files` (sorted, then sliced by `shard`) into `out`, `jobs` at a time, and
-/// writes the manifest. `progress` receives the total work once, then each unit done.
+/// updates the manifests and the gallery. `progress` receives the total work once, then each unit done.
 pub fn render_batch(
     files: &[PathBuf],
     out: &Path,
     shard: Option<Shard>,
     timeout: Option<std::time::Duration>,
-    progress: &(dyn Fn(ProgressEvent) + Sync),
-) -> Result<BatchReport, OutputError> {
+    progress: &(dyn Fn(ProgressEvent<'_>) + Sync),
+) -> Result<BatchReport, RenderError> {
     let mut files: Vec<PathBuf> = files.to_vec();
     files.sort();
     files.dedup();
@@ -97,21 +102,14 @@ pub fn render_batch(
         units: scenarios.iter().map(work_units).sum(),
         scenarios: scenarios.len(),
     });
+    let own_manifest = out.join(manifest_name(shard));
     let results: Vec<Result<Vec<Artifact>, RenderError>> = scenarios
         .par_iter()
         .map(|scenario| {
             // Each scenario's time limit starts when its own rendering does.
             let mut scenario = scenario.clone();
             scenario.solver.deadline = timeout.map(|limit| std::time::Instant::now() + limit);
-            let scenario = &scenario;
-            let folder = scenario_folder(out, &scenario.path);
-            let relative = folder
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            let result = render_scenario(scenario, &folder, &relative, &|done| {
-                progress(ProgressEvent::Done(done))
-            });
+            let result = render_locked(&scenario, out, &own_manifest, progress);
             progress(ProgressEvent::ScenarioFinished);
             result
         })
@@ -125,11 +123,146 @@ pub fn render_batch(
             Err(error) => report.failed.push(error.to_string()),
         }
     }
-    let mut manifest =
-        serde_json::to_string_pretty(&report.artifacts).unwrap_or_else(|_| "[]".into());
-    manifest.push('\n');
-    write_file(&out.join(manifest_name(shard)), manifest.as_bytes())?;
+    {
+        let _lock = lock::acquire(&lock::folder_lock(out), |_| {})?;
+        report.gallery = crate::gallery::write_gallery(out)?;
+    }
     Ok(report)
+}
+
+/// Renders one scenario under its folder's lock: leftover `.part` files are removed, the
+/// outputs and `summary.json` written, files the previous render of this folder wrote and
+/// this one did not are deleted, and the manifests updated.
+fn render_locked(
+    scenario: &Scenario,
+    out: &Path,
+    own_manifest: &Path,
+    progress: &(dyn Fn(ProgressEvent<'_>) + Sync),
+) -> Result<Vec<Artifact>, RenderError> {
+    let folder = scenario_folder(out, &scenario.path);
+    let relative = folder
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    std::fs::create_dir_all(&folder).map_err(|reason| OutputError {
+        path: folder.clone(),
+        reason,
+    })?;
+    let _lock = lock::acquire(&lock::scenario_lock(out, &relative), |_| {
+        progress(ProgressEvent::Waiting(&folder))
+    })?;
+    let previous = {
+        let _lock = lock::acquire(&lock::folder_lock(out), |_| {})?;
+        folder_entries(out, &relative)?
+    };
+    let result = render_scenario(scenario, &folder, &relative, &|done| {
+        progress(ProgressEvent::Done(done))
+    })
+    .and_then(|mut artifacts| {
+        artifacts.push(write_summary(scenario, &folder, &relative)?);
+        Ok(artifacts)
+    });
+    if let Ok(artifacts) = &result {
+        remove_stale_files(out, &folder, &previous, artifacts);
+    }
+    let _lock = lock::acquire(&lock::folder_lock(out), |_| {})?;
+    update_manifests(out, own_manifest, &relative, result.as_ref().ok())?;
+    result
+}
+
+/// The scenario's `summary.json`: the `simulate --summary` contract (10 s window), with
+/// the scenario named as manifests name it.
+fn write_summary(
+    scenario: &Scenario,
+    folder: &Path,
+    relative: &str,
+) -> Result<Artifact, RenderError> {
+    let mut summary = simulate(scenario, SUMMARY_WINDOW, |_| Ok::<(), RunError>(()))?;
+    summary.scenario = scenario_name(&scenario.path);
+    let mut json = serde_json::to_string_pretty(&summary).map_err(|e| RenderError::Artifact {
+        file: scenario.path.display().to_string(),
+        output: SUMMARY_FILE.into(),
+        reason: e.to_string(),
+    })?;
+    json.push('\n');
+    write_file(&folder.join(SUMMARY_FILE), json.as_bytes())?;
+    Ok(Artifact {
+        scenario: summary.scenario,
+        kind: "summary".into(),
+        path: format!("{relative}/{SUMMARY_FILE}"),
+        bytes: json.len() as u64,
+        width: 0,
+        height: 0,
+        frames: None,
+        sha256: sha256(json.as_bytes()),
+    })
+}
+
+/// The file every render writes beside a scenario's outputs.
+pub const SUMMARY_FILE: &str = "summary.json";
+/// The averaging window of `summary.json`'s terminal velocities, s (`simulate`'s default).
+pub const SUMMARY_WINDOW: f64 = 10.0;
+
+/// The entries of scenario folder `relative` in every manifest of `out`.
+fn folder_entries(out: &Path, relative: &str) -> Result<Vec<Artifact>, RenderError> {
+    let mut entries = Vec::new();
+    for file in manifest_files(out)? {
+        entries.extend(
+            read_manifest(&file)?
+                .into_iter()
+                .filter(|e| e.folder() == relative),
+        );
+    }
+    Ok(entries)
+}
+
+/// Deletes what `previous` lists and `written` does not, and folders that leaves empty
+/// inside the scenario folder. A file that is already gone is fine.
+fn remove_stale_files(out: &Path, folder: &Path, previous: &[Artifact], written: &[Artifact]) {
+    let kept: std::collections::HashSet<&str> = written.iter().map(|a| a.path.as_str()).collect();
+    for entry in previous {
+        if kept.contains(entry.path.as_str()) {
+            continue;
+        }
+        let path = out.join(&entry.path);
+        let _ = std::fs::remove_file(&path);
+        let mut parent = path.parent();
+        while let Some(dir) = parent {
+            if dir == folder || !dir.starts_with(folder) || std::fs::remove_dir(dir).is_err() {
+                break;
+            }
+            parent = dir.parent();
+        }
+    }
+}
+
+/// Puts `artifacts` (none for a scenario that failed) as folder `relative`'s entries in
+/// `own_manifest`, and takes that folder out of every other manifest of `out`.
+fn update_manifests(
+    out: &Path,
+    own_manifest: &Path,
+    relative: &str,
+    artifacts: Option<&Vec<Artifact>>,
+) -> Result<(), RenderError> {
+    let mut files = manifest_files(out)?;
+    if !files.iter().any(|f| f == own_manifest) {
+        files.push(own_manifest.to_path_buf());
+    }
+    for file in files {
+        let entries = read_manifest(&file)?;
+        let mut kept: Vec<Artifact> = entries
+            .iter()
+            .filter(|e| e.folder() != relative)
+            .cloned()
+            .collect();
+        if file == own_manifest {
+            kept.extend(artifacts.into_iter().flatten().cloned());
+        } else if kept.len() == entries.len() {
+            continue;
+        }
+        write_manifest(&file, &kept)?;
+    }
+    Ok(())
 }
 
 /// `manifest.json`, or `manifest-K-of-N.json` for a shard so that shards sharing an output
@@ -143,13 +276,15 @@ pub fn manifest_name(shard: Option<Shard>) -> String {
 
 /// What a batch tells its progress display.
 #[derive(Debug, Clone, Copy)]
-pub enum ProgressEvent {
+pub enum ProgressEvent<'a> {
     /// The work there is: frames and stills, in this many scenarios.
     Total { units: u64, scenarios: usize },
     /// This much more is done.
     Done(u64),
     /// One more scenario is done.
     ScenarioFinished,
+    /// Another render is writing this scenario folder; this one waits for it.
+    Waiting(&'a Path),
 }
 
 #[cfg(test)]

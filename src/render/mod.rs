@@ -11,36 +11,13 @@ pub mod series;
 
 use std::path::{Path, PathBuf};
 
-use serde::Serialize;
-
+pub use crate::manifest::Artifact;
 pub use batch::{BatchReport, ProgressEvent, Shard, manifest_name, render_batch};
 pub use scenario::{render_scenario, work_units};
 
 use crate::output::OutputError;
 use crate::scenario::{Output, Scenario};
 use crate::simulate::RunError;
-
-/// One file written: the manifest's entries.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct Artifact {
-    /// The scenario file.
-    pub scenario: String,
-    /// `animation`, `phase`, `timeseries`, `frame`, `basins`, or `data` for a CSV written
-    /// beside a figure.
-    pub kind: &'static str,
-    /// Relative to the output folder, with `/` separators.
-    pub path: String,
-    pub bytes: u64,
-    /// Device px (`size × scale`; for a PDF, the PNG it would be).
-    pub width: u32,
-    /// Device px.
-    pub height: u32,
-    /// Frames of an animation.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub frames: Option<u64>,
-    /// SHA-256 of the file, lowercase hex.
-    pub sha256: String,
-}
 
 /// Rendering a scenario failed part way.
 #[derive(Debug, thiserror::Error)]
@@ -49,6 +26,10 @@ pub enum RenderError {
     Run(#[from] RunError),
     #[error(transparent)]
     Output(#[from] OutputError),
+    #[error(transparent)]
+    Manifest(#[from] crate::manifest::ManifestError),
+    #[error(transparent)]
+    Gallery(#[from] crate::gallery::GalleryError),
     #[error(
         "{}: {}: {}",
         crate::message::one_line(file),
@@ -82,6 +63,8 @@ pub struct Context<'a> {
     pub scenario: &'a Scenario,
     pub folder: &'a Path,
     pub relative: &'a str,
+    /// The scenario file as manifests name it ([`crate::manifest::scenario_name`]).
+    pub name: String,
 }
 
 impl Context<'_> {
@@ -99,8 +82,8 @@ impl Context<'_> {
             .collect();
         let (width, height) = pixel_size(output);
         Artifact {
-            scenario: self.scenario.path.display().to_string(),
-            kind: output.kind.name(),
+            scenario: self.name.clone(),
+            kind: output.kind.name().to_string(),
             path: format!("{}/{}", self.relative, file.join("/")),
             bytes,
             width,
@@ -118,8 +101,8 @@ impl Context<'_> {
             .map(|c| c.as_os_str().to_string_lossy().into_owned())
             .collect();
         Artifact {
-            scenario: self.scenario.path.display().to_string(),
-            kind: "data",
+            scenario: self.name.clone(),
+            kind: "data".to_string(),
             path: format!("{}/{}", self.relative, file.join("/")),
             bytes: bytes.len() as u64,
             width: 0,

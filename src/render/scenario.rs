@@ -50,6 +50,7 @@ pub fn render_scenario(
         scenario,
         folder,
         relative,
+        name: crate::manifest::scenario_name(&scenario.path),
     };
     for output in &scenario.outputs {
         remove_stale_parts(&folder.join(&output.file));

@@ -1,0 +1,227 @@
+//! `armsim diff`: two output folders compared through their manifests, artifact by artifact
+//! ([`compare_folders`]), pixel by pixel where they are rasters ([`raster`]), and the report
+//! of what changed ([`report`]).
+
+pub mod raster;
+pub mod report;
+
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::manifest::{Artifact, read_folder};
+use crate::output::sha256;
+use raster::{Comparison, Side};
+
+/// pytest-mpl's default tolerance: RMS on 0–255.
+pub const DEFAULT_TOLERANCE: f64 = 2.0;
+
+/// What happened to one artifact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Status {
+    Changed,
+    Missing,
+    Added,
+    WithinTolerance,
+    Identical,
+}
+
+impl Status {
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Identical => "identical",
+            Status::WithinTolerance => "within-tolerance",
+            Status::Changed => "changed",
+            Status::Missing => "missing",
+            Status::Added => "added",
+        }
+    }
+
+    /// Whether this status fails the comparison (exit 1).
+    pub fn fails(self) -> bool {
+        matches!(self, Status::Changed | Status::Missing)
+    }
+}
+
+/// One artifact compared: the entries of `report.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Difference {
+    /// Relative to both folders, `/`-separated.
+    pub path: String,
+    pub status: Status,
+    pub kind: String,
+    /// RMS over channels on 0–255 of the frame that differs most (rasters of one size and
+    /// frame count; 0 for identical files).
+    pub rms: Option<f64>,
+    /// That frame, from 0 (GIFs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frame: Option<u64>,
+    /// Why a raster could not be compared pixel by pixel, or that a file is not a raster.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+    pub baseline_sha256: Option<String>,
+    pub new_sha256: Option<String>,
+    /// The pictures in the report folder (changed rasters only), relative to it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub images: Option<Images>,
+    /// The differing frames, kept for the report's pictures.
+    #[serde(skip)]
+    pub frames: Option<(image::RgbaImage, image::RgbaImage)>,
+}
+
+/// Where the report put an artifact's pictures, relative to the report folder.
+#[derive(Debug, Clone, Serialize)]
+pub struct Images {
+    pub baseline: String,
+    pub new: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub diff: Option<String>,
+}
+
+/// A problem with the input: one line naming the file (exit 2).
+#[derive(Debug, thiserror::Error)]
+#[error("{}", crate::message::one_line(.0))]
+pub struct InputError(pub String);
+
+/// Compares every artifact of the manifests of `baseline` and `new`, matched by path, in
+/// path order. Problems with the input are all returned, one line each.
+pub fn compare_folders(
+    baseline: &Path,
+    new: &Path,
+    tolerance: f64,
+) -> Result<Vec<Difference>, Vec<InputError>> {
+    let entries = |folder: &Path| read_folder(folder).map_err(|e| InputError(e.to_string()));
+    let (a, b) = match (entries(baseline), entries(new)) {
+        (Ok(a), Ok(b)) => (a, b),
+        (a, b) => return Err(a.err().into_iter().chain(b.err()).collect()),
+    };
+    let mut paths: Vec<(&str, Option<&Artifact>, Option<&Artifact>)> = Vec::new();
+    for entry in &a {
+        paths.push((
+            &entry.path,
+            Some(entry),
+            b.iter().find(|e| e.path == entry.path),
+        ));
+    }
+    for entry in &b {
+        if !a.iter().any(|e| e.path == entry.path) {
+            paths.push((&entry.path, None, Some(entry)));
+        }
+    }
+    paths.sort_by(|x, y| x.0.cmp(y.0));
+    let results: Vec<Result<Difference, InputError>> = paths
+        .par_iter()
+        .map(|(path, a, b)| compare_one(path, baseline, new, *a, *b, tolerance))
+        .collect();
+    let mut differences = Vec::new();
+    let mut problems = Vec::new();
+    for result in results {
+        match result {
+            Ok(difference) => differences.push(difference),
+            Err(problem) => problems.push(problem),
+        }
+    }
+    if problems.is_empty() {
+        Ok(differences)
+    } else {
+        Err(problems)
+    }
+}
+
+fn read(folder: &Path, path: &str) -> Result<Vec<u8>, InputError> {
+    let file: PathBuf = folder.join(path);
+    std::fs::read(&file).map_err(|e| {
+        InputError(format!(
+            "{}: cannot read: {e} (the manifest lists it)",
+            file.display()
+        ))
+    })
+}
+
+fn compare_one(
+    path: &str,
+    baseline: &Path,
+    new: &Path,
+    a: Option<&Artifact>,
+    b: Option<&Artifact>,
+    tolerance: f64,
+) -> Result<Difference, InputError> {
+    let kind = a.or(b).map(|e| e.kind.clone()).unwrap_or_default();
+    let mut difference = Difference {
+        path: path.to_string(),
+        status: Status::Identical,
+        kind,
+        rms: None,
+        frame: None,
+        reason: None,
+        baseline_sha256: None,
+        new_sha256: None,
+        images: None,
+        frames: None,
+    };
+    let bytes_a = a.map(|_| read(baseline, path)).transpose()?;
+    let bytes_b = b.map(|_| read(new, path)).transpose()?;
+    difference.baseline_sha256 = bytes_a.as_deref().map(sha256);
+    difference.new_sha256 = bytes_b.as_deref().map(sha256);
+    let (bytes_a, bytes_b) = match (bytes_a, bytes_b) {
+        (Some(x), Some(y)) => (x, y),
+        (Some(_), None) => {
+            difference.status = Status::Missing;
+            return Ok(difference);
+        }
+        _ => {
+            difference.status = Status::Added;
+            return Ok(difference);
+        }
+    };
+    if difference.baseline_sha256 == difference.new_sha256 {
+        difference.rms = Some(0.0);
+        return Ok(difference);
+    }
+    difference.status = Status::Changed;
+    if !raster::is_raster(path) {
+        difference.reason = Some("not a raster: only byte-equal files match".into());
+        return Ok(difference);
+    }
+    let unreadable = |folder: &Path, e: raster::DecodeError| {
+        InputError(format!("{}: {e}", folder.join(path).display()))
+    };
+    match raster::compare(path, &bytes_a, &bytes_b) {
+        Err(Side::Baseline(e)) => return Err(unreadable(baseline, e)),
+        Err(Side::New(e)) => return Err(unreadable(new, e)),
+        Ok(Comparison::Incomparable(reason)) => difference.reason = Some(reason),
+        Ok(Comparison::Compared {
+            rms,
+            frame,
+            frames,
+            baseline,
+            new,
+        }) => {
+            difference.rms = Some(rms);
+            difference.frame =
+                (frames > 1 || path.to_ascii_lowercase().ends_with(".gif")).then_some(frame);
+            if rms <= tolerance {
+                difference.status = Status::WithinTolerance;
+            } else {
+                difference.frames = Some((baseline, new));
+            }
+        }
+    }
+    Ok(difference)
+}
+
+/// Counts of each status, in the order [`Status`] lists them.
+pub fn counts(differences: &[Difference]) -> Vec<(Status, usize)> {
+    [
+        Status::Changed,
+        Status::Missing,
+        Status::Added,
+        Status::WithinTolerance,
+        Status::Identical,
+    ]
+    .into_iter()
+    .map(|s| (s, differences.iter().filter(|d| d.status == s).count()))
+    .collect()
+}

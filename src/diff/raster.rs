@@ -1,0 +1,210 @@
+//! Pixel comparison of two raster artifacts (PNG, or every frame of a GIF): RMS over
+//! channels on 0–255, the frame that differs most, and a picture of where.
+
+use std::io::Cursor;
+
+use image::codecs::gif::GifDecoder;
+use image::{AnimationDecoder, ImageFormat, RgbaImage};
+
+/// What comparing two rasters found.
+#[derive(Debug, Clone)]
+pub enum Comparison {
+    /// Same size and frame count: the RMS of the frame that differs most, and that frame
+    /// (0 for a PNG) as it is in each file.
+    Compared {
+        rms: f64,
+        frame: u64,
+        frames: u64,
+        baseline: RgbaImage,
+        new: RgbaImage,
+    },
+    /// Not comparable pixel by pixel: why, in words.
+    Incomparable(String),
+}
+
+/// Decoding failed: the file is not the raster its name says.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct DecodeError(String);
+
+/// The raster formats compared pixel by pixel, by file name.
+pub fn is_raster(path: &str) -> bool {
+    let lower = path.to_ascii_lowercase();
+    lower.ends_with(".png") || lower.ends_with(".gif")
+}
+
+/// Compares two files of the raster format `path` names, `baseline` and `new` being their
+/// bytes. GIF frames are decoded one pair at a time, so a long GIF is never held whole.
+pub fn compare(path: &str, baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
+    if path.to_ascii_lowercase().ends_with(".gif") {
+        compare_gif(baseline, new)
+    } else {
+        let a = decode_png(baseline).map_err(Side::Baseline)?;
+        let b = decode_png(new).map_err(Side::New)?;
+        Ok(compare_still(a, b))
+    }
+}
+
+/// Which file failed to decode.
+#[derive(Debug)]
+pub enum Side {
+    Baseline(DecodeError),
+    New(DecodeError),
+}
+
+fn decode_png(bytes: &[u8]) -> Result<RgbaImage, DecodeError> {
+    image::load_from_memory_with_format(bytes, ImageFormat::Png)
+        .map(|image| image.to_rgba8())
+        .map_err(|e| DecodeError(format!("not a readable PNG: {e}")))
+}
+
+fn gif_frames(bytes: &[u8]) -> Result<image::Frames<'_>, DecodeError> {
+    GifDecoder::new(Cursor::new(bytes))
+        .map(|d| d.into_frames())
+        .map_err(|e| DecodeError(format!("not a readable GIF: {e}")))
+}
+
+fn compare_gif(baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
+    let mut a = gif_frames(baseline).map_err(Side::Baseline)?;
+    let mut b = gif_frames(new).map_err(Side::New)?;
+    let unreadable = |e: image::ImageError| DecodeError(format!("not a readable GIF: {e}"));
+    let mut worst: Option<(f64, u64, RgbaImage, RgbaImage)> = None;
+    let mut frames = 0u64;
+    loop {
+        let (fa, fb) = (a.next(), b.next());
+        let (fa, fb) = match (fa, fb) {
+            (None, None) => break,
+            (Some(fa), Some(fb)) => (
+                fa.map_err(unreadable).map_err(Side::Baseline)?,
+                fb.map_err(unreadable).map_err(Side::New)?,
+            ),
+            (fa, fb) => {
+                // Count the rest, so the reason says how many frames each has.
+                let rest_a = u64::from(fa.is_some()) + a.count() as u64;
+                let rest_b = u64::from(fb.is_some()) + b.count() as u64;
+                return Ok(Comparison::Incomparable(format!(
+                    "{} frames → {} frames",
+                    frames + rest_a,
+                    frames + rest_b
+                )));
+            }
+        };
+        let (fa, fb) = (fa.into_buffer(), fb.into_buffer());
+        if let Some(reason) = size_change(&fa, &fb) {
+            return Ok(Comparison::Incomparable(reason));
+        }
+        let value = rms(&fa, &fb);
+        if worst.as_ref().is_none_or(|(w, ..)| value > *w) {
+            worst = Some((value, frames, fa, fb));
+        }
+        frames += 1;
+    }
+    Ok(match worst {
+        Some((rms, frame, baseline, new)) => Comparison::Compared {
+            rms,
+            frame,
+            frames,
+            baseline,
+            new,
+        },
+        None => Comparison::Incomparable("no frames".into()),
+    })
+}
+
+fn compare_still(a: RgbaImage, b: RgbaImage) -> Comparison {
+    if let Some(reason) = size_change(&a, &b) {
+        return Comparison::Incomparable(reason);
+    }
+    Comparison::Compared {
+        rms: rms(&a, &b),
+        frame: 0,
+        frames: 1,
+        baseline: a,
+        new: b,
+    }
+}
+
+fn size_change(a: &RgbaImage, b: &RgbaImage) -> Option<String> {
+    let ((wa, ha), (wb, hb)) = (a.dimensions(), b.dimensions());
+    ((wa, ha) != (wb, hb)).then(|| format!("{wa}×{ha} px → {wb}×{hb} px"))
+}
+
+/// The root mean square difference of two same-sized images over channels, on 0–255.
+/// As matplotlib's `calculate_rms` does after `compare_images` loads them, the alpha
+/// channel counts only when either image is not fully opaque.
+pub fn rms(a: &RgbaImage, b: &RgbaImage) -> f64 {
+    let opaque = |image: &RgbaImage| image.pixels().all(|p| p[3] == 255);
+    let channels = if opaque(a) && opaque(b) { 3 } else { 4 };
+    let mut sum = 0u64;
+    for (p, q) in a.pixels().zip(b.pixels()) {
+        for c in 0..channels {
+            let d = i64::from(p[c]) - i64::from(q[c]);
+            sum += (d * d) as u64;
+        }
+    }
+    let count = u64::from(a.width()) * u64::from(a.height()) * channels as u64;
+    if count == 0 {
+        0.0
+    } else {
+        (sum as f64 / count as f64).sqrt()
+    }
+}
+
+/// Where two same-sized images differ: the baseline faded to a light grey, and every pixel
+/// that differs in red, the stronger the larger the difference.
+pub fn difference_image(baseline: &RgbaImage, new: &RgbaImage) -> RgbaImage {
+    let mut out = RgbaImage::new(baseline.width(), baseline.height());
+    for ((p, q), o) in baseline.pixels().zip(new.pixels()).zip(out.pixels_mut()) {
+        let difference = (0..4)
+            .map(|c| (i32::from(p[c]) - i32::from(q[c])).unsigned_abs())
+            .max()
+            .unwrap_or(0);
+        // Luma of the baseline over white, then faded to a quarter of its contrast.
+        let alpha = f64::from(p[3]) / 255.0;
+        let luma = 0.299 * f64::from(p[0]) + 0.587 * f64::from(p[1]) + 0.114 * f64::from(p[2]);
+        let grey = 255.0 - (255.0 - (luma * alpha + 255.0 * (1.0 - alpha))) * 0.25;
+        o.0 = if difference == 0 {
+            let g = grey.round() as u8;
+            [g, g, g, 255]
+        } else {
+            // Even a one-level change shows: at least 40 % red over the grey.
+            let strength = (0.4 + 0.6 * f64::from(difference) / 64.0).min(1.0);
+            let mix = |target: f64| (grey + (target - grey) * strength).round() as u8;
+            [mix(220.0), mix(0.0), mix(40.0), 255]
+        };
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rms_counts_channels_as_matplotlib_does() {
+        let a = RgbaImage::from_pixel(4, 4, image::Rgba([10, 20, 30, 255]));
+        let mut b = a.clone();
+        assert_eq!(rms(&a, &b), 0.0);
+        // One channel of one pixel off by 48: √(48² / (16 · 3)) = √48.
+        b.get_pixel_mut(1, 2).0[0] = 58;
+        assert!((rms(&a, &b) - 48f64.sqrt()).abs() < 1e-12);
+        // Not opaque: alpha counts, √(48² / (16 · 4)) = 6.
+        let mut c = a.clone();
+        c.get_pixel_mut(1, 2).0[0] = 58;
+        c.get_pixel_mut(3, 3).0[3] = 254;
+        let expected = ((48.0f64 * 48.0 + 1.0) / 64.0).sqrt();
+        assert!((rms(&a, &c) - expected).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_difference_image_marks_exactly_the_changed_pixels() {
+        let a = RgbaImage::from_pixel(3, 2, image::Rgba([0, 0, 0, 255]));
+        let mut b = a.clone();
+        b.get_pixel_mut(2, 1).0 = [1, 0, 0, 255];
+        let d = difference_image(&a, &b);
+        for (x, y, p) in d.enumerate_pixels() {
+            let red = p[0] > p[1] + 40;
+            assert_eq!(red, (x, y) == (2, 1), "({x}, {y}) {p:?}");
+        }
+    }
+}

@@ -1,0 +1,331 @@
+//! The gallery: `index.html` in an output folder, one section per scenario of every
+//! manifest there, with each image shown and every other file linked. Self-contained:
+//! inline CSS, no script, nothing fetched, links relative to the folder.
+
+use std::path::{Path, PathBuf};
+
+use crate::html::{escape, href, number, size};
+use crate::manifest::{Artifact, ManifestError, read_folder};
+use crate::output::{OutputError, write_file};
+
+/// The gallery's file name in the output folder.
+pub const GALLERY_FILE: &str = "index.html";
+
+/// One scenario as the gallery and the Markdown summary show it.
+#[derive(Debug, Clone, Default)]
+pub struct Card {
+    /// The scenario file, as manifests name it.
+    pub scenario: String,
+    /// The scenario folder, relative to the output folder.
+    pub folder: String,
+    /// What `summary.json` says, when the render wrote one.
+    pub summary: Option<KeyNumbers>,
+    /// Every file of the scenario, in manifest order.
+    pub artifacts: Vec<Artifact>,
+}
+
+/// The numbers of a run a reader looks for first, from `summary.json`.
+#[derive(Debug, Clone, Default)]
+pub struct KeyNumbers {
+    pub title: Option<String>,
+    pub model: String,
+    pub frames: u64,
+    /// s.
+    pub end_time: f64,
+    /// Per joint: terminal velocity (rad/s) and the steady rotation's mean velocity (rad/s)
+    /// and period (s) when the run ends in one.
+    pub joints: Vec<JointNumbers>,
+    /// J, at the start and at the end.
+    pub energy: (f64, f64),
+}
+
+#[derive(Debug, Clone, Default)]
+pub struct JointNumbers {
+    pub terminal_velocity: f64,
+    pub rotation: Option<(f64, f64)>,
+}
+
+/// What writing the gallery did.
+#[derive(Debug, Clone, Default)]
+pub struct GalleryReport {
+    /// The file written (none when the folder has no manifest).
+    pub path: Option<PathBuf>,
+    pub cards: Vec<Card>,
+}
+
+/// Whether an artifact is shown as an image (GIF, PNG, SVG) rather than linked.
+pub fn is_image(path: &str) -> bool {
+    let lower = path.to_ascii_lowercase();
+    [".png", ".gif", ".svg"].iter().any(|e| lower.ends_with(e))
+}
+
+/// The scenarios of every manifest in `out`, sorted by scenario file.
+pub fn collect(out: &Path) -> Result<Vec<Card>, ManifestError> {
+    let mut cards: Vec<Card> = Vec::new();
+    for artifact in read_folder(out)? {
+        let folder = artifact.folder().to_string();
+        match cards.iter_mut().find(|c| c.folder == folder) {
+            Some(card) => card.artifacts.push(artifact),
+            None => cards.push(Card {
+                scenario: artifact.scenario.clone(),
+                folder,
+                summary: None,
+                artifacts: vec![artifact],
+            }),
+        }
+    }
+    for card in &mut cards {
+        card.summary = card
+            .artifacts
+            .iter()
+            .find(|a| a.kind == "summary")
+            .and_then(|a| std::fs::read_to_string(out.join(&a.path)).ok())
+            .and_then(|text| serde_json::from_str(&text).ok())
+            .map(|json: serde_json::Value| key_numbers(&json));
+    }
+    cards.sort_by(|a, b| a.scenario.cmp(&b.scenario).then(a.folder.cmp(&b.folder)));
+    Ok(cards)
+}
+
+fn key_numbers(json: &serde_json::Value) -> KeyNumbers {
+    let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+    KeyNumbers {
+        title: json["title"].as_str().map(str::to_string),
+        model: json["model"].as_str().unwrap_or_default().to_string(),
+        frames: json["frames"].as_u64().unwrap_or_default(),
+        end_time: f(&json["end_time"]),
+        joints: json["joints"]
+            .as_array()
+            .map(|joints| {
+                joints
+                    .iter()
+                    .map(|joint| JointNumbers {
+                        terminal_velocity: f(&joint["terminal_velocity"]),
+                        rotation: joint["rotation"].is_object().then(|| {
+                            (
+                                f(&joint["rotation"]["mean_velocity"]),
+                                f(&joint["rotation"]["period"]),
+                            )
+                        }),
+                    })
+                    .collect()
+            })
+            .unwrap_or_default(),
+        energy: (f(&json["energy"]["initial"]), f(&json["energy"]["final"])),
+    }
+}
+
+/// Rebuilds `out/index.html` from every manifest in `out`, atomically. A folder without a
+/// manifest gets no gallery.
+pub fn write_gallery(out: &Path) -> Result<GalleryReport, GalleryError> {
+    let cards = match collect(out) {
+        Ok(cards) => cards,
+        Err(ManifestError::None { .. }) => return Ok(GalleryReport::default()),
+        Err(error) => return Err(error.into()),
+    };
+    let path = out.join(GALLERY_FILE);
+    write_file(&path, page(&cards).as_bytes())?;
+    Ok(GalleryReport {
+        path: Some(path),
+        cards,
+    })
+}
+
+/// Writing the gallery failed.
+#[derive(Debug, thiserror::Error)]
+pub enum GalleryError {
+    #[error(transparent)]
+    Manifest(#[from] ManifestError),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+/// The whole page.
+pub fn page(cards: &[Card]) -> String {
+    let files: usize = cards.iter().map(|c| c.artifacts.len()).sum();
+    let bytes: u64 = cards
+        .iter()
+        .flat_map(|c| &c.artifacts)
+        .map(|a| a.bytes)
+        .sum();
+    let mut html = String::new();
+    html.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
+    html.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
+    html.push_str("<title>armsim gallery</title>\n<style>");
+    html.push_str(crate::html::STYLE);
+    html.push_str("</style>\n</head>\n<body>\n<h1>armsim gallery</h1>\n");
+    html.push_str(&format!(
+        "<p class=\"meta\">{} scenario{}, {} file{}, {}</p>\n<nav><ul>\n",
+        cards.len(),
+        plural(cards.len()),
+        files,
+        plural(files),
+        size(bytes)
+    ));
+    for card in cards {
+        html.push_str(&format!(
+            "<li><a href=\"#{}\">{}</a></li>\n",
+            escape(&anchor(&card.folder)),
+            escape(&heading(card))
+        ));
+    }
+    html.push_str("</ul></nav>\n");
+    for card in cards {
+        section(&mut html, card);
+    }
+    html.push_str("</body>\n</html>\n");
+    html
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
+}
+
+/// An id for a scenario's section: its folder name, which is unique in an output folder.
+fn anchor(folder: &str) -> String {
+    format!("scenario-{folder}")
+}
+
+fn heading(card: &Card) -> String {
+    card.summary
+        .as_ref()
+        .and_then(|s| s.title.clone())
+        .unwrap_or_else(|| card.folder.clone())
+}
+
+fn section(html: &mut String, card: &Card) {
+    html.push_str(&format!(
+        "<section id=\"{}\">\n<h2>{}</h2>\n",
+        escape(&anchor(&card.folder)),
+        escape(&heading(card))
+    ));
+    let mut meta = vec![format!("<code>{}</code>", escape(&card.scenario))];
+    if let Some(summary) = &card.summary {
+        meta.push(format!("model {}", escape(&summary.model)));
+        meta.push(format!(
+            "{} frame{}, {} s",
+            summary.frames,
+            plural(summary.frames as usize),
+            number(summary.end_time)
+        ));
+    }
+    html.push_str(&format!("<p class=\"meta\">{}</p>\n", meta.join(" · ")));
+    if let Some(summary) = &card.summary {
+        numbers(html, summary);
+    }
+    let (images, others): (Vec<&Artifact>, Vec<&Artifact>) =
+        card.artifacts.iter().partition(|a| is_image(&a.path));
+    if !images.is_empty() {
+        html.push_str("<div class=\"images\">\n");
+        for image in images {
+            let name = file_name(&image.path);
+            let mut caption = vec![escape(name), image.kind.clone()];
+            caption.push(format!("{}×{}", image.width, image.height));
+            if let Some(frames) = image.frames {
+                caption.push(format!("{frames} frames"));
+            }
+            caption.push(size(image.bytes));
+            html.push_str(&format!(
+                "<figure><a href=\"{0}\"><img src=\"{0}\" width=\"{1}\" height=\"{2}\" alt=\"{3}\"></a><figcaption>{4}</figcaption></figure>\n",
+                href(&image.path),
+                image.width,
+                image.height,
+                escape(&format!("{} of {}", image.kind, name)),
+                caption.join(" · ")
+            ));
+        }
+        html.push_str("</div>\n");
+    }
+    if !others.is_empty() {
+        html.push_str("<ul class=\"files\">\n");
+        for other in others {
+            html.push_str(&format!(
+                "<li><a href=\"{}\">{}</a> · {} · {}</li>\n",
+                href(&other.path),
+                escape(file_name(&other.path)),
+                escape(&other.kind),
+                size(other.bytes)
+            ));
+        }
+        html.push_str("</ul>\n");
+    }
+    html.push_str("</section>\n");
+}
+
+/// The file's path inside its scenario folder.
+fn file_name(path: &str) -> &str {
+    path.split_once('/').map_or(path, |(_, rest)| rest)
+}
+
+fn numbers(html: &mut String, summary: &KeyNumbers) {
+    html.push_str(
+        "<table class=\"numbers\">\n<tr><th>joint</th><th>terminal velocity</th><th>steady rotation</th></tr>\n",
+    );
+    for (i, joint) in summary.joints.iter().enumerate() {
+        let rotation = joint.rotation.map_or_else(
+            || "none".to_string(),
+            |(mean, period)| format!("{} rad/s mean, period {} s", number(mean), number(period)),
+        );
+        html.push_str(&format!(
+            "<tr><td>{}</td><td class=\"num\">{} rad/s</td><td>{}</td></tr>\n",
+            i + 1,
+            number(joint.terminal_velocity),
+            rotation
+        ));
+    }
+    html.push_str(&format!(
+        "</table>\n<p>Energy {} J at the start, {} J at the end.</p>\n",
+        number(summary.energy.0),
+        number(summary.energy.1)
+    ));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn artifact(path: &str, kind: &str) -> Artifact {
+        Artifact {
+            scenario: "scenarios/<a & b>.toml".into(),
+            kind: kind.into(),
+            path: path.into(),
+            bytes: 1234,
+            width: 60,
+            height: 40,
+            frames: None,
+            sha256: String::new(),
+        }
+    }
+
+    #[test]
+    fn images_are_shown_and_other_files_linked_escaped() {
+        let card = Card {
+            scenario: "scenarios/<a & b>.toml".into(),
+            folder: "a b".into(),
+            summary: Some(KeyNumbers {
+                title: Some("<script>x</script>".into()),
+                joints: vec![JointNumbers {
+                    terminal_velocity: 3.9,
+                    rotation: Some((3.9699724, 1.5826773)),
+                }],
+                ..KeyNumbers::default()
+            }),
+            artifacts: vec![
+                artifact("a b/arm.gif", "animation"),
+                artifact("a b/plane.svg", "phase"),
+                artifact("a b/plane.pdf", "phase"),
+                artifact("a b/basins.csv", "data"),
+            ],
+        };
+        let page = page(&[card]);
+        assert!(!page.contains("<script>"), "{page}");
+        assert!(page.contains("&lt;script&gt;x&lt;/script&gt;"));
+        assert!(page.contains("scenarios/&lt;a &amp; b&gt;.toml"));
+        assert_eq!(page.matches("<img ").count(), 2);
+        assert!(page.contains("src=\"a%20b/arm.gif\""));
+        assert!(page.contains("<a href=\"a%20b/plane.pdf\">plane.pdf</a>"));
+        assert!(page.contains("<a href=\"a%20b/basins.csv\">basins.csv</a>"));
+        assert!(page.contains("3.970 rad/s mean, period 1.583 s"));
+        assert!(!page.contains("http"), "nothing is fetched");
+    }
+}

@@ -1,0 +1,286 @@
+//! The manifests of an output folder: what every render wrote there, one entry per file.
+//!
+//! A folder holds `manifest.json` and, for shards, `manifest-K-of-N.json`. Each scenario
+//! folder (`out/<stem>/`) belongs to exactly one of them: a render replaces its scenarios'
+//! entries in its own manifest and takes them out of the others, so the union of every
+//! manifest in a folder is what the folder holds. The gallery and `diff` read that union.
+
+use std::path::{Component, Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::output::{OutputError, write_file};
+
+/// One file written: the manifest's entries (a contract: fields are added, never renamed).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Artifact {
+    /// The scenario file, relative to the current directory, `/`-separated.
+    pub scenario: String,
+    /// `animation`, `phase`, `timeseries`, `frame`, `basins`, `sweep`, `data` for a CSV
+    /// written beside a figure, or `summary` for the scenario's `summary.json`.
+    pub kind: String,
+    /// Relative to the output folder, with `/` separators.
+    pub path: String,
+    pub bytes: u64,
+    /// Device px (`size × scale`; for a PDF, the PNG it would be; 0 for data).
+    pub width: u32,
+    /// Device px.
+    pub height: u32,
+    /// Frames of an animation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frames: Option<u64>,
+    /// SHA-256 of the file, lowercase hex.
+    pub sha256: String,
+}
+
+impl Artifact {
+    /// The scenario folder the file is in: the first component of `path`.
+    pub fn folder(&self) -> &str {
+        self.path.split('/').next().unwrap_or_default()
+    }
+}
+
+/// A manifest could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum ManifestError {
+    #[error("{}: cannot read: {reason}", crate::message::one_line(&path.display().to_string()))]
+    Read {
+        path: PathBuf,
+        reason: std::io::Error,
+    },
+    #[error("{}: not an armsim manifest: {reason}", crate::message::one_line(&path.display().to_string()))]
+    Parse { path: PathBuf, reason: String },
+    #[error(
+        "{}: no manifest.json or manifest-K-of-N.json here (not an armsim output folder)",
+        crate::message::one_line(&folder.display().to_string())
+    )]
+    None { folder: PathBuf },
+    #[error(
+        "{}: entry {path:?} is not a relative path inside the folder",
+        crate::message::one_line(&manifest.display().to_string())
+    )]
+    Escapes { manifest: PathBuf, path: String },
+}
+
+/// Whether `name` is a manifest's file name: `manifest.json` or `manifest-K-of-N.json`.
+pub fn is_manifest_name(name: &str) -> bool {
+    if name == "manifest.json" {
+        return true;
+    }
+    let Some(middle) = name
+        .strip_prefix("manifest-")
+        .and_then(|rest| rest.strip_suffix(".json"))
+    else {
+        return false;
+    };
+    let Some((k, n)) = middle.split_once("-of-") else {
+        return false;
+    };
+    let number = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    number(k) && number(n)
+}
+
+/// The manifest files of `folder`, sorted by name; none is an empty list.
+pub fn manifest_files(folder: &Path) -> Result<Vec<PathBuf>, ManifestError> {
+    let entries = match std::fs::read_dir(folder) {
+        Ok(entries) => entries,
+        Err(reason) if reason.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(reason) => {
+            return Err(ManifestError::Read {
+                path: folder.to_path_buf(),
+                reason,
+            });
+        }
+    };
+    let mut files: Vec<PathBuf> = entries
+        .flatten()
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
+        .filter(|e| is_manifest_name(&e.file_name().to_string_lossy()))
+        .map(|e| e.path())
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+/// The entries of one manifest file; a file that does not exist has none.
+pub fn read_manifest(path: &Path) -> Result<Vec<Artifact>, ManifestError> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(text) => text,
+        Err(reason) if reason.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(reason) => {
+            return Err(ManifestError::Read {
+                path: path.to_path_buf(),
+                reason,
+            });
+        }
+    };
+    let entries: Vec<Artifact> = serde_json::from_str(&text).map_err(|e| ManifestError::Parse {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    })?;
+    for entry in &entries {
+        if !is_inside(&entry.path) {
+            return Err(ManifestError::Escapes {
+                manifest: path.to_path_buf(),
+                path: entry.path.clone(),
+            });
+        }
+    }
+    Ok(entries)
+}
+
+/// Whether a manifest path stays inside its folder (no `..`, not absolute, not empty).
+fn is_inside(path: &str) -> bool {
+    !path.is_empty()
+        && !path.starts_with('/')
+        && !path.contains('\\')
+        && path
+            .split('/')
+            .all(|part| !part.is_empty() && part != "." && part != "..")
+}
+
+/// Every entry of every manifest in `folder`, in manifest then entry order, with duplicate
+/// paths dropped (the first kept). A folder without a manifest is an error.
+pub fn read_folder(folder: &Path) -> Result<Vec<Artifact>, ManifestError> {
+    let files = manifest_files(folder)?;
+    if files.is_empty() {
+        return Err(ManifestError::None {
+            folder: folder.to_path_buf(),
+        });
+    }
+    let mut seen = std::collections::HashSet::new();
+    let mut all = Vec::new();
+    for file in files {
+        for entry in read_manifest(&file)? {
+            if seen.insert(entry.path.clone()) {
+                all.push(entry);
+            }
+        }
+    }
+    Ok(all)
+}
+
+/// Writes `entries` as the manifest `path`, atomically; grouped by scenario folder in name
+/// order, each folder's entries in the order they were written.
+pub fn write_manifest(path: &Path, entries: &[Artifact]) -> Result<(), OutputError> {
+    let mut entries = entries.to_vec();
+    entries.sort_by(|a, b| a.folder().cmp(b.folder()));
+    let mut json = serde_json::to_string_pretty(&entries).unwrap_or_else(|_| "[]".into());
+    json.push('\n');
+    write_file(path, json.as_bytes())
+}
+
+/// How a scenario file is named in manifests: relative to the current directory, `/`
+/// separators, no `.` components, whatever was typed (an absolute path inside the current
+/// directory becomes relative; one outside it keeps its `..` steps).
+pub fn scenario_name(path: &Path) -> String {
+    let absolute = std::fs::canonicalize(path).ok();
+    let here = std::env::current_dir()
+        .ok()
+        .and_then(|d| std::fs::canonicalize(d).ok());
+    let relative = match (absolute, here) {
+        (Some(file), Some(here)) => relative_to(&file, &here),
+        _ => path.to_path_buf(),
+    };
+    let parts: Vec<String> = relative
+        .components()
+        .filter(|c| !matches!(c, Component::CurDir))
+        .map(|c| match c {
+            Component::RootDir => String::new(),
+            other => other.as_os_str().to_string_lossy().into_owned(),
+        })
+        .collect();
+    parts.join("/")
+}
+
+/// `path` relative to `base` (both absolute and canonical), with `..` where needed.
+fn relative_to(path: &Path, base: &Path) -> PathBuf {
+    let path: Vec<Component> = path.components().collect();
+    let base: Vec<Component> = base.components().collect();
+    let common = path.iter().zip(&base).take_while(|(a, b)| a == b).count();
+    if common == 0 {
+        return path.iter().collect();
+    }
+    let mut relative = PathBuf::new();
+    for _ in common..base.len() {
+        relative.push("..");
+    }
+    for part in &path[common..] {
+        relative.push(part);
+    }
+    relative
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn manifest_names_are_recognised() {
+        for name in [
+            "manifest.json",
+            "manifest-1-of-2.json",
+            "manifest-10-of-12.json",
+        ] {
+            assert!(is_manifest_name(name), "{name}");
+        }
+        for name in [
+            "manifest.json.part",
+            "manifest-1-of-.json",
+            "manifest-a-of-2.json",
+            "manifest-1-2.json",
+            "report.json",
+        ] {
+            assert!(!is_manifest_name(name), "{name}");
+        }
+    }
+
+    #[test]
+    fn paths_outside_the_folder_are_refused() {
+        for path in ["a/b.png", "a/sub/c.gif"] {
+            assert!(is_inside(path), "{path}");
+        }
+        for path in [
+            "",
+            "/etc/passwd",
+            "../x.png",
+            "a/../../x",
+            "a//b",
+            "./a",
+            "a\\b",
+        ] {
+            assert!(!is_inside(path), "{path}");
+        }
+    }
+
+    #[test]
+    fn relative_paths_step_up_where_needed() {
+        assert_eq!(
+            relative_to(Path::new("/w/p/scenarios/a.toml"), Path::new("/w/p")),
+            PathBuf::from("scenarios/a.toml")
+        );
+        assert_eq!(
+            relative_to(Path::new("/w/q/a.toml"), Path::new("/w/p/r")),
+            PathBuf::from("../../q/a.toml")
+        );
+    }
+
+    #[test]
+    fn a_scenario_is_named_the_same_however_it_is_typed() {
+        let here = std::env::current_dir().unwrap();
+        let typed = [
+            PathBuf::from("scenarios/damped_driven.toml"),
+            PathBuf::from("./scenarios/damped_driven.toml"),
+            PathBuf::from("scenarios/../scenarios/damped_driven.toml"),
+            here.join("scenarios/damped_driven.toml"),
+        ];
+        for path in typed {
+            assert_eq!(
+                scenario_name(&path),
+                "scenarios/damped_driven.toml",
+                "{}",
+                path.display()
+            );
+        }
+    }
+}

@@ -1,0 +1,191 @@
+//! GitHub-flavoured Markdown summaries of a render and of a diff, for
+//! `$GITHUB_STEP_SUMMARY` (or a merge request note): `--markdown FILE` appends them.
+
+use std::io::Write;
+use std::path::Path;
+
+use crate::diff::report::note;
+use crate::diff::{Difference, Status, counts};
+use crate::gallery::{Card, is_image};
+use crate::html::{number, size};
+use crate::output::OutputError;
+
+/// `text` safe in a table cell: pipes escaped, line breaks and HTML-significant `<` / `&`
+/// written as entities (GitHub renders inline HTML).
+fn cell(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('|', "\\|")
+        .replace(['\n', '\r'], " ")
+}
+
+/// Inline code in a table cell (backticks inside are replaced, they cannot be escaped).
+fn code(text: &str) -> String {
+    format!("`{}`", text.replace('`', "'").replace('|', "\\|"))
+}
+
+/// The summary of a render into `out`: one row per scenario of the folder's manifests, then
+/// the problems, if any.
+pub fn render_summary(out: &Path, cards: &[Card], problems: &[String]) -> String {
+    let files: usize = cards.iter().map(|c| c.artifacts.len()).sum();
+    let mut md = format!(
+        "### armsim render: {} scenario{}, {} file{} in `{}`\n\n",
+        cards.len(),
+        if cards.len() == 1 { "" } else { "s" },
+        files,
+        if files == 1 { "" } else { "s" },
+        out.display().to_string().replace('`', "'")
+    );
+    if !cards.is_empty() {
+        md.push_str("| Scenario | Model | Terminal velocity (rad/s) | Steady rotation | Energy (J) | Files |\n");
+        md.push_str("| --- | --- | ---: | --- | --- | --- |\n");
+    }
+    for card in cards {
+        let title = card
+            .summary
+            .as_ref()
+            .and_then(|s| s.title.clone())
+            .unwrap_or_else(|| card.folder.clone());
+        let (model, velocity, rotation, energy) = match &card.summary {
+            Some(s) => (
+                s.model.clone(),
+                s.joints
+                    .iter()
+                    .map(|j| number(j.terminal_velocity))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                s.joints
+                    .iter()
+                    .map(|j| {
+                        j.rotation.map_or("none".to_string(), |(mean, period)| {
+                            format!("{} rad/s, T = {} s", number(mean), number(period))
+                        })
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                format!("{} → {}", number(s.energy.0), number(s.energy.1)),
+            ),
+            None => Default::default(),
+        };
+        let files: Vec<String> = card
+            .artifacts
+            .iter()
+            .filter(|a| a.kind != "summary")
+            .map(|a| {
+                let name = a.path.split_once('/').map_or(&*a.path, |(_, n)| n);
+                let what = if is_image(&a.path) {
+                    format!("{}×{}, ", a.width, a.height)
+                } else {
+                    String::new()
+                };
+                format!("{} ({what}{})", code(name), size(a.bytes))
+            })
+            .collect();
+        md.push_str(&format!(
+            "| {}<br>{} | {} | {} | {} | {} | {} |\n",
+            cell(&title),
+            code(&card.scenario),
+            cell(&model),
+            velocity,
+            rotation,
+            energy,
+            files.join("<br>")
+        ));
+    }
+    problems_list(&mut md, problems);
+    md.push('\n');
+    md
+}
+
+/// The summary of a diff: the counts, then a row for every artifact that is not identical.
+pub fn diff_summary(differences: &[Difference], tolerance: f64) -> String {
+    let counts = counts(differences);
+    let failed = differences.iter().any(|d| d.status.fails());
+    let line: Vec<String> = counts
+        .iter()
+        .map(|(status, n)| format!("{} {n}", status.name()))
+        .collect();
+    let mut md = format!(
+        "### armsim diff: {}\n\n{} (tolerance: RMS {} on 0–255)\n\n",
+        if failed {
+            "images changed"
+        } else {
+            "no image changed"
+        },
+        line.join(" · "),
+        tolerance
+    );
+    let mut shown: Vec<&Difference> = differences
+        .iter()
+        .filter(|d| d.status != Status::Identical)
+        .collect();
+    shown.sort_by(|a, b| a.status.cmp(&b.status).then(a.path.cmp(&b.path)));
+    if !shown.is_empty() {
+        md.push_str(
+            "| Status | Artifact | Kind | RMS | Note |\n| --- | --- | --- | ---: | --- |\n",
+        );
+        for d in shown {
+            md.push_str(&format!(
+                "| {} | {} | {} | {} | {} |\n",
+                if d.status.fails() {
+                    format!("**{}**", d.status.name())
+                } else {
+                    d.status.name().to_string()
+                },
+                code(&d.path),
+                cell(&d.kind),
+                d.rms.map(number).unwrap_or_default(),
+                cell(&note(d))
+            ));
+        }
+    }
+    md.push('\n');
+    md
+}
+
+fn problems_list(md: &mut String, problems: &[String]) {
+    if problems.is_empty() {
+        return;
+    }
+    md.push_str(&format!(
+        "\n**{} problem{}:**\n\n",
+        problems.len(),
+        if problems.len() == 1 { "" } else { "s" }
+    ));
+    for problem in problems {
+        md.push_str(&format!("- {}\n", cell(problem)));
+    }
+}
+
+/// Appends `text` to `path` (created if missing), as `>> "$GITHUB_STEP_SUMMARY"` would;
+/// `-` is standard output.
+pub fn append(path: &Path, text: &str) -> Result<(), OutputError> {
+    let fail = |reason| OutputError {
+        path: path.to_path_buf(),
+        reason,
+    };
+    if path == Path::new("-") {
+        let mut out = std::io::stdout().lock();
+        return out
+            .write_all(text.as_bytes())
+            .and_then(|()| out.flush())
+            .map_err(fail);
+    }
+    let mut file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .map_err(fail)?;
+    file.write_all(text.as_bytes()).map_err(fail)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cells_cannot_break_the_table() {
+        assert_eq!(cell("a | b\nc <i>"), "a \\| b c &lt;i>");
+        assert_eq!(code("x`y|z"), "`x'y\\|z`");
+    }
+}
