@@ -1,0 +1,271 @@
+//! The gallery and the diff report opened in a real browser: Debian's Chromium driven by
+//! its ChromeDriver over WebDriver, from `file://` URLs as a CI artifact is opened. Every
+//! image must load and every link resolve to a file in the folder.
+//!
+//! `.ci/run` installs `chromium` and `chromium-driver`. Elsewhere a machine without them
+//! skips this test, saying so; under `CI=true` a missing browser fails it.
+
+mod common;
+
+use common::{armsim, render};
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+
+use serde_json::{Value, json};
+
+const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
+const CHROMIUM: &str = "/usr/bin/chromium";
+
+/// A ChromeDriver process and one headless Chromium session, ended on drop.
+struct Browser {
+    driver: Child,
+    port: u16,
+    session: String,
+    _profile: tempfile::TempDir,
+}
+
+impl Browser {
+    /// `None` when this machine has no Chromium (a failure under `CI=true`).
+    fn start() -> Option<Browser> {
+        let present = Path::new(CHROMEDRIVER).exists() && Path::new(CHROMIUM).exists();
+        if !present {
+            let ci = std::env::var("CI").is_ok_and(|v| v == "true");
+            assert!(
+                !ci,
+                "CI=true and {CHROMIUM} or {CHROMEDRIVER} is missing: install chromium and chromium-driver"
+            );
+            eprintln!("skipped: no {CHROMIUM} / {CHROMEDRIVER} on this machine");
+            return None;
+        }
+        let port = std::net::TcpListener::bind("127.0.0.1:0")
+            .unwrap()
+            .local_addr()
+            .unwrap()
+            .port();
+        let mut driver = Command::new(CHROMEDRIVER)
+            .arg(format!("--port={port}"))
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("chromedriver starts");
+        // ChromeDriver says "... started successfully" on stdout once it listens.
+        let mut stdout = BufReader::new(driver.stdout.take().unwrap());
+        let mut line = String::new();
+        while !line.contains("successfully") {
+            line.clear();
+            if stdout.read_line(&mut line).unwrap() == 0 {
+                panic!("chromedriver exited before listening");
+            }
+        }
+        std::thread::spawn(move || std::io::copy(&mut stdout, &mut std::io::sink()));
+        let profile = tempfile::tempdir().unwrap();
+        let capabilities = json!({"capabilities": {"alwaysMatch": {
+            "browserName": "chrome",
+            "goog:chromeOptions": {
+                "binary": CHROMIUM,
+                "args": ["--headless", "--no-sandbox", "--disable-gpu",
+                         "--disable-dev-shm-usage", "--disable-background-networking",
+                         "--no-first-run", "--window-size=1400,1000",
+                         format!("--user-data-dir={}", profile.path().display())]
+            }
+        }}});
+        let mut browser = Browser {
+            driver,
+            port,
+            session: String::new(),
+            _profile: profile,
+        };
+        let reply = browser.request("POST", "/session", Some(&capabilities));
+        browser.session = reply["value"]["sessionId"]
+            .as_str()
+            .unwrap_or_else(|| panic!("no session: {reply}"))
+            .to_string();
+        Some(browser)
+    }
+
+    /// One WebDriver command: HTTP/1.1 with a JSON body, the reply's JSON.
+    fn request(&self, method: &str, path: &str, body: Option<&Value>) -> Value {
+        let body = body.map(Value::to_string).unwrap_or_default();
+        let mut stream = TcpStream::connect(("127.0.0.1", self.port)).unwrap();
+        // Nothing here takes a minute; a hung browser fails the test instead of stalling CI.
+        stream
+            .set_read_timeout(Some(std::time::Duration::from_secs(120)))
+            .unwrap();
+        write!(
+            stream,
+            "{method} {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
+            body.len()
+        )
+        .unwrap();
+        // ChromeDriver keeps the connection open: read the head, then Content-Length bytes.
+        let mut reader = BufReader::new(stream);
+        let mut head = String::new();
+        let mut length = None;
+        loop {
+            let mut line = String::new();
+            if reader.read_line(&mut line).unwrap() == 0 {
+                break;
+            }
+            if let Some((name, value)) = line.split_once(':')
+                && name.eq_ignore_ascii_case("content-length")
+            {
+                length = value.trim().parse::<usize>().ok();
+            }
+            head.push_str(&line);
+            if line == "\r\n" {
+                break;
+            }
+        }
+        let length = length.unwrap_or_else(|| panic!("no Content-Length in {head}"));
+        let mut body = vec![0; length];
+        reader.read_exact(&mut body).unwrap();
+        let body = String::from_utf8(body).unwrap();
+        let reply = &body;
+        serde_json::from_str(&body).unwrap_or_else(|e| panic!("{e}: {reply}"))
+    }
+
+    fn command(&self, method: &str, what: &str, body: Value) -> Value {
+        let path = format!("/session/{}/{what}", self.session);
+        let reply = self.request(method, &path, Some(&body));
+        assert!(reply["value"].get("error").is_none(), "{what}: {reply}");
+        reply["value"].clone()
+    }
+
+    fn open(&self, url: &str) {
+        self.command("POST", "url", json!({ "url": url }));
+    }
+
+    /// Runs `script` (an async function body calling `done(result)`) in the page.
+    fn run(&self, script: &str) -> Value {
+        let script = format!("const done = arguments[arguments.length - 1]; {script}");
+        self.command(
+            "POST",
+            "execute/async",
+            json!({ "script": script, "args": [] }),
+        )
+    }
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        if !self.session.is_empty() {
+            let path = format!("/session/{}", self.session);
+            let _ = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                self.request("DELETE", &path, None)
+            }));
+        }
+        let _ = self.driver.kill();
+        let _ = self.driver.wait();
+    }
+}
+
+/// Waits for every image, then reports each image's state and every link's resolved URL.
+const INSPECT: &str = r#"
+const images = Array.from(document.images);
+Promise.all(images.map(i => i.complete ? Promise.resolve() :
+    new Promise(r => { i.onload = r; i.onerror = r; })))
+  .then(() => done({
+    images: images.map(i => ({ src: i.src, loaded: i.complete && i.naturalWidth > 0,
+                               width: i.naturalWidth })),
+    links: Array.from(document.links).map(a => a.href),
+    scripts: document.scripts.length,
+  }));
+"#;
+
+/// The file a `file://` URL names (fragments dropped, percent-decoding undone).
+fn file_of(url: &str) -> PathBuf {
+    let path = url
+        .strip_prefix("file://")
+        .unwrap_or_else(|| panic!("{url} is not a file:// URL"));
+    let path = path.split('#').next().unwrap();
+    let bytes = path.as_bytes();
+    let mut decoded = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            decoded.push(u8::from_str_radix(&path[i + 1..i + 3], 16).unwrap());
+            i += 3;
+        } else {
+            decoded.push(bytes[i]);
+            i += 1;
+        }
+    }
+    PathBuf::from(String::from_utf8(decoded).unwrap())
+}
+
+/// Opens `page` and checks that it loaded every image and links only to existing files
+/// inside `folder`; returns how many images and links it had.
+fn check_page(browser: &Browser, folder: &Path, page: &Path) -> (usize, usize) {
+    let url = format!("file://{}", page.display());
+    browser.open(&url);
+    let found = browser.run(INSPECT);
+    assert_eq!(found["scripts"], 0, "the page needs no script");
+    let images = found["images"].as_array().unwrap();
+    for image in images {
+        assert_eq!(image["loaded"], true, "{image} did not load in {url}");
+    }
+    let links = found["links"].as_array().unwrap();
+    for link in links {
+        let link = link.as_str().unwrap();
+        let file = file_of(link);
+        assert!(
+            file.starts_with(folder),
+            "{link} leaves {}",
+            folder.display()
+        );
+        assert!(file.is_file(), "{link} from {url} resolves to nothing");
+    }
+    (images.len(), links.len())
+}
+
+#[test]
+fn the_gallery_and_the_diff_report_load_every_image_and_resolve_every_link() {
+    let Some(browser) = Browser::start() else {
+        return;
+    };
+    let root = tempfile::tempdir().unwrap();
+    let root = root.path().canonicalize().unwrap();
+    let scenarios = root.join("scenarios");
+    std::fs::create_dir_all(&scenarios).unwrap();
+    // Every kind of artifact, a title to escape and file names that need percent-encoding.
+    let text = "title = \"Arm <b>&</b> #1\"\nduration = 2\nfps = 10\n[[joints]]\nlength = 1\nmass = 1\ntorque = 30\nfriction = 2\n[[outputs]]\nkind = \"animation\"\nfile = \"arm.gif\"\nsize = [160, 120]\n[[outputs]]\nkind = \"phase\"\nfile = \"plane #1.svg\"\nsize = [240, 180]\n[[outputs]]\nkind = \"phase\"\nfile = \"plane.pdf\"\nsize = [240, 180]\n[[outputs]]\nkind = \"timeseries\"\nfile = \"séries 50%.png\"\nsize = [240, 180]\n[[outputs]]\nkind = \"basins\"\nfile = \"basins.png\"\nsize = [160, 120]\nresolution = [16, 12]\nhorizon = 10\ndata = \"basins.csv\"\n";
+    std::fs::write(scenarios.join("arm.toml"), text).unwrap();
+    std::fs::write(
+        scenarios.join("other.toml"),
+        text.replace("torque = 30", "torque = 5")
+            .replace("<b>&</b> #1", "two"),
+    )
+    .unwrap();
+    let out = root.join("out");
+    render(&scenarios, &out).assert().success();
+    let (images, links) = check_page(&browser, &out, &out.join("index.html"));
+    // Per scenario: GIF, SVG, two PNGs shown; the PDF, the CSV and summary.json linked, and
+    // each image links to itself.
+    assert_eq!(images, 8);
+    assert_eq!(links, 2 * 3 + 8 + 2, "and a table of contents of two");
+
+    // The report of a change: baseline, new and difference pictures side by side.
+    let baseline = root.join("baseline");
+    render(&scenarios, &baseline).assert().success();
+    std::fs::write(
+        scenarios.join("arm.toml"),
+        text.replace("torque = 30", "torque = 31"),
+    )
+    .unwrap();
+    render(&scenarios, &out).assert().success();
+    let report = root.join("report");
+    armsim()
+        .arg("diff")
+        .arg(&baseline)
+        .arg(&out)
+        .arg("--report")
+        .arg(&report)
+        .assert()
+        .code(1);
+    let (images, links) = check_page(&browser, &report, &report.join("index.html"));
+    // The GIF, the two PNGs (3 pictures each) and the SVG (2) changed.
+    assert_eq!(images, 3 * 3 + 2, "{images} images, {links} links");
+}
