@@ -186,6 +186,39 @@ fn whole_process(c: &mut Criterion) {
             )
         })
     });
+    // The same scenarios under a slightly weaker gravity: every raster differs, so `diff`
+    // decodes and compares every PNG and every GIF frame.
+    let weaker = folder.path().join("weaker");
+    std::fs::create_dir_all(&weaker).unwrap();
+    for entry in std::fs::read_dir(root().join("scenarios")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            if text.lines().any(|l| l.starts_with("gravity")) {
+                continue; // these three show as missing
+            }
+            std::fs::write(
+                weaker.join(path.file_name().unwrap()),
+                format!("gravity = 9.78\n{text}"),
+            )
+            .unwrap();
+        }
+    }
+    armsim(
+        &["render", "weaker", "--out", "all-weaker", "--quiet"],
+        folder.path(),
+    );
+    group.bench_function("diff_every_shipped_scenario_all_changed", |b| {
+        b.iter(|| {
+            let status = Command::new(env!("CARGO_BIN_EXE_armsim"))
+                .args(["diff", "all", "all-weaker"])
+                .current_dir(folder.path())
+                .stdout(std::process::Stdio::null())
+                .status()
+                .unwrap();
+            assert_eq!(status.code(), Some(1));
+        })
+    });
     group.finish();
 }
 

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use super::{Artifact, RenderError, render_scenario, scenario_folder, work_units};
 use crate::lock;
 use crate::manifest::{manifest_files, read_manifest, scenario_name, write_manifest};
-use crate::output::{OutputError, sha256, write_file};
+use crate::output::{OutputError, remove_stale_parts, sha256, write_file};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::simulate::{RunError, simulate};
 
@@ -244,6 +244,9 @@ fn update_manifests(
     relative: &str,
     artifacts: Option<&Vec<Artifact>>,
 ) -> Result<(), RenderError> {
+    // What a killed earlier write of the manifest or the gallery left, under the lock.
+    remove_stale_parts(own_manifest);
+    remove_stale_parts(&out.join(crate::gallery::GALLERY_FILE));
     let mut files = manifest_files(out)?;
     if !files.iter().any(|f| f == own_manifest) {
         files.push(own_manifest.to_path_buf());
