@@ -158,10 +158,10 @@ fn whole_process(c: &mut Criterion) {
             )
         })
     });
-    let size = std::fs::metadata(folder.path().join("out/spin/arm.gif"))
-        .unwrap()
-        .len();
-    println!("spin_8s GIF: {size} bytes");
+    // (Absent when a filter skipped that benchmark.)
+    if let Ok(metadata) = std::fs::metadata(folder.path().join("out/spin/arm.gif")) {
+        println!("spin_8s GIF: {} bytes", metadata.len());
+    }
     // Figures 3–5's arm: 200 × 150 starts followed up to 80 s (target ≤ 1 s).
     let basins = root().join("scenarios/underpowered_basins.toml");
     let basins = basins.to_str().unwrap();
@@ -206,6 +206,11 @@ fn whole_process(c: &mut Criterion) {
     }
     armsim(
         &["render", "weaker", "--out", "all-weaker", "--quiet"],
+        folder.path(),
+    );
+    // (Again here, in case a filter skipped the benchmark above.)
+    armsim(
+        &["render", scenarios, "--out", "all", "--quiet"],
         folder.path(),
     );
     group.bench_function("diff_every_shipped_scenario_all_changed", |b| {
