@@ -575,9 +575,52 @@ fn diff_of_two_renders_of_the_same_scenarios_is_identical() {
         &SMALL.replace("mass = 1", "mass = 1.5"),
     );
     render(&scenarios, &two).assert().success();
-    diff(&one, &two, &[])
+    let report = folder.path().join("report");
+    diff(&one, &two, &["--report", report.to_str().unwrap()])
         .code(1)
         .stdout(predicates::str::contains("changed          a/a.gif rms "));
+    // armsim's GIFs redraw changed rectangles; the RMS reported is that of the whole frames
+    // the image crate composes, at the frame where it is largest.
+    let frames = |folder: &Path| -> Vec<image::RgbaImage> {
+        use image::AnimationDecoder;
+        let file = std::fs::File::open(folder.join("a/a.gif")).unwrap();
+        image::codecs::gif::GifDecoder::new(std::io::BufReader::new(file))
+            .unwrap()
+            .into_frames()
+            .map(|f| f.unwrap().into_buffer())
+            .collect()
+    };
+    let whole: Vec<f64> = frames(&one)
+        .iter()
+        .zip(&frames(&two))
+        .map(|(a, b)| {
+            let mut sum = 0.0;
+            for (p, q) in a.pixels().zip(b.pixels()) {
+                for c in 0..3 {
+                    sum += (f64::from(p[c]) - f64::from(q[c])).powi(2);
+                }
+            }
+            (sum / f64::from(a.width() * a.height() * 3)).sqrt()
+        })
+        .collect();
+    let (frame, rms) =
+        whole.iter().enumerate().fold(
+            (0, -1.0),
+            |best, (i, &r)| if r > best.1 { (i, r) } else { best },
+        );
+    assert!(rms > 2.0, "{whole:?}");
+    let entries = read_json(&report.join("report.json"));
+    let gif = entries
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["path"] == "a/a.gif")
+        .unwrap();
+    assert!(
+        (gif["rms"].as_f64().unwrap() - rms).abs() < 1e-9,
+        "{gif} vs {rms}"
+    );
+    assert_eq!(gif["frame"], frame);
 }
 
 #[test]

@@ -2,6 +2,7 @@
 //! ([`compare_folders`]), pixel by pixel where they are rasters ([`raster`]), and the report
 //! of what changed ([`report`]).
 
+pub mod animation;
 pub mod raster;
 pub mod report;
 

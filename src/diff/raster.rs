@@ -1,10 +1,7 @@
 //! Pixel comparison of two raster artifacts (PNG, or every frame of a GIF): RMS over
 //! channels on 0–255, the frame that differs most, and a picture of where.
 
-use std::io::Cursor;
-
-use image::codecs::gif::GifDecoder;
-use image::{AnimationDecoder, ImageFormat, RgbaImage};
+use image::{ImageFormat, RgbaImage};
 
 /// What comparing two rasters found.
 #[derive(Debug, Clone)]
@@ -27,6 +24,12 @@ pub enum Comparison {
 #[error("{0}")]
 pub struct DecodeError(String);
 
+impl DecodeError {
+    pub fn new(reason: String) -> Self {
+        Self(reason)
+    }
+}
+
 /// The raster formats compared pixel by pixel, by file name.
 pub fn is_raster(path: &str) -> bool {
     let lower = path.to_ascii_lowercase();
@@ -34,10 +37,11 @@ pub fn is_raster(path: &str) -> bool {
 }
 
 /// Compares two files of the raster format `path` names, `baseline` and `new` being their
-/// bytes. GIF frames are decoded one pair at a time, so a long GIF is never held whole.
+/// bytes. GIF frames are compared one pair at a time ([`super::animation`]), so a long GIF
+/// is never held whole.
 pub fn compare(path: &str, baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
     if path.to_ascii_lowercase().ends_with(".gif") {
-        compare_gif(baseline, new)
+        super::animation::compare_gif(baseline, new)
     } else {
         let a = decode_png(baseline).map_err(Side::Baseline)?;
         let b = decode_png(new).map_err(Side::New)?;
@@ -56,59 +60,6 @@ fn decode_png(bytes: &[u8]) -> Result<RgbaImage, DecodeError> {
     image::load_from_memory_with_format(bytes, ImageFormat::Png)
         .map(|image| image.to_rgba8())
         .map_err(|e| DecodeError(format!("not a readable PNG: {e}")))
-}
-
-fn gif_frames(bytes: &[u8]) -> Result<image::Frames<'_>, DecodeError> {
-    GifDecoder::new(Cursor::new(bytes))
-        .map(|d| d.into_frames())
-        .map_err(|e| DecodeError(format!("not a readable GIF: {e}")))
-}
-
-fn compare_gif(baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
-    let mut a = gif_frames(baseline).map_err(Side::Baseline)?;
-    let mut b = gif_frames(new).map_err(Side::New)?;
-    let unreadable = |e: image::ImageError| DecodeError(format!("not a readable GIF: {e}"));
-    let mut worst: Option<(f64, u64, RgbaImage, RgbaImage)> = None;
-    let mut frames = 0u64;
-    loop {
-        let (fa, fb) = (a.next(), b.next());
-        let (fa, fb) = match (fa, fb) {
-            (None, None) => break,
-            (Some(fa), Some(fb)) => (
-                fa.map_err(unreadable).map_err(Side::Baseline)?,
-                fb.map_err(unreadable).map_err(Side::New)?,
-            ),
-            (fa, fb) => {
-                // Count the rest, so the reason says how many frames each has.
-                let rest_a = u64::from(fa.is_some()) + a.count() as u64;
-                let rest_b = u64::from(fb.is_some()) + b.count() as u64;
-                return Ok(Comparison::Incomparable(format!(
-                    "{} frames → {} frames",
-                    frames + rest_a,
-                    frames + rest_b
-                )));
-            }
-        };
-        let (fa, fb) = (fa.into_buffer(), fb.into_buffer());
-        if let Some(reason) = size_change(&fa, &fb) {
-            return Ok(Comparison::Incomparable(reason));
-        }
-        let value = rms(&fa, &fb);
-        if worst.as_ref().is_none_or(|(w, ..)| value > *w) {
-            worst = Some((value, frames, fa, fb));
-        }
-        frames += 1;
-    }
-    Ok(match worst {
-        Some((rms, frame, baseline, new)) => Comparison::Compared {
-            rms,
-            frame,
-            frames,
-            baseline,
-            new,
-        },
-        None => Comparison::Incomparable("no frames".into()),
-    })
 }
 
 fn compare_still(a: RgbaImage, b: RgbaImage) -> Comparison {

@@ -1,0 +1,416 @@
+//! Two GIFs compared frame by frame at the cost of what changes between frames.
+//!
+//! armsim's GIFs redraw only the rectangle that changed, so composing every frame onto a
+//! whole canvas and comparing whole canvases (what the image crate's decoder and a plain
+//! RMS do) costs a full image per frame: about 2 ms for 600 × 600. Here each file's shown
+//! frame is kept, and the sums behind the RMS are updated over the rectangles that change:
+//! before a rectangle of one file changes its part of the sums is taken out, after it is put
+//! back. The RMS of every frame is exactly the whole-frame RMS (`tests/ci.rs` checks it
+//! against the image crate's frames).
+//!
+//! Frames are composed as the image crate does: transparent pixels keep what was there;
+//! after a frame, disposal `Background` clears its rectangle to transparent and `Previous`
+//! restores what was under it.
+
+use std::io::Cursor;
+
+use image::RgbaImage;
+
+use super::raster::{Comparison, DecodeError, Side};
+
+/// A rectangle of the canvas, clipped to it, px.
+#[derive(Debug, Clone, Copy)]
+struct Rect {
+    x: usize,
+    y: usize,
+    width: usize,
+    height: usize,
+}
+
+/// One file's frames as shown, one at a time.
+struct Player<'a> {
+    decoder: gif::Decoder<Cursor<&'a [u8]>>,
+    width: usize,
+    height: usize,
+    /// The frame shown, RGBA.
+    shown: Vec<u8>,
+    /// What the last frame's disposal does before the next frame: the rectangle and, for
+    /// `Previous`, the pixels to put back (none: clear to transparent).
+    pending: Option<(Rect, Option<Vec<u8>>)>,
+}
+
+/// A rectangle's new pixels, RGBA, row by row.
+struct Change {
+    rect: Rect,
+    pixels: Vec<u8>,
+}
+
+impl<'a> Player<'a> {
+    fn new(bytes: &'a [u8]) -> Result<Self, DecodeError> {
+        let mut options = gif::DecodeOptions::new();
+        options.set_color_output(gif::ColorOutput::RGBA);
+        let decoder = options.read_info(Cursor::new(bytes)).map_err(unreadable)?;
+        let (width, height) = (usize::from(decoder.width()), usize::from(decoder.height()));
+        Ok(Self {
+            decoder,
+            width,
+            height,
+            shown: vec![0; width * height * 4],
+            pending: None,
+        })
+    }
+
+    /// The changes that show the next frame, or `None` after the last.
+    fn next(&mut self) -> Result<Option<Vec<Change>>, DecodeError> {
+        let mut changes = Vec::new();
+        if let Some((rect, saved)) = self.pending.take() {
+            let pixels = saved.unwrap_or_else(|| vec![0; rect.width * rect.height * 4]);
+            changes.push(Change { rect, pixels });
+        }
+        let Some(frame) = self.decoder.read_next_frame().map_err(unreadable)? else {
+            return Ok(None);
+        };
+        let (left, top) = (usize::from(frame.left), usize::from(frame.top));
+        let frame_width = usize::from(frame.width);
+        let rect = Rect {
+            x: left.min(self.width),
+            y: top.min(self.height),
+            width: frame_width.min(self.width.saturating_sub(left)),
+            height: usize::from(frame.height).min(self.height.saturating_sub(top)),
+        };
+        // What is under the frame once the pending disposal is done.
+        let mut under = region(&self.shown, self.width, rect);
+        if let Some(first) = changes.first() {
+            overlay(&mut under, rect, &first.pixels, first.rect);
+        }
+        let mut pixels = under.clone();
+        for row in 0..rect.height {
+            for column in 0..rect.width {
+                let source = ((row * frame_width) + column) * 4;
+                let target = (row * rect.width + column) * 4;
+                if frame.buffer[source + 3] != 0 {
+                    pixels[target..target + 4].copy_from_slice(&frame.buffer[source..source + 4]);
+                }
+            }
+        }
+        self.pending = match frame.dispose {
+            gif::DisposalMethod::Background => Some((rect, None)),
+            gif::DisposalMethod::Previous => Some((rect, Some(under))),
+            _ => None,
+        };
+        changes.push(Change { rect, pixels });
+        Ok(Some(changes))
+    }
+
+    fn image(&self) -> RgbaImage {
+        RgbaImage::from_raw(self.width as u32, self.height as u32, self.shown.clone())
+            .unwrap_or_default()
+    }
+}
+
+/// The pixels of `rect` in `shown` (an RGBA canvas `width` px wide).
+fn region(shown: &[u8], width: usize, rect: Rect) -> Vec<u8> {
+    let mut pixels = Vec::with_capacity(rect.width * rect.height * 4);
+    for row in rect.y..rect.y + rect.height {
+        let start = (row * width + rect.x) * 4;
+        pixels.extend_from_slice(&shown[start..start + rect.width * 4]);
+    }
+    pixels
+}
+
+/// Writes the part of `source` (covering `source_rect`) that falls in `rect` into `target`
+/// (covering `rect`).
+fn overlay(target: &mut [u8], rect: Rect, source: &[u8], source_rect: Rect) {
+    let x0 = rect.x.max(source_rect.x);
+    let x1 = (rect.x + rect.width).min(source_rect.x + source_rect.width);
+    let y0 = rect.y.max(source_rect.y);
+    let y1 = (rect.y + rect.height).min(source_rect.y + source_rect.height);
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let t = ((y - rect.y) * rect.width + (x - rect.x)) * 4;
+            let s = ((y - source_rect.y) * source_rect.width + (x - source_rect.x)) * 4;
+            target[t..t + 4].copy_from_slice(&source[s..s + 4]);
+        }
+    }
+}
+
+fn unreadable(error: gif::DecodingError) -> DecodeError {
+    DecodeError::new(format!("not a readable GIF: {error}"))
+}
+
+/// The sums behind the RMS of two shown frames.
+#[derive(Default)]
+struct Sums {
+    /// Σ (a − b)² over the red, green and blue channels.
+    colour: u64,
+    /// Σ (a − b)² over alpha.
+    alpha: u64,
+    /// Pixels that are not fully opaque, in both files together.
+    translucent: u64,
+}
+
+impl Sums {
+    /// Adds (`sign` = 1) or takes out (−1) one pixel pair's part.
+    #[inline]
+    fn account(&mut self, p: &[u8], q: &[u8], sign: i64) {
+        let d = |c: usize| {
+            let d = i64::from(p[c]) - i64::from(q[c]);
+            d * d
+        };
+        let colour = d(0) + d(1) + d(2);
+        let alpha = d(3);
+        let step = |total: &mut u64, part: i64| *total = total.wrapping_add_signed(sign * part);
+        step(&mut self.colour, colour);
+        step(&mut self.alpha, alpha);
+        step(
+            &mut self.translucent,
+            i64::from(p[3] != 255) + i64::from(q[3] != 255),
+        );
+    }
+
+    /// The RMS over channels, alpha counted only when either frame is not fully opaque
+    /// (as [`super::raster::rms`]).
+    fn rms(&self, pixels: u64) -> f64 {
+        let (sum, channels) = if self.translucent == 0 {
+            (self.colour, 3)
+        } else {
+            (self.colour + self.alpha, 4)
+        };
+        if pixels == 0 {
+            0.0
+        } else {
+            (sum as f64 / (pixels * channels) as f64).sqrt()
+        }
+    }
+}
+
+/// Applies `change` to player `mine` (0 or 1), keeping `sums` right: one pass over the
+/// rectangle, skipping the pixels it does not change (most of a redrawn rectangle).
+fn apply(players: &mut [Player<'_>; 2], mine: usize, change: &Change, sums: &mut Sums) {
+    let width = players[0].width;
+    let rect = change.rect;
+    let [first, second] = players;
+    let (shown, other) = if mine == 0 {
+        (&mut first.shown, &second.shown)
+    } else {
+        (&mut second.shown, &first.shown)
+    };
+    for row in 0..rect.height {
+        let start = ((rect.y + row) * width + rect.x) * 4;
+        let end = start + rect.width * 4;
+        let new = &change.pixels[row * rect.width * 4..(row + 1) * rect.width * 4];
+        for ((old, new), other) in shown[start..end]
+            .chunks_exact_mut(4)
+            .zip(new.chunks_exact(4))
+            .zip(other[start..end].chunks_exact(4))
+        {
+            if old == new {
+                continue;
+            }
+            // Sums are symmetric in the two files, so "mine" may stand first.
+            sums.account(old, other, -1);
+            sums.account(new, other, 1);
+            old.copy_from_slice(new);
+        }
+    }
+}
+
+/// Compares two GIFs frame by frame; see the module's comment.
+pub fn compare_gif(baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
+    let per_frame = match frame_rms(baseline, new)? {
+        Ok(per_frame) => per_frame,
+        Err(reason) => return Ok(Comparison::Incomparable(reason)),
+    };
+    // The first of the frames that differ most; its pictures are made by playing both
+    // files again up to it, so that a growing difference costs no copies.
+    let mut worst: Option<(f64, u64)> = None;
+    for (frame, &value) in per_frame.iter().enumerate() {
+        if worst.is_none_or(|(w, _)| value > w) {
+            worst = Some((value, frame as u64));
+        }
+    }
+    let Some((rms, frame)) = worst else {
+        return Ok(Comparison::Incomparable("no frames".into()));
+    };
+    Ok(Comparison::Compared {
+        rms,
+        frame,
+        frames: per_frame.len() as u64,
+        baseline: frame_image(baseline, frame).map_err(Side::Baseline)?,
+        new: frame_image(new, frame).map_err(Side::New)?,
+    })
+}
+
+/// The RMS of every pair of frames, or why the two cannot be compared frame by frame.
+fn frame_rms(baseline: &[u8], new: &[u8]) -> Result<Result<Vec<f64>, String>, Side> {
+    let a = Player::new(baseline).map_err(Side::Baseline)?;
+    let b = Player::new(new).map_err(Side::New)?;
+    if (a.width, a.height) != (b.width, b.height) {
+        return Ok(Err(format!(
+            "{}×{} px → {}×{} px",
+            a.width, a.height, b.width, b.height
+        )));
+    }
+    let pixels = (a.width * a.height) as u64;
+    let mut players = [a, b];
+    let mut sums = Sums {
+        // Both start fully transparent.
+        translucent: 2 * pixels,
+        ..Sums::default()
+    };
+    let mut per_frame = Vec::new();
+    loop {
+        let changes_a = players[0].next().map_err(Side::Baseline)?;
+        let changes_b = players[1].next().map_err(Side::New)?;
+        let (changes_a, changes_b) = match (changes_a, changes_b) {
+            (None, None) => break,
+            (Some(a), Some(b)) => (a, b),
+            (a, b) => {
+                let rest = |player: &mut Player<'_>, started: bool| -> Result<u64, DecodeError> {
+                    let mut count = u64::from(started);
+                    while player.next()?.is_some() {
+                        count += 1;
+                    }
+                    Ok(count)
+                };
+                let [pa, pb] = &mut players;
+                let more_a = rest(pa, a.is_some()).map_err(Side::Baseline)?;
+                let more_b = rest(pb, b.is_some()).map_err(Side::New)?;
+                let frames = per_frame.len() as u64;
+                return Ok(Err(format!(
+                    "{} frames → {} frames",
+                    frames + more_a,
+                    frames + more_b
+                )));
+            }
+        };
+        for change in &changes_a {
+            apply(&mut players, 0, change, &mut sums);
+        }
+        for change in &changes_b {
+            apply(&mut players, 1, change, &mut sums);
+        }
+        per_frame.push(sums.rms(pixels));
+    }
+    Ok(Ok(per_frame))
+}
+
+/// Frame `index` (from 0) of a GIF as shown.
+fn frame_image(bytes: &[u8], index: u64) -> Result<RgbaImage, DecodeError> {
+    let mut player = Player::new(bytes)?;
+    for _ in 0..=index {
+        let changes = player.next()?.unwrap_or_default();
+        for change in changes {
+            let rect = change.rect;
+            for row in 0..rect.height {
+                let start = ((rect.y + row) * player.width + rect.x) * 4;
+                player.shown[start..start + rect.width * 4].copy_from_slice(
+                    &change.pixels[row * rect.width * 4..(row + 1) * rect.width * 4],
+                );
+            }
+        }
+    }
+    Ok(player.image())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use image::AnimationDecoder;
+
+    /// A GIF of sub-rectangle frames with every disposal method and transparent pixels.
+    fn gif_file(shift: u8) -> Vec<u8> {
+        let palette: Vec<u8> = (0..=255u8).flat_map(|i| [i, 255 - i, i / 2]).collect();
+        let mut bytes = Vec::new();
+        {
+            let mut encoder = gif::Encoder::new(&mut bytes, 30, 20, &palette).unwrap();
+            let disposals = [
+                gif::DisposalMethod::Keep,
+                gif::DisposalMethod::Background,
+                gif::DisposalMethod::Previous,
+                gif::DisposalMethod::Any,
+                gif::DisposalMethod::Previous,
+                gif::DisposalMethod::Keep,
+            ];
+            for (k, dispose) in disposals.into_iter().enumerate() {
+                let k8 = k as u8;
+                let (left, top, width, height) = if k == 0 {
+                    (0, 0, 30, 20)
+                } else {
+                    (k as u16 * 3, k as u16 * 2, 12, 9)
+                };
+                let buffer: Vec<u8> = (0..usize::from(width) * usize::from(height))
+                    .map(|i| {
+                        if i % 7 == 3 {
+                            0 // transparent
+                        } else {
+                            (i as u8).wrapping_mul(13).wrapping_add(k8 * 40 + shift)
+                        }
+                    })
+                    .collect();
+                let frame = gif::Frame {
+                    left,
+                    top,
+                    width,
+                    height,
+                    dispose,
+                    transparent: Some(0),
+                    buffer: std::borrow::Cow::Owned(buffer),
+                    ..gif::Frame::default()
+                };
+                encoder.write_frame(&frame).unwrap();
+            }
+        }
+        bytes
+    }
+
+    fn frames(bytes: &[u8]) -> Vec<RgbaImage> {
+        image::codecs::gif::GifDecoder::new(Cursor::new(bytes))
+            .unwrap()
+            .into_frames()
+            .map(|f| f.unwrap().into_buffer())
+            .collect()
+    }
+
+    #[test]
+    fn every_frame_rms_is_the_whole_frame_rms_of_the_image_crates_frames() {
+        let (a, b) = (gif_file(0), gif_file(5));
+        let (fa, fb) = (frames(&a), frames(&b));
+        assert_eq!(fa.len(), 6);
+        let whole: Vec<f64> = fa
+            .iter()
+            .zip(&fb)
+            .map(|(x, y)| super::super::raster::rms(x, y))
+            .collect();
+        let (frame, rms) =
+            whole.iter().enumerate().fold(
+                (0, -1.0),
+                |best, (i, &r)| if r > best.1 { (i, r) } else { best },
+            );
+        let Ok(Comparison::Compared {
+            rms: got,
+            frame: got_frame,
+            frames: count,
+            baseline,
+            new,
+        }) = compare_gif(&a, &b)
+        else {
+            panic!("not compared");
+        };
+        assert_eq!(count, 6);
+        let per_frame = frame_rms(&a, &b).ok().unwrap().unwrap();
+        assert_eq!(per_frame.len(), 6);
+        for (k, (x, y)) in per_frame.iter().zip(&whole).enumerate() {
+            assert!((x - y).abs() < 1e-12, "frame {k}: {x} vs {y}");
+        }
+        assert!(whole.iter().all(|&r| r > 0.0));
+        assert!((got - rms).abs() < 1e-12, "{got} vs {rms} ({whole:?})");
+        assert_eq!(got_frame, frame as u64);
+        assert_eq!(baseline, fa[frame]);
+        assert_eq!(new, fb[frame]);
+        // Each frame's picture is the image crate's.
+        for (k, expected) in fa.iter().enumerate() {
+            assert_eq!(&frame_image(&a, k as u64).unwrap(), expected, "frame {k}");
+        }
+    }
+}
