@@ -89,6 +89,8 @@ th{background:#f5f5f5}
 td.num{text-align:right;font-variant-numeric:tabular-nums}
 .images{display:flex;flex-wrap:wrap;gap:1rem;align-items:flex-start}
 figure{margin:0;max-width:100%}
+.side-by-side{display:grid;grid-template-columns:repeat(3,minmax(0,1fr));gap:1rem}
+.side-by-side figure img{max-width:100%}
 figure img{max-width:min(100%,560px);height:auto;border:1px solid #eee;display:block}
 figcaption{font-size:.85rem;color:#555;margin-top:.2rem}
 nav ul{columns:3 16rem;padding-left:1.2rem}

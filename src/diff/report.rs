@@ -154,7 +154,7 @@ fn page(differences: &[Difference], baseline: &Path, new: &Path, tolerance: f64)
     for d in sorted.iter().filter(|d| d.images.is_some()) {
         let Some(images) = &d.images else { continue };
         html.push_str(&format!(
-            "<section id=\"{}\">\n<h2><code>{}</code></h2>\n<p class=\"meta\">{}</p>\n<div class=\"images\">\n",
+            "<section id=\"{}\">\n<h2><code>{}</code></h2>\n<p class=\"meta\">{}</p>\n<div class=\"side-by-side\">\n",
             escape(&anchor(&d.path)),
             escape(&d.path),
             escape(&note(d))
