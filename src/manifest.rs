@@ -142,6 +142,12 @@ fn is_inside(path: &str) -> bool {
 /// Every entry of every manifest in `folder`, in manifest then entry order, with duplicate
 /// paths dropped (the first kept). A folder without a manifest is an error.
 pub fn read_folder(folder: &Path) -> Result<Vec<Artifact>, ManifestError> {
+    if let Err(reason) = std::fs::read_dir(folder) {
+        return Err(ManifestError::Read {
+            path: folder.to_path_buf(),
+            reason,
+        });
+    }
     let files = manifest_files(folder)?;
     if files.is_empty() {
         return Err(ManifestError::None {
