@@ -386,6 +386,9 @@ fn render_command(
             invalid.len(),
             report.failed.len()
         );
+        if let Some(gallery) = &report.gallery.path {
+            eprintln!("armsim: open {} to see them", gallery.display());
+        }
     }
     if !invalid.is_empty() {
         Err(Failure::Quiet(2))
