@@ -8,6 +8,7 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 
 use crate::csv;
+use crate::message::count;
 use crate::output::Sink;
 use crate::render::{self, ProgressEvent, Shard};
 use crate::scenario::{Scenario, ScenarioError};
@@ -454,11 +455,14 @@ fn diff_command(
 }
 
 fn gallery_command(out: &Path, markdown: Option<&Path>) -> Result<(), Failure> {
-    let cards = crate::gallery::collect(out).map_err(|e| Failure::Invalid(e.into()))?;
+    // A folder without manifests is bad input, and gets no lock folder either.
+    crate::manifest::read_folder(out).map_err(|e| Failure::Invalid(e.into()))?;
     let _lock = crate::lock::acquire(&crate::lock::folder_lock(out), |_| {})?;
-    let report = crate::gallery::write_gallery(out).map_err(|e| Failure::Runtime(e.into()))?;
+    let cards = crate::gallery::collect(out).map_err(|e| Failure::Invalid(e.into()))?;
+    let report = crate::gallery::write_page(out, cards)?;
     if let Some(file) = markdown {
-        crate::markdown::append(file, &crate::markdown::render_summary(out, &cards, &[]))?;
+        let text = crate::markdown::render_summary(out, &report.cards, &[]);
+        crate::markdown::append(file, &text)?;
     }
     eprintln!(
         "armsim: wrote {} ({})",
@@ -499,15 +503,6 @@ fn check_command(paths: &[PathBuf]) -> Result<(), Failure> {
             count(problems.len(), "problem"),
             count(files.len(), "scenario file")
         )))
-    }
-}
-
-/// "1 problem", "2 problems", "0 scenario files".
-fn count(n: usize, noun: &str) -> String {
-    if n == 1 {
-        format!("1 {noun}")
-    } else {
-        format!("{n} {noun}s")
     }
 }
 

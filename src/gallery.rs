@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use crate::html::{escape, href, number, size};
 use crate::manifest::{Artifact, ManifestError, read_folder};
+use crate::message::count;
 use crate::output::{OutputError, write_file};
 
 /// The gallery's file name in the output folder.
@@ -22,6 +23,16 @@ pub struct Card {
     pub summary: Option<KeyNumbers>,
     /// Every file of the scenario, in manifest order.
     pub artifacts: Vec<Artifact>,
+}
+
+impl Card {
+    /// The scenario's title, or its folder's name when it has none.
+    pub fn title(&self) -> String {
+        self.summary
+            .as_ref()
+            .and_then(|s| s.title.clone())
+            .unwrap_or_else(|| self.folder.clone())
+    }
 }
 
 /// The numbers of a run a reader looks for first, from `summary.json`.
@@ -123,6 +134,11 @@ pub fn write_gallery(out: &Path) -> Result<GalleryReport, GalleryError> {
         Err(ManifestError::None { .. }) => return Ok(GalleryReport::default()),
         Err(error) => return Err(error.into()),
     };
+    write_page(out, cards).map_err(GalleryError::from)
+}
+
+/// Writes `out/index.html` showing `cards`, atomically.
+pub fn write_page(out: &Path, cards: Vec<Card>) -> Result<GalleryReport, OutputError> {
     let path = out.join(GALLERY_FILE);
     write_file(&path, page(&cards).as_bytes())?;
     Ok(GalleryReport {
@@ -148,37 +164,26 @@ pub fn page(cards: &[Card]) -> String {
         .flat_map(|c| &c.artifacts)
         .map(|a| a.bytes)
         .sum();
-    let mut html = String::new();
-    html.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
-    html.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
-    html.push_str("<title>armsim gallery</title>\n<style>");
-    html.push_str(crate::html::STYLE);
-    html.push_str("</style>\n</head>\n<body>\n<h1>armsim gallery</h1>\n");
+    let mut html = crate::html::head("armsim gallery");
     html.push_str(&format!(
-        "<p class=\"meta\">{} scenario{}, {} file{}, {}</p>\n<nav><ul>\n",
-        cards.len(),
-        plural(cards.len()),
-        files,
-        plural(files),
+        "<p class=\"meta\">{}, {}, {}</p>\n<nav><ul>\n",
+        count(cards.len(), "scenario"),
+        count(files, "file"),
         size(bytes)
     ));
     for card in cards {
         html.push_str(&format!(
             "<li><a href=\"#{}\">{}</a></li>\n",
             escape(&anchor(&card.folder)),
-            escape(&heading(card))
+            escape(&card.title())
         ));
     }
     html.push_str("</ul></nav>\n");
     for card in cards {
         section(&mut html, card);
     }
-    html.push_str("</body>\n</html>\n");
+    html.push_str(crate::html::FOOT);
     html
-}
-
-fn plural(n: usize) -> &'static str {
-    if n == 1 { "" } else { "s" }
 }
 
 /// An id for a scenario's section: its folder name, which is unique in an output folder.
@@ -186,26 +191,18 @@ fn anchor(folder: &str) -> String {
     format!("scenario-{folder}")
 }
 
-fn heading(card: &Card) -> String {
-    card.summary
-        .as_ref()
-        .and_then(|s| s.title.clone())
-        .unwrap_or_else(|| card.folder.clone())
-}
-
 fn section(html: &mut String, card: &Card) {
     html.push_str(&format!(
         "<section id=\"{}\">\n<h2>{}</h2>\n",
         escape(&anchor(&card.folder)),
-        escape(&heading(card))
+        escape(&card.title())
     ));
     let mut meta = vec![format!("<code>{}</code>", escape(&card.scenario))];
     if let Some(summary) = &card.summary {
         meta.push(format!("model {}", escape(&summary.model)));
         meta.push(format!(
-            "{} frame{}, {} s",
-            summary.frames,
-            plural(summary.frames as usize),
+            "{}, {} s",
+            count(summary.frames as usize, "frame"),
             number(summary.end_time)
         ));
     }
@@ -218,8 +215,8 @@ fn section(html: &mut String, card: &Card) {
     if !images.is_empty() {
         html.push_str("<div class=\"images\">\n");
         for image in images {
-            let name = file_name(&image.path);
-            let mut caption = vec![escape(name), image.kind.clone()];
+            let name = image.file_name();
+            let mut caption = vec![escape(name), escape(&image.kind)];
             caption.push(format!("{}×{}", image.width, image.height));
             if let Some(frames) = image.frames {
                 caption.push(format!("{frames} frames"));
@@ -242,7 +239,7 @@ fn section(html: &mut String, card: &Card) {
             html.push_str(&format!(
                 "<li><a href=\"{}\">{}</a> · {} · {}</li>\n",
                 href(&other.path),
-                escape(file_name(&other.path)),
+                escape(other.file_name()),
                 escape(&other.kind),
                 size(other.bytes)
             ));
@@ -250,11 +247,6 @@ fn section(html: &mut String, card: &Card) {
         html.push_str("</ul>\n");
     }
     html.push_str("</section>\n");
-}
-
-/// The file's path inside its scenario folder.
-fn file_name(path: &str) -> &str {
-    path.split_once('/').map_or(path, |(_, rest)| rest)
 }
 
 fn numbers(html: &mut String, summary: &KeyNumbers) {

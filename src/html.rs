@@ -74,6 +74,19 @@ pub fn number(value: f64) -> String {
     text.replacen('-', "\u{2212}", 1)
 }
 
+/// A page's start, up to and including its `<h1>`: the inline style sheet and `title`.
+pub fn head(title: &str) -> String {
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+         <title>{0}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{0}</h1>\n",
+        escape(title)
+    )
+}
+
+/// A page's end.
+pub const FOOT: &str = "</body>\n</html>\n";
+
 /// The style sheet of every page, inline.
 pub const STYLE: &str = "
 body{font-family:system-ui,-apple-system,'Segoe UI',sans-serif;margin:0 auto;max-width:1400px;

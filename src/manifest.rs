@@ -34,9 +34,30 @@ pub struct Artifact {
 }
 
 impl Artifact {
+    /// The entry of a file without pixels (a CSV, a JSON summary): no size, no frames.
+    pub fn file(scenario: String, kind: &str, path: String, bytes: &[u8]) -> Self {
+        Artifact {
+            scenario,
+            kind: kind.to_string(),
+            path,
+            bytes: bytes.len() as u64,
+            width: 0,
+            height: 0,
+            frames: None,
+            sha256: crate::output::sha256(bytes),
+        }
+    }
+
     /// The scenario folder the file is in: the first component of `path`.
     pub fn folder(&self) -> &str {
         self.path.split('/').next().unwrap_or_default()
+    }
+
+    /// The file's path inside its scenario folder.
+    pub fn file_name(&self) -> &str {
+        self.path
+            .split_once('/')
+            .map_or(&self.path, |(_, rest)| rest)
     }
 }
 

@@ -8,6 +8,7 @@ use crate::diff::report::note;
 use crate::diff::{Difference, Status, counts};
 use crate::gallery::{Card, is_image};
 use crate::html::{number, size};
+use crate::message::count;
 use crate::output::OutputError;
 
 /// `text` safe in a table cell: pipes escaped, line breaks and HTML-significant `<` / `&`
@@ -29,11 +30,9 @@ fn code(text: &str) -> String {
 pub fn render_summary(out: &Path, cards: &[Card], problems: &[String]) -> String {
     let files: usize = cards.iter().map(|c| c.artifacts.len()).sum();
     let mut md = format!(
-        "### armsim render: {} scenario{}, {} file{} in `{}`\n\n",
-        cards.len(),
-        if cards.len() == 1 { "" } else { "s" },
-        files,
-        if files == 1 { "" } else { "s" },
+        "### armsim render: {}, {} in `{}`\n\n",
+        count(cards.len(), "scenario"),
+        count(files, "file"),
         out.display().to_string().replace('`', "'")
     );
     if !cards.is_empty() {
@@ -41,11 +40,6 @@ pub fn render_summary(out: &Path, cards: &[Card], problems: &[String]) -> String
         md.push_str("| --- | --- | ---: | --- | --- | --- |\n");
     }
     for card in cards {
-        let title = card
-            .summary
-            .as_ref()
-            .and_then(|s| s.title.clone())
-            .unwrap_or_else(|| card.folder.clone());
         let (model, velocity, rotation, energy) = match &card.summary {
             Some(s) => (
                 s.model.clone(),
@@ -72,18 +66,17 @@ pub fn render_summary(out: &Path, cards: &[Card], problems: &[String]) -> String
             .iter()
             .filter(|a| a.kind != "summary")
             .map(|a| {
-                let name = a.path.split_once('/').map_or(&*a.path, |(_, n)| n);
                 let what = if is_image(&a.path) {
                     format!("{}×{}, ", a.width, a.height)
                 } else {
                     String::new()
                 };
-                format!("{} ({what}{})", code(name), size(a.bytes))
+                format!("{} ({what}{})", code(a.file_name()), size(a.bytes))
             })
             .collect();
         md.push_str(&format!(
             "| {}<br>{} | {} | {} | {} | {} | {} |\n",
-            cell(&title),
+            cell(&card.title()),
             code(&card.scenario),
             cell(&model),
             velocity,
@@ -147,11 +140,7 @@ fn problems_list(md: &mut String, problems: &[String]) {
     if problems.is_empty() {
         return;
     }
-    md.push_str(&format!(
-        "\n**{} problem{}:**\n\n",
-        problems.len(),
-        if problems.len() == 1 { "" } else { "s" }
-    ));
+    md.push_str(&format!("\n**{}:**\n\n", count(problems.len(), "problem")));
     for problem in problems {
         md.push_str(&format!("- {}\n", cell(problem)));
     }

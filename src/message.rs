@@ -21,6 +21,15 @@ pub fn one_line(text: &str) -> Cow<'_, str> {
     )
 }
 
+/// "1 problem", "2 problems", "0 scenario files".
+pub fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 /// Levenshtein distance between `a` and `b`, in characters.
 pub fn edit_distance(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();

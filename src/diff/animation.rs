@@ -16,7 +16,7 @@ use std::io::Cursor;
 
 use image::RgbaImage;
 
-use super::raster::{Comparison, DecodeError, Side};
+use super::raster::{Comparison, DecodeError, Side, Sums, size_change};
 
 /// A rectangle of the canvas, clipped to it, px.
 #[derive(Debug, Clone, Copy)]
@@ -83,7 +83,9 @@ impl<'a> Player<'a> {
         if let Some(first) = changes.first() {
             overlay(&mut under, rect, &first.pixels, first.rect);
         }
-        let mut pixels = under.clone();
+        // Only `Previous` needs what was under the frame again, after it.
+        let saved = (frame.dispose == gif::DisposalMethod::Previous).then(|| under.clone());
+        let mut pixels = under;
         for row in 0..rect.height {
             for column in 0..rect.width {
                 let source = ((row * frame_width) + column) * 4;
@@ -95,11 +97,22 @@ impl<'a> Player<'a> {
         }
         self.pending = match frame.dispose {
             gif::DisposalMethod::Background => Some((rect, None)),
-            gif::DisposalMethod::Previous => Some((rect, Some(under))),
+            gif::DisposalMethod::Previous => Some((rect, saved)),
             _ => None,
         };
         changes.push(Change { rect, pixels });
         Ok(Some(changes))
+    }
+
+    /// Puts `change` on the frame shown, without keeping any sums.
+    fn show(&mut self, change: &Change) {
+        let rect = change.rect;
+        let row_bytes = rect.width * 4;
+        for row in 0..rect.height {
+            let start = ((rect.y + row) * self.width + rect.x) * 4;
+            self.shown[start..start + row_bytes]
+                .copy_from_slice(&change.pixels[row * row_bytes..(row + 1) * row_bytes]);
+        }
     }
 
     fn image(&self) -> RgbaImage {
@@ -136,52 +149,6 @@ fn overlay(target: &mut [u8], rect: Rect, source: &[u8], source_rect: Rect) {
 
 fn unreadable(error: gif::DecodingError) -> DecodeError {
     DecodeError::new(format!("not a readable GIF: {error}"))
-}
-
-/// The sums behind the RMS of two shown frames.
-#[derive(Default)]
-struct Sums {
-    /// Σ (a − b)² over the red, green and blue channels.
-    colour: u64,
-    /// Σ (a − b)² over alpha.
-    alpha: u64,
-    /// Pixels that are not fully opaque, in both files together.
-    translucent: u64,
-}
-
-impl Sums {
-    /// Adds (`sign` = 1) or takes out (−1) one pixel pair's part.
-    #[inline]
-    fn account(&mut self, p: &[u8], q: &[u8], sign: i64) {
-        let d = |c: usize| {
-            let d = i64::from(p[c]) - i64::from(q[c]);
-            d * d
-        };
-        let colour = d(0) + d(1) + d(2);
-        let alpha = d(3);
-        let step = |total: &mut u64, part: i64| *total = total.wrapping_add_signed(sign * part);
-        step(&mut self.colour, colour);
-        step(&mut self.alpha, alpha);
-        step(
-            &mut self.translucent,
-            i64::from(p[3] != 255) + i64::from(q[3] != 255),
-        );
-    }
-
-    /// The RMS over channels, alpha counted only when either frame is not fully opaque
-    /// (as [`super::raster::rms`]).
-    fn rms(&self, pixels: u64) -> f64 {
-        let (sum, channels) = if self.translucent == 0 {
-            (self.colour, 3)
-        } else {
-            (self.colour + self.alpha, 4)
-        };
-        if pixels == 0 {
-            0.0
-        } else {
-            (sum as f64 / (pixels * channels) as f64).sqrt()
-        }
-    }
 }
 
 /// Applies `change` to player `mine` (0 or 1), keeping `sums` right: one pass over the
@@ -245,19 +212,14 @@ pub fn compare_gif(baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
 fn frame_rms(baseline: &[u8], new: &[u8]) -> Result<Result<Vec<f64>, String>, Side> {
     let a = Player::new(baseline).map_err(Side::Baseline)?;
     let b = Player::new(new).map_err(Side::New)?;
-    if (a.width, a.height) != (b.width, b.height) {
-        return Ok(Err(format!(
-            "{}×{} px → {}×{} px",
-            a.width, a.height, b.width, b.height
-        )));
+    let size = |p: &Player<'_>| (p.width as u32, p.height as u32);
+    if let Some(reason) = size_change(size(&a), size(&b)) {
+        return Ok(Err(reason));
     }
     let pixels = (a.width * a.height) as u64;
     let mut players = [a, b];
-    let mut sums = Sums {
-        // Both start fully transparent.
-        translucent: 2 * pixels,
-        ..Sums::default()
-    };
+    // Both start fully transparent.
+    let mut sums = Sums::transparent(pixels);
     let mut per_frame = Vec::new();
     loop {
         let changes_a = players[0].next().map_err(Side::Baseline)?;
@@ -299,15 +261,8 @@ fn frame_rms(baseline: &[u8], new: &[u8]) -> Result<Result<Vec<f64>, String>, Si
 fn frame_image(bytes: &[u8], index: u64) -> Result<RgbaImage, DecodeError> {
     let mut player = Player::new(bytes)?;
     for _ in 0..=index {
-        let changes = player.next()?.unwrap_or_default();
-        for change in changes {
-            let rect = change.rect;
-            for row in 0..rect.height {
-                let start = ((rect.y + row) * player.width + rect.x) * 4;
-                player.shown[start..start + rect.width * 4].copy_from_slice(
-                    &change.pixels[row * rect.width * 4..(row + 1) * rect.width * 4],
-                );
-            }
+        for change in player.next()?.unwrap_or_default() {
+            player.show(&change);
         }
     }
     Ok(player.image())

@@ -6,6 +6,7 @@ pub mod animation;
 pub mod raster;
 pub mod report;
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
@@ -98,23 +99,18 @@ pub fn compare_folders(
         (Ok(a), Ok(b)) => (a, b),
         (a, b) => return Err(a.err().into_iter().chain(b.err()).collect()),
     };
-    let mut paths: Vec<(&str, Option<&Artifact>, Option<&Artifact>)> = Vec::new();
+    // Every path of either folder, in path order, with its entry on each side.
+    let mut paths: BTreeMap<&str, (Option<&Artifact>, Option<&Artifact>)> = BTreeMap::new();
     for entry in &a {
-        paths.push((
-            &entry.path,
-            Some(entry),
-            b.iter().find(|e| e.path == entry.path),
-        ));
+        paths.entry(&entry.path).or_default().0 = Some(entry);
     }
     for entry in &b {
-        if !a.iter().any(|e| e.path == entry.path) {
-            paths.push((&entry.path, None, Some(entry)));
-        }
+        paths.entry(&entry.path).or_default().1 = Some(entry);
     }
-    paths.sort_by(|x, y| x.0.cmp(y.0));
+    let paths: Vec<_> = paths.into_iter().collect();
     let results: Vec<Result<Difference, InputError>> = paths
         .par_iter()
-        .map(|(path, a, b)| compare_one(path, baseline, new, *a, *b, tolerance))
+        .map(|(path, (a, b))| compare_one(path, baseline, new, *a, *b, tolerance))
         .collect();
     let mut differences = Vec::new();
     let mut problems = Vec::new();
@@ -196,13 +192,12 @@ fn compare_one(
         Ok(Comparison::Compared {
             rms,
             frame,
-            frames,
             baseline,
             new,
+            ..
         }) => {
             difference.rms = Some(rms);
-            difference.frame =
-                (frames > 1 || path.to_ascii_lowercase().ends_with(".gif")).then_some(frame);
+            difference.frame = raster::is_gif(path).then_some(frame);
             if rms <= tolerance {
                 difference.status = Status::WithinTolerance;
             } else {

@@ -32,15 +32,19 @@ impl DecodeError {
 
 /// The raster formats compared pixel by pixel, by file name.
 pub fn is_raster(path: &str) -> bool {
-    let lower = path.to_ascii_lowercase();
-    lower.ends_with(".png") || lower.ends_with(".gif")
+    is_gif(path) || path.to_ascii_lowercase().ends_with(".png")
+}
+
+/// Whether `path` names a GIF, compared frame by frame.
+pub fn is_gif(path: &str) -> bool {
+    path.to_ascii_lowercase().ends_with(".gif")
 }
 
 /// Compares two files of the raster format `path` names, `baseline` and `new` being their
 /// bytes. GIF frames are compared one pair at a time ([`super::animation`]), so a long GIF
 /// is never held whole.
 pub fn compare(path: &str, baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
-    if path.to_ascii_lowercase().ends_with(".gif") {
+    if is_gif(path) {
         super::animation::compare_gif(baseline, new)
     } else {
         let a = decode_png(baseline).map_err(Side::Baseline)?;
@@ -63,7 +67,7 @@ fn decode_png(bytes: &[u8]) -> Result<RgbaImage, DecodeError> {
 }
 
 fn compare_still(a: RgbaImage, b: RgbaImage) -> Comparison {
-    if let Some(reason) = size_change(&a, &b) {
+    if let Some(reason) = size_change(a.dimensions(), b.dimensions()) {
         return Comparison::Incomparable(reason);
     }
     Comparison::Compared {
@@ -75,29 +79,74 @@ fn compare_still(a: RgbaImage, b: RgbaImage) -> Comparison {
     }
 }
 
-fn size_change(a: &RgbaImage, b: &RgbaImage) -> Option<String> {
-    let ((wa, ha), (wb, hb)) = (a.dimensions(), b.dimensions());
+/// Why two images of these sizes (px) cannot be compared pixel by pixel, if they cannot.
+pub fn size_change((wa, ha): (u32, u32), (wb, hb): (u32, u32)) -> Option<String> {
     ((wa, ha) != (wb, hb)).then(|| format!("{wa}×{ha} px → {wb}×{hb} px"))
 }
 
-/// The root mean square difference of two same-sized images over channels, on 0–255.
-/// As matplotlib's `calculate_rms` does after `compare_images` loads them, the alpha
-/// channel counts only when either image is not fully opaque.
+/// The root mean square difference of two same-sized images over channels, on 0–255
+/// (see [`Sums::rms`]).
 pub fn rms(a: &RgbaImage, b: &RgbaImage) -> f64 {
-    let opaque = |image: &RgbaImage| image.pixels().all(|p| p[3] == 255);
-    let channels = if opaque(a) && opaque(b) { 3 } else { 4 };
-    let mut sum = 0u64;
+    let mut sums = Sums::default();
     for (p, q) in a.pixels().zip(b.pixels()) {
-        for c in 0..channels {
-            let d = i64::from(p[c]) - i64::from(q[c]);
-            sum += (d * d) as u64;
+        sums.account(&p.0, &q.0, 1);
+    }
+    sums.rms(u64::from(a.width()) * u64::from(a.height()))
+}
+
+/// The sums behind the RMS of two same-sized images, pixel pair by pixel pair: whole
+/// images here, and kept up to date over what each GIF frame changes in
+/// [`super::animation`].
+#[derive(Default)]
+pub struct Sums {
+    /// Σ (a − b)² over the red, green and blue channels.
+    colour: u64,
+    /// Σ (a − b)² over alpha.
+    alpha: u64,
+    /// Pixels that are not fully opaque, in both files together.
+    translucent: u64,
+}
+
+impl Sums {
+    /// The sums of two fully transparent images of `pixels` pixels.
+    pub fn transparent(pixels: u64) -> Self {
+        Self {
+            translucent: 2 * pixels,
+            ..Self::default()
         }
     }
-    let count = u64::from(a.width()) * u64::from(a.height()) * channels as u64;
-    if count == 0 {
-        0.0
-    } else {
-        (sum as f64 / count as f64).sqrt()
+
+    /// Adds (`sign` = 1) or takes out (−1) one pixel pair's part.
+    #[inline]
+    pub fn account(&mut self, p: &[u8], q: &[u8], sign: i64) {
+        let d = |c: usize| {
+            let d = i64::from(p[c]) - i64::from(q[c]);
+            d * d
+        };
+        let colour = d(0) + d(1) + d(2);
+        let alpha = d(3);
+        let step = |total: &mut u64, part: i64| *total = total.wrapping_add_signed(sign * part);
+        step(&mut self.colour, colour);
+        step(&mut self.alpha, alpha);
+        step(
+            &mut self.translucent,
+            i64::from(p[3] != 255) + i64::from(q[3] != 255),
+        );
+    }
+
+    /// The RMS over channels on 0–255. As matplotlib's `calculate_rms` does after
+    /// `compare_images` loads them, alpha counts only when either image is not fully opaque.
+    pub fn rms(&self, pixels: u64) -> f64 {
+        let (sum, channels) = if self.translucent == 0 {
+            (self.colour, 3)
+        } else {
+            (self.colour + self.alpha, 4)
+        };
+        if pixels == 0 {
+            0.0
+        } else {
+            (sum as f64 / (pixels * channels) as f64).sqrt()
+        }
     }
 }
 

@@ -112,11 +112,7 @@ fn remove_previous_pictures(folder: &Path) {
 }
 
 fn page(differences: &[Difference], baseline: &Path, new: &Path, tolerance: f64) -> String {
-    let mut html = String::new();
-    html.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
-    html.push_str("<title>armsim diff</title>\n<style>");
-    html.push_str(crate::html::STYLE);
-    html.push_str("</style>\n</head>\n<body>\n<h1>armsim diff</h1>\n");
+    let mut html = crate::html::head("armsim diff");
     html.push_str(&format!(
         "<p class=\"meta\">baseline <code>{}</code>, new <code>{}</code>, tolerance RMS {} on 0–255</p>\n<p>",
         escape(&baseline.display().to_string()),
@@ -173,7 +169,7 @@ fn page(differences: &[Difference], baseline: &Path, new: &Path, tolerance: f64)
         }
         html.push_str("</div>\n</section>\n");
     }
-    html.push_str("</body>\n</html>\n");
+    html.push_str(crate::html::FOOT);
     html
 }
 

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use super::{Artifact, RenderError, render_scenario, scenario_folder, work_units};
 use crate::lock;
 use crate::manifest::{manifest_files, read_manifest, scenario_name, write_manifest};
-use crate::output::{OutputError, remove_stale_parts, sha256, write_file};
+use crate::output::{OutputError, remove_stale_parts, write_file};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::simulate::{RunError, simulate};
 
@@ -186,16 +186,13 @@ fn write_summary(
     })?;
     json.push('\n');
     write_file(&folder.join(SUMMARY_FILE), json.as_bytes())?;
-    Ok(Artifact {
-        scenario: summary.scenario,
-        kind: "summary".into(),
-        path: format!("{relative}/{SUMMARY_FILE}"),
-        bytes: json.len() as u64,
-        width: 0,
-        height: 0,
-        frames: None,
-        sha256: sha256(json.as_bytes()),
-    })
+    let path = format!("{relative}/{SUMMARY_FILE}");
+    Ok(Artifact::file(
+        summary.scenario,
+        "summary",
+        path,
+        json.as_bytes(),
+    ))
 }
 
 /// The file every render writes beside a scenario's outputs.

@@ -100,16 +100,8 @@ impl Context<'_> {
             .components()
             .map(|c| c.as_os_str().to_string_lossy().into_owned())
             .collect();
-        Artifact {
-            scenario: self.name.clone(),
-            kind: "data".to_string(),
-            path: format!("{}/{}", self.relative, file.join("/")),
-            bytes: bytes.len() as u64,
-            width: 0,
-            height: 0,
-            frames: None,
-            sha256: crate::output::sha256(bytes),
-        }
+        let path = format!("{}/{}", self.relative, file.join("/"));
+        Artifact::file(self.name.clone(), "data", path, bytes)
     }
 
     pub fn failure(&self, output: &Output, reason: impl std::fmt::Display) -> RenderError {
