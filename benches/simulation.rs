@@ -145,5 +145,36 @@ fn drive_runs(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, rhs, rigid_rhs, whole_run, driven_rhs, drive_runs);
+/// Parse time of long formulas: linear in length, so 10^4 and 10^5 terms differ by about 10x.
+fn formula_parse(c: &mut Criterion) {
+    let mut group = c.benchmark_group("formula_parse");
+    group.sample_size(10);
+    for n in [10_000, 100_000] {
+        let sum = vec!["sin(t+1+1)"; n].join("+");
+        let powers = format!("{}^2", vec!["t"; n].join("^"));
+        let nested = format!("{}t{}", "min(1, ".repeat(200), ")".repeat(200)).repeat(n / 200);
+        let nested = nested.replace(")min", ")+min");
+        for (name, text) in [("sum", sum), ("powers", powers), ("nested", nested)] {
+            group.bench_function(BenchmarkId::new(name, n), |b| {
+                b.iter(|| Expression::parse(black_box(&text), &["t"]).unwrap())
+            });
+        }
+    }
+    group.finish();
+    // The evaluation a right-hand side pays for a typical torque.
+    let torque = Expression::parse("10*sin(t+pi/2+0) - 0.5*t^2 + 3*(t < 5)", &["t"]).unwrap();
+    c.bench_function("formula_eval", |b| {
+        b.iter(|| torque.eval(black_box(&[1.25])))
+    });
+}
+
+criterion_group!(
+    benches,
+    rhs,
+    rigid_rhs,
+    whole_run,
+    driven_rhs,
+    drive_runs,
+    formula_parse
+);
 criterion_main!(benches);

@@ -21,7 +21,6 @@ pub mod draw;
 pub mod drive;
 pub mod encode;
 pub mod expr;
-pub mod expr_lint;
 pub mod gallery;
 pub mod html;
 pub mod lock;

@@ -1,18 +1,35 @@
 //! Formula mistakes said in the writer's words, found before the parser sees the text: an
 //! empty formula, unbalanced parentheses, `**` for a power, a missing operator between
-//! two values, an unknown function or name (with the nearest valid one). Columns count
-//! characters from 1.
+//! two values, an unknown function or name (with the nearest valid one), a character no
+//! formula holds. Columns count characters from 1.
 
-/// The first mistake in `text`, as a sentence naming its column, or `None`. `functions`
+use super::lex::{Kind, Token};
+
+/// The first mistake in the formula of `tokens`, as a sentence naming its column, or `None`. `functions`
 /// and `names` are what the formula may call and read.
-pub fn lint(text: &str, functions: &[&str], names: &[&str], available: &str) -> Option<String> {
-    if text.trim().is_empty() {
+pub fn lint(
+    tokens: &[Token<'_>],
+    functions: &[&str],
+    names: &[&str],
+    available: &str,
+) -> Option<String> {
+    if tokens.is_empty() {
         return Some("the formula is empty".into());
     }
-    let tokens = tokenize(text);
+    if let Some(token) = tokens.iter().find(|t| t.kind == Kind::Unknown) {
+        let hint = match token.text {
+            "°" => "; write degrees as 90*deg",
+            "=" => "; compare with ==",
+            _ => " (a formula has + - * / ^, comparisons, parentheses and commas)",
+        };
+        return Some(format!(
+            "`{}` at column {} is not part of a formula{hint}",
+            token.text, token.column
+        ));
+    }
     // Parentheses.
     let mut open: Vec<usize> = Vec::new();
-    for token in &tokens {
+    for token in tokens {
         match token.kind {
             Kind::Open => open.push(token.column),
             Kind::Close if open.pop().is_none() => {
@@ -27,18 +44,19 @@ pub fn lint(text: &str, functions: &[&str], names: &[&str], available: &str) -> 
     for (k, token) in tokens.iter().enumerate() {
         let next = tokens.get(k + 1);
         match &token.kind {
-            Kind::Operator(op) if op == "**" => {
+            Kind::Operator("**") => {
                 return Some(format!(
                     "use ^ for powers, not ** (column {})",
                     token.column
                 ));
             }
-            Kind::Word(word) => {
+            Kind::Word => {
+                let word = token.text;
                 let called = next.is_some_and(|n| n.kind == Kind::Open);
                 let known = if called {
-                    functions.contains(&word.as_str())
+                    functions.contains(&word)
                 } else {
-                    names.contains(&word.as_str()) || functions.contains(&word.as_str())
+                    names.contains(&word) || functions.contains(&word)
                 };
                 if !known {
                     let (what, pool): (&str, Vec<&str>) = if called {
@@ -68,9 +86,10 @@ pub fn lint(text: &str, functions: &[&str], names: &[&str], available: &str) -> 
         }
         // Two values side by side: `10 sin(t)`, `2t`, `(t)(t)`.
         if let Some(next) = next {
-            let ends_value = matches!(token.kind, Kind::Number(_) | Kind::Close)
-                || matches!(&token.kind, Kind::Word(w) if !(functions.contains(&w.as_str()) && next.kind == Kind::Open));
-            let starts_value = matches!(next.kind, Kind::Number(_) | Kind::Word(_) | Kind::Open);
+            let ends_value = matches!(token.kind, Kind::Number | Kind::Close)
+                || (token.kind == Kind::Word
+                    && !(functions.contains(&token.text) && next.kind == Kind::Open));
+            let starts_value = matches!(next.kind, Kind::Number | Kind::Word | Kind::Open);
             if ends_value && starts_value {
                 return Some(format!(
                     "missing an operator between `{}` and `{}` (column {})",
@@ -80,98 +99,6 @@ pub fn lint(text: &str, functions: &[&str], names: &[&str], available: &str) -> 
         }
     }
     None
-}
-
-#[derive(Debug, Clone, PartialEq)]
-enum Kind {
-    Number(String),
-    Word(String),
-    Operator(String),
-    Open,
-    Close,
-    Comma,
-}
-
-#[derive(Debug, Clone)]
-struct Token {
-    kind: Kind,
-    text: String,
-    /// From 1, in characters.
-    column: usize,
-}
-
-fn tokenize(text: &str) -> Vec<Token> {
-    let chars: Vec<char> = text.chars().collect();
-    let mut tokens = Vec::new();
-    let mut i = 0;
-    while i < chars.len() {
-        let c = chars[i];
-        let column = i + 1;
-        let take = |i: &mut usize, keep: &dyn Fn(char) -> bool| {
-            let start = *i;
-            while *i < chars.len() && keep(chars[*i]) {
-                *i += 1;
-            }
-            chars[start..*i].iter().collect::<String>()
-        };
-        if c.is_whitespace() {
-            i += 1;
-        } else if c.is_ascii_digit() || c == '.' {
-            let mut number = take(&mut i, &|c| c.is_ascii_digit() || c == '.');
-            // An exponent: 1e-3, 2.5E+4.
-            if i < chars.len() && (chars[i] == 'e' || chars[i] == 'E') {
-                let digits_at =
-                    if i + 1 < chars.len() && (chars[i + 1] == '-' || chars[i + 1] == '+') {
-                        i + 2
-                    } else {
-                        i + 1
-                    };
-                if digits_at < chars.len() && chars[digits_at].is_ascii_digit() {
-                    let start = i;
-                    i = digits_at;
-                    take(&mut i, &|c| c.is_ascii_digit());
-                    number.extend(chars[start..i].iter());
-                }
-            }
-            tokens.push(Token {
-                kind: Kind::Number(number.clone()),
-                text: number,
-                column,
-            });
-        } else if c.is_alphabetic() || c == '_' {
-            let word = take(&mut i, &|c| c.is_alphanumeric() || c == '_');
-            tokens.push(Token {
-                kind: Kind::Word(word.clone()),
-                text: word,
-                column,
-            });
-        } else if c == '(' || c == ')' || c == ',' {
-            i += 1;
-            tokens.push(Token {
-                kind: match c {
-                    '(' => Kind::Open,
-                    ')' => Kind::Close,
-                    _ => Kind::Comma,
-                },
-                text: c.to_string(),
-                column,
-            });
-        } else {
-            let op = take(&mut i, &|c| "+-*/^<>=!%&|".contains(c));
-            let op = if op.is_empty() {
-                i += 1;
-                c.to_string()
-            } else {
-                op
-            };
-            tokens.push(Token {
-                kind: Kind::Operator(op.clone()),
-                text: op,
-                column,
-            });
-        }
-    }
-    tokens
 }
 
 /// The valid name closest to `word`: the same letters in another case, else one within an
@@ -195,7 +122,12 @@ mod tests {
     const NAMES: [&str; 3] = ["t", "theta1", "pi"];
 
     fn said(text: &str) -> Option<String> {
-        lint(text, &FUNCTIONS, &NAMES, "t, theta1")
+        lint(
+            &super::super::lex::tokenize(text),
+            &FUNCTIONS,
+            &NAMES,
+            "t, theta1",
+        )
     }
 
     #[test]
@@ -231,6 +163,14 @@ mod tests {
             "unknown name `zzz` at column 1 (a formula may read t, theta1)"
         );
         assert_eq!(
+            said("90°").unwrap(),
+            "`°` at column 3 is not part of a formula; write degrees as 90*deg"
+        );
+        assert_eq!(
+            said("t % 2").unwrap(),
+            "`%` at column 3 is not part of a formula (a formula has + - * / ^, comparisons, parentheses and commas)"
+        );
+        assert_eq!(
             said("2t").unwrap(),
             "missing an operator between `2` and `t` (column 2)"
         );
@@ -245,6 +185,8 @@ mod tests {
             "-t^2",
             "exp(-t)*cos(t)",
             "1E+3",
+            "2*-t",
+            "t^-2",
         ] {
             assert_eq!(said(text), None, "{text}");
         }
