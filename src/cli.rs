@@ -168,6 +168,12 @@ impl From<RunError> for Failure {
     }
 }
 
+impl From<crate::lock::LockError> for Failure {
+    fn from(error: crate::lock::LockError) -> Self {
+        Failure::Runtime(error.into())
+    }
+}
+
 impl From<crate::output::OutputError> for Failure {
     fn from(error: crate::output::OutputError) -> Self {
         Failure::Runtime(error.into())
@@ -311,6 +317,10 @@ fn render_command(
     markdown: Option<&Path>,
 ) -> Result<(), Failure> {
     use std::io::IsTerminal;
+    if let Some(file) = markdown {
+        crate::markdown::check_target(file, &[out])
+            .map_err(|e| Failure::Invalid(anyhow::anyhow!(e)))?;
+    }
     let timeout = timeout.map(std::time::Duration::from_secs_f64);
     let (files, mut invalid) = collect_scenario_files(paths);
     let threads = jobs.map_or_else(
@@ -407,6 +417,16 @@ fn diff_command(
     report: Option<&Path>,
     markdown: Option<&Path>,
 ) -> Result<(), Failure> {
+    if let Some(folder) = report {
+        crate::diff::report::check_folder(folder)
+            .map_err(|e| Failure::Invalid(anyhow::anyhow!(e)))?;
+    }
+    if let Some(file) = markdown {
+        let mut own = vec![baseline, new];
+        own.extend(report);
+        crate::markdown::check_target(file, &own)
+            .map_err(|e| Failure::Invalid(anyhow::anyhow!(e)))?;
+    }
     let mut differences = match crate::diff::compare_folders(baseline, new, tolerance) {
         Ok(differences) => differences,
         Err(problems) => {
@@ -457,7 +477,11 @@ fn diff_command(
 fn gallery_command(out: &Path, markdown: Option<&Path>) -> Result<(), Failure> {
     // A folder without manifests is bad input, and gets no lock folder either.
     crate::manifest::read_folder(out).map_err(|e| Failure::Invalid(e.into()))?;
-    let _lock = crate::lock::acquire(&crate::lock::folder_lock(out), |_| {})?;
+    if let Some(file) = markdown {
+        crate::markdown::check_target(file, &[out])
+            .map_err(|e| Failure::Invalid(anyhow::anyhow!(e)))?;
+    }
+    let _lock = crate::lock::folder(out, None)?;
     let cards = crate::gallery::collect(out).map_err(|e| Failure::Invalid(e.into()))?;
     let report = crate::gallery::write_page(out, cards)?;
     if let Some(file) = markdown {
@@ -475,7 +499,7 @@ fn gallery_command(out: &Path, markdown: Option<&Path>) -> Result<(), Failure> {
 fn check_command(paths: &[PathBuf]) -> Result<(), Failure> {
     let (files, mut problems) = collect_scenario_files(paths);
     for file in &files {
-        if let Err(errors) = Scenario::load_all(file) {
+        if let Err(errors) = render::load_for_render(file) {
             let shown = errors.len().min(crate::scenario::MAX_PROBLEMS);
             problems.extend(errors[..shown].iter().map(ToString::to_string));
             if errors.len() > shown {

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use crate::html::{escape, href, number, size};
 use crate::manifest::{Artifact, ManifestError, read_folder};
 use crate::message::count;
-use crate::output::{OutputError, write_file};
+use crate::output::{OutputError, write_inside};
 
 /// The gallery's file name in the output folder.
 pub const GALLERY_FILE: &str = "index.html";
@@ -90,8 +90,10 @@ pub fn collect(out: &Path) -> Result<Vec<Card>, ManifestError> {
             .artifacts
             .iter()
             .find(|a| a.kind == "summary")
-            .and_then(|a| std::fs::read_to_string(out.join(&a.path)).ok())
-            .and_then(|text| serde_json::from_str(&text).ok())
+            .and_then(|a| {
+                crate::confined::read(out, &out.join(&a.path), crate::confined::MAX_READ_BYTES).ok()
+            })
+            .and_then(|bytes| serde_json::from_slice(&bytes).ok())
             .map(|json: serde_json::Value| key_numbers(&json));
     }
     cards.sort_by(|a, b| a.scenario.cmp(&b.scenario).then(a.folder.cmp(&b.folder)));
@@ -140,7 +142,7 @@ pub fn write_gallery(out: &Path) -> Result<GalleryReport, GalleryError> {
 /// Writes `out/index.html` showing `cards`, atomically.
 pub fn write_page(out: &Path, cards: Vec<Card>) -> Result<GalleryReport, OutputError> {
     let path = out.join(GALLERY_FILE);
-    write_file(&path, page(&cards).as_bytes())?;
+    write_inside(out, &path, page(&cards).as_bytes())?;
     Ok(GalleryReport {
         path: Some(path),
         cards,

@@ -9,7 +9,7 @@ use std::path::{Component, Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::output::{OutputError, write_file};
+use crate::output::{OutputError, write_inside};
 
 /// One file written: the manifest's entries (a contract: fields are added, never renamed).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -77,10 +77,24 @@ pub enum ManifestError {
     )]
     None { folder: PathBuf },
     #[error(
-        "{}: entry {path:?} is not a relative path inside the folder",
+        "{}: entry {path:?} is not a relative path inside the folder: it {reason}",
         crate::message::one_line(&manifest.display().to_string())
     )]
-    Escapes { manifest: PathBuf, path: String },
+    Escapes {
+        manifest: PathBuf,
+        path: String,
+        reason: String,
+    },
+    #[error(
+        "{}: not an armsim manifest: not valid JSON at line {line}, column {column} ({reason})",
+        crate::message::one_line(&path.display().to_string())
+    )]
+    Json {
+        path: PathBuf,
+        line: usize,
+        column: usize,
+        reason: String,
+    },
 }
 
 /// Whether `name` is a manifest's file name: `manifest.json` or `manifest-K-of-N.json`.
@@ -123,10 +137,15 @@ pub fn manifest_files(folder: &Path) -> Result<Vec<PathBuf>, ManifestError> {
     Ok(files)
 }
 
-/// The entries of one manifest file; a file that does not exist has none.
+/// The entries of one manifest file; a file that does not exist has none. It is read as a
+/// regular file inside its folder (no link followed, at most [`MAX_READ_BYTES`]), and every
+/// entry's path is checked as [`crate::names::check_relative`] checks scenario outputs.
+///
+/// [`MAX_READ_BYTES`]: crate::confined::MAX_READ_BYTES
 pub fn read_manifest(path: &Path) -> Result<Vec<Artifact>, ManifestError> {
-    let text = match std::fs::read_to_string(path) {
-        Ok(text) => text,
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let bytes = match crate::confined::read(folder, path, crate::confined::MAX_READ_BYTES) {
+        Ok(bytes) => bytes,
         Err(reason) if reason.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
         Err(reason) => {
             return Err(ManifestError::Read {
@@ -135,29 +154,35 @@ pub fn read_manifest(path: &Path) -> Result<Vec<Artifact>, ManifestError> {
             });
         }
     };
-    let entries: Vec<Artifact> = serde_json::from_str(&text).map_err(|e| ManifestError::Parse {
-        path: path.to_path_buf(),
-        reason: e.to_string(),
+    // JSON first, so that a syntax error is told as one, with where it is.
+    let json: serde_json::Value = serde_json::from_slice(&bytes).map_err(|e| {
+        let reason = e.to_string();
+        ManifestError::Json {
+            path: path.to_path_buf(),
+            line: e.line(),
+            column: e.column(),
+            reason: reason
+                .split(" at line ")
+                .next()
+                .unwrap_or_default()
+                .to_string(),
+        }
     })?;
+    let entries: Vec<Artifact> =
+        serde_json::from_value(json).map_err(|e| ManifestError::Parse {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
     for entry in &entries {
-        if !is_inside(&entry.path) {
+        if let Err(reason) = crate::names::check_relative(&entry.path) {
             return Err(ManifestError::Escapes {
                 manifest: path.to_path_buf(),
                 path: entry.path.clone(),
+                reason,
             });
         }
     }
     Ok(entries)
-}
-
-/// Whether a manifest path stays inside its folder (no `..`, not absolute, not empty).
-fn is_inside(path: &str) -> bool {
-    !path.is_empty()
-        && !path.starts_with('/')
-        && !path.contains('\\')
-        && path
-            .split('/')
-            .all(|part| !part.is_empty() && part != "." && part != "..")
 }
 
 /// Every entry of every manifest in `folder`, in manifest then entry order, with duplicate
@@ -192,9 +217,16 @@ pub fn read_folder(folder: &Path) -> Result<Vec<Artifact>, ManifestError> {
 pub fn write_manifest(path: &Path, entries: &[Artifact]) -> Result<(), OutputError> {
     let mut entries = entries.to_vec();
     entries.sort_by(|a, b| a.folder().cmp(b.folder()));
-    let mut json = serde_json::to_string_pretty(&entries).unwrap_or_else(|_| "[]".into());
+    let mut json = serde_json::to_string_pretty(&entries).map_err(|e| OutputError {
+        path: path.to_path_buf(),
+        reason: e.into(),
+    })?;
     json.push('\n');
-    write_file(path, json.as_bytes())
+    write_inside(
+        path.parent().unwrap_or(Path::new(".")),
+        path,
+        json.as_bytes(),
+    )
 }
 
 /// How a scenario file is named in manifests: relative to the current directory, `/`
@@ -263,21 +295,21 @@ mod tests {
     }
 
     #[test]
-    fn paths_outside_the_folder_are_refused() {
-        for path in ["a/b.png", "a/sub/c.gif"] {
-            assert!(is_inside(path), "{path}");
-        }
-        for path in [
-            "",
-            "/etc/passwd",
-            "../x.png",
-            "a/../../x",
-            "a//b",
-            "./a",
-            "a\\b",
-        ] {
-            assert!(!is_inside(path), "{path}");
-        }
+    fn a_manifest_that_is_not_json_says_so_and_where() {
+        let folder = tempfile::tempdir().unwrap();
+        let path = folder.path().join("manifest.json");
+        std::fs::write(&path, "{not json").unwrap();
+        let message = read_manifest(&path).unwrap_err().to_string();
+        assert!(
+            message.starts_with(&format!(
+                "{}: not an armsim manifest: not valid JSON at line 1, column 2 (",
+                path.display()
+            )),
+            "{message}"
+        );
+        std::fs::write(&path, "{}").unwrap();
+        let message = read_manifest(&path).unwrap_err().to_string();
+        assert!(message.contains("not an armsim manifest"), "{message}");
     }
 
     #[test]

@@ -20,9 +20,52 @@ fn cell(text: &str) -> String {
         .replace(['\n', '\r'], " ")
 }
 
-/// Inline code in a table cell (backticks inside are replaced, they cannot be escaped).
+/// Inline code in a table cell (backticks inside are replaced, they cannot be escaped; a
+/// line break or other control character, which would end the row, is shown as `\n`, …).
 fn code(text: &str) -> String {
-    format!("`{}`", text.replace('`', "'").replace('|', "\\|"))
+    let text: String = text
+        .chars()
+        .map(|c| match c {
+            '`' => "'".to_string(),
+            '|' => "\\|".to_string(),
+            c if c.is_control() => c.escape_default().to_string(),
+            c => c.to_string(),
+        })
+        .collect();
+    format!("`{text}`")
+}
+
+/// Why `--markdown FILE` must not be appended to, if it must not: it is the manifest or
+/// the gallery (`index.html`) of an output folder: of one of `folders` (the command's own,
+/// which may not have a manifest yet) or of any folder holding a manifest.
+pub fn check_target(file: &Path, folders: &[&Path]) -> Result<(), String> {
+    if file == Path::new("-") {
+        return Ok(());
+    }
+    let Some(name) = file.file_name().and_then(|n| n.to_str()) else {
+        return Ok(());
+    };
+    let manifest = crate::manifest::is_manifest_name(name);
+    if !manifest && name != crate::gallery::GALLERY_FILE {
+        return Ok(());
+    }
+    let parent = match file.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let same = |folder: &Path| {
+        crate::confined::is_within(folder, parent) && crate::confined::is_within(parent, folder)
+    };
+    let output_folder = folders.iter().any(|f| same(f))
+        || crate::manifest::manifest_files(parent).is_ok_and(|files| !files.is_empty());
+    if output_folder {
+        let what = if manifest { "manifest" } else { "gallery" };
+        return Err(format!(
+            "{}: is an output folder's {what}; --markdown would corrupt it; choose another file",
+            crate::message::one_line(&file.display().to_string())
+        ));
+    }
+    Ok(())
 }
 
 /// The summary of a render into `out`: one row per scenario of the folder's manifests, then
@@ -176,5 +219,6 @@ mod tests {
     fn cells_cannot_break_the_table() {
         assert_eq!(cell("a | b\nc <i>"), "a \\| b c &lt;i>");
         assert_eq!(code("x`y|z"), "`x'y\\|z`");
+        assert_eq!(code("a\nb.png"), "`a\\nb.png`");
     }
 }

@@ -93,9 +93,10 @@ pub struct AtomicFile {
 }
 
 impl AtomicFile {
-    /// Starts writing `path`. Renaming over anything but a regular file would replace it,
-    /// so an existing device, FIFO, socket or folder there is an error (a symbolic link is
-    /// followed, and its target replaced).
+    /// Starts writing `path`, a destination named on the command line. Renaming over
+    /// anything but a regular file would replace it, so an existing device, FIFO, socket or
+    /// folder there is an error (a symbolic link is followed, and its target replaced: the
+    /// user named it). Files inside an output folder use [`create_inside`](Self::create_inside).
     pub fn create(path: &Path) -> Result<Self, OutputError> {
         let fail = |reason| OutputError {
             path: path.to_path_buf(),
@@ -117,6 +118,37 @@ impl AtomicFile {
         let folder = match path.parent() {
             Some(p) if !p.as_os_str().is_empty() => p,
             _ => Path::new("."),
+        };
+        Self::temporary(path, folder)
+    }
+
+    /// Starts writing `path`, a file below output folder `root`: the folders between are
+    /// made, and neither they nor anything already at `path` is followed if it is a
+    /// symbolic link (see [`crate::confined`]). A link at `path` itself is replaced by the
+    /// file, its target left alone; a folder, device, FIFO or socket there is an error.
+    pub fn create_inside(root: &Path, path: &Path) -> Result<Self, OutputError> {
+        let fail = |reason| OutputError {
+            path: path.to_path_buf(),
+            reason,
+        };
+        let folder = path.parent().unwrap_or(root);
+        crate::confined::create_dirs(root, folder).map_err(fail)?;
+        match std::fs::symlink_metadata(path) {
+            Ok(m) if !m.is_file() && !m.file_type().is_symlink() => {
+                return Err(fail(io::Error::other(
+                    "is not a regular file, and would be replaced",
+                )));
+            }
+            _ => {}
+        }
+        Self::temporary(path, folder)
+    }
+
+    /// A temporary file in `folder` that [`commit`](Self::commit) renames to `path`.
+    fn temporary(path: &Path, folder: &Path) -> Result<Self, OutputError> {
+        let fail = |reason| OutputError {
+            path: path.to_path_buf(),
+            reason,
         };
         let name = path
             .file_name()
@@ -249,6 +281,14 @@ pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     file.commit()
 }
 
+/// Writes `bytes` to `path`, below output folder `root`, atomically and without following a
+/// symbolic link ([`AtomicFile::create_inside`]).
+pub fn write_inside(root: &Path, path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let mut file = AtomicFile::create_inside(root, path)?;
+    file.write_all(bytes)?;
+    file.commit()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -304,6 +344,27 @@ mod tests {
                 .file_type()
                 .is_symlink()
         );
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn inside_an_output_folder_a_link_is_replaced_never_followed() {
+        let folder = tempfile::tempdir().unwrap();
+        let target = folder.path().join("target.png");
+        std::fs::write(&target, b"old").unwrap();
+        let root = folder.path().join("out");
+        std::fs::create_dir(&root).unwrap();
+        let link = root.join("f.png");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        write_inside(&root, &link, b"new").unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"old");
+        assert_eq!(std::fs::read(&link).unwrap(), b"new");
+        assert!(std::fs::symlink_metadata(&link).unwrap().is_file());
+        std::os::unix::fs::symlink(folder.path(), root.join("sy")).unwrap();
+        assert!(write_inside(&root, &root.join("sy/target.png"), b"new").is_err());
+        assert!(write_inside(&root, &root.join("sy/sub/x.png"), b"new").is_err());
+        assert_eq!(std::fs::read(&target).unwrap(), b"old");
+        assert!(!folder.path().join("sub").exists());
     }
 
     #[test]

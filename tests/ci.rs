@@ -673,8 +673,12 @@ fn diff_of_bad_input_is_one_line_per_problem_exit_2_and_writes_nothing() {
     let assert = diff(&good, &good, &[]).code(2);
     let stderr = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
     assert!(
-        stderr.contains("manifest-1-of-2.json: not an armsim manifest"),
+        stderr.contains(
+            "manifest-1-of-2.json: not an armsim manifest: not valid JSON at line 1, column 2"
+        ),
         "{stderr}"
     );
+    // The same folder on both sides: each problem once.
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
     diff(&with_b, &with_b, &["--tolerance", "-1"]).code(2);
 }

@@ -16,7 +16,7 @@ use std::io::Cursor;
 
 use image::RgbaImage;
 
-use super::raster::{Comparison, DecodeError, Side, Sums, size_change};
+use super::raster::{Comparison, DecodeError, MAX_SIDE, Side, Sums, check_declared, size_change};
 
 /// A rectangle of the canvas, clipped to it, px.
 #[derive(Debug, Clone, Copy)]
@@ -49,7 +49,18 @@ impl<'a> Player<'a> {
     fn new(bytes: &'a [u8]) -> Result<Self, DecodeError> {
         let mut options = gif::DecodeOptions::new();
         options.set_color_output(gif::ColorOutput::RGBA);
+        // A frame's RGBA buffer is at most a whole canvas of the largest size allowed.
+        let per_frame = u64::from(MAX_SIDE) * u64::from(MAX_SIDE) * 4;
+        if let Some(bytes) = std::num::NonZeroU64::new(per_frame) {
+            options.set_memory_limit(gif::MemoryLimit::Bytes(bytes));
+        }
         let decoder = options.read_info(Cursor::new(bytes)).map_err(unreadable)?;
+        // The canvas is allocated whole: its declared size is checked first.
+        check_declared(
+            "GIF",
+            u32::from(decoder.width()),
+            u32::from(decoder.height()),
+        )?;
         let (width, height) = (usize::from(decoder.width()), usize::from(decoder.height()));
         Ok(Self {
             decoder,
@@ -325,6 +336,33 @@ mod tests {
             .into_frames()
             .map(|f| f.unwrap().into_buffer())
             .collect()
+    }
+
+    /// A GIF header (logical screen) declaring `width`×`height` px, one 1×1 frame.
+    pub fn declared_gif(width: u16, height: u16) -> Vec<u8> {
+        let mut bytes = b"GIF89a".to_vec();
+        bytes.extend_from_slice(&width.to_le_bytes());
+        bytes.extend_from_slice(&height.to_le_bytes());
+        bytes.extend_from_slice(&[0x80, 0, 0]); // a global table of 2 colours
+        bytes.extend_from_slice(&[0, 0, 0, 255, 255, 255]);
+        bytes.extend_from_slice(&[0x2c, 0, 0, 0, 0, 1, 0, 1, 0, 0]); // a 1×1 frame at 0, 0
+        bytes.extend_from_slice(&[2, 2, 0x4c, 0x01, 0, 0x3b]); // its pixels, the trailer
+        bytes
+    }
+
+    #[test]
+    fn a_huge_declared_canvas_is_refused_before_it_is_allocated() {
+        let huge = declared_gif(65535, 65535);
+        let Err(Side::Baseline(error)) = compare_gif(&huge, &declared_gif(1, 1)) else {
+            panic!("a 65535² canvas was accepted");
+        };
+        assert!(
+            error
+                .to_string()
+                .contains("declares 65535×65535 px, more than the 16384 px"),
+            "{error}"
+        );
+        assert!(compare_gif(&declared_gif(1, 1), &declared_gif(1, 1)).is_ok());
     }
 
     #[test]

@@ -88,8 +88,21 @@ pub struct Images {
 pub struct InputError(pub String);
 
 /// Compares every artifact of the manifests of `baseline` and `new`, matched by path, in
-/// path order. Problems with the input are all returned, one line each.
+/// path order, holding each folder's lock shared so that no render rewrites its manifests
+/// or deletes its files meanwhile. Problems with the input are all returned, one line each.
 pub fn compare_folders(
+    baseline: &Path,
+    new: &Path,
+    tolerance: f64,
+) -> Result<Vec<Difference>, Vec<InputError>> {
+    let lock = |folder: &Path| {
+        crate::lock::folder_shared(folder).map_err(|e| vec![InputError(e.to_string())])
+    };
+    let _locks = (lock(baseline)?, lock(new)?);
+    compare_unlocked(baseline, new, tolerance)
+}
+
+fn compare_unlocked(
     baseline: &Path,
     new: &Path,
     tolerance: f64,
@@ -97,7 +110,7 @@ pub fn compare_folders(
     let entries = |folder: &Path| read_folder(folder).map_err(|e| InputError(e.to_string()));
     let (a, b) = match (entries(baseline), entries(new)) {
         (Ok(a), Ok(b)) => (a, b),
-        (a, b) => return Err(a.err().into_iter().chain(b.err()).collect()),
+        (a, b) => return Err(dedup(a.err().into_iter().chain(b.err()).collect())),
     };
     // Every path of either folder, in path order, with its entry on each side.
     let mut paths: BTreeMap<&str, (Option<&Artifact>, Option<&Artifact>)> = BTreeMap::new();
@@ -123,13 +136,24 @@ pub fn compare_folders(
     if problems.is_empty() {
         Ok(differences)
     } else {
-        Err(problems)
+        Err(dedup(problems))
     }
 }
 
-fn read(folder: &Path, path: &str) -> Result<Vec<u8>, InputError> {
+/// `problems` without repeats (`diff A A` finds each problem of A twice), in order.
+fn dedup(problems: Vec<InputError>) -> Vec<InputError> {
+    let mut seen = std::collections::HashSet::new();
+    problems
+        .into_iter()
+        .filter(|p| seen.insert(p.0.clone()))
+        .collect()
+}
+
+/// Reads file `path` of output folder `folder`: only a regular file inside it, following no
+/// link, at most [`MAX_READ_BYTES`](crate::confined::MAX_READ_BYTES) (1 GiB).
+pub fn read(folder: &Path, path: &str) -> Result<Vec<u8>, InputError> {
     let file: PathBuf = folder.join(path);
-    std::fs::read(&file).map_err(|e| {
+    crate::confined::read(folder, &file, crate::confined::MAX_READ_BYTES).map_err(|e| {
         InputError(format!(
             "{}: cannot read: {e} (the manifest lists it)",
             file.display()

@@ -1,7 +1,7 @@
 //! Pixel comparison of two raster artifacts (PNG, or every frame of a GIF): RMS over
 //! channels on 0–255, the frame that differs most, and a picture of where.
 
-use image::{ImageFormat, RgbaImage};
+use image::RgbaImage;
 
 /// What comparing two rasters found.
 #[derive(Debug, Clone)]
@@ -60,10 +60,38 @@ pub enum Side {
     New(DecodeError),
 }
 
+/// The largest picture side `diff` decodes, px: the largest `render` writes
+/// ([`MAX_PIXEL_SIDE`](crate::scenario::MAX_PIXEL_SIDE), 16 384 px).
+pub const MAX_SIDE: u32 = crate::scenario::MAX_PIXEL_SIDE as u32;
+
+/// The most memory one decoded PNG may take, bytes: a 16 384² picture at 16 bits per
+/// channel RGBA (2 GiB); armsim's own PNGs, 8 bits per channel, take half of that.
+pub const MAX_DECODE_BYTES: u64 = MAX_SIDE as u64 * MAX_SIDE as u64 * 8;
+
+/// Refuses a picture whose header declares more than [`MAX_SIDE`] px a side, before
+/// anything that size is allocated.
+pub fn check_declared(format: &str, width: u32, height: u32) -> Result<(), DecodeError> {
+    if width > MAX_SIDE || height > MAX_SIDE {
+        return Err(DecodeError(format!(
+            "the {format} declares {width}×{height} px, more than the {MAX_SIDE} px a side \
+             armsim renders or compares"
+        )));
+    }
+    Ok(())
+}
+
 fn decode_png(bytes: &[u8]) -> Result<RgbaImage, DecodeError> {
-    image::load_from_memory_with_format(bytes, ImageFormat::Png)
-        .map(|image| image.to_rgba8())
-        .map_err(|e| DecodeError(format!("not a readable PNG: {e}")))
+    use image::ImageDecoder;
+    let unreadable = |e: image::ImageError| DecodeError(format!("not a readable PNG: {e}"));
+    let mut limits = image::Limits::no_limits();
+    limits.max_alloc = Some(MAX_DECODE_BYTES);
+    let decoder = image::codecs::png::PngDecoder::with_limits(std::io::Cursor::new(bytes), limits)
+        .map_err(unreadable)?;
+    let (width, height) = decoder.dimensions();
+    check_declared("PNG", width, height)?;
+    image::DynamicImage::from_decoder(decoder)
+        .map(|image| image.into_rgba8())
+        .map_err(unreadable)
 }
 
 fn compare_still(a: RgbaImage, b: RgbaImage) -> Comparison {

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use super::{Difference, Images, Status, counts};
 use crate::html::{escape, href, number};
-use crate::output::{OutputError, write_file};
+use crate::output::OutputError;
 
 /// The report's list of differences.
 pub const REPORT_FILE: &str = "report.json";
@@ -47,11 +47,9 @@ pub fn write_report(
             // Vector files are changed unless byte-equal; both are shown as they are.
             let copy = |suffix: &str, from: &Path| -> Result<String, OutputError> {
                 let relative = format!("{stem}.{suffix}.svg");
-                let bytes =
-                    std::fs::read(from.join(&difference.path)).map_err(|reason| OutputError {
-                        path: from.join(&difference.path),
-                        reason,
-                    })?;
+                let path = from.join(&difference.path);
+                let bytes = crate::confined::read(from, &path, crate::confined::MAX_READ_BYTES)
+                    .map_err(|reason| OutputError { path, reason })?;
                 write_inside(folder, &relative, &bytes)?;
                 Ok(relative)
             };
@@ -64,21 +62,32 @@ pub fn write_report(
     }
     let mut json = serde_json::to_string_pretty(&*differences).unwrap_or_else(|_| "[]".into());
     json.push('\n');
-    write_file(&folder.join(REPORT_FILE), json.as_bytes())?;
+    write_inside(folder, REPORT_FILE, json.as_bytes())?;
     let page = page(differences, baseline, new, tolerance);
-    write_file(&folder.join("index.html"), page.as_bytes())
+    write_inside(folder, crate::gallery::GALLERY_FILE, page.as_bytes())
 }
 
-/// Writes `relative` inside `folder`, making the folders it needs.
+/// Writes `relative` inside `folder`, making the folders it needs, following no link
+/// ([`crate::output::write_inside`]).
 fn write_inside(folder: &Path, relative: &str, bytes: &[u8]) -> Result<(), OutputError> {
-    let path = folder.join(relative);
-    if let Some(parent) = path.parent() {
-        std::fs::create_dir_all(parent).map_err(|reason| OutputError {
-            path: parent.to_path_buf(),
-            reason,
-        })?;
+    crate::output::write_inside(folder, &folder.join(relative), bytes)
+}
+
+/// Why `folder` cannot take a report, if it cannot: it is an output folder (it has a
+/// manifest), whose `index.html` is its gallery.
+pub fn check_folder(folder: &Path) -> Result<(), String> {
+    match crate::manifest::manifest_files(folder) {
+        Ok(files) if !files.is_empty() => Err(format!(
+            "{}: is an output folder (it has {}); a report there would replace its gallery \
+             index.html; choose another --report folder",
+            crate::message::one_line(&folder.display().to_string()),
+            files[0]
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        )),
+        _ => Ok(()),
     }
-    write_file(&path, bytes)
 }
 
 fn png(image: &image::RgbaImage) -> Vec<u8> {
@@ -93,10 +102,14 @@ fn png(image: &image::RgbaImage) -> Vec<u8> {
 
 /// Removes the pictures an earlier report in `folder` listed, so none is left stale.
 fn remove_previous_pictures(folder: &Path) {
-    let Ok(text) = std::fs::read_to_string(folder.join(REPORT_FILE)) else {
+    let Ok(text) = crate::confined::read(
+        folder,
+        &folder.join(REPORT_FILE),
+        crate::confined::MAX_READ_BYTES,
+    ) else {
         return;
     };
-    let Ok(entries) = serde_json::from_str::<Vec<serde_json::Value>>(&text) else {
+    let Ok(entries) = serde_json::from_slice::<Vec<serde_json::Value>>(&text) else {
         return;
     };
     for entry in entries {
@@ -105,7 +118,7 @@ fn remove_previous_pictures(folder: &Path) {
                 && path.starts_with("images/")
                 && !path.split('/').any(|p| p == "..")
             {
-                let _ = std::fs::remove_file(folder.join(path));
+                let _ = crate::confined::remove_file(folder, &folder.join(path));
             }
         }
     }

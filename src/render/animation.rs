@@ -141,7 +141,7 @@ impl<'a> AnimationJob<'a> {
         let size = pixel_size(output);
         let count = (scenario.frame_clock().count - 1) / spec.every + 1;
         let delays = DelaySchedule::new(count, scenario.frame_clock().end() / spec.speed);
-        let file = AtomicFile::create(&context.folder.join(&output.file))?;
+        let file = AtomicFile::create_inside(context.folder, &context.folder.join(&output.file))?;
         let writer = GifWriter::new(
             Hashing::new(file),
             size.0 as u16,

@@ -7,9 +7,10 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use super::{Artifact, RenderError, render_scenario, scenario_folder, work_units};
-use crate::lock;
+use crate::confined;
+use crate::lock::{self, Deadline};
 use crate::manifest::{manifest_files, read_manifest, scenario_name, write_manifest};
-use crate::output::{OutputError, remove_stale_parts, write_file};
+use crate::output::{OutputError, remove_stale_parts, write_inside};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::simulate::{RunError, simulate};
 
@@ -64,7 +65,7 @@ pub fn render_batch(
     let mut scenarios = Vec::new();
     let mut folders: HashMap<PathBuf, PathBuf> = HashMap::new();
     for file in &selected {
-        match Scenario::load_all(file) {
+        match super::load_for_render(file) {
             Err(errors) => report
                 .invalid
                 .extend(errors.iter().map(ToString::to_string)),
@@ -106,10 +107,12 @@ pub fn render_batch(
     let results: Vec<Result<Vec<Artifact>, RenderError>> = scenarios
         .par_iter()
         .map(|scenario| {
-            // Each scenario's time limit starts when its own rendering does.
+            // Each scenario's time limit starts when its own rendering does, and covers
+            // waiting for another render's locks.
             let mut scenario = scenario.clone();
-            scenario.solver.deadline = timeout.map(|limit| std::time::Instant::now() + limit);
-            let result = render_locked(&scenario, out, &own_manifest, progress);
+            let deadline = timeout.map(Deadline::after);
+            scenario.solver.deadline = deadline.map(|d| d.at);
+            let result = render_locked(&scenario, out, &own_manifest, deadline, progress);
             progress(ProgressEvent::ScenarioFinished);
             result
         })
@@ -124,19 +127,22 @@ pub fn render_batch(
         }
     }
     {
-        let _lock = lock::acquire(&lock::folder_lock(out), |_| {})?;
+        let _lock = lock::folder(out, timeout.map(Deadline::after))?;
         report.gallery = crate::gallery::write_gallery(out)?;
     }
     Ok(report)
 }
 
 /// Renders one scenario under its folder's lock: leftover `.part` files are removed, the
-/// outputs and `summary.json` written, files the previous render of this folder wrote and
-/// this one did not are deleted, and the manifests updated.
+/// outputs and `summary.json` written, the manifests updated, and only then files the
+/// previous render of this folder wrote and this one did not deleted, so a manifest never
+/// lists a file that is gone. After a failure the folder keeps the previous entries whose
+/// files are still on disk as listed. Waits for other renders' locks end at `deadline`.
 fn render_locked(
     scenario: &Scenario,
     out: &Path,
     own_manifest: &Path,
+    deadline: Option<Deadline>,
     progress: &(dyn Fn(ProgressEvent<'_>) + Sync),
 ) -> Result<Vec<Artifact>, RenderError> {
     let folder = scenario_folder(out, &scenario.path);
@@ -144,36 +150,58 @@ fn render_locked(
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    std::fs::create_dir_all(&folder).map_err(|reason| OutputError {
+    confined::create_dirs(out, &folder).map_err(|reason| OutputError {
         path: folder.clone(),
         reason,
     })?;
-    let _lock = lock::acquire(&lock::scenario_lock(out, &relative), |_| {
-        progress(ProgressEvent::Waiting(&folder))
+    let _lock = lock::scenario(out, &relative, deadline, |folder| {
+        progress(ProgressEvent::Waiting(folder))
     })?;
     let previous = {
-        let _lock = lock::acquire(&lock::folder_lock(out), |_| {})?;
+        let _lock = lock::folder(out, deadline)?;
         folder_entries(out, &relative)?
     };
     let result = render_scenario(scenario, &folder, &relative, &|done| {
         progress(ProgressEvent::Done(done))
     })
     .and_then(|mut artifacts| {
-        artifacts.push(write_summary(scenario, &folder, &relative)?);
+        artifacts.push(write_summary(scenario, out, &folder, &relative)?);
         Ok(artifacts)
     });
-    if let Ok(artifacts) = &result {
-        remove_stale_files(out, &folder, &previous, artifacts);
-    }
-    let _lock = lock::acquire(&lock::folder_lock(out), |_| {})?;
-    update_manifests(out, own_manifest, &relative, result.as_ref().ok())?;
+    let listed = match &result {
+        Ok(artifacts) => artifacts.clone(),
+        Err(_) => still_on_disk(out, &previous),
+    };
+    // The work is done: this wait has no deadline, so the manifest always follows the disk
+    // (it is only as long as another render's manifest update or a `diff` reading).
+    let _lock = lock::folder(out, None)?;
+    update_manifests(out, own_manifest, &relative, &listed)?;
+    remove_stale_files(out, &folder, &previous, &listed)?;
     result
+}
+
+/// The entries of `previous` whose files are still in `out` as listed (same size and
+/// SHA-256): what a failed render leaves the manifest.
+fn still_on_disk(out: &Path, previous: &[Artifact]) -> Vec<Artifact> {
+    previous
+        .iter()
+        .filter(|entry| {
+            confined::read(out, &out.join(&entry.path), confined::MAX_READ_BYTES).is_ok_and(
+                |bytes| {
+                    bytes.len() as u64 == entry.bytes
+                        && crate::output::sha256(&bytes) == entry.sha256
+                },
+            )
+        })
+        .cloned()
+        .collect()
 }
 
 /// The scenario's `summary.json`: the `simulate --summary` contract (10 s window), with
 /// the scenario named as manifests name it.
 fn write_summary(
     scenario: &Scenario,
+    out: &Path,
     folder: &Path,
     relative: &str,
 ) -> Result<Artifact, RenderError> {
@@ -185,7 +213,7 @@ fn write_summary(
         reason: e.to_string(),
     })?;
     json.push('\n');
-    write_file(&folder.join(SUMMARY_FILE), json.as_bytes())?;
+    write_inside(out, &folder.join(SUMMARY_FILE), json.as_bytes())?;
     let path = format!("{relative}/{SUMMARY_FILE}");
     Ok(Artifact::file(
         summary.scenario,
@@ -214,32 +242,43 @@ fn folder_entries(out: &Path, relative: &str) -> Result<Vec<Artifact>, RenderErr
 }
 
 /// Deletes what `previous` lists and `written` does not, and folders that leaves empty
-/// inside the scenario folder. A file that is already gone is fine.
-fn remove_stale_files(out: &Path, folder: &Path, previous: &[Artifact], written: &[Artifact]) {
+/// inside the scenario folder, following no link ([`confined::remove_file`]: an entry
+/// under a linked folder is refused, a link itself removed). A file already gone is fine.
+fn remove_stale_files(
+    out: &Path,
+    folder: &Path,
+    previous: &[Artifact],
+    written: &[Artifact],
+) -> Result<(), OutputError> {
     let kept: std::collections::HashSet<&str> = written.iter().map(|a| a.path.as_str()).collect();
     for entry in previous {
         if kept.contains(entry.path.as_str()) {
             continue;
         }
         let path = out.join(&entry.path);
-        let _ = std::fs::remove_file(&path);
+        confined::remove_file(out, &path).map_err(|reason| OutputError {
+            path: path.clone(),
+            reason,
+        })?;
         let mut parent = path.parent();
         while let Some(dir) = parent {
+            // `remove_dir` removes only an empty folder, never a link's target.
             if dir == folder || !dir.starts_with(folder) || std::fs::remove_dir(dir).is_err() {
                 break;
             }
             parent = dir.parent();
         }
     }
+    Ok(())
 }
 
-/// Puts `artifacts` (none for a scenario that failed) as folder `relative`'s entries in
-/// `own_manifest`, and takes that folder out of every other manifest of `out`.
+/// Puts `artifacts` as folder `relative`'s entries in `own_manifest`, and takes that folder
+/// out of every other manifest of `out`.
 fn update_manifests(
     out: &Path,
     own_manifest: &Path,
     relative: &str,
-    artifacts: Option<&Vec<Artifact>>,
+    artifacts: &[Artifact],
 ) -> Result<(), RenderError> {
     // What a killed earlier write of the manifest or the gallery left, under the lock.
     remove_stale_parts(own_manifest);
@@ -256,7 +295,7 @@ fn update_manifests(
             .cloned()
             .collect();
         if file == own_manifest {
-            kept.extend(artifacts.into_iter().flatten().cloned());
+            kept.extend(artifacts.iter().cloned());
         } else if kept.len() == entries.len() {
             continue;
         }

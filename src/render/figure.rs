@@ -12,7 +12,7 @@ use crate::draw::scene::Scene;
 use crate::draw::series::{SeriesLook, TimeSeries, draw_series};
 use crate::draw::sweep::{SweepLook, draw_sweep};
 use crate::encode::{pdf, raster, still, svg};
-use crate::output::{sha256, write_file};
+use crate::output::{sha256, write_inside};
 use crate::phase::PhasePortrait;
 use crate::scenario::{Format, Legend, Output, Panel};
 use crate::sweep::Step;
@@ -126,7 +126,7 @@ impl Context<'_> {
         let scene = figure.scene(output).map_err(|e| self.failure(output, e))?;
         let bytes =
             encode(&scene, output.format, output.scale).map_err(|e| self.failure(output, e))?;
-        write_file(&self.folder.join(&output.file), &bytes)?;
+        write_inside(self.folder, &self.folder.join(&output.file), &bytes)?;
         Ok(self.artifact(output, bytes.len() as u64, sha256(&bytes), None))
     }
 }

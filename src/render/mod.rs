@@ -30,6 +30,8 @@ pub enum RenderError {
     Manifest(#[from] crate::manifest::ManifestError),
     #[error(transparent)]
     Gallery(#[from] crate::gallery::GalleryError),
+    #[error(transparent)]
+    Lock(#[from] crate::lock::LockError),
     #[error(
         "{}: {}: {}",
         crate::message::one_line(file),
@@ -43,7 +45,28 @@ pub enum RenderError {
     },
 }
 
-/// Where a scenario's artifacts go: `out/<file stem>/`.
+/// Loads a scenario file to render (what `check` and `render` both do): its own problems
+/// ([`Scenario::load_all`]), and whether its stem can name its folder in the output folder
+/// ([`crate::names::check_stem`]), that problem first.
+pub fn load_for_render(file: &Path) -> Result<Scenario, Vec<crate::scenario::ScenarioError>> {
+    let stem = crate::names::check_stem(file.file_stem()).map_err(|message| {
+        crate::scenario::ScenarioError {
+            file: file.to_path_buf(),
+            field: String::new(),
+            message,
+        }
+    });
+    match (stem, Scenario::load_all(file)) {
+        (Ok(_), result) => result,
+        (Err(problem), Ok(_)) => Err(vec![problem]),
+        (Err(problem), Err(mut problems)) => {
+            problems.insert(0, problem);
+            Err(problems)
+        }
+    }
+}
+
+/// Where a scenario's artifacts go: `out/<file stem>/` (a stem [`load_for_render`] checked).
 pub fn scenario_folder(out: &Path, scenario_file: &Path) -> PathBuf {
     let stem = scenario_file
         .file_stem()

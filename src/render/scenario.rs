@@ -8,7 +8,7 @@ use crate::draw::axes::LegendPlace;
 use crate::draw::sweep::SweepLook;
 use crate::model::{Arm, ArmModel};
 use crate::ode::SolverError;
-use crate::output::{OutputError, remove_stale_parts, write_file};
+use crate::output::{OutputError, remove_stale_parts, write_inside};
 use crate::phase::portrait_at;
 use crate::scenario::{OutputKind, Parameter, Phase, Scenario, Variant};
 use crate::separatrix::separatrices;
@@ -53,13 +53,15 @@ pub fn render_scenario(
         name: crate::manifest::scenario_name(&scenario.path),
     };
     for output in &scenario.outputs {
-        remove_stale_parts(&folder.join(&output.file));
-        if let Some(parent) = folder.join(&output.file).parent() {
-            std::fs::create_dir_all(parent).map_err(|reason| OutputError {
+        let path = folder.join(&output.file);
+        // The folders first, none of them a link, so the clean-up stays inside.
+        if let Some(parent) = path.parent() {
+            crate::confined::create_dirs(folder, parent).map_err(|reason| OutputError {
                 path: parent.to_path_buf(),
                 reason,
             })?;
         }
+        remove_stale_parts(&path);
     }
 
     let mut animations = Vec::new();
@@ -300,20 +302,13 @@ fn run(
     Ok(())
 }
 
-/// Writes a data file beside a figure, making its folder.
+/// Writes a data file beside a figure, making its folder (no link followed).
 fn write_data(
     folder: &std::path::Path,
     file: &std::path::Path,
     bytes: &[u8],
 ) -> Result<(), RenderError> {
-    let path = folder.join(file);
-    if let Some(parent) = path.parent() {
-        std::fs::create_dir_all(parent).map_err(|reason| OutputError {
-            path: parent.to_path_buf(),
-            reason,
-        })?;
-    }
-    write_file(&path, bytes)?;
+    write_inside(folder, &folder.join(file), bytes)?;
     Ok(())
 }
 

@@ -18,8 +18,8 @@ mod joints;
 mod outputs;
 
 pub use outputs::{
-    Animation, Basins, Direction, Format, Legend, Output, OutputKind, Panel, Parameter, Phase,
-    Sweep,
+    Animation, Basins, Direction, Format, Legend, MAX_PIXEL_SIDE, Output, OutputKind, Panel,
+    Parameter, Phase, Sweep,
 };
 
 /// The most frames one run may have.

@@ -890,7 +890,7 @@ fn check_data(file: Option<&str>) -> Result<Option<PathBuf>, String> {
     Ok(Some(path))
 }
 
-/// A relative path that stays inside the output folder.
+/// A relative path that stays inside the output folder, and that the manifest will accept.
 fn check_file(file: &str) -> Result<PathBuf, String> {
     let path = Path::new(file);
     if file.is_empty() || path.file_name().is_none() {
@@ -907,8 +907,20 @@ fn check_file(file: &str) -> Result<PathBuf, String> {
             }
         }
     }
-    Ok(path
+    let path: PathBuf = path
         .components()
         .filter(|c| *c != Component::CurDir)
-        .collect())
+        .collect();
+    // As the manifest will list it, checked as the manifest checks it.
+    let listed: Vec<String> = path
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    crate::names::check_relative(&listed.join("/")).map_err(|reason| {
+        format!(
+            "must be a relative path inside the output folder: it {reason} (got \"{}\")",
+            file.escape_debug()
+        )
+    })?;
+    Ok(path)
 }

@@ -1,0 +1,125 @@
+//! The names armsim gives things inside an output folder, checked in one place so that what
+//! `check` accepts, what `render` writes and what a manifest may list cannot drift apart.
+//!
+//! An output folder holds `manifest.json` (and `manifest-K-of-N.json` for shards), the
+//! gallery `index.html`, the lock folder `.armsim-locks`, and one folder per scenario named
+//! after the scenario file's stem. Inside a scenario folder, outputs are relative paths.
+
+use std::ffi::OsStr;
+
+use crate::gallery::GALLERY_FILE;
+use crate::manifest::is_manifest_name;
+
+/// Why `part` cannot be one component of a path inside an output folder, if it cannot:
+/// empty, `.` or `..`, a `/` or `\` in it (a separator here or on Windows), or a control
+/// character (a line break in a name breaks every one-line message and table row).
+pub fn component_problem(part: &str) -> Option<&'static str> {
+    if part.is_empty() {
+        Some("has an empty component")
+    } else if part == "." || part == ".." {
+        Some("has a `.` or `..` component")
+    } else if part.contains('/') {
+        Some("has a `/` (a folder separator)")
+    } else if part.contains('\\') {
+        Some("has a backslash (armsim paths are separated by `/`)")
+    } else if part.chars().any(char::is_control) {
+        Some("has a control character (a line break, a tab, …)")
+    } else {
+        None
+    }
+}
+
+/// Checks a `/`-separated path relative to an output folder: a manifest entry's `path`,
+/// or a scenario output's `file` as the manifest will list it. Not absolute, no empty,
+/// `.` or `..` components, no backslashes or control characters.
+pub fn check_relative(path: &str) -> Result<(), String> {
+    if path.is_empty() {
+        return Err("is empty".into());
+    }
+    if path.starts_with('/') {
+        return Err("is absolute".into());
+    }
+    match path.split('/').find_map(component_problem) {
+        Some(problem) => Err(problem.into()),
+        None => Ok(()),
+    }
+}
+
+/// Checks a scenario file's stem as the name of its folder inside the output folder, and
+/// returns it: UTF-8, a plain name ([`component_problem`]), not hidden (`.` first: the lock
+/// folder and temporary files are hidden), and none of the names the output folder itself
+/// uses (`manifest.json`, `manifest-K-of-N.json`, `index.html`).
+pub fn check_stem(stem: Option<&OsStr>) -> Result<String, String> {
+    let Some(stem) = stem else {
+        return Err("has no file name to name its output folder after".into());
+    };
+    let Some(text) = stem.to_str() else {
+        return Err("has a name that is not UTF-8; its output folder could not be named".into());
+    };
+    let refuse = |why: &str| {
+        Err(format!(
+            "cannot name its output folder \"{}\": {why}; rename the file",
+            text.escape_debug()
+        ))
+    };
+    if let Some(problem) = component_problem(text) {
+        return refuse(problem);
+    }
+    if text.starts_with('.') {
+        return refuse("a hidden name (armsim's own files there start with `.`)");
+    }
+    if text == GALLERY_FILE || is_manifest_name(text) {
+        return refuse("the output folder's own manifest or gallery has that name");
+    }
+    Ok(text.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stems_that_are_not_plain_names_are_refused() {
+        for stem in ["one_joint", "arm.v2", "débattement", "a b"] {
+            assert_eq!(check_stem(Some(OsStr::new(stem))).unwrap(), stem);
+        }
+        for stem in [
+            "",
+            ".",
+            "..",
+            ".hidden",
+            ".armsim-locks",
+            "manifest.json",
+            "manifest-1-of-2.json",
+            "index.html",
+            "a\\b",
+            "a/b",
+            "a\nb",
+            "a\u{7f}b",
+        ] {
+            assert!(check_stem(Some(OsStr::new(stem))).is_err(), "{stem:?}");
+        }
+        assert!(check_stem(None).is_err());
+    }
+
+    #[test]
+    fn relative_paths_are_checked_component_by_component() {
+        for path in ["a/b.png", "a/sub/c.gif", "a/.b.png"] {
+            assert!(check_relative(path).is_ok(), "{path}");
+        }
+        for path in [
+            "",
+            "/etc/passwd",
+            "../x.png",
+            "a/../../x",
+            "a//b",
+            "./a",
+            "a\\b",
+            "a/..\\x.png",
+            "a/b\nc.png",
+            "a/",
+        ] {
+            assert!(check_relative(path).is_err(), "{path:?}");
+        }
+    }
+}
