@@ -395,8 +395,10 @@ fn diff_refuses_pictures_declaring_more_than_render_writes_before_allocating() {
     assert!(stderr.contains("PNG"), "{stderr}");
 }
 
-/// Figures: `render` at 4096 px × scale 4 (16 384² px) takes about … s; the diff of two
-/// such PNGs decodes 1 GiB a side. Run with `cargo test --test escape -- --ignored`.
+/// Figures (debug build, 2 cores): each `render` of a 16 384² px frame (4096 px × scale
+/// 4) takes 5.9 s and 1.8 GB; their `diff`, decoding 1 GiB a side, 4.8 s and 2.9 GB, exit 1
+/// (changed, RMS 5.5). Before, `diff` refused it ("Memory limit exceeded"). Run with
+/// `cargo test --test escape -- --ignored`.
 #[test]
 #[ignore = "decodes two 16384² pictures: about 3 GB of memory"]
 fn diff_accepts_the_largest_png_render_writes() {
