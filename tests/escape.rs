@@ -414,7 +414,11 @@ fn diff_accepts_the_largest_png_render_writes() {
     render(&scenario, &b).assert().success();
     let assert = armsim().arg("diff").arg(&a).arg(&b).assert();
     let code = assert.get_output().status.code();
-    assert!(code == Some(0) || code == Some(1), "{}", stderr_text(&assert));
+    assert!(
+        code == Some(0) || code == Some(1),
+        "{}",
+        stderr_text(&assert)
+    );
     let stdout = String::from_utf8(assert.get_output().stdout.clone()).unwrap();
     assert!(stdout.contains("a/f.png"), "{stdout}");
 }
@@ -439,7 +443,13 @@ fn a_failed_render_keeps_the_entries_of_files_still_on_disk() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("cannot write"), "{stderr}");
+    // Both failures are told: the picture's, and the gallery's after it.
+    for failed in ["a/f.png", "index.html"] {
+        assert!(
+            stderr.contains(&format!("cannot write {}", out.join(failed).display())),
+            "{failed}: {stderr}"
+        );
+    }
     assert_eq!(
         manifest_paths(&out),
         before,
@@ -490,4 +500,41 @@ fn a_lock_wait_ends_at_the_timeout() {
         stderr_text(&assert)
     );
     drop(held);
+}
+
+#[test]
+fn diff_waits_while_a_render_rewrites_the_folder() {
+    let root = tempfile::tempdir().unwrap();
+    let (_, out) = rendered(root.path(), "f.png");
+    // A render holds the folder's lock while it rewrites the manifests and deletes files.
+    let held = std::fs::OpenOptions::new()
+        .write(true)
+        .open(out.join(".armsim-locks/.manifest"))
+        .unwrap();
+    held.lock().unwrap();
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("armsim"))
+        .arg("diff")
+        .arg(&out)
+        .arg(&out)
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(700));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "diff read the folder while it was being rewritten"
+    );
+    drop(held);
+    let started = std::time::Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(20),
+            "diff did not finish"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert!(status.success());
 }

@@ -126,11 +126,22 @@ pub fn render_batch(
             Err(error) => report.failed.push(error.to_string()),
         }
     }
-    {
-        let _lock = lock::folder(out, timeout.map(Deadline::after))?;
-        report.gallery = crate::gallery::write_gallery(out)?;
+    // A gallery that cannot be written fails the batch beside the scenarios' own failures,
+    // which are still told (a full disk fails both).
+    match write_gallery_locked(out, timeout.map(Deadline::after)) {
+        Ok(gallery) => report.gallery = gallery,
+        Err(error) => report.failed.push(error.to_string()),
     }
     Ok(report)
+}
+
+/// Rebuilds the gallery of `out` under the folder's lock.
+fn write_gallery_locked(
+    out: &Path,
+    deadline: Option<Deadline>,
+) -> Result<crate::gallery::GalleryReport, RenderError> {
+    let _lock = lock::folder(out, deadline)?;
+    Ok(crate::gallery::write_gallery(out)?)
 }
 
 /// Renders one scenario under its folder's lock: leftover `.part` files are removed, the
