@@ -282,6 +282,15 @@ fn diff_reads_no_link_fifo_device_or_folder_in_place_of_a_listed_file() {
         stderr_fifo.contains("is not a regular file"),
         "{stderr_fifo}"
     );
+    // A file longer than the 1 GiB cap (sparse: nothing is stored), refused unread.
+    std::fs::remove_file(new.join("s/a.png")).unwrap();
+    let long = std::fs::File::create(new.join("s/a.png")).unwrap();
+    long.set_len((1 << 30) + 1).unwrap();
+    let stderr_long = stderr_text(&diff(&baseline, &new, &[]).code(2));
+    assert!(
+        stderr_long.contains("is more than 1024 MiB"),
+        "{stderr_long}"
+    );
     // A linked scenario folder.
     std::fs::remove_dir_all(&new).unwrap();
     let new = folder_of(root.path(), "new", &[]);
