@@ -18,7 +18,11 @@
 //! horizon would give; starts that prove nothing by the horizon are `unsettled`. Other arms
 //! run to the horizon and are judged by their last stretch.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use rayon::prelude::*;
+
+use crate::deadline::Deadline;
 
 use crate::model::ArmModel;
 use crate::ode::{self, SolverError, Stepper, System};
@@ -224,9 +228,18 @@ fn unstable_return(
     let target = saddle + TAU;
     let mut stepper = ode::stepper(model, settings, 0.0, &start, 1e4);
     let mut buffer = [0.0; 2];
+    let mut steps = 0u32;
     loop {
         let before = stepper.t();
         stepper.step(model).ok()?;
+        steps = steps.wrapping_add(1);
+        // Out of time: no return velocity, and no cell is classified either (each reads
+        // the clock before it starts).
+        if steps % crate::trajectory::CLOCK_EVERY == 0
+            && crate::deadline::Deadline::has_passed(settings.deadline)
+        {
+            return None;
+        }
         let state = stepper.state();
         let (theta_m, omega_m) = (back(state[0]), sign * state[1]);
         if omega_m <= 0.0 || stepper.t() >= 1e4 {
@@ -288,16 +301,32 @@ pub fn start((low, high): (f64, f64), i: u32, count: u32) -> f64 {
 
 /// Where every start of `spec`'s grid ends; starts run in parallel.
 pub fn basin_map(scenario: &Scenario, spec: &Basins) -> Result<BasinMap, RunError> {
+    basin_map_counting(scenario, spec, &AtomicU64::new(0))
+}
+
+/// [`basin_map`], counting the cells done in `done` (for a message when the time limit
+/// runs out: every cell reads the clock before it starts, and its run every few steps).
+pub fn basin_map_counting(
+    scenario: &Scenario,
+    spec: &Basins,
+    done: &AtomicU64,
+) -> Result<BasinMap, RunError> {
     let classifier = Classifier::new(scenario, spec.joint);
     let (columns, rows) = spec.resolution;
+    let deadline = scenario.solver.deadline;
     let fates: Result<Vec<Fate>, SolverError> = (0..rows * columns)
         .into_par_iter()
         .map(|cell| {
+            if Deadline::has_passed(deadline) {
+                return Err(SolverError::TimedOut { t: 0.0 });
+            }
             let (i, j) = (cell % columns, cell / columns);
-            classifier.fate(
+            let fate = classifier.fate(
                 (start(spec.theta, i, columns), start(spec.omega, j, rows)),
                 spec.horizon,
-            )
+            );
+            done.fetch_add(1, Ordering::Relaxed);
+            fate
         })
         .collect();
     let fates = fates.map_err(|reason| RunError {
@@ -388,10 +417,16 @@ impl<'a> Classifier<'a> {
         let mut stepper = ode::stepper(model, &self.scenario.solver, 0.0, y0, horizon);
         let mut buffer = [0.0; 2];
         let saddle = exact.equilibria.map(|(_, s)| s);
+        let deadline = self.scenario.solver.deadline;
+        let mut steps = 0u32;
         while stepper.t() < horizon {
             let before = stepper.t();
             let theta_before = exact.mirror(stepper.state()[0]);
             stepper.step(model)?;
+            steps = steps.wrapping_add(1);
+            if steps % crate::trajectory::CLOCK_EVERY == 0 && Deadline::has_passed(deadline) {
+                return Err(SolverError::TimedOut { t: stepper.t() });
+            }
             let state = stepper.state();
             if let Some(attractor) = exact.proven(state[0], state[1]) {
                 return Ok(done(attractor, state, stepper.t()));

@@ -59,13 +59,16 @@ enum Command {
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
         /// Scenarios rendered at once (and threads used); default: the number of cores.
+        /// At most 4 per core: more is capped, with a warning.
         #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
         jobs: Option<u16>,
         /// Render only the K-th of N deterministic slices of the sorted scenario list.
         #[arg(long, value_name = "K/N", value_parser = parse_shard)]
         shard: Option<Shard>,
-        /// Stop a scenario whose simulation takes longer than this many seconds of wall-clock
-        /// time (it is reported as failed; the others go on).
+        /// Stop a scenario whose rendering (simulation, basin maps, sweeps, phase planes,
+        /// frames, encoding) takes longer than this many seconds of
+        /// wall-clock time, within about a second; it is reported as failed, saying what was
+        /// stopped, and nothing of it is left under a final name; the others go on.
         #[arg(long, value_name = "SECONDS", value_parser = positive_seconds)]
         timeout: Option<f64>,
         /// No progress bar.
@@ -174,6 +177,51 @@ impl From<crate::output::OutputError> for Failure {
     }
 }
 
+/// Why `simulate` stopped: its run failed (a time limit among the reasons), or writing did.
+enum Stop {
+    Run(RunError),
+    Failed(Failure),
+}
+
+impl From<RunError> for Stop {
+    fn from(error: RunError) -> Self {
+        Stop::Run(error)
+    }
+}
+
+impl From<Failure> for Stop {
+    fn from(failure: Failure) -> Self {
+        Stop::Failed(failure)
+    }
+}
+
+/// Most threads `--jobs` starts, per core: more scenarios at once than cores only adds
+/// memory (each holds its frame buffers) and contention; four per core leaves room for
+/// scenarios waiting on I/O or on another render's lock.
+pub const JOBS_PER_CORE: usize = 4;
+
+/// `--jobs` as used: `asked` capped at [`JOBS_PER_CORE`] × `cores`, and the warning to
+/// print when it was capped.
+pub fn capped_jobs(asked: Option<u16>, cores: usize) -> (usize, Option<String>) {
+    let cores = cores.max(1);
+    let Some(asked) = asked else {
+        return (cores, None);
+    };
+    let cap = JOBS_PER_CORE * cores;
+    let asked = usize::from(asked);
+    if asked > cap {
+        (
+            cap,
+            Some(format!(
+                "--jobs {asked} is more than {JOBS_PER_CORE} per core ({} here); using {cap}",
+                count(cores, "core")
+            )),
+        )
+    } else {
+        (asked, None)
+    }
+}
+
 /// Parses the process arguments and runs the command.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -258,8 +306,9 @@ fn simulate_command(
 ) -> Result<(), Failure> {
     let mut scenario = Scenario::load(scenario_path)?;
     let model = signals.then(|| scenario.build_model());
-    scenario.solver.deadline = timeout
-        .map(|seconds| std::time::Instant::now() + std::time::Duration::from_secs_f64(seconds));
+    let deadline = timeout
+        .map(|seconds| crate::deadline::Deadline::after(std::time::Duration::from_secs_f64(seconds)));
+    scenario.solver.deadline = deadline;
     let summary_path = match (csv_path, summary_path) {
         (None, None) => Some(Path::new("-")),
         (_, path) => path,
@@ -274,7 +323,18 @@ fn simulate_command(
         }
         sink.write_all(header.as_bytes())?;
     }
-    let summary = simulate::simulate(&scenario, window, |frame| -> Result<(), Failure> {
+    let end = scenario.frame_clock().end();
+    let timed_out = |error: RunError| match (error.reason.clone(), deadline) {
+        (crate::ode::SolverError::TimedOut { t }, Some(deadline)) => {
+            Failure::Runtime(anyhow::Error::new(crate::deadline::TimedOut {
+                file: scenario_path.display().to_string(),
+                limit: deadline.limit,
+                doing: format!("simulating (at t = {t:.3} s of {end} s)"),
+            }))
+        }
+        _ => Failure::Runtime(error.into()),
+    };
+    let summary = simulate::simulate(&scenario, window, |frame| -> Result<(), Stop> {
         if let Some(sink) = csv_sink.as_mut() {
             row.clear();
             csv::push_row(&mut row, frame.t, frame.state);
@@ -282,9 +342,13 @@ fn simulate_command(
                 row.pop();
                 csv::push_signals(&mut row, &model.signals(frame.t, frame.full));
             }
-            sink.write_all(row.as_bytes())?;
+            sink.write_all(row.as_bytes()).map_err(Failure::from)?;
         }
         Ok(())
+    })
+    .map_err(|stop| match stop {
+        Stop::Run(error) => timed_out(error),
+        Stop::Failed(failure) => failure,
     })?;
     if let Some(sink) = csv_sink {
         sink.finish()?;
@@ -313,10 +377,11 @@ fn render_command(
     use std::io::IsTerminal;
     let timeout = timeout.map(std::time::Duration::from_secs_f64);
     let (files, mut invalid) = collect_scenario_files(paths);
-    let threads = jobs.map_or_else(
-        || std::thread::available_parallelism().map_or(1, |n| n.get()),
-        usize::from,
-    );
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let (threads, capped) = capped_jobs(jobs, cores);
+    if let Some(warning) = capped {
+        eprintln!("armsim: warning: {warning}");
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

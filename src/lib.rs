@@ -16,6 +16,7 @@ pub mod arm;
 pub mod basins;
 pub mod cli;
 pub mod csv;
+pub mod deadline;
 pub mod diff;
 pub mod draw;
 pub mod drive;

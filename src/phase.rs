@@ -8,9 +8,11 @@
 //! of the arm from that state with the chosen joint's start replaced.
 
 use crate::analysis::rotation::{Rotation, orbit, steady_rotation};
+use crate::deadline::Deadline;
 use crate::model::ArmModel;
+use crate::ode::SolverError;
 use crate::scenario::{Phase, Scenario};
-use crate::separatrix::{Separatrix, separatrices};
+use crate::separatrix::{Separatrix, separatrices_until};
 use crate::simulate::RunError;
 use crate::trajectory::Trajectory;
 
@@ -108,6 +110,10 @@ fn sample_curve(
     let mut last_velocity = velocity(0.0, first);
     let (mut t, mut h) = (0.0, shortest.max(1e-4 * longest));
     while t < end {
+        // Samples that need no step do not read the clock in the trajectory.
+        if points.len() % 256 == 0 && Deadline::has_passed(scenario.solver.deadline) {
+            return Err(fail(SolverError::TimedOut { t }));
+        }
         let next = (t + h).min(end);
         let state = trajectory.state_at(next).map_err(fail)?;
         points.push((state[2 * j], state[2 * j + 1]));
@@ -222,7 +228,17 @@ pub fn portrait_at(
             .filter(|e| !e.stable)
             .map(|e| e.theta)
             .collect();
-        separatrices(model, &saddles, (spec.theta, spec.omega), end)
+        separatrices_until(
+            model,
+            &saddles,
+            (spec.theta, spec.omega),
+            end,
+            scenario.solver.deadline,
+        )
+        .map_err(|reason| RunError {
+            file: scenario.path.clone(),
+            reason,
+        })?
     } else {
         Vec::new()
     };

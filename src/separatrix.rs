@@ -3,7 +3,8 @@
 //! ones). The stable manifolds are the boundaries between basins of attraction.
 
 use crate::model::ArmModel;
-use crate::ode::{Settings, System};
+use crate::deadline::Deadline;
+use crate::ode::{Settings, SolverError, System};
 use crate::trajectory::Trajectory;
 
 /// One branch of a saddle's manifold.
@@ -46,12 +47,25 @@ pub fn separatrices(
     view: ((f64, f64), (f64, f64)),
     horizon: f64,
 ) -> Vec<Separatrix> {
+    separatrices_until(model, saddles, view, horizon, None).unwrap_or_default()
+}
+
+/// [`separatrices`] within a wall-clock limit: `Err(TimedOut)` when it runs out (never a
+/// branch cut short silently).
+pub fn separatrices_until(
+    model: &dyn ArmModel,
+    saddles: &[f64],
+    view: ((f64, f64), (f64, f64)),
+    horizon: f64,
+    deadline: Option<Deadline>,
+) -> Result<Vec<Separatrix>, SolverError> {
     if model.dimension() != 2 {
-        return Vec::new();
+        return Ok(Vec::new());
     }
     let settings = Settings {
         rtol: 1e-11,
         atol: 1e-11,
+        deadline,
         ..Settings::default()
     };
     let ((t0, t1), (w0, w1)) = view;
@@ -85,19 +99,30 @@ pub fn separatrices(
                     let mut run = Trajectory::new(system, &settings, 0.0, &start, horizon);
                     let mut t = 0.0;
                     while t < horizon && points.len() < MOST {
+                        if points.len() % 256 == 0 && Deadline::has_passed(deadline) {
+                            return Err(SolverError::TimedOut { t });
+                        }
                         t = (t + STEP).min(horizon);
-                        let Ok(state) = run.state_at(t) else { break };
+                        let state = match run.state_at(t) {
+                            Ok(state) => state,
+                            Err(timed_out @ SolverError::TimedOut { .. }) => {
+                                return Err(timed_out);
+                            }
+                            // A branch that blows up ends there.
+                            Err(_) => break,
+                        };
                         let point = (state[0], state[1]);
                         points.push(point);
                         if !inside(point) {
                             break;
                         }
                     }
+                    Ok(())
                 };
                 if stable {
-                    follow(&Backwards(model), &mut points);
+                    follow(&Backwards(model), &mut points)?;
                 } else {
-                    follow(model, &mut points);
+                    follow(model, &mut points)?;
                 }
                 found.push(Separatrix {
                     stable,
@@ -107,5 +132,5 @@ pub fn separatrices(
             }
         }
     }
-    found
+    Ok(found)
 }

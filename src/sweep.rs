@@ -4,6 +4,10 @@
 //! down shows hysteresis: Figures 3–5's arm stays at rest up to τ = m g L, and keeps
 //! rotating down to the homoclinic torque (≈ 0.797 N·m).
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use crate::deadline::Deadline;
+use crate::ode::SolverError;
 use crate::scenario::{Direction, Scenario, Sweep};
 use crate::simulate::RunError;
 use crate::trajectory::Trajectory;
@@ -25,6 +29,22 @@ pub struct Step {
 /// Every step of `spec` in run order: up (from the scenario's initial state), down (from
 /// it, or from where up ended for `both`).
 pub fn sweep(scenario: &Scenario, spec: &Sweep) -> Result<Vec<Step>, RunError> {
+    sweep_counting(scenario, spec, &AtomicU64::new(0))
+}
+
+/// The number of steps (runs) of `spec`.
+pub fn step_count(spec: &Sweep) -> u64 {
+    let passes = if spec.direction == Direction::Both { 2 } else { 1 };
+    spec.steps * passes
+}
+
+/// [`sweep`], counting the steps done in `done` (for a message when the time limit runs
+/// out: the clock is read before each step, and by each step's run every few steps).
+pub fn sweep_counting(
+    scenario: &Scenario,
+    spec: &Sweep,
+    done: &AtomicU64,
+) -> Result<Vec<Step>, RunError> {
     let count = spec.steps as usize;
     let (from, to) = spec.values;
     let value = |k: usize| from + (to - from) * k as f64 / (count - 1) as f64;
@@ -44,6 +64,12 @@ pub fn sweep(scenario: &Scenario, spec: &Sweep) -> Result<Vec<Step>, RunError> {
             state = scenario.initial_state();
         }
         for value in values {
+            if Deadline::has_passed(scenario.solver.deadline) {
+                return Err(RunError {
+                    file: scenario.path.clone(),
+                    reason: SolverError::TimedOut { t: 0.0 },
+                });
+            }
             let stepped = scenario.with_parameter(spec.parameter, value);
             let model = stepped.build_model();
             let mut run = Trajectory::new(model.as_ref(), &stepped.solver, 0.0, &state, duration);
@@ -62,6 +88,7 @@ pub fn sweep(scenario: &Scenario, spec: &Sweep) -> Result<Vec<Step>, RunError> {
                 final_velocity: end[2 * j + 1],
             });
             state = end;
+            done.fetch_add(1, Ordering::Relaxed);
         }
     }
     Ok(steps)

@@ -39,8 +39,15 @@ pub struct Trajectory<'s, S: System + ?Sized> {
     t_end: f64,
     last_sample: f64,
     buffer: Vec<f64>,
-    deadline: Option<std::time::Instant>,
+    deadline: Option<crate::deadline::Deadline>,
+    /// Steps between readings of the clock: every step for large systems, whose steps are
+    /// slow, else every [`CLOCK_EVERY`].
+    clock_every: u32,
 }
+
+/// Steps of a small system between readings of the clock (a reading costs about as much as
+/// a tenth of a one-joint step).
+pub const CLOCK_EVERY: u32 = 16;
 
 impl<'s, S: System + ?Sized> Trajectory<'s, S> {
     /// Starts `system` from `y0` at `t_start`; samples may be asked for up to `t_end`.
@@ -53,6 +60,7 @@ impl<'s, S: System + ?Sized> Trajectory<'s, S> {
             last_sample: t_start,
             buffer: vec![0.0; y0.len()],
             deadline: settings.deadline,
+            clock_every: if y0.len() > 16 { 1 } else { CLOCK_EVERY },
         }
     }
 
@@ -64,10 +72,10 @@ impl<'s, S: System + ?Sized> Trajectory<'s, S> {
         while self.stepper.t() < t {
             self.stepper.step(self.system)?;
             steps = steps.wrapping_add(1);
-            // The clock is read every 64 steps, and once per sample.
+            // The clock is read on the first step of each sample and every `clock_every`.
             if let Some(deadline) = self.deadline
-                && (steps % 64 == 1)
-                && std::time::Instant::now() > deadline
+                && (steps % self.clock_every == 1 || self.clock_every == 1)
+                && deadline.passed()
             {
                 return Err(SolverError::TimedOut {
                     t: self.stepper.t(),
@@ -116,7 +124,7 @@ mod tests {
     #[test]
     fn a_passed_deadline_stops_the_run() {
         let settings = Settings {
-            deadline: Some(std::time::Instant::now()),
+            deadline: Some(crate::deadline::Deadline::after(std::time::Duration::ZERO)),
             first_step: Some(1e-3),
             max_step: 1e-3,
             ..Settings::default()

@@ -115,7 +115,7 @@ fn timeout_stops_a_run_cleanly() {
         .arg(&file)
         .assert()
         .code(1)
-        .stderr(predicate::str::contains("took longer than its time limit"));
+        .stderr(predicate::str::contains("stiff.toml: timed out after 0.3 s (--timeout) simulating (at t = "));
     let out = folder.path().join("out");
     armsim()
         .arg("render")
@@ -126,7 +126,7 @@ fn timeout_stops_a_run_cleanly() {
         .assert()
         .code(1)
         .stderr(predicate::str::contains(
-            "stiff.toml: integration failed: stopped at t = ",
+            "stiff.toml: timed out after 0.3 s (--timeout) rendering a.gif (frame ",
         ));
     assert!(!out.join("stiff").join("a.gif").exists());
     let leftovers: Vec<_> = std::fs::read_dir(out.join("stiff")).unwrap().collect();

@@ -67,9 +67,11 @@ pub struct Settings {
     pub dt: f64,
     /// Most step attempts (accepted plus rejected) before giving up.
     pub max_steps: u64,
-    /// Wall-clock instant after which a run stops (the command line's `--timeout`; not a
-    /// scenario field). Checked by [`crate::trajectory::Trajectory`] between steps.
-    pub deadline: Option<std::time::Instant>,
+    /// Wall-clock limit after which a run stops (the command line's `--timeout`; not a
+    /// scenario field; `deadline.at` is the instant). Checked by
+    /// [`crate::trajectory::Trajectory`] between steps, and by every other long loop of a
+    /// render (basin-map cells, sweeps, separatrices, frames) that runs under these settings.
+    pub deadline: Option<crate::deadline::Deadline>,
 }
 
 impl Default for Settings {
@@ -106,7 +108,8 @@ pub enum SolverError {
     NonFinite { t: f64 },
     #[error("gave up at t = {t} s after {max_steps} steps (solver.max_steps)")]
     TooManySteps { t: f64, max_steps: u64 },
-    #[error("stopped at t = {t} s: the run took longer than its time limit (--timeout)")]
+    /// The wall-clock limit ran out; `t` is where the run had got to (simulated time).
+    #[error("the time limit (--timeout) ran out with the run at t = {t} s")]
     TimedOut { t: f64 },
 }
 

@@ -21,8 +21,49 @@ use crate::scenario::{Animation, Output};
 use super::scenario::{RunSample, arm_points, ghost_labels};
 use super::{Artifact, Context, RenderError, pixel_size};
 
-/// Frames drawn and compressed together; enough to keep every core busy.
-const BATCH: usize = 16;
+/// Most frames drawn and compressed together; enough to keep every core busy.
+pub const BATCH: usize = 16;
+/// Most bytes of RGBA frames in one batch: larger frames go in smaller batches, down to one
+/// at a time (from 2048 × 2048 device px), so a job's buffers stay a few frames' worth.
+pub const BATCH_BYTES: usize = 64 << 20;
+
+/// Frames of `size` device px drawn together: as many as fit in [`BATCH_BYTES`], from 1
+/// to [`BATCH`].
+pub fn batch_len(size: (u32, u32)) -> usize {
+    (budgets().0 / frame_bytes(size)).clamp(1, BATCH)
+}
+
+/// [`BATCH_BYTES`] and [`GROUP_BYTES`] (tests on this thread may set others).
+pub fn budgets() -> (usize, usize) {
+    #[cfg(test)]
+    if let Some(budgets) = test_budgets::get() {
+        return budgets;
+    }
+    (BATCH_BYTES, GROUP_BYTES)
+}
+
+/// Other budgets for tests on the current thread: the bytes must not depend on them.
+#[cfg(test)]
+pub mod test_budgets {
+    use std::cell::Cell;
+
+    thread_local! {
+        static BUDGETS: Cell<Option<(usize, usize)>> = const { Cell::new(None) };
+    }
+
+    pub fn set(budgets: Option<(usize, usize)>) {
+        BUDGETS.with(|b| b.set(budgets));
+    }
+
+    pub fn get() -> Option<(usize, usize)> {
+        BUDGETS.with(Cell::get)
+    }
+}
+
+/// Bytes of one RGBA frame of `size` device px.
+pub fn frame_bytes(size: (u32, u32)) -> usize {
+    (size.0 as usize * size.1 as usize * BYTES).max(1)
+}
 
 /// What one frame of an animation shows.
 struct PoseData {
@@ -94,34 +135,28 @@ fn one_lap(trail: &VecDeque<(f64, (f64, f64))>) -> Vec<(f64, f64)> {
     kept
 }
 
-/// An animation being written.
-pub struct AnimationJob<'a> {
+/// What an animation needs before any of its frames are drawn: how it samples the run,
+/// and how much memory its job takes. Cheap; every animation of a scenario has one while
+/// only some have a job at a time ([`groups`]).
+#[derive(Clone)]
+pub struct AnimationPlan<'a> {
     pub index: usize,
-    output: &'a Output,
+    pub output: &'a Output,
     spec: &'a Animation,
     layout: ArmLayout,
     /// Device pixel size.
     size: (u32, u32),
-    background: Vec<u8>,
-    writer: GifWriter<Hashing<AtomicFile>>,
-    batch: Vec<PoseData>,
-    /// The last frame written and where its pose was drawn.
-    previous: Option<Drawn>,
-    /// RGBA buffers to draw the next batch into.
-    spare: Vec<Drawn>,
-    /// (t, position) of the last mass over the trail's length, frames and the samples
-    /// between them.
-    trail: VecDeque<(f64, (f64, f64))>,
-    frames: u64,
+    /// Frames drawn together.
+    batch: usize,
 }
 
-impl<'a> AnimationJob<'a> {
-    pub fn start(
+impl<'a> AnimationPlan<'a> {
+    pub fn new(
         context: &Context<'_>,
         index: usize,
         output: &'a Output,
         spec: &'a Animation,
-    ) -> Result<Self, RenderError> {
+    ) -> Self {
         let scenario = context.scenario;
         let layout = ArmLayout::new(
             output.size,
@@ -129,41 +164,21 @@ impl<'a> AnimationJob<'a> {
             scenario.arm.reach(),
             output.title.as_deref().or(scenario.title.as_deref()),
         );
-        let canvas = Canvas::new(output.size);
-        arm::draw_background(
-            &canvas,
-            &layout,
-            output.title.as_deref().or(scenario.title.as_deref()),
-            &ghost_labels(scenario),
-        )
-        .map_err(|e| context.failure(output, e))?;
-        let background = raster::render(&canvas.take(), output.scale).take();
         let size = pixel_size(output);
-        let count = (scenario.frame_clock().count - 1) / spec.every + 1;
-        let delays = DelaySchedule::new(count, scenario.frame_clock().end() / spec.speed);
-        let file = AtomicFile::create(&context.folder.join(&output.file))?;
-        let writer = GifWriter::new(
-            Hashing::new(file),
-            size.0 as u16,
-            size.1 as u16,
-            Palette::arm(),
-            delays,
-        )
-        .map_err(|e| context.failure(output, e))?;
-        Ok(Self {
+        Self {
             index,
             output,
             spec,
             layout,
             size,
-            background,
-            writer,
-            batch: Vec::with_capacity(BATCH),
-            previous: None,
-            spare: Vec::new(),
-            trail: VecDeque::new(),
-            frames: 0,
-        })
+            batch: batch_len(size),
+        }
+    }
+
+    /// The most bytes of frame buffers its job holds: the background, the last frame
+    /// written, and a batch.
+    pub fn footprint(&self) -> usize {
+        (self.batch + 2) * frame_bytes(self.size)
     }
 
     /// How many samples it wants between frame `k − 1` (state `state`) and frame k, `dt`
@@ -186,6 +201,105 @@ impl<'a> AnimationJob<'a> {
         // Sag ≤ ½ px: h ≤ √(4 / |p''|); 1.25 is room for the rates to grow.
         ((1.25 * dt * (acceleration / 4.0).sqrt()).ceil() as u32).clamp(1, 512)
     }
+}
+
+/// Most bytes of frame buffers that the animations rendered together hold: a scenario's
+/// animations are split into groups within it (each group one run of the simulation, which
+/// is deterministic, so every group sees the same samples), so memory does not grow with
+/// the number of animations. An animation larger than this is a group of its own.
+pub const GROUP_BYTES: usize = 256 << 20;
+
+/// Consecutive ranges of `plans` whose footprints add up to at most `budget` bytes (at
+/// least one plan each).
+pub fn groups(plans: &[AnimationPlan<'_>], budget: usize) -> Vec<std::ops::Range<usize>> {
+    let mut ranges = Vec::new();
+    let (mut start, mut total) = (0, 0usize);
+    for (i, plan) in plans.iter().enumerate() {
+        if i > start && total + plan.footprint() > budget {
+            ranges.push(start..i);
+            (start, total) = (i, 0);
+        }
+        total += plan.footprint();
+    }
+    if start < plans.len() {
+        ranges.push(start..plans.len());
+    }
+    ranges
+}
+
+/// An animation being written.
+pub struct AnimationJob<'a> {
+    plan: AnimationPlan<'a>,
+    background: Vec<u8>,
+    writer: GifWriter<Hashing<AtomicFile>>,
+    batch: Vec<PoseData>,
+    /// The last frame written and where its pose was drawn.
+    previous: Option<Drawn>,
+    /// RGBA buffers to draw the next batch into.
+    spare: Vec<Drawn>,
+    /// (t, position) of the last mass over the trail's length, frames and the samples
+    /// between them.
+    trail: VecDeque<(f64, (f64, f64))>,
+    frames: u64,
+}
+
+impl<'a> AnimationJob<'a> {
+    pub fn start(context: &Context<'_>, plan: AnimationPlan<'a>) -> Result<Self, RenderError> {
+        let scenario = context.scenario;
+        let (output, spec, layout) = (plan.output, plan.spec, &plan.layout);
+        let canvas = Canvas::new(output.size);
+        arm::draw_background(
+            &canvas,
+            layout,
+            output.title.as_deref().or(scenario.title.as_deref()),
+            &ghost_labels(scenario),
+        )
+        .map_err(|e| context.failure(output, e))?;
+        let background = raster::render(&canvas.take(), output.scale).take();
+        let size = plan.size;
+        let count = (scenario.frame_clock().count - 1) / spec.every + 1;
+        let delays = DelaySchedule::new(count, scenario.frame_clock().end() / spec.speed);
+        let file = AtomicFile::create(&context.folder.join(&output.file))?;
+        let writer = GifWriter::new(
+            Hashing::new(file),
+            size.0 as u16,
+            size.1 as u16,
+            Palette::arm(),
+            delays,
+        )
+        .map_err(|e| context.failure(output, e))?;
+        Ok(Self {
+            batch: Vec::with_capacity(plan.batch),
+            plan,
+            background,
+            writer,
+            previous: None,
+            spare: Vec::new(),
+            trail: VecDeque::new(),
+            frames: 0,
+        })
+    }
+
+    /// The output's position in the scenario's list.
+    pub fn index(&self) -> usize {
+        self.plan.index
+    }
+
+    /// The output it writes.
+    pub fn output(&self) -> &'a Output {
+        self.plan.output
+    }
+
+    /// Frames written so far.
+    pub fn frames(&self) -> u64 {
+        self.frames
+    }
+
+    /// RGBA frame buffers it holds between batches (the background, the last frame, the
+    /// spares); during a batch the spares are the batch's frames.
+    pub fn buffers(&self) -> usize {
+        1 + usize::from(self.previous.is_some()) + self.spare.len().max(self.batch.len())
+    }
 
     pub fn push(
         &mut self,
@@ -195,13 +309,14 @@ impl<'a> AnimationJob<'a> {
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<(), RenderError> {
         let points = arm_points(arm, sample.state);
-        if self.spec.trail {
+        let spec = self.plan.spec;
+        if spec.trail {
             let tip = *points.last().unwrap_or(&(0.0, 0.0));
             self.trail.push_back((sample.t, tip));
             while self
                 .trail
                 .front()
-                .is_some_and(|(t, _)| *t < sample.t - self.spec.trail_seconds)
+                .is_some_and(|(t, _)| *t < sample.t - spec.trail_seconds)
             {
                 self.trail.pop_front();
             }
@@ -209,7 +324,7 @@ impl<'a> AnimationJob<'a> {
         let Some(frame) = sample.frame else {
             return Ok(());
         };
-        if frame % self.spec.every != 0 {
+        if frame % spec.every != 0 {
             return Ok(());
         }
         let trail = if arm.joint_count() == 1 {
@@ -220,7 +335,7 @@ impl<'a> AnimationJob<'a> {
         self.batch.push(PoseData {
             points,
             trail,
-            caption: if self.output.caption {
+            caption: if self.plan.output.caption {
                 arm::caption(sample.t, sample.state.iter().skip(1).step_by(2).copied())
             } else {
                 String::new()
@@ -231,7 +346,7 @@ impl<'a> AnimationJob<'a> {
                 .map(|state| arm_points(arm, state))
                 .collect(),
         });
-        if self.batch.len() == BATCH {
+        if self.batch.len() == self.plan.batch {
             self.flush(context, progress)?;
         }
         Ok(())
@@ -246,7 +361,7 @@ impl<'a> AnimationJob<'a> {
         if self.batch.is_empty() {
             return Ok(());
         }
-        let (layout, background, size) = (&self.layout, &self.background, self.size);
+        let (layout, background, size) = (&self.plan.layout, &self.background, self.plan.size);
         // Buffers are reused from batch to batch: each is restored to the background only
         // where its last pose was drawn.
         let mut images = std::mem::take(&mut self.spare);
@@ -316,11 +431,11 @@ impl<'a> AnimationJob<'a> {
     fn write_failure(&self, context: &Context<'_>, error: gif::EncodingError) -> RenderError {
         match error {
             gif::EncodingError::Io(reason) => RenderError::Output(OutputError {
-                path: context.folder.join(&self.output.file),
+                path: context.folder.join(&self.plan.output.file),
                 reason,
             }),
             other => context.failure(
-                self.output,
+                self.plan.output,
                 EncodeError {
                     what: "GIF",
                     reason: other.to_string(),
@@ -335,7 +450,7 @@ impl<'a> AnimationJob<'a> {
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Artifact, RenderError> {
         self.flush(context, progress)?;
-        let path = context.folder.join(&self.output.file);
+        let path = context.folder.join(&self.plan.output.file);
         let io_failure = |reason| {
             RenderError::Output(OutputError {
                 path: path.clone(),
@@ -345,11 +460,11 @@ impl<'a> AnimationJob<'a> {
         let hashing = match self.writer.finish() {
             Ok(hashing) => hashing,
             Err(gif::EncodingError::Io(reason)) => return Err(io_failure(reason)),
-            Err(other) => return Err(context.failure(self.output, other)),
+            Err(other) => return Err(context.failure(self.plan.output, other)),
         };
         let (mut file, bytes, digest) = hashing.finish();
         file.flush().map_err(io_failure)?;
         file.commit()?;
-        Ok(context.artifact(self.output, bytes, digest, Some(self.frames)))
+        Ok(context.artifact(self.plan.output, bytes, digest, Some(self.frames)))
     }
 }

@@ -108,7 +108,8 @@ pub fn render_batch(
         .map(|scenario| {
             // Each scenario's time limit starts when its own rendering does.
             let mut scenario = scenario.clone();
-            scenario.solver.deadline = timeout.map(|limit| std::time::Instant::now() + limit);
+            // (The limit covers waiting for the folder's lock too: `scenario.solver.deadline`.)
+            scenario.solver.deadline = timeout.map(crate::deadline::Deadline::after);
             let result = render_locked(&scenario, out, &own_manifest, progress);
             progress(ProgressEvent::ScenarioFinished);
             result
@@ -177,7 +178,21 @@ fn write_summary(
     folder: &Path,
     relative: &str,
 ) -> Result<Artifact, RenderError> {
-    let mut summary = simulate(scenario, SUMMARY_WINDOW, |_| Ok::<(), RunError>(()))?;
+    let mut summary = simulate(scenario, SUMMARY_WINDOW, |_| Ok::<(), RunError>(())).map_err(
+        |error| match error.reason {
+            crate::ode::SolverError::TimedOut { t } => {
+                RenderError::TimedOut(crate::deadline::TimedOut {
+                    file: scenario.path.display().to_string(),
+                    limit: scenario.solver.deadline.map_or_else(Default::default, |d| d.limit),
+                    doing: format!(
+                        "simulating {SUMMARY_FILE} (at t = {t:.3} s of {} s)",
+                        scenario.frame_clock().end()
+                    ),
+                })
+            }
+            _ => RenderError::Run(error),
+        },
+    )?;
     summary.scenario = scenario_name(&scenario.path);
     let mut json = serde_json::to_string_pretty(&summary).map_err(|e| RenderError::Artifact {
         file: scenario.path.display().to_string(),

@@ -122,10 +122,15 @@ pub fn encode(scene: &Scene, format: Format, scale: f64) -> Result<Vec<u8>, Stri
 
 impl Context<'_> {
     /// Draws `figure` as the PNG, SVG or PDF `output` names and writes it.
+    /// The clock is read before drawing, before encoding and before writing.
     pub fn still(&self, output: &Output, figure: &Figure<'_>) -> Result<Artifact, RenderError> {
+        let doing = || format!("drawing {}", output.file.display());
+        self.check_time(doing)?;
         let scene = figure.scene(output).map_err(|e| self.failure(output, e))?;
+        self.check_time(doing)?;
         let bytes =
             encode(&scene, output.format, output.scale).map_err(|e| self.failure(output, e))?;
+        self.check_time(|| format!("encoding {}", output.file.display()))?;
         write_file(&self.folder.join(&output.file), &bytes)?;
         Ok(self.artifact(output, bytes.len() as u64, sha256(&bytes), None))
     }

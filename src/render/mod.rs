@@ -30,6 +30,9 @@ pub enum RenderError {
     Manifest(#[from] crate::manifest::ManifestError),
     #[error(transparent)]
     Gallery(#[from] crate::gallery::GalleryError),
+    /// The `--timeout` limit ran out: what was stopped, and how far it had got.
+    #[error(transparent)]
+    TimedOut(#[from] crate::deadline::TimedOut),
     #[error(
         "{}: {}: {}",
         crate::message::one_line(file),
@@ -102,6 +105,44 @@ impl Context<'_> {
             .collect();
         let path = format!("{}/{}", self.relative, file.join("/"));
         Artifact::file(self.name.clone(), "data", path, bytes)
+    }
+
+    /// The time limit ran out while `doing` ("computing the basin map b.png (41 % of …)").
+    pub fn timed_out(&self, doing: impl Into<String>) -> RenderError {
+        RenderError::TimedOut(crate::deadline::TimedOut {
+            file: self.scenario.path.display().to_string(),
+            limit: self
+                .scenario
+                .solver
+                .deadline
+                .map_or(std::time::Duration::ZERO, |d| d.limit),
+            doing: doing.into(),
+        })
+    }
+
+    /// `Err(timed_out(doing))` if the time limit has run out.
+    pub fn check_time(&self, doing: impl FnOnce() -> String) -> Result<(), RenderError> {
+        if crate::deadline::Deadline::has_passed(self.scenario.solver.deadline) {
+            Err(self.timed_out(doing()))
+        } else {
+            Ok(())
+        }
+    }
+
+    /// `error`, or the time limit's message naming `doing` when the limit is why a run
+    /// stopped.
+    pub fn stopped(
+        &self,
+        error: impl Into<RenderError>,
+        doing: impl FnOnce() -> String,
+    ) -> RenderError {
+        match error.into() {
+            RenderError::Run(RunError {
+                reason: crate::ode::SolverError::TimedOut { .. },
+                ..
+            }) => self.timed_out(doing()),
+            other => other,
+        }
     }
 
     pub fn failure(&self, output: &Output, reason: impl std::fmt::Display) -> RenderError {

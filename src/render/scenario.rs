@@ -2,7 +2,10 @@
 //! every frame and, where a trail or a time series asks, between frames by dense output,
 //! feeding every animation and time series; then the stills.
 
-use crate::basins::{self, basin_map};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use crate::basins::{self, basin_map_counting};
+use crate::deadline::percent;
 use crate::draw::arm::{self, ArmLayout, ArmPose};
 use crate::draw::axes::LegendPlace;
 use crate::draw::sweep::SweepLook;
@@ -11,12 +14,12 @@ use crate::ode::SolverError;
 use crate::output::{OutputError, remove_stale_parts, write_file};
 use crate::phase::portrait_at;
 use crate::scenario::{OutputKind, Parameter, Phase, Scenario, Variant};
-use crate::separatrix::separatrices;
+use crate::separatrix::separatrices_until;
 use crate::simulate::RunError;
-use crate::sweep::sweep;
+use crate::sweep::sweep_counting;
 use crate::trajectory::Trajectory;
 
-use super::animation::AnimationJob;
+use super::animation::{AnimationJob, AnimationPlan, budgets, groups};
 use super::figure::Figure;
 use super::series::SeriesJob;
 use super::{Artifact, Context, RenderError};
@@ -62,13 +65,11 @@ pub fn render_scenario(
         }
     }
 
-    let mut animations = Vec::new();
+    let mut plans = Vec::new();
     let mut series = Vec::new();
     for (i, output) in scenario.outputs.iter().enumerate() {
         match &output.kind {
-            OutputKind::Animation(spec) => {
-                animations.push(AnimationJob::start(&context, i, output, spec)?)
-            }
+            OutputKind::Animation(spec) => plans.push(AnimationPlan::new(&context, i, output, spec)),
             OutputKind::TimeSeries {
                 panels,
                 joints,
@@ -77,18 +78,33 @@ pub fn render_scenario(
             _ => {}
         }
     }
-    if !animations.is_empty() || !series.is_empty() {
-        run(scenario, &context, &mut animations, &mut series, progress)?;
+    // Animations in groups whose frame buffers fit in GROUP_BYTES, one run of the
+    // simulation per group (the time series ride along with the first).
+    let mut passes = groups(&plans, budgets().1);
+    if passes.is_empty() && !series.is_empty() {
+        passes.push(0..0);
+    }
+    for (pass, range) in passes.into_iter().enumerate() {
+        let mut animations = plans[range]
+            .iter()
+            .map(|plan| AnimationJob::start(&context, plan.clone()))
+            .collect::<Result<Vec<_>, _>>()?;
+        let riding: &mut [SeriesJob<'_>] = if pass == 0 { &mut series } else { &mut [] };
+        run(scenario, &context, &plans, &mut animations, riding, progress)?;
         for job in animations {
-            let index = job.index;
-            artifacts[index] = Some(job.finish(&context, progress)?);
+            let index = job.index();
+            let file = job.output().file.display().to_string();
+            artifacts[index] = Some(
+                job.finish(&context, progress)
+                    .map_err(|e| context.stopped(e, || format!("encoding {file}")))?,
+            );
         }
-        for job in series {
-            let title = job.output.title.as_deref().or(scenario.title.as_deref());
-            let figure = Figure::Series(&job.data, job.panels, title);
-            artifacts[job.index] = Some(context.still(job.output, &figure)?);
-            progress(1);
-        }
+    }
+    for job in series {
+        let title = job.output.title.as_deref().or(scenario.title.as_deref());
+        let figure = Figure::Series(&job.data, job.panels, title);
+        artifacts[job.index] = Some(context.still(job.output, &figure)?);
+        progress(1);
     }
 
     for (i, output) in scenario.outputs.iter().enumerate() {
@@ -101,10 +117,16 @@ pub fn render_scenario(
                     output.title.as_deref().or(scenario.title.as_deref()),
                 );
                 let model = scenario.build_model();
+                let frame_doing = || format!("simulating the frame {}", output.file.display());
                 let state = state_at(scenario, model.as_ref(), &scenario.initial_state(), *t)
-                    .map_err(|reason| RunError {
-                        file: scenario.path.clone(),
-                        reason,
+                    .map_err(|reason| {
+                        context.stopped(
+                            RunError {
+                                file: scenario.path.clone(),
+                                reason,
+                            },
+                            frame_doing,
+                        )
                     })?;
                 let mut ghosts = Vec::new();
                 for (model, variant) in variant_models(scenario).iter().zip(&scenario.variants) {
@@ -114,7 +136,10 @@ pub fn render_scenario(
                         &scenario.initial_state_of(variant),
                         *t,
                     )
-                    .map_err(|reason| variant_failure(scenario, variant, reason))?;
+                    .map_err(|reason| match reason {
+                        SolverError::TimedOut { .. } => context.timed_out(frame_doing()),
+                        reason => variant_failure(scenario, variant, reason),
+                    })?;
                     ghosts.push(arm_points(&scenario.arm, &ghost));
                 }
                 let points = arm_points(&scenario.arm, &state);
@@ -140,7 +165,24 @@ pub fn render_scenario(
                 progress(1);
             }
             OutputKind::Basins(spec) => {
-                let map = basin_map(scenario, spec)?;
+                let done = AtomicU64::new(0);
+                let cells = u64::from(spec.resolution.0) * u64::from(spec.resolution.1);
+                let map = basin_map_counting(scenario, spec, &done).map_err(|e| {
+                    context.stopped(e, || {
+                        let done = done.load(Ordering::Relaxed);
+                        format!(
+                            "computing the basin map {} ({} of {cells} cells done)",
+                            output.file.display(),
+                            percent(done, cells)
+                        )
+                    })
+                })?;
+                let plane_doing = || {
+                    format!(
+                        "computing the trajectories of the basin map {}",
+                        output.file.display()
+                    )
+                };
                 // Trajectories and separatrices as a phase plane of the same view has them.
                 let plane = Phase {
                     joint: spec.joint,
@@ -152,15 +194,24 @@ pub fn render_scenario(
                 };
                 let (width, height) = super::pixel_size(output);
                 let mut portrait =
-                    portrait_at(scenario, &plane, (f64::from(width), f64::from(height)))?;
+                    portrait_at(scenario, &plane, (f64::from(width), f64::from(height)))
+                        .map_err(|e| context.stopped(e, plane_doing))?;
                 if spec.separatrices {
                     let model = scenario.build_model();
-                    portrait.separatrices = separatrices(
+                    portrait.separatrices = separatrices_until(
                         model.as_ref(),
                         &map.nearby_saddles,
                         (spec.theta, spec.omega),
                         spec.horizon,
-                    );
+                        scenario.solver.deadline,
+                    )
+                    .map_err(|_| {
+                        // Only the time limit stops them early.
+                        context.timed_out(format!(
+                            "computing the separatrices of the basin map {}",
+                            output.file.display()
+                        ))
+                    })?;
                 }
                 let figure = Figure::Basins(
                     &map,
@@ -176,7 +227,17 @@ pub fn render_scenario(
                 progress(1);
             }
             OutputKind::Sweep(spec) => {
-                let steps = sweep(scenario, spec)?;
+                let done = AtomicU64::new(0);
+                let steps = sweep_counting(scenario, spec, &done).map_err(|e| {
+                    context.stopped(e, || {
+                        format!(
+                            "computing the sweep {} ({} of {} steps done)",
+                            output.file.display(),
+                            done.load(Ordering::Relaxed),
+                            crate::sweep::step_count(spec)
+                        )
+                    })
+                })?;
                 let look = SweepLook {
                     title: output.title.as_deref().or(scenario.title.as_deref()),
                     legend: LegendPlace::Best,
@@ -193,7 +254,12 @@ pub fn render_scenario(
             }
             OutputKind::Phase(spec) => {
                 let (width, height) = super::pixel_size(output);
-                let portrait = portrait_at(scenario, spec, (f64::from(width), f64::from(height)))?;
+                let portrait = portrait_at(scenario, spec, (f64::from(width), f64::from(height)))
+                    .map_err(|e| {
+                        context.stopped(e, || {
+                            format!("computing the phase plane {}", output.file.display())
+                        })
+                    })?;
                 artifacts[i] = Some(context.still(
                     output,
                     &Figure::Phase(
@@ -215,13 +281,29 @@ pub fn render_scenario(
 
 /// Runs the scenario and its variants once, handing every frame and every sample between
 /// frames that some job asks for to the jobs, in time order.
+///
+/// Every animation's plan is asked how to sample, those with a job or not, so that each
+/// group of jobs sees the very same samples. The clock is read on every frame.
 fn run(
     scenario: &Scenario,
     context: &Context<'_>,
+    plans: &[AnimationPlan<'_>],
     animations: &mut [AnimationJob<'_>],
     series: &mut [SeriesJob<'_>],
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<(), RenderError> {
+    let names: Vec<String> = animations
+        .iter()
+        .map(|job| job.output().file.display().to_string())
+        .chain(series.iter().map(|job| job.output.file.display().to_string()))
+        .collect();
+    let doing = |k: u64| {
+        format!(
+            "rendering {} (frame {k} of {})",
+            names.join(", "),
+            scenario.frame_clock().count
+        )
+    };
     let arm = &scenario.arm;
     let clock = scenario.frame_clock();
     let end = clock.end();
@@ -244,15 +326,16 @@ fn run(
     let arm_length = 2 * scenario.joints.len();
     let mut previous = y0.clone();
     for k in 0..clock.count {
+        context.check_time(|| doing(k))?;
         let t_k = clock.time(k);
         let between = if k == 0 {
             1
         } else {
             let dt = t_k - clock.time(k - 1);
             let state = &previous[..arm_length];
-            animations
+            plans
                 .iter()
-                .map(|job| job.samples_between(arm, state, dt))
+                .map(|plan| plan.samples_between(arm, state, dt))
                 .chain(series.iter().map(|job| job.samples_between(clock.count)))
                 .max()
                 .unwrap_or(1)
@@ -268,15 +351,21 @@ fn run(
                 )
             };
             for ((variant, run), state) in variant_runs.iter_mut().zip(&mut variant_states) {
-                let sampled = run
-                    .state_at(t)
-                    .map_err(|reason| variant_failure(scenario, variant, reason))?;
+                let sampled = run.state_at(t).map_err(|reason| match reason {
+                    SolverError::TimedOut { .. } => context.timed_out(doing(k)),
+                    reason => variant_failure(scenario, variant, reason),
+                })?;
                 state.clear();
                 state.extend_from_slice(sampled);
             }
-            let full = own.state_at(t).map_err(|reason| RunError {
-                file: scenario.path.clone(),
-                reason,
+            let full = own.state_at(t).map_err(|reason| {
+                context.stopped(
+                    RunError {
+                        file: scenario.path.clone(),
+                        reason,
+                    },
+                    || doing(k),
+                )
             })?;
             let sample = RunSample {
                 t,
@@ -286,8 +375,12 @@ fn run(
                 frame,
             };
             for job in animations.iter_mut() {
-                job.push(context, arm, &sample, progress)?;
+                job.push(context, arm, &sample, progress)
+                    .map_err(|e| context.stopped(e, || doing(k)))?;
             }
+            // What the jobs hold after a batch is what they held while drawing it.
+            #[cfg(test)]
+            buffer_gauge::record(animations.iter().map(AnimationJob::buffers).sum());
             let last = frame == Some(clock.count - 1);
             for job in series.iter_mut() {
                 job.push(arm, &sample, last);
@@ -401,4 +494,96 @@ pub fn run_labels(scenario: &Scenario) -> Vec<String> {
     std::iter::once(own)
         .chain(scenario.variants.iter().map(|v| v.label.clone()))
         .collect()
+}
+
+/// The most RGBA frame buffers animation jobs held at once on this thread, for tests.
+#[cfg(test)]
+pub mod buffer_gauge {
+    use std::cell::Cell;
+
+    thread_local! {
+        static PEAK: Cell<usize> = const { Cell::new(0) };
+    }
+
+    pub fn record(live: usize) {
+        PEAK.with(|peak| peak.set(peak.get().max(live)));
+    }
+
+    /// The peak since the last call.
+    pub fn take() -> usize {
+        PEAK.with(|peak| peak.replace(0))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::animation::{BATCH, frame_bytes, test_budgets};
+    use super::*;
+
+    fn render_text(text: &str, folder: &std::path::Path) -> Vec<Artifact> {
+        let scenario = Scenario::parse(text, std::path::Path::new("test.toml")).unwrap();
+        render_scenario(&scenario, folder, "test", &|_| {}).unwrap()
+    }
+
+    fn animations(count: usize, side: u32, duration: f64) -> String {
+        let mut text = format!(
+            "duration = {duration}\nfps = 10\n[[joints]]\nlength = 1\nmass = 1\nfriction = 0.2\ntorque = 10\n"
+        );
+        for i in 0..count {
+            text.push_str(&format!(
+                "[[outputs]]\nkind = \"animation\"\nfile = \"a{i}.gif\"\nsize = [{side}, {side}]\n"
+            ));
+        }
+        text
+    }
+
+    #[test]
+    fn frame_buffers_do_not_grow_with_frames() {
+        let folder = tempfile::tempdir().unwrap();
+        let mut peaks = Vec::new();
+        for duration in [1.0, 10.0, 100.0] {
+            buffer_gauge::take();
+            render_text(&animations(1, 64, duration), folder.path());
+            peaks.push(buffer_gauge::take());
+        }
+        // 11 frames and the background; 101 and 1001 frames hold the same 16 + 2.
+        assert_eq!(peaks, [12, BATCH + 2, BATCH + 2]);
+    }
+
+    #[test]
+    fn frame_buffers_do_not_grow_with_animations() {
+        let folder = tempfile::tempdir().unwrap();
+        // A batch of 16 frames of 256 × 256 px is 4 MiB; groups of 12 MiB hold two jobs.
+        let group = 12 << 20;
+        test_budgets::set(Some((64 << 20, group)));
+        buffer_gauge::take();
+        let artifacts = render_text(&animations(12, 256, 4.0), folder.path());
+        test_budgets::set(None);
+        assert_eq!(artifacts.len(), 12);
+        let peak = buffer_gauge::take();
+        assert!(peak * frame_bytes((256, 256)) <= group, "{peak} buffers");
+        assert_eq!(peak, 2 * (BATCH + 2));
+    }
+
+    #[test]
+    fn batches_and_groups_do_not_change_a_byte() {
+        let text = "duration = 3\nfps = 20\ncompare = [\"paper\", \"rigid\"]\n\
+            [[joints]]\nlength = 1\nmass = 1\nfriction = 0.3\ntorque = 2\nangle = 1\n\
+            [[joints]]\nlength = 0.7\nmass = 0.5\nfriction = 0.1\ntorque = 0\n\
+            [[outputs]]\nkind = \"animation\"\nfile = \"a.gif\"\nsize = [200, 160]\n\
+            [[outputs]]\nkind = \"animation\"\nfile = \"b.gif\"\nsize = [120, 120]\nscale = 2\nevery = 3\ntrail = false\n\
+            [[outputs]]\nkind = \"timeseries\"\nfile = \"s.svg\"\n\
+            [[outputs]]\nkind = \"animation\"\nfile = \"c.gif\"\nsize = [90, 100]\ncaption = false\n";
+        let (one, two) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+        let usual = render_text(text, one.path());
+        // One frame per batch, one animation per run of the simulation.
+        test_budgets::set(Some((1, 1)));
+        let small = render_text(text, two.path());
+        test_budgets::set(None);
+        assert_eq!(usual, small);
+        for file in ["a.gif", "b.gif", "c.gif", "s.svg"] {
+            let read = |dir: &tempfile::TempDir| std::fs::read(dir.path().join(file)).unwrap();
+            assert!(read(&one) == read(&two), "{file}");
+        }
+    }
 }
