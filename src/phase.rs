@@ -93,7 +93,9 @@ fn sample_curve(
         file: scenario.path.clone(),
         reason,
     };
-    let (shortest, longest) = (end / MAX_CURVE_SAMPLES, 1.0 / CURVE_SAMPLES_PER_SECOND);
+    // Over 5000 s the sample cap wins over the rate (and clamping stays well-formed).
+    let shortest = end / MAX_CURVE_SAMPLES;
+    let longest = (1.0 / CURVE_SAMPLES_PER_SECOND).max(shortest);
     let mut trajectory = Trajectory::new(model, &scenario.solver, 0.0, y0, end);
     let mut derivative = vec![0.0; y0.len()];
     // Velocity on screen, px/s.
