@@ -104,11 +104,22 @@ fn a_phase_plane_stops_at_the_limit() {
 #[test]
 fn an_animation_stops_at_the_limit_while_drawing_frames() {
     // 1801 frames of 2048 × 2048 device px: the simulation is quick, the drawing is not.
+    // (The frame loop, or the encoder of a batch's frames, stops it.)
     let text = format!(
         "{}[[outputs]]\nkind = \"animation\"\nfile = \"a.gif\"\nsize = [1024, 1024]\nscale = 2\n",
         PENDULUM.replace("duration = 20", "duration = 60")
     );
-    let (_, took) = timed_out("anim", &text, "1", "rendering a.gif (frame ");
+    let (_, took) = timed_out("anim", &text, "1", "rendering a.gif (");
+    assert!(took < Duration::from_secs(20), "took {took:?}");
+}
+
+#[test]
+fn a_large_still_stops_while_drawing_or_encoding() {
+    // 8192 × 8192 device px: seconds of drawing and PNG compression.
+    let text = format!(
+        "{PENDULUM}[[outputs]]\nkind = \"phase\"\nfile = \"p.png\"\nsize = [4096, 4096]\nscale = 2\n"
+    );
+    let (_, took) = timed_out("still", &text, "0.3", "");
     assert!(took < Duration::from_secs(20), "took {took:?}");
 }
 

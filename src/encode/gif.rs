@@ -47,9 +47,22 @@ pub fn encode_frame(
     palette: &Palette,
     previous: Option<&[u8]>,
     current: &[u8],
-    (width, height): (u16, u16),
+    size: (u16, u16),
     window: Option<(usize, usize, usize, usize)>,
 ) -> Frame<'static> {
+    encode_frame_until(palette, previous, current, size, window, None).unwrap_or_default()
+}
+
+/// [`encode_frame`], or `None` once `deadline` passes (read every 64 rows and while
+/// compressing): a frame of the largest size takes about a second.
+pub fn encode_frame_until(
+    palette: &Palette,
+    previous: Option<&[u8]>,
+    current: &[u8],
+    (width, height): (u16, u16),
+    window: Option<(usize, usize, usize, usize)>,
+    deadline: Option<crate::deadline::Deadline>,
+) -> Option<Frame<'static>> {
     let (w, h) = (usize::from(width), usize::from(height));
     let (window_left, window_top, window_right, window_bottom) = window.unwrap_or((0, 0, w, h));
     let span = |y: usize| BYTES * (y * w + window_left)..BYTES * (y * w + window_right);
@@ -87,6 +100,9 @@ pub fn encode_frame(
         cache.1
     };
     for (y, out) in (top..bottom).zip(indices.chunks_exact_mut(width_in_rect)) {
+        if y % 64 == 0 && crate::deadline::Deadline::has_passed(deadline) {
+            return None;
+        }
         let Some((first, last)) = changes[y] else {
             continue;
         };
@@ -111,16 +127,17 @@ pub fn encode_frame(
             }
         }
     }
-    Frame {
+    let buffer = super::lzw::encode_until(&indices, TRANSPARENT, deadline)?;
+    Some(Frame {
         left: left as u16,
         top: top as u16,
         width: width_in_rect as u16,
         height: (bottom - top) as u16,
-        buffer: Cow::Owned(super::lzw::encode(&indices, TRANSPARENT)),
+        buffer: Cow::Owned(buffer),
         transparent: previous.map(|_| TRANSPARENT),
         dispose: DisposalMethod::Keep,
         ..Frame::default()
-    }
+    })
 }
 
 /// The first changed pixel and one past the last of an RGBA row, or `None` if none changed.

@@ -23,9 +23,17 @@ const EMPTY: u32 = u32::MAX;
 /// Compresses `data` (bytes < 256) into a GIF image data block body: the minimum code size
 /// byte, then the LZW codes packed least significant bit first.
 pub fn encode(data: &[u8], run_byte: u8) -> Vec<u8> {
+    encode_until(data, run_byte, None).unwrap_or_default()
+}
+
+/// [`encode`], or `None` once `deadline` passes (read every 2¹⁸ steps of the encoder).
+pub fn encode_until(
+    data: &[u8],
+    run_byte: u8,
+    deadline: Option<crate::deadline::Deadline>,
+) -> Option<Vec<u8>> {
     let mut encoder = Encoder::new(run_byte);
-    encoder.encode(data);
-    encoder.out
+    encoder.encode(data, deadline).then_some(encoder.out)
 }
 
 struct Encoder {
@@ -112,17 +120,23 @@ impl Encoder {
         self.next_code += 1;
     }
 
-    fn encode(&mut self, data: &[u8]) {
+    /// Whether it encoded all of `data` before `deadline`.
+    fn encode(&mut self, data: &[u8], deadline: Option<crate::deadline::Deadline>) -> bool {
         self.emit(CLEAR);
         let Some((&first, mut rest)) = data.split_first() else {
             self.emit(END);
             self.flush();
-            return;
+            return true;
         };
+        let mut steps = 0u32;
         let mut prefix = u16::from(first);
         // Length − 1 of the run of `run_byte` that `prefix` stands for, when it is one.
         let mut run: Option<usize> = (first == self.run_byte).then_some(0);
         while let Some((&byte, tail)) = rest.split_first() {
+            steps = steps.wrapping_add(1);
+            if steps & 0x3_FFFF == 0 && crate::deadline::Deadline::has_passed(deadline) {
+                return false;
+            }
             if let Some(length) = run.filter(|_| byte == self.run_byte) {
                 // Jump over as much of the run as the table already has codes for.
                 let known = self.run_codes.len() - 1 - length;
@@ -168,6 +182,7 @@ impl Encoder {
         }
         self.emit(END);
         self.flush();
+        true
     }
 
     fn flush(&mut self) {

@@ -24,17 +24,42 @@ pub fn pixel_size(scene: &Scene, scale: f64) -> (u32, u32) {
 /// `scene` drawn at `scale` device pixels per logical pixel, as straight RGBA.
 pub fn render(scene: &Scene, scale: f64) -> Pixmap {
     let (width, height) = pixel_size(scene, scale);
-    // Sides are at most 4096 × 8 px, checked when the scenario is loaded.
+    // Sides are at most 16384 px, checked when the scenario is loaded.
     let mut pixmap = Pixmap::new(width, height).expect("image sides are checked to be > 0");
     draw(&scene.items, &mut pixmap.as_mut(), scale);
     pixmap
 }
 
+/// [`render`], unless `deadline` passes first (`None` then: the clock is read between
+/// items, each at most one fill of the picture).
+pub fn render_until(
+    scene: &Scene,
+    scale: f64,
+    deadline: Option<crate::deadline::Deadline>,
+) -> Option<Pixmap> {
+    let (width, height) = pixel_size(scene, scale);
+    let mut pixmap = Pixmap::new(width, height).expect("image sides are checked to be > 0");
+    draw_until(&scene.items, &mut pixmap.as_mut(), scale, deadline).then_some(pixmap)
+}
+
 /// Draws `items` onto `target` at `scale`.
 pub fn draw(items: &[Item], target: &mut PixmapMut<'_>, scale: f64) {
+    draw_until(items, target, scale, None);
+}
+
+/// [`draw`], stopping between items once `deadline` has passed; whether it drew them all.
+pub fn draw_until(
+    items: &[Item],
+    target: &mut PixmapMut<'_>,
+    scale: f64,
+    deadline: Option<crate::deadline::Deadline>,
+) -> bool {
     let base = Transform::from_scale(scale as f32, scale as f32);
     let mut clip: Option<Mask> = None;
     for item in items {
+        if crate::deadline::Deadline::has_passed(deadline) {
+            return false;
+        }
         match item {
             Item::Fill { path, color } => {
                 if let Some(path) = skia_path(path) {
@@ -115,6 +140,7 @@ pub fn draw(items: &[Item], target: &mut PixmapMut<'_>, scale: f64) {
             }
         }
     }
+    true
 }
 
 /// Draws premultiplied `image` over `target` with its top-left corner at (`left`, `top`):

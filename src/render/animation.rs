@@ -11,7 +11,7 @@ use tiny_skia::PixmapMut;
 use crate::draw::arm::{self, ArmLayout, ArmPose, Extent};
 use crate::draw::canvas::Canvas;
 use crate::encode::EncodeError;
-use crate::encode::gif::{BYTES, DelaySchedule, GifWriter, encode_frame};
+use crate::encode::gif::{BYTES, DelaySchedule, GifWriter, encode_frame_until};
 use crate::encode::palette::Palette;
 use crate::encode::raster;
 use crate::model::Arm;
@@ -241,6 +241,8 @@ pub struct AnimationJob<'a> {
     /// between them.
     trail: VecDeque<(f64, (f64, f64))>,
     frames: u64,
+    /// Frames it will have.
+    count: u64,
 }
 
 impl<'a> AnimationJob<'a> {
@@ -255,7 +257,10 @@ impl<'a> AnimationJob<'a> {
             &ghost_labels(scenario),
         )
         .map_err(|e| context.failure(output, e))?;
-        let background = raster::render(&canvas.take(), output.scale).take();
+        let doing = || format!("drawing the background of {}", output.file.display());
+        let background = raster::render_until(&canvas.take(), output.scale, scenario.solver.deadline)
+            .ok_or_else(|| context.timed_out(doing()))?
+            .take();
         let size = plan.size;
         let count = (scenario.frame_clock().count - 1) / spec.every + 1;
         let delays = DelaySchedule::new(count, scenario.frame_clock().end() / spec.speed);
@@ -277,6 +282,7 @@ impl<'a> AnimationJob<'a> {
             spare: Vec::new(),
             trail: VecDeque::new(),
             frames: 0,
+            count,
         })
     }
 
@@ -389,7 +395,8 @@ impl<'a> AnimationJob<'a> {
             });
         let previous = self.previous.as_ref();
         let dimensions = (size.0 as u16, size.1 as u16);
-        let frames: Vec<gif::Frame<'static>> = (0..images.len())
+        let deadline = context.scenario.solver.deadline;
+        let frames: Vec<Option<gif::Frame<'static>>> = (0..images.len())
             .into_par_iter()
             .map(|i| {
                 let before = if i == 0 {
@@ -401,16 +408,25 @@ impl<'a> AnimationJob<'a> {
                 let window = before
                     .and_then(|(_, extent)| *extent)
                     .map(|old| union(old, extents[i]));
-                encode_frame(
+                encode_frame_until(
                     Palette::arm(),
                     before.map(|(rgba, _)| rgba.as_slice()),
                     &images[i].0,
                     dimensions,
                     window,
+                    deadline,
                 )
             })
             .collect();
-        for frame in frames {
+        for (i, frame) in frames.into_iter().enumerate() {
+            let Some(frame) = frame else {
+                return Err(context.timed_out(format!(
+                    "rendering {} (encoding frame {} of {})",
+                    self.plan.output.file.display(),
+                    self.frames + i as u64 + 1,
+                    self.count,
+                )));
+            };
             self.writer
                 .write(frame)
                 .map_err(|e| self.write_failure(context, e))?;

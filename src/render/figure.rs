@@ -2,6 +2,7 @@
 //! PNG, SVG or PDF an output names. One scene serves every format.
 
 use crate::basins::BasinMap;
+use crate::deadline::Deadline;
 use crate::draw::DrawError;
 use crate::draw::arm::{self, ArmLayout, ArmPose};
 use crate::draw::axes::LegendPlace;
@@ -109,13 +110,31 @@ impl Figure<'_> {
 
 /// The bytes of `scene` in `format` at `scale`.
 pub fn encode(scene: &Scene, format: Format, scale: f64) -> Result<Vec<u8>, String> {
+    encode_until(scene, format, scale, None).map(Option::unwrap_or_default)
+}
+
+/// [`encode`], or `Ok(None)` when `deadline` passes first: rasters read the clock between
+/// drawn items and give up waiting for the PNG encoder at the deadline.
+pub fn encode_until(
+    scene: &Scene,
+    format: Format,
+    scale: f64,
+    deadline: Option<Deadline>,
+) -> Result<Option<Vec<u8>>, String> {
     match format {
-        Format::Svg => Ok(svg::svg(scene, scale).into_bytes()),
-        Format::Pdf => Ok(pdf::pdf(scene)),
+        Format::Svg => Ok(Some(svg::svg(scene, scale).into_bytes())),
+        Format::Pdf => Ok(Some(pdf::pdf(scene))),
         Format::Png | Format::Gif => {
-            let pixmap = raster::render(scene, scale);
-            still::png(&raster::rgb(&pixmap), (pixmap.width(), pixmap.height()))
-                .map_err(|e| e.to_string())
+            let Some(pixmap) = raster::render_until(scene, scale, deadline) else {
+                return Ok(None);
+            };
+            if Deadline::has_passed(deadline) {
+                return Ok(None);
+            }
+            let size = (pixmap.width(), pixmap.height());
+            let rgb = raster::rgb(&pixmap);
+            drop(pixmap);
+            still::png_until(rgb, size, deadline).map_err(|e| e.to_string())
         }
     }
 }
@@ -128,9 +147,11 @@ impl Context<'_> {
         self.check_time(doing)?;
         let scene = figure.scene(output).map_err(|e| self.failure(output, e))?;
         self.check_time(doing)?;
-        let bytes =
-            encode(&scene, output.format, output.scale).map_err(|e| self.failure(output, e))?;
-        self.check_time(|| format!("encoding {}", output.file.display()))?;
+        let encoding = || format!("drawing and encoding {}", output.file.display());
+        let bytes = encode_until(&scene, output.format, output.scale, self.scenario.solver.deadline)
+            .map_err(|e| self.failure(output, e))?
+            .ok_or_else(|| self.timed_out(encoding()))?;
+        self.check_time(encoding)?;
         write_file(&self.folder.join(&output.file), &bytes)?;
         Ok(self.artifact(output, bytes.len() as u64, sha256(&bytes), None))
     }
