@@ -175,3 +175,72 @@ fn too_many_jobs_are_capped_with_a_warning() {
     let assert = render(&file, &out).args(["--jobs", "2"]).assert().success();
     assert!(assert.get_output().stderr.is_empty());
 }
+
+/// Peak resident memory (KiB) of `armsim render FILE --jobs 1`, by `/usr/bin/time -v`.
+fn peak_kib(file: &Path, out: &Path) -> u64 {
+    let binary = assert_cmd::cargo::cargo_bin("armsim");
+    let output = std::process::Command::new("/usr/bin/time")
+        .arg("-v")
+        .arg(binary)
+        .arg("render")
+        .arg(file)
+        .arg("--out")
+        .arg(out)
+        .args(["--quiet", "--jobs", "1"])
+        .output()
+        .expect("/usr/bin/time (apt-get install time)");
+    assert!(output.status.success(), "{output:?}");
+    let report = String::from_utf8_lossy(&output.stderr);
+    report
+        .lines()
+        .find_map(|line| line.trim().strip_prefix("Maximum resident set size (kbytes): "))
+        .and_then(|kib| kib.parse().ok())
+        .expect("a maximum resident set size")
+}
+
+fn animations(count: usize, side: u32, scale: f64, frames: u64) -> String {
+    let mut text = format!(
+        "duration = {}\nfps = 10\n[[joints]]\nlength = 1\nmass = 1\nfriction = 0.2\ntorque = 10\n",
+        (frames - 1) as f64 / 10.0
+    );
+    for i in 0..count {
+        text.push_str(&format!(
+            "[[outputs]]\nkind = \"animation\"\nfile = \"a{i}.gif\"\nsize = [{side}, {side}]\nscale = {scale}\n"
+        ));
+    }
+    text
+}
+
+/// Memory bounded by the picture, not the work: run with `cargo test --release --test
+/// limits -- --ignored --nocapture` (it needs `/usr/bin/time`); prints the figures.
+#[test]
+#[ignore = "measures memory: slow, and needs /usr/bin/time"]
+fn memory_does_not_grow_with_frames_or_outputs() {
+    let folder = tempfile::tempdir().unwrap();
+    let measure = |name: &str, text: String| {
+        let file = folder.path().join(format!("{name}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let out = folder.path().join(format!("out-{name}"));
+        let kib = peak_kib(&file, &out);
+        std::fs::remove_dir_all(&out).unwrap();
+        println!("{name}: {} MiB", kib / 1024);
+        kib
+    };
+    // 4096 × 4096 device px (64 MiB a frame): one frame per batch.
+    let frames: Vec<u64> = [11, 101, 401]
+        .iter()
+        .map(|&n| measure(&format!("frames-{n}"), animations(1, 2048, 2.0, n)))
+        .collect();
+    let smallest = frames[0];
+    assert!(
+        frames.iter().all(|&kib| kib < smallest + smallest / 5),
+        "{frames:?} KiB"
+    );
+    // 600 × 600 (1.4 MiB a frame, 24 MiB a job): groups of 256 MiB.
+    let outputs: Vec<u64> = [1, 30, 300]
+        .iter()
+        .map(|&n| measure(&format!("outputs-{n}"), animations(n, 600, 1.0, 21)))
+        .collect();
+    assert!(outputs[2] < 400 * 1024, "{outputs:?} KiB");
+    assert!(outputs[2] < outputs[1] + outputs[1] / 5, "{outputs:?} KiB");
+}
