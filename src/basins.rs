@@ -235,7 +235,7 @@ fn unstable_return(
         steps = steps.wrapping_add(1);
         // Out of time: no return velocity, and no cell is classified either (each reads
         // the clock before it starts).
-        if steps % crate::trajectory::CLOCK_EVERY == 0
+        if steps.is_multiple_of(crate::trajectory::CLOCK_EVERY)
             && crate::deadline::Deadline::has_passed(settings.deadline)
         {
             return None;
@@ -424,7 +424,9 @@ impl<'a> Classifier<'a> {
             let theta_before = exact.mirror(stepper.state()[0]);
             stepper.step(model)?;
             steps = steps.wrapping_add(1);
-            if steps % crate::trajectory::CLOCK_EVERY == 0 && Deadline::has_passed(deadline) {
+            if steps.is_multiple_of(crate::trajectory::CLOCK_EVERY)
+                && Deadline::has_passed(deadline)
+            {
                 return Err(SolverError::TimedOut { t: stepper.t() });
             }
             let state = stepper.state();

@@ -306,8 +306,9 @@ fn simulate_command(
 ) -> Result<(), Failure> {
     let mut scenario = Scenario::load(scenario_path)?;
     let model = signals.then(|| scenario.build_model());
-    let deadline = timeout
-        .map(|seconds| crate::deadline::Deadline::after(std::time::Duration::from_secs_f64(seconds)));
+    let deadline = timeout.map(|seconds| {
+        crate::deadline::Deadline::after(std::time::Duration::from_secs_f64(seconds))
+    });
     scenario.solver.deadline = deadline;
     let summary_path = match (csv_path, summary_path) {
         (None, None) => Some(Path::new("-")),
@@ -611,4 +612,22 @@ pub fn scenario_files(path: &Path) -> Result<Vec<PathBuf>, String> {
     }
     files.sort();
     Ok(files)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jobs_are_capped_at_four_per_core() {
+        assert_eq!(capped_jobs(None, 2), (2, None));
+        assert_eq!(capped_jobs(Some(8), 2), (8, None));
+        let (jobs, warning) = capped_jobs(Some(65535), 2);
+        assert_eq!(jobs, 8);
+        assert_eq!(
+            warning.as_deref(),
+            Some("--jobs 65535 is more than 4 per core (2 cores here); using 8")
+        );
+        assert_eq!(capped_jobs(Some(5), 1).0, 4);
+    }
 }

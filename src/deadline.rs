@@ -19,7 +19,9 @@ impl Deadline {
     pub fn after(limit: Duration) -> Self {
         let now = Instant::now();
         Self {
-            at: now.checked_add(limit).unwrap_or(now + Duration::from_secs(1 << 32)),
+            at: now
+                .checked_add(limit)
+                .unwrap_or(now + Duration::from_secs(1 << 32)),
             limit,
         }
     }
@@ -59,7 +61,7 @@ pub fn seconds(duration: Duration) -> String {
 
 /// "41 %" of `done` out of `total`, rounded down (never 100 % before the end).
 pub fn percent(done: u64, total: u64) -> String {
-    let share = if total == 0 { 0 } else { done * 100 / total };
+    let share = (done * 100).checked_div(total).unwrap_or(0);
     format!("{share} %")
 }
 

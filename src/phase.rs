@@ -113,7 +113,7 @@ fn sample_curve(
     let (mut t, mut h) = (0.0, shortest.max(1e-4 * longest));
     while t < end {
         // Samples that need no step do not read the clock in the trajectory.
-        if points.len() % 256 == 0 && Deadline::has_passed(scenario.solver.deadline) {
+        if points.len().is_multiple_of(256) && Deadline::has_passed(scenario.solver.deadline) {
             return Err(fail(SolverError::TimedOut { t }));
         }
         let next = (t + h).min(end);

@@ -2,8 +2,8 @@
 //! integrated from the saddle along its eigenvectors (backward in time for the stable
 //! ones). The stable manifolds are the boundaries between basins of attraction.
 
-use crate::model::ArmModel;
 use crate::deadline::Deadline;
+use crate::model::ArmModel;
 use crate::ode::{Settings, SolverError, System};
 use crate::trajectory::Trajectory;
 
@@ -99,7 +99,7 @@ pub fn separatrices_until(
                     let mut run = Trajectory::new(system, &settings, 0.0, &start, horizon);
                     let mut t = 0.0;
                     while t < horizon && points.len() < MOST {
-                        if points.len() % 256 == 0 && Deadline::has_passed(deadline) {
+                        if points.len().is_multiple_of(256) && Deadline::has_passed(deadline) {
                             return Err(SolverError::TimedOut { t });
                         }
                         t = (t + STEP).min(horizon);

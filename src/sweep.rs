@@ -34,7 +34,11 @@ pub fn sweep(scenario: &Scenario, spec: &Sweep) -> Result<Vec<Step>, RunError> {
 
 /// The number of steps (runs) of `spec`.
 pub fn step_count(spec: &Sweep) -> u64 {
-    let passes = if spec.direction == Direction::Both { 2 } else { 1 };
+    let passes = if spec.direction == Direction::Both {
+        2
+    } else {
+        1
+    };
     spec.steps * passes
 }
 

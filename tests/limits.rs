@@ -32,7 +32,11 @@ fn timed_out(name: &str, text: &str, limit: &str, doing: &str) -> (String, Durat
         "armsim: {}: timed out after {limit} s (--timeout) {doing}",
         file.display()
     );
-    assert!(lines[0].starts_with(&wanted), "{}\nwanted {wanted}", lines[0]);
+    assert!(
+        lines[0].starts_with(&wanted),
+        "{}\nwanted {wanted}",
+        lines[0]
+    );
     assert_empty(&out.join(name));
     (lines[0].to_string(), took)
 }
@@ -94,7 +98,10 @@ fn a_phase_plane_stops_at_the_limit() {
         .replace("fps = 30", "fps = 1");
     text.push_str("[[outputs]]\nkind = \"phase\"\nfile = \"p.png\"\ntrajectories = [");
     for i in 0..20 {
-        text.push_str(&format!("{{ angle = {}, velocity = 1 }},", f64::from(i) * 0.3));
+        text.push_str(&format!(
+            "{{ angle = {}, velocity = 1 }},",
+            f64::from(i) * 0.3
+        ));
     }
     text.push_str("]\n");
     let (_, took) = timed_out("phase", &text, "1", "computing the phase plane p.png");
@@ -165,9 +172,8 @@ fn too_many_jobs_are_capped_with_a_warning() {
     let stderr = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     assert!(
-        stderr.contains(&format!(
-            "armsim: warning: --jobs 65535 is more than 4 per core ("
-        )) && stderr.contains(&format!("; using {}", 4 * cores)),
+        stderr.contains("armsim: warning: --jobs 65535 is more than 4 per core (")
+            && stderr.contains(&format!("; using {}", 4 * cores)),
         "{stderr}"
     );
     assert!(out.join("small").join("a.gif").is_file());
@@ -193,7 +199,10 @@ fn peak_kib(file: &Path, out: &Path) -> u64 {
     let report = String::from_utf8_lossy(&output.stderr);
     report
         .lines()
-        .find_map(|line| line.trim().strip_prefix("Maximum resident set size (kbytes): "))
+        .find_map(|line| {
+            line.trim()
+                .strip_prefix("Maximum resident set size (kbytes): ")
+        })
         .and_then(|kib| kib.parse().ok())
         .expect("a maximum resident set size")
 }

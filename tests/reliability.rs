@@ -115,7 +115,9 @@ fn timeout_stops_a_run_cleanly() {
         .arg(&file)
         .assert()
         .code(1)
-        .stderr(predicate::str::contains("stiff.toml: timed out after 0.3 s (--timeout) simulating (at t = "));
+        .stderr(predicate::str::contains(
+            "stiff.toml: timed out after 0.3 s (--timeout) simulating (at t = ",
+        ));
     let out = folder.path().join("out");
     armsim()
         .arg("render")

@@ -258,9 +258,10 @@ impl<'a> AnimationJob<'a> {
         )
         .map_err(|e| context.failure(output, e))?;
         let doing = || format!("drawing the background of {}", output.file.display());
-        let background = raster::render_until(&canvas.take(), output.scale, scenario.solver.deadline)
-            .ok_or_else(|| context.timed_out(doing()))?
-            .take();
+        let background =
+            raster::render_until(&canvas.take(), output.scale, scenario.solver.deadline)
+                .ok_or_else(|| context.timed_out(doing()))?
+                .take();
         let size = plan.size;
         let count = (scenario.frame_clock().count - 1) / spec.every + 1;
         let delays = DelaySchedule::new(count, scenario.frame_clock().end() / spec.speed);

@@ -183,7 +183,10 @@ fn write_summary(
             crate::ode::SolverError::TimedOut { t } => {
                 RenderError::TimedOut(crate::deadline::TimedOut {
                     file: scenario.path.display().to_string(),
-                    limit: scenario.solver.deadline.map_or_else(Default::default, |d| d.limit),
+                    limit: scenario
+                        .solver
+                        .deadline
+                        .map_or_else(Default::default, |d| d.limit),
                     doing: format!(
                         "simulating {SUMMARY_FILE} (at t = {t:.3} s of {} s)",
                         scenario.frame_clock().end()

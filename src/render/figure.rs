@@ -148,9 +148,14 @@ impl Context<'_> {
         let scene = figure.scene(output).map_err(|e| self.failure(output, e))?;
         self.check_time(doing)?;
         let encoding = || format!("drawing and encoding {}", output.file.display());
-        let bytes = encode_until(&scene, output.format, output.scale, self.scenario.solver.deadline)
-            .map_err(|e| self.failure(output, e))?
-            .ok_or_else(|| self.timed_out(encoding()))?;
+        let bytes = encode_until(
+            &scene,
+            output.format,
+            output.scale,
+            self.scenario.solver.deadline,
+        )
+        .map_err(|e| self.failure(output, e))?
+        .ok_or_else(|| self.timed_out(encoding()))?;
         self.check_time(encoding)?;
         write_file(&self.folder.join(&output.file), &bytes)?;
         Ok(self.artifact(output, bytes.len() as u64, sha256(&bytes), None))

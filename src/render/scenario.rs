@@ -69,7 +69,9 @@ pub fn render_scenario(
     let mut series = Vec::new();
     for (i, output) in scenario.outputs.iter().enumerate() {
         match &output.kind {
-            OutputKind::Animation(spec) => plans.push(AnimationPlan::new(&context, i, output, spec)),
+            OutputKind::Animation(spec) => {
+                plans.push(AnimationPlan::new(&context, i, output, spec))
+            }
             OutputKind::TimeSeries {
                 panels,
                 joints,
@@ -90,7 +92,14 @@ pub fn render_scenario(
             .map(|plan| AnimationJob::start(&context, plan.clone()))
             .collect::<Result<Vec<_>, _>>()?;
         let riding: &mut [SeriesJob<'_>] = if pass == 0 { &mut series } else { &mut [] };
-        run(scenario, &context, &plans, &mut animations, riding, progress)?;
+        run(
+            scenario,
+            &context,
+            &plans,
+            &mut animations,
+            riding,
+            progress,
+        )?;
         for job in animations {
             let index = job.index();
             let file = job.output().file.display().to_string();
@@ -256,10 +265,10 @@ pub fn render_scenario(
                 let (width, height) = super::pixel_size(output);
                 let portrait = portrait_at(scenario, spec, (f64::from(width), f64::from(height)))
                     .map_err(|e| {
-                        context.stopped(e, || {
-                            format!("computing the phase plane {}", output.file.display())
-                        })
-                    })?;
+                    context.stopped(e, || {
+                        format!("computing the phase plane {}", output.file.display())
+                    })
+                })?;
                 artifacts[i] = Some(context.still(
                     output,
                     &Figure::Phase(
@@ -295,7 +304,11 @@ fn run(
     let names: Vec<String> = animations
         .iter()
         .map(|job| job.output().file.display().to_string())
-        .chain(series.iter().map(|job| job.output.file.display().to_string()))
+        .chain(
+            series
+                .iter()
+                .map(|job| job.output.file.display().to_string()),
+        )
         .collect();
     let doing = |k: u64| {
         format!(
