@@ -68,7 +68,7 @@ enum Command {
         /// Stop a scenario whose rendering (simulation, basin maps, sweeps, phase planes,
         /// frames, encoding) takes longer than this many seconds of
         /// wall-clock time, within about a second; it is reported as failed, saying what was
-        /// stopped, and nothing of it is left under a final name; the others go on.
+        /// stopped, and no truncated file is left under a final name; the others go on.
         #[arg(long, value_name = "SECONDS", value_parser = positive_seconds)]
         timeout: Option<f64>,
         /// No progress bar.
