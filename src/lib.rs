@@ -17,6 +17,7 @@ pub mod basins;
 pub mod cli;
 pub mod confined;
 pub mod csv;
+pub mod deadline;
 pub mod diff;
 pub mod draw;
 pub mod drive;

@@ -27,22 +27,7 @@ pub struct Lock {
     _file: File,
 }
 
-/// When to stop waiting: `at`, the end of a time limit of `limit`.
-#[derive(Debug, Clone, Copy)]
-pub struct Deadline {
-    pub at: Instant,
-    pub limit: Duration,
-}
-
-impl Deadline {
-    /// `limit` from now.
-    pub fn after(limit: Duration) -> Self {
-        Self {
-            at: Instant::now() + limit,
-            limit,
-        }
-    }
-}
+pub use crate::deadline::Deadline;
 
 /// Taking a lock failed.
 #[derive(Debug, thiserror::Error)]
@@ -50,8 +35,8 @@ pub enum LockError {
     #[error(transparent)]
     Io(#[from] OutputError),
     #[error(
-        "timed out after {} s waiting for the lock on {} held by another render",
-        .limit.as_secs_f64(),
+        "timed out after {} waiting for the lock on {} held by another render",
+        crate::deadline::seconds(*.limit),
         crate::message::one_line(&.folder.display().to_string())
     )]
     TimedOut { folder: PathBuf, limit: Duration },

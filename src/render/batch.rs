@@ -111,7 +111,7 @@ pub fn render_batch(
             // waiting for another render's locks.
             let mut scenario = scenario.clone();
             let deadline = timeout.map(Deadline::after);
-            scenario.solver.deadline = deadline.map(|d| d.at);
+            scenario.solver.deadline = deadline;
             let result = render_locked(&scenario, out, &own_manifest, deadline, progress);
             progress(ProgressEvent::ScenarioFinished);
             result
@@ -216,7 +216,24 @@ fn write_summary(
     folder: &Path,
     relative: &str,
 ) -> Result<Artifact, RenderError> {
-    let mut summary = simulate(scenario, SUMMARY_WINDOW, |_| Ok::<(), RunError>(()))?;
+    let mut summary = simulate(scenario, SUMMARY_WINDOW, |_| Ok::<(), RunError>(())).map_err(
+        |error| match error.reason {
+            crate::ode::SolverError::TimedOut { t } => {
+                RenderError::TimedOut(crate::deadline::TimedOut {
+                    file: scenario.path.display().to_string(),
+                    limit: scenario
+                        .solver
+                        .deadline
+                        .map_or_else(Default::default, |d| d.limit),
+                    doing: format!(
+                        "simulating {SUMMARY_FILE} (at t = {t:.3} s of {} s)",
+                        scenario.frame_clock().end()
+                    ),
+                })
+            }
+            _ => RenderError::Run(error),
+        },
+    )?;
     summary.scenario = scenario_name(&scenario.path);
     let mut json = serde_json::to_string_pretty(&summary).map_err(|e| RenderError::Artifact {
         file: scenario.path.display().to_string(),
