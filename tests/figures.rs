@@ -349,12 +349,10 @@ fn the_pdf_rasterized_by_pdftoppm_is_the_png() {
     for (name, _) in &stills {
         let pdf = folder.path().join(format!("{name}.pdf"));
         let bytes = std::fs::read(&pdf).unwrap();
-        // Vector only: no raster image and no font to go missing.
+        // Vector only: no raster image, and text in the embedded font (none to go missing).
         let text = String::from_utf8_lossy(&bytes);
-        assert!(
-            !text.contains("/Image") && !text.contains("/Font"),
-            "{name}"
-        );
+        assert!(!text.contains("/Image"), "{name}");
+        assert!(text.contains("/FontFile2"), "{name}");
         // 100 logical px per inch: a 500 × 400 figure is a 5 × 4 in page.
         let prefix = folder.path().join(format!("{name}-page"));
         let status = std::process::Command::new("pdftoppm")

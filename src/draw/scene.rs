@@ -197,11 +197,16 @@ pub struct PlacedGlyph {
     pub id: u16,
     /// Offset of the glyph's origin from the run's origin along the baseline and down, px.
     pub offset: Point,
+    /// Byte offset in the run's `text` of the first character this glyph was shaped from
+    /// (glyphs of one cluster share it), so a PDF can map glyphs back to text.
+    pub cluster: u32,
 }
 
 /// Shaped text: glyphs of the shipped font laid out from an origin on the baseline.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TextRun {
+    /// The text the glyphs were shaped from (for PDF text extraction and SVG labels).
+    pub text: String,
     pub glyphs: Vec<PlacedGlyph>,
     /// Baseline origin, px.
     pub origin: Point,

@@ -19,6 +19,11 @@ pub fn face() -> &'static rustybuzz::Face<'static> {
     FACE.get_or_init(|| rustybuzz::Face::from_slice(FONT, 0).expect("the shipped font parses"))
 }
 
+/// The shipped font file (TrueType), for embedding.
+pub fn font_data() -> &'static [u8] {
+    FONT
+}
+
 /// Font units per em of the shipped font.
 pub fn units_per_em() -> f64 {
     f64::from(face().units_per_em())
@@ -48,6 +53,8 @@ pub enum Baseline {
 /// A line of text shaped at an em size: glyphs relative to the start of its baseline.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Shaped {
+    /// The text shaped.
+    pub text: String,
     pub glyphs: Vec<PlacedGlyph>,
     /// Advance width, px.
     pub width: f64,
@@ -87,10 +94,12 @@ pub fn shape(text: &str, size: f64) -> Shaped {
                 pen + f64::from(position.x_offset) * scale,
                 -f64::from(position.y_offset) * scale,
             ),
+            cluster: info.cluster,
         });
         pen += f64::from(position.x_advance) * scale;
     }
     Shaped {
+        text: text.to_string(),
         glyphs,
         width: pen,
         size,
@@ -137,6 +146,7 @@ impl Shaped {
             anchor.1 + sin * along + cos * down,
         );
         TextRun {
+            text: self.text,
             glyphs: self.glyphs,
             origin,
             size: self.size,

@@ -1,18 +1,26 @@
-//! A [`Scene`] as a one-page vector PDF: paths for everything and glyphs as outlines (no
-//! fonts to embed, none to go missing), at 100 logical pixels to the inch as matplotlib's
-//! default figure, so a figure of `size = [350, 260]` is a 3.5 × 2.6 in page.
+//! A [`Scene`] as a one-page vector PDF: paths for lines and fills, and text as real text
+//! in the shipped DejaVu Sans, embedded as a subset (a CID-keyed TrueType font under a
+//! Type 0 font with Identity-H encoding and a ToUnicode map), so a reader can search,
+//! select and copy the labels and `pdftotext` reads them. Each glyph is placed where the
+//! shaper put it (the same positions the PNG and SVG draw its outline at). Every stream is
+//! Flate-compressed, and the bytes depend on the scene alone (the subset tag is a hash of
+//! the glyph set). 100 logical pixels to the inch as matplotlib's default figure, so a
+//! figure of `size = [350, 260]` is a 3.5 × 2.6 in page.
 //!
 //! Written with pdf-writer (the typst project's low-level writer) straight from the scene,
 //! rather than through svg2pdf or krilla: the scene already is paths and fills, so an SVG
 //! parse and re-layout in between would add a dependency tree and a second reading of the
 //! same picture without changing a stroke of it.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
-use pdf_writer::types::{LineCapStyle, LineJoinStyle};
-use pdf_writer::{Content, Finish, Name, Pdf, Rect, Ref};
+use pdf_writer::types::{
+    CidFontType, FontFlags, LineCapStyle, LineJoinStyle, SystemInfo, UnicodeCmap,
+};
+use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref, Str};
+use sha2::{Digest, Sha256};
 
-use crate::draw::scene::{Cap, Color, Item, Path, Point, Scene, Segment};
+use crate::draw::scene::{Cap, Color, Item, Path, Point, Scene, Segment, TextRun};
 use crate::draw::text;
 
 /// Points per logical pixel: 72 pt per inch at 100 px per inch.
@@ -44,7 +52,7 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
         0.0,
         height,
     ]);
-    let units = text::units_per_em();
+    let font = Subset::of(scene);
     let mut clipped = false;
     for item in &scene.items {
         match item {
@@ -79,21 +87,12 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
                 content.restore_state();
             }
             Item::Text(run) => {
+                let Some(font) = &font else { continue };
                 content.save_state();
                 set_alpha(&mut content, alpha_name(run.color));
                 let c = run.color;
                 content.set_fill_rgb(channel(c.r), channel(c.g), channel(c.b));
-                for glyph in &run.glyphs {
-                    let Some(outline) = text::outline(glyph.id) else {
-                        continue;
-                    };
-                    let m = run.glyph_transform(glyph, units);
-                    content.save_state();
-                    content.transform(m.map(|v| v as f32));
-                    trace(&mut content, outline);
-                    content.fill_nonzero();
-                    content.restore_state();
-                }
+                show_run(&mut content, run, font);
                 content.restore_state();
             }
             Item::Clip(rect) => {
@@ -119,6 +118,7 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
     let mut pdf = Pdf::new();
     let (catalog, pages, page, contents) = (Ref::new(1), Ref::new(2), Ref::new(3), Ref::new(4));
     let first_state = 5;
+    let font_ref = Ref::new(first_state + alphas.len() as i32);
     pdf.catalog(catalog).pages(pages);
     pdf.pages(pages).kids([page]).count(1);
     let mut page_writer = pdf.page(page);
@@ -133,20 +133,275 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
             states.pair(Name(name.as_bytes()), Ref::new(first_state + index as i32));
         }
         states.finish();
+        if font.is_some() {
+            resources.fonts().pair(Name(FONT_NAME), font_ref);
+        }
     }
     page_writer.finish();
-    pdf.stream(contents, stream.as_slice());
+    pdf.stream(contents, &deflate(&stream))
+        .filter(Filter::FlateDecode);
     for (&key, &index) in &alphas {
         let alpha = key as f32 / 1000.0;
         pdf.ext_graphics(Ref::new(first_state + index as i32))
             .non_stroking_alpha(alpha)
             .stroking_alpha(alpha);
     }
+    if let Some(font) = &font {
+        font.write(&mut pdf, font_ref);
+    }
     pdf.finish()
 }
 
+/// The font's resource name in the page.
+const FONT_NAME: &[u8] = b"F0";
+
+/// The glyphs a scene uses, renumbered for the embedded subset, with their text.
+struct Subset {
+    /// Old (font) glyph ids to new ones (the CIDs written in the content stream).
+    remapper: subsetter::GlyphRemapper,
+    /// Advance of each new glyph id, in thousandths of an em (the PDF's W array).
+    widths: Vec<f32>,
+    /// The text each old glyph id stands for.
+    unicode: BTreeMap<u16, String>,
+}
+
+impl Subset {
+    /// The subset for the text of `scene`, or `None` if it has none.
+    fn of(scene: &Scene) -> Option<Self> {
+        let runs: Vec<&TextRun> = scene
+            .items
+            .iter()
+            .filter_map(|item| match item {
+                Item::Text(run) => Some(run),
+                _ => None,
+            })
+            .collect();
+        let glyphs: BTreeSet<u16> = runs
+            .iter()
+            .flat_map(|r| r.glyphs.iter().map(|g| g.id))
+            .collect();
+        if glyphs.is_empty() {
+            return None;
+        }
+        let remapper = subsetter::GlyphRemapper::new_from_glyphs_sorted(
+            &glyphs.iter().copied().collect::<Vec<_>>(),
+        );
+        let face = text::face();
+        let scale = 1000.0 / text::units_per_em();
+        let widths = remapper
+            .remapped_gids()
+            .map(|old| {
+                let advance = face.glyph_hor_advance(rustybuzz::ttf_parser::GlyphId(old));
+                round(f64::from(advance.unwrap_or(0)) * scale, 2) as f32
+            })
+            .collect();
+        let mut unicode = BTreeMap::new();
+        for run in runs {
+            for (glyph, text) in glyph_texts(run) {
+                unicode.entry(glyph).or_insert(text);
+            }
+        }
+        Some(Self {
+            remapper,
+            widths,
+            unicode,
+        })
+    }
+
+    /// The CID of font glyph `id`.
+    fn cid(&self, id: u16) -> u16 {
+        self.remapper.get(id).unwrap_or(0)
+    }
+
+    /// Six capital letters from a hash of the glyph set, as PDF subset tags are: the same
+    /// glyphs give the same tag, so the same scene gives the same bytes.
+    fn tag(&self) -> String {
+        let mut hash = Sha256::new();
+        for id in self.remapper.remapped_gids() {
+            hash.update(id.to_be_bytes());
+        }
+        hash.finalize()[..6]
+            .iter()
+            .map(|b| char::from(b'A' + b % 26))
+            .collect()
+    }
+
+    /// Writes the Type 0 font as `id` and its descendant CID font, descriptor, font file
+    /// and ToUnicode map as the next four objects.
+    fn write(&self, pdf: &mut Pdf, id: Ref) {
+        let (cid_ref, descriptor_ref, file_ref, cmap_ref) = (
+            Ref::new(id.get() + 1),
+            Ref::new(id.get() + 2),
+            Ref::new(id.get() + 3),
+            Ref::new(id.get() + 4),
+        );
+        let face = text::face();
+        let name = format!("{}+DejaVuSans", self.tag());
+        let base = Name(name.as_bytes());
+        let system = SystemInfo {
+            registry: Str(b"Adobe"),
+            ordering: Str(b"Identity"),
+            supplement: 0,
+        };
+        pdf.type0_font(id)
+            .base_font(base)
+            .encoding_predefined(Name(b"Identity-H"))
+            .descendant_font(cid_ref)
+            .to_unicode(cmap_ref);
+        let mut cid = pdf.cid_font(cid_ref);
+        cid.subtype(CidFontType::Type2)
+            .base_font(base)
+            .system_info(system)
+            .font_descriptor(descriptor_ref)
+            .cid_to_gid_map_predefined(Name(b"Identity"));
+        cid.widths().consecutive(0, self.widths.iter().copied());
+        cid.finish();
+        let scale = 1000.0 / text::units_per_em();
+        let unit = |v: i16| (f64::from(v) * scale).round() as f32;
+        let bbox = face.global_bounding_box();
+        let weight = face.weight().to_number();
+        pdf.font_descriptor(descriptor_ref)
+            .name(base)
+            .flags(FontFlags::SYMBOLIC)
+            .bbox(Rect::new(
+                unit(bbox.x_min),
+                unit(bbox.y_min),
+                unit(bbox.x_max),
+                unit(bbox.y_max),
+            ))
+            .italic_angle(face.italic_angle())
+            .ascent(unit(face.ascender()))
+            .descent(unit(face.descender()))
+            .cap_height(unit(face.capital_height().unwrap_or(face.ascender())))
+            .stem_v((10.0 + 0.244 * (f32::from(weight) - 50.0)).round())
+            .font_file2(file_ref);
+        // The font is compiled in, and a test subsets it to every glyph it has.
+        let file = subsetter::subset(text::font_data(), 0, &self.remapper)
+            .expect("the shipped font subsets");
+        pdf.stream(file_ref, &deflate(&file))
+            .filter(Filter::FlateDecode)
+            .pair(Name(b"Length1"), file.len() as i32);
+        let mut cmap = UnicodeCmap::new(Name(b"Custom"), system);
+        for (&glyph, text) in &self.unicode {
+            if !text.is_empty() {
+                cmap.pair_with_multiple(self.cid(glyph), text.chars());
+            }
+        }
+        pdf.cmap(cmap_ref, &deflate(&cmap.finish()))
+            .filter(Filter::FlateDecode);
+    }
+}
+
+/// The text each glyph of `run` stands for: the character of its cluster that the font
+/// maps to it, or else (the first such glyph of a cluster) the cluster's characters that
+/// no glyph took; a glyph for which nothing is left stands for no text.
+fn glyph_texts(run: &TextRun) -> Vec<(u16, String)> {
+    let face = text::face();
+    let starts: BTreeSet<usize> = run.glyphs.iter().map(|g| g.cluster as usize).collect();
+    let mut out = Vec::new();
+    for &start in &starts {
+        let end = starts
+            .range(start + 1..)
+            .next()
+            .copied()
+            .unwrap_or(run.text.len());
+        let Some(cluster) = run.text.get(start..end) else {
+            continue;
+        };
+        let mut left: Vec<char> = cluster.chars().collect();
+        let members: Vec<u16> = run
+            .glyphs
+            .iter()
+            .filter(|g| g.cluster as usize == start)
+            .map(|g| g.id)
+            .collect();
+        let mut texts: Vec<Option<String>> = members
+            .iter()
+            .map(|&id| {
+                let i = left
+                    .iter()
+                    .position(|&c| face.glyph_index(c).map(|g| g.0) == Some(id))?;
+                Some(left.remove(i).to_string())
+            })
+            .collect();
+        if let Some(first) = texts.iter_mut().find(|t| t.is_none()) {
+            *first = Some(left.drain(..).collect());
+        }
+        out.extend(
+            members
+                .into_iter()
+                .zip(texts)
+                .map(|(id, text)| (id, text.unwrap_or_default())),
+        );
+    }
+    out
+}
+
+/// Shows `run` with the text operators at the shaper's positions: one text matrix per
+/// stretch of glyphs on a common baseline (a raised mark starts a new one), and within it
+/// each glyph moved from where the font's advance leaves it to where the shaper put it.
+fn show_run(content: &mut Content, run: &TextRun, font: &Subset) {
+    content.begin_text();
+    content.set_font(Name(FONT_NAME), 1.0);
+    let mut i = 0;
+    while i < run.glyphs.len() {
+        let first = run.glyphs[i];
+        let m = run.glyph_transform(&first, 1.0);
+        content.set_text_matrix([
+            round(m[0], 5) as f32,
+            round(m[1], 5) as f32,
+            round(m[2], 5) as f32,
+            round(m[3], 5) as f32,
+            round(m[4], 3) as f32,
+            round(m[5], 3) as f32,
+        ]);
+        let mut shown = content.show_positioned();
+        let mut items = shown.items();
+        // Pen along the baseline from `first`, em.
+        let mut pen = 0.0;
+        let mut codes: Vec<u8> = Vec::new();
+        while i < run.glyphs.len() && run.glyphs[i].offset.1 == first.offset.1 {
+            let glyph = run.glyphs[i];
+            let target = (glyph.offset.0 - first.offset.0) / run.size;
+            let adjust = round((pen - target) * 1000.0, 2);
+            // Moves under a twentieth of a thousandth of an em (under 0.001 px at 20 px)
+            // wait until they add up to more.
+            if adjust.abs() >= 0.05 {
+                if !codes.is_empty() {
+                    items.show(Str(&codes));
+                    codes.clear();
+                }
+                items.adjust(adjust as f32);
+                pen -= f64::from(adjust as f32) / 1000.0;
+            }
+            let cid = font.cid(glyph.id);
+            codes.extend(cid.to_be_bytes());
+            pen += f64::from(font.widths[usize::from(cid)]) / 1000.0;
+            i += 1;
+        }
+        if !codes.is_empty() {
+            items.show(Str(&codes));
+        }
+        items.finish();
+        shown.finish();
+    }
+    content.end_text();
+}
+
+/// `v` to `digits` decimals.
+fn round(v: f64, digits: i32) -> f64 {
+    let scale = 10f64.powi(digits);
+    (v * scale).round() / scale
+}
+
+/// zlib-wrapped deflate, as PDF's FlateDecode reads.
+fn deflate(data: &[u8]) -> Vec<u8> {
+    miniz_oxide::deflate::compress_to_vec_zlib(data, 9)
+}
+
+/// A colour channel, 0 to 1, to four decimals (enough to tell all 256 levels apart).
 fn channel(c: u8) -> f32 {
-    f32::from(c) / 255.0
+    round(f64::from(c) / 255.0, 4) as f32
 }
 
 fn set_alpha(content: &mut Content, name: Option<String>) {
@@ -155,10 +410,10 @@ fn set_alpha(content: &mut Content, name: Option<String>) {
     }
 }
 
-/// Adds `path` to the current path; quadratic pieces become cubic ones (PDF has no
-/// quadratic Bézier).
+/// Adds `path` to the current path, to a thousandth of a pixel; quadratic pieces become
+/// cubic ones (PDF has no quadratic Bézier).
 fn trace(content: &mut Content, path: &Path) {
-    let f = |v: f64| v as f32;
+    let f = |v: f64| round(v, 3) as f32;
     let mut current: Point = (0.0, 0.0);
     let mut start: Point = (0.0, 0.0);
     for segment in &path.segments {
@@ -189,5 +444,61 @@ fn trace(content: &mut Content, path: &Path) {
                 current = start;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::draw::text::{Align, Baseline};
+
+    #[test]
+    fn the_shipped_font_subsets_to_every_glyph_it_has() {
+        let all: Vec<u16> = (0..text::face().number_of_glyphs()).collect();
+        let remapper = subsetter::GlyphRemapper::new_from_glyphs_sorted(&all);
+        assert!(subsetter::subset(text::font_data(), 0, &remapper).is_ok());
+    }
+
+    #[test]
+    fn a_combining_mark_maps_to_its_own_character() {
+        let run = text::shape("θ\u{307} (rad/s)", 10.0).place(
+            (0.0, 0.0),
+            Align::Start,
+            Baseline::Alphabetic,
+            0,
+            Color::rgb(0, 0, 0),
+        );
+        let texts: String = glyph_texts(&run).into_iter().map(|(_, t)| t).collect();
+        assert_eq!(texts, run.text);
+    }
+
+    #[test]
+    fn a_scene_without_text_embeds_no_font() {
+        let mut scene = Scene::new(10.0, 10.0);
+        scene.items.push(Item::Fill {
+            path: Path::rect(0.0, 0.0, 5.0, 5.0),
+            color: Color::rgb(1, 2, 3),
+        });
+        let bytes = pdf(&scene);
+        assert!(!String::from_utf8_lossy(&bytes).contains("/Font"));
+    }
+
+    #[test]
+    fn the_subset_tag_follows_the_glyph_set() {
+        let mut scene = Scene::new(100.0, 100.0);
+        let mut tag = |words: &str| {
+            scene.items = vec![Item::Text(text::shape(words, 10.0).place(
+                (0.0, 50.0),
+                Align::Start,
+                Baseline::Alphabetic,
+                0,
+                Color::rgb(0, 0, 0),
+            ))];
+            Subset::of(&scene).unwrap().tag()
+        };
+        let (a, b, c) = (tag("abc"), tag("cab"), tag("abd"));
+        assert_eq!(a, b);
+        assert_ne!(a, c);
+        assert!(a.len() == 6 && a.bytes().all(|b| b.is_ascii_uppercase()));
     }
 }

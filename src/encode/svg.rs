@@ -1,7 +1,9 @@
 //! A [`Scene`] as SVG text: paths for everything, glyphs as outlines (defined once in
 //! `<defs>`, placed with `<use>`) as matplotlib writes them, so every viewer shows the
-//! shipped font with the PNG's layout. The width and height are the PNG's pixel size; the
-//! view box is the figure's logical size.
+//! shipped font with the PNG's layout. Each run of glyphs is a group whose `aria-label` is
+//! its text, so the words are in the file for screen readers and text search without a
+//! second, font-dependent drawing of them. The width and height are the PNG's pixel size;
+//! the view box is the figure's logical size.
 
 use std::collections::BTreeSet;
 use std::fmt::Write;
@@ -92,7 +94,8 @@ pub fn svg(scene: &Scene, scale: f64) -> String {
             Item::Text(run) => {
                 let _ = writeln!(
                     out,
-                    r#"<g fill="{}"{}>"#,
+                    r#"<g role="img" aria-label="{}" fill="{}"{}>"#,
+                    crate::html::escape(&run.text),
                     run.color.hex(),
                     opacity("fill-opacity", run.color)
                 );
