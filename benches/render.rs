@@ -6,12 +6,12 @@ use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use armsim::analysis::phase::portrait;
 use armsim::draw::arm::{self, ArmLayout, ArmPose};
 use armsim::draw::canvas::Canvas;
 use armsim::encode::gif::encode_frame;
 use armsim::encode::palette::Palette;
 use armsim::encode::raster;
-use armsim::phase::portrait;
 use armsim::render::animation::draw_pose_pixels;
 use armsim::render::render_scenario;
 use armsim::scenario::{OutputKind, Scenario};

@@ -7,9 +7,9 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 
-use crate::csv;
 use crate::message::count;
-use crate::output::Sink;
+use crate::publish::csv;
+use crate::publish::output::Sink;
 use crate::render::{self, ProgressEvent, Shard};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::simulate::{self, RunError};
@@ -89,7 +89,7 @@ enum Command {
         /// The output folder to check.
         new: PathBuf,
         /// Largest RMS difference over channels, on 0–255, that still matches (rasters).
-        #[arg(long, value_name = "RMS", default_value_t = crate::diff::DEFAULT_TOLERANCE, value_parser = tolerance)]
+        #[arg(long, value_name = "RMS", default_value_t = crate::publish::diff::DEFAULT_TOLERANCE, value_parser = tolerance)]
         tolerance: f64,
         /// Write report.json, baseline/new/difference pictures of every changed raster and
         /// an index.html showing them side by side into DIR.
@@ -171,14 +171,14 @@ impl From<RunError> for Failure {
     }
 }
 
-impl From<crate::lock::LockError> for Failure {
-    fn from(error: crate::lock::LockError) -> Self {
+impl From<crate::publish::lock::LockError> for Failure {
+    fn from(error: crate::publish::lock::LockError) -> Self {
         Failure::Runtime(error.into())
     }
 }
 
-impl From<crate::output::OutputError> for Failure {
-    fn from(error: crate::output::OutputError) -> Self {
+impl From<crate::publish::output::OutputError> for Failure {
+    fn from(error: crate::publish::output::OutputError) -> Self {
         Failure::Runtime(error.into())
     }
 }
@@ -298,7 +298,7 @@ pub fn main() -> ExitCode {
 
 fn is_broken_pipe(error: &anyhow::Error) -> bool {
     error
-        .downcast_ref::<crate::output::OutputError>()
+        .downcast_ref::<crate::publish::output::OutputError>()
         .is_some_and(|e| e.reason.kind() == std::io::ErrorKind::BrokenPipe)
 }
 
@@ -383,7 +383,7 @@ fn render_command(
 ) -> Result<(), Failure> {
     use std::io::IsTerminal;
     if let Some(file) = markdown {
-        crate::markdown::check_target(file, &[out])
+        crate::publish::markdown::check_target(file, &[out])
             .map_err(|e| Failure::Invalid(anyhow::anyhow!(e)))?;
     }
     let timeout = timeout.map(std::time::Duration::from_secs_f64);
@@ -451,8 +451,8 @@ fn render_command(
             .chain(&report.failed)
             .map(|line| crate::message::one_line(line).into_owned())
             .collect();
-        let text = crate::markdown::render_summary(out, &report.gallery.cards, &problems);
-        crate::markdown::append(file, &text)?;
+        let text = crate::publish::markdown::render_summary(out, &report.gallery.cards, &problems);
+        crate::publish::markdown::append(file, &text)?;
     }
     if !quiet && report.rendered > 0 {
         eprintln!(
@@ -484,16 +484,16 @@ fn diff_command(
     markdown: Option<&Path>,
 ) -> Result<(), Failure> {
     if let Some(folder) = report {
-        crate::diff::report::check_folder(folder)
+        crate::publish::diff::report::check_folder(folder)
             .map_err(|e| Failure::Invalid(anyhow::anyhow!(e)))?;
     }
     if let Some(file) = markdown {
         let mut own = vec![baseline, new];
         own.extend(report);
-        crate::markdown::check_target(file, &own)
+        crate::publish::markdown::check_target(file, &own)
             .map_err(|e| Failure::Invalid(anyhow::anyhow!(e)))?;
     }
-    let mut differences = match crate::diff::compare_folders(baseline, new, tolerance) {
+    let mut differences = match crate::publish::diff::compare_folders(baseline, new, tolerance) {
         Ok(differences) => differences,
         Err(problems) => {
             for problem in &problems {
@@ -504,10 +504,10 @@ fn diff_command(
     };
     for d in differences
         .iter()
-        .filter(|d| d.status != crate::diff::Status::Identical)
+        .filter(|d| d.status != crate::publish::diff::Status::Identical)
     {
         let rms = d.rms.map(|r| format!(" rms {r:.3}")).unwrap_or_default();
-        let note = crate::diff::report::note(d);
+        let note = crate::publish::diff::report::note(d);
         let note = if note.is_empty() {
             note
         } else {
@@ -519,18 +519,24 @@ fn diff_command(
             crate::message::one_line(&d.path)
         );
     }
-    let counts: Vec<String> = crate::diff::counts(&differences)
+    let counts: Vec<String> = crate::publish::diff::counts(&differences)
         .into_iter()
         .map(|(status, n)| format!("{} {n}", status.name()))
         .collect();
     println!("{}", counts.join(", "));
     if let Some(folder) = report {
-        crate::diff::report::write_report(folder, &mut differences, baseline, new, tolerance)?;
+        crate::publish::diff::report::write_report(
+            folder,
+            &mut differences,
+            baseline,
+            new,
+            tolerance,
+        )?;
     }
     if let Some(file) = markdown {
-        crate::markdown::append(
+        crate::publish::markdown::append(
             file,
-            &crate::markdown::diff_summary(&differences, tolerance),
+            &crate::publish::markdown::diff_summary(&differences, tolerance),
         )?;
     }
     if differences.iter().any(|d| d.status.fails()) {
@@ -542,17 +548,17 @@ fn diff_command(
 
 fn gallery_command(out: &Path, markdown: Option<&Path>) -> Result<(), Failure> {
     // A folder without manifests is bad input, and gets no lock folder either.
-    crate::manifest::read_folder(out).map_err(|e| Failure::Invalid(e.into()))?;
+    crate::publish::manifest::read_folder(out).map_err(|e| Failure::Invalid(e.into()))?;
     if let Some(file) = markdown {
-        crate::markdown::check_target(file, &[out])
+        crate::publish::markdown::check_target(file, &[out])
             .map_err(|e| Failure::Invalid(anyhow::anyhow!(e)))?;
     }
-    let _lock = crate::lock::folder(out, None)?;
-    let cards = crate::gallery::collect(out).map_err(|e| Failure::Invalid(e.into()))?;
-    let report = crate::gallery::write_page(out, cards)?;
+    let _lock = crate::publish::lock::folder(out, None)?;
+    let cards = crate::publish::gallery::collect(out).map_err(|e| Failure::Invalid(e.into()))?;
+    let report = crate::publish::gallery::write_page(out, cards)?;
     if let Some(file) = markdown {
-        let text = crate::markdown::render_summary(out, &report.cards, &[]);
-        crate::markdown::append(file, &text)?;
+        let text = crate::publish::markdown::render_summary(out, &report.cards, &[]);
+        crate::publish::markdown::append(file, &text)?;
     }
     eprintln!(
         "armsim: wrote {} ({})",

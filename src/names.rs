@@ -7,8 +7,26 @@
 
 use std::ffi::OsStr;
 
-use crate::gallery::GALLERY_FILE;
-use crate::manifest::is_manifest_name;
+/// The gallery's file name in the output folder.
+pub const GALLERY_FILE: &str = "index.html";
+
+/// Whether `name` is a manifest's file name: `manifest.json` or `manifest-K-of-N.json`.
+pub fn is_manifest_name(name: &str) -> bool {
+    if name == "manifest.json" {
+        return true;
+    }
+    let Some(middle) = name
+        .strip_prefix("manifest-")
+        .and_then(|rest| rest.strip_suffix(".json"))
+    else {
+        return false;
+    };
+    let Some((k, n)) = middle.split_once("-of-") else {
+        return false;
+    };
+    let number = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    number(k) && number(n)
+}
 
 /// Why `part` cannot be one component of a path inside an output folder, if it cannot:
 /// empty, `.` or `..`, a `/` or `\` in it (a separator here or on Windows), or a control

@@ -1,13 +1,11 @@
 //! Running a scenario: frames streamed to a consumer, and a summary of the run.
 
-use std::path::PathBuf;
-
 use serde::Serialize;
 
 use crate::analysis::AveragingWindow;
 use crate::analysis::rotation::{Rotation, steady_rotation};
-use crate::ode::SolverError;
 use crate::scenario::Scenario;
+pub use crate::trajectory::RunError;
 use crate::trajectory::Trajectory;
 
 /// One sampled state: frame `index` at `t` = index / fps.
@@ -20,14 +18,6 @@ pub struct Frame<'a> {
     pub state: &'a [f64],
     /// The whole state: `state`, then the drives' entries (motor currents, integrals).
     pub full: &'a [f64],
-}
-
-/// Integration failed part way.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{}: integration failed: {reason}", crate::message::one_line(&file.display().to_string()))]
-pub struct RunError {
-    pub file: PathBuf,
-    pub reason: SolverError,
 }
 
 /// What a run did and where it ended: the `--summary` JSON contract.

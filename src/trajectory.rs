@@ -1,7 +1,18 @@
 //! Sampling a run at given times by dense output: "step while t < t_k, interpolate at t_k".
 //! Nothing is stored, so memory does not depend on how many samples are taken.
 
+use std::path::PathBuf;
+
 use crate::ode::{self, Settings, SolverError, Stats, Stepper, System};
+
+/// Integration of a scenario file failed part way: what every run of it (a simulation, a
+/// phase portrait, a basin map, a sweep) returns when the solver gives up.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}: integration failed: {reason}", crate::message::one_line(&file.display().to_string()))]
+pub struct RunError {
+    pub file: PathBuf,
+    pub reason: SolverError,
+}
 
 /// Frame k of a run is the state at exactly t_k = k / fps, k = 0 … round(duration·fps).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -6,9 +6,9 @@ mod common;
 
 use std::f64::consts::{PI, TAU};
 
-use armsim::basins::{Attractor, Classifier, basin_map, csv, start};
+use armsim::analysis::basins::{Attractor, Classifier, basin_map, csv, start};
+use armsim::analysis::separatrix::separatrices;
 use armsim::scenario::{Basins, OutputKind};
-use armsim::separatrix::separatrices;
 
 /// Figures 3–5's arm: L = 1 m, m = 1 kg, B = 0.2, τ = 4 N·m.
 const UNDERPOWERED: &str =

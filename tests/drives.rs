@@ -445,7 +445,7 @@ fn the_phase_plane_marks_where_static_friction_holds() {
             _ => None,
         })
         .unwrap();
-    let portrait = armsim::phase::portrait(&s, &spec).unwrap();
+    let portrait = armsim::analysis::phase::portrait(&s, &spec).unwrap();
     assert!(portrait.equilibria.is_empty());
     assert_eq!(portrait.held.len(), 1, "{:?}", portrait.held);
     let (low, high) = portrait.held[0];

@@ -428,7 +428,7 @@ fn phase_trajectories_stay_within_half_a_pixel_of_their_chords() {
             separatrices: false,
         };
         let pixels = (800.0, 600.0);
-        let portrait = armsim::phase::portrait_at(&scenario, &spec, pixels).unwrap();
+        let portrait = armsim::analysis::phase::portrait_at(&scenario, &spec, pixels).unwrap();
         let curve = &portrait.curves[0];
         let to_px = |(th, om): (f64, f64)| {
             (

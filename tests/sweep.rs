@@ -4,8 +4,8 @@
 
 mod common;
 
+use armsim::analysis::sweep::{jumps, sweep};
 use armsim::scenario::OutputKind;
-use armsim::sweep::{jumps, sweep};
 
 #[test]
 fn the_hysteresis_loop_jumps_at_the_saddle_node_and_the_homoclinic_torque() {

@@ -8,9 +8,9 @@ use super::phase::{angle_unit, draw_equilibrium, draw_separatrices, separatrix_e
 use super::scene::{Color, Path, Point, Stroke};
 use super::style;
 use super::{DrawError, dotted};
-use crate::basins::{Attractor, BasinMap};
-use crate::phase::PhaseCurve;
-use crate::separatrix::Separatrix;
+use crate::analysis::basins::{Attractor, BasinMap};
+use crate::analysis::phase::PhaseCurve;
+use crate::analysis::separatrix::Separatrix;
 
 /// How a basin map is drawn besides its data.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -9,8 +9,8 @@ use super::style::{self, Theme};
 use super::text::{self, Align, Baseline};
 use super::ticks;
 use super::{DrawError, dotted};
-use crate::phase::PhasePortrait;
-use crate::separatrix::Separatrix;
+use crate::analysis::phase::PhasePortrait;
+use crate::analysis::separatrix::Separatrix;
 
 /// How a phase plane is drawn besides its data.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -7,7 +7,7 @@ use super::canvas::Canvas;
 use super::scene::{Cap, Color, Path, Point, Stroke};
 use super::style;
 use super::{DrawError, dotted};
-use crate::sweep::{Step, jumps};
+use crate::analysis::sweep::{Step, jumps};
 
 /// What a sweep figure shows besides its steps.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,6 +1,6 @@
 //! Turning drawn scenes into file bytes: pixels with tiny-skia ([`raster`]), GIF
 //! animations with a fixed palette and changed rectangles, PNG, SVG and PDF stills. Pure
-//! functions over buffers; files are written by [`crate::output`].
+//! functions over buffers; files are written by [`crate::publish::output`].
 
 pub mod gif;
 pub mod lzw;

@@ -15,7 +15,7 @@ use crate::encode::gif::{BYTES, DelaySchedule, GifWriter, encode_frame_until};
 use crate::encode::palette::Palette;
 use crate::encode::raster;
 use crate::model::Arm;
-use crate::output::{AtomicFile, Hashing, OutputError};
+use crate::publish::output::{AtomicFile, Hashing, OutputError};
 use crate::scenario::{Animation, Output};
 
 use super::scenario::{RunSample, arm_points, ghost_labels};

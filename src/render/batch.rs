@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use super::{Artifact, RenderError, render_scenario, scenario_folder, work_units};
-use crate::confined;
-use crate::lock::{self, Deadline};
-use crate::manifest::{manifest_files, read_manifest, scenario_name, write_manifest};
-use crate::output::{OutputError, remove_stale_parts, write_inside};
+use crate::publish::confined;
+use crate::publish::lock::{self, Deadline};
+use crate::publish::manifest::{manifest_files, read_manifest, scenario_name, write_manifest};
+use crate::publish::output::{OutputError, remove_stale_parts, write_inside};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::simulate::{RunError, simulate};
 
@@ -40,7 +40,7 @@ pub struct BatchReport {
     /// Every artifact of the scenarios rendered, in scenario and output order.
     pub artifacts: Vec<Artifact>,
     /// The gallery written: its file and the scenarios it shows.
-    pub gallery: crate::gallery::GalleryReport,
+    pub gallery: crate::publish::gallery::GalleryReport,
 }
 
 /// Renders `files` (sorted, then sliced by `shard`) into `out`, `jobs` at a time, and
@@ -139,9 +139,9 @@ pub fn render_batch(
 fn write_gallery_locked(
     out: &Path,
     deadline: Option<Deadline>,
-) -> Result<crate::gallery::GalleryReport, RenderError> {
+) -> Result<crate::publish::gallery::GalleryReport, RenderError> {
     let _lock = lock::folder(out, deadline)?;
-    Ok(crate::gallery::write_gallery(out)?)
+    Ok(crate::publish::gallery::write_gallery(out)?)
 }
 
 /// Renders one scenario under its folder's lock: leftover `.part` files are removed, the
@@ -200,7 +200,7 @@ fn still_on_disk(out: &Path, previous: &[Artifact]) -> Vec<Artifact> {
             confined::read(out, &out.join(&entry.path), confined::MAX_READ_BYTES).is_ok_and(
                 |bytes| {
                     bytes.len() as u64 == entry.bytes
-                        && crate::output::sha256(&bytes) == entry.sha256
+                        && crate::publish::output::sha256(&bytes) == entry.sha256
                 },
             )
         })
@@ -310,7 +310,7 @@ fn update_manifests(
 ) -> Result<(), RenderError> {
     // What a killed earlier write of the manifest or the gallery left, under the lock.
     remove_stale_parts(own_manifest);
-    remove_stale_parts(&out.join(crate::gallery::GALLERY_FILE));
+    remove_stale_parts(&out.join(crate::names::GALLERY_FILE));
     let mut files = manifest_files(out)?;
     if !files.iter().any(|f| f == own_manifest) {
         files.push(own_manifest.to_path_buf());

@@ -1,7 +1,9 @@
 //! Still figures: what each kind shows, drawn onto a canvas, and the scene written as the
 //! PNG, SVG or PDF an output names. One scene serves every format.
 
-use crate::basins::BasinMap;
+use crate::analysis::basins::BasinMap;
+use crate::analysis::phase::PhasePortrait;
+use crate::analysis::sweep::Step;
 use crate::deadline::Deadline;
 use crate::draw::DrawError;
 use crate::draw::arm::{self, ArmLayout, ArmPose};
@@ -13,10 +15,8 @@ use crate::draw::scene::Scene;
 use crate::draw::series::{SeriesLook, TimeSeries, draw_series};
 use crate::draw::sweep::{SweepLook, draw_sweep};
 use crate::encode::{pdf, raster, still, svg};
-use crate::output::{sha256, write_inside};
-use crate::phase::PhasePortrait;
+use crate::publish::output::{sha256, write_inside};
 use crate::scenario::{Format, Legend, Output, Panel};
-use crate::sweep::Step;
 
 use super::{Artifact, Context, RenderError};
 

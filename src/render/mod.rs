@@ -11,11 +11,11 @@ pub mod series;
 
 use std::path::{Path, PathBuf};
 
-pub use crate::manifest::Artifact;
+pub use crate::publish::manifest::Artifact;
 pub use batch::{BatchReport, ProgressEvent, Shard, manifest_name, render_batch};
 pub use scenario::{render_scenario, work_units};
 
-use crate::output::OutputError;
+use crate::publish::output::OutputError;
 use crate::scenario::{Output, Scenario};
 use crate::simulate::RunError;
 
@@ -27,11 +27,11 @@ pub enum RenderError {
     #[error(transparent)]
     Output(#[from] OutputError),
     #[error(transparent)]
-    Manifest(#[from] crate::manifest::ManifestError),
+    Manifest(#[from] crate::publish::manifest::ManifestError),
     #[error(transparent)]
-    Gallery(#[from] crate::gallery::GalleryError),
+    Gallery(#[from] crate::publish::gallery::GalleryError),
     #[error(transparent)]
-    Lock(#[from] crate::lock::LockError),
+    Lock(#[from] crate::publish::lock::LockError),
     /// The `--timeout` limit ran out: what was stopped, and how far it had got.
     #[error(transparent)]
     TimedOut(#[from] crate::deadline::TimedOut),
@@ -89,7 +89,7 @@ pub struct Context<'a> {
     pub scenario: &'a Scenario,
     pub folder: &'a Path,
     pub relative: &'a str,
-    /// The scenario file as manifests name it ([`crate::manifest::scenario_name`]).
+    /// The scenario file as manifests name it ([`crate::publish::manifest::scenario_name`]).
     pub name: String,
 }
 

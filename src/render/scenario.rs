@@ -4,19 +4,19 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::basins::{self, basin_map_counting};
+use crate::analysis::basins::{self, basin_map_counting};
+use crate::analysis::phase::portrait_at;
+use crate::analysis::separatrix::separatrices_until;
+use crate::analysis::sweep::sweep_counting;
 use crate::deadline::percent;
 use crate::draw::arm::{self, ArmLayout, ArmPose};
 use crate::draw::axes::LegendPlace;
 use crate::draw::sweep::SweepLook;
 use crate::model::{Arm, ArmModel};
 use crate::ode::SolverError;
-use crate::output::{OutputError, remove_stale_parts, write_inside};
-use crate::phase::portrait_at;
+use crate::publish::output::{OutputError, remove_stale_parts, write_inside};
 use crate::scenario::{OutputKind, Parameter, Phase, Scenario, Variant};
-use crate::separatrix::separatrices_until;
 use crate::simulate::RunError;
-use crate::sweep::sweep_counting;
 use crate::trajectory::Trajectory;
 
 use super::animation::{AnimationJob, AnimationPlan, budgets, groups};
@@ -53,15 +53,17 @@ pub fn render_scenario(
         scenario,
         folder,
         relative,
-        name: crate::manifest::scenario_name(&scenario.path),
+        name: crate::publish::manifest::scenario_name(&scenario.path),
     };
     for output in &scenario.outputs {
         let path = folder.join(&output.file);
         // The folders first, none of them a link, so the clean-up stays inside.
         if let Some(parent) = path.parent() {
-            crate::confined::create_dirs(folder, parent).map_err(|reason| OutputError {
-                path: parent.to_path_buf(),
-                reason,
+            crate::publish::confined::create_dirs(folder, parent).map_err(|reason| {
+                OutputError {
+                    path: parent.to_path_buf(),
+                    reason,
+                }
             })?;
         }
         remove_stale_parts(&path);
@@ -245,7 +247,7 @@ pub fn render_scenario(
                             "computing the sweep {} ({} of {} steps done)",
                             output.file.display(),
                             done.load(Ordering::Relaxed),
-                            crate::sweep::step_count(spec)
+                            crate::analysis::sweep::step_count(spec)
                         )
                     })
                 })?;
@@ -257,7 +259,7 @@ pub fn render_scenario(
                 };
                 artifacts[i] = Some(context.still(output, &Figure::Sweep(&steps, look))?);
                 if let Some(data) = &spec.data {
-                    let bytes = crate::sweep::csv(&steps).into_bytes();
+                    let bytes = crate::analysis::sweep::csv(&steps).into_bytes();
                     write_data(folder, data, &bytes)?;
                     data_artifacts.push(context.data_artifact(data, &bytes));
                 }

@@ -13,7 +13,7 @@ use std::fs::{File, OpenOptions, TryLockError};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use crate::output::OutputError;
+use crate::publish::output::OutputError;
 
 /// The folder of an output folder's lock files, so scenario folders hold only outputs.
 pub const LOCKS: &str = ".armsim-locks";
@@ -86,7 +86,7 @@ pub fn folder(out: &Path, deadline: Option<Deadline>) -> Result<Lock, LockError>
 /// rewrites them. A folder without a manifest is not locked (and gets no lock folder), nor
 /// one that cannot hold a lock file (read-only: no render can write there either): `None`.
 pub fn folder_shared(out: &Path) -> Result<Option<Lock>, LockError> {
-    if crate::manifest::manifest_files(out).map_or(true, |files| files.is_empty()) {
+    if crate::publish::manifest::manifest_files(out).map_or(true, |files| files.is_empty()) {
         return Ok(None);
     }
     match acquire(out, &folder_lock(out), out, Mode::Shared, None, |_| {}) {
@@ -118,7 +118,7 @@ fn acquire(
         reason,
     };
     if let Some(parent) = path.parent() {
-        crate::confined::create_dirs(out, parent).map_err(fail)?;
+        crate::publish::confined::create_dirs(out, parent).map_err(fail)?;
     }
     let mut options = OpenOptions::new();
     options.create(true).truncate(false).write(true);

@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use crate::deadline::Deadline;
 use crate::ode::SolverError;
 use crate::scenario::{Direction, Scenario, Sweep};
-use crate::simulate::RunError;
+use crate::trajectory::RunError;
 use crate::trajectory::Trajectory;
 
 /// One step of a sweep.

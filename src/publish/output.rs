@@ -124,7 +124,7 @@ impl AtomicFile {
 
     /// Starts writing `path`, a file below output folder `root`: the folders between are
     /// made, and neither they nor anything already at `path` is followed if it is a
-    /// symbolic link (see [`crate::confined`]). A link at `path` itself is replaced by the
+    /// symbolic link (see [`crate::publish::confined`]). A link at `path` itself is replaced by the
     /// file, its target left alone; a folder, device, FIFO or socket there is an error.
     pub fn create_inside(root: &Path, path: &Path) -> Result<Self, OutputError> {
         let fail = |reason| OutputError {
@@ -132,7 +132,7 @@ impl AtomicFile {
             reason,
         };
         let folder = path.parent().unwrap_or(root);
-        crate::confined::create_dirs(root, folder).map_err(fail)?;
+        crate::publish::confined::create_dirs(root, folder).map_err(fail)?;
         match std::fs::symlink_metadata(path) {
             Ok(m) if !m.is_file() && !m.file_type().is_symlink() => {
                 return Err(fail(io::Error::other(

@@ -12,8 +12,8 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::manifest::{Artifact, read_folder};
-use crate::output::sha256;
+use crate::publish::manifest::{Artifact, read_folder};
+use crate::publish::output::sha256;
 use raster::{Comparison, Side};
 
 /// pytest-mpl's default tolerance: RMS on 0–255.
@@ -96,7 +96,7 @@ pub fn compare_folders(
     tolerance: f64,
 ) -> Result<Vec<Difference>, Vec<InputError>> {
     let lock = |folder: &Path| {
-        crate::lock::folder_shared(folder).map_err(|e| vec![InputError(e.to_string())])
+        crate::publish::lock::folder_shared(folder).map_err(|e| vec![InputError(e.to_string())])
     };
     let _locks = (lock(baseline)?, lock(new)?);
     compare_unlocked(baseline, new, tolerance)
@@ -150,15 +150,17 @@ fn dedup(problems: Vec<InputError>) -> Vec<InputError> {
 }
 
 /// Reads file `path` of output folder `folder`: only a regular file inside it, following no
-/// link, at most [`MAX_READ_BYTES`](crate::confined::MAX_READ_BYTES) (1 GiB).
+/// link, at most [`MAX_READ_BYTES`](crate::publish::confined::MAX_READ_BYTES) (1 GiB).
 pub fn read(folder: &Path, path: &str) -> Result<Vec<u8>, InputError> {
     let file: PathBuf = folder.join(path);
-    crate::confined::read(folder, &file, crate::confined::MAX_READ_BYTES).map_err(|e| {
-        InputError(format!(
-            "{}: cannot read: {e} (the manifest lists it)",
-            file.display()
-        ))
-    })
+    crate::publish::confined::read(folder, &file, crate::publish::confined::MAX_READ_BYTES).map_err(
+        |e| {
+            InputError(format!(
+                "{}: cannot read: {e} (the manifest lists it)",
+                file.display()
+            ))
+        },
+    )
 }
 
 fn compare_one(

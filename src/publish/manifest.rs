@@ -9,7 +9,8 @@ use std::path::{Component, Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::output::{OutputError, write_inside};
+use crate::names::is_manifest_name;
+use crate::publish::output::{OutputError, write_inside};
 
 /// One file written: the manifest's entries (a contract: fields are added, never renamed).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -44,7 +45,7 @@ impl Artifact {
             width: 0,
             height: 0,
             frames: None,
-            sha256: crate::output::sha256(bytes),
+            sha256: crate::publish::output::sha256(bytes),
         }
     }
 
@@ -97,24 +98,6 @@ pub enum ManifestError {
     },
 }
 
-/// Whether `name` is a manifest's file name: `manifest.json` or `manifest-K-of-N.json`.
-pub fn is_manifest_name(name: &str) -> bool {
-    if name == "manifest.json" {
-        return true;
-    }
-    let Some(middle) = name
-        .strip_prefix("manifest-")
-        .and_then(|rest| rest.strip_suffix(".json"))
-    else {
-        return false;
-    };
-    let Some((k, n)) = middle.split_once("-of-") else {
-        return false;
-    };
-    let number = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
-    number(k) && number(n)
-}
-
 /// The manifest files of `folder`, sorted by name; none is an empty list.
 pub fn manifest_files(folder: &Path) -> Result<Vec<PathBuf>, ManifestError> {
     let entries = match std::fs::read_dir(folder) {
@@ -141,10 +124,14 @@ pub fn manifest_files(folder: &Path) -> Result<Vec<PathBuf>, ManifestError> {
 /// regular file inside its folder (no link followed, at most [`MAX_READ_BYTES`]), and every
 /// entry's path is checked as [`crate::names::check_relative`] checks scenario outputs.
 ///
-/// [`MAX_READ_BYTES`]: crate::confined::MAX_READ_BYTES
+/// [`MAX_READ_BYTES`]: crate::publish::confined::MAX_READ_BYTES
 pub fn read_manifest(path: &Path) -> Result<Vec<Artifact>, ManifestError> {
     let folder = path.parent().unwrap_or(Path::new("."));
-    let bytes = match crate::confined::read(folder, path, crate::confined::MAX_READ_BYTES) {
+    let bytes = match crate::publish::confined::read(
+        folder,
+        path,
+        crate::publish::confined::MAX_READ_BYTES,
+    ) {
         Ok(bytes) => bytes,
         Err(reason) if reason.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
         Err(reason) => {

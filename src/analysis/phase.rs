@@ -8,12 +8,12 @@
 //! of the arm from that state with the chosen joint's start replaced.
 
 use crate::analysis::rotation::{Rotation, orbit, steady_rotation};
+use crate::analysis::separatrix::{Separatrix, separatrices_until};
 use crate::deadline::Deadline;
 use crate::model::ArmModel;
 use crate::ode::SolverError;
 use crate::scenario::{Phase, Scenario};
-use crate::separatrix::{Separatrix, separatrices_until};
-use crate::simulate::RunError;
+use crate::trajectory::RunError;
 use crate::trajectory::Trajectory;
 
 /// One arrow of the field: its foot and the derivative (θ', θ'') there.

@@ -4,12 +4,12 @@
 use std::io::Write;
 use std::path::Path;
 
-use crate::diff::report::note;
-use crate::diff::{Difference, Status, counts};
-use crate::gallery::{Card, is_image};
-use crate::html::{number, size};
 use crate::message::count;
-use crate::output::OutputError;
+use crate::publish::diff::report::note;
+use crate::publish::diff::{Difference, Status, counts};
+use crate::publish::gallery::{Card, is_image};
+use crate::publish::html::{number, size};
+use crate::publish::output::OutputError;
 
 /// `text` safe in a table cell: pipes escaped, line breaks and HTML-significant `<` / `&`
 /// written as entities (GitHub renders inline HTML).
@@ -45,8 +45,8 @@ pub fn check_target(file: &Path, folders: &[&Path]) -> Result<(), String> {
     let Some(name) = file.file_name().and_then(|n| n.to_str()) else {
         return Ok(());
     };
-    let manifest = crate::manifest::is_manifest_name(name);
-    if !manifest && name != crate::gallery::GALLERY_FILE {
+    let manifest = crate::names::is_manifest_name(name);
+    if !manifest && name != crate::names::GALLERY_FILE {
         return Ok(());
     }
     let parent = match file.parent() {
@@ -54,10 +54,11 @@ pub fn check_target(file: &Path, folders: &[&Path]) -> Result<(), String> {
         _ => Path::new("."),
     };
     let same = |folder: &Path| {
-        crate::confined::is_within(folder, parent) && crate::confined::is_within(parent, folder)
+        crate::publish::confined::is_within(folder, parent)
+            && crate::publish::confined::is_within(parent, folder)
     };
     let output_folder = folders.iter().any(|f| same(f))
-        || crate::manifest::manifest_files(parent).is_ok_and(|files| !files.is_empty());
+        || crate::publish::manifest::manifest_files(parent).is_ok_and(|files| !files.is_empty());
     if output_folder {
         let what = if manifest { "manifest" } else { "gallery" };
         return Err(format!(

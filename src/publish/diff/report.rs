@@ -6,8 +6,8 @@
 use std::path::Path;
 
 use super::{Difference, Images, Status, counts};
-use crate::html::{escape, href, number};
-use crate::output::OutputError;
+use crate::publish::html::{escape, href, number};
+use crate::publish::output::OutputError;
 
 /// The report's list of differences.
 pub const REPORT_FILE: &str = "report.json";
@@ -48,8 +48,12 @@ pub fn write_report(
             let copy = |suffix: &str, from: &Path| -> Result<String, OutputError> {
                 let relative = format!("{stem}.{suffix}.svg");
                 let path = from.join(&difference.path);
-                let bytes = crate::confined::read(from, &path, crate::confined::MAX_READ_BYTES)
-                    .map_err(|reason| OutputError { path, reason })?;
+                let bytes = crate::publish::confined::read(
+                    from,
+                    &path,
+                    crate::publish::confined::MAX_READ_BYTES,
+                )
+                .map_err(|reason| OutputError { path, reason })?;
                 write_inside(folder, &relative, &bytes)?;
                 Ok(relative)
             };
@@ -64,19 +68,19 @@ pub fn write_report(
     json.push('\n');
     write_inside(folder, REPORT_FILE, json.as_bytes())?;
     let page = page(differences, baseline, new, tolerance);
-    write_inside(folder, crate::gallery::GALLERY_FILE, page.as_bytes())
+    write_inside(folder, crate::names::GALLERY_FILE, page.as_bytes())
 }
 
 /// Writes `relative` inside `folder`, making the folders it needs, following no link
-/// ([`crate::output::write_inside`]).
+/// ([`crate::publish::output::write_inside`]).
 fn write_inside(folder: &Path, relative: &str, bytes: &[u8]) -> Result<(), OutputError> {
-    crate::output::write_inside(folder, &folder.join(relative), bytes)
+    crate::publish::output::write_inside(folder, &folder.join(relative), bytes)
 }
 
 /// Why `folder` cannot take a report, if it cannot: it is an output folder (it has a
 /// manifest), whose `index.html` is its gallery.
 pub fn check_folder(folder: &Path) -> Result<(), String> {
-    match crate::manifest::manifest_files(folder) {
+    match crate::publish::manifest::manifest_files(folder) {
         Ok(files) if !files.is_empty() => Err(format!(
             "{}: is an output folder (it has {}); a report there would replace its gallery \
              index.html; choose another --report folder",
@@ -102,10 +106,10 @@ fn png(image: &image::RgbaImage) -> Vec<u8> {
 
 /// Removes the pictures an earlier report in `folder` listed, so none is left stale.
 fn remove_previous_pictures(folder: &Path) {
-    let Ok(text) = crate::confined::read(
+    let Ok(text) = crate::publish::confined::read(
         folder,
         &folder.join(REPORT_FILE),
-        crate::confined::MAX_READ_BYTES,
+        crate::publish::confined::MAX_READ_BYTES,
     ) else {
         return;
     };
@@ -118,14 +122,14 @@ fn remove_previous_pictures(folder: &Path) {
                 && path.starts_with("images/")
                 && !path.split('/').any(|p| p == "..")
             {
-                let _ = crate::confined::remove_file(folder, &folder.join(path));
+                let _ = crate::publish::confined::remove_file(folder, &folder.join(path));
             }
         }
     }
 }
 
 fn page(differences: &[Difference], baseline: &Path, new: &Path, tolerance: f64) -> String {
-    let mut html = crate::html::head("armsim diff");
+    let mut html = crate::publish::html::head("armsim diff");
     html.push_str(&format!(
         "<p class=\"meta\">baseline <code>{}</code>, new <code>{}</code>, tolerance RMS {} on 0–255</p>\n<p>",
         escape(&baseline.display().to_string()),
@@ -182,7 +186,7 @@ fn page(differences: &[Difference], baseline: &Path, new: &Path, tolerance: f64)
         }
         html.push_str("</div>\n</section>\n");
     }
-    html.push_str(crate::html::FOOT);
+    html.push_str(crate::publish::html::FOOT);
     html
 }
 

@@ -4,13 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::html::{escape, href, number, size};
-use crate::manifest::{Artifact, ManifestError, read_folder};
 use crate::message::count;
-use crate::output::{OutputError, write_inside};
-
-/// The gallery's file name in the output folder.
-pub const GALLERY_FILE: &str = "index.html";
+use crate::names::GALLERY_FILE;
+use crate::publish::html::{escape, href, number, size};
+use crate::publish::manifest::{Artifact, ManifestError, read_folder};
+use crate::publish::output::{OutputError, write_inside};
 
 /// One scenario as the gallery and the Markdown summary show it.
 #[derive(Debug, Clone, Default)]
@@ -91,7 +89,12 @@ pub fn collect(out: &Path) -> Result<Vec<Card>, ManifestError> {
             .iter()
             .find(|a| a.kind == "summary")
             .and_then(|a| {
-                crate::confined::read(out, &out.join(&a.path), crate::confined::MAX_READ_BYTES).ok()
+                crate::publish::confined::read(
+                    out,
+                    &out.join(&a.path),
+                    crate::publish::confined::MAX_READ_BYTES,
+                )
+                .ok()
             })
             .and_then(|bytes| serde_json::from_slice(&bytes).ok())
             .map(|json: serde_json::Value| key_numbers(&json));
@@ -166,7 +169,7 @@ pub fn page(cards: &[Card]) -> String {
         .flat_map(|c| &c.artifacts)
         .map(|a| a.bytes)
         .sum();
-    let mut html = crate::html::head("armsim gallery");
+    let mut html = crate::publish::html::head("armsim gallery");
     html.push_str(&format!(
         "<p class=\"meta\">{}, {}, {}</p>\n<nav><ul>\n",
         count(cards.len(), "scenario"),
@@ -184,7 +187,7 @@ pub fn page(cards: &[Card]) -> String {
     for card in cards {
         section(&mut html, card);
     }
-    html.push_str(crate::html::FOOT);
+    html.push_str(crate::publish::html::FOOT);
     html
 }
 

@@ -7,7 +7,7 @@
 //!
 //! - written by a temporary file in the checked parent folder renamed over the name (a
 //!   rename onto a link replaces the link itself, not its target; see
-//!   [`crate::output::AtomicFile::create_inside`]);
+//!   [`crate::publish::output::AtomicFile::create_inside`]);
 //! - deleted with `unlink`, which removes a link itself, never its target;
 //! - read only if regular, opened with `O_NOFOLLOW | O_NONBLOCK` (a link swapped in after the
 //!   check fails to open, a FIFO cannot block) and checked again on the open file (`fstat`),

@@ -27,7 +27,7 @@ use crate::deadline::Deadline;
 use crate::model::ArmModel;
 use crate::ode::{self, SolverError, Stepper, System};
 use crate::scenario::{Basins, Scenario};
-use crate::simulate::RunError;
+use crate::trajectory::RunError;
 use crate::trajectory::Trajectory;
 
 use std::f64::consts::{PI, TAU};
