@@ -16,7 +16,7 @@ use std::io::Cursor;
 
 use image::RgbaImage;
 
-use super::raster::{Comparison, DecodeError, MAX_SIDE, Side, Sums, check_declared, size_change};
+use super::compare::{Comparison, DecodeError, MAX_SIDE, Side, Sums, check_declared, size_change};
 
 /// A rectangle of the canvas, clipped to it, px.
 #[derive(Debug, Clone, Copy)]
@@ -373,7 +373,7 @@ mod tests {
         let whole: Vec<f64> = fa
             .iter()
             .zip(&fb)
-            .map(|(x, y)| super::super::raster::rms(x, y))
+            .map(|(x, y)| super::super::compare::rms(x, y))
             .collect();
         let (frame, rms) =
             whole.iter().enumerate().fold(

@@ -3,6 +3,7 @@
 //! of what changed ([`report`]).
 
 pub mod animation;
+pub mod compare;
 pub mod raster;
 pub mod report;
 
@@ -14,7 +15,7 @@ use serde::Serialize;
 
 use crate::publish::manifest::{Artifact, read_folder};
 use crate::publish::output::sha256;
-use raster::{Comparison, Side};
+use compare::{Comparison, Side};
 
 /// pytest-mpl's default tolerance: RMS on 0–255.
 pub const DEFAULT_TOLERANCE: f64 = 2.0;
@@ -208,7 +209,7 @@ fn compare_one(
         difference.reason = Some("not a raster: only byte-equal files match".into());
         return Ok(difference);
     }
-    let unreadable = |folder: &Path, e: raster::DecodeError| {
+    let unreadable = |folder: &Path, e: compare::DecodeError| {
         InputError(format!("{}: {e}", folder.join(path).display()))
     };
     match raster::compare(path, &bytes_a, &bytes_b) {
