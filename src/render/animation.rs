@@ -18,7 +18,7 @@ use crate::model::Arm;
 use crate::publish::output::{AtomicFile, Hashing, OutputError};
 use crate::scenario::{Animation, Output};
 
-use super::scenario::{RunSample, arm_points, ghost_labels};
+use super::run::{RunSample, arm_points, ghost_labels};
 use super::{Artifact, Context, RenderError, pixel_size};
 
 /// Most frames drawn and compressed together; enough to keep every core busy.

@@ -1,13 +1,23 @@
-//! A scenario's `[[outputs]]` → artifacts on disk: one run of the simulation sampled for
-//! every animation and time series ([`scenario`]), the animation job ([`animation`]), the
-//! time-series job ([`series`]), still figures in any format ([`figure`]), and folders of
-//! scenarios in parallel with shards and the manifest ([`batch`]).
+//! Render: takes a checked [`Scenario`] and an output folder, gives the scenario's
+//! `[[outputs]]` as files there and their manifest entries ([`Artifact`]). It runs the
+//! physics and the analyses, draws with [`crate::draw`], encodes with [`crate::encode`]
+//! and writes through [`crate::publish`]. [`scenario`] is a short dispatcher over the output
+//! kinds: the animations ([`animation`]) and time series ([`series`]) share runs of the
+//! simulation ([`pass`], samples as [`run`] has them); each still kind has its own room
+//! ([`frame`], [`phase`], [`basins`], [`sweep`]), drawn and encoded by [`figure`]. [`batch`]
+//! renders folders of scenarios in parallel, with shards, the manifest and the gallery.
 
 pub mod animation;
+pub mod basins;
 pub mod batch;
 pub mod figure;
+pub mod frame;
+pub mod pass;
+pub mod phase;
+pub mod run;
 pub mod scenario;
 pub mod series;
+pub mod sweep;
 
 use std::path::{Path, PathBuf};
 
@@ -84,6 +94,22 @@ pub fn pixel_size(output: &Output) -> (u32, u32) {
     (side(output.size.0), side(output.size.1))
 }
 
+/// What rendering one still output wrote: its own file and the data file beside it, if any.
+pub struct Rendered {
+    pub artifact: Artifact,
+    pub data: Option<Artifact>,
+}
+
+impl Rendered {
+    /// An output with no data file beside it.
+    pub fn alone(artifact: Artifact) -> Self {
+        Self {
+            artifact,
+            data: None,
+        }
+    }
+}
+
 /// What every artifact of one scenario shares.
 pub struct Context<'a> {
     pub scenario: &'a Scenario,
@@ -128,6 +154,13 @@ impl Context<'_> {
             .collect();
         let path = format!("{}/{}", self.relative, file.join("/"));
         Artifact::file(self.name.clone(), "data", path, bytes)
+    }
+
+    /// Writes a data file beside an output (making its folder, no link followed) and gives
+    /// its manifest entry.
+    pub fn data(&self, file: &Path, bytes: &[u8]) -> Result<Artifact, RenderError> {
+        crate::publish::output::write_inside(self.folder, &self.folder.join(file), bytes)?;
+        Ok(self.data_artifact(file, bytes))
     }
 
     /// The time limit ran out while `doing` ("computing the basin map b.png (41 % of …)").

@@ -7,7 +7,7 @@ use crate::model::{Arm, ArmModel};
 use crate::scenario::{Output, Panel, Scenario};
 
 use super::pixel_size;
-use super::scenario::{RunSample, run_labels, variant_models};
+use super::run::{RunSample, run_labels, variant_models};
 
 /// Most samples kept per line of a time series.
 const MAX_SERIES_POINTS: f64 = 20_000.0;

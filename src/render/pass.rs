@@ -1,0 +1,210 @@
+//! The animations and time series of a scenario, fed by runs of the simulation: frames at
+//! every t_k and, where a trail or a time series asks, samples between frames by dense
+//! output. Animations go in groups whose frame buffers fit a budget, one run per group; the
+//! time series ride along with the first.
+
+use crate::ode::SolverError;
+use crate::scenario::{OutputKind, Scenario};
+use crate::trajectory::{RunError, Trajectory};
+
+use super::animation::{AnimationJob, AnimationPlan, budgets, groups};
+use super::figure::Figure;
+use super::run::{RunSample, variant_failure, variant_models};
+use super::series::SeriesJob;
+use super::{Artifact, Context, RenderError};
+
+/// Renders every animation and time series of `context`'s scenario into its place in
+/// `artifacts` (indexed like the scenario's outputs).
+pub fn render_moving(
+    context: &Context<'_>,
+    artifacts: &mut [Option<Artifact>],
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<(), RenderError> {
+    let scenario = context.scenario;
+    let mut plans = Vec::new();
+    let mut series = Vec::new();
+    for (i, output) in scenario.outputs.iter().enumerate() {
+        match &output.kind {
+            OutputKind::Animation(spec) => plans.push(AnimationPlan::new(context, i, output, spec)),
+            OutputKind::TimeSeries {
+                panels,
+                joints,
+                span,
+            } => series.push(SeriesJob::new(i, output, panels, joints, *span, scenario)),
+            _ => {}
+        }
+    }
+    // Animations in groups whose frame buffers fit in GROUP_BYTES, one run of the
+    // simulation per group (the time series ride along with the first).
+    let mut passes = groups(&plans, budgets().1);
+    if passes.is_empty() && !series.is_empty() {
+        passes.push(0..0);
+    }
+    for (pass, range) in passes.into_iter().enumerate() {
+        let mut animations = plans[range]
+            .iter()
+            .map(|plan| AnimationJob::start(context, plan.clone()))
+            .collect::<Result<Vec<_>, _>>()?;
+        let riding: &mut [SeriesJob<'_>] = if pass == 0 { &mut series } else { &mut [] };
+        run(
+            scenario,
+            context,
+            &plans,
+            &mut animations,
+            riding,
+            progress,
+        )?;
+        for job in animations {
+            let index = job.index();
+            let file = job.output().file.display().to_string();
+            artifacts[index] = Some(
+                job.finish(context, progress)
+                    .map_err(|e| context.stopped(e, || format!("encoding {file}")))?,
+            );
+        }
+    }
+    for job in series {
+        let title = job.output.title.as_deref().or(scenario.title.as_deref());
+        let figure = Figure::Series(&job.data, job.panels, title);
+        artifacts[job.index] = Some(context.still(job.output, &figure)?);
+        progress(1);
+    }
+    Ok(())
+}
+
+/// Runs the scenario and its variants once, handing every frame and every sample between
+/// frames that some job asks for to the jobs, in time order.
+///
+/// Every animation's plan is asked how to sample, those with a job or not, so that each
+/// group of jobs sees the very same samples. The clock is read on every frame.
+fn run(
+    scenario: &Scenario,
+    context: &Context<'_>,
+    plans: &[AnimationPlan<'_>],
+    animations: &mut [AnimationJob<'_>],
+    series: &mut [SeriesJob<'_>],
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<(), RenderError> {
+    let names: Vec<String> = animations
+        .iter()
+        .map(|job| job.output().file.display().to_string())
+        .chain(
+            series
+                .iter()
+                .map(|job| job.output.file.display().to_string()),
+        )
+        .collect();
+    let doing = |k: u64| {
+        format!(
+            "rendering {} (frame {k} of {})",
+            names.join(", "),
+            scenario.frame_clock().count
+        )
+    };
+    let arm = &scenario.arm;
+    let clock = scenario.frame_clock();
+    let end = clock.end();
+    let model = scenario.build_model();
+    let y0 = scenario.initial_state();
+    let mut own = Trajectory::new(model.as_ref(), &scenario.solver, 0.0, &y0, end);
+    let models = variant_models(scenario);
+    let mut variant_runs: Vec<_> = models
+        .iter()
+        .zip(&scenario.variants)
+        .map(|(model, variant)| {
+            let y0 = scenario.initial_state_of(variant);
+            (
+                variant,
+                Trajectory::new(model.as_ref(), &scenario.solver, 0.0, &y0, end),
+            )
+        })
+        .collect();
+    let mut variant_states = vec![Vec::new(); variant_runs.len()];
+    let arm_length = 2 * scenario.joints.len();
+    let mut previous = y0.clone();
+    for k in 0..clock.count {
+        context.check_time(|| doing(k))?;
+        let t_k = clock.time(k);
+        let between = if k == 0 {
+            1
+        } else {
+            let dt = t_k - clock.time(k - 1);
+            let state = &previous[..arm_length];
+            plans
+                .iter()
+                .map(|plan| plan.samples_between(arm, state, dt))
+                .chain(series.iter().map(|job| job.samples_between(clock.count)))
+                .max()
+                .unwrap_or(1)
+        };
+        for s in 1..=between {
+            let (t, frame) = if s == between {
+                (t_k, Some(k))
+            } else {
+                let t_previous = clock.time(k - 1);
+                (
+                    t_previous + (t_k - t_previous) * f64::from(s) / f64::from(between),
+                    None,
+                )
+            };
+            for ((variant, run), state) in variant_runs.iter_mut().zip(&mut variant_states) {
+                let sampled = run.state_at(t).map_err(|reason| match reason {
+                    SolverError::TimedOut { .. } => context.timed_out(doing(k)),
+                    reason => variant_failure(scenario, variant, reason),
+                })?;
+                state.clear();
+                state.extend_from_slice(sampled);
+            }
+            let full = own.state_at(t).map_err(|reason| {
+                context.stopped(
+                    RunError {
+                        file: scenario.path.clone(),
+                        reason,
+                    },
+                    || doing(k),
+                )
+            })?;
+            let sample = RunSample {
+                t,
+                state: &full[..arm_length],
+                full,
+                variants: &variant_states,
+                frame,
+            };
+            for job in animations.iter_mut() {
+                job.push(context, arm, &sample, progress)
+                    .map_err(|e| context.stopped(e, || doing(k)))?;
+            }
+            // What the jobs hold after a batch is what they held while drawing it.
+            #[cfg(test)]
+            buffer_gauge::record(animations.iter().map(AnimationJob::buffers).sum());
+            let last = frame == Some(clock.count - 1);
+            for job in series.iter_mut() {
+                job.push(arm, &sample, last);
+            }
+            if frame.is_some() {
+                previous.copy_from_slice(full);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The most RGBA frame buffers animation jobs held at once on this thread, for tests.
+#[cfg(test)]
+pub mod buffer_gauge {
+    use std::cell::Cell;
+
+    thread_local! {
+        static PEAK: Cell<usize> = const { Cell::new(0) };
+    }
+
+    pub fn record(live: usize) {
+        PEAK.with(|peak| peak.set(peak.get().max(live)));
+    }
+
+    /// The peak since the last call.
+    pub fn take() -> usize {
+        PEAK.with(|peak| peak.replace(0))
+    }
+}
