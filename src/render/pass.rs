@@ -46,14 +46,7 @@ pub fn render_moving(
             .map(|plan| AnimationJob::start(context, plan.clone()))
             .collect::<Result<Vec<_>, _>>()?;
         let riding: &mut [SeriesJob<'_>] = if pass == 0 { &mut series } else { &mut [] };
-        run(
-            scenario,
-            context,
-            &plans,
-            &mut animations,
-            riding,
-            progress,
-        )?;
+        run(scenario, context, &plans, &mut animations, riding, progress)?;
         for job in animations {
             let index = job.index();
             let file = job.output().file.display().to_string();

@@ -3,7 +3,8 @@
 
 use serde::Deserialize;
 
-use super::{Checker, ScenarioError};
+use super::ScenarioError;
+use super::check::Checker;
 use crate::drive::{
     Controller, DEFAULT_STICK_VELOCITY, DEFAULT_STRIBECK_VELOCITY, Friction, JointDrive, Motor,
 };
