@@ -1,0 +1,59 @@
+//! `kind = "animation"`: the arm moving, as a GIF.
+
+use super::{Context, FieldError, OutputKind, RawOutput};
+
+/// GIF delays are whole centiseconds and viewers slow down frames shorter than 2 cs.
+pub const MIN_FRAME_DELAY: f64 = 0.02;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Animation {
+    /// Draw the path of the last mass over the last `trail_seconds`.
+    pub trail: bool,
+    /// Length of the trail, simulated s.
+    pub trail_seconds: f64,
+    /// Playback speed: simulated seconds per second of GIF.
+    pub speed: f64,
+    /// Every `every`-th frame of the run is drawn.
+    pub every: u64,
+}
+
+/// Checks the fields of an animation.
+pub(super) fn check(
+    raw: &RawOutput,
+    context: &Context,
+    field: &dyn Fn(&str) -> String,
+) -> Result<OutputKind, FieldError> {
+    let fail = |name: &str, message: String| Err((field(name), message));
+    let speed = raw.speed.unwrap_or(1.0);
+    if !(speed.is_finite() && speed > 0.0) {
+        return fail("speed", format!("must be > 0 (got {speed})"));
+    }
+    let every = raw.every.unwrap_or(1);
+    if every == 0 {
+        return fail("every", "must be >= 1 (got 0)".into());
+    }
+    let delay = every as f64 / context.fps / speed;
+    if delay < MIN_FRAME_DELAY {
+        let needed = (MIN_FRAME_DELAY * context.fps * speed).ceil();
+        return fail(
+            "every",
+            format!(
+                "frames would last {:.1} ms; GIF viewers slow down frames shorter than 20 ms, so set every >= {needed}",
+                1000.0 * delay
+            ),
+        );
+    }
+    let trail_seconds = raw.trail_seconds.unwrap_or(2.0);
+    if !(trail_seconds.is_finite() && trail_seconds > 0.0) {
+        return fail(
+            "trail_seconds",
+            format!("must be > 0 (got {trail_seconds})"),
+        );
+    }
+    Ok(OutputKind::Animation(Animation {
+        trail: raw.trail.unwrap_or(false),
+        trail_seconds,
+        speed,
+        every,
+    }))
+}

@@ -1,0 +1,440 @@
+//! `[[outputs]]` tables: what a scenario renders. Each has a `kind` and a `file` (its
+//! extension picks the format); the other fields belong to one kind each.
+
+use std::path::{Component, Path, PathBuf};
+
+use serde::Deserialize;
+
+use super::constant;
+use super::constant::Constant;
+
+mod animation;
+mod basins;
+mod frame;
+mod phase;
+mod sweep;
+mod timeseries;
+
+pub use animation::Animation;
+pub use basins::Basins;
+pub use phase::Phase;
+pub use sweep::{Direction, Parameter, Sweep};
+pub use timeseries::Panel;
+
+/// Smallest and largest image side, px.
+pub const IMAGE_SIDE: (u32, u32) = (64, 4096);
+/// Image formats, picked by the file's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Gif,
+    Png,
+    Svg,
+    Pdf,
+}
+
+/// Smallest and largest `scale`.
+pub const SCALE: (f64, f64) = (0.5, 8.0);
+/// Largest side of an image in device pixels (`size × scale`).
+pub const MAX_PIXEL_SIDE: f64 = 16384.0;
+
+/// Where a figure's legend goes.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Legend {
+    /// A corner that hides no data, else outside the axes.
+    Best,
+    UpperLeft,
+    UpperRight,
+    LowerLeft,
+    LowerRight,
+    /// Right of the axes.
+    Outside,
+    None,
+}
+
+/// One artifact a scenario renders.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Output {
+    /// Relative path below the scenario's output folder.
+    pub file: PathBuf,
+    pub format: Format,
+    /// Width and height, logical px.
+    pub size: (u32, u32),
+    /// Device pixels per logical pixel: the image is `size × scale` px, and every length
+    /// in it scales together (matplotlib's dpi / 100).
+    pub scale: f64,
+    /// Where the legend goes (phase planes and time series).
+    pub legend: Legend,
+    /// Whether arm figures show the time and velocity caption.
+    pub caption: bool,
+    /// The figure's title, instead of the scenario's.
+    pub title: Option<String>,
+    /// Angle axes in degrees (`angle_unit = "deg"`; phase planes, basin maps, time series).
+    pub degrees: bool,
+    pub kind: OutputKind,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum OutputKind {
+    /// The arm moving, as a GIF.
+    Animation(Animation),
+    /// θ' against θ for one joint: a vector field with trajectories.
+    Phase(Phase),
+    /// Quantities against time, one panel each (θᵢ, θᵢ' and energy unless `panels` says).
+    TimeSeries {
+        panels: Vec<Panel>,
+        /// The joints drawn (0-based, in the order given); all when empty.
+        joints: Vec<usize>,
+        /// The stretch of time shown, s; the whole run when `None`.
+        span: Option<(f64, f64)>,
+    },
+    /// One still of the arm at time `t`, s.
+    Frame { t: f64 },
+    /// Where each start (θ₀, θ̇₀) of one joint ends, as a map coloured by attractor.
+    Basins(Basins),
+    /// Terminal velocity of one joint against a parameter, by continuation.
+    Sweep(Sweep),
+}
+
+/// The unit figures label angles in.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum AngleUnit {
+    Rad,
+    Deg,
+}
+
+impl OutputKind {
+    /// The name used in scenario files and the manifest.
+    pub fn name(&self) -> &'static str {
+        match self {
+            OutputKind::Animation(_) => "animation",
+            OutputKind::Phase(_) => "phase",
+            OutputKind::TimeSeries { .. } => "timeseries",
+            OutputKind::Frame { .. } => "frame",
+            OutputKind::Basins(_) => "basins",
+            OutputKind::Sweep(_) => "sweep",
+        }
+    }
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+enum RawKind {
+    Animation,
+    Phase,
+    Timeseries,
+    Frame,
+    Basins,
+    Sweep,
+}
+
+impl RawKind {
+    fn name(self) -> &'static str {
+        match self {
+            RawKind::Animation => "animation",
+            RawKind::Phase => "phase",
+            RawKind::Timeseries => "timeseries",
+            RawKind::Frame => "frame",
+            RawKind::Basins => "basins",
+            RawKind::Sweep => "sweep",
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawOutput {
+    kind: RawKind,
+    file: String,
+    size: Option<[u32; 2]>,
+    trail: Option<bool>,
+    trail_seconds: Option<f64>,
+    speed: Option<f64>,
+    every: Option<u64>,
+    joint: Option<u64>,
+    theta: Option<[Constant; 2]>,
+    omega: Option<[Constant; 2]>,
+    arrows: Option<[u32; 2]>,
+    trajectories: Option<Vec<RawInitial>>,
+    t: Option<toml::Value>,
+    panels: Option<Vec<Panel>>,
+    joints: Option<Vec<u64>>,
+    title: Option<String>,
+    angle_unit: Option<AngleUnit>,
+    scale: Option<f64>,
+    legend: Option<Legend>,
+    caption: Option<bool>,
+    resolution: Option<[u32; 2]>,
+    horizon: Option<f64>,
+    data: Option<String>,
+    separatrices: Option<bool>,
+    parameter: Option<String>,
+    values: Option<[f64; 2]>,
+    steps: Option<u64>,
+    direction: Option<Direction>,
+    window: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInitial {
+    angle: Constant,
+    velocity: Constant,
+}
+
+/// What `check_outputs` needs to know of the rest of the scenario.
+pub(super) struct Context<'a> {
+    pub joints: usize,
+    pub fps: f64,
+    pub end_time: f64,
+    /// Initial (θ, θ') of each joint.
+    pub initial: &'a [(f64, f64)],
+    /// Whether some joint has a motor.
+    pub motors: bool,
+    /// Whether each joint's applied torque is a formula (a sweep cannot vary it).
+    pub formula_torques: Vec<bool>,
+    /// Simulated time, s.
+    pub duration: f64,
+}
+
+/// A field error: field path and message.
+pub(super) type FieldError = (String, String);
+
+/// Checks every `[[outputs]]` table; none gives the default animation `arm.gif`.
+pub(super) fn check_outputs(
+    raw: Option<Vec<RawOutput>>,
+    context: &Context,
+) -> Result<Vec<Output>, FieldError> {
+    let Some(raw) = raw else {
+        return Ok(vec![Output {
+            file: PathBuf::from("arm.gif"),
+            format: Format::Gif,
+            size: (600, 600),
+            scale: 1.0,
+            legend: Legend::Best,
+            caption: true,
+            title: None,
+            degrees: false,
+            kind: OutputKind::Animation(Animation {
+                trail: false,
+                trail_seconds: 2.0,
+                speed: 1.0,
+                every: 1,
+            }),
+        }]);
+    };
+    let mut outputs: Vec<Output> = Vec::with_capacity(raw.len());
+    for (i, output) in raw.into_iter().enumerate() {
+        let checked = check_output(output, context, &|name: &str| {
+            format!("outputs[{i}].{name}")
+        })?;
+        if let Some(other) = outputs.iter().position(|o| o.file == checked.file) {
+            return Err((
+                format!("outputs[{i}].file"),
+                format!(
+                    "\"{}\" is already written by outputs[{other}]",
+                    checked.file.display()
+                ),
+            ));
+        }
+        outputs.push(checked);
+    }
+    Ok(outputs)
+}
+
+fn check_output(
+    raw: RawOutput,
+    context: &Context,
+    field: &dyn Fn(&str) -> String,
+) -> Result<Output, FieldError> {
+    let fail = |name: &str, message: String| Err((field(name), message));
+    let kind_name = raw.kind.name();
+    // Fields of the other kinds are mistakes, not silently ignored.
+    use RawKind::{
+        Animation as A, Basins as B, Frame as F, Phase as P, Sweep as S, Timeseries as T,
+    };
+    let owners: [(&str, bool, &[RawKind]); 24] = [
+        ("trail", raw.trail.is_some(), &[A]),
+        ("trail_seconds", raw.trail_seconds.is_some(), &[A]),
+        ("speed", raw.speed.is_some(), &[A]),
+        ("every", raw.every.is_some(), &[A]),
+        ("joint", raw.joint.is_some(), &[P, B, S]),
+        ("theta", raw.theta.is_some(), &[P, B]),
+        ("omega", raw.omega.is_some(), &[P, B]),
+        ("arrows", raw.arrows.is_some(), &[P]),
+        ("trajectories", raw.trajectories.is_some(), &[P, B]),
+        ("t", raw.t.is_some(), &[F, T]),
+        ("joints", raw.joints.is_some(), &[T]),
+        ("angle_unit", raw.angle_unit.is_some(), &[P, B, T]),
+        ("panels", raw.panels.is_some(), &[T]),
+        ("legend", raw.legend.is_some(), &[P, T, B, S]),
+        ("caption", raw.caption.is_some(), &[A, F]),
+        ("resolution", raw.resolution.is_some(), &[B]),
+        ("horizon", raw.horizon.is_some(), &[B]),
+        ("data", raw.data.is_some(), &[B, S]),
+        ("parameter", raw.parameter.is_some(), &[S]),
+        ("values", raw.values.is_some(), &[S]),
+        ("steps", raw.steps.is_some(), &[S]),
+        ("direction", raw.direction.is_some(), &[S]),
+        ("window", raw.window.is_some(), &[S]),
+        ("separatrices", raw.separatrices.is_some(), &[P, B]),
+    ];
+    for (name, set, kinds) in owners {
+        if set && !kinds.contains(&raw.kind) {
+            let names: Vec<String> = kinds.iter().map(|k| format!("\"{}\"", k.name())).collect();
+            return fail(
+                name,
+                format!(
+                    "belongs to kind = {}, not \"{kind_name}\"",
+                    names.join(" or ")
+                ),
+            );
+        }
+    }
+    let file = check_file(&raw.file).map_err(|message| (field("file"), message))?;
+    let extension = file
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    let format = match (raw.kind, extension.as_str()) {
+        (RawKind::Animation, "gif") => Format::Gif,
+        (RawKind::Animation, _) => {
+            return fail(
+                "file",
+                format!("an animation is a .gif (got \"{}\")", raw.file),
+            );
+        }
+        (_, "png") => Format::Png,
+        (_, "svg") => Format::Svg,
+        (_, "pdf") => Format::Pdf,
+        (_, _) => {
+            return fail(
+                "file",
+                format!(
+                    "a {kind_name} is a .png, .svg or .pdf (got \"{}\")",
+                    raw.file
+                ),
+            );
+        }
+    };
+    let size = match raw.size {
+        None => (600, 600),
+        Some([w, h]) => {
+            for value in [w, h] {
+                if !(IMAGE_SIDE.0..=IMAGE_SIDE.1).contains(&value) {
+                    return fail(
+                        "size",
+                        format!(
+                            "sides must be {} to {} px (got [{w}, {h}])",
+                            IMAGE_SIDE.0, IMAGE_SIDE.1
+                        ),
+                    );
+                }
+            }
+            (w, h)
+        }
+    };
+    let scale = raw.scale.unwrap_or(1.0);
+    if !(scale.is_finite() && (SCALE.0..=SCALE.1).contains(&scale)) {
+        return fail(
+            "scale",
+            format!("must be {} to {} (got {scale})", SCALE.0, SCALE.1),
+        );
+    }
+    if f64::from(size.0.max(size.1)) * scale > MAX_PIXEL_SIDE {
+        return fail(
+            "scale",
+            format!(
+                "size × scale must be at most {MAX_PIXEL_SIDE} px a side (got {} × {scale})",
+                size.0.max(size.1)
+            ),
+        );
+    }
+    let kind = match raw.kind {
+        RawKind::Animation => animation::check(&raw, context, field)?,
+        RawKind::Phase => phase::check(&raw, context, field)?,
+        RawKind::Basins => basins::check(&raw, context, field)?,
+        RawKind::Sweep => sweep::check(&raw, context, field)?,
+        RawKind::Timeseries => timeseries::check(&raw, context, field)?,
+        RawKind::Frame => frame::check(&raw, context, field)?,
+    };
+    Ok(Output {
+        file,
+        format,
+        size,
+        scale,
+        legend: raw.legend.unwrap_or(Legend::Best),
+        caption: raw.caption.unwrap_or(true),
+        title: raw.title,
+        degrees: raw.angle_unit == Some(AngleUnit::Deg),
+        kind,
+    })
+}
+
+/// A joint number as written (from 1) of an arm of `joints` joints.
+pub(super) fn check_joint(joint: u64, joints: usize) -> Result<(), String> {
+    if joint < 1 || joint as usize > joints {
+        return Err(format!(
+            "must be 1 to {joints} (the scenario's joints; got {joint})"
+        ));
+    }
+    Ok(())
+}
+
+/// A TOML number as f64.
+pub(super) fn number(value: &toml::Value) -> Option<f64> {
+    match value {
+        toml::Value::Integer(i) => Some(*i as f64),
+        toml::Value::Float(x) => Some(*x),
+        _ => None,
+    }
+}
+
+/// A `data` file: a `.csv` path inside the output folder, if given.
+pub(super) fn check_data(file: Option<&str>) -> Result<Option<PathBuf>, String> {
+    let Some(text) = file else {
+        return Ok(None);
+    };
+    let path = check_file(text)?;
+    if path.extension().and_then(|e| e.to_str()) != Some("csv") {
+        return Err(format!("must name a .csv file (got \"{text}\")"));
+    }
+    Ok(Some(path))
+}
+
+/// A relative path that stays inside the output folder, and that the manifest will accept.
+fn check_file(file: &str) -> Result<PathBuf, String> {
+    let path = Path::new(file);
+    if file.is_empty() || path.file_name().is_none() {
+        return Err(format!("must name a file (got \"{file}\")"));
+    }
+    for component in path.components() {
+        match component {
+            Component::Normal(_) => {}
+            Component::CurDir => {}
+            _ => {
+                return Err(format!(
+                    "must be a relative path inside the output folder (got \"{file}\")"
+                ));
+            }
+        }
+    }
+    let path: PathBuf = path
+        .components()
+        .filter(|c| *c != Component::CurDir)
+        .collect();
+    // As the manifest will list it, checked as the manifest checks it.
+    let listed: Vec<String> = path
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    crate::names::check_relative(&listed.join("/")).map_err(|reason| {
+        format!(
+            "must be a relative path inside the output folder: it {reason} (got \"{}\")",
+            file.escape_debug()
+        )
+    })?;
+    Ok(path)
+}

@@ -1,0 +1,186 @@
+//! `kind = "sweep"`: terminal velocity of one joint against a parameter, by continuation.
+
+use std::path::PathBuf;
+
+use serde::Deserialize;
+
+use super::{Context, FieldError, OutputKind, RawOutput, check_data, check_joint};
+
+/// A scenario field a sweep varies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Parameter {
+    /// g, m/s².
+    Gravity,
+    /// `joints[i].torque`, N·m (a number, not a formula).
+    Torque(usize),
+    /// `joints[i].mass`, kg.
+    Mass(usize),
+    /// `joints[i].length`, m.
+    Length(usize),
+    /// `joints[i].friction`, the paper's B, 1/s.
+    Friction(usize),
+    /// `joints[i].damping`, N·m·s/rad.
+    Damping(usize),
+}
+
+impl Parameter {
+    /// The path as written in scenario files and error messages.
+    pub fn path(&self) -> String {
+        match self {
+            Parameter::Gravity => "gravity".into(),
+            Parameter::Torque(i) => format!("joints[{i}].torque"),
+            Parameter::Mass(i) => format!("joints[{i}].mass"),
+            Parameter::Length(i) => format!("joints[{i}].length"),
+            Parameter::Friction(i) => format!("joints[{i}].friction"),
+            Parameter::Damping(i) => format!("joints[{i}].damping"),
+        }
+    }
+
+    /// The unit of its values.
+    pub fn unit(&self) -> &'static str {
+        match self {
+            Parameter::Gravity => "m/s²",
+            Parameter::Torque(_) => "N·m",
+            Parameter::Mass(_) => "kg",
+            Parameter::Length(_) => "m",
+            Parameter::Friction(_) => "1/s",
+            Parameter::Damping(_) => "N·m·s/rad",
+        }
+    }
+
+    /// Reads `text` ("joints[0].torque", "gravity") against `joints` joints.
+    fn parse(text: &str, joints: usize) -> Result<Self, String> {
+        let known = "gravity, joints[i].torque, .mass, .length, .friction or .damping";
+        if text == "gravity" {
+            return Ok(Parameter::Gravity);
+        }
+        let parsed = text
+            .strip_prefix("joints[")
+            .and_then(|rest| rest.split_once("]."))
+            .and_then(|(index, field)| index.parse::<usize>().ok().map(|i| (i, field)));
+        let Some((i, field)) = parsed else {
+            return Err(format!(
+                "\"{text}\" is not a field a sweep can vary ({known})"
+            ));
+        };
+        if i >= joints {
+            return Err(format!(
+                "\"{text}\" names joints[{i}], but the scenario has joints[0] to joints[{}]",
+                joints - 1
+            ));
+        }
+        Ok(match field {
+            "torque" => Parameter::Torque(i),
+            "mass" => Parameter::Mass(i),
+            "length" => Parameter::Length(i),
+            "friction" => Parameter::Friction(i),
+            "damping" => Parameter::Damping(i),
+            _ => {
+                return Err(format!(
+                    "\"{text}\" is not a field a sweep can vary ({known})"
+                ));
+            }
+        })
+    }
+}
+
+/// Which way a sweep goes.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Direction {
+    Up,
+    Down,
+    /// Up, then down from where up ended: the hysteresis loop.
+    Both,
+}
+
+/// Most steps of a sweep.
+pub const MAX_STEPS: u64 = 10_000;
+
+/// A bifurcation diagram: terminal velocity of `joint` against `parameter`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sweep {
+    pub parameter: Parameter,
+    /// From and to.
+    pub values: (f64, f64),
+    /// Evenly spaced values, ≥ 2.
+    pub steps: u64,
+    pub direction: Direction,
+    /// Averaging window of each step's terminal velocity, s.
+    pub window: f64,
+    /// Index of the joint (0-based).
+    pub joint: usize,
+    /// A CSV file beside the figure with one row per step.
+    pub data: Option<PathBuf>,
+}
+
+/// Checks the fields of a sweep.
+pub(super) fn check(
+    raw: &RawOutput,
+    context: &Context,
+    field: &dyn Fn(&str) -> String,
+) -> Result<OutputKind, FieldError> {
+    let fail = |name: &str, message: String| Err((field(name), message));
+    let Some(text) = &raw.parameter else {
+        return fail(
+            "parameter",
+            "is needed: the field to vary, e.g. \"joints[0].torque\"".into(),
+        );
+    };
+    let parameter = Parameter::parse(text, context.joints).map_err(|m| (field("parameter"), m))?;
+    if let Parameter::Torque(i) = parameter
+        && context.formula_torques[i]
+    {
+        return fail(
+            "parameter",
+            format!("joints[{i}].torque is a formula; a sweep varies a number"),
+        );
+    }
+    let Some([from, to]) = raw.values else {
+        return fail("values", "is needed: [from, to]".into());
+    };
+    if !(from.is_finite() && to.is_finite() && from != to) {
+        return fail(
+            "values",
+            format!("must be [from, to], two different finite numbers (got [{from}, {to}])"),
+        );
+    }
+    let positive = matches!(parameter, Parameter::Mass(_) | Parameter::Length(_));
+    let non_negative = matches!(parameter, Parameter::Friction(_) | Parameter::Damping(_));
+    if (positive && from.min(to) <= 0.0) || (non_negative && from.min(to) < 0.0) {
+        return fail(
+            "values",
+            format!(
+                "{} must stay {} (got [{from}, {to}])",
+                parameter.path(),
+                if positive { "> 0" } else { ">= 0" }
+            ),
+        );
+    }
+    let steps = raw.steps.unwrap_or(21);
+    if !(2..=MAX_STEPS).contains(&steps) {
+        return fail("steps", format!("must be 2 to {MAX_STEPS} (got {steps})"));
+    }
+    let window = raw.window.unwrap_or(10.0_f64.min(context.duration));
+    if !(window.is_finite() && window > 0.0 && window <= context.duration) {
+        return fail(
+            "window",
+            format!(
+                "must be > 0 and at most the duration, {} s (got {window})",
+                context.duration
+            ),
+        );
+    }
+    let joint = raw.joint.unwrap_or(1);
+    check_joint(joint, context.joints).map_err(|m| (field("joint"), m))?;
+    let data = check_data(raw.data.as_deref()).map_err(|m| (field("data"), m))?;
+    Ok(OutputKind::Sweep(Sweep {
+        parameter,
+        values: (from, to),
+        steps,
+        direction: raw.direction.unwrap_or(Direction::Both),
+        window,
+        joint: joint as usize - 1,
+        data,
+    }))
+}

@@ -1,0 +1,114 @@
+//! `kind = "timeseries"`: quantities against time, one panel each.
+
+use serde::Deserialize;
+
+use super::{Context, FieldError, OutputKind, RawOutput, check_joint, number};
+
+/// One panel of a time series: a quantity per joint (or of the whole arm) against t.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Panel {
+    /// θᵢ, rad.
+    Angle,
+    /// θᵢ', rad/s.
+    Velocity,
+    /// Kinetic plus potential energy, J.
+    Energy,
+    /// Actuator torque (formula, motor and controller), N·m.
+    Torque,
+    /// Friction torque besides the viscous term, N·m.
+    Friction,
+    /// Motor current, A.
+    Current,
+    /// Motor voltage, V.
+    Voltage,
+}
+
+impl Panel {
+    /// The panels of a time series that does not say.
+    pub const DEFAULT: [Panel; 3] = [Panel::Angle, Panel::Velocity, Panel::Energy];
+
+    /// Whether the panel shows what a joint's drive does (not the state).
+    pub fn is_signal(self) -> bool {
+        !matches!(self, Panel::Angle | Panel::Velocity | Panel::Energy)
+    }
+}
+
+/// The most panels one time series draws.
+pub const MAX_PANELS: usize = 7;
+
+/// Checks the fields of a time series.
+pub(super) fn check(
+    raw: &RawOutput,
+    context: &Context,
+    field: &dyn Fn(&str) -> String,
+) -> Result<OutputKind, FieldError> {
+    let fail = |name: &str, message: String| Err((field(name), message));
+    let panels = raw
+        .panels
+        .clone()
+        .unwrap_or_else(|| Panel::DEFAULT.to_vec());
+    if panels.is_empty() || panels.len() > MAX_PANELS {
+        return fail(
+            "panels",
+            format!("must list 1 to {MAX_PANELS} panels (got {})", panels.len()),
+        );
+    }
+    for (k, panel) in panels.iter().enumerate() {
+        if panels[..k].contains(panel) {
+            return fail(
+                &format!("panels[{k}]"),
+                format!("{panel:?} is listed twice").to_lowercase(),
+            );
+        }
+        if matches!(panel, Panel::Current | Panel::Voltage) && !context.motors {
+            return fail(
+                &format!("panels[{k}]"),
+                format!("{panel:?} needs a joint with a [joints.motor]").to_lowercase(),
+            );
+        }
+    }
+    let joints = match &raw.joints {
+        None => Vec::new(),
+        Some(list) => {
+            if list.is_empty() {
+                return fail("joints", "must list at least one joint".into());
+            }
+            let mut checked = Vec::with_capacity(list.len());
+            for (k, &joint) in list.iter().enumerate() {
+                check_joint(joint, context.joints)
+                    .map_err(|m| (field(&format!("joints[{k}]")), m))?;
+                checked.push(joint as usize - 1);
+            }
+            checked
+        }
+    };
+    let span = match &raw.t {
+        None => None,
+        Some(value) => {
+            let ends = value
+                .as_array()
+                .filter(|a| a.len() == 2)
+                .and_then(|a| Some((number(&a[0])?, number(&a[1])?)));
+            match ends {
+                Some((from, to)) if from < to && from >= 0.0 && to <= context.end_time + 1e-9 => {
+                    Some((from, to))
+                }
+                _ => {
+                    return fail(
+                        "t",
+                        format!(
+                            "must be [from, to] within the run, 0 to {} s, from < to (got {value})",
+                            context.end_time
+                        ),
+                    );
+                }
+            }
+        }
+    };
+    Ok(OutputKind::TimeSeries {
+        panels,
+        joints,
+        span,
+    })
+}
