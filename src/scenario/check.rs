@@ -1,69 +1,20 @@
-//! The Checker: raw values ([`super::raw`]) turned into a checked [`Scenario`], one field at
-//! a time, every error naming its field.
-
-use std::path::Path;
+//! A whole scenario checked: raw values ([`super::raw`]) turned into a [`Scenario`], the
+//! joints by [`super::joints`], the outputs by [`super::outputs`], the solver and variants
+//! here, on the field checks of [`super::fields`].
 
 use crate::model::{Arm, Link};
 use crate::ode::{Method, Settings};
 use crate::trajectory::FrameClock;
 
+use super::fields::Checker;
 use super::raw::{RawMethod, RawScenario, RawSolver, RawVariant};
 use super::{
     Joint, MAX_FRAMES, MAX_JOINTS, MAX_VARIANTS, ModelKind, Scenario, ScenarioError, Variant,
-    constant, joints, outputs,
+    joints, outputs,
 };
 
-/// Turns raw values into checked ones, one field at a time.
-pub(super) struct Checker<'a, E: Fn(String, String) -> ScenarioError> {
-    pub(super) path: &'a Path,
-    pub(super) errors: E,
-}
-
 impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
-    pub(super) fn fail<T>(
-        &self,
-        field: impl Into<String>,
-        message: impl Into<String>,
-    ) -> Result<T, ScenarioError> {
-        Err((self.errors)(field.into(), message.into()))
-    }
-
-    pub(super) fn finite(&self, field: &str, value: f64) -> Result<f64, ScenarioError> {
-        if value.is_finite() {
-            Ok(value)
-        } else {
-            self.fail(field, format!("must be a finite number (got {value})"))
-        }
-    }
-
-    /// A number or constant formula (`"90*deg"`); 0 when left out.
-    pub(super) fn constant(
-        &self,
-        field: &str,
-        value: Option<&constant::Constant>,
-    ) -> Result<f64, ScenarioError> {
-        match value {
-            None => Ok(0.0),
-            Some(value) => value.value().or_else(|message| self.fail(field, message)),
-        }
-    }
-
-    pub(super) fn positive(&self, field: &str, value: f64) -> Result<f64, ScenarioError> {
-        if self.finite(field, value)? > 0.0 {
-            Ok(value)
-        } else {
-            self.fail(field, format!("must be > 0 (got {value})"))
-        }
-    }
-
-    pub(super) fn non_negative(&self, field: &str, value: f64) -> Result<f64, ScenarioError> {
-        if self.finite(field, value)? >= 0.0 {
-            Ok(value)
-        } else {
-            self.fail(field, format!("must be >= 0 (got {value})"))
-        }
-    }
-
+    /// The whole scenario: every field checked, the arm, joints, outputs and variants built.
     pub(super) fn scenario(&self, raw: RawScenario) -> Result<Scenario, ScenarioError> {
         let duration = self.positive("duration", raw.duration)?;
         let fps = self.positive("fps", raw.fps.unwrap_or(30.0))?;

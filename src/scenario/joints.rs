@@ -4,7 +4,7 @@
 use serde::Deserialize;
 
 use super::ScenarioError;
-use super::check::Checker;
+use super::fields::Checker;
 use crate::drive::{
     Controller, DEFAULT_STICK_VELOCITY, DEFAULT_STRIBECK_VELOCITY, Friction, JointDrive, Motor,
 };

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use super::check::Checker;
+use super::fields::Checker;
 use super::hints::{layout_hint, location, with_suggestion};
 use super::raw::RawScenario;
 use super::{MAX_FILE_BYTES, Scenario, ScenarioError};

@@ -15,6 +15,7 @@ use crate::trajectory::FrameClock;
 
 mod check;
 mod constant;
+mod fields;
 mod hints;
 mod joints;
 mod load;
