@@ -1,15 +1,28 @@
 //! armsim simulates planar robot arms from first principles (after *Robotic Arm Dynamics
 //! Simulation — A First Principles Analysis*) and renders what they do.
 //!
-//! Data flows one way:
+//! Data flows one way, and `src/` is laid out along it:
 //!
 //! ```text
-//! scenario (TOML) ──► model (equations of motion) ──► ode (DOP853 / RK45 / RK4)
-//!     ──► trajectory (frames at t_k = k/fps by dense output) ──► simulate (frames, summary)
-//!     ──► draw (plotters charts and f64 data onto one scene of paths and glyph outlines)
-//!     ──► encode (tiny-skia pixels → PNG / GIF; the same scene → SVG / PDF)
-//!     ──► render (a scenario's outputs, batches) ──► csv / output (atomic files) ──► cli
+//! scenario/ (TOML → checked Scenario; formulas by expr/)
+//!     ──► physics: arm/ (geometry) · drive/ (torques: formulas, motors, controllers,
+//!                  friction) · model/ (equations of motion) · ode/ (DOP853 / RK45 / RK4,
+//!                  dense output) · trajectory (states at t_k = k/fps) · simulate (frames,
+//!                  summary)
+//!     ──► analysis/ (phase portraits, separatrices, basins, sweeps, rotations, windows)
+//!     ──► draw/ (plotters charts and f64 data onto one scene of paths and glyph outlines)
+//!     ──► encode/ (tiny-skia pixels → PNG / GIF; the same scene → SVG / PDF)
+//!     ──► render/ (one small room per output kind, a short dispatcher, batches, shards)
+//!     ──► publish/ (atomic files, manifest, locks, CSV, gallery, Markdown, HTML; diff/)
+//!     ──► cli (clap arguments → options → library calls; exit codes)
 //! ```
+//!
+//! Imports run the other way, each module using only those below it in this list (checked
+//! by `tests/layout.rs`, which also refuses any circle between files): `message`,
+//! `deadline`, `names` (small helpers every stage may use: one-line messages, the time
+//! limit, the names inside an output folder), `expr`, `arm`, `drive`, `ode`, `trajectory`,
+//! `model`, `scenario` (it builds the models it names), `analysis`, `simulate`, `publish`,
+//! `draw`, `encode`, `render`, `cli`.
 
 pub mod analysis;
 pub mod arm;

@@ -1,6 +1,6 @@
-//! A whole scenario checked: raw values ([`super::raw`]) turned into a [`Scenario`], the
-//! joints by [`super::joints`], the outputs by [`super::outputs`], the solver and variants
-//! here, on the field checks of [`super::fields`].
+//! A whole scenario checked: raw values (`raw.rs`) turned into a [`Scenario`], the
+//! joints by `joints.rs`, the outputs by `outputs/`, the solver and variants
+//! here, on the field checks of `fields.rs`.
 
 use crate::model::{Arm, Link};
 use crate::ode::{Method, Settings};

@@ -1,5 +1,5 @@
 //! The Checker: one field at a time, every error naming its field. The rooms that check
-//! parts of a scenario ([`super::joints`], [`super::check`]) add methods to it.
+//! parts of a scenario (`joints.rs`, `check.rs`) add methods to it.
 
 use std::path::Path;
 

@@ -1,3 +1,10 @@
+//! Scenario: takes a TOML file and gives a checked [`Scenario`] (the arm, its joints and
+//! drives, the solver settings, the outputs to render and the variants), or one-line errors
+//! that name the file and the field. Rooms: the checked types (here), the file as serde
+//! reads it (`raw.rs`), loading and the retry loop that reports every problem (`load.rs`),
+//! hints and suggestions (`hints.rs`), the Checker (`fields.rs`, `check.rs`, `joints.rs`)
+//! and the `[[outputs]]` by kind (`outputs/`). Formulas are [`crate::expr`]'s.
+//!
 //! Scenario files (TOML): what is simulated. The raw file is read by serde into `Raw*`
 //! structs (unknown fields are errors), then checked field by field into a [`Scenario`].
 //! Every error is one line naming the file and the field: see [`ScenarioError`].

@@ -1,5 +1,5 @@
 //! A scenario file as serde reads it: `Raw*` structs, unknown fields refused, nothing
-//! checked yet ([`super::check`] does that).
+//! checked yet (`check.rs` does that).
 
 use serde::Deserialize;
 

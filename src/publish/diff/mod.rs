@@ -1,5 +1,7 @@
-//! `armsim diff`: two output folders compared through their manifests, artifact by artifact
-//! ([`compare_folders`]), pixel by pixel where they are rasters ([`raster`]), and the report
+//! `armsim diff`: takes two output folders and gives, artifact by artifact, whether each is
+//! identical, within tolerance, changed, missing or added, compared through their manifests
+//! ([`compare_folders`]), pixel by pixel where they are rasters ([`raster`] for a PNG,
+//! [`animation`] frame by frame for a GIF, on the arithmetic of [`compare`]), and the report
 //! of what changed ([`report`]).
 
 pub mod animation;
