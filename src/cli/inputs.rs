@@ -1,0 +1,46 @@
+//! The scenario files a command's paths name: files as given, folders by their `.toml`
+//! files.
+
+use std::path::{Path, PathBuf};
+
+/// The scenario files that `paths` name, and one line per path that names none.
+pub(super) fn collect_scenario_files(paths: &[PathBuf]) -> (Vec<PathBuf>, Vec<String>) {
+    let mut files = Vec::new();
+    let mut problems = Vec::new();
+    for path in paths {
+        match scenario_files(path) {
+            Ok(found) if found.is_empty() => {
+                problems.push(format!("{}: no .toml scenario files here", path.display()))
+            }
+            Ok(found) => files.extend(found),
+            Err(error) => problems.push(error),
+        }
+    }
+    (files, problems)
+}
+
+/// `path` itself if it is a file, else every `.toml` file below it, sorted.
+pub fn scenario_files(path: &Path) -> Result<Vec<PathBuf>, String> {
+    let metadata =
+        std::fs::metadata(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    if !metadata.is_dir() {
+        return Ok(vec![path.to_path_buf()]);
+    }
+    let mut files = Vec::new();
+    let mut folders = vec![path.to_path_buf()];
+    while let Some(folder) = folders.pop() {
+        let entries = std::fs::read_dir(&folder)
+            .map_err(|e| format!("{}: cannot read: {e}", folder.display()))?;
+        for entry in entries {
+            let entry = entry.map_err(|e| format!("{}: cannot read: {e}", folder.display()))?;
+            let entry_path = entry.path();
+            if entry_path.is_dir() {
+                folders.push(entry_path);
+            } else if entry_path.extension().is_some_and(|e| e == "toml") {
+                files.push(entry_path);
+            }
+        }
+    }
+    files.sort();
+    Ok(files)
+}
