@@ -2,8 +2,9 @@
 //! direction it turns, or unsettled), the separatrices that bound the basins, and chosen
 //! trajectories on top.
 
-use super::axes::{self, AxesSpec, Entry, Frame, LegendPlace, Rect, Swatch};
+use super::axes::{self, AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
+use super::legend::{self, Entry, LegendPlace, Swatch};
 use super::phase::{angle_unit, draw_equilibrium, draw_separatrices, separatrix_entries, simplify};
 use super::scene::{Color, Path, Point, Stroke};
 use super::style;
@@ -115,7 +116,7 @@ pub fn draw_basins(
     }
     let outer: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
     let mut frame = Frame::layout(outer, &axes_spec, &theme, None);
-    let size = axes::legend_size(&entries, &theme);
+    let size = legend::legend_size(&entries, &theme);
     // The map fills the plot: the legend goes beside it where there is room.
     let mut legend_at = None;
     if look.legend != LegendPlace::None && size.0 < 0.45 * (outer.2 - outer.0) {
@@ -159,7 +160,7 @@ pub fn draw_basins(
         Stroke::round(theme.axis),
     );
     if let Some(at) = legend_at {
-        axes::draw_legend(canvas, &entries, at, &theme);
+        legend::draw_legend(canvas, &entries, at, &theme);
     }
     Ok(())
 }

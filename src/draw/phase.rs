@@ -2,8 +2,9 @@
 //! magnitude with a colour bar saying so, one colour per trajectory with its start in the
 //! legend, the equilibria marked, and a note when the plane is a slice of a larger state.
 
-use super::axes::{self, AxesSpec, Entry, Frame, LegendPlace, Rect, Swatch};
+use super::axes::{self, AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
+use super::legend::{self, Entry, LegendPlace, Swatch};
 use super::scene::{Cap, Color, Path, Point, Stroke};
 use super::style::{self, Theme};
 use super::text::{self, Align, Baseline};
@@ -80,11 +81,12 @@ pub fn draw_phase(
     };
     let entries = legend_entries(portrait, &theme, look.degrees);
     let mut frame = Frame::layout(outer, &axes_spec, &theme, None);
-    let legend_size = axes::legend_size(&entries, &theme);
+    let legend_size = legend::legend_size(&entries, &theme);
     let mut legend_at = None;
     if !entries.is_empty() && look.legend != LegendPlace::None {
         let data = data_points(portrait, &frame);
-        legend_at = axes::legend_corner(frame.plot, legend_size, look.legend, &data, &theme, false);
+        legend_at =
+            legend::legend_corner(frame.plot, legend_size, look.legend, &data, &theme, false);
         // Outside only where there is room for it (thumbnails go without a legend).
         let fits = legend_size.0 < 0.4 * (outer.2 - outer.0)
             && legend_size.1 < frame.plot.3 - frame.plot.1;
@@ -147,7 +149,7 @@ pub fn draw_phase(
         bar.draw(canvas, &frame, outer.2 + 2.0 * theme.gap, &theme);
     }
     if let Some(at) = legend_at {
-        axes::draw_legend(canvas, &entries, at, &theme);
+        legend::draw_legend(canvas, &entries, at, &theme);
     }
     Ok(())
 }

@@ -2,8 +2,9 @@
 //! E(t) by default, and what the joints' drives do (torque, friction, motor current and
 //! voltage) when asked.
 
-use super::axes::{self, AxesSpec, Entry, Frame, LegendPlace, Rect, Swatch};
+use super::axes::{self, AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
+use super::legend::{self, Entry, LegendPlace, Swatch};
 use super::phase::simplify;
 use super::scene::{Color, Path, Point, Stroke};
 use super::style::{self, Theme};
@@ -207,7 +208,7 @@ pub fn draw_series(
         .collect();
     let sizes: Vec<(f64, f64)> = entries
         .iter()
-        .map(|e| axes::legend_size(e, &theme))
+        .map(|e| legend::legend_size(e, &theme))
         .collect();
     let mut frames = lay_out(width - theme.pad);
     let mut corners: Vec<Option<Point>> = vec![None; data.len()];
@@ -216,7 +217,7 @@ pub fn draw_series(
         for (k, frame) in frames.iter().enumerate() {
             let points = pixels(series, &data[k], frame);
             corners[k] =
-                axes::legend_corner(frame.plot, sizes[k], look.legend, &points, &theme, false);
+                legend::legend_corner(frame.plot, sizes[k], look.legend, &points, &theme, false);
             outside |= corners[k].is_none();
         }
         let widest = sizes.iter().map(|s| s.0).fold(0.0, f64::max);
@@ -256,7 +257,7 @@ pub fn draw_series(
         }
         canvas.clip(None);
         if let Some(at) = corners[k] {
-            axes::draw_legend(canvas, &entries[k], at, &theme);
+            legend::draw_legend(canvas, &entries[k], at, &theme);
         }
     }
     Ok(())

@@ -2,8 +2,9 @@
 //! downward passes in two colours with arrowheads along their way, their jumps dashed, and
 //! the paper's estimate τ/(B m L²) where it applies.
 
-use super::axes::{self, AxesSpec, Entry, Frame, LegendPlace, Rect, Swatch};
+use super::axes::{self, AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
+use super::legend::{self, Entry, LegendPlace, Swatch};
 use super::scene::{Cap, Color, Path, Point, Stroke};
 use super::style;
 use super::{DrawError, dotted};
@@ -83,12 +84,13 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
     }
     let outer: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
     let mut frame = Frame::layout(outer, &spec, &theme, None);
-    let size = axes::legend_size(&entries, &theme);
+    let size = legend::legend_size(&entries, &theme);
     let points: Vec<Point> = steps
         .iter()
         .map(|s| frame.to_px((s.value, s.terminal_velocity)))
         .collect();
-    let mut legend_at = axes::legend_corner(frame.plot, size, look.legend, &points, &theme, false);
+    let mut legend_at =
+        legend::legend_corner(frame.plot, size, look.legend, &points, &theme, false);
     if legend_at.is_none() && look.legend != LegendPlace::None && size.0 < 0.4 * (outer.2 - outer.0)
     {
         frame = Frame::layout(
@@ -165,7 +167,7 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
     }
     canvas.clip(None);
     if let Some(at) = legend_at {
-        axes::draw_legend(canvas, &entries, at, &theme);
+        legend::draw_legend(canvas, &entries, at, &theme);
     }
     Ok(())
 }

@@ -4,7 +4,7 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::analysis::sweep::sweep_counting;
-use crate::draw::axes::LegendPlace;
+use crate::draw::legend::LegendPlace;
 use crate::draw::sweep::SweepLook;
 use crate::scenario::{Output, Parameter, Scenario, Sweep};
 
