@@ -7,6 +7,7 @@ pub mod arm;
 pub mod axes;
 pub mod basins;
 pub mod canvas;
+pub mod colourbar;
 pub mod legend;
 pub mod phase;
 pub mod scene;

@@ -1,0 +1,132 @@
+//! The colour bar of a phase plane's arrows: matplotlib's viridis over the field's
+//! magnitude |(θ', θ̈)|, with its own ticks, right of the plot.
+
+use super::axes::Frame;
+use super::canvas::Canvas;
+use super::dotted;
+use super::scene::{Cap, Color, Path, Stroke};
+use super::style::{self, Theme};
+use super::text::{self, Align, Baseline};
+use super::ticks;
+
+/// A vertical colour bar of the arrows' magnitude, right of the plot.
+pub(super) struct ColourBar {
+    pub(super) low: f64,
+    pub(super) high: f64,
+    pub(super) ticks: Vec<f64>,
+    pub(super) labels: Vec<String>,
+    /// Room it takes right of the plot, px.
+    pub(super) width: f64,
+    pub(super) bar: f64,
+}
+
+impl ColourBar {
+    pub(super) fn new(low: f64, high: f64, theme: &Theme, length: f64) -> Self {
+        let bins = ((length / (2.0 * theme.font)).floor() as usize).clamp(1, 9);
+        let ticks = ticks::locate(low, high, bins);
+        let written = ticks::format(&ticks, low, high);
+        let widest = written
+            .labels
+            .iter()
+            .map(|l| text::measure(l, theme.font).0)
+            .fold(0.0, f64::max);
+        let bar = 1.4 * theme.font;
+        Self {
+            low,
+            high,
+            ticks,
+            labels: written.labels,
+            width: 2.0 * theme.gap
+                + bar
+                + 2.0 * theme.tick
+                + widest
+                + theme.gap
+                + text::line_height(theme.font),
+            bar,
+        }
+    }
+
+    /// Draws the bar with its left edge at `left` px, as tall as the plot of `frame`.
+    pub(super) fn draw(&self, canvas: &Canvas, frame: &Frame, left: f64, theme: &Theme) {
+        let (_, top, _, bottom) = frame.plot;
+        let right = left + self.bar;
+        const STEPS: usize = 64;
+        for k in 0..STEPS {
+            let (a, b) = (k as f64 / STEPS as f64, (k + 1) as f64 / STEPS as f64);
+            let y = |f: f64| bottom - f * (bottom - top);
+            // Each band overlaps the next by a hair so that no seam shows.
+            let overlap = if k + 1 < STEPS { 1.0 } else { 0.0 };
+            canvas.fill(
+                Path::rect(left, y(b) - overlap, right, y(a)),
+                viridis((a + b) / 2.0),
+            );
+        }
+        let ink: Color = style::INK.into();
+        canvas.stroke(
+            Path::rect(left, top, right, bottom),
+            ink,
+            Stroke {
+                width: theme.axis,
+                cap: Cap::Square,
+                dash: None,
+            },
+        );
+        let mut widest: f64 = 0.0;
+        for (&value, label) in self.ticks.iter().zip(&self.labels) {
+            if self.high <= self.low {
+                break;
+            }
+            let y = bottom - (value - self.low) / (self.high - self.low) * (bottom - top);
+            canvas.stroke(
+                Path::polyline([(right, y), (right + theme.tick, y)]),
+                ink,
+                Stroke {
+                    width: theme.axis,
+                    cap: Cap::Butt,
+                    dash: None,
+                },
+            );
+            widest = widest.max(canvas.text(
+                label,
+                (right + 2.0 * theme.tick, y),
+                theme.font,
+                ink,
+                (Align::Start, Baseline::Middle),
+                0,
+            ));
+        }
+        let theta = dotted("θ");
+        canvas.text(
+            &format!("|({theta}, {})|", double_dotted()),
+            (
+                right + 2.0 * theme.tick + widest + theme.gap,
+                0.5 * (top + bottom),
+            ),
+            theme.font,
+            ink,
+            (Align::Centre, Baseline::Top),
+            1,
+        );
+    }
+}
+
+/// "θ̈" where the font has the combining diaeresis, else "θ''".
+fn double_dotted() -> String {
+    let text = "θ\u{308}";
+    if text::covers(text) {
+        text.into()
+    } else {
+        "θ''".into()
+    }
+}
+
+/// matplotlib's viridis at `fraction` (0 to 1), interpolated between 8 stops.
+pub fn viridis(fraction: f64) -> Color {
+    let stops = &style::MAGNITUDE;
+    let f = fraction.clamp(0.0, 1.0) * (stops.len() - 1) as f64;
+    let i = (f.floor() as usize).min(stops.len() - 2);
+    let w = f - i as f64;
+    let (a, b) = (stops[i], stops[i + 1]);
+    let mix = |x: u8, y: u8| (f64::from(x) * (1.0 - w) + f64::from(y) * w).round() as u8;
+    Color::rgb(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
