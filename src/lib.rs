@@ -14,7 +14,7 @@
 //!     ──► encode/ (tiny-skia pixels → PNG / GIF; the same scene → SVG / PDF)
 //!     ──► render/ (one small room per output kind, a short dispatcher, batches, shards)
 //!     ──► publish/ (atomic files, manifest, locks, CSV, gallery, Markdown, HTML; diff/)
-//!     ──► cli (clap arguments → options → library calls; exit codes)
+//!     ──► cli/ (clap arguments → options → library calls; exit codes)
 //! ```
 //!
 //! Imports run the other way, each module using only those below it in this list (checked
