@@ -7,6 +7,8 @@ pub mod arm;
 pub mod axes;
 pub mod basins;
 pub mod canvas;
+pub mod colourbar;
+pub mod legend;
 pub mod phase;
 pub mod scene;
 pub mod series;

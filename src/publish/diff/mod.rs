@@ -1,8 +1,11 @@
-//! `armsim diff`: two output folders compared through their manifests, artifact by artifact
-//! ([`compare_folders`]), pixel by pixel where they are rasters ([`raster`]), and the report
+//! `armsim diff`: takes two output folders and gives, artifact by artifact, whether each is
+//! identical, within tolerance, changed, missing or added, compared through their manifests
+//! ([`compare_folders`]), pixel by pixel where they are rasters ([`raster`] for a PNG,
+//! [`animation`] frame by frame for a GIF, on the arithmetic of [`compare`]), and the report
 //! of what changed ([`report`]).
 
 pub mod animation;
+pub mod compare;
 pub mod raster;
 pub mod report;
 
@@ -12,9 +15,9 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::manifest::{Artifact, read_folder};
-use crate::output::sha256;
-use raster::{Comparison, Side};
+use crate::publish::manifest::{Artifact, read_folder};
+use crate::publish::output::sha256;
+use compare::{Comparison, Side};
 
 /// pytest-mpl's default tolerance: RMS on 0–255.
 pub const DEFAULT_TOLERANCE: f64 = 2.0;
@@ -96,7 +99,7 @@ pub fn compare_folders(
     tolerance: f64,
 ) -> Result<Vec<Difference>, Vec<InputError>> {
     let lock = |folder: &Path| {
-        crate::lock::folder_shared(folder).map_err(|e| vec![InputError(e.to_string())])
+        crate::publish::lock::folder_shared(folder).map_err(|e| vec![InputError(e.to_string())])
     };
     let _locks = (lock(baseline)?, lock(new)?);
     compare_unlocked(baseline, new, tolerance)
@@ -150,15 +153,17 @@ fn dedup(problems: Vec<InputError>) -> Vec<InputError> {
 }
 
 /// Reads file `path` of output folder `folder`: only a regular file inside it, following no
-/// link, at most [`MAX_READ_BYTES`](crate::confined::MAX_READ_BYTES) (1 GiB).
+/// link, at most [`MAX_READ_BYTES`](crate::publish::confined::MAX_READ_BYTES) (1 GiB).
 pub fn read(folder: &Path, path: &str) -> Result<Vec<u8>, InputError> {
     let file: PathBuf = folder.join(path);
-    crate::confined::read(folder, &file, crate::confined::MAX_READ_BYTES).map_err(|e| {
-        InputError(format!(
-            "{}: cannot read: {e} (the manifest lists it)",
-            file.display()
-        ))
-    })
+    crate::publish::confined::read(folder, &file, crate::publish::confined::MAX_READ_BYTES).map_err(
+        |e| {
+            InputError(format!(
+                "{}: cannot read: {e} (the manifest lists it)",
+                file.display()
+            ))
+        },
+    )
 }
 
 fn compare_one(
@@ -206,7 +211,7 @@ fn compare_one(
         difference.reason = Some("not a raster: only byte-equal files match".into());
         return Ok(difference);
     }
-    let unreadable = |folder: &Path, e: raster::DecodeError| {
+    let unreadable = |folder: &Path, e: compare::DecodeError| {
         InputError(format!("{}: {e}", folder.join(path).display()))
     };
     match raster::compare(path, &bytes_a, &bytes_b) {
