@@ -95,7 +95,7 @@ pub fn svg(scene: &Scene, scale: f64) -> String {
                 let _ = writeln!(
                     out,
                     r#"<g role="img" aria-label="{}" fill="{}"{}>"#,
-                    crate::html::escape(&run.text),
+                    crate::publish::html::escape(&run.text),
                     run.color.hex(),
                     opacity("fill-opacity", run.color)
                 );
