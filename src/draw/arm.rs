@@ -18,7 +18,7 @@ use super::text::{self, Align, Baseline};
 #[derive(Debug, Clone, PartialEq)]
 pub struct ArmLayout {
     /// Image size, logical px.
-    pub size: (u32, u32),
+    pub size: (f64, f64),
     /// Device pixels per logical pixel.
     pub scale: f64,
     pub theme: Theme,
@@ -33,8 +33,19 @@ impl ArmLayout {
     /// side of the plot so that a metre is as long across as up; `title` is measured for
     /// the band above the plot.
     pub fn new(size: (u32, u32), scale: f64, reach: f64, title: Option<&str>) -> Self {
-        let theme = Theme::for_size(size);
-        let (width, height) = (f64::from(size.0), f64::from(size.1));
+        let extent = (f64::from(size.0), f64::from(size.1));
+        Self::sized(extent, Theme::for_size(size), scale, reach, title)
+    }
+
+    /// [`ArmLayout::new`] of `extent` logical px (not necessarily whole) in `theme`'s sizes.
+    pub fn sized(
+        size: (f64, f64),
+        theme: Theme,
+        scale: f64,
+        reach: f64,
+        title: Option<&str>,
+    ) -> Self {
+        let (width, height) = size;
         // Small images shrink the title, or drop it before the plot gets too small.
         let title_size =
             title.and_then(|t| text::fitting_size(t, theme.title, width - 2.0 * theme.pad));
@@ -240,10 +251,7 @@ pub fn pose_extent(layout: &ArmLayout, pose: &ArmPose<'_>) -> Extent {
         include((x + width, y + height), 2.0);
     }
     let s = layout.scale;
-    let (w, h) = (
-        (f64::from(layout.size.0) * s).round(),
-        (f64::from(layout.size.1) * s).round(),
-    );
+    let (w, h) = ((layout.size.0 * s).round(), (layout.size.1 * s).round());
     let clip = |v: f64, limit: f64| v.clamp(0.0, limit) as usize;
     if left > right {
         return (0, 0, 0, 0);

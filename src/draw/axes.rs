@@ -365,8 +365,7 @@ impl Ranged for Ticked {
 /// Starts a chart figure on `canvas`: the sizes for its size, the background, and the
 /// title if any. Returns the sizes and where the content below the title starts, px.
 pub fn begin(canvas: &Canvas, title: Option<&str>) -> (Theme, f64) {
-    let (width, height) = canvas.size();
-    let theme = Theme::for_size((width as u32, height as u32));
+    let theme = canvas.theme();
     canvas.clear(style::BACKGROUND.into());
     let top = match title {
         Some(title) => heading(

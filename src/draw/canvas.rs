@@ -20,6 +20,7 @@ use plotters_backend::{
 };
 
 use super::scene::{Cap, Color, Item, Path, Point, Scene, Stroke};
+use super::style::Theme;
 use super::text::{self, Align, Baseline};
 
 /// Plotters backend units per logical pixel.
@@ -39,17 +40,30 @@ pub fn px(units: i32) -> f64 {
 #[derive(Clone)]
 pub struct Canvas {
     scene: Rc<RefCell<Scene>>,
+    theme: Theme,
 }
 
 impl Canvas {
-    /// An empty canvas of `size` logical px.
+    /// An empty canvas of `size` logical px, with the sizes of its size.
     pub fn new(size: (u32, u32)) -> Self {
+        Self::sized(
+            (f64::from(size.0), f64::from(size.1)),
+            Theme::for_size(size),
+        )
+    }
+
+    /// An empty canvas of `extent` logical px (not necessarily whole), drawn in `theme`'s
+    /// sizes.
+    pub fn sized(extent: (f64, f64), theme: Theme) -> Self {
         Self {
-            scene: Rc::new(RefCell::new(Scene::new(
-                f64::from(size.0),
-                f64::from(size.1),
-            ))),
+            scene: Rc::new(RefCell::new(Scene::new(extent.0, extent.1))),
+            theme,
         }
+    }
+
+    /// The sizes charts on it are drawn with.
+    pub fn theme(&self) -> Theme {
+        self.theme
     }
 
     /// The whole canvas as a plotters drawing area (in [`SUB`] units).

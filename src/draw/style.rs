@@ -3,6 +3,8 @@
 
 use plotters::style::RGBColor;
 
+use crate::encode::pdf::POINTS_PER_PIXEL;
+
 pub const BACKGROUND: RGBColor = RGBColor(255, 255, 255);
 /// Fine grid lines.
 pub const GRID: RGBColor = RGBColor(230, 230, 230);
@@ -64,6 +66,8 @@ pub const LEGEND_EDGE: RGBColor = RGBColor(204, 204, 204);
 /// at 100 dpi (10 pt text, 1.5 pt lines) on a figure whose shorter side is 600 px, and grow
 /// or shrink with the square root of that side, so that text stays readable on small
 /// images and in proportion on large ones. An output's `scale` multiplies all of them.
+/// A figure given a physical size (`width`, `height`) has matplotlib's sizes in pt instead
+/// (those of the 600 px figure), whatever its size, and `font_size` sets the text in pt.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Theme {
     /// Em size of labels, tick labels, legends and captions.
@@ -96,6 +100,30 @@ impl Theme {
         let fit = (f64::from(width.min(height)) / 600.0)
             .sqrt()
             .clamp(0.7, 2.0);
+        Self::fitted(fit)
+    }
+
+    /// The sizes of an output: of its logical `size` (px), or matplotlib's in pt when
+    /// `physical`; text of `font_size` pt (titles 1.2 times larger, as matplotlib's
+    /// "large") when given.
+    pub fn for_output(size: (u32, u32), physical: bool, font_size: Option<f64>) -> Self {
+        let mut theme = if physical {
+            Self {
+                font: 10.0 / POINTS_PER_PIXEL,
+                title: 12.0 / POINTS_PER_PIXEL,
+                ..Self::fitted(1.0)
+            }
+        } else {
+            Self::for_size(size)
+        };
+        if let Some(pt) = font_size {
+            theme.font = pt / POINTS_PER_PIXEL;
+            theme.title = 1.2 * theme.font;
+        }
+        theme
+    }
+
+    fn fitted(fit: f64) -> Self {
         Self {
             font: 13.9 * fit,
             title: 16.7 * fit,
@@ -109,5 +137,25 @@ impl Theme {
             link: 3.0 * fit,
             dot: 6.0 * fit,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn physical_sizes_are_in_points() {
+        let theme = Theme::for_output((350, 264), true, Some(8.0));
+        assert!((theme.font * POINTS_PER_PIXEL - 8.0).abs() < 1e-12);
+        assert!((theme.title * POINTS_PER_PIXEL - 9.6).abs() < 1e-12);
+        assert_eq!(theme.line, Theme::for_size((600, 600)).line);
+        let default = Theme::for_output((1800, 1200), true, None);
+        assert!((default.font * POINTS_PER_PIXEL - 10.0).abs() < 1e-12);
+        // Without a physical size or a font size, as before.
+        assert_eq!(
+            Theme::for_output((350, 260), false, None),
+            Theme::for_size((350, 260))
+        );
     }
 }

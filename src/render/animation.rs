@@ -103,7 +103,7 @@ fn union(a: Extent, b: Extent) -> Extent {
 
 /// Draws `pose` onto an RGBA image of `size` device px.
 pub fn draw_pose_pixels(rgba: &mut [u8], size: (u32, u32), layout: &ArmLayout, pose: &ArmPose<'_>) {
-    let canvas = Canvas::new(layout.size);
+    let canvas = Canvas::sized(layout.size, layout.theme);
     arm::draw_pose(&canvas, layout, pose);
     let scene = canvas.take();
     if let Some(mut pixmap) = PixmapMut::from_bytes(rgba, size.0, size.1) {
@@ -158,9 +158,8 @@ impl<'a> AnimationPlan<'a> {
         spec: &'a Animation,
     ) -> Self {
         let scenario = context.scenario;
-        let layout = ArmLayout::new(
-            output.size,
-            output.scale,
+        let layout = super::arm_layout(
+            output,
             scenario.arm.reach(),
             output.title.as_deref().or(scenario.title.as_deref()),
         );
@@ -249,7 +248,7 @@ impl<'a> AnimationJob<'a> {
     pub fn start(context: &Context<'_>, plan: AnimationPlan<'a>) -> Result<Self, RenderError> {
         let scenario = context.scenario;
         let (output, spec, layout) = (plan.output, plan.spec, &plan.layout);
-        let canvas = Canvas::new(output.size);
+        let canvas = super::canvas(output);
         arm::draw_background(
             &canvas,
             layout,

@@ -8,7 +8,6 @@ use crate::deadline::Deadline;
 use crate::draw::DrawError;
 use crate::draw::arm::{self, ArmLayout, ArmPose};
 use crate::draw::basins::{BasinLook, draw_basins};
-use crate::draw::canvas::Canvas;
 use crate::draw::legend::LegendPlace;
 use crate::draw::phase::{PhaseLook, draw_phase};
 use crate::draw::scene::Scene;
@@ -53,7 +52,7 @@ pub fn legend_place(legend: Legend) -> LegendPlace {
 impl Figure<'_> {
     /// The figure as a scene of `output`'s logical size.
     pub fn scene(&self, output: &Output) -> Result<Scene, DrawError> {
-        let canvas = Canvas::new(output.size);
+        let canvas = super::canvas(output);
         let legend = legend_place(output.legend);
         match self {
             Figure::Arm {
@@ -134,7 +133,7 @@ pub fn encode_until(
             let size = (pixmap.width(), pixmap.height());
             let rgb = raster::rgb(&pixmap);
             drop(pixmap);
-            still::png_until(rgb, size, deadline).map_err(|e| e.to_string())
+            still::png_until(rgb, size, 100.0 * scale, deadline).map_err(|e| e.to_string())
         }
     }
 }

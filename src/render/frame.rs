@@ -1,6 +1,6 @@
 //! A `frame` output: the arm at one time t, with its variants drawn faint, as a still.
 
-use crate::draw::arm::{self, ArmLayout, ArmPose};
+use crate::draw::arm::{self, ArmPose};
 use crate::ode::SolverError;
 use crate::scenario::Output;
 use crate::trajectory::RunError;
@@ -12,9 +12,8 @@ use super::{Context, RenderError, Rendered};
 /// Draws the arm of `context`'s scenario at `t` (s) as `output` asks.
 pub fn render(context: &Context<'_>, output: &Output, t: f64) -> Result<Rendered, RenderError> {
     let scenario = context.scenario;
-    let layout = ArmLayout::new(
-        output.size,
-        output.scale,
+    let layout = super::arm_layout(
+        output,
         scenario.arm.reach(),
         output.title.as_deref().or(scenario.title.as_deref()),
     );

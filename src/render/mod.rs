@@ -88,10 +88,26 @@ pub fn scenario_folder(out: &Path, scenario_file: &Path) -> PathBuf {
     out.join(stem)
 }
 
-/// The pixel size of an output: `size × scale`, rounded.
+/// The pixel size of an output: `extent × scale` (`size × scale`, or inches × dpi), rounded.
 pub fn pixel_size(output: &Output) -> (u32, u32) {
-    let side = |v: u32| (f64::from(v) * output.scale).round().max(1.0) as u32;
-    (side(output.size.0), side(output.size.1))
+    let side = |v: f64| (v * output.scale).round().max(1.0) as u32;
+    let (width, height) = output.extent();
+    (side(width), side(height))
+}
+
+/// The sizes `output`'s figure is drawn with (of its size, or in pt for a physical size).
+pub fn theme(output: &Output) -> crate::draw::style::Theme {
+    crate::draw::style::Theme::for_output(output.size, output.physical.is_some(), output.font_size)
+}
+
+/// An empty canvas of `output`'s size and sizes.
+pub fn canvas(output: &Output) -> crate::draw::canvas::Canvas {
+    crate::draw::canvas::Canvas::sized(output.extent(), theme(output))
+}
+
+/// The arm's layout on `output` of an arm of `reach` m, with `title` above it.
+pub fn arm_layout(output: &Output, reach: f64, title: Option<&str>) -> crate::draw::arm::ArmLayout {
+    crate::draw::arm::ArmLayout::sized(output.extent(), theme(output), output.scale, reach, title)
 }
 
 /// What rendering one still output wrote: its own file and the data file beside it, if any.

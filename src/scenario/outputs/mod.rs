@@ -12,6 +12,7 @@ mod animation;
 mod basins;
 mod frame;
 mod phase;
+mod sizes;
 mod sweep;
 mod timeseries;
 
@@ -58,11 +59,17 @@ pub struct Output {
     /// Relative path below the scenario's output folder.
     pub file: PathBuf,
     pub format: Format,
-    /// Width and height, logical px.
+    /// Width and height, logical px (1/100 in): `size`, or `width` and `height` rounded.
     pub size: (u32, u32),
-    /// Device pixels per logical pixel: the image is `size × scale` px, and every length
-    /// in it scales together (matplotlib's dpi / 100).
+    /// Device pixels per logical pixel: the image is `extent × scale` px, and every length
+    /// in it scales together (`scale`, or `dpi` / 100).
     pub scale: f64,
+    /// Width and height, logical px, exact, when `width` and `height` gave them
+    /// (`width = "89mm"` is 350.39 px): text and lines are then matplotlib's sizes in pt
+    /// (10 pt text, 1.5 pt lines) rather than growing with √size.
+    pub physical: Option<(f64, f64)>,
+    /// Em size of the text, pt (`font_size`); `None` keeps the default.
+    pub font_size: Option<f64>,
     /// Where the legend goes (phase planes and time series).
     pub legend: Legend,
     /// Whether arm figures show the time and velocity caption.
@@ -102,6 +109,14 @@ pub enum OutputKind {
 pub enum AngleUnit {
     Rad,
     Deg,
+}
+
+impl Output {
+    /// Width and height, logical px: exact for a physical size, else `size`.
+    pub fn extent(&self) -> (f64, f64) {
+        self.physical
+            .unwrap_or((f64::from(self.size.0), f64::from(self.size.1)))
+    }
 }
 
 impl OutputKind {
@@ -148,6 +163,10 @@ pub(super) struct RawOutput {
     kind: RawKind,
     file: String,
     size: Option<[u32; 2]>,
+    width: Option<toml::Value>,
+    height: Option<toml::Value>,
+    dpi: Option<f64>,
+    font_size: Option<f64>,
     trail: Option<bool>,
     trail_seconds: Option<f64>,
     speed: Option<f64>,
@@ -212,6 +231,8 @@ pub(super) fn check_outputs(
             format: Format::Gif,
             size: (600, 600),
             scale: 1.0,
+            physical: None,
+            font_size: None,
             legend: Legend::Best,
             caption: true,
             title: None,
@@ -319,39 +340,7 @@ fn check_output(
             );
         }
     };
-    let size = match raw.size {
-        None => (600, 600),
-        Some([w, h]) => {
-            for value in [w, h] {
-                if !(IMAGE_SIDE.0..=IMAGE_SIDE.1).contains(&value) {
-                    return fail(
-                        "size",
-                        format!(
-                            "sides must be {} to {} px (got [{w}, {h}])",
-                            IMAGE_SIDE.0, IMAGE_SIDE.1
-                        ),
-                    );
-                }
-            }
-            (w, h)
-        }
-    };
-    let scale = raw.scale.unwrap_or(1.0);
-    if !(scale.is_finite() && (SCALE.0..=SCALE.1).contains(&scale)) {
-        return fail(
-            "scale",
-            format!("must be {} to {} (got {scale})", SCALE.0, SCALE.1),
-        );
-    }
-    if f64::from(size.0.max(size.1)) * scale > MAX_PIXEL_SIDE {
-        return fail(
-            "scale",
-            format!(
-                "size × scale must be at most {MAX_PIXEL_SIDE} px a side (got {} × {scale})",
-                size.0.max(size.1)
-            ),
-        );
-    }
+    let sizes = sizes::check(&raw, field)?;
     let kind = match raw.kind {
         RawKind::Animation => animation::check(&raw, context, field)?,
         RawKind::Phase => phase::check(&raw, context, field)?,
@@ -363,8 +352,10 @@ fn check_output(
     Ok(Output {
         file,
         format,
-        size,
-        scale,
+        size: sizes.size,
+        scale: sizes.scale,
+        physical: sizes.physical,
+        font_size: sizes.font_size,
         legend: raw.legend.unwrap_or(Legend::Best),
         caption: raw.caption.unwrap_or(true),
         title: raw.title,
