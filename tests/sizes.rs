@@ -330,3 +330,28 @@ fn size_with_width_and_scale_with_dpi_are_refused_naming_both() {
         "{stderr}"
     );
 }
+
+#[test]
+fn every_kind_takes_a_physical_size() {
+    let sizes = "width = \"89mm\"\nheight = \"67mm\"\nfont_size = 8";
+    let (_dir, folder) = render(&format!(
+        "[[outputs]]\nkind = \"animation\"\nfile = \"arm.gif\"\n{sizes}\ndpi = 50\nevery = 30\n\n\
+         [[outputs]]\nkind = \"frame\"\nfile = \"frame.png\"\nt = 5.0\n{sizes}\ndpi = 300\n\n\
+         [[outputs]]\nkind = \"frame\"\nfile = \"frame.pdf\"\nt = 5.0\n{sizes}\n\n\
+         [[outputs]]\nkind = \"timeseries\"\nfile = \"series.png\"\n{sizes}\ndpi = 300\n\n"
+    ));
+    let gif = image::open(folder.join("arm.gif")).unwrap();
+    assert_eq!((gif.width(), gif.height()), (175, 132));
+    for file in ["frame.png", "series.png"] {
+        assert_eq!(
+            png_header(&folder.join(file)),
+            ((1051, 791), Some((11811, 11811, 1))),
+            "{file}"
+        );
+    }
+    let [_, _, w, h] = media_box(&folder.join("frame.pdf"));
+    assert!(
+        (w - 252.28).abs() < 0.01 && (h - 189.92).abs() < 0.01,
+        "{w} × {h}"
+    );
+}
