@@ -70,8 +70,11 @@ fn crc32(data: &[u8]) -> u32 {
     !crc
 }
 
-/// (width, height) px from IHDR and (x, y, unit) from pHYs.
-fn png_header(path: &Path) -> ((u32, u32), Option<(u32, u32, u8)>) {
+/// A pHYs chunk: x and y pixels per unit, and the unit (1: the metre).
+type Phys = (u32, u32, u8);
+
+/// (width, height) px from IHDR and the pHYs chunk.
+fn png_header(path: &Path) -> ((u32, u32), Option<Phys>) {
     let chunks = chunks(&std::fs::read(path).unwrap());
     assert_eq!(chunks[0].0, "IHDR");
     let be = |d: &[u8], i: usize| u32::from_be_bytes(d[i..i + 4].try_into().unwrap());
