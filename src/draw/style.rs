@@ -3,7 +3,9 @@
 
 use plotters::style::RGBColor;
 
-use crate::encode::pdf::POINTS_PER_PIXEL;
+/// Points per logical pixel: 72 pt to the inch at 100 px to the inch (the PDF's scale,
+/// `encode::pdf::POINTS_PER_PIXEL`).
+pub const POINTS_PER_PIXEL: f64 = 0.72;
 
 pub const BACKGROUND: RGBColor = RGBColor(255, 255, 255);
 /// Fine grid lines.
