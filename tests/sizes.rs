@@ -165,9 +165,10 @@ fn an_89_mm_figure_at_300_dpi_is_that_size_with_8_pt_text() {
     let sizes = "width = \"89mm\"\nheight = \"67mm\"\ndpi = 300\nfont_size = 8";
     let sizes16 = "width = \"89mm\"\nheight = \"67mm\"\ndpi = 300\nfont_size = 16";
     let (_dir, folder) = render(&format!(
-        "{}{}{}",
+        "{}{}{}{}",
         phase("a.png", sizes),
         phase("a.pdf", sizes),
+        phase("a.svg", sizes),
         phase("b.png", sizes16)
     ));
     let expected = (
@@ -178,6 +179,15 @@ fn an_89_mm_figure_at_300_dpi_is_that_size_with_8_pt_text() {
     let (size, phys) = png_header(&folder.join("a.png"));
     assert_eq!(size, expected);
     assert_eq!(phys, Some((11811, 11811, 1)), "300 dpi in px/m");
+
+    let svg = std::fs::read_to_string(folder.join("a.svg")).unwrap();
+    let root = roxmltree::Document::parse(&svg).unwrap();
+    let root = root.root_element();
+    assert_eq!(
+        (root.attribute("width"), root.attribute("height")),
+        (Some("252.283pt"), Some("189.921pt")),
+        "the SVG is placed at its size too"
+    );
 
     let [x0, y0, x1, y1] = media_box(&folder.join("a.pdf"));
     assert_eq!((x0, y0), (0.0, 0.0));

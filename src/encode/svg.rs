@@ -2,8 +2,9 @@
 //! `<defs>`, placed with `<use>`) as matplotlib writes them, so every viewer shows the
 //! shipped font with the PNG's layout. Each run of glyphs is a group whose `aria-label` is
 //! its text, so the words are in the file for screen readers and text search without a
-//! second, font-dependent drawing of them. The width and height are the PNG's pixel size;
-//! the view box is the figure's logical size.
+//! second, font-dependent drawing of them. The width and height are the PNG's pixel size
+//! (or, for a figure given a physical size, that size in pt); the view box is the figure's
+//! logical size.
 
 use std::collections::BTreeSet;
 use std::fmt::Write;
@@ -13,8 +14,19 @@ use crate::draw::text;
 
 /// SVG text of `scene` at `scale` device pixels per logical pixel.
 pub fn svg(scene: &Scene, scale: f64) -> String {
-    let mut out = String::new();
     let (width, height) = crate::encode::raster::pixel_size(scene, scale);
+    sized(scene, (width.to_string(), height.to_string()))
+}
+
+/// SVG text of `scene` whose width and height are its physical size, pt (as the PDF page).
+pub fn svg_in_points(scene: &Scene) -> String {
+    let points = |px: f64| format!("{}pt", number(px * crate::encode::pdf::POINTS_PER_PIXEL));
+    sized(scene, (points(scene.width), points(scene.height)))
+}
+
+/// SVG text of `scene` with these `width` and `height` attributes.
+fn sized(scene: &Scene, (width, height): (String, String)) -> String {
+    let mut out = String::new();
     let _ = writeln!(
         out,
         r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width="{width}" height="{height}" viewBox="0 0 {} {}">"#,

@@ -147,14 +147,19 @@ impl Context<'_> {
         let scene = figure.scene(output).map_err(|e| self.failure(output, e))?;
         self.check_time(doing)?;
         let encoding = || format!("drawing and encoding {}", output.file.display());
-        let bytes = encode_until(
-            &scene,
-            output.format,
-            output.scale,
-            self.scenario.solver.deadline,
-        )
-        .map_err(|e| self.failure(output, e))?
-        .ok_or_else(|| self.timed_out(encoding()))?;
+        let bytes = if output.format == Format::Svg && output.physical.is_some() {
+            // Placed at the size asked for, not at the PNG's pixels read as 96 to the inch.
+            svg::svg_in_points(&scene).into_bytes()
+        } else {
+            encode_until(
+                &scene,
+                output.format,
+                output.scale,
+                self.scenario.solver.deadline,
+            )
+            .map_err(|e| self.failure(output, e))?
+            .ok_or_else(|| self.timed_out(encoding()))?
+        };
         self.check_time(encoding)?;
         write_inside(self.folder, &self.folder.join(&output.file), &bytes)?;
         Ok(self.artifact(output, bytes.len() as u64, sha256(&bytes), None))
