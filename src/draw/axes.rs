@@ -292,7 +292,7 @@ impl Frame {
             mesh.y_desc(title.as_str());
         }
         mesh.draw()?;
-        canvas.stroke(
+        canvas.stroke_snapped(
             Path::rect(l, t, r, b),
             Color::from(style::INK),
             Stroke {

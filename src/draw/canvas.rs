@@ -86,12 +86,31 @@ impl Canvas {
     }
 
     pub fn stroke(&self, path: Path, color: Color, stroke: Stroke) {
+        self.stroke_as(path, color, stroke, false);
+    }
+
+    /// [`Self::stroke`] for a frame, tick or grid line: put on the device-pixel grid when
+    /// rasterized (data lines never are).
+    pub fn stroke_snapped(&self, path: Path, color: Color, stroke: Stroke) {
+        self.stroke_as(path, color, stroke, true);
+    }
+
+    fn stroke_as(&self, path: Path, color: Color, stroke: Stroke, snap: bool) {
         if !path.is_empty() && color.a > 0.0 && stroke.width > 0.0 {
             self.push(Item::Stroke {
                 path,
                 color,
                 stroke,
+                snap,
             });
+        }
+    }
+
+    /// Fills the rectangle (left, top, right, bottom) px with a vertical gradient through
+    /// `stops` (fraction from the bottom, colour).
+    pub fn gradient(&self, rect: (f64, f64, f64, f64), stops: Vec<(f64, Color)>) {
+        if !stops.is_empty() && rect.2 > rect.0 && rect.3 > rect.1 {
+            self.push(Item::Gradient { rect, stops });
         }
     }
 
@@ -179,7 +198,8 @@ impl DrawingBackend for Canvas {
         to: BackendCoord,
         style: &S,
     ) -> Result<(), DrawingErrorKind<CanvasError>> {
-        self.stroke(
+        // Plotters draws only the axes' mesh here: grid lines, ticks, axis lines.
+        self.stroke_snapped(
             Path::polyline([to_px(from), to_px(to)]),
             color(style.color()),
             Stroke {
@@ -204,7 +224,7 @@ impl DrawingBackend for Canvas {
         if fill {
             self.fill(path, color(style.color()));
         } else {
-            self.stroke(
+            self.stroke_snapped(
                 path,
                 color(style.color()),
                 Stroke {
@@ -222,7 +242,8 @@ impl DrawingBackend for Canvas {
         path: I,
         style: &S,
     ) -> Result<(), DrawingErrorKind<CanvasError>> {
-        self.stroke(
+        // Mesh lines (grid, ticks); snapped only where straight and axis-aligned.
+        self.stroke_snapped(
             Path::polyline(path.into_iter().map(to_px)),
             color(style.color()),
             Stroke::round(style.stroke_width() as f64 / SUB),

@@ -50,19 +50,11 @@ impl ColourBar {
     pub(super) fn draw(&self, canvas: &Canvas, frame: &Frame, left: f64, theme: &Theme) {
         let (_, top, _, bottom) = frame.plot;
         let right = left + self.bar;
-        const STEPS: usize = 64;
-        for k in 0..STEPS {
-            let (a, b) = (k as f64 / STEPS as f64, (k + 1) as f64 / STEPS as f64);
-            let y = |f: f64| bottom - f * (bottom - top);
-            // Each band overlaps the next by a hair so that no seam shows.
-            let overlap = if k + 1 < STEPS { 1.0 } else { 0.0 };
-            canvas.fill(
-                Path::rect(left, y(b) - overlap, right, y(a)),
-                viridis((a + b) / 2.0),
-            );
-        }
+        // One continuous gradient through viridis' stops: per pixel in a PNG, one shading
+        // in a PDF, one linearGradient in an SVG (no bands).
+        canvas.gradient((left, top, right, bottom), viridis_stops());
         let ink: Color = style::INK.into();
-        canvas.stroke(
+        canvas.stroke_snapped(
             Path::rect(left, top, right, bottom),
             ink,
             Stroke {
@@ -77,7 +69,7 @@ impl ColourBar {
                 break;
             }
             let y = bottom - (value - self.low) / (self.high - self.low) * (bottom - top);
-            canvas.stroke(
+            canvas.stroke_snapped(
                 Path::polyline([(right, y), (right + theme.tick, y)]),
                 ink,
                 Stroke {
@@ -118,6 +110,18 @@ fn double_dotted() -> String {
     } else {
         "θ''".into()
     }
+}
+
+/// The stops [`viridis`] interpolates, as (fraction, colour): a gradient through them is
+/// [`viridis`] at every point.
+pub fn viridis_stops() -> Vec<(f64, Color)> {
+    let stops = &style::MAGNITUDE;
+    let last = (stops.len() - 1) as f64;
+    stops
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| (i as f64 / last, c.into()))
+        .collect()
 }
 
 /// matplotlib's viridis at `fraction` (0 to 1), interpolated between 8 stops.

@@ -252,6 +252,16 @@ pub enum Item {
         path: Path,
         color: Color,
         stroke: Stroke,
+        /// A frame, tick or grid line: drawn on the device-pixel grid when rasterized, as
+        /// matplotlib's Agg snaps them (see [`crate::encode::raster`]). Data never is.
+        snap: bool,
+    },
+    /// A rectangle (left, top, right, bottom, px) filled with a vertical linear gradient
+    /// through `stops` (fraction from the bottom edge, 0 to 1, and colour), as a colour
+    /// bar: per pixel in a PNG, one shading in a PDF, a `linearGradient` in an SVG.
+    Gradient {
+        rect: (f64, f64, f64, f64),
+        stops: Vec<(f64, Color)>,
     },
     Text(TextRun),
     /// Items after this are clipped to the rectangle (left, top, right, bottom), px, or no

@@ -15,7 +15,8 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use pdf_writer::types::{
-    CidFontType, FontFlags, LineCapStyle, LineJoinStyle, SystemInfo, UnicodeCmap,
+    CidFontType, FontFlags, FunctionShadingType, LineCapStyle, LineJoinStyle, SystemInfo,
+    UnicodeCmap,
 };
 use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref, Str};
 use sha2::{Digest, Sha256};
@@ -54,6 +55,8 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
     ]);
     let font = Subset::of(scene);
     let mut clipped = false;
+    // One axial shading per gradient, named S0, S1, …: its rectangle and stops.
+    let mut shadings: Vec<(Rect4, &[(f64, Color)])> = Vec::new();
     for item in &scene.items {
         match item {
             Item::Fill { path, color } => {
@@ -64,10 +67,22 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
                 content.fill_nonzero();
                 content.restore_state();
             }
+            Item::Gradient { rect, stops } => {
+                let (l, t, r, b) = *rect;
+                content.save_state();
+                content.rect(l as f32, t as f32, (r - l) as f32, (b - t) as f32);
+                content.clip_nonzero();
+                content.end_path();
+                let name = format!("S{}", shadings.len());
+                content.shading(Name(name.as_bytes()));
+                content.restore_state();
+                shadings.push((*rect, stops));
+            }
             Item::Stroke {
                 path,
                 color,
                 stroke,
+                ..
             } => {
                 content.save_state();
                 set_alpha(&mut content, alpha_name(*color));
@@ -119,6 +134,9 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
     let (catalog, pages, page, contents) = (Ref::new(1), Ref::new(2), Ref::new(3), Ref::new(4));
     let first_state = 5;
     let font_ref = Ref::new(first_state + alphas.len() as i32);
+    // After the font's five objects, each shading and then its functions.
+    let first_shading = font_ref.get() + 5;
+    let shading_ref = |k: usize| Ref::new(first_shading + k as i32);
     pdf.catalog(catalog).pages(pages);
     pdf.pages(pages).kids([page]).count(1);
     let mut page_writer = pdf.page(page);
@@ -136,6 +154,13 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
         if font.is_some() {
             resources.fonts().pair(Name(FONT_NAME), font_ref);
         }
+        if !shadings.is_empty() {
+            let mut names = resources.shadings();
+            for k in 0..shadings.len() {
+                let name = format!("S{k}");
+                names.pair(Name(name.as_bytes()), shading_ref(k));
+            }
+        }
     }
     page_writer.finish();
     pdf.stream(contents, &deflate(&stream))
@@ -149,7 +174,57 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
     if let Some(font) = &font {
         font.write(&mut pdf, font_ref);
     }
+    let mut next = first_shading + shadings.len() as i32;
+    for (k, ((l, t, _, b), stops)) in shadings.iter().enumerate() {
+        let function = Ref::new(next);
+        next += 1;
+        write_stops(&mut pdf, function, stops, &mut next);
+        let mut shading = pdf.function_shading(shading_ref(k));
+        shading.shading_type(FunctionShadingType::Axial);
+        shading.color_space().device_rgb();
+        // From the bottom edge (fraction 0) to the top, in the content's logical px.
+        shading
+            .coords([*l as f32, *b as f32, *l as f32, *t as f32])
+            .function(function)
+            .extend([true, true]);
+    }
     pdf.finish()
+}
+
+/// A rectangle: left, top, right, bottom.
+type Rect4 = (f64, f64, f64, f64);
+
+/// Writes `stops` as the function `id` from [0, 1] to RGB: one linear (exponential, N = 1)
+/// function between each two neighbouring stops, stitched, so the PDF's colours are the
+/// PNG's at every point; new objects take numbers from `next` on.
+fn write_stops(pdf: &mut Pdf, id: Ref, stops: &[(f64, Color)], next: &mut i32) {
+    let rgb = |c: Color| [channel(c.r), channel(c.g), channel(c.b)];
+    if stops.len() < 2 {
+        let c = stops.first().map_or([0.0; 3], |&(_, c)| rgb(c));
+        pdf.exponential_function(id)
+            .domain([0.0, 1.0])
+            .c0(c)
+            .c1(c)
+            .n(1.0);
+        return;
+    }
+    let mut parts = Vec::new();
+    for pair in stops.windows(2) {
+        let part = Ref::new(*next);
+        *next += 1;
+        pdf.exponential_function(part)
+            .domain([0.0, 1.0])
+            .c0(rgb(pair[0].1))
+            .c1(rgb(pair[1].1))
+            .n(1.0);
+        parts.push(part);
+    }
+    let (first, last) = (stops[0].0 as f32, stops[stops.len() - 1].0 as f32);
+    pdf.stitching_function(id)
+        .domain([first, last])
+        .functions(parts.iter().copied())
+        .bounds(stops[1..stops.len() - 1].iter().map(|&(at, _)| at as f32))
+        .encode(parts.iter().flat_map(|_| [0.0, 1.0]));
 }
 
 /// The font's resource name in the page.

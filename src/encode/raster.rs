@@ -6,11 +6,11 @@ use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 
 use tiny_skia::{
-    FillRule, LineCap, LineJoin, Mask, Paint, PathBuilder, Pixmap, PixmapMut, PixmapPaint,
-    StrokeDash, Transform,
+    FillRule, GradientStop, LineCap, LineJoin, LinearGradient, Mask, Paint, PathBuilder, Pixmap,
+    PixmapMut, PixmapPaint, SpreadMode, StrokeDash, Transform,
 };
 
-use crate::draw::scene::{Cap, Color, Item, Path, Point, Scene, Segment};
+use crate::draw::scene::{Cap, Color, Item, Path, Point, Scene, Segment, Stroke};
 use crate::draw::text;
 
 /// Pixel size of `scene` drawn at `scale`.
@@ -72,21 +72,58 @@ pub fn draw_until(
                     );
                 }
             }
+            Item::Gradient { rect, stops } => {
+                let (l, t, r, b) = *rect;
+                let stops: Vec<GradientStop> = stops
+                    .iter()
+                    .map(|&(at, c)| GradientStop::new(at as f32, skia_color(c)))
+                    .collect();
+                let shader = LinearGradient::new(
+                    tiny_skia::Point::from_xy(l as f32, b as f32),
+                    tiny_skia::Point::from_xy(l as f32, t as f32),
+                    stops,
+                    SpreadMode::Pad,
+                    Transform::identity(),
+                );
+                if let (Some(shader), Some(path)) = (shader, skia_path(&Path::rect(l, t, r, b))) {
+                    let paint = Paint {
+                        shader,
+                        anti_alias: true,
+                        ..Paint::default()
+                    };
+                    target.fill_path(&path, &paint, FillRule::Winding, base, clip.as_ref());
+                }
+            }
             Item::Stroke {
                 path,
                 color,
                 stroke,
+                snap,
             } => {
-                if stroke.width * scale < 1.0 && stroke.dash.is_none() && clip.is_none() {
+                let snapped = if *snap {
+                    snapped(path, stroke, scale)
+                } else {
+                    None
+                };
+                if let Some((path, width, cap)) = snapped {
+                    // Already in device px, on whole pixels: filled as the union of one
+                    // rectangle per segment (tiny-skia draws strokes of ≤ 1 px as
+                    // anti-aliased hairlines, which smear a pixel-centred line).
+                    if let Some(path) = skia_path(&outline(&path, width, cap)) {
+                        target.fill_path(
+                            &path,
+                            &paint(*color),
+                            FillRule::Winding,
+                            Transform::identity(),
+                            clip.as_ref(),
+                        );
+                    }
+                } else if stroke.width * scale < 1.0 && stroke.dash.is_none() && clip.is_none() {
                     hairline(target, path, *color, stroke.width * scale, scale);
                 } else if let Some(path) = skia_path(path) {
                     let skia = tiny_skia::Stroke {
                         width: stroke.width as f32,
-                        line_cap: match stroke.cap {
-                            Cap::Butt => LineCap::Butt,
-                            Cap::Round => LineCap::Round,
-                            Cap::Square => LineCap::Square,
-                        },
+                        line_cap: skia_cap(stroke.cap),
                         line_join: LineJoin::Round,
                         dash: stroke.dash.and_then(|(on, off)| {
                             StrokeDash::new(vec![on as f32, off as f32], 0.0)
@@ -249,6 +286,148 @@ fn hairline(target: &mut PixmapMut<'_>, path: &Path, color: Color, width: f64, s
             }
         }
     }
+}
+
+/// `path` (logical px) put on the device-pixel grid at `scale`, as matplotlib's Agg snaps
+/// frames, ticks and grid lines: with its width rounded to whole device pixels (at least
+/// one; Agg keeps a fractional width and lets a faint fringe show), a line of odd width is
+/// centred on a pixel centre and one of even width on a pixel edge, so it covers whole
+/// pixel rows or columns. Butt (and round, drawn butt) ends go to pixel edges, square ends
+/// to the same grid as the line. Returns the path in device px, its width and cap; `None`
+/// (drawn as it is) unless every segment is a straight horizontal or vertical line.
+fn snapped(path: &Path, stroke: &Stroke, scale: f64) -> Option<(Path, f64, Cap)> {
+    let width = (stroke.width * scale).round().max(1.0);
+    let offset = if width % 2.0 == 1.0 { 0.5 } else { 0.0 };
+    let grid = |v: f64| (v * scale - offset + 0.5).floor() + offset;
+    let edge = |v: f64| (v * scale + 0.5).floor();
+    let cap = match stroke.cap {
+        Cap::Square => Cap::Square,
+        Cap::Butt | Cap::Round => Cap::Butt,
+    };
+    let aligned = |(x0, y0): Point, (x1, y1): Point| {
+        let tiny = 1e-9 * (1.0 + x0.abs().max(y0.abs()));
+        (x1 - x0).abs() <= tiny || (y1 - y0).abs() <= tiny
+    };
+    // Subpaths as their points and whether they are closed.
+    let mut subpaths: Vec<(Vec<Point>, bool)> = Vec::new();
+    for s in &path.segments {
+        match *s {
+            Segment::Move(p) => subpaths.push((vec![p], false)),
+            Segment::Line(p) => {
+                let (points, _) = subpaths.last_mut()?;
+                if !aligned(*points.last()?, p) {
+                    return None;
+                }
+                points.push(p);
+            }
+            Segment::Close => {
+                let (points, closed) = subpaths.last_mut()?;
+                if !aligned(*points.last()?, points[0]) {
+                    return None;
+                }
+                *closed = true;
+            }
+            Segment::Quad(..) | Segment::Cubic(..) => return None,
+        }
+    }
+    if stroke.dash.is_some() {
+        return None;
+    }
+    let mut out = Path::new();
+    for (points, closed) in subpaths {
+        let n = points.len();
+        for (i, &(x, y)) in points.iter().enumerate() {
+            let (mut sx, mut sy) = (grid(x), grid(y));
+            // An open end of a butt line ends on a pixel edge along the line.
+            let neighbour = match i {
+                _ if closed || cap != Cap::Butt || n < 2 => None,
+                0 => Some(points[1]),
+                _ if i + 1 == n => Some(points[n - 2]),
+                _ => None,
+            };
+            if let Some((nx, ny)) = neighbour {
+                if (ny - y).abs() <= (nx - x).abs() {
+                    sx = edge(x);
+                } else {
+                    sy = edge(y);
+                }
+            }
+            if i == 0 {
+                out.move_to((sx, sy));
+            } else {
+                out.line_to((sx, sy));
+            }
+        }
+        if closed {
+            out.close();
+        }
+    }
+    Some((out, width, cap))
+}
+
+/// The area a stroke of `width` covers along `path` (horizontal and vertical lines only),
+/// as one rectangle per segment, all wound alike: each reaches half the width past its
+/// ends at corners, on closed paths and with square caps (a miter join of right angles).
+fn outline(path: &Path, width: f64, cap: Cap) -> Path {
+    let half = 0.5 * width;
+    let mut out = Path::new();
+    let mut rect = |(x0, y0): Point, (x1, y1): Point, start: f64, end: f64| {
+        let (dx, dy) = (x1 - x0, y1 - y0);
+        let length = dx.hypot(dy);
+        if length == 0.0 {
+            return;
+        }
+        let (ux, uy) = (dx / length, dy / length);
+        let (a, b) = (
+            (x0 - ux * start, y0 - uy * start),
+            (x1 + ux * end, y1 + uy * end),
+        );
+        let (nx, ny) = (-uy * half, ux * half);
+        let (l, r) = (a.0.min(b.0) - nx.abs(), a.0.max(b.0) + nx.abs());
+        let (t, bottom) = (a.1.min(b.1) - ny.abs(), a.1.max(b.1) + ny.abs());
+        out.segments.extend(Path::rect(l, t, r, bottom).segments);
+    };
+    let cap_reach = if cap == Cap::Square { half } else { 0.0 };
+    let mut points: Vec<Point> = Vec::new();
+    let mut flush = |points: &mut Vec<Point>, closed: bool| {
+        let n = points.len();
+        if closed && n > 1 {
+            for i in 0..n {
+                rect(points[i], points[(i + 1) % n], half, half);
+            }
+        } else {
+            for i in 1..n {
+                let start = if i == 1 { cap_reach } else { half };
+                let end = if i + 1 == n { cap_reach } else { half };
+                rect(points[i - 1], points[i], start, end);
+            }
+        }
+        points.clear();
+    };
+    for s in &path.segments {
+        match *s {
+            Segment::Move(p) => {
+                flush(&mut points, false);
+                points.push(p);
+            }
+            Segment::Line(p) | Segment::Quad(_, p) | Segment::Cubic(_, _, p) => points.push(p),
+            Segment::Close => flush(&mut points, true),
+        }
+    }
+    flush(&mut points, false);
+    out
+}
+
+fn skia_cap(cap: Cap) -> LineCap {
+    match cap {
+        Cap::Butt => LineCap::Butt,
+        Cap::Round => LineCap::Round,
+        Cap::Square => LineCap::Square,
+    }
+}
+
+fn skia_color(color: Color) -> tiny_skia::Color {
+    tiny_skia::Color::from_rgba8(color.r, color.g, color.b, alpha_byte(color))
 }
 
 fn alpha_byte(color: Color) -> u8 {

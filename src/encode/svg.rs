@@ -54,6 +54,7 @@ pub fn svg(scene: &Scene, scale: f64) -> String {
     out.push_str("</defs>\n");
     let mut clip = 0usize;
     let mut clipped = false;
+    let mut gradients = 0usize;
     let units = text::units_per_em();
     for item in &scene.items {
         match item {
@@ -66,10 +67,38 @@ pub fn svg(scene: &Scene, scale: f64) -> String {
                     opacity("fill-opacity", *color)
                 );
             }
+            Item::Gradient { rect, stops } => {
+                // Bottom (fraction 0) to top, in the rectangle's own box.
+                let _ = writeln!(
+                    out,
+                    r#"<linearGradient id="v{gradients}" x1="0" y1="1" x2="0" y2="0">"#
+                );
+                for &(at, color) in stops {
+                    let _ = writeln!(
+                        out,
+                        r#"<stop offset="{}" stop-color="{}"{}/>"#,
+                        number(at),
+                        color.hex(),
+                        opacity("stop-opacity", color)
+                    );
+                }
+                out.push_str("</linearGradient>\n");
+                let (l, t, r, b) = *rect;
+                let _ = writeln!(
+                    out,
+                    r#"<rect x="{}" y="{}" width="{}" height="{}" fill="url(#v{gradients})"/>"#,
+                    number(l),
+                    number(t),
+                    number(r - l),
+                    number(b - t)
+                );
+                gradients += 1;
+            }
             Item::Stroke {
                 path,
                 color,
                 stroke,
+                ..
             } => {
                 let cap = match stroke.cap {
                     Cap::Butt => "butt",
