@@ -175,8 +175,11 @@ pub fn draw_series(
             top + slot * (k + 1) as f64 - if k + 1 < data.len() { theme.gap } else { 0.0 },
         )
     };
+    // matplotlib's axes.xmargin = 0.05: 5 % of the span either side, so that the first and
+    // last samples (a step at t = 0) stand clear of the frame.
+    let margin = 0.05 * (end - start);
     let spec_of = |k: usize| AxesSpec {
-        x_range: (start, end),
+        x_range: (start - margin, end + margin),
         y_range: data[k].range,
         x_title: (k + 1 == data.len()).then_some("t (s)"),
         y_title: &data[k].title,
