@@ -390,8 +390,20 @@ fn a_scale_2_render_box_filtered_is_the_scale_1_render() {
         let one = Image::open(&folder.path().join(format!("{name}_1.png")));
         let two = Image::open(&folder.path().join(format!("{name}_2.png")));
         assert_eq!((two.width, two.height), (800, 600), "{name}");
-        let rms = one.rms(&two.box_filtered(2));
-        assert!(rms < 6.0, "{name}: RMS {rms:.2}");
+        let two = two.box_filtered(2);
+        let (rms, structure) = (one.rms(&two), one.structure_rms(&two));
+        // Frame, tick and grid lines are snapped to each render's own pixels (as Agg
+        // does), so at the two scales a line may sit half a logical pixel apart, and a
+        // 1 px line at scale 1 against a 2 px one box-filtered to two half-tones: more
+        // pixel-exact difference (under 6.0 before snapping; 7.8, 16.0 and 8.2 for the
+        // phase plane, series and frame with it) and in the structure (2.6 to 3.7), still
+        // well short of what a one-pixel shift of the picture makes (8 to 10).
+        assert!(
+            rms < 17.0 && structure < 4.0,
+            "{name}: RMS {rms:.2}, {structure:.2} filtered"
+        );
+        let shifted = one.structure_rms(&one.shifted(1));
+        assert!(shifted > 6.0, "{name}: {shifted:.2} for a shift");
     }
 }
 

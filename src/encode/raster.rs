@@ -101,15 +101,15 @@ pub fn draw_until(
                 snap,
             } => {
                 let snapped = if *snap {
-                    snapped(path, stroke, scale)
+                    snapped_area(path, stroke, scale)
                 } else {
                     None
                 };
-                if let Some((path, width, cap)) = snapped {
+                if let Some(area) = snapped {
                     // Already in device px, on whole pixels: filled as the union of one
                     // rectangle per segment (tiny-skia draws strokes of ≤ 1 px as
                     // anti-aliased hairlines, which smear a pixel-centred line).
-                    if let Some(path) = skia_path(&outline(&path, width, cap)) {
+                    if let Some(path) = skia_path(&area) {
                         target.fill_path(
                             &path,
                             &paint(*color),
@@ -363,6 +363,13 @@ fn snapped(path: &Path, stroke: &Stroke, scale: f64) -> Option<(Path, f64, Cap)>
         }
     }
     Some((out, width, cap))
+}
+
+/// The area (device px) a snapped stroke of `path` covers at `scale`, to be filled: `None`
+/// where the path is not snapped (see [`snapped`]).
+pub fn snapped_area(path: &Path, stroke: &Stroke, scale: f64) -> Option<Path> {
+    let (path, width, cap) = snapped(path, stroke, scale)?;
+    Some(outline(&path, width, cap))
 }
 
 /// The area a stroke of `width` covers along `path` (horizontal and vertical lines only),

@@ -98,6 +98,29 @@ pub fn svg(scene: &Scene, scale: f64) -> String {
                 path,
                 color,
                 stroke,
+                snap: true,
+            } if crate::encode::raster::snapped_area(path, stroke, scale).is_some() => {
+                // The PNG's pixels at the SVG's own pixel size: the area the rasterizer
+                // fills, back in logical px.
+                let mut area = crate::encode::raster::snapped_area(path, stroke, scale)
+                    .expect("checked by the guard");
+                for segment in &mut area.segments {
+                    if let Segment::Move(p) | Segment::Line(p) = segment {
+                        *p = (p.0 / scale, p.1 / scale);
+                    }
+                }
+                let _ = writeln!(
+                    out,
+                    r#"<path d="{}" fill="{}"{}/>"#,
+                    path_data(&area),
+                    color.hex(),
+                    opacity("fill-opacity", *color)
+                );
+            }
+            Item::Stroke {
+                path,
+                color,
+                stroke,
                 ..
             } => {
                 let cap = match stroke.cap {
