@@ -15,17 +15,18 @@ use crate::draw::text;
 /// SVG text of `scene` at `scale` device pixels per logical pixel.
 pub fn svg(scene: &Scene, scale: f64) -> String {
     let (width, height) = crate::encode::raster::pixel_size(scene, scale);
-    sized(scene, (width.to_string(), height.to_string()))
+    sized(scene, scale, (width.to_string(), height.to_string()))
 }
 
-/// SVG text of `scene` whose width and height are its physical size, pt (as the PDF page).
-pub fn svg_in_points(scene: &Scene) -> String {
+/// SVG text of `scene` whose width and height are its physical size, pt (as the PDF page);
+/// frames and ticks are snapped for `scale` device pixels per logical pixel (its `dpi`).
+pub fn svg_in_points(scene: &Scene, scale: f64) -> String {
     let points = |px: f64| format!("{}pt", number(px * crate::encode::pdf::POINTS_PER_PIXEL));
-    sized(scene, (points(scene.width), points(scene.height)))
+    sized(scene, scale, (points(scene.width), points(scene.height)))
 }
 
-/// SVG text of `scene` with these `width` and `height` attributes.
-fn sized(scene: &Scene, (width, height): (String, String)) -> String {
+/// SVG text of `scene` with these `width` and `height` attributes, snapped at `scale`.
+fn sized(scene: &Scene, scale: f64, (width, height): (String, String)) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -66,6 +67,7 @@ fn sized(scene: &Scene, (width, height): (String, String)) -> String {
     out.push_str("</defs>\n");
     let mut clip = 0usize;
     let mut clipped = false;
+    let mut gradients = 0usize;
     let units = text::units_per_em();
     for item in &scene.items {
         match item {
@@ -78,10 +80,61 @@ fn sized(scene: &Scene, (width, height): (String, String)) -> String {
                     opacity("fill-opacity", *color)
                 );
             }
+            Item::Gradient { rect, stops } => {
+                // Bottom (fraction 0) to top, in the rectangle's own box.
+                let _ = writeln!(
+                    out,
+                    r#"<linearGradient id="v{gradients}" x1="0" y1="1" x2="0" y2="0">"#
+                );
+                for &(at, color) in stops {
+                    let _ = writeln!(
+                        out,
+                        r#"<stop offset="{}" stop-color="{}"{}/>"#,
+                        number(at),
+                        color.hex(),
+                        opacity("stop-opacity", color)
+                    );
+                }
+                out.push_str("</linearGradient>\n");
+                let (l, t, r, b) = *rect;
+                let _ = writeln!(
+                    out,
+                    r#"<rect x="{}" y="{}" width="{}" height="{}" fill="url(#v{gradients})"/>"#,
+                    number(l),
+                    number(t),
+                    number(r - l),
+                    number(b - t)
+                );
+                gradients += 1;
+            }
             Item::Stroke {
                 path,
                 color,
                 stroke,
+                snap: true,
+            } if crate::encode::raster::snapped_area(path, stroke, scale).is_some() => {
+                // The PNG's pixels at the SVG's own pixel size: the area the rasterizer
+                // fills, back in logical px.
+                let mut area = crate::encode::raster::snapped_area(path, stroke, scale)
+                    .expect("checked by the guard");
+                for segment in &mut area.segments {
+                    if let Segment::Move(p) | Segment::Line(p) = segment {
+                        *p = (p.0 / scale, p.1 / scale);
+                    }
+                }
+                let _ = writeln!(
+                    out,
+                    r#"<path d="{}" fill="{}"{}/>"#,
+                    path_data(&area),
+                    color.hex(),
+                    opacity("fill-opacity", *color)
+                );
+            }
+            Item::Stroke {
+                path,
+                color,
+                stroke,
+                ..
             } => {
                 let cap = match stroke.cap {
                     Cap::Butt => "butt",

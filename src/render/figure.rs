@@ -149,7 +149,7 @@ impl Context<'_> {
         let encoding = || format!("drawing and encoding {}", output.file.display());
         let bytes = if output.format == Format::Svg && output.physical.is_some() {
             // Placed at the size asked for, not at the PNG's pixels read as 96 to the inch.
-            svg::svg_in_points(&scene).into_bytes()
+            svg::svg_in_points(&scene, output.scale).into_bytes()
         } else {
             encode_until(
                 &scene,
