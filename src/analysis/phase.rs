@@ -8,7 +8,7 @@
 //! of the arm from that state with the chosen joint's start replaced.
 
 use crate::analysis::rotation::{Rotation, orbit, steady_rotation};
-use crate::analysis::separatrix::{Separatrix, separatrices_until};
+use crate::analysis::separatrix::{Separatrix, in_view};
 use crate::deadline::Deadline;
 use crate::model::ArmModel;
 use crate::ode::SolverError;
@@ -230,7 +230,7 @@ pub fn portrait_at(
             .filter(|e| !e.stable)
             .map(|e| e.theta)
             .collect();
-        separatrices_until(
+        in_view(
             model,
             &saddles,
             (spec.theta, spec.omega),

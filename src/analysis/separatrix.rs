@@ -2,6 +2,9 @@
 //! integrated from the saddle along its eigenvectors (backward in time for the stable
 //! ones). The stable manifolds are the boundaries between basins of attraction.
 
+use std::f64::consts::TAU;
+
+use crate::analysis::basins::Pendulum;
 use crate::deadline::Deadline;
 use crate::model::ArmModel;
 use crate::ode::{Settings, SolverError, System};
@@ -75,62 +78,203 @@ pub fn separatrices_until(
     };
     let mut found = Vec::new();
     for &saddle in saddles {
-        // The Jacobian of (θ̇, θ̈) at the saddle, by central differences.
-        let f = |theta: f64, omega: f64| {
-            let mut dy = [0.0; 2];
-            model.rhs(0.0, &[theta, omega], &mut dy);
-            dy[1]
-        };
-        let h = 1e-6;
-        let a = (f(saddle + h, 0.0) - f(saddle - h, 0.0)) / (2.0 * h);
-        let b = (f(saddle, h) - f(saddle, -h)) / (2.0 * h);
-        // θ̈ ≈ a (θ − θs) + b θ̇: eigenvalues of [[0, 1], [a, b]].
-        let discriminant = b * b + 4.0 * a;
-        if a <= 0.0 || discriminant <= 0.0 {
-            continue;
-        }
-        let root = discriminant.sqrt();
-        for (stable, lambda) in [(false, 0.5 * (b + root)), (true, 0.5 * (b - root))] {
-            for side in [1.0, -1.0] {
-                let epsilon = 1e-7 * side;
-                let start = [saddle + epsilon, epsilon * lambda];
-                let mut points = vec![(saddle, 0.0)];
-                let follow = |system: &dyn System, points: &mut Vec<(f64, f64)>| {
-                    let mut run = Trajectory::new(system, &settings, 0.0, &start, horizon);
-                    let mut t = 0.0;
-                    while t < horizon && points.len() < MOST {
-                        if points.len().is_multiple_of(256) && Deadline::has_passed(deadline) {
-                            return Err(SolverError::TimedOut { t });
-                        }
-                        t = (t + STEP).min(horizon);
-                        let state = match run.state_at(t) {
-                            Ok(state) => state,
-                            Err(timed_out @ SolverError::TimedOut { .. }) => {
-                                return Err(timed_out);
-                            }
-                            // A branch that blows up ends there.
-                            Err(_) => break,
-                        };
-                        let point = (state[0], state[1]);
-                        points.push(point);
-                        if !inside(point) {
-                            break;
-                        }
+        found.extend(branches(
+            model,
+            saddle,
+            horizon,
+            &settings,
+            deadline,
+            &|_| Box::new(move |point, _| !inside(point)),
+        )?);
+    }
+    Ok(found)
+}
+
+/// Decides, after each sample of a branch (the point and the one before), whether the
+/// branch ends there.
+type Stop<'a> = Box<dyn FnMut((f64, f64), (f64, f64)) -> bool + 'a>;
+
+/// The four branches of `saddle` (unstable ones first), each sampled every [`STEP`] s for
+/// at most `horizon` s or until the stop `ends(stable)` makes for it says so.
+fn branches<'a>(
+    model: &dyn ArmModel,
+    saddle: f64,
+    horizon: f64,
+    settings: &Settings,
+    deadline: Option<Deadline>,
+    ends: &dyn Fn(bool) -> Stop<'a>,
+) -> Result<Vec<Separatrix>, SolverError> {
+    let mut found = Vec::new();
+    // The Jacobian of (θ̇, θ̈) at the saddle, by central differences.
+    let f = |theta: f64, omega: f64| {
+        let mut dy = [0.0; 2];
+        model.rhs(0.0, &[theta, omega], &mut dy);
+        dy[1]
+    };
+    let h = 1e-6;
+    let a = (f(saddle + h, 0.0) - f(saddle - h, 0.0)) / (2.0 * h);
+    let b = (f(saddle, h) - f(saddle, -h)) / (2.0 * h);
+    // θ̈ ≈ a (θ − θs) + b θ̇: eigenvalues of [[0, 1], [a, b]].
+    let discriminant = b * b + 4.0 * a;
+    if a <= 0.0 || discriminant <= 0.0 {
+        return Ok(found);
+    }
+    let root = discriminant.sqrt();
+    for (stable, lambda) in [(false, 0.5 * (b + root)), (true, 0.5 * (b - root))] {
+        for side in [1.0, -1.0] {
+            let epsilon = 1e-7 * side;
+            let start = [saddle + epsilon, epsilon * lambda];
+            let mut points = vec![(saddle, 0.0)];
+            let mut stop = ends(stable);
+            let mut follow = |system: &dyn System, points: &mut Vec<(f64, f64)>| {
+                let mut run = Trajectory::new(system, settings, 0.0, &start, horizon);
+                let mut t = 0.0;
+                while t < horizon && points.len() < MOST {
+                    if points.len().is_multiple_of(256) && Deadline::has_passed(deadline) {
+                        return Err(SolverError::TimedOut { t });
                     }
-                    Ok(())
-                };
-                if stable {
-                    follow(&Backwards(model), &mut points)?;
-                } else {
-                    follow(model, &mut points)?;
+                    t = (t + STEP).min(horizon);
+                    let state = match run.state_at(t) {
+                        Ok(state) => state,
+                        Err(timed_out @ SolverError::TimedOut { .. }) => {
+                            return Err(timed_out);
+                        }
+                        // A branch that blows up ends there.
+                        Err(_) => break,
+                    };
+                    let point = (state[0], state[1]);
+                    let before = points[points.len() - 1];
+                    points.push(point);
+                    if stop(point, before) {
+                        break;
+                    }
                 }
-                found.push(Separatrix {
-                    stable,
-                    saddle,
-                    points,
-                });
+                Ok(())
+            };
+            if stable {
+                follow(&Backwards(model), &mut points)?;
+            } else {
+                follow(model, &mut points)?;
             }
+            found.push(Separatrix {
+                stable,
+                saddle,
+                points,
+            });
         }
     }
     Ok(found)
+}
+
+/// Every branch of every saddle whose manifolds cross `view`, as the pieces of them inside
+/// it (each with one point beyond the edge at either end, so that a clipped line reaches
+/// the edge): what a phase plane or basin map draws.
+///
+/// For an arm of the form θ'' = c − k cos θ − β θ̇ ([`Pendulum`]), which is 2π-periodic in
+/// θ, that is the saddle's four branches and all their copies 2πk away, wherever the saddle
+/// lies; `saddles` is then not needed. A stable branch is followed (backwards in time)
+/// until it has left the view past the θ̇ beyond which it can only run off (θ̇ > (c + k)/β
+/// or θ̇ < (c − k)/β), an unstable one until it turns in a steady rotation (two turns in a
+/// row cross the saddle's angle within 10⁻⁴ of the view's θ̇ range), both for at most
+/// `horizon` s. Other two-state arms get the branches of `saddles`, followed until they
+/// leave the view by a quarter of its size. `Err(TimedOut)` when `deadline` passes.
+pub fn in_view(
+    model: &dyn ArmModel,
+    saddles: &[f64],
+    view: ((f64, f64), (f64, f64)),
+    horizon: f64,
+    deadline: Option<Deadline>,
+) -> Result<Vec<Separatrix>, SolverError> {
+    if model.dimension() != 2 {
+        return Ok(Vec::new());
+    }
+    let Some(pendulum) = Pendulum::of(model) else {
+        let raw = separatrices_until(model, saddles, view, horizon, deadline)?;
+        return Ok(raw.iter().flat_map(|s| clip(s, 0.0, view)).collect());
+    };
+    let Some((_, saddle)) = pendulum.equilibria() else {
+        return Ok(Vec::new());
+    };
+    let settings = Settings {
+        rtol: 1e-11,
+        atol: 1e-11,
+        deadline,
+        ..Settings::default()
+    };
+    let Pendulum { c, k, beta } = pendulum;
+    let (_, (w0, w1)) = view;
+    let escaped = move |(_, omega): (f64, f64)| {
+        beta > 0.0
+            && ((omega > w1 && omega > (c + k) / beta) || (omega < w0 && omega < (c - k) / beta))
+    };
+    let tolerance = 1e-4 * (w1 - w0);
+    let ends = |stable: bool| -> Stop<'_> {
+        if stable {
+            return Box::new(move |point, _| escaped(point));
+        }
+        // θ̇ where the branch last crossed a copy of the saddle's angle, by direction.
+        let mut crossed: [Option<f64>; 2] = [None, None];
+        Box::new(move |(theta, omega), (theta_b, omega_b)| {
+            let turn = |theta: f64| ((theta - saddle) / TAU).floor();
+            if turn(theta) == turn(theta_b) {
+                return false;
+            }
+            let line = saddle + TAU * turn(theta).max(turn(theta_b));
+            let s = (line - theta_b) / (theta - theta_b);
+            let at = omega_b + s * (omega - omega_b);
+            let last = &mut crossed[usize::from(theta > theta_b)];
+            let converged = last.is_some_and(|before| (at - before).abs() < tolerance);
+            *last = Some(at);
+            converged
+        })
+    };
+    let raw = branches(model, saddle, horizon, &settings, deadline, &ends)?;
+    let ((t0, t1), _) = view;
+    let mut pieces = Vec::new();
+    for branch in &raw {
+        let (low, high) = branch
+            .points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+                (l.min(p.0), h.max(p.0))
+            });
+        let from = ((t0 - high) / TAU).floor() as i64;
+        let to = ((t1 - low) / TAU).ceil() as i64;
+        for turns in from..=to {
+            pieces.extend(clip(branch, TAU * turns as f64, view));
+        }
+    }
+    Ok(pieces)
+}
+
+/// The pieces of `branch`, moved by `shift` in θ, inside `view`, each with its neighbours
+/// beyond the edge.
+fn clip(branch: &Separatrix, shift: f64, view: ((f64, f64), (f64, f64))) -> Vec<Separatrix> {
+    let ((t0, t1), (w0, w1)) = view;
+    let inside =
+        |(theta, omega): (f64, f64)| theta >= t0 && theta <= t1 && omega >= w0 && omega <= w1;
+    let points: Vec<(f64, f64)> = branch
+        .points
+        .iter()
+        .map(|&(theta, omega)| (theta + shift, omega))
+        .collect();
+    let mut pieces = Vec::new();
+    let mut i = 0;
+    while i < points.len() {
+        if !inside(points[i]) {
+            i += 1;
+            continue;
+        }
+        let first = i.saturating_sub(1);
+        while i < points.len() && inside(points[i]) {
+            i += 1;
+        }
+        let last = i.min(points.len() - 1);
+        pieces.push(Separatrix {
+            stable: branch.stable,
+            saddle: branch.saddle + shift,
+            points: points[first..=last].to_vec(),
+        });
+    }
+    pieces
 }

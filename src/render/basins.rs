@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::analysis::basins::{self, basin_map_counting};
 use crate::analysis::phase::portrait_at;
-use crate::analysis::separatrix::separatrices_until;
+use crate::analysis::separatrix::in_view;
 use crate::deadline::percent;
 use crate::scenario::{Basins, Output, Phase};
 
@@ -51,7 +51,7 @@ pub fn render(
         .map_err(|e| context.stopped(e, plane_doing))?;
     if spec.separatrices {
         let model = scenario.build_model();
-        portrait.separatrices = separatrices_until(
+        portrait.separatrices = in_view(
             model.as_ref(),
             &map.nearby_saddles,
             (spec.theta, spec.omega),

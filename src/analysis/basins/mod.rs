@@ -82,8 +82,9 @@ pub struct BasinMap {
     pub equilibrium: Option<f64>,
     /// Saddles in view (θ, on θ̇ = 0), rad.
     pub saddles: Vec<f64>,
-    /// Saddles in view and one turn either side: their stable manifolds bound the basins
-    /// in view too.
+    /// Saddles in view and one turn either side. (The manifolds drawn come from
+    /// `separatrix::in_view`, which takes every copy 2πk of the saddle whose branches
+    /// cross the view, however far away.)
     pub nearby_saddles: Vec<f64>,
 }
 
