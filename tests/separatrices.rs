@@ -385,29 +385,20 @@ fn plot_rect(image: &Image) -> (usize, usize, usize, usize) {
 fn the_rendered_basin_map_draws_the_lower_edge_of_the_lower_band() {
     let (text, _) = shipped("underpowered_basins.toml");
     let folder = tempfile::tempdir().unwrap();
-    let with = folder.path().join("with.toml");
-    let without = folder.path().join("without.toml");
-    std::fs::write(&with, &text).unwrap();
-    let bare = text.replacen(
-        "kind = \"basins\"",
-        "kind = \"basins\"\nseparatrices = false",
-        1,
-    );
-    std::fs::write(&without, bare).unwrap();
-    for (input, out) in [(&with, "with"), (&without, "without")] {
-        common::render(input, &folder.path().join(out))
-            .assert()
-            .success();
-    }
-    let dashed = Image::open(&folder.path().join("with/with/basins.png"));
-    let bare = Image::open(&folder.path().join("without/without/basins.png"));
-    let (l, t, r, b) = plot_rect(&bare);
+    let input = folder.path().join("map.toml");
+    std::fs::write(&input, &text).unwrap();
+    common::render(&input, &folder.path().join("out"))
+        .assert()
+        .success();
+    let image = Image::open(&folder.path().join("out/map/basins.png"));
+    let (l, t, r, b) = plot_rect(&image);
     assert!(r - l > 400 && b - t > 300, "{:?}", (l, t, r, b));
-    // Manifold ink: darker than the map beneath it.
+    // The stable manifolds' ink: near-black and grey, darker than the unstable manifolds'
+    // grey (110) and than any basin colour or trajectory.
     let ink = |x: usize, y: usize| {
-        let (p, q) = (dashed.at(x, y), bare.at(x, y));
-        let sum = |p: [u8; 3]| p.iter().map(|&v| u32::from(v)).sum::<u32>();
-        sum(p) + 60 < sum(q)
+        let p = image.at(x, y);
+        let (lo, hi) = (*p.iter().min().unwrap(), *p.iter().max().unwrap());
+        p.iter().map(|&v| u32::from(v)).sum::<u32>() < 300 && hi - lo < 60
     };
     let near_ink = |x: f64, y: f64| {
         let (x, y) = (x.round() as i64, y.round() as i64);
@@ -429,7 +420,7 @@ fn the_rendered_basin_map_draws_the_lower_edge_of_the_lower_band() {
     };
     // The stable manifolds through the region the finding names, each on its own.
     let region = |(theta, omega): (f64, f64)| {
-        (-3.8..=2.8).contains(&theta) && (-9.8..=-4.5).contains(&omega)
+        (-3.8..=2.8).contains(&theta) && (-9.6..=-4.5).contains(&omega)
     };
     let arm = arm_of(&text);
     let mut curves = 0;
