@@ -62,10 +62,15 @@ fn rk4(arm: Arm, y: (f64, f64), dt: f64) -> (f64, f64) {
 }
 
 type View = ((f64, f64), (f64, f64));
+/// A point of the plane, (θ, θ̇).
+type Point = (f64, f64);
+/// A polyline and whether it is of a stable manifold.
+type Curve = (bool, Vec<Point>);
+type Segment = (Point, Point);
 
-/// The four branches of the saddle in (0, π), each as (stable, points), for `horizon` s
+/// The four branches of the saddle in (0, π) for `horizon` s
 /// (or until |θ̇| passes 500 rad/s).
-fn branches(arm: Arm, horizon: f64) -> (f64, Vec<(bool, Vec<(f64, f64)>)>) {
+fn branches(arm: Arm, horizon: f64) -> Vec<Curve> {
     // Equilibria: cos θ = c / k; the saddle is where ∂θ''/∂θ = k sin θ > 0.
     let saddle = (arm.c / arm.k).acos();
     // Linearized: θ'' = a (θ − θs) − β θ', eigenvalues of [[0, 1], [a, −β]] and
@@ -92,7 +97,7 @@ fn branches(arm: Arm, horizon: f64) -> (f64, Vec<(bool, Vec<(f64, f64)>)>) {
             found.push((stable, points));
         }
     }
-    (saddle, found)
+    found
 }
 
 /// Coordinates with the view's sides 1 long.
@@ -108,8 +113,8 @@ fn inside(view: View, p: (f64, f64)) -> bool {
 
 /// The pieces in view of every copy θ + 2πk of every branch, each with whether it is
 /// stable.
-fn independent(arm: Arm, view: View, horizon: f64) -> Vec<(bool, Vec<(f64, f64)>)> {
-    let (_, found) = branches(arm, horizon);
+fn independent(arm: Arm, view: View, horizon: f64) -> Vec<Curve> {
+    let found = branches(arm, horizon);
     let ((t0, t1), _) = view;
     let mut copies = Vec::new();
     for (stable, points) in found {
@@ -147,7 +152,7 @@ fn independent(arm: Arm, view: View, horizon: f64) -> Vec<(bool, Vec<(f64, f64)>
 /// Segments bucketed on a grid of the unit square, for nearest-distance queries.
 struct Index {
     cells: usize,
-    buckets: Vec<Vec<((f64, f64), (f64, f64))>>,
+    buckets: Vec<Vec<Segment>>,
 }
 
 impl Index {

@@ -174,8 +174,9 @@ fn branches<'a>(
 /// θ, that is the saddle's four branches and all their copies 2πk away, wherever the saddle
 /// lies; `saddles` is then not needed. A stable branch is followed (backwards in time)
 /// until it has left the view past the θ̇ beyond which it can only run off (θ̇ > (c + k)/β
-/// or θ̇ < (c − k)/β), an unstable one until it turns in a steady rotation (two turns in a
-/// row cross the saddle's angle within 10⁻⁴ of the view's θ̇ range), both for at most
+/// or θ̇ < (c − k)/β), an unstable one until it turns in a steady rotation (the turns that
+/// would follow, closing in geometrically as the last three did, would all cross the
+/// saddle's angle within 10⁻⁴ of the view's θ̇ range of the last), both for at most
 /// `horizon` s. Other two-state arms get the branches of `saddles`, followed until they
 /// leave the view by a quarter of its size. `Err(TimedOut)` when `deadline` passes.
 pub fn in_view(
@@ -212,8 +213,9 @@ pub fn in_view(
         if stable {
             return Box::new(move |point, _| escaped(point));
         }
-        // θ̇ where the branch last crossed a copy of the saddle's angle, by direction.
-        let mut crossed: [Option<f64>; 2] = [None, None];
+        // θ̇ where the branch last crossed a copy of the saddle's angle, by direction, and
+        // by how much that crossing moved from the one before.
+        let mut crossed: [(Option<f64>, Option<f64>); 2] = [(None, None); 2];
         Box::new(move |(theta, omega), (theta_b, omega_b)| {
             let turn = |theta: f64| ((theta - saddle) / TAU).floor();
             if turn(theta) == turn(theta_b) {
@@ -222,9 +224,18 @@ pub fn in_view(
             let line = saddle + TAU * turn(theta).max(turn(theta_b));
             let s = (line - theta_b) / (theta - theta_b);
             let at = omega_b + s * (omega - omega_b);
-            let last = &mut crossed[usize::from(theta > theta_b)];
-            let converged = last.is_some_and(|before| (at - before).abs() < tolerance);
-            *last = Some(at);
+            let (last, moved) = &mut crossed[usize::from(theta > theta_b)];
+            let step = last.map(|before| (at - before).abs());
+            // Turns that close in geometrically (ratio q) still move by step q / (1 − q):
+            // converged when that is within the tolerance.
+            let converged = match (step, *moved) {
+                (Some(step), Some(before)) if step < before => {
+                    let q = step / before;
+                    step * q / (1.0 - q) < tolerance
+                }
+                _ => false,
+            };
+            (*last, *moved) = (Some(at), step);
             converged
         })
     };
