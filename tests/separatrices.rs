@@ -68,9 +68,11 @@ type Point = (f64, f64);
 type Curve = (bool, Vec<Point>);
 type Segment = (Point, Point);
 
-/// The four branches of the saddle in (0, π) for `horizon` s
-/// (or until |θ̇| passes 500 rad/s).
+/// The four branches of the saddle in (0, π) for `horizon` s, and at least 150 s (or until
+/// |θ̇| passes 500 rad/s): long enough for an unstable branch to have come round to the
+/// steady rotation it turns into, whatever the run's length.
 fn branches(arm: Arm, horizon: f64) -> Vec<Curve> {
+    let horizon = horizon.max(150.0);
     // Equilibria: cos θ = c / k; the saddle is where ∂θ''/∂θ = k sin θ > 0.
     let saddle = (arm.c / arm.k).acos();
     // Linearized: θ'' = a (θ − θs) − β θ', eigenvalues of [[0, 1], [a, −β]] and
@@ -239,11 +241,18 @@ fn compare(name: &str, arm: Arm, view: View, horizon: f64, drawn: &[Separatrix])
             .collect();
         let (ours_index, theirs_index) = (Index::new(&ours), Index::new(&theirs));
         let kind = if stable { "stable" } else { "unstable" };
+        // Points a quarter of the tolerance apart say no more than one: one of them each.
+        let mut seen = std::collections::HashSet::new();
+        let mut fresh = |p: (f64, f64)| {
+            let (u, v) = unit(view, p);
+            let cell = 0.25 * tolerance;
+            seen.insert((stable, (u / cell) as i64, (v / cell) as i64))
+        };
         // Every independent point in view lies on a drawn curve.
         let mut checked = 0;
         for (i, curve) in reference.iter().filter(|(s, _)| *s == stable).enumerate() {
             for &p in curve.1.iter().step_by(5) {
-                if !inside(view, p) {
+                if !inside(view, p) || !fresh(p) {
                     continue;
                 }
                 let near = theirs_index.near(unit(view, p), tolerance);
@@ -259,9 +268,15 @@ fn compare(name: &str, arm: Arm, view: View, horizon: f64, drawn: &[Separatrix])
         }
         assert!(checked > 0 || !stable, "{name}: no {kind} manifold in view");
         // Every drawn point in view lies on an independent curve.
+        seen.clear();
+        let mut fresh = |p: (f64, f64)| {
+            let (u, v) = unit(view, p);
+            let cell = 0.25 * tolerance;
+            seen.insert((stable, (u / cell) as i64, (v / cell) as i64))
+        };
         for separatrix in drawn.iter().filter(|s| s.stable == stable) {
             for &p in &separatrix.points {
-                if !inside(view, p) {
+                if !inside(view, p) || !fresh(p) {
                     continue;
                 }
                 let near = ours_index.near(unit(view, p), tolerance);

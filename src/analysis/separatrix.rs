@@ -38,6 +38,9 @@ impl System for Backwards<'_> {
 
 /// Time step of the manifolds' samples, s.
 const STEP: f64 = 2e-3;
+/// The least time [`in_view`] follows a branch for, s: with damping as light as 0.2/s an
+/// unstable branch comes within 10⁻⁴ of a steady rotation or a well's centre in this.
+pub const LEAST_HORIZON: f64 = 100.0;
 /// Most samples of one branch.
 const MOST: usize = 100_000;
 
@@ -177,7 +180,8 @@ fn branches<'a>(
 /// or θ̇ < (c − k)/β), an unstable one until it turns in a steady rotation (the turns that
 /// would follow, closing in geometrically as the last three did, would all cross the
 /// saddle's angle within 10⁻⁴ of the view's θ̇ range of the last), both for at most
-/// `horizon` s. Other two-state arms get the branches of `saddles`, followed until they
+/// `horizon` s, and never less than [`LEAST_HORIZON`]: a manifold is the arm's, not the
+/// run's, and one cut at a short run's end stops short of the rotation it turns into. Other two-state arms get the branches of `saddles`, followed until they
 /// leave the view by a quarter of its size. `Err(TimedOut)` when `deadline` passes.
 pub fn in_view(
     model: &dyn ArmModel,
@@ -202,6 +206,7 @@ pub fn in_view(
         deadline,
         ..Settings::default()
     };
+    let horizon = horizon.max(LEAST_HORIZON);
     let Pendulum { c, k, beta } = pendulum;
     let (_, (w0, w1)) = view;
     let escaped = move |(_, omega): (f64, f64)| {
