@@ -71,7 +71,9 @@ type Segment = (Point, Point);
 /// The four branches of the saddle in (0, π) for `horizon` s, and at least 150 s (or until
 /// |θ̇| passes 500 rad/s): long enough for an unstable branch to have come round to the
 /// steady rotation it turns into, whatever the run's length.
-fn branches(arm: Arm, horizon: f64) -> Vec<Curve> {
+/// An unstable branch is followed for `reach` rad from the saddle at most (the program
+/// draws one turn, 2π).
+fn branches(arm: Arm, horizon: f64, reach: f64) -> Vec<Curve> {
     let horizon = horizon.max(150.0);
     // Equilibria: cos θ = c / k; the saddle is where ∂θ''/∂θ = k sin θ > 0.
     let saddle = (arm.c / arm.k).acos();
@@ -91,7 +93,7 @@ fn branches(arm: Arm, horizon: f64) -> Vec<Curve> {
             let mut points = vec![(saddle, 0.0), y];
             let step = if stable { -dt } else { dt };
             let mut t = 0.0;
-            while t < horizon && y.1.abs() < 500.0 {
+            while t < horizon && y.1.abs() < 500.0 && (stable || (y.0 - saddle).abs() < reach) {
                 y = rk4(arm, y, step);
                 t += dt;
                 points.push(y);
@@ -115,8 +117,8 @@ fn inside(view: View, p: (f64, f64)) -> bool {
 
 /// The pieces in view of every copy θ + 2πk of every branch, each with whether it is
 /// stable.
-fn independent(arm: Arm, view: View, horizon: f64) -> Vec<Curve> {
-    let found = branches(arm, horizon);
+fn independent(arm: Arm, view: View, horizon: f64, reach: f64) -> Vec<Curve> {
+    let found = branches(arm, horizon, reach);
     let ((t0, t1), _) = view;
     let mut copies = Vec::new();
     for (stable, points) in found {
@@ -227,9 +229,12 @@ fn segment_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
 /// kind, to `tolerance` in view units (a view side is 1).
 fn compare(name: &str, arm: Arm, view: View, horizon: f64, drawn: &[Separatrix]) {
     let tolerance = 2e-3;
-    let reference = independent(arm, view, horizon);
+    // Unstable branches: every drawn point lies on a reference followed a little past one
+    // turn, and every point of a reference stopped a little short of it is drawn.
+    let reference = independent(arm, view, horizon, TAU - 0.2);
+    let longer = independent(arm, view, horizon, TAU + 0.2);
     for stable in [true, false] {
-        let ours: Vec<Vec<(f64, f64)>> = reference
+        let ours: Vec<Vec<(f64, f64)>> = longer
             .iter()
             .filter(|(s, _)| *s == stable)
             .map(|(_, points)| points.iter().map(|&p| unit(view, p)).collect())
@@ -444,7 +449,7 @@ fn the_rendered_basin_map_draws_the_lower_edge_of_the_lower_band() {
     };
     let arm = arm_of(&text);
     let mut curves = 0;
-    for (stable, points) in independent(arm, view, 80.0) {
+    for (stable, points) in independent(arm, view, 80.0, TAU) {
         let there: Vec<(f64, f64)> = points.iter().copied().filter(|&p| region(p)).collect();
         if !stable || there.len() < 200 {
             continue;

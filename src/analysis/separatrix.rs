@@ -177,11 +177,11 @@ fn branches<'a>(
 /// θ, that is the saddle's four branches and all their copies 2πk away, wherever the saddle
 /// lies; `saddles` is then not needed. A stable branch is followed (backwards in time)
 /// until it has left the view past the θ̇ beyond which it can only run off (θ̇ > (c + k)/β
-/// or θ̇ < (c − k)/β), an unstable one until it turns in a steady rotation (the turns that
-/// would follow, closing in geometrically as the last three did, would all cross the
-/// saddle's angle within 10⁻⁴ of the view's θ̇ range of the last), both for at most
-/// `horizon` s, and never less than [`LEAST_HORIZON`]: a manifold is the arm's, not the
-/// run's, and one cut at a short run's end stops short of the rotation it turns into. Other two-state arms get the branches of `saddles`, followed until they
+/// or θ̇ < (c − k)/β), an unstable one for one turn (until it reaches the next copy of
+/// the saddle's angle, 2π on: its later turns close in on the steady rotation and, drawn
+/// for every copy, would stack into a band), both for at most `horizon` s and never less
+/// than [`LEAST_HORIZON`] (a branch falling into a well spirals in for that long). Other
+/// two-state arms get the branches of `saddles`, followed until they
 /// leave the view by a quarter of its size. `Err(TimedOut)` when `deadline` passes.
 pub fn in_view(
     model: &dyn ArmModel,
@@ -213,36 +213,15 @@ pub fn in_view(
         beta > 0.0
             && ((omega > w1 && omega > (c + k) / beta) || (omega < w0 && omega < (c - k) / beta))
     };
-    let tolerance = 1e-4 * (w1 - w0);
     let ends = |stable: bool| -> Stop<'_> {
         if stable {
             return Box::new(move |point, _| escaped(point));
         }
-        // θ̇ where the branch last crossed a copy of the saddle's angle, by direction, and
-        // by how much that crossing moved from the one before.
-        let mut crossed: [(Option<f64>, Option<f64>); 2] = [(None, None); 2];
-        Box::new(move |(theta, omega), (theta_b, omega_b)| {
-            let turn = |theta: f64| ((theta - saddle) / TAU).floor();
-            if turn(theta) == turn(theta_b) {
-                return false;
-            }
-            let line = saddle + TAU * turn(theta).max(turn(theta_b));
-            let s = (line - theta_b) / (theta - theta_b);
-            let at = omega_b + s * (omega - omega_b);
-            let (last, moved) = &mut crossed[usize::from(theta > theta_b)];
-            let step = last.map(|before| (at - before).abs());
-            // Turns that close in geometrically (ratio q) still move by step q / (1 − q):
-            // converged when that is within the tolerance.
-            let converged = match (step, *moved) {
-                (Some(step), Some(before)) if step < before => {
-                    let q = step / before;
-                    step * q / (1.0 - q) < tolerance
-                }
-                _ => false,
-            };
-            (*last, *moved) = (Some(at), step);
-            converged
-        })
+        // One turn: a branch that leaves the well goes round to the next copy of the
+        // saddle's angle and no further. Its later turns close in on the steady rotation,
+        // and with every copy θs + 2πk drawn they would stack into a dark band; a branch
+        // that falls into the well never gets there and spirals in for the whole horizon.
+        Box::new(move |(theta, _), _| (theta - saddle).abs() >= TAU)
     };
     let raw = branches(model, saddle, horizon, &settings, deadline, &ends)?;
     let ((t0, t1), _) = view;
