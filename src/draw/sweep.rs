@@ -15,7 +15,7 @@ use crate::analysis::sweep::{Step, jumps};
 pub struct SweepLook<'a> {
     pub title: Option<&'a str>,
     pub legend: LegendPlace,
-    /// The x axis' title, e.g. "joints[0].torque (N·m)".
+    /// The x axis' title, e.g. "τ₁ (N·m)".
     pub parameter: String,
     /// The paper's estimate as terminal velocity per unit of the parameter (τ/(B m L²) is
     /// 1/(B m L²) times τ), drawn dashed.

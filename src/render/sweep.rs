@@ -32,7 +32,7 @@ pub fn render(
     let look = SweepLook {
         title: output.title.as_deref().or(scenario.title.as_deref()),
         legend: LegendPlace::Best,
-        parameter: format!("{} ({})", spec.parameter.path(), spec.parameter.unit()),
+        parameter: spec.parameter.label(),
         estimate_slope: paper_estimate(scenario, spec),
     };
     let artifact = context.still(output, &Figure::Sweep(&steps, look))?;

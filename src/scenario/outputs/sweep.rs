@@ -23,6 +23,15 @@ pub enum Parameter {
     Damping(usize),
 }
 
+/// Subscript digits of `n`.
+fn subscript(n: usize) -> String {
+    const DIGITS: [char; 10] = ['₀', '₁', '₂', '₃', '₄', '₅', '₆', '₇', '₈', '₉'];
+    n.to_string()
+        .chars()
+        .map(|c| DIGITS[c as usize - '0' as usize])
+        .collect()
+}
+
 impl Parameter {
     /// The path as written in scenario files and error messages.
     pub fn path(&self) -> String {
@@ -34,6 +43,25 @@ impl Parameter {
             Parameter::Friction(i) => format!("joints[{i}].friction"),
             Parameter::Damping(i) => format!("joints[{i}].damping"),
         }
+    }
+
+    /// The symbol a figure prints, joints counted from 1 as in the paper: "τ₁", "m₂", "L₁",
+    /// "B₁", "b₁" (damping, as in the rigid model), "g".
+    pub fn symbol(&self) -> String {
+        let joint = |letter: &str, i: usize| format!("{letter}{}", subscript(i + 1));
+        match *self {
+            Parameter::Gravity => "g".into(),
+            Parameter::Torque(i) => joint("τ", i),
+            Parameter::Mass(i) => joint("m", i),
+            Parameter::Length(i) => joint("L", i),
+            Parameter::Friction(i) => joint("B", i),
+            Parameter::Damping(i) => joint("b", i),
+        }
+    }
+
+    /// The axis title: symbol and unit, "τ₁ (N·m)".
+    pub fn label(&self) -> String {
+        format!("{} ({})", self.symbol(), self.unit())
     }
 
     /// The unit of its values.

@@ -1,0 +1,78 @@
+//! The words a figure prints, read back from the SVG's `aria-label`s after the real binary
+//! renders a scenario into a temporary folder: symbols a paper would use, not field paths.
+
+mod common;
+
+/// The text runs (`aria-label`s) of `file` after rendering scenario `text`.
+fn labels(text: &str, file: &str) -> Vec<String> {
+    let folder = tempfile::tempdir().unwrap();
+    let input = folder.path().join("words.toml");
+    std::fs::write(&input, text).unwrap();
+    let out = folder.path().join("out");
+    common::render(&input, &out).assert().success();
+    let svg = std::fs::read_to_string(out.join("words").join(file)).unwrap();
+    svg.split("aria-label=\"")
+        .skip(1)
+        .map(|rest| {
+            rest.split('"')
+                .next()
+                .unwrap()
+                .replace("&lt;", "<")
+                .replace("&gt;", ">")
+                .replace("&quot;", "\"")
+                .replace("&#39;", "'")
+                .replace("&amp;", "&")
+        })
+        .collect()
+}
+
+/// A two-joint arm with one output appended.
+fn two_joints(output: &str) -> String {
+    format!(
+        r#"duration = 2.0
+fps = 10
+
+[[joints]]
+length = 1.0
+mass = 1.0
+friction = 0.5
+torque = 3.0
+
+[[joints]]
+length = 0.5
+mass = 0.5
+friction = 0.5
+torque = 0.0
+
+{output}"#
+    )
+}
+
+#[test]
+fn a_sweep_axis_names_its_parameter_by_symbol_and_joint_from_one() {
+    for (parameter, title) in [
+        ("joints[0].torque", "τ₁ (N·m)"),
+        ("joints[1].mass", "m₂ (kg)"),
+        ("joints[1].length", "L₂ (m)"),
+        ("joints[0].friction", "B₁ (1/s)"),
+        ("gravity", "g (m/s²)"),
+    ] {
+        let text = two_joints(&format!(
+            r#"[[outputs]]
+kind = "sweep"
+file = "sweep.svg"
+size = [400, 300]
+parameter = "{parameter}"
+values = [0.5, 1.5]
+steps = 3
+window = 1.0
+"#
+        ));
+        let found = labels(&text, "sweep.svg");
+        assert!(
+            found.iter().any(|l| l == title),
+            "{title:?} not in {found:?}"
+        );
+        assert!(!found.iter().any(|l| l.contains("joints[")), "{found:?}");
+    }
+}
