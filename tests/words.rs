@@ -76,3 +76,29 @@ window = 1.0
         assert!(!found.iter().any(|l| l.contains("joints[")), "{found:?}");
     }
 }
+
+#[test]
+fn a_compared_energy_legend_names_the_paper_model_once() {
+    let text = two_joints(
+        r#"[[outputs]]
+kind = "timeseries"
+file = "series.svg"
+size = [500, 600]
+panels = ["angle", "energy"]
+"#,
+    )
+    .replace(
+        "fps = 10",
+        "fps = 10\nmodel = \"rigid\"\ncompare = [\"paper\", \"rigid\"]",
+    )
+    .replace("friction = 0.5", "friction = 0.5\ndamping = 0.5");
+    let found = labels(&text, "series.svg");
+    let energy: Vec<&String> = found
+        .iter()
+        .filter(|l| l.contains("not conserved"))
+        .collect();
+    assert!(!energy.is_empty(), "{found:?}");
+    for label in energy {
+        assert_eq!(label.matches("paper model").count(), 1, "{label:?}");
+    }
+}

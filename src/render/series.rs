@@ -53,9 +53,17 @@ impl<'a> SeriesJob<'a> {
         let mut data = TimeSeries::new(scenario.arm.joint_count(), run_labels(scenario), motors);
         let kinds =
             std::iter::once(scenario.model).chain(scenario.variants.iter().map(|v| v.model));
+        let several = data.runs.len() > 1;
         for (run, model) in data.runs.iter_mut().zip(kinds) {
             if model == crate::scenario::ModelKind::Paper && scenario.joints.len() > 1 {
-                run.energy_note = Some("not conserved (paper model)".into());
+                // The legend appends a run's label when there are several; say the model
+                // only where that label does not already.
+                let named = several && run.label.contains("paper model");
+                run.energy_note = Some(if named {
+                    "not conserved".into()
+                } else {
+                    "not conserved (paper model)".into()
+                });
             }
         }
         data.shown = shown.to_vec();
