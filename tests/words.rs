@@ -102,3 +102,23 @@ panels = ["angle", "energy"]
         assert_eq!(label.matches("paper model").count(), 1, "{label:?}");
     }
 }
+
+#[test]
+fn a_frame_caption_names_each_joint_and_prints_a_unicode_minus() {
+    let text = two_joints(
+        r#"[[outputs]]
+kind = "frame"
+file = "frame.svg"
+size = [600, 500]
+t = 0.0
+"#,
+    )
+    .replace("torque = 0.0", "torque = 0.0\nvelocity = -1.5");
+    let found = labels(&text, "frame.svg");
+    let caption = found
+        .iter()
+        .find(|l| l.starts_with("Time = "))
+        .unwrap_or_else(|| panic!("no caption in {found:?}"));
+    assert_eq!(caption, "Time = 0.0 s  θ̇₁ = 0.0, θ̇₂ = \u{2212}1.5 rad/s");
+    assert!(!found.iter().any(|l| l.contains('-')), "{found:?}");
+}

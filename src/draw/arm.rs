@@ -125,27 +125,37 @@ pub struct ArmPose<'a> {
     pub points: &'a [(f64, f64)],
     /// Recent positions of the last mass, oldest first, m (empty for none).
     pub trail: &'a [(f64, f64)],
-    /// For example `Time = 12.3 s  Velocity: 4.0 rad/s` (empty for none).
+    /// For example `Time = 12.3 s  θ̇₁ = 4.0, θ̇₂ = −1.5 rad/s` (empty for none).
     pub caption: &'a str,
     /// Other runs' base and masses, m, drawn faintly behind (empty for none).
     pub ghosts: &'a [Vec<(f64, f64)>],
 }
 
-/// The caption the paper shows: time and each joint's angular velocity.
+/// The caption the paper shows: time and each joint's angular velocity, each joint named
+/// (counted from 1, as the series legends do) and negatives with a Unicode minus.
 pub fn caption(t: f64, velocities: impl ExactSizeIterator<Item = f64>) -> String {
     const SHOWN: usize = 6;
     let count = velocities.len();
-    let mut parts: Vec<String> = velocities.take(SHOWN).map(one_decimal).collect();
+    let theta_dot = super::dotted("θ");
+    let mut parts: Vec<String> = velocities
+        .take(SHOWN)
+        .enumerate()
+        .map(|(i, v)| {
+            format!(
+                "{theta_dot}{} = {}",
+                super::series::subscript(i + 1),
+                super::ticks::fixed(v, 1)
+            )
+        })
+        .collect();
     if count > SHOWN {
         parts.push("…".into());
     }
-    format!("Time = {t:.1} s  Velocity: {} rad/s", parts.join(", "))
-}
-
-/// `v` to one decimal, without a minus sign on zero.
-fn one_decimal(v: f64) -> String {
-    let rounded = (v * 10.0).round() / 10.0;
-    format!("{:.1}", if rounded == 0.0 { 0.0 } else { rounded })
+    format!(
+        "Time = {} s  {} rad/s",
+        super::ticks::fixed(t, 1),
+        parts.join(", ")
+    )
 }
 
 /// Background, grid, axes, title, and a note naming the faint arms (`ghosts`) if any.
@@ -399,13 +409,13 @@ mod tests {
     fn caption_reads_like_the_papers() {
         assert_eq!(
             caption(12.34, [4.04].into_iter()),
-            "Time = 12.3 s  Velocity: 4.0 rad/s"
+            "Time = 12.3 s  θ̇₁ = 4.0 rad/s"
         );
         assert_eq!(
-            caption(0.0, [-0.01, 2.0].into_iter()),
-            "Time = 0.0 s  Velocity: 0.0, 2.0 rad/s"
+            caption(0.0, [-0.01, 2.0, -1.46].into_iter()),
+            "Time = 0.0 s  θ̇₁ = 0.0, θ̇₂ = 2.0, θ̇₃ = \u{2212}1.5 rad/s"
         );
         let many = caption(1.0, [1.0; 8].into_iter());
-        assert!(many.ends_with("1.0, 1.0, … rad/s"), "{many}");
+        assert!(many.ends_with("θ̇₆ = 1.0, … rad/s"), "{many}");
     }
 }

@@ -288,7 +288,7 @@ fn pixels(series: &TimeSeries, panel: &PanelData<'_>, frame: &Frame) -> Vec<Poin
 }
 
 /// Subscript digits of `n`.
-fn subscript(n: usize) -> String {
+pub(crate) fn subscript(n: usize) -> String {
     const DIGITS: [char; 10] = ['₀', '₁', '₂', '₃', '₄', '₅', '₆', '₇', '₈', '₉'];
     n.to_string()
         .chars()
