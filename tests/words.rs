@@ -122,3 +122,87 @@ t = 0.0
     assert_eq!(caption, "Time = 0.0 s  θ̇₁ = 0.0, θ̇₂ = \u{2212}1.5 rad/s");
     assert!(!found.iter().any(|l| l.contains('-')), "{found:?}");
 }
+
+/// A one-joint arm with one output appended.
+fn one_joint(output: &str) -> String {
+    format!(
+        r#"duration = 2.0
+fps = 10
+
+[[joints]]
+length = 1.0
+mass = 1.0
+friction = 0.2
+torque = 5.0
+angle = -1.5707963267948966
+
+{output}"#
+    )
+}
+
+#[test]
+fn phase_legends_print_pi_fractions_and_four_significant_digits() {
+    let text = one_joint(
+        r#"[[outputs]]
+kind = "phase"
+file = "phase.svg"
+size = [600, 450]
+theta = [-4.0, 4.0]
+omega = [-4.0, 10.0]
+arrows = [8, 6]
+trajectories = [[-1.5707963267948966, 0.0], ["3*pi/4", 1.234567]]
+"#,
+    );
+    let found = labels(&text, "phase.svg");
+    for label in ["θ₀ = −π/2, θ̇₀ = 0", "θ₀ = 3π/4, θ̇₀ = 1.235"] {
+        assert!(
+            found.iter().any(|l| l == label),
+            "{label:?} not in {found:?}"
+        );
+    }
+    let degrees = one_joint(
+        r#"[[outputs]]
+kind = "phase"
+file = "phase.svg"
+size = [600, 450]
+angle_unit = "deg"
+theta = [-4.0, 4.0]
+omega = [-4.0, 10.0]
+arrows = [8, 6]
+trajectories = [[0.5, 8.0]]
+"#,
+    );
+    let found = labels(&degrees, "phase.svg");
+    let label = "θ₀ = 28.65°, θ̇₀ = 458.4°/s";
+    assert!(
+        found.iter().any(|l| l == label),
+        "{label:?} not in {found:?}"
+    );
+}
+
+#[test]
+fn a_variant_label_armsim_writes_prints_a_power_of_ten_and_a_users_is_kept() {
+    let series = |variant: &str| {
+        one_joint(&format!(
+            r#"[[variants]]
+angle_offset = 1e-6
+{variant}
+
+[[outputs]]
+kind = "timeseries"
+file = "series.svg"
+size = [500, 600]
+"#
+        ))
+    };
+    let found = labels(&series(""), "series.svg");
+    assert!(
+        found.iter().any(|l| l.contains("(start + 10⁻⁶ rad)")),
+        "{found:?}"
+    );
+    let found = labels(&series("label = \"start + 1e-6 rad\""), "series.svg");
+    assert!(
+        found.iter().any(|l| l.contains("(start + 1e-6 rad)")),
+        "{found:?}"
+    );
+}

@@ -109,8 +109,8 @@ pub fn draw_basins(
             swatch: Swatch::Line(style::series_color(i).into(), theme.line, None),
             label: format!(
                 "θ₀ = {}, {theta_dot}₀ = {}",
-                super::ticks::number(curve.start.0),
-                super::ticks::number(curve.start.1)
+                super::ticks::radians(curve.start.0),
+                super::ticks::radians(curve.start.1)
             ),
         });
     }

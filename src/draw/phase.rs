@@ -157,6 +157,14 @@ pub fn draw_phase(
 fn legend_entries(portrait: &PhasePortrait, theme: &Theme, degrees: bool) -> Vec<Entry> {
     let (_, factor) = angle_unit(degrees);
     let sign = if degrees { "°" } else { "" };
+    // Radians as fractions of π where exact, degrees to 4 significant digits.
+    let value = |v: f64| {
+        if degrees {
+            ticks::significant(factor * v)
+        } else {
+            ticks::radians(v)
+        }
+    };
     let mut entries: Vec<Entry> = portrait
         .curves
         .iter()
@@ -165,9 +173,9 @@ fn legend_entries(portrait: &PhasePortrait, theme: &Theme, degrees: bool) -> Vec
             swatch: Swatch::Line(style::series_color(i).into(), theme.line, None),
             label: format!(
                 "θ₀ = {}{sign}, {}₀ = {}{}",
-                ticks::number(factor * curve.start.0),
+                value(curve.start.0),
                 dotted("θ"),
-                ticks::number(factor * curve.start.1),
+                value(curve.start.1),
                 if degrees { "°/s" } else { "" }
             ),
         })
@@ -181,7 +189,7 @@ fn legend_entries(portrait: &PhasePortrait, theme: &Theme, degrees: bool) -> Vec
             ),
             label: format!(
                 "steady rotation, T = {} s",
-                ticks::number((rotation.period * 1e4).round() / 1e4)
+                ticks::significant(rotation.period)
             ),
         });
     }

@@ -161,12 +161,18 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
                 &format!("variants[{i}].angle_offset"),
                 variant.angle_offset.as_ref(),
             )?;
+            // The offset as a paper prints it: "start + 10⁻⁶ rad", "start − 0.5 rad".
+            let start = |offset: f64| {
+                let sign = if offset < 0.0 { '\u{2212}' } else { '+' };
+                let size = crate::draw::ticks::radians(offset.abs());
+                format!("start {sign} {size} rad")
+            };
             let label = variant
                 .label
                 .unwrap_or_else(|| match (kind == model, angle_offset) {
-                    (true, offset) => format!("start + {offset} rad"),
+                    (true, offset) => start(offset),
                     (false, 0.0) => format!("{} model", kind.name()),
-                    (false, offset) => format!("{} model, start + {offset} rad", kind.name()),
+                    (false, offset) => format!("{} model, {}", kind.name(), start(offset)),
                 });
             variants.push(Variant {
                 label,

@@ -248,7 +248,7 @@ mod tests {
                     angle_offset: 0.0
                 },
                 Variant {
-                    label: "start + 0.000001 rad".into(),
+                    label: "start + 10⁻⁶ rad".into(),
                     model: ModelKind::Rigid,
                     angle_offset: 1e-6
                 },
