@@ -206,3 +206,43 @@ size = [500, 600]
         "{found:?}"
     );
 }
+
+#[test]
+fn basin_wells_are_named_by_their_offset_and_theta_star_is_given() {
+    let text = r#"duration = 20.0
+fps = 30
+
+[[joints]]
+length = 1.0
+mass = 1.0
+friction = 0.2
+torque = 4.0
+
+[[outputs]]
+kind = "basins"
+file = "basins.svg"
+size = [900, 600]
+theta = [-4.0, 3.0]
+omega = [-10.0, 10.0]
+resolution = [40, 30]
+horizon = 80.0
+"#;
+    let found = labels(text, "basins.svg");
+    let wells: Vec<&String> = found.iter().filter(|l| l.contains("in the well")).collect();
+    assert!(
+        wells
+            .iter()
+            .any(|l| l.contains("θ* − 2π ") || l.contains("θ* − 2π,")),
+        "{wells:?}"
+    );
+    assert!(wells.iter().any(|l| l.contains("θ* − 4π")), "{wells:?}");
+    assert!(!wells.iter().any(|l| l.contains("2π·")), "{wells:?}");
+    // The stable equilibrium, −acos(τ / m g L) = −1.1508 rad, to 4 significant digits.
+    assert!(((4.0f64 / 9.81).acos() - 1.1508).abs() < 1e-4);
+    let given = "θ* = −1.151 rad";
+    assert_eq!(
+        wells.iter().filter(|l| l.contains(given)).count(),
+        1,
+        "{given:?} once in {wells:?}"
+    );
+}

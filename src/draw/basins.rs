@@ -44,15 +44,32 @@ pub fn attractor_color(attractor: Attractor) -> Color {
     }
 }
 
-/// How the legend names an attractor.
-fn attractor_name(attractor: Attractor) -> String {
+/// How the legend names an attractor: wells by their offset from θ*, the joint's stable
+/// equilibrium ("θ* − 4π"), and `star`, θ*'s value in the legend's unit, where given.
+fn attractor_name(attractor: Attractor, degrees: bool, star: Option<f64>) -> String {
+    let angle = |v: f64| {
+        if degrees {
+            format!("{}°", super::ticks::significant(v.to_degrees()))
+        } else {
+            super::ticks::radians(v)
+        }
+    };
+    let value = |name: String| match star {
+        Some(star) if degrees => format!("{name}, θ* = {}", angle(star)),
+        Some(star) => format!("{name}, θ* = {} rad", angle(star)),
+        None => name,
+    };
     match attractor {
-        Attractor::Rest(0) => "rest in the well at θ*".into(),
-        Attractor::Rest(k) => format!(
-            "rest in the well at θ* {} 2π·{}",
-            if k < 0 { "−" } else { "+" },
-            k.abs()
-        ),
+        Attractor::Rest(0) => match star {
+            Some(star) if degrees => format!("rest in the well at θ* = {}", angle(star)),
+            Some(star) => format!("rest in the well at θ* = {} rad", angle(star)),
+            None => "rest in the well at θ*".into(),
+        },
+        Attractor::Rest(k) => value(format!(
+            "rest in the well at θ* {} {}",
+            if k < 0 { "\u{2212}" } else { "+" },
+            angle(2.0 * std::f64::consts::PI * k.unsigned_abs() as f64)
+        )),
         Attractor::Rotating(s) if s > 0 => "steady rotation, θ̇ > 0".into(),
         Attractor::Rotating(_) => "steady rotation, θ̇ < 0".into(),
         Attractor::Unsettled => "unsettled within the horizon".into(),
@@ -92,13 +109,22 @@ pub fn draw_basins(
     }
     counts.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
     let total = map.fates.len().max(1) as f64;
+    // θ*'s value goes with the first well listed.
+    let first_well = counts
+        .iter()
+        .position(|(a, _)| matches!(a, Attractor::Rest(_)));
     let mut entries: Vec<Entry> = counts
         .iter()
-        .map(|&(attractor, n)| Entry {
+        .enumerate()
+        .map(|(i, &(attractor, n))| Entry {
             swatch: Swatch::Block(attractor_color(attractor)),
             label: format!(
                 "{} ({})",
-                attractor_name(attractor),
+                attractor_name(
+                    attractor,
+                    look.degrees,
+                    map.equilibrium.filter(|_| Some(i) == first_well)
+                ),
                 share(n as f64 / total)
             ),
         })
