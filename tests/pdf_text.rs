@@ -40,7 +40,7 @@ arrows = [10, 8]
 
 /// Words the small phase plane shows: its title, axis labels and tick labels.
 const TITLE: &str = "Driven arm";
-const AXIS_LABELS: [&str; 3] = ["θ (rad)", "θ̇ (rad/s)", "|(θ̇, θ̈)|"];
+const AXIS_LABELS: [&str; 3] = ["θ (rad)", "θ̇ (rad/s)", "speed |(θ̇, θ̈·1 s)| (rad/s)"];
 const X_TICKS: [&str; 7] = ["−1", "0", "1", "2", "3", "4", "5"];
 const Y_TICKS: [&str; 7] = ["−2", "−1", "0", "1", "2", "3", "4"];
 

@@ -246,3 +246,21 @@ horizon = 80.0
         "{given:?} once in {wells:?}"
     );
 }
+
+#[test]
+fn the_colour_bar_names_the_planes_speed_in_one_unit() {
+    let text = one_joint(
+        r#"[[outputs]]
+kind = "phase"
+file = "phase.svg"
+size = [600, 450]
+theta = [-4.0, 4.0]
+omega = [-4.0, 10.0]
+arrows = [8, 6]
+"#,
+    );
+    let found = labels(&text, "phase.svg");
+    let bar = "speed |(θ̇, θ̈·1 s)| (rad/s)";
+    assert!(found.iter().any(|l| l == bar), "{bar:?} not in {found:?}");
+    assert!(!found.iter().any(|l| l == "|(θ̇, θ̈)|"), "{found:?}");
+}

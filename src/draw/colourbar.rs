@@ -1,5 +1,10 @@
 //! The colour bar of a phase plane's arrows: matplotlib's viridis over the field's
-//! magnitude |(θ', θ̈)|, with its own ticks, right of the plot.
+//! magnitude, with its own ticks, right of the plot.
+//!
+//! The magnitude is the speed of the state in the plane, √(θ̇² + θ̈²) with θ in rad and θ̇
+//! in rad/s. θ̇ is rad/s and θ̈ rad/s², so the sum has one unit only with a time scale: the
+//! figure takes 1 s (one rad on the θ axis counts as one rad/s on the θ̇ axis), and the
+//! bar reads `speed |(θ̇, θ̈·1 s)| (rad/s)`, which is the number computed.
 
 use super::axes::Frame;
 use super::canvas::Canvas;
@@ -87,9 +92,8 @@ impl ColourBar {
                 0,
             ));
         }
-        let theta = dotted("θ");
         canvas.text(
-            &format!("|({theta}, {})|", double_dotted()),
+            &label(),
             (
                 right + 2.0 * theme.tick + widest + theme.gap,
                 0.5 * (top + bottom),
@@ -100,6 +104,11 @@ impl ColourBar {
             1,
         );
     }
+}
+
+/// The bar's title: the plane's speed, its θ̈ scaled by 1 s so that it has one unit.
+pub(super) fn label() -> String {
+    format!("speed |({}, {}·1 s)| (rad/s)", dotted("θ"), double_dotted())
 }
 
 /// "θ̈" where the font has the combining diaeresis, else "θ''".

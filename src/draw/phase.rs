@@ -334,7 +334,8 @@ fn orbit_copies(turn: &[(f64, f64)], view: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
         .collect()
 }
 
-/// Normalized arrows, centred on their grid points, coloured by |(θ̇, θ̈)|.
+/// Normalized arrows, centred on their grid points, coloured by the plane's speed
+/// |(θ̇, θ̈·1 s)| (see [`super::colourbar`]).
 fn draw_arrows(
     canvas: &Canvas,
     portrait: &PhasePortrait,
