@@ -364,7 +364,7 @@ mod tests {
     #[test]
     fn significant_keeps_four_digits_and_writes_powers_of_ten() {
         assert_eq!(significant(458.366_236_1), "458.4");
-        assert_eq!(significant(-1.570_796), "\u{2212}1.571");
+        assert_eq!(significant(-1.234_567), "\u{2212}1.235");
         assert_eq!(significant(0.25), "0.25");
         assert_eq!(significant(3.0), "3");
         assert_eq!(significant(12_345.6), "12346");
@@ -378,12 +378,12 @@ mod tests {
     fn radians_prints_multiples_of_pi_as_fractions() {
         use std::f64::consts::PI;
         assert_eq!(radians(-PI / 2.0), "\u{2212}π/2");
-        assert_eq!(radians(-1.570_796_326_794_896_6), "\u{2212}π/2");
         assert_eq!(radians(3.0 * PI / 4.0), "3π/4");
         assert_eq!(radians(2.0 * PI), "2π");
         assert_eq!(radians(PI), "π");
         assert_eq!(radians(0.0), "0");
-        assert_eq!(radians(1.5708), "1.571");
+        // Off a multiple by more than 1e-9: a number.
+        assert_eq!(radians(PI / 2.0 + 1e-6), "1.571");
         assert_eq!(radians(0.1), "0.1");
     }
 
