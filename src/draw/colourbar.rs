@@ -92,23 +92,36 @@ impl ColourBar {
                 0,
             ));
         }
-        canvas.text(
-            &label(),
-            (
-                right + 2.0 * theme.tick + widest + theme.gap,
-                0.5 * (top + bottom),
-            ),
-            theme.font,
-            ink,
-            (Align::Centre, Baseline::Top),
-            1,
-        );
+        // The longest title that fits along the bar, shrunk if need be; none on a tiny plot.
+        let titles = label();
+        let fitted = titles
+            .iter()
+            .find_map(|t| text::fitting_size(t, theme.font, bottom - top).map(|size| (t, size)));
+        if let Some((title, size)) = fitted {
+            canvas.text(
+                title,
+                (
+                    right + 2.0 * theme.tick + widest + theme.gap,
+                    0.5 * (top + bottom),
+                ),
+                size,
+                ink,
+                (Align::Centre, Baseline::Top),
+                1,
+            );
+        }
     }
 }
 
-/// The bar's title: the plane's speed, its θ̈ scaled by 1 s so that it has one unit.
-pub(super) fn label() -> String {
-    format!("speed |({}, {}·1 s)| (rad/s)", dotted("θ"), double_dotted())
+/// The bar's title, longest first: the plane's speed, its θ̈ scaled by 1 s so that it has
+/// one unit; shorter forms for short bars keep the unit.
+fn label() -> [String; 3] {
+    let magnitude = format!("|({}, {}·1 s)|", dotted("θ"), double_dotted());
+    [
+        format!("speed {magnitude} (rad/s)"),
+        format!("{magnitude} (rad/s)"),
+        "rad/s".into(),
+    ]
 }
 
 /// "θ̈" where the font has the combining diaeresis, else "θ''".
