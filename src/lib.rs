@@ -19,8 +19,9 @@
 //!
 //! Imports run the other way, each module using only those below it in this list (checked
 //! by `tests/layout.rs`, which also refuses any circle between files): `message`,
-//! `deadline`, `names` (small helpers every stage may use: one-line messages, the time
-//! limit, the names inside an output folder), `expr`, `arm`, `drive`, `ode`, `trajectory`,
+//! `deadline`, `names`, `numbers` (small helpers every stage may use: one-line messages,
+//! the time limit, the names inside an output folder, numbers as a figure prints them),
+//! `expr`, `arm`, `drive`, `ode`, `trajectory`,
 //! `model`, `scenario` (it builds the models it names), `analysis`, `simulate`, `publish`,
 //! `draw`, `encode`, `render`, `cli`.
 
@@ -35,6 +36,7 @@ pub mod expr;
 pub mod message;
 pub mod model;
 pub mod names;
+pub mod numbers;
 pub mod ode;
 pub mod publish;
 pub mod render;

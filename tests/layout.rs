@@ -12,6 +12,7 @@ const STAGES: &[&str] = &[
     "message",
     "deadline",
     "names",
+    "numbers",
     "expr",
     "arm",
     "drive",

@@ -239,15 +239,8 @@ fn round_to(v: f64, decimals: i32) -> f64 {
     (v * p).round() / p
 }
 
-/// `v` with `decimals` decimals, a Unicode minus, and never "−0".
-pub fn fixed(v: f64, decimals: usize) -> String {
-    let text = format!("{v:.decimals$}");
-    match text.strip_prefix('-') {
-        Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),
-        Some(rest) => format!("\u{2212}{rest}"),
-        None => text,
-    }
-}
+use crate::numbers::superscript;
+pub use crate::numbers::{fixed, radians, significant};
 
 /// `v` with at most 4 decimals and no trailing zeros ("4.8", "0", "−3"), for legends.
 pub fn number(v: f64) -> String {
@@ -257,63 +250,6 @@ pub fn number(v: f64) -> String {
     } else {
         text
     }
-}
-
-/// `v` to 4 significant digits for legends and labels, with a Unicode minus and no
-/// trailing zeros ("458.4", "−1.571", "0.25"); below 10⁻³ or from 10⁵ on as a power of
-/// ten ("10⁻⁶", "2.5×10⁻⁶", "1.235×10⁵").
-pub fn significant(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return fixed(v, 0);
-    }
-    let magnitude = v.abs().log10().floor() as i32;
-    if !(-3..5).contains(&magnitude) {
-        let mut exponent = magnitude;
-        let mut mantissa = round_to(v / 10f64.powi(exponent), 3);
-        if mantissa.abs() >= 10.0 {
-            exponent += 1;
-            mantissa /= 10.0;
-        }
-        let power = format!("10{}", superscript(exponent));
-        return match mantissa {
-            1.0 => power,
-            -1.0 => format!("\u{2212}{power}"),
-            _ => format!("{}×{power}", number(mantissa)),
-        };
-    }
-    let decimals = (3 - magnitude).max(0) as usize;
-    let text = fixed(round_to(v, decimals as i32), decimals);
-    if text.contains('.') {
-        text.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        text
-    }
-}
-
-/// An angle or angular rate in radians: a multiple of π as a fraction of it ("−π/2",
-/// "3π/4", "2π") where `v` is one to 1e-9, else [`significant`].
-pub fn radians(v: f64) -> String {
-    use std::f64::consts::PI;
-    if v == 0.0 {
-        return "0".into();
-    }
-    for q in 1..=12i64 {
-        let p = (v / PI * q as f64).round();
-        if p == 0.0 || (v - p * PI / q as f64).abs() > 1e-9 {
-            continue;
-        }
-        let p = p as i64;
-        let sign = if p < 0 { "\u{2212}" } else { "" };
-        let numerator = match p.abs() {
-            1 => "π".to_string(),
-            n => format!("{n}π"),
-        };
-        return match q {
-            1 => format!("{sign}{numerator}"),
-            _ => format!("{sign}{numerator}/{q}"),
-        };
-    }
-    significant(v)
 }
 
 /// The axis' note of what its labels leave out.
@@ -345,47 +281,9 @@ fn shortest(v: f64) -> String {
     }
 }
 
-fn superscript(n: i32) -> String {
-    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
-    let mut text = String::new();
-    if n < 0 {
-        text.push('⁻');
-    }
-    for c in n.unsigned_abs().to_string().chars() {
-        text.push(DIGITS[c as usize - '0' as usize]);
-    }
-    text
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn significant_keeps_four_digits_and_writes_powers_of_ten() {
-        assert_eq!(significant(458.366_236_1), "458.4");
-        assert_eq!(significant(-1.234_567), "\u{2212}1.235");
-        assert_eq!(significant(0.25), "0.25");
-        assert_eq!(significant(3.0), "3");
-        assert_eq!(significant(12_345.6), "12346");
-        assert_eq!(significant(1e-6), "10⁻⁶");
-        assert_eq!(significant(-2.5e-6), "\u{2212}2.5×10⁻⁶");
-        assert_eq!(significant(123_456.0), "1.235×10⁵");
-        assert_eq!(significant(0.0), "0");
-    }
-
-    #[test]
-    fn radians_prints_multiples_of_pi_as_fractions() {
-        use std::f64::consts::PI;
-        assert_eq!(radians(-PI / 2.0), "\u{2212}π/2");
-        assert_eq!(radians(3.0 * PI / 4.0), "3π/4");
-        assert_eq!(radians(2.0 * PI), "2π");
-        assert_eq!(radians(PI), "π");
-        assert_eq!(radians(0.0), "0");
-        // Off a multiple by more than 1e-9: a number.
-        assert_eq!(radians(PI / 2.0 + 1e-6), "1.571");
-        assert_eq!(radians(0.1), "0.1");
-    }
 
     fn labels(ticks: &[f64], low: f64, high: f64) -> Vec<String> {
         format(ticks, low, high).labels

@@ -164,7 +164,7 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
             // The offset as a paper prints it: "start + 10⁻⁶ rad", "start − 0.5 rad".
             let start = |offset: f64| {
                 let sign = if offset < 0.0 { '\u{2212}' } else { '+' };
-                let size = crate::draw::ticks::radians(offset.abs());
+                let size = crate::numbers::radians(offset.abs());
                 format!("start {sign} {size} rad")
             };
             let label = variant
