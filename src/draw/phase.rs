@@ -110,7 +110,10 @@ pub fn draw_phase(
         canvas.stroke(
             Path::polyline(simplify(&pixels, 0.05)),
             style::series_color(i).into(),
-            Stroke::round(theme.line),
+            Stroke {
+                dash: trajectory_dash(i, &theme),
+                ..Stroke::round(theme.line)
+            },
         );
     }
     draw_separatrices(canvas, &portrait.separatrices, &frame, &theme);
@@ -154,6 +157,12 @@ pub fn draw_phase(
     Ok(())
 }
 
+/// The dash of trajectory `i`: solid through the first round of colours, then the next
+/// line style each round.
+fn trajectory_dash(i: usize, theme: &Theme) -> Option<(f64, f64)> {
+    style::line_dash(i / style::SERIES.len(), theme.line)
+}
+
 fn legend_entries(portrait: &PhasePortrait, theme: &Theme, degrees: bool) -> Vec<Entry> {
     let (_, factor) = angle_unit(degrees);
     let sign = if degrees { "°" } else { "" };
@@ -162,7 +171,11 @@ fn legend_entries(portrait: &PhasePortrait, theme: &Theme, degrees: bool) -> Vec
         .iter()
         .enumerate()
         .map(|(i, curve)| Entry {
-            swatch: Swatch::Line(style::series_color(i).into(), theme.line, None),
+            swatch: Swatch::Line(
+                style::series_color(i).into(),
+                theme.line,
+                trajectory_dash(i, theme),
+            ),
             label: format!(
                 "θ₀ = {}{sign}, {}₀ = {}{}",
                 ticks::number(factor * curve.start.0),

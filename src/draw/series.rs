@@ -134,6 +134,8 @@ struct Line<'a> {
     color: Color,
     /// A target, not a measured quantity.
     dashed: bool,
+    /// The run it belongs to (0: the scenario's own): its line style.
+    run: usize,
 }
 
 /// One panel's axis title and lines.
@@ -241,7 +243,11 @@ pub fn draw_series(
     for (k, frame) in frames.iter().enumerate() {
         frame.draw(canvas, &theme)?;
         canvas.clip(Some(frame.plot));
-        for line in &data[k].lines {
+        // The runs beside the scenario's own first, so that its lines lie on top where
+        // they agree.
+        let mut order: Vec<&Line<'_>> = data[k].lines.iter().collect();
+        order.sort_by_key(|line| std::cmp::Reverse(line.run));
+        for line in order {
             let points: Vec<Point> = series
                 .t
                 .iter()
@@ -266,9 +272,13 @@ pub fn draw_series(
     Ok(())
 }
 
-/// The dash of a target line.
+/// The dash of a line: a target's, else its run's line style.
 fn dash(line: &Line<'_>, theme: &Theme) -> Option<(f64, f64)> {
-    line.dashed.then_some((3.0 * theme.line, 2.0 * theme.line))
+    if line.dashed {
+        Some((3.0 * theme.line, 2.0 * theme.line))
+    } else {
+        style::line_dash(line.run, theme.line)
+    }
 }
 
 /// Every sample of a panel, px.
@@ -340,7 +350,6 @@ fn panel_data(series: &TimeSeries, panel: Panel, degrees: bool) -> PanelData<'_>
             symbol
         }
     };
-    let shade = |color: Color, run: usize| if run == 0 { color } else { lighter(color) };
     let mut lines = Vec::new();
     for (r, run) in series.runs.iter().enumerate() {
         if panel == Panel::Energy {
@@ -353,6 +362,7 @@ fn panel_data(series: &TimeSeries, panel: Panel, degrees: bool) -> PanelData<'_>
                 values: &run.energy,
                 color: style::series_color(r).into(),
                 dashed: false,
+                run: r,
             });
             continue;
         }
@@ -375,8 +385,9 @@ fn panel_data(series: &TimeSeries, panel: Panel, degrees: bool) -> PanelData<'_>
             lines.push(Line {
                 name: name(symbol(i + 1), run),
                 values,
-                color: shade(style::series_color(i).into(), r),
+                color: style::run_color(i, r).into(),
                 dashed: false,
+                run: r,
             });
             if panel == Panel::Angle && r == 0 && !series.targets[i].is_empty() {
                 lines.push(Line {
@@ -384,6 +395,7 @@ fn panel_data(series: &TimeSeries, panel: Panel, degrees: bool) -> PanelData<'_>
                     values: &series.targets[i],
                     color: style::series_color(i).into(),
                     dashed: true,
+                    run: 0,
                 });
             }
         }
@@ -403,12 +415,6 @@ fn panel_data(series: &TimeSeries, panel: Panel, degrees: bool) -> PanelData<'_>
         range,
         factor,
     }
-}
-
-/// `color` halfway to white.
-fn lighter(color: Color) -> Color {
-    let half = |c: u8| ((u16::from(c) + 255) / 2) as u8;
-    Color::rgb(half(color.r), half(color.g), half(color.b))
 }
 
 /// The range of finite `values` with 5 % padding (matplotlib's margins); a unit range

@@ -31,22 +31,74 @@ pub const MANIFOLD: RGBColor = RGBColor(110, 110, 110);
 /// Markers of equilibria on phase planes.
 pub const EQUILIBRIUM: RGBColor = RGBColor(0, 0, 0);
 
-/// One colour per trajectory or joint (matplotlib's tab10 without the arm's blue first).
-pub const SERIES: [RGBColor; 9] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
-    RGBColor(188, 189, 34),
+/// One colour per trajectory or joint: Okabe & Ito's colour-blind-safe cycle (2008),
+/// without its yellow (1.1:1 against white) and with its black last. Its colours stay
+/// apart under protanopia, deuteranopia and tritanopia and in greyscale print better than
+/// matplotlib's tab10 (whose green and red fall onto one olive for deuteranopes); it was
+/// chosen over tableau-colorblind10, of whose ten colours four are greys or pale tints that
+/// vanish on white or merge with the grid and the manifolds.
+pub const SERIES: [RGBColor; 7] = [
+    RGBColor(0, 114, 178),
+    RGBColor(230, 159, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(213, 94, 0),
+    RGBColor(204, 121, 167),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
 ];
 
 /// The colour of series `i`.
 pub fn series_color(i: usize) -> RGBColor {
     SERIES[i % SERIES.len()]
+}
+
+/// The colour of joint `i` in run `run` of a time series: the scenario's own run (0) in
+/// the joint's colour, the runs beside it in that colour halfway to white.
+pub fn run_color(i: usize, run: usize) -> RGBColor {
+    let c = series_color(i);
+    if run == 0 {
+        return c;
+    }
+    let half = |c: u8| ((u16::from(c) + 255) / 2) as u8;
+    RGBColor(half(c.0), half(c.1), half(c.2))
+}
+
+/// The dash of the `k`-th line style, for lines `width` px wide: solid, dashed, dotted,
+/// long-dashed (a second cue besides colour between runs, and between trajectories that
+/// share a colour). A dotted dash is short because round caps lengthen every dash by
+/// the line's width.
+pub fn line_dash(k: usize, width: f64) -> Option<(f64, f64)> {
+    match k % 4 {
+        0 => None,
+        1 => Some((3.7 * width, 1.6 * width)),
+        2 => Some((0.1 * width, 2.0 * width)),
+        _ => Some((7.0 * width, 2.5 * width)),
+    }
+}
+
+/// The hue of `c` in degrees, or `None` for a grey (channels within 16 of each other).
+pub fn hue(c: (u8, u8, u8)) -> Option<f64> {
+    let (r, g, b) = (f64::from(c.0), f64::from(c.1), f64::from(c.2));
+    let max = r.max(g).max(b);
+    let min = r.min(g).min(b);
+    let chroma = max - min;
+    if chroma < 16.0 {
+        return None;
+    }
+    let h = if max == r {
+        ((g - b) / chroma).rem_euclid(6.0)
+    } else if max == g {
+        (b - r) / chroma + 2.0
+    } else {
+        (r - g) / chroma + 4.0
+    };
+    Some(60.0 * h)
+}
+
+/// The angle between two hues, degrees (0 to 180).
+pub fn hue_distance(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(360.0);
+    d.min(360.0 - d)
 }
 
 /// Arrow colours by relative magnitude, low to high (viridis at 8 stops).
@@ -145,6 +197,17 @@ impl Theme {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn hues_of_the_primaries() {
+        assert_eq!(hue((255, 0, 0)), Some(0.0));
+        assert_eq!(hue((0, 255, 0)), Some(120.0));
+        assert_eq!(hue((0, 0, 255)), Some(240.0));
+        assert_eq!(hue((200, 200, 190)), None);
+        assert_eq!(hue_distance(350.0, 10.0), 20.0);
+        assert_eq!(run_color(0, 0), SERIES[0]);
+        assert_eq!(run_color(0, 1), RGBColor(127, 184, 216));
+    }
 
     #[test]
     fn physical_sizes_are_in_points() {

@@ -1,0 +1,168 @@
+//! Colour that survives colour-blind readers: measured on images the real binary renders
+//! into a temporary folder. Trajectory colours read from a phase plane stay apart under a
+//! simulated deuteranopia; the scenario's own run lies on top of the runs beside it.
+
+mod common;
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use armsim::draw::style;
+
+/// A rendered PNG's pixels, RGB.
+fn pixels(path: &Path) -> Vec<(u8, u8, u8)> {
+    let image = image::open(path).unwrap().to_rgb8();
+    image.pixels().map(|p| (p[0], p[1], p[2])).collect()
+}
+
+/// How many pixels have each exact colour.
+fn histogram(pixels: &[(u8, u8, u8)]) -> HashMap<(u8, u8, u8), usize> {
+    let mut counts = HashMap::new();
+    for &p in pixels {
+        *counts.entry(p).or_insert(0) += 1;
+    }
+    counts
+}
+
+fn chroma((r, g, b): (u8, u8, u8)) -> u8 {
+    r.max(g).max(b) - r.min(g).min(b)
+}
+
+/// Renders `toml` (as `scenario.toml`) into a temporary folder and returns the folder.
+fn render(toml: &str) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("scenario.toml");
+    std::fs::write(&input, toml).unwrap();
+    common::render(&input, &dir.path().join("out"))
+        .assert()
+        .success();
+    dir
+}
+
+/// sRGB (0–255) to linear light (0–1).
+fn linear(c: u8) -> f64 {
+    let c = f64::from(c) / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// CIE L*a*b* (D65) of a colour in linear RGB.
+fn lab([r, g, b]: [f64; 3]) -> [f64; 3] {
+    let x = 0.4124 * r + 0.3576 * g + 0.1805 * b;
+    let y = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+    let z = 0.0193 * r + 0.1192 * g + 0.9505 * b;
+    let f = |t: f64| {
+        if t > 216.0 / 24389.0 {
+            t.cbrt()
+        } else {
+            (24389.0 / 27.0 * t + 16.0) / 116.0
+        }
+    };
+    let (fx, fy, fz) = (f(x / 0.95047), f(y), f(z / 1.08883));
+    [116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)]
+}
+
+/// What a deuteranope sees of `c`: Machado, Oliveira & Fernandes (2009), severity 1.0,
+/// applied in linear RGB and clamped to the gamut.
+fn deuteranopia((r, g, b): (u8, u8, u8)) -> [f64; 3] {
+    const M: [[f64; 3]; 3] = [
+        [0.367322, 0.860646, -0.227968],
+        [0.280085, 0.672501, 0.047413],
+        [-0.011820, 0.042940, 0.968881],
+    ];
+    let l = [linear(r), linear(g), linear(b)];
+    M.map(|row| (row[0] * l[0] + row[1] * l[1] + row[2] * l[2]).clamp(0.0, 1.0))
+}
+
+/// CIE76 ΔE between two L*a*b* colours.
+fn delta_e(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// ΔE 10 is about four just-noticeable differences (2.3 each): two lines of these
+/// colours are told apart at a glance, not only side by side. matplotlib's tab10 green
+/// and red come to 7.3 under deuteranopia.
+const MIN_DELTA_E: f64 = 10.0;
+
+#[test]
+fn the_first_trajectories_stay_apart_under_deuteranopia() {
+    const N: usize = 6;
+    let starts: Vec<String> = (0..N)
+        .map(|k| format!("{{ angle = 0.0, velocity = {} }}", 1.0 + 0.9 * k as f64))
+        .collect();
+    let toml = |trajectories: &str| {
+        format!(
+            "duration = 10.0\nfps = 30\n\n[[joints]]\nlength = 1.0\nmass = 1.0\n\n\
+             [[outputs]]\nkind = \"phase\"\nfile = \"phase.png\"\nsize = [800, 600]\n\
+             theta = [-3.5, 3.5]\nomega = [-8.0, 8.0]\narrows = [1, 1]\nlegend = \"none\"\n\
+             separatrices = false\ntrajectories = [{trajectories}]\n"
+        )
+    };
+    let read = |toml: &str| histogram(&pixels(&render(toml).path().join("out/scenario/phase.png")));
+    // The plane without trajectories has the same arrow, colour bar and markers: what
+    // is new with them is theirs.
+    let without = read(&toml(""));
+    let counts = read(&toml(&starts.join(", ")));
+    // The trajectories' own colours: the commonest exact colours that are new and not
+    // grey (anti-aliased edges have few pixels of any one colour).
+    let mut colours: Vec<((u8, u8, u8), usize)> = counts
+        .into_iter()
+        .filter(|&(c, n)| chroma(c) >= 40 && n >= 100 && !without.contains_key(&c))
+        .collect();
+    colours.sort_by_key(|&(_, n)| std::cmp::Reverse(n));
+    assert!(colours.len() >= N, "{colours:?}");
+    let colours: Vec<(u8, u8, u8)> = colours[..N].iter().map(|&(c, _)| c).collect();
+    let mut worst = f64::INFINITY;
+    for (i, &a) in colours.iter().enumerate() {
+        for &b in &colours[i + 1..] {
+            let d = delta_e(lab(deuteranopia(a)), lab(deuteranopia(b)));
+            eprintln!("{a:?} {b:?}: ΔE {d:.1} for a deuteranope");
+            assert!(
+                d > MIN_DELTA_E,
+                "{a:?} and {b:?} are ΔE {d:.1} apart under deuteranopia"
+            );
+            worst = worst.min(d);
+        }
+    }
+    eprintln!("least ΔE under deuteranopia: {worst:.1}");
+}
+
+#[test]
+fn the_reference_run_lies_on_top() {
+    // double_pendulum_sensitivity's two runs for the first 2 s, where they agree to far
+    // below a pixel: wherever they overlap only one can show. Without legends, the plots
+    // of the pair and of the reference alone are laid out alike.
+    let pair = "model = \"rigid\"\nduration = 2.0\nfps = 30\n\n[solver]\nrtol = 1e-12\n\
+                atol = 1e-12\n\n[[joints]]\nlength = 1.0\nmass = 1.0\nangle = 0.0\n\n\
+                [[joints]]\nlength = 1.0\nmass = 1.0\nangle = 0.0\n\n[[variants]]\n\
+                label = \"start + 1e-6 rad\"\nangle_offset = 1e-6\n\n[[outputs]]\n\
+                kind = \"timeseries\"\nfile = \"series.png\"\nsize = [800, 900]\n\
+                legend = \"none\"\npanels = [\"angle\", \"velocity\"]\n";
+    let (head, tail) = pair.split_once("[[variants]]").unwrap();
+    let alone = format!("{head}{}", &tail[tail.find("[[outputs]]").unwrap()..]);
+    let of = |toml: &str| {
+        histogram(&pixels(
+            &render(toml).path().join("out/scenario/series.png"),
+        ))
+    };
+    let (pair, alone) = (of(pair), of(&alone));
+    for joint in 0..2 {
+        let c = style::run_color(joint, 0);
+        let count =
+            |h: &HashMap<(u8, u8, u8), usize>| h.get(&(c.0, c.1, c.2)).copied().unwrap_or(0);
+        let (shown, all) = (count(&pair), count(&alone));
+        eprintln!(
+            "joint {joint}: {shown} px of the reference's colour beside the other run, {all} alone"
+        );
+        assert!(all >= 500, "{all}");
+        // Drawn under the other run, the reference would keep only the pixels where the
+        // two part by a line's width (none in these 2 s).
+        assert!(
+            10 * shown >= 9 * all,
+            "joint {joint}: {shown} px of the reference's colour beside the other run, {all} alone"
+        );
+    }
+}
