@@ -1,6 +1,7 @@
 //! Colour that survives colour-blind readers: measured on images the real binary renders
 //! into a temporary folder. Trajectory colours read from a phase plane stay apart under a
-//! simulated deuteranopia; the scenario's own run lies on top of the runs beside it.
+//! simulated deuteranopia; a basin map's trajectories are never in the hue of a region;
+//! the scenario's own run lies on top of the runs beside it.
 
 mod common;
 
@@ -128,6 +129,46 @@ fn the_first_trajectories_stay_apart_under_deuteranopia() {
         }
     }
     eprintln!("least ΔE under deuteranopia: {worst:.1}");
+}
+
+#[test]
+fn basin_trajectories_are_not_in_the_hue_of_a_region() {
+    let shipped = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/underpowered_basins.toml"),
+    )
+    .unwrap();
+    // A coarser grid than the shipped one: the colours are the same, the test quicker.
+    let toml = shipped.replace("resolution = [200, 150]", "resolution = [70, 50]");
+    assert_ne!(toml, shipped);
+    let dir = render(&toml);
+    let image = pixels(&dir.path().join("out/scenario/basins.png"));
+    let counts = histogram(&image);
+    // Regions are the colours of at least 1 % of the image (no line or anti-aliased edge
+    // has as many pixels of one colour), trajectories the strong colours (one channel
+    // below 130) of 150 px or more. Greys have no hue and are left out.
+    let dark = |(r, g, b): (u8, u8, u8)| r.min(g).min(b);
+    let regions: Vec<(u8, u8, u8)> = counts
+        .iter()
+        .filter(|&(&c, &n)| n * 100 >= image.len() && c != (255, 255, 255))
+        .filter(|&(&c, _)| style::hue(c).is_some())
+        .map(|(&c, _)| c)
+        .collect();
+    let trajectories: Vec<(u8, u8, u8)> = counts
+        .iter()
+        .filter(|&(&c, &n)| n >= 150 && dark(c) < 130 && chroma(c) >= 60)
+        .filter(|(c, _)| !regions.contains(c))
+        .map(|(&c, _)| c)
+        .collect();
+    assert!(regions.len() >= 2, "{regions:?}");
+    assert!(trajectories.len() >= 2, "{trajectories:?}");
+    for &t in &trajectories {
+        let Some(h) = style::hue(t) else { continue };
+        for &r in &regions {
+            let d = style::hue_distance(h, style::hue(r).unwrap());
+            eprintln!("trajectory {t:?} and region {r:?}: {d:.0}° apart in hue");
+            assert!(d >= 30.0, "trajectory {t:?} is {d:.0}° from region {r:?}");
+        }
+    }
 }
 
 #[test]

@@ -22,17 +22,52 @@ pub struct BasinLook<'a> {
     pub degrees: bool,
 }
 
-/// Pale fills: wells in blues and purples, rotations in orange and green.
+/// Pale fills: wells in blues (hues 200° to 230°, told apart by lightness), the forward
+/// rotation in yellow (58°), the backward one in teal (156°), unsettled grey. Under
+/// deuteranopia yellow, teal and blue stay apart. The trajectories take only the colours
+/// of [`style::SERIES`] at least [`MIN_HUE_DISTANCE`] from every one of these hues
+/// ([`trajectory_colors`]), so none is drawn in the hue of the region under it.
 const WELLS: [Color; 5] = [
     Color::rgb(166, 206, 227),
-    Color::rgb(202, 178, 214),
-    Color::rgb(178, 223, 212),
-    Color::rgb(251, 216, 235),
-    Color::rgb(210, 210, 160),
+    Color::rgb(198, 204, 238),
+    Color::rgb(206, 226, 240),
+    Color::rgb(150, 190, 225),
+    Color::rgb(180, 200, 230),
 ];
-const FORWARD: Color = Color::rgb(253, 191, 111);
-const BACKWARD: Color = Color::rgb(178, 223, 138);
+const FORWARD: Color = Color::rgb(238, 236, 156);
+const BACKWARD: Color = Color::rgb(178, 223, 205);
 const UNSETTLED: Color = Color::rgb(200, 200, 200);
+
+/// The least angle (degrees) between the hue of a trajectory and that of any region.
+pub const MIN_HUE_DISTANCE: f64 = 30.0;
+
+/// The colours trajectories take on basin maps, in turn: those of the series cycle whose
+/// hue is far from every region's (greys have none).
+pub fn trajectory_colors() -> Vec<Color> {
+    let regions: Vec<f64> = WELLS
+        .iter()
+        .chain([&FORWARD, &BACKWARD, &UNSETTLED])
+        .filter_map(|c| style::hue((c.r, c.g, c.b)))
+        .collect();
+    style::SERIES
+        .iter()
+        .filter(|c| match style::hue((c.0, c.1, c.2)) {
+            Some(h) => regions
+                .iter()
+                .all(|&r| style::hue_distance(h, r) >= MIN_HUE_DISTANCE),
+            None => true,
+        })
+        .map(|&c| Color::from(c))
+        .collect()
+}
+
+/// The colour and dash of trajectory `i` of `colors`: a colour's second use is dashed.
+fn trajectory_look(i: usize, colors: &[Color], width: f64) -> (Color, Option<(f64, f64)>) {
+    (
+        colors[i % colors.len()],
+        style::line_dash(i / colors.len(), width),
+    )
+}
 
 /// The fill of an attractor.
 pub fn attractor_color(attractor: Attractor) -> Color {
@@ -104,9 +139,11 @@ pub fn draw_basins(
         })
         .collect();
     entries.extend(separatrix_entries(separatrices, &theme));
+    let colors = trajectory_colors();
     for (i, curve) in curves.iter().enumerate() {
+        let (color, dash) = trajectory_look(i, &colors, theme.line);
         entries.push(Entry {
-            swatch: Swatch::Line(style::series_color(i).into(), theme.line, None),
+            swatch: Swatch::Line(color, theme.line, dash),
             label: format!(
                 "θ₀ = {}, {theta_dot}₀ = {}",
                 super::ticks::number(curve.start.0),
@@ -135,10 +172,14 @@ pub fn draw_basins(
     draw_separatrices(canvas, separatrices, &frame, &theme);
     for (i, curve) in curves.iter().enumerate() {
         let pixels: Vec<Point> = curve.points.iter().map(|&p| frame.to_px(p)).collect();
+        let (color, dash) = trajectory_look(i, &colors, theme.line);
         canvas.stroke(
             Path::polyline(simplify(&pixels, 0.05)),
-            style::series_color(i).into(),
-            Stroke::round(theme.line),
+            color,
+            Stroke {
+                dash,
+                ..Stroke::round(theme.line)
+            },
         );
     }
     if let Some(theta) = map.equilibrium {
@@ -206,5 +247,18 @@ fn draw_cells(canvas: &Canvas, map: &BasinMap, frame: &Frame, common: Attractor)
             }
             i = end;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trajectories_have_colours_of_their_own() {
+        let colors = trajectory_colors();
+        // Vermillion, reddish purple and black.
+        assert_eq!(colors.len(), 3, "{colors:?}");
+        assert!(colors.contains(&Color::rgb(0, 0, 0)));
     }
 }
