@@ -30,29 +30,13 @@ fn with_phys(png: Vec<u8>, dpi: f64) -> Vec<u8> {
     chunk.extend_from_slice(&per_metre.to_be_bytes());
     chunk.extend_from_slice(&per_metre.to_be_bytes());
     chunk.push(1);
-    let crc = crc32(&chunk[4..]);
+    let crc = crc32fast::hash(&chunk[4..]);
     chunk.extend_from_slice(&crc.to_be_bytes());
     let mut bytes = Vec::with_capacity(png.len() + chunk.len());
     bytes.extend_from_slice(&png[..BEFORE_PHYS]);
     bytes.extend_from_slice(&chunk);
     bytes.extend_from_slice(&png[BEFORE_PHYS..]);
     bytes
-}
-
-/// The CRC-32 of PNG chunks (ISO 3309, reflected, polynomial 0xEDB88320).
-fn crc32(data: &[u8]) -> u32 {
-    let mut crc = u32::MAX;
-    for &byte in data {
-        crc ^= u32::from(byte);
-        for _ in 0..8 {
-            crc = if crc & 1 == 1 {
-                (crc >> 1) ^ 0xEDB8_8320
-            } else {
-                crc >> 1
-            };
-        }
-    }
-    !crc
 }
 
 /// [`png`] of an owned buffer, given up when `deadline` passes: `Ok(None)` then, at once
@@ -101,7 +85,7 @@ mod tests {
         assert_eq!(&bytes[12..16], b"IHDR");
         assert_eq!(&bytes[37..41], b"pHYs");
         assert_eq!(u32::from_be_bytes(bytes[41..45].try_into().unwrap()), 11811);
-        assert_eq!(crc32(b"IEND"), 0xAE42_6082);
+        // The png decoder checks every chunk's CRC.
         let image = image::load_from_memory(&bytes).unwrap();
         assert_eq!((image.width(), image.height()), (2, 3));
     }
