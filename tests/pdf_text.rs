@@ -1,5 +1,5 @@
-//! Text in vector figures: a PDF's labels are real text in an embedded subset of the
-//! shipped font (read back by poppler's `pdftotext` and `pdffonts`), its streams are
+//! Text in vector figures: a PDF's labels are real text in embedded subsets of the
+//! shipped fonts (read back by poppler's `pdftotext` and `pdffonts`), its streams are
 //! compressed, Figure 2's PDF is no larger than matplotlib's, and an SVG carries its words.
 
 mod common;
@@ -117,7 +117,7 @@ fn pdftotext_reads_the_title_axis_labels_and_tick_labels() {
 }
 
 #[test]
-fn pdffonts_lists_one_embedded_subset_cid_truetype_font_with_a_unicode_map() {
+fn pdffonts_lists_both_faces_as_embedded_subset_cid_truetype_fonts_with_unicode_maps() {
     if !available("pdffonts") {
         return;
     }
@@ -134,19 +134,24 @@ fn pdffonts_lists_one_embedded_subset_cid_truetype_font_with_a_unicode_map() {
         .skip(2)
         .map(|l| l.split_whitespace().collect())
         .collect();
-    assert_eq!(fonts.len(), 1, "{listing}");
-    let font = &fonts[0];
-    let (tag, family) = font[0].split_once('+').expect(&listing);
-    assert!(
-        tag.len() == 6 && tag.bytes().all(|b| b.is_ascii_uppercase()),
-        "{listing}"
-    );
-    assert_eq!(family, "DejaVuSans", "{listing}");
-    assert_eq!(
-        &font[1..7],
-        ["CID", "TrueType", "Identity-H", "yes", "yes", "yes"],
-        "{listing}"
-    );
+    // The words upright, the math symbols (θ) oblique.
+    assert_eq!(fonts.len(), 2, "{listing}");
+    let mut families = Vec::new();
+    for font in &fonts {
+        let (tag, family) = font[0].split_once('+').expect(&listing);
+        assert!(
+            tag.len() == 6 && tag.bytes().all(|b| b.is_ascii_uppercase()),
+            "{listing}"
+        );
+        families.push(family);
+        assert_eq!(
+            &font[1..7],
+            ["CID", "TrueType", "Identity-H", "yes", "yes", "yes"],
+            "{listing}"
+        );
+    }
+    families.sort_unstable();
+    assert_eq!(families, ["DejaVuSans", "DejaVuSans-Oblique"], "{listing}");
 }
 
 #[test]

@@ -48,7 +48,9 @@ impl ArmLayout {
         let (width, height) = size;
         // Small images shrink the title, or drop it before the plot gets too small.
         let title_size =
-            title.and_then(|t| text::fitting_size(t, theme.title, width - 2.0 * theme.pad));
+            title.and_then(|t| {
+                text::fitting_size(&text::literal(t), theme.title, width - 2.0 * theme.pad)
+            });
         let title_band = title_size
             .map(|size| text::line_height(size) + theme.gap)
             .filter(|band| *band < 0.2 * height);
@@ -63,8 +65,8 @@ impl ArmLayout {
         let spec = |ranges: ((f64, f64), (f64, f64))| AxesSpec {
             x_range: ranges.0,
             y_range: ranges.1,
-            x_title: Some("x (m)"),
-            y_title: "y (m)",
+            x_title: Some("$x$ (m)"),
+            y_title: "$y$ (m)",
             x_tick_labels: true,
             units: (1.0, 1.0),
         };
@@ -158,7 +160,8 @@ pub fn caption(t: f64, velocities: impl ExactSizeIterator<Item = f64>) -> String
     )
 }
 
-/// Background, grid, axes, title, and a note naming the faint arms (`ghosts`) if any.
+/// Background, grid, axes, title, and a note naming the faint arms (`ghosts`) if any; the
+/// title and the names are user text, set as written.
 pub fn draw_background(
     canvas: &Canvas,
     layout: &ArmLayout,
@@ -169,7 +172,7 @@ pub fn draw_background(
     canvas.clear(style::BACKGROUND.into());
     if let (Some(title), Some((x, y, size))) = (title, layout.title) {
         canvas.text(
-            title,
+            &text::literal(title),
             (x, y),
             size,
             style::INK.into(),
@@ -180,7 +183,8 @@ pub fn draw_background(
     layout.frame.draw(canvas, theme)?;
     if !ghosts.is_empty() {
         let (_, _, right, bottom) = layout.frame.plot;
-        let note = format!("faint: {}", ghosts.join(", "));
+        let names: Vec<String> = ghosts.iter().map(|g| text::literal(g)).collect();
+        let note = format!("faint: {}", names.join(", "));
         let anchor = (right - theme.gap, bottom - theme.gap);
         let (width, height) = text::measure(&note, theme.font);
         // On a light box so that grid lines do not cut through it.
@@ -407,15 +411,21 @@ mod tests {
 
     #[test]
     fn caption_reads_like_the_papers() {
+        let plain = |markup: String| text::plain(&markup);
         assert_eq!(
-            caption(12.34, [4.04].into_iter()),
+            plain(caption(12.34, [4.04].into_iter())),
             "Time = 12.3 s  θ̇₁ = 4.0 rad/s"
         );
         assert_eq!(
-            caption(0.0, [-0.01, 2.0, -1.46].into_iter()),
+            plain(caption(0.0, [-0.01, 2.0, -1.46].into_iter())),
             "Time = 0.0 s  θ̇₁ = 0.0, θ̇₂ = 2.0, θ̇₃ = \u{2212}1.5 rad/s"
         );
-        let many = caption(1.0, [1.0; 8].into_iter());
+        let many = plain(caption(1.0, [1.0; 8].into_iter()));
         assert!(many.ends_with("θ̇₆ = 1.0, … rad/s"), "{many}");
+        // The symbols are math, the subscripts and the rest upright.
+        assert_eq!(
+            caption(12.34, [4.04].into_iter()),
+            "Time = 12.3 s  $θ̇$₁ = 4.0 rad/s"
+        );
     }
 }

@@ -363,14 +363,15 @@ impl Ranged for Ticked {
 }
 
 /// Starts a chart figure on `canvas`: the sizes for its size, the background, and the
-/// title if any. Returns the sizes and where the content below the title starts, px.
+/// title if any (user text, set as written: no markup). Returns the sizes and where the
+/// content below the title starts, px.
 pub fn begin(canvas: &Canvas, title: Option<&str>) -> (Theme, f64) {
     let theme = canvas.theme();
     canvas.clear(style::BACKGROUND.into());
     let top = match title {
         Some(title) => heading(
             canvas,
-            title,
+            &text::literal(title),
             theme.title,
             style::INK.into(),
             theme.pad,
@@ -381,8 +382,8 @@ pub fn begin(canvas: &Canvas, title: Option<&str>) -> (Theme, f64) {
     (theme, top)
 }
 
-/// A centred line across the top of the figure at `top` (px), shrunk to fit its width or
-/// left out; returns where the next one goes.
+/// A centred line (markup, see [`text::spans`]) across the top of the figure at `top` (px),
+/// shrunk to fit its width or left out; returns where the next one goes.
 pub fn heading(
     canvas: &Canvas,
     line: &str,

@@ -90,23 +90,23 @@ fn attractor_name(attractor: Attractor, degrees: bool, star: Option<f64>) -> Str
         }
     };
     let value = |name: String| match star {
-        Some(star) if degrees => format!("{name}, θ* = {}", angle(star)),
-        Some(star) => format!("{name}, θ* = {} rad", angle(star)),
+        Some(star) if degrees => format!("{name}, $θ$* = {}", angle(star)),
+        Some(star) => format!("{name}, $θ$* = {} rad", angle(star)),
         None => name,
     };
     match attractor {
         Attractor::Rest(0) => match star {
-            Some(star) if degrees => format!("rest in the well at θ* = {}", angle(star)),
-            Some(star) => format!("rest in the well at θ* = {} rad", angle(star)),
-            None => "rest in the well at θ*".into(),
+            Some(star) if degrees => format!("rest in the well at $θ$* = {}", angle(star)),
+            Some(star) => format!("rest in the well at $θ$* = {} rad", angle(star)),
+            None => "rest in the well at $θ$*".into(),
         },
         Attractor::Rest(k) => value(format!(
-            "rest in the well at θ* {} {}",
+            "rest in the well at $θ$* {} {}",
             if k < 0 { "\u{2212}" } else { "+" },
             angle(2.0 * std::f64::consts::PI * k.unsigned_abs() as f64)
         )),
-        Attractor::Rotating(s) if s > 0 => "steady rotation, θ̇ > 0".into(),
-        Attractor::Rotating(_) => "steady rotation, θ̇ < 0".into(),
+        Attractor::Rotating(s) if s > 0 => "steady rotation, $θ̇$ > 0".into(),
+        Attractor::Rotating(_) => "steady rotation, $θ̇$ < 0".into(),
         Attractor::Unsettled => "unsettled within the horizon".into(),
     }
 }
@@ -125,7 +125,7 @@ pub fn draw_basins(
     let theta_dot = dotted("θ");
     let (unit, factor) = angle_unit(look.degrees);
     let y_title = format!("{theta_dot}₀ ({unit}/s)");
-    let x_title = format!("θ₀ ({unit})");
+    let x_title = format!("$θ$₀ ({unit})");
     let axes_spec = AxesSpec {
         x_range: spec.theta,
         y_range: spec.omega,
@@ -171,7 +171,7 @@ pub fn draw_basins(
         entries.push(Entry {
             swatch: Swatch::Line(color, theme.line, dash),
             label: format!(
-                "θ₀ = {}, {theta_dot}₀ = {}",
+                "$θ$₀ = {}, {theta_dot}₀ = {}",
                 super::ticks::radians(curve.start.0),
                 super::ticks::radians(curve.start.1)
             ),

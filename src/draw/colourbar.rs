@@ -124,13 +124,13 @@ fn label() -> [String; 3] {
     ]
 }
 
-/// "θ̈" where the font has the combining diaeresis, else "θ''".
+/// "θ̈" where the font has the combining diaeresis, else "θ''", as math markup.
 fn double_dotted() -> String {
-    let text = "θ\u{308}";
-    if text::covers(text) {
-        text.into()
+    let text = text::math("θ\u{308}");
+    if text::covers(&text) {
+        text
     } else {
-        "θ''".into()
+        text::math("θ''")
     }
 }
 

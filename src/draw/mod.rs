@@ -34,12 +34,13 @@ impl<E: std::error::Error + Send + Sync> From<plotters::drawing::DrawingAreaErro
     }
 }
 
-/// Legend names and notes that read "θ̇" where the font has the combining dot, else "θ'".
+/// Legend names and notes that read "θ̇" where the font has the combining dot, else "θ'",
+/// as markup of a math symbol ([`text::math`]: "$θ̇$").
 pub fn dotted(symbol: &str) -> String {
     let dotted = format!("{symbol}\u{307}");
-    if text::covers(&dotted) {
-        dotted
+    if text::covers(&text::math(&dotted)) {
+        text::math(&dotted)
     } else {
-        format!("{symbol}'")
+        text::math(&format!("{symbol}'"))
     }
 }

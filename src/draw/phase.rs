@@ -70,7 +70,7 @@ pub fn draw_phase(
     let theta = dotted("θ");
     let (unit, factor) = angle_unit(look.degrees);
     let y_title = format!("{theta} ({unit}/s)");
-    let x_title = format!("θ ({unit})");
+    let x_title = format!("$θ$ ({unit})");
     let axes_spec = AxesSpec {
         x_range: spec.theta,
         y_range: spec.omega,
@@ -185,7 +185,7 @@ fn legend_entries(portrait: &PhasePortrait, theme: &Theme, degrees: bool) -> Vec
                 trajectory_dash(i, theme),
             ),
             label: format!(
-                "θ₀ = {}{sign}, {}₀ = {}{}",
+                "$θ$₀ = {}{sign}, {}₀ = {}{}",
                 value(curve.start.0),
                 dotted("θ"),
                 value(curve.start.1),
@@ -201,7 +201,7 @@ fn legend_entries(portrait: &PhasePortrait, theme: &Theme, degrees: bool) -> Vec
                 Some((3.0 * theme.line, 2.0 * theme.line)),
             ),
             label: format!(
-                "steady rotation, T = {} s",
+                "steady rotation, $T$ = {} s",
                 ticks::significant(rotation.period)
             ),
         });

@@ -190,11 +190,24 @@ impl Stroke {
     }
 }
 
+/// Which of the two shipped faces of DejaVu Sans a glyph comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub enum Font {
+    /// DejaVu Sans (Book): words, digits, units, operators, π.
+    #[default]
+    Upright,
+    /// DejaVu Sans Oblique: math symbols (θ, τ, t, E, …), as matplotlib's mathtext sets
+    /// `$…$` with its default `dejavusans` font set.
+    Oblique,
+}
+
 /// A glyph of the shipped font at a place on the baseline.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlacedGlyph {
-    /// Glyph index in the font.
+    /// Glyph index in `font`.
     pub id: u16,
+    /// The face the glyph is from.
+    pub font: Font,
     /// Offset of the glyph's origin from the run's origin along the baseline and down, px.
     pub offset: Point,
     /// Byte offset in the run's `text` of the first character this glyph was shaped from
@@ -202,10 +215,11 @@ pub struct PlacedGlyph {
     pub cluster: u32,
 }
 
-/// Shaped text: glyphs of the shipped font laid out from an origin on the baseline.
+/// Shaped text: glyphs of the shipped fonts laid out from an origin on the baseline.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TextRun {
-    /// The text the glyphs were shaped from (for PDF text extraction and SVG labels).
+    /// The plain text the glyphs were shaped from, markup removed (for PDF text extraction
+    /// and SVG labels).
     pub text: String,
     pub glyphs: Vec<PlacedGlyph>,
     /// Baseline origin, px.
@@ -275,6 +289,9 @@ pub struct Scene {
     pub width: f64,
     pub height: f64,
     pub items: Vec<Item>,
+    /// What the figure is, in plain words (its title, or its file's stem), for a document
+    /// title (the SVG's `<title>`); `None` for none.
+    pub title: Option<String>,
 }
 
 impl Scene {
@@ -283,6 +300,7 @@ impl Scene {
             width,
             height,
             items: Vec::new(),
+            title: None,
         }
     }
 }

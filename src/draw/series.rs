@@ -183,7 +183,7 @@ pub fn draw_series(
     let spec_of = |k: usize| AxesSpec {
         x_range: (start - margin, end + margin),
         y_range: data[k].range,
-        x_title: (k + 1 == data.len()).then_some("t (s)"),
+        x_title: (k + 1 == data.len()).then_some("$t$ (s)"),
         y_title: &data[k].title,
         x_tick_labels: k + 1 == data.len(),
         units: (1.0, data[k].factor),
@@ -317,35 +317,35 @@ fn panel_data(series: &TimeSeries, panel: Panel, degrees: bool) -> PanelData<'_>
     };
     let (title, symbol): (String, Box<dyn Fn(usize) -> String>) = match panel {
         Panel::Angle => (
-            format!("θ ({unit})"),
-            Box::new(|i| format!("θ{}", subscript(i))),
+            format!("$θ$ ({unit})"),
+            Box::new(|i| format!("$θ${}", subscript(i))),
         ),
         Panel::Velocity => (
             format!("{theta_dot} ({unit}/s)"),
             Box::new(move |i| format!("{theta_dot}{}", subscript(i))),
         ),
-        Panel::Energy => ("energy (J)".into(), Box::new(|_| "E".into())),
+        Panel::Energy => ("energy (J)".into(), Box::new(|_| "$E$".into())),
         Panel::Torque => (
             "torque (N·m)".into(),
-            Box::new(|i| format!("τ{}", subscript(i))),
+            Box::new(|i| format!("$τ${}", subscript(i))),
         ),
         Panel::Friction => (
             "friction (N·m)".into(),
-            Box::new(|i| format!("τf{}", subscript(i))),
+            Box::new(|i| format!("$τ$f{}", subscript(i))),
         ),
         Panel::Current => (
             "current (A)".into(),
-            Box::new(|i| format!("i{}", subscript(i))),
+            Box::new(|i| format!("$i${}", subscript(i))),
         ),
         Panel::Voltage => (
             "voltage (V)".into(),
-            Box::new(|i| format!("V{}", subscript(i))),
+            Box::new(|i| format!("$V${}", subscript(i))),
         ),
     };
     let several = series.runs.len() > 1;
     let name = |symbol: String, run: &SeriesRun| {
         if several {
-            format!("{symbol} ({})", run.label)
+            format!("{symbol} ({})", super::text::literal(&run.label))
         } else {
             symbol
         }

@@ -79,7 +79,7 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
     if look.estimate_slope.is_some() {
         entries.push(Entry {
             swatch: Swatch::Line(style::MANIFOLD.into(), theme.line, Some((6.0, 3.0))),
-            label: "paper's estimate τ/(B m L²)".into(),
+            label: "paper's estimate $τ$/($B$ $m$ $L$²)".into(),
         });
     }
     let outer: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);

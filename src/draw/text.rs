@@ -2,31 +2,146 @@
 //! the combining dot of θ̇) at sub-pixel positions, measured with the same numbers that
 //! place it, and drawn as glyph outlines, so PNG, SVG and PDF show the same letters in the
 //! same places and layout measures exactly what is drawn.
+//!
+//! armsim's own labels mark math symbols as matplotlib's mathtext does: `$θ$ (rad)` sets θ
+//! in DejaVu Sans Oblique and the rest upright (see [`spans`]). Text a user wrote (titles,
+//! run labels) goes through [`literal`] first, so a `$` of theirs stays a dollar sign.
 
 use std::sync::OnceLock;
 
 use rustybuzz::ttf_parser::{GlyphId, OutlineBuilder};
 
+pub use super::scene::Font;
 use super::scene::{Color, Path, PlacedGlyph, TextRun};
 
-/// The font every text is set in, compiled into the binary (no system fonts).
-static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+/// The fonts text is set in, compiled into the binary (no system fonts): DejaVu Sans and
+/// DejaVu Sans Oblique, the faces matplotlib's default mathtext font set uses.
+static UPRIGHT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+static OBLIQUE: &[u8] = include_bytes!("../../assets/DejaVuSans-Oblique.ttf");
 
-/// The shipped font, parsed once.
+/// The shipped upright font, parsed once (its metrics are the line metrics of all text).
 pub fn face() -> &'static rustybuzz::Face<'static> {
-    static FACE: OnceLock<rustybuzz::Face<'static>> = OnceLock::new();
-    // The font is compiled in and parses (every test draws text with it).
-    FACE.get_or_init(|| rustybuzz::Face::from_slice(FONT, 0).expect("the shipped font parses"))
+    face_of(Font::Upright)
 }
 
-/// The shipped font file (TrueType), for embedding.
-pub fn font_data() -> &'static [u8] {
-    FONT
+/// A shipped font, parsed once.
+pub fn face_of(font: Font) -> &'static rustybuzz::Face<'static> {
+    static FACES: [OnceLock<rustybuzz::Face<'static>>; 2] = [OnceLock::new(), OnceLock::new()];
+    // The fonts are compiled in and parse (every test draws text with them).
+    FACES[font as usize].get_or_init(|| {
+        rustybuzz::Face::from_slice(font_data(font), 0).expect("the shipped fonts parse")
+    })
 }
 
-/// Font units per em of the shipped font.
+/// A shipped font file (TrueType), for embedding.
+pub fn font_data(font: Font) -> &'static [u8] {
+    match font {
+        Font::Upright => UPRIGHT,
+        Font::Oblique => OBLIQUE,
+    }
+}
+
+/// The PostScript name of a shipped font, as a PDF names it.
+pub fn postscript_name(font: Font) -> &'static str {
+    match font {
+        Font::Upright => "DejaVuSans",
+        Font::Oblique => "DejaVuSans-Oblique",
+    }
+}
+
+/// Font units per em of the shipped fonts (both 2048).
 pub fn units_per_em() -> f64 {
     f64::from(face().units_per_em())
+}
+
+/// The runs of `markup`, each with its font, markup removed.
+///
+/// The markup of armsim's own labels: a pair of `$` marks what lies between as math
+/// symbols, set oblique (`$θ$ (rad)`, `$θ̇$₀`, `$T$ = 2.1 s`); everything else, digits, units
+/// and words, is upright. `\$` is a dollar sign and `\\` a backslash; a `$` without a
+/// partner after it is a dollar sign too. User text goes through [`literal`] before it is
+/// put into a label, so it is all upright and all kept.
+pub fn spans(markup: &str) -> Vec<(Font, String)> {
+    // Characters, with `None` for an unescaped `$`.
+    let mut tokens: Vec<Option<char>> = Vec::with_capacity(markup.len());
+    let mut chars = markup.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '\\' if matches!(chars.peek(), Some('$' | '\\')) => tokens.push(chars.next()),
+            '$' => tokens.push(None),
+            c => tokens.push(Some(c)),
+        }
+    }
+    let dollars = tokens.iter().filter(|t| t.is_none()).count();
+    let mut seen = 0;
+    let mut font = Font::Upright;
+    let mut out: Vec<(Font, String)> = Vec::new();
+    for token in tokens {
+        let c = match token {
+            Some(c) => c,
+            None => {
+                seen += 1;
+                // The last `$` of an odd count has no partner: a dollar sign.
+                if dollars % 2 == 1 && seen == dollars {
+                    '$'
+                } else {
+                    font = match font {
+                        Font::Upright => Font::Oblique,
+                        Font::Oblique => Font::Upright,
+                    };
+                    continue;
+                }
+            }
+        };
+        match out.last_mut() {
+            Some((f, text)) if *f == font => text.push(c),
+            _ => out.push((font, c.to_string())),
+        }
+    }
+    out
+}
+
+/// `text` as markup that [`spans`] reads back as exactly `text`, upright: for text a user
+/// wrote (titles, run labels, file names), so none of it is taken for markup.
+pub fn literal(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if matches!(c, '$' | '\\') {
+            out.push('\\');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// `markup` without its markup: the text a reader sees.
+pub fn plain(markup: &str) -> String {
+    spans(markup).into_iter().map(|(_, text)| text).collect()
+}
+
+/// `symbol` as markup of a math symbol: its letters (and the combining dots over them)
+/// oblique, its subscript and superscript digits and primes upright, as mathtext sets
+/// `$\dot\theta_0$` or `$\tau_1$`: "τ₁" → "$τ$₁".
+pub fn math(symbol: &str) -> String {
+    let upright = |c: char| {
+        matches!(c, '₀'..='₉' | '⁰'..='⁹' | '¹' | '²' | '³' | '\'' | '′' | '″' | '⁻' | '₋')
+    };
+    let mut out = String::with_capacity(symbol.len() + 4);
+    let mut italic = false;
+    for c in symbol.chars() {
+        if upright(c) == italic {
+            out.push('$');
+            italic = !italic;
+        }
+        if matches!(c, '$' | '\\') {
+            out.push('\\');
+        }
+        out.push(c);
+    }
+    if italic {
+        out.push('$');
+    }
+    out
 }
 
 /// Where text sits around its anchor.
@@ -78,35 +193,41 @@ pub fn line_height(size: f64) -> f64 {
     ascent + descent
 }
 
-/// Shapes `text` at em `size` px.
-pub fn shape(text: &str, size: f64) -> Shaped {
-    let face = face();
-    let mut buffer = rustybuzz::UnicodeBuffer::new();
-    buffer.push_str(text);
-    let output = rustybuzz::shape(face, &[], buffer);
+/// Shapes `markup` (see [`spans`]) at em `size` px: each run in its font, one after the
+/// other on the baseline.
+pub fn shape(markup: &str, size: f64) -> Shaped {
     let scale = size / units_per_em();
     let mut pen = 0.0;
-    let mut glyphs = Vec::with_capacity(output.len());
-    for (info, position) in output.glyph_infos().iter().zip(output.glyph_positions()) {
-        glyphs.push(PlacedGlyph {
-            id: info.glyph_id as u16,
-            offset: (
-                pen + f64::from(position.x_offset) * scale,
-                -f64::from(position.y_offset) * scale,
-            ),
-            cluster: info.cluster,
-        });
-        pen += f64::from(position.x_advance) * scale;
+    let mut text = String::new();
+    let mut glyphs = Vec::new();
+    for (font, span) in spans(markup) {
+        let mut buffer = rustybuzz::UnicodeBuffer::new();
+        buffer.push_str(&span);
+        let output = rustybuzz::shape(face_of(font), &[], buffer);
+        let start = text.len() as u32;
+        for (info, position) in output.glyph_infos().iter().zip(output.glyph_positions()) {
+            glyphs.push(PlacedGlyph {
+                id: info.glyph_id as u16,
+                font,
+                offset: (
+                    pen + f64::from(position.x_offset) * scale,
+                    -f64::from(position.y_offset) * scale,
+                ),
+                cluster: start + info.cluster,
+            });
+            pen += f64::from(position.x_advance) * scale;
+        }
+        text.push_str(&span);
     }
     Shaped {
-        text: text.to_string(),
+        text,
         glyphs,
         width: pen,
         size,
     }
 }
 
-/// Width and line-box height of `text` at em `size`, px.
+/// Width and line-box height of `markup` at em `size`, px.
 pub fn measure(text: &str, size: f64) -> (f64, f64) {
     (shape(text, size).width, line_height(size))
 }
@@ -157,10 +278,11 @@ impl Shaped {
 }
 
 /// A glyph's outline in font units (y up), or `None` for a glyph without one (a space).
-pub fn outline(id: u16) -> Option<&'static Path> {
-    static OUTLINES: OnceLock<Vec<OnceLock<Option<Path>>>> = OnceLock::new();
-    let table = OUTLINES.get_or_init(|| {
-        (0..face().number_of_glyphs())
+pub fn outline(font: Font, id: u16) -> Option<&'static Path> {
+    static OUTLINES: [OnceLock<Vec<OnceLock<Option<Path>>>>; 2] =
+        [OnceLock::new(), OnceLock::new()];
+    let table = OUTLINES[font as usize].get_or_init(|| {
+        (0..face_of(font).number_of_glyphs())
             .map(|_| OnceLock::new())
             .collect()
     });
@@ -168,7 +290,7 @@ pub fn outline(id: u16) -> Option<&'static Path> {
         .get(usize::from(id))?
         .get_or_init(|| {
             let mut builder = Outline(Path::new());
-            face().outline_glyph(GlyphId(id), &mut builder)?;
+            face_of(font).outline_glyph(GlyphId(id), &mut builder)?;
             Some(builder.0).filter(|p| !p.is_empty())
         })
         .as_ref()
@@ -199,7 +321,7 @@ impl OutlineBuilder for Outline {
     }
 }
 
-/// The em size at which `text` fits in `width` px: `size`, or smaller down to 60 % of it;
+/// The em size at which `text` (markup) fits in `width` px: `size`, or smaller down to 60 % of it;
 /// `None` when it does not fit even then.
 pub fn fitting_size(text: &str, size: f64, width: f64) -> Option<f64> {
     let natural = shape(text, size).width;
@@ -210,9 +332,11 @@ pub fn fitting_size(text: &str, size: f64, width: f64) -> Option<f64> {
     (smaller >= 0.6 * size).then_some(smaller)
 }
 
-/// Whether the font has a glyph for every character of `text`.
-pub fn covers(text: &str) -> bool {
-    text.chars().all(|c| face().glyph_index(c).is_some())
+/// Whether the fonts have a glyph for every character of `markup`, each in its run's font.
+pub fn covers(markup: &str) -> bool {
+    spans(markup)
+        .iter()
+        .all(|(font, text)| text.chars().all(|c| face_of(*font).glyph_index(c).is_some()))
 }
 
 #[cfg(test)]
@@ -256,5 +380,75 @@ mod tests {
             "{dot:?}"
         );
         assert!(covers("θ\u{307}"));
+        assert!(covers("$θ\u{307}$"));
+    }
+
+    #[test]
+    fn dollars_mark_math_and_the_rest_is_upright() {
+        assert_eq!(
+            spans("$θ$ (rad)"),
+            vec![
+                (Font::Oblique, "θ".to_string()),
+                (Font::Upright, " (rad)".to_string())
+            ]
+        );
+        assert_eq!(
+            spans("steady rotation, $T$ = 2.1 s"),
+            vec![
+                (Font::Upright, "steady rotation, ".to_string()),
+                (Font::Oblique, "T".to_string()),
+                (Font::Upright, " = 2.1 s".to_string())
+            ]
+        );
+        assert_eq!(plain("$θ\u{307}$₀ = 0"), "θ\u{307}₀ = 0");
+        assert!(spans("").is_empty());
+    }
+
+    #[test]
+    fn user_text_stays_literal_and_upright() {
+        for user in [
+            "costs $5 and $6",
+            "$x$",
+            "a \\ b \\$ c",
+            "$",
+            "\\",
+            "θ ends in \\",
+        ] {
+            let markup = literal(user);
+            assert_eq!(spans(&markup), vec![(Font::Upright, user.to_string())]);
+            // Put into a label beside math, it stays itself.
+            let label = format!("$θ$ ({markup})");
+            assert_eq!(plain(&label), format!("θ ({user})"));
+            assert_eq!(spans(&label)[0], (Font::Oblique, "θ".to_string()));
+            assert!(spans(&label)[1..].iter().all(|(f, _)| *f == Font::Upright));
+        }
+        assert_eq!(math("τ₁"), "$τ$₁");
+        assert_eq!(math("θ\u{307}"), "$θ\u{307}$");
+        assert_eq!(math("θ'"), "$θ$'");
+        assert_eq!(math("₀"), "₀");
+        assert_eq!(plain(&math("a$b")), "a$b");
+        // A lone `$` in armsim's own text is a dollar sign, not the start of math.
+        assert_eq!(spans("5 $"), vec![(Font::Upright, "5 $".to_string())]);
+    }
+
+    #[test]
+    fn math_is_shaped_in_the_oblique_face_and_measured_as_drawn() {
+        let shaped = shape("$θ$ (rad)", 100.0);
+        assert_eq!(shaped.text, "θ (rad)");
+        assert_eq!(shaped.glyphs[0].font, Font::Oblique);
+        assert!(shaped.glyphs[1..].iter().all(|g| g.font == Font::Upright));
+        // Clusters index the plain text.
+        assert_eq!(shaped.glyphs[1].cluster as usize, "θ".len());
+        let upright = shape("θ (rad)", 100.0);
+        let theta = |s: &Shaped| s.glyphs[1].offset.0;
+        let oblique_theta = f64::from(
+            face_of(Font::Oblique)
+                .glyph_hor_advance(GlyphId(shaped.glyphs[0].id))
+                .unwrap(),
+        ) * 100.0
+            / units_per_em();
+        assert!((theta(&shaped) - oblique_theta).abs() < 1e-9);
+        assert!(theta(&upright) > 0.0);
+        assert_eq!(measure("$θ$ (rad)", 100.0).0, shaped.width);
     }
 }

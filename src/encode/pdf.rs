@@ -1,6 +1,7 @@
 //! A [`Scene`] as a one-page vector PDF: paths for lines and fills, and text as real text
-//! in the shipped DejaVu Sans, embedded as a subset (a CID-keyed TrueType font under a
-//! Type 0 font with Identity-H encoding and a ToUnicode map), so a reader can search,
+//! in the shipped DejaVu Sans (and DejaVu Sans Oblique for math symbols), each face used
+//! embedded as a subset (a CID-keyed TrueType font under a Type 0 font with Identity-H
+//! encoding and a ToUnicode map), so a reader can search,
 //! select and copy the labels and `pdftotext` reads them. Each glyph is placed where the
 //! shaper put it (the same positions the PNG and SVG draw its outline at). Every stream is
 //! Flate-compressed, and the bytes depend on the scene alone (the subset tag is a hash of
@@ -21,7 +22,7 @@ use pdf_writer::types::{
 use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref, Str};
 use sha2::{Digest, Sha256};
 
-use crate::draw::scene::{Cap, Color, Item, Path, Point, Scene, Segment, TextRun};
+use crate::draw::scene::{Cap, Color, Font, Item, Path, Point, Scene, Segment, TextRun};
 use crate::draw::text;
 
 /// Points per logical pixel: 72 pt per inch at 100 px per inch.
@@ -53,7 +54,7 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
         0.0,
         height,
     ]);
-    let font = Subset::of(scene);
+    let fonts = Fonts::of(scene);
     let mut clipped = false;
     // One axial shading per gradient, named S0, S1, …: its rectangle and stops.
     let mut shadings: Vec<(Rect4, &[(f64, Color)])> = Vec::new();
@@ -102,12 +103,14 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
                 content.restore_state();
             }
             Item::Text(run) => {
-                let Some(font) = &font else { continue };
+                if run.glyphs.is_empty() {
+                    continue;
+                }
                 content.save_state();
                 set_alpha(&mut content, alpha_name(run.color));
                 let c = run.color;
                 content.set_fill_rgb(channel(c.r), channel(c.g), channel(c.b));
-                show_run(&mut content, run, font);
+                show_run(&mut content, run, &fonts);
                 content.restore_state();
             }
             Item::Clip(rect) => {
@@ -133,9 +136,11 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
     let mut pdf = Pdf::new();
     let (catalog, pages, page, contents) = (Ref::new(1), Ref::new(2), Ref::new(3), Ref::new(4));
     let first_state = 5;
-    let font_ref = Ref::new(first_state + alphas.len() as i32);
-    // After the font's five objects, each shading and then its functions.
-    let first_shading = font_ref.get() + 5;
+    let first_font = first_state + alphas.len() as i32;
+    // Five objects for each font; the font used `k`-th is F`k`.
+    let font_ref = |k: usize| Ref::new(first_font + 5 * k as i32);
+    // After the fonts' objects, each shading and then its functions.
+    let first_shading = first_font + 5 * fonts.used.len() as i32;
     let shading_ref = |k: usize| Ref::new(first_shading + k as i32);
     pdf.catalog(catalog).pages(pages);
     pdf.pages(pages).kids([page]).count(1);
@@ -151,8 +156,11 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
             states.pair(Name(name.as_bytes()), Ref::new(first_state + index as i32));
         }
         states.finish();
-        if font.is_some() {
-            resources.fonts().pair(Name(FONT_NAME), font_ref);
+        if !fonts.used.is_empty() {
+            let mut names = resources.fonts();
+            for (k, subset) in fonts.used.iter().enumerate() {
+                names.pair(Name(subset.resource.as_bytes()), font_ref(k));
+            }
         }
         if !shadings.is_empty() {
             let mut names = resources.shadings();
@@ -171,8 +179,8 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
             .non_stroking_alpha(alpha)
             .stroking_alpha(alpha);
     }
-    if let Some(font) = &font {
-        font.write(&mut pdf, font_ref);
+    for (k, subset) in fonts.used.iter().enumerate() {
+        subset.write(&mut pdf, font_ref(k));
     }
     let mut next = first_shading + shadings.len() as i32;
     for (k, ((l, t, _, b), stops)) in shadings.iter().enumerate() {
@@ -227,11 +235,37 @@ fn write_stops(pdf: &mut Pdf, id: Ref, stops: &[(f64, Color)], next: &mut i32) {
         .encode(parts.iter().flat_map(|_| [0.0, 1.0]));
 }
 
-/// The font's resource name in the page.
-const FONT_NAME: &[u8] = b"F0";
+/// The embedded subsets of the faces a scene's text uses, upright first.
+struct Fonts {
+    used: Vec<Subset>,
+}
 
-/// The glyphs a scene uses, renumbered for the embedded subset, with their text.
+impl Fonts {
+    fn of(scene: &Scene) -> Self {
+        let used: Vec<Subset> = [Font::Upright, Font::Oblique]
+            .into_iter()
+            .filter_map(|font| Subset::of(scene, font))
+            .enumerate()
+            .map(|(k, mut subset)| {
+                subset.resource = format!("F{k}");
+                subset
+            })
+            .collect();
+        Self { used }
+    }
+
+    /// The subset of `font`; every glyph shown is in its font's subset.
+    fn get(&self, font: Font) -> Option<&Subset> {
+        self.used.iter().find(|s| s.font == font)
+    }
+}
+
+/// The glyphs of one face a scene uses, renumbered for the embedded subset, with their text.
 struct Subset {
+    /// The face.
+    font: Font,
+    /// Its resource name in the page (F0, F1).
+    resource: String,
     /// Old (font) glyph ids to new ones (the CIDs written in the content stream).
     remapper: subsetter::GlyphRemapper,
     /// Advance of each new glyph id, in thousandths of an em (the PDF's W array).
@@ -241,8 +275,8 @@ struct Subset {
 }
 
 impl Subset {
-    /// The subset for the text of `scene`, or `None` if it has none.
-    fn of(scene: &Scene) -> Option<Self> {
+    /// The subset of `font` for the text of `scene`, or `None` if none of it is in `font`.
+    fn of(scene: &Scene, font: Font) -> Option<Self> {
         let runs: Vec<&TextRun> = scene
             .items
             .iter()
@@ -253,7 +287,7 @@ impl Subset {
             .collect();
         let glyphs: BTreeSet<u16> = runs
             .iter()
-            .flat_map(|r| r.glyphs.iter().map(|g| g.id))
+            .flat_map(|r| r.glyphs.iter().filter(|g| g.font == font).map(|g| g.id))
             .collect();
         if glyphs.is_empty() {
             return None;
@@ -261,7 +295,7 @@ impl Subset {
         let remapper = subsetter::GlyphRemapper::new_from_glyphs_sorted(
             &glyphs.iter().copied().collect::<Vec<_>>(),
         );
-        let face = text::face();
+        let face = text::face_of(font);
         let scale = 1000.0 / text::units_per_em();
         let widths = remapper
             .remapped_gids()
@@ -272,11 +306,15 @@ impl Subset {
             .collect();
         let mut unicode = BTreeMap::new();
         for run in runs {
-            for (glyph, text) in glyph_texts(run) {
-                unicode.entry(glyph).or_insert(text);
+            for ((glyph_font, glyph), text) in glyph_texts(run) {
+                if glyph_font == font {
+                    unicode.entry(glyph).or_insert(text);
+                }
             }
         }
         Some(Self {
+            font,
+            resource: String::new(),
             remapper,
             widths,
             unicode,
@@ -292,6 +330,7 @@ impl Subset {
     /// glyphs give the same tag, so the same scene gives the same bytes.
     fn tag(&self) -> String {
         let mut hash = Sha256::new();
+        hash.update(text::postscript_name(self.font));
         for id in self.remapper.remapped_gids() {
             hash.update(id.to_be_bytes());
         }
@@ -310,8 +349,8 @@ impl Subset {
             Ref::new(id.get() + 3),
             Ref::new(id.get() + 4),
         );
-        let face = text::face();
-        let name = format!("{}+DejaVuSans", self.tag());
+        let face = text::face_of(self.font);
+        let name = format!("{}+{}", self.tag(), text::postscript_name(self.font));
         let base = Name(name.as_bytes());
         let system = SystemInfo {
             registry: Str(b"Adobe"),
@@ -337,7 +376,10 @@ impl Subset {
         let weight = face.weight().to_number();
         pdf.font_descriptor(descriptor_ref)
             .name(base)
-            .flags(FontFlags::SYMBOLIC)
+            .flags(match self.font {
+                Font::Upright => FontFlags::SYMBOLIC,
+                Font::Oblique => FontFlags::SYMBOLIC | FontFlags::ITALIC,
+            })
             .bbox(Rect::new(
                 unit(bbox.x_min),
                 unit(bbox.y_min),
@@ -351,7 +393,7 @@ impl Subset {
             .stem_v((10.0 + 0.244 * (f32::from(weight) - 50.0)).round())
             .font_file2(file_ref);
         // The font is compiled in, and a test subsets it to every glyph it has.
-        let file = subsetter::subset(text::font_data(), 0, &self.remapper)
+        let file = subsetter::subset(text::font_data(self.font), 0, &self.remapper)
             .expect("the shipped font subsets");
         pdf.stream(file_ref, &deflate(&file))
             .filter(Filter::FlateDecode)
@@ -370,8 +412,7 @@ impl Subset {
 /// The text each glyph of `run` stands for: the character of its cluster that the font
 /// maps to it, or else (the first such glyph of a cluster) the cluster's characters that
 /// no glyph took; a glyph for which nothing is left stands for no text.
-fn glyph_texts(run: &TextRun) -> Vec<(u16, String)> {
-    let face = text::face();
+fn glyph_texts(run: &TextRun) -> Vec<((Font, u16), String)> {
     let starts: BTreeSet<usize> = run.glyphs.iter().map(|g| g.cluster as usize).collect();
     let mut out = Vec::new();
     for &start in &starts {
@@ -384,15 +425,16 @@ fn glyph_texts(run: &TextRun) -> Vec<(u16, String)> {
             continue;
         };
         let mut left: Vec<char> = cluster.chars().collect();
-        let members: Vec<u16> = run
+        let members: Vec<(Font, u16)> = run
             .glyphs
             .iter()
             .filter(|g| g.cluster as usize == start)
-            .map(|g| g.id)
+            .map(|g| (g.font, g.id))
             .collect();
         let mut texts: Vec<Option<String>> = members
             .iter()
-            .map(|&id| {
+            .map(|&(font, id)| {
+                let face = text::face_of(font);
                 let i = left
                     .iter()
                     .position(|&c| face.glyph_index(c).map(|g| g.0) == Some(id))?;
@@ -413,14 +455,24 @@ fn glyph_texts(run: &TextRun) -> Vec<(u16, String)> {
 }
 
 /// Shows `run` with the text operators at the shaper's positions: one text matrix per
-/// stretch of glyphs on a common baseline (a raised mark starts a new one), and within it
-/// each glyph moved from where the font's advance leaves it to where the shaper put it.
-fn show_run(content: &mut Content, run: &TextRun, font: &Subset) {
+/// stretch of glyphs on a common baseline in one face (a raised mark or a change of face
+/// starts a new one), and within it each glyph moved from where the font's advance leaves
+/// it to where the shaper put it.
+fn show_run(content: &mut Content, run: &TextRun, fonts: &Fonts) {
     content.begin_text();
-    content.set_font(Name(FONT_NAME), 1.0);
+    let mut current: Option<Font> = None;
     let mut i = 0;
     while i < run.glyphs.len() {
         let first = run.glyphs[i];
+        // Every glyph's face has a subset: `Fonts::of` took them from the same scene.
+        let Some(font) = fonts.get(first.font) else {
+            i += 1;
+            continue;
+        };
+        if current != Some(first.font) {
+            content.set_font(Name(font.resource.as_bytes()), 1.0);
+            current = Some(first.font);
+        }
         let m = run.glyph_transform(&first, 1.0);
         content.set_text_matrix([
             round(m[0], 5) as f32,
@@ -435,7 +487,10 @@ fn show_run(content: &mut Content, run: &TextRun, font: &Subset) {
         // Pen along the baseline from `first`, em.
         let mut pen = 0.0;
         let mut codes: Vec<u8> = Vec::new();
-        while i < run.glyphs.len() && run.glyphs[i].offset.1 == first.offset.1 {
+        while i < run.glyphs.len()
+            && run.glyphs[i].offset.1 == first.offset.1
+            && run.glyphs[i].font == first.font
+        {
             let glyph = run.glyphs[i];
             let target = (glyph.offset.0 - first.offset.0) / run.size;
             let adjust = round((pen - target) * 1000.0, 2);
@@ -529,14 +584,16 @@ mod tests {
 
     #[test]
     fn the_shipped_font_subsets_to_every_glyph_it_has() {
-        let all: Vec<u16> = (0..text::face().number_of_glyphs()).collect();
-        let remapper = subsetter::GlyphRemapper::new_from_glyphs_sorted(&all);
-        assert!(subsetter::subset(text::font_data(), 0, &remapper).is_ok());
+        for font in [Font::Upright, Font::Oblique] {
+            let all: Vec<u16> = (0..text::face_of(font).number_of_glyphs()).collect();
+            let remapper = subsetter::GlyphRemapper::new_from_glyphs_sorted(&all);
+            assert!(subsetter::subset(text::font_data(font), 0, &remapper).is_ok());
+        }
     }
 
     #[test]
     fn a_combining_mark_maps_to_its_own_character() {
-        let run = text::shape("θ\u{307} (rad/s)", 10.0).place(
+        let run = text::shape("$θ\u{307}$ (rad/s)", 10.0).place(
             (0.0, 0.0),
             Align::Start,
             Baseline::Alphabetic,
@@ -569,7 +626,7 @@ mod tests {
                 0,
                 Color::rgb(0, 0, 0),
             ))];
-            Subset::of(&scene).unwrap().tag()
+            Subset::of(&scene, Font::Upright).unwrap().tag()
         };
         let (a, b, c) = (tag("abc"), tag("cab"), tag("abd"));
         assert_eq!(a, b);

@@ -10,7 +10,7 @@ use tiny_skia::{
     PixmapMut, PixmapPaint, SpreadMode, StrokeDash, Transform,
 };
 
-use crate::draw::scene::{Cap, Color, Item, Path, Point, Scene, Segment, Stroke};
+use crate::draw::scene::{Cap, Color, Font, Item, Path, Point, Scene, Segment, Stroke};
 use crate::draw::text;
 
 /// Pixel size of `scene` drawn at `scale`.
@@ -146,6 +146,7 @@ pub fn draw_until(
                     );
                     let key = GlyphKey {
                         id: glyph.id,
+                        font: glyph.font,
                         matrix: [m[0], m[1], m[2], m[3]].map(|v| (v * scale).to_bits()),
                         fraction: (fx as u8, fy as u8),
                         color: [run.color.r, run.color.g, run.color.b, alpha_byte(run.color)],
@@ -470,6 +471,7 @@ fn skia_path(path: &Path) -> Option<tiny_skia::Path> {
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 struct GlyphKey {
     id: u16,
+    font: Font,
     /// The linear part of font units → device px, as f64 bits.
     matrix: [u64; 4],
     /// Offset of the origin inside its pixel, quarters.
@@ -498,7 +500,7 @@ fn glyph_image(key: &GlyphKey, color: Color) -> Option<Arc<GlyphImage>> {
 }
 
 fn rasterize_glyph(key: &GlyphKey, color: Color) -> Option<GlyphImage> {
-    let outline = glyph_path(key.id)?;
+    let outline = glyph_path(key.font, key.id)?;
     let [a, b, c, d] = key.matrix.map(f64::from_bits);
     let (fx, fy) = (
         f64::from(key.fraction.0) / 4.0,
@@ -525,16 +527,17 @@ fn rasterize_glyph(key: &GlyphKey, color: Color) -> Option<GlyphImage> {
 }
 
 /// A glyph's outline as a tiny-skia path in font units, built once.
-fn glyph_path(id: u16) -> Option<&'static tiny_skia::Path> {
-    static PATHS: OnceLock<Vec<OnceLock<Option<tiny_skia::Path>>>> = OnceLock::new();
-    let table = PATHS.get_or_init(|| {
-        (0..text::face().number_of_glyphs())
+fn glyph_path(font: Font, id: u16) -> Option<&'static tiny_skia::Path> {
+    type Table = OnceLock<Vec<OnceLock<Option<tiny_skia::Path>>>>;
+    static PATHS: [Table; 2] = [OnceLock::new(), OnceLock::new()];
+    let table = PATHS[font as usize].get_or_init(|| {
+        (0..text::face_of(font).number_of_glyphs())
             .map(|_| OnceLock::new())
             .collect()
     });
     table
         .get(usize::from(id))?
-        .get_or_init(|| text::outline(id).and_then(skia_path))
+        .get_or_init(|| text::outline(font, id).and_then(skia_path))
         .as_ref()
 }
 

@@ -9,7 +9,7 @@
 use std::collections::BTreeSet;
 use std::fmt::Write;
 
-use crate::draw::scene::{Cap, Color, Item, Path, Scene, Segment};
+use crate::draw::scene::{Cap, Color, Font, Item, Path, Scene, Segment};
 use crate::draw::text;
 
 /// SVG text of `scene` at `scale` device pixels per logical pixel.
@@ -34,20 +34,32 @@ fn sized(scene: &Scene, scale: f64, (width, height): (String, String)) -> String
         number(scene.width),
         number(scene.height)
     );
+    if let Some(title) = &scene.title {
+        let _ = writeln!(
+            out,
+            "<title>{}</title>",
+            crate::publish::html::escape(title)
+        );
+    }
     // Glyph outlines and clip rectangles, defined once.
-    let glyphs: BTreeSet<u16> = scene
+    let glyphs: BTreeSet<(Font, u16)> = scene
         .items
         .iter()
         .filter_map(|item| match item {
-            Item::Text(run) => Some(run.glyphs.iter().map(|g| g.id)),
+            Item::Text(run) => Some(run.glyphs.iter().map(|g| (g.font, g.id))),
             _ => None,
         })
         .flatten()
         .collect();
     out.push_str("<defs>\n");
-    for id in glyphs {
-        if let Some(outline) = text::outline(id) {
-            let _ = writeln!(out, r#"<path id="g{id}" d="{}"/>"#, path_data(outline));
+    for (font, id) in glyphs {
+        if let Some(outline) = text::outline(font, id) {
+            let _ = writeln!(
+                out,
+                r#"<path id="{}" d="{}"/>"#,
+                glyph_name(font, id),
+                path_data(outline)
+            );
         }
     }
     let mut clips = 0usize;
@@ -165,14 +177,14 @@ fn sized(scene: &Scene, scale: f64, (width, height): (String, String)) -> String
                     opacity("fill-opacity", run.color)
                 );
                 for glyph in &run.glyphs {
-                    if text::outline(glyph.id).is_none() {
+                    if text::outline(glyph.font, glyph.id).is_none() {
                         continue;
                     }
                     let m = run.glyph_transform(glyph, units);
                     let _ = writeln!(
                         out,
-                        r##"<use xlink:href="#g{}" transform="matrix({} {} {} {} {} {})"/>"##,
-                        glyph.id,
+                        r##"<use xlink:href="#{}" transform="matrix({} {} {} {} {} {})"/>"##,
+                        glyph_name(glyph.font, glyph.id),
                         fine(m[0]),
                         fine(m[1]),
                         fine(m[2]),
@@ -201,6 +213,15 @@ fn sized(scene: &Scene, scale: f64, (width, height): (String, String)) -> String
     }
     out.push_str("</svg>\n");
     out
+}
+
+/// The id of a glyph's outline in `<defs>`: `g` and its index for upright glyphs (as
+/// before there were two faces), `o` for oblique ones.
+fn glyph_name(font: Font, id: u16) -> String {
+    match font {
+        Font::Upright => format!("g{id}"),
+        Font::Oblique => format!("o{id}"),
+    }
 }
 
 fn opacity(name: &str, color: Color) -> String {

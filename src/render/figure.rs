@@ -50,6 +50,17 @@ pub fn legend_place(legend: Legend) -> LegendPlace {
 }
 
 impl Figure<'_> {
+    /// The title the figure is drawn with, if any (user text).
+    pub fn title(&self) -> Option<&str> {
+        match self {
+            Figure::Arm { title, .. }
+            | Figure::Phase(_, title)
+            | Figure::Basins(_, _, title)
+            | Figure::Series(_, _, title) => *title,
+            Figure::Sweep(_, look) => look.title,
+        }
+    }
+
     /// The figure as a scene of `output`'s logical size.
     pub fn scene(&self, output: &Output) -> Result<Scene, DrawError> {
         let canvas = super::canvas(output);
@@ -144,7 +155,13 @@ impl Context<'_> {
     pub fn still(&self, output: &Output, figure: &Figure<'_>) -> Result<Artifact, RenderError> {
         let doing = || format!("drawing {}", output.file.display());
         self.check_time(doing)?;
-        let scene = figure.scene(output).map_err(|e| self.failure(output, e))?;
+        let mut scene = figure.scene(output).map_err(|e| self.failure(output, e))?;
+        scene.title = figure.title().map(str::to_string).or_else(|| {
+            output
+                .file
+                .file_stem()
+                .map(|stem| stem.to_string_lossy().into_owned())
+        });
         self.check_time(doing)?;
         let encoding = || format!("drawing and encoding {}", output.file.display());
         let bytes = if output.format == Format::Svg && output.physical.is_some() {

@@ -32,7 +32,11 @@ pub fn render(
     let look = SweepLook {
         title: output.title.as_deref().or(scenario.title.as_deref()),
         legend: LegendPlace::Best,
-        parameter: spec.parameter.label(),
+        parameter: format!(
+            "{} ({})",
+            crate::draw::text::math(&spec.parameter.symbol()),
+            spec.parameter.unit()
+        ),
         estimate_slope: paper_estimate(scenario, spec),
     };
     let artifact = context.still(output, &Figure::Sweep(&steps, look))?;
