@@ -47,10 +47,9 @@ impl ArmLayout {
     ) -> Self {
         let (width, height) = size;
         // Small images shrink the title, or drop it before the plot gets too small.
-        let title_size =
-            title.and_then(|t| {
-                text::fitting_size(&text::literal(t), theme.title, width - 2.0 * theme.pad)
-            });
+        let title_size = title.and_then(|t| {
+            text::fitting_size(&text::literal(t), theme.title, width - 2.0 * theme.pad)
+        });
         let title_band = title_size
             .map(|size| text::line_height(size) + theme.gap)
             .filter(|band| *band < 0.2 * height);

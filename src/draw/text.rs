@@ -123,9 +123,7 @@ pub fn plain(markup: &str) -> String {
 /// oblique, its subscript and superscript digits and primes upright, as mathtext sets
 /// `$\dot\theta_0$` or `$\tau_1$`: "τ₁" → "$τ$₁".
 pub fn math(symbol: &str) -> String {
-    let upright = |c: char| {
-        matches!(c, '₀'..='₉' | '⁰'..='⁹' | '¹' | '²' | '³' | '\'' | '′' | '″' | '⁻' | '₋')
-    };
+    let upright = |c: char| matches!(c, '₀'..='₉' | '⁰'..='⁹' | '¹' | '²' | '³' | '\'' | '′' | '″' | '⁻' | '₋');
     let mut out = String::with_capacity(symbol.len() + 4);
     let mut italic = false;
     for c in symbol.chars() {
@@ -334,9 +332,10 @@ pub fn fitting_size(text: &str, size: f64, width: f64) -> Option<f64> {
 
 /// Whether the fonts have a glyph for every character of `markup`, each in its run's font.
 pub fn covers(markup: &str) -> bool {
-    spans(markup)
-        .iter()
-        .all(|(font, text)| text.chars().all(|c| face_of(*font).glyph_index(c).is_some()))
+    spans(markup).iter().all(|(font, text)| {
+        text.chars()
+            .all(|c| face_of(*font).glyph_index(c).is_some())
+    })
 }
 
 #[cfg(test)]
