@@ -62,8 +62,9 @@ pub struct PhasePortrait {
     pub separatrices: Vec<Separatrix>,
     /// One turn (θ, θ̇) of each steady rotation the trajectories end in (one-joint arms).
     pub rotations: Vec<(Rotation, Vec<(f64, f64)>)>,
-    /// What the field is a slice of, when it is one ("field at t = 0 s; joint 2 held at
-    /// its start"): a time-varying drive, other joints, or a drive's own state.
+    /// What the field is a slice of, when it is one ("field at $t$ = 0 s; joint 2 held at
+    /// its start"): a time-varying drive, other joints, or a drive's own state. Written as a
+    /// figure's label markup, `$…$` around math symbols (see `draw::text::spans`).
     pub slice: Option<String>,
 }
 
@@ -262,7 +263,7 @@ fn slice_note(scenario: &Scenario, j: usize) -> Option<String> {
     let mut parts = Vec::new();
     let reads_time = scenario.joints.iter().any(|joint| joint.drive.reads_time());
     if reads_time {
-        parts.push("field at t = 0 s".to_string());
+        parts.push("field at $t$ = 0 s".to_string());
     }
     let joints = scenario.joints.len();
     if joints > 1 {

@@ -391,7 +391,7 @@ fn panel_data(series: &TimeSeries, panel: Panel, degrees: bool) -> PanelData<'_>
             });
             if panel == Panel::Angle && r == 0 && !series.targets[i].is_empty() {
                 lines.push(Line {
-                    name: format!("r{} (target)", subscript(i + 1)),
+                    name: format!("$r${} (target)", subscript(i + 1)),
                     values: &series.targets[i],
                     color: style::series_color(i).into(),
                     dashed: true,
