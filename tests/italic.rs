@@ -442,3 +442,54 @@ fn last_bottom(words: &[(String, [f64; 4])], y: f64) -> f64 {
         .map(|(_, b)| b[3])
         .fold(f64::MIN, f64::max)
 }
+
+#[test]
+fn a_users_run_labels_stay_as_written_in_legends_and_notes() {
+    if !available("pdftohtml") {
+        return;
+    }
+    let label = r"cost $y$ \ z";
+    let scenario = r#"duration = 2.0
+fps = 30
+
+[[joints]]
+length = 1.0
+mass = 1.0
+
+[[variants]]
+label = "cost $y$ \\ z"
+angle_offset = 0.1
+
+[[outputs]]
+kind = "timeseries"
+file = "series.pdf"
+size = [500, 500]
+
+[[outputs]]
+kind = "frame"
+file = "t1.svg"
+t = 1.0
+"#;
+    let folder = tempfile::tempdir().unwrap();
+    let input = folder.path().join("labels.toml");
+    std::fs::write(&input, scenario).unwrap();
+    let out = folder.path().join("out");
+    common::render(&input, &out).assert().success();
+    let pieces = pieces(&out.join("labels/series.pdf"));
+    // "θ₁ (cost $y$ \ z)": the θ oblique, the user's words upright and whole.
+    let wanted = format!("₁ ({label})");
+    assert!(
+        pieces
+            .iter()
+            .any(|(t, italic)| t.trim() == wanted && !italic),
+        "{wanted:?} not upright in {pieces:?}"
+    );
+    let svg = std::fs::read_to_string(out.join("labels/t1.svg")).unwrap();
+    let tree = roxmltree::Document::parse(&svg).unwrap();
+    let note = format!("faint: {label}");
+    assert!(
+        tree.descendants()
+            .any(|n| n.attribute("aria-label") == Some(note.as_str())),
+        "{note:?} not in the frame"
+    );
+}
