@@ -36,7 +36,7 @@ fn background(layout: &ArmLayout) -> Vec<u8> {
 fn frame(background: &[u8], layout: &ArmLayout, angle: f64) -> Vec<u8> {
     let mut rgba = background.to_vec();
     let points = [(0.0, 0.0), (angle.cos(), angle.sin())];
-    let caption = arm::caption(angle, [4.0].into_iter());
+    let caption = arm::caption(angle, [4.0].into_iter(), false);
     let pose = ArmPose {
         points: &points,
         trail: &[],

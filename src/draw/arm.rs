@@ -67,6 +67,7 @@ impl ArmLayout {
             y_title: "y (m)",
             x_tick_labels: true,
             units: (1.0, 1.0),
+            angles: (false, false),
         };
         let mut frame = Frame::layout(outer, &spec(ranges), &theme, None);
         for _ in 0..2 {
@@ -131,9 +132,10 @@ pub struct ArmPose<'a> {
     pub ghosts: &'a [Vec<(f64, f64)>],
 }
 
-/// The caption the paper shows: time and each joint's angular velocity, each joint named
-/// (counted from 1, as the series legends do) and negatives with a Unicode minus.
-pub fn caption(t: f64, velocities: impl ExactSizeIterator<Item = f64>) -> String {
+/// The caption the paper shows: time and each joint's angular velocity (rad/s; shown in °/s
+/// when `degrees`), each joint named (counted from 1, as the series legends do) and
+/// negatives with a Unicode minus.
+pub fn caption(t: f64, velocities: impl ExactSizeIterator<Item = f64>, degrees: bool) -> String {
     const SHOWN: usize = 6;
     let count = velocities.len();
     let theta_dot = super::dotted("θ");
@@ -141,24 +143,38 @@ pub fn caption(t: f64, velocities: impl ExactSizeIterator<Item = f64>) -> String
         .take(SHOWN)
         .enumerate()
         .map(|(i, v)| {
-            format!(
-                "{theta_dot}{} = {}",
-                super::series::subscript(i + 1),
+            let value = if degrees {
+                // Whole degrees per second, each with its unit.
+                format!("{}°/s", super::ticks::fixed(v.to_degrees(), 0))
+            } else {
                 super::ticks::fixed(v, 1)
-            )
+            };
+            format!("{theta_dot}{} = {value}", super::series::subscript(i + 1))
         })
         .collect();
     if count > SHOWN {
         parts.push("…".into());
     }
     format!(
-        "Time = {} s  {} rad/s",
+        "Time = {} s  {}{}",
         super::ticks::fixed(t, 1),
-        parts.join(", ")
+        parts.join(", "),
+        if degrees { "" } else { " rad/s" }
     )
 }
 
-/// Background, grid, axes, title, and a note naming the faint arms (`ghosts`) if any.
+/// The links of faint arm `k` (0-based): the line style of its run (run k + 1) in the
+/// time series and phase planes, a second cue besides the faint colour.
+fn ghost_stroke(k: usize, theme: &Theme) -> Stroke {
+    let width = 0.67 * theme.link;
+    Stroke {
+        dash: style::line_dash(k + 1, width),
+        ..Stroke::round(width)
+    }
+}
+
+/// Background, grid, axes, title, and a note naming the faint arms (`ghosts`) if any, each
+/// after a sample of its line style.
 pub fn draw_background(
     canvas: &Canvas,
     layout: &ArmLayout,
@@ -180,27 +196,67 @@ pub fn draw_background(
     layout.frame.draw(canvas, theme)?;
     if !ghosts.is_empty() {
         let (_, _, right, bottom) = layout.frame.plot;
-        let note = format!("faint: {}", ghosts.join(", "));
+        let sample = 2.0 * theme.font;
+        let names: Vec<String> = ghosts
+            .iter()
+            .enumerate()
+            .map(|(k, name)| {
+                if k + 1 < ghosts.len() {
+                    format!("{name},")
+                } else {
+                    name.clone()
+                }
+            })
+            .collect();
+        let lead = "faint:";
+        let space = text::measure(" ", theme.font).0.max(0.3 * theme.font);
+        let widths: Vec<f64> = names
+            .iter()
+            .map(|n| text::measure(n, theme.font).0)
+            .collect();
+        let (lead_width, height) = text::measure(lead, theme.font);
+        let width = lead_width + widths.iter().map(|w| 2.0 * space + sample + w).sum::<f64>();
         let anchor = (right - theme.gap, bottom - theme.gap);
-        let (width, height) = text::measure(&note, theme.font);
+        let left = anchor.0 - width;
         // On a light box so that grid lines do not cut through it.
         canvas.fill(
             Path::rect(
-                anchor.0 - width - 0.3 * theme.gap,
+                left - 0.3 * theme.gap,
                 anchor.1 - height,
                 anchor.0 + 0.3 * theme.gap,
                 anchor.1,
             ),
             Color::from(style::BACKGROUND).alpha(0.85),
         );
+        let ink: Color = style::GHOST_TEXT.into();
+        let middle = anchor.1 - 0.5 * height;
         canvas.text(
-            &note,
-            anchor,
+            lead,
+            (left, anchor.1),
             theme.font,
-            style::GHOST_TEXT.into(),
-            (Align::End, Baseline::Bottom),
+            ink,
+            (Align::Start, Baseline::Bottom),
             0,
         );
+        let mut x = left + lead_width;
+        for (k, (name, w)) in names.iter().zip(&widths).enumerate() {
+            x += space;
+            canvas.stroke(
+                Path::polyline([(x, middle), (x + sample, middle)]),
+                style::GHOST.into(),
+                ghost_stroke(k, theme),
+            );
+            x += sample + space;
+            canvas.text(
+                name,
+                (x, anchor.1),
+                theme.font,
+                ink,
+                (Align::Start, Baseline::Bottom),
+                0,
+            );
+            x += w;
+        }
     }
     Ok(())
 }
@@ -288,12 +344,12 @@ pub fn draw_pose(canvas: &Canvas, layout: &ArmLayout, pose: &ArmPose<'_>) {
             Stroke::round(TRAIL_WIDTH / layout.scale),
         );
     }
-    for ghost in pose.ghosts {
+    for (k, ghost) in pose.ghosts.iter().enumerate() {
         let pixels: Vec<Point> = ghost.iter().map(|&p| layout.to_px(p)).collect();
         canvas.stroke(
             Path::polyline(pixels.iter().copied()),
             style::GHOST.into(),
-            Stroke::round(0.67 * theme.link),
+            ghost_stroke(k, theme),
         );
         for &pixel in &pixels[1..] {
             canvas.fill(Path::circle(pixel, 0.67 * theme.dot), style::GHOST.into());
@@ -375,7 +431,11 @@ mod tests {
                 let trail: Vec<(f64, f64)> = (0..5)
                     .map(|_| (5.0 * random() - 2.5, 5.0 * random() - 2.5))
                     .collect();
-                let caption = caption(99.9 * random(), [-40.0 * random(), 1.0, 2.0].into_iter());
+                let caption = caption(
+                    99.9 * random(),
+                    [-40.0 * random(), 1.0, 2.0].into_iter(),
+                    false,
+                );
                 let ghosts = vec![points.iter().map(|(x, y)| (-y, *x)).collect::<Vec<_>>()];
                 let pose = ArmPose {
                     points: &points,
@@ -408,14 +468,19 @@ mod tests {
     #[test]
     fn caption_reads_like_the_papers() {
         assert_eq!(
-            caption(12.34, [4.04].into_iter()),
+            caption(12.34, [4.04].into_iter(), false),
             "Time = 12.3 s  θ̇₁ = 4.0 rad/s"
         );
         assert_eq!(
-            caption(0.0, [-0.01, 2.0, -1.46].into_iter()),
+            caption(0.0, [-0.01, 2.0, -1.46].into_iter(), false),
             "Time = 0.0 s  θ̇₁ = 0.0, θ̇₂ = 2.0, θ̇₃ = \u{2212}1.5 rad/s"
         );
-        let many = caption(1.0, [1.0; 8].into_iter());
+        let many = caption(1.0, [1.0; 8].into_iter(), false);
         assert!(many.ends_with("θ̇₆ = 1.0, … rad/s"), "{many}");
+        // In degrees every rate carries °/s: π/2 rad/s is 90°/s.
+        assert_eq!(
+            caption(2.0, [std::f64::consts::FRAC_PI_2, -1.0].into_iter(), true),
+            "Time = 2.0 s  θ̇₁ = 90°/s, θ̇₂ = \u{2212}57°/s"
+        );
     }
 }

@@ -43,6 +43,10 @@ pub struct AxesSpec<'a> {
     /// Axis units per data unit along x and y (180/π to show radians as degrees); the
     /// ranges above are in data units.
     pub units: (f64, f64),
+    /// Which axes, x and y, show an angle in radians (not a rate): their ticks are
+    /// multiples of π/4, π/2, π, 2π … written as π fractions where that helps
+    /// ([`ticks::locate_pi`]), else decimal.
+    pub angles: (bool, bool),
 }
 
 /// A laid-out pair of axes.
@@ -117,11 +121,11 @@ impl Frame {
                 0.0
             };
         let mut top = outer.1 + if labels { 0.5 * line } else { 0.0 };
-        let mut y = Self::axis(y_range, bottom - top, theme, false, labels);
+        let mut y = Self::axis(y_range, bottom - top, theme, (false, spec.angles.1), labels);
         if labels && !y.labels.offset.is_empty() {
             // The offset is written above the axis.
             top = outer.1 + line + 0.5 * theme.gap;
-            y = Self::axis(y_range, bottom - top, theme, false, labels);
+            y = Self::axis(y_range, bottom - top, theme, (false, spec.angles.1), labels);
         }
         let widest = if labels {
             y.labels
@@ -143,7 +147,13 @@ impl Frame {
         );
         // Horizontal: the last x label may stand out past the plot's right edge.
         let mut right = outer.2;
-        let mut x = Self::axis(x_range, right - plot_left, theme, true, x_labels);
+        let mut x = Self::axis(
+            x_range,
+            right - plot_left,
+            theme,
+            (true, spec.angles.0),
+            x_labels,
+        );
         for _ in 0..3 {
             let overhang = Self::x_overhang(&x, plot_left, right, theme);
             let wanted = outer.2 - overhang.max(0.0);
@@ -151,7 +161,13 @@ impl Frame {
                 break;
             }
             right = wanted;
-            x = Self::axis(x_range, right - plot_left, theme, true, x_labels);
+            x = Self::axis(
+                x_range,
+                right - plot_left,
+                theme,
+                (true, spec.angles.0),
+                x_labels,
+            );
         }
         x.title = titles.then(|| spec.x_title.map(str::to_string)).flatten();
         y.title = titles.then(|| spec.y_title.to_string());
@@ -175,14 +191,33 @@ impl Frame {
         at + 0.5 * text::measure(label, theme.font).0 - right
     }
 
-    /// Ticks for an axis `length` px long: matplotlib's count for the length and font,
-    /// fewer while neighbouring labels would touch.
-    fn axis(range: (f64, f64), length: f64, theme: &Theme, horizontal: bool, labels: bool) -> Axis {
+    /// Ticks for an axis `length` px long, `horizontal` or not, showing an `angle` in
+    /// radians or not: matplotlib's count for the length and font, fewer while
+    /// neighbouring labels would touch.
+    fn axis(
+        range: (f64, f64),
+        length: f64,
+        theme: &Theme,
+        (horizontal, angle): (bool, bool),
+        labels: bool,
+    ) -> Axis {
         let per_tick = if horizontal { 3.0 } else { 2.0 } * theme.font;
         let mut bins = ((length / per_tick).floor() as usize).clamp(1, 9);
         loop {
-            let ticks = ticks::locate(range.0, range.1, bins);
-            let written = ticks::format(&ticks, range.0, range.1);
+            let (ticks, written) = match angle
+                .then(|| ticks::locate_pi(range.0, range.1, bins))
+                .flatten()
+            {
+                Some(ticks) => {
+                    let written = ticks::format_pi(&ticks);
+                    (ticks, written)
+                }
+                None => {
+                    let ticks = ticks::locate(range.0, range.1, bins);
+                    let written = ticks::format(&ticks, range.0, range.1);
+                    (ticks, written)
+                }
+            };
             let spacing = if ticks.len() > 1 {
                 (ticks[1] - ticks[0]) / (range.1 - range.0) * length
             } else {
@@ -257,13 +292,8 @@ impl Frame {
                 .and_then(|i| axis.labels.labels.get(i).cloned())
                 .unwrap_or_default()
         };
-        let x_label = |v: &f64| {
-            if self.tick_labels.0 {
-                label_of(&self.x, *v)
-            } else {
-                String::new()
-            }
-        };
+        // x tick labels are drawn below, where matplotlib puts them.
+        let x_label = |_: &f64| String::new();
         let y_label = |v: &f64| {
             if self.tick_labels.1 {
                 label_of(&self.y, *v)
@@ -302,6 +332,23 @@ impl Frame {
             },
         );
         let ink = Color::from(style::INK);
+        if self.tick_labels.0 {
+            // matplotlib's pad: the label's box starts a tick length (3.5 pt) below the
+            // tick, and that box tops at the height of "l", below the font's ascender.
+            let top = b + 2.0 * theme.tick - label_box_drop() * theme.font;
+            let (low, high) = self.x.range;
+            for (&value, label) in self.x.ticks.iter().zip(&self.x.labels.labels) {
+                let x = l + (value - low) / (high - low) * (r - l);
+                canvas.text(
+                    label,
+                    (x, top),
+                    theme.font,
+                    ink,
+                    (Align::Centre, Baseline::Top),
+                    0,
+                );
+            }
+        }
         if self.tick_labels.1 && !self.y.labels.offset.is_empty() {
             canvas.text(
                 &self.y.labels.offset,
@@ -324,6 +371,18 @@ impl Frame {
         }
         Ok(())
     }
+}
+
+/// How far below the font's ascender matplotlib's text box tops, em: it measures every
+/// line as at least as tall as "lp" (`Text._get_layout`), so a label's box starts at the
+/// height of "l".
+fn label_box_drop() -> f64 {
+    let face = text::face();
+    let l_top = face
+        .glyph_index('l')
+        .and_then(|glyph| face.glyph_bounding_box(glyph))
+        .map_or(f64::from(face.ascender()), |bounds| f64::from(bounds.y_max));
+    ((f64::from(face.ascender()) - l_top) / text::units_per_em()).max(0.0)
 }
 
 /// An f64 axis whose ticks are the ones given (plotters' own would pick others).
@@ -421,6 +480,7 @@ mod tests {
             y_title: "y",
             x_tick_labels: true,
             units: (180.0 / PI, 1.0),
+            angles: (false, false),
         };
         let frame = Frame::layout((5.0, 5.0, 595.0, 395.0), &spec, &theme, None);
         assert_eq!(frame.x.range, (-180.0, 180.0));

@@ -20,6 +20,8 @@ pub struct BasinLook<'a> {
     pub legend: LegendPlace,
     /// Angles in degrees on the axes.
     pub degrees: bool,
+    /// θ ticks in radians at π fractions where they help (`angle_ticks = "pi"`).
+    pub pi_ticks: bool,
 }
 
 /// Pale fills: wells in blues (hues 200° to 230°, told apart by lightness), the forward
@@ -133,6 +135,7 @@ pub fn draw_basins(
         y_title: &y_title,
         x_tick_labels: true,
         units: (factor, factor),
+        angles: (look.pi_ticks && !look.degrees, false),
     };
     // Attractors by how many starts end there, most first.
     let mut counts: Vec<(Attractor, usize)> = Vec::new();

@@ -13,6 +13,7 @@ use super::scene::{Cap, Color, Path, Stroke};
 use super::style::{self, Theme};
 use super::text::{self, Align, Baseline};
 use super::ticks;
+pub use super::viridis::{viridis, viridis_stops};
 
 /// A vertical colour bar of the arrows' magnitude, right of the plot.
 pub(super) struct ColourBar {
@@ -132,27 +133,4 @@ fn double_dotted() -> String {
     } else {
         "θ''".into()
     }
-}
-
-/// The stops [`viridis`] interpolates, as (fraction, colour): a gradient through them is
-/// [`viridis`] at every point.
-pub fn viridis_stops() -> Vec<(f64, Color)> {
-    let stops = &style::MAGNITUDE;
-    let last = (stops.len() - 1) as f64;
-    stops
-        .iter()
-        .enumerate()
-        .map(|(i, &c)| (i as f64 / last, c.into()))
-        .collect()
-}
-
-/// matplotlib's viridis at `fraction` (0 to 1), interpolated between 8 stops.
-pub fn viridis(fraction: f64) -> Color {
-    let stops = &style::MAGNITUDE;
-    let f = fraction.clamp(0.0, 1.0) * (stops.len() - 1) as f64;
-    let i = (f.floor() as usize).min(stops.len() - 2);
-    let w = f - i as f64;
-    let (a, b) = (stops[i], stops[i + 1]);
-    let mix = |x: u8, y: u8| (f64::from(x) * (1.0 - w) + f64::from(y) * w).round() as u8;
-    Color::rgb(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }

@@ -16,6 +16,7 @@ pub mod style;
 pub mod sweep;
 pub mod text;
 pub mod ticks;
+pub mod viridis;
 
 /// The family name plotters' text styles carry; every text is set in the shipped font
 /// ([`text`]) whatever the name.

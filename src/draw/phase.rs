@@ -20,6 +20,8 @@ pub struct PhaseLook<'a> {
     pub legend: LegendPlace,
     /// Angles in degrees on the axes (the data stay in radians).
     pub degrees: bool,
+    /// θ ticks in radians at π fractions where they help (`angle_ticks = "pi"`).
+    pub pi_ticks: bool,
 }
 
 /// The angle unit's name and its size per radian.
@@ -78,6 +80,7 @@ pub fn draw_phase(
         y_title: &y_title,
         x_tick_labels: true,
         units: (factor, factor),
+        angles: (look.pi_ticks && !look.degrees, false),
     };
     let entries = legend_entries(portrait, &theme, look.degrees);
     let mut frame = Frame::layout(outer, &axes_spec, &theme, None);
@@ -104,7 +107,7 @@ pub fn draw_phase(
     frame.draw(canvas, &theme)?;
     let (l, t, r, b) = frame.plot;
     canvas.clip(Some((l, t, r, b)));
-    draw_arrows(canvas, portrait, &frame, &magnitudes, (low, high), &theme);
+    draw_arrows(canvas, portrait, &frame, &magnitudes, (low, high));
     for (i, curve) in portrait.curves.iter().enumerate() {
         let pixels: Vec<Point> = curve.points.iter().map(|&p| frame.to_px(p)).collect();
         canvas.stroke(
@@ -348,22 +351,54 @@ fn orbit_copies(turn: &[(f64, f64)], view: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
 }
 
 /// Normalized arrows, centred on their grid points, coloured by the plane's speed
-/// |(θ̇, θ̈·1 s)| (see [`super::colourbar`]).
+/// |(θ̇, θ̈·1 s)| (see [`super::colourbar`]), shaped as matplotlib's `quiver` draws them with
+/// `width = 0.0025`, `pivot = "mid"` and its default head: a shaft 0.0025 of the plot's
+/// width wide (never thinner than [`MIN_SHAFT_PT`]), a head 3 shafts wide and 5 long whose
+/// back is swept to 4.5 shafts on the axis, and quiver's autoscaled length, the plot's
+/// width / (1.8·max(10, √N)) for N arrows of length 1 (at most 0.9 of a grid cell, so that
+/// neighbours never touch).
 fn draw_arrows(
     canvas: &Canvas,
     portrait: &PhasePortrait,
     frame: &Frame,
     magnitudes: &[f64],
     (low, high): (f64, f64),
-    theme: &Theme,
 ) {
     let spec = &portrait.spec;
     let (l, t, r, b) = frame.plot;
     let pixels_per_theta = (r - l) / (spec.theta.1 - spec.theta.0);
     let pixels_per_omega = (b - t) / (spec.omega.1 - spec.omega.0);
-    let cell = ((r - l) / f64::from(spec.arrows.0)).min((b - t) / f64::from(spec.arrows.1));
-    let length = 0.75 * cell;
-    let shaft = (0.09 * cell).clamp(0.6, 0.5 * theme.line);
+    let (columns, rows) = (f64::from(spec.arrows.0), f64::from(spec.arrows.1));
+    let cell = ((r - l) / (columns - 1.0).max(1.0)).min((b - t) / (rows - 1.0).max(1.0));
+    let count = (columns * rows).max(1.0);
+    let length = ((r - l) / (1.8 * count.sqrt().max(10.0))).min(0.9 * cell);
+    let width = (QUIVER_WIDTH * (r - l)).max(MIN_SHAFT_PT / style::POINTS_PER_PIXEL);
+    // matplotlib's `_h_arrows` outline in shaft widths along the arrow (tail at 0) and
+    // across it; a head longer than the arrow shrinks the whole outline (its `minshaft`).
+    let along = length / width;
+    let (outline, shrink) = if along >= HEAD_LENGTH {
+        (
+            [
+                (0.0, 0.5),
+                (along - HEAD_AXIS_LENGTH, 0.5),
+                (along - HEAD_LENGTH, 0.5 * HEAD_WIDTH),
+                (along, 0.0),
+            ],
+            1.0,
+        )
+    } else {
+        (
+            [
+                (0.0, 0.5),
+                (HEAD_LENGTH - HEAD_AXIS_LENGTH, 0.5),
+                (0.0, 0.5 * HEAD_WIDTH),
+                (HEAD_LENGTH, 0.0),
+            ],
+            along / HEAD_LENGTH,
+        )
+    };
+    let scale = width * shrink;
+    let tip = outline[3].0;
     for (arrow, &magnitude) in portrait.arrows.iter().zip(magnitudes) {
         // Direction on screen (y down).
         let (dx, dy) = (
@@ -381,30 +416,31 @@ fn draw_arrows(
         });
         let (ux, uy) = (dx / norm, dy / norm);
         let (cx, cy) = frame.to_px((arrow.theta, arrow.omega));
-        let tail = (cx - 0.5 * length * ux, cy - 0.5 * length * uy);
-        let tip = (cx + 0.5 * length * ux, cy + 0.5 * length * uy);
-        let head = 0.35 * length;
-        let neck = (tip.0 - head * ux, tip.1 - head * uy);
-        let half = 0.45 * head;
-        canvas.stroke(
-            Path::polyline([tail, neck]),
-            color,
-            Stroke {
-                width: shaft,
-                cap: Cap::Butt,
-                dash: None,
-            },
-        );
+        // pivot = "mid": the outline's middle on the grid point.
+        let at = |(s, n): (f64, f64)| {
+            let (s, n) = ((s - 0.5 * tip) * scale, n * scale);
+            (cx + s * ux - n * uy, cy + s * uy + n * ux)
+        };
+        let upper = outline.map(at);
+        let lower = outline.map(|(s, n)| at((s, -n)));
         canvas.fill(
             Path::polygon([
-                tip,
-                (neck.0 - half * uy, neck.1 + half * ux),
-                (neck.0 + half * uy, neck.1 - half * ux),
+                upper[0], upper[1], upper[2], upper[3], lower[2], lower[1], lower[0],
             ]),
             color,
         );
     }
 }
+
+/// matplotlib's quiver `width` at the reference settings: shaft width per plot width.
+const QUIVER_WIDTH: f64 = 0.0025;
+/// The thinnest shaft, pt: what a journal prints reliably (matplotlib's 89 mm reference
+/// figure asks `width = 0.003`, which is 0.5 pt there).
+const MIN_SHAFT_PT: f64 = 0.5;
+/// quiver's default `headwidth`, `headlength` and `headaxislength`, in shaft widths.
+const HEAD_WIDTH: f64 = 3.0;
+const HEAD_LENGTH: f64 = 5.0;
+const HEAD_AXIS_LENGTH: f64 = 4.5;
 
 /// The smallest and largest finite values (0, 1 for none).
 fn finite_range(values: &[f64]) -> (f64, f64) {

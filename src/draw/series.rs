@@ -125,6 +125,9 @@ pub struct SeriesLook<'a> {
     pub legend: LegendPlace,
     /// Angle and velocity panels in degrees (the data stay in radians).
     pub degrees: bool,
+    /// Angle panels' ticks in radians at π fractions where they help
+    /// (`angle_ticks = "pi"`).
+    pub pi_ticks: bool,
 }
 
 /// One line of a panel.
@@ -187,6 +190,10 @@ pub fn draw_series(
         y_title: &data[k].title,
         x_tick_labels: k + 1 == data.len(),
         units: (1.0, data[k].factor),
+        angles: (
+            false,
+            look.pi_ticks && !look.degrees && panels[k] == Panel::Angle,
+        ),
     };
     let lay_out = |right: f64| -> Vec<Frame> {
         let first: Vec<Frame> = (0..data.len())

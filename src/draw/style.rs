@@ -16,8 +16,10 @@ pub const INK: RGBColor = RGBColor(34, 34, 34);
 pub const ARM: RGBColor = RGBColor(31, 119, 180);
 /// The point masses.
 pub const MASS: RGBColor = RGBColor(214, 39, 40);
-/// The trail of the last mass.
-pub const TRAIL: RGBColor = RGBColor(255, 127, 14);
+/// The trail of the last mass: Okabe & Ito's bluish green ([`SERIES`]), apart from the
+/// blue links and the red masses under every colour-vision deficiency, and darker on white
+/// (3.3:1) than their orange (2.0:1), which a hairline needs.
+pub const TRAIL: RGBColor = RGBColor(0, 158, 115);
 /// Other runs drawn behind the arm (another model, another start).
 pub const GHOST: RGBColor = RGBColor(170, 182, 200);
 /// The note naming the faint arms (readable on white).
@@ -100,18 +102,6 @@ pub fn hue_distance(a: f64, b: f64) -> f64 {
     let d = (a - b).rem_euclid(360.0);
     d.min(360.0 - d)
 }
-
-/// Arrow colours by relative magnitude, low to high (viridis at 8 stops).
-pub const MAGNITUDE: [RGBColor; 8] = [
-    RGBColor(68, 1, 84),
-    RGBColor(70, 50, 126),
-    RGBColor(54, 92, 141),
-    RGBColor(39, 127, 142),
-    RGBColor(31, 161, 135),
-    RGBColor(74, 193, 109),
-    RGBColor(160, 218, 57),
-    RGBColor(253, 231, 37),
-];
 
 /// The edge of legend boxes (matplotlib's 0.8 grey).
 pub const LEGEND_EDGE: RGBColor = RGBColor(204, 204, 204);

@@ -53,6 +53,7 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
         y_title: &y_title,
         x_tick_labels: true,
         units: (1.0, 1.0),
+        angles: (false, false),
     };
     let up: Color = style::series_color(0).into();
     let down: Color = style::series_color(1).into();

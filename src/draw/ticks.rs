@@ -52,6 +52,52 @@ pub fn locate(low: f64, high: f64, bins: usize) -> Vec<f64> {
         .collect()
 }
 
+/// The widest angle span (rad) that gets π ticks: past 40π, multiples of 8π and more read
+/// worse than round numbers.
+pub const PI_TICKS_UP_TO: f64 = 40.0 * std::f64::consts::PI;
+
+/// Ticks of an angle axis in radians over `low..high` at multiples of π/4, π/2, π, 2π, 4π …
+/// (π/4 times a power of two), at most `bins` intervals apart, chosen as
+/// [`locate`] chooses its steps (the smallest step that covers the axis in `bins`, smaller
+/// while fewer than two ticks are in view); `None` where π multiples do not help: fewer
+/// than two multiples of π/4 in view, or a span beyond [`PI_TICKS_UP_TO`].
+pub fn locate_pi(low: f64, high: f64, bins: usize) -> Option<Vec<f64>> {
+    use std::f64::consts::FRAC_PI_4;
+    let (low, high) = if low <= high {
+        (low, high)
+    } else {
+        (high, low)
+    };
+    let span = high - low;
+    if !(low.is_finite() && high.is_finite() && span > 0.0 && span <= PI_TICKS_UP_TO) {
+        return None;
+    }
+    let slack = 1e-10 * span;
+    let in_view = |step: f64| -> Vec<f64> {
+        let from = ((low - slack) / step).ceil() as i64;
+        let to = ((high + slack) / step).floor() as i64;
+        (from..=to).map(|k| k as f64 * step).collect()
+    };
+    let raw = span / bins.max(1) as f64;
+    // The first step at least `raw`, then smaller ones until two ticks are in view.
+    let mut power = 0;
+    while FRAC_PI_4 * f64::from(1u32 << power) < raw && power < 8 {
+        power += 1;
+    }
+    (0..=power)
+        .rev()
+        .map(|p| in_view(FRAC_PI_4 * f64::from(1u32 << p)))
+        .find(|ticks| ticks.len() >= 2)
+}
+
+/// Labels of ticks at multiples of π/4: `0`, `π/4`, `−π/2`, `3π/4`, `2π` (a Unicode minus).
+pub fn format_pi(ticks: &[f64]) -> Labels {
+    Labels {
+        labels: ticks.iter().map(|&t| radians(t)).collect(),
+        offset: String::new(),
+    }
+}
+
 /// matplotlib's `scale_range`: a power of ten near the step, and an offset when the range
 /// is small against its mean.
 fn scale_range(low: f64, high: f64, bins: f64) -> (f64, f64) {
@@ -351,5 +397,45 @@ mod tests {
         let written = format(&ticks, 99_999.5, 100_002.5);
         assert_eq!(written.offset, "+ 100000");
         assert_eq!(written.labels, ["0", "1", "2"]);
+    }
+
+    #[test]
+    fn angle_ticks_are_pi_fractions_stepped_as_max_n_locator_steps() {
+        use std::f64::consts::PI;
+        let pi = |ticks: Vec<f64>| -> Vec<f64> { ticks.iter().map(|t| t / PI).collect() };
+        // −π..π in 4 bins: steps of π/2.
+        assert_eq!(
+            pi(locate_pi(-PI, PI, 4).unwrap()),
+            vec![-1.0, -0.5, 0.0, 0.5, 1.0]
+        );
+        // Figure 2's −2..30 rad in 9 bins: 3.6 rad each, so steps of 2π (6.28).
+        assert_eq!(
+            pi(locate_pi(-2.0, 30.0, 9).unwrap()),
+            vec![0.0, 2.0, 4.0, 6.0, 8.0]
+        );
+        assert_eq!(
+            format_pi(&locate_pi(-2.0, 30.0, 9).unwrap()).labels,
+            ["0", "2π", "4π", "6π", "8π"]
+        );
+        // Fewer bins, larger steps.
+        assert_eq!(pi(locate_pi(-2.0, 30.0, 3).unwrap()), vec![0.0, 4.0, 8.0]);
+        // A span of less than π/4 has no two multiples: decimal ticks instead.
+        assert_eq!(locate_pi(0.1, 0.7, 5), None);
+        // Past 40π, round numbers.
+        assert_eq!(locate_pi(0.0, 130.0, 9), None);
+        assert!(locate_pi(0.0, 125.0, 9).is_some());
+        let labels = format_pi(&locate_pi(-2.4, 2.4, 8).unwrap()).labels;
+        assert_eq!(
+            labels,
+            [
+                "\u{2212}3π/4",
+                "\u{2212}π/2",
+                "\u{2212}π/4",
+                "0",
+                "π/4",
+                "π/2",
+                "3π/4"
+            ]
+        );
     }
 }

@@ -253,7 +253,7 @@ impl<'a> AnimationJob<'a> {
             &canvas,
             layout,
             output.title.as_deref().or(scenario.title.as_deref()),
-            &ghost_labels(scenario),
+            &ghost_labels(scenario, output.degrees),
         )
         .map_err(|e| context.failure(output, e))?;
         let doing = || format!("drawing the background of {}", output.file.display());
@@ -342,7 +342,11 @@ impl<'a> AnimationJob<'a> {
             points,
             trail,
             caption: if self.plan.output.caption {
-                arm::caption(sample.t, sample.state.iter().skip(1).step_by(2).copied())
+                arm::caption(
+                    sample.t,
+                    sample.state.iter().skip(1).step_by(2).copied(),
+                    self.plan.output.degrees,
+                )
             } else {
                 String::new()
             },

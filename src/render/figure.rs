@@ -71,6 +71,7 @@ impl Figure<'_> {
                     title: *title,
                     legend,
                     degrees: output.degrees,
+                    pi_ticks: output.pi_ticks,
                 },
             )?,
             Figure::Basins(map, portrait, title) => draw_basins(
@@ -82,6 +83,7 @@ impl Figure<'_> {
                     title: *title,
                     legend,
                     degrees: output.degrees,
+                    pi_ticks: output.pi_ticks,
                 },
             )?,
             Figure::Sweep(steps, look) => draw_sweep(
@@ -100,6 +102,7 @@ impl Figure<'_> {
                     title: *title,
                     legend,
                     degrees: output.degrees,
+                    pi_ticks: output.pi_ticks,
                 },
             )?,
         }

@@ -46,11 +46,15 @@ pub fn render(context: &Context<'_>, output: &Output, t: f64) -> Result<Rendered
     let points = arm_points(&scenario.arm, &state);
     let arm_state = &state[..2 * scenario.joints.len()];
     let caption = if output.caption {
-        arm::caption(t, arm_state.iter().skip(1).step_by(2).copied())
+        arm::caption(
+            t,
+            arm_state.iter().skip(1).step_by(2).copied(),
+            output.degrees,
+        )
     } else {
         String::new()
     };
-    let labels = ghost_labels(scenario);
+    let labels = ghost_labels(scenario, output.degrees);
     let figure = Figure::Arm {
         layout: &layout,
         title: output.title.as_deref().or(scenario.title.as_deref()),

@@ -68,9 +68,23 @@ pub(super) fn state_at(
     trajectory.state_at(t).map(<[f64]>::to_vec)
 }
 
-/// Names of the variants, drawn faint.
-pub fn ghost_labels(scenario: &Scenario) -> Vec<String> {
-    scenario.variants.iter().map(|v| v.label.clone()).collect()
+/// Names of the variants, drawn faint; a name the scenario did not give names the start
+/// offset in degrees when `degrees`.
+pub fn ghost_labels(scenario: &Scenario, degrees: bool) -> Vec<String> {
+    let named = |v: &crate::scenario::Variant, degrees| {
+        crate::scenario::variant_label(scenario.model, v.model, v.angle_offset, degrees)
+    };
+    scenario
+        .variants
+        .iter()
+        .map(|v| {
+            if degrees && v.label == named(v, false) {
+                named(v, true)
+            } else {
+                v.label.clone()
+            }
+        })
+        .collect()
 }
 
 /// Legend names of the scenario's own run and its variants.

@@ -161,19 +161,9 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
                 &format!("variants[{i}].angle_offset"),
                 variant.angle_offset.as_ref(),
             )?;
-            // The offset as a paper prints it: "start + 10⁻⁶ rad", "start − 0.5 rad".
-            let start = |offset: f64| {
-                let sign = if offset < 0.0 { '\u{2212}' } else { '+' };
-                let size = crate::numbers::radians(offset.abs());
-                format!("start {sign} {size} rad")
-            };
             let label = variant
                 .label
-                .unwrap_or_else(|| match (kind == model, angle_offset) {
-                    (true, offset) => start(offset),
-                    (false, 0.0) => format!("{} model", kind.name()),
-                    (false, offset) => format!("{} model, {}", kind.name(), start(offset)),
-                });
+                .unwrap_or_else(|| super::variant_label(model, kind, angle_offset, false));
             variants.push(Variant {
                 label,
                 model: kind,

@@ -96,6 +96,27 @@ pub struct Variant {
     pub angle_offset: f64,
 }
 
+/// The name a variant of model `kind`, its start offset by `angle_offset` (rad), gets when
+/// its scenario of model `own` gives it none, as a paper prints it: "start + 10⁻⁶ rad",
+/// "rigid model, start − π/4 rad", or in degrees ("start − 45°").
+pub fn variant_label(own: ModelKind, kind: ModelKind, angle_offset: f64, degrees: bool) -> String {
+    let start = |offset: f64| {
+        let sign = if offset < 0.0 { '\u{2212}' } else { '+' };
+        if degrees {
+            let size = crate::numbers::significant(offset.abs().to_degrees());
+            format!("start {sign} {size}°")
+        } else {
+            let size = crate::numbers::radians(offset.abs());
+            format!("start {sign} {size} rad")
+        }
+    };
+    match (kind == own, angle_offset) {
+        (true, offset) => start(offset),
+        (false, 0.0) => format!("{} model", kind.name()),
+        (false, offset) => format!("{} model, {}", kind.name(), start(offset)),
+    }
+}
+
 /// A joint's parameters beyond its link.
 #[derive(Debug, Clone)]
 pub struct Joint {

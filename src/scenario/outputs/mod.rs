@@ -76,8 +76,13 @@ pub struct Output {
     pub caption: bool,
     /// The figure's title, instead of the scenario's.
     pub title: Option<String>,
-    /// Angle axes in degrees (`angle_unit = "deg"`; phase planes, basin maps, time series).
+    /// Angles in degrees (`angle_unit = "deg"`): the axes of phase planes, basin maps and
+    /// time series, and the captions of animations and frames.
     pub degrees: bool,
+    /// Ticks of angle axes in radians at multiples of π/4, π/2, π, 2π … written as π
+    /// fractions where they help (`angle_ticks = "pi"`, the default), or decimal
+    /// (`"decimal"`).
+    pub pi_ticks: bool,
     pub kind: OutputKind,
 }
 
@@ -109,6 +114,16 @@ pub enum OutputKind {
 pub enum AngleUnit {
     Rad,
     Deg,
+}
+
+/// How angle axes in radians are ticked.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum AngleTicks {
+    /// Multiples of π/4, π/2, π, 2π …, written as π fractions, where they help.
+    Pi,
+    /// matplotlib's round numbers.
+    Decimal,
 }
 
 impl Output {
@@ -181,6 +196,7 @@ pub(super) struct RawOutput {
     joints: Option<Vec<u64>>,
     title: Option<String>,
     angle_unit: Option<AngleUnit>,
+    angle_ticks: Option<AngleTicks>,
     scale: Option<f64>,
     legend: Option<Legend>,
     caption: Option<bool>,
@@ -237,6 +253,7 @@ pub(super) fn check_outputs(
             caption: true,
             title: None,
             degrees: false,
+            pi_ticks: true,
             kind: OutputKind::Animation(Animation {
                 trail: false,
                 trail_seconds: 2.0,
@@ -275,7 +292,7 @@ fn check_output(
     use RawKind::{
         Animation as A, Basins as B, Frame as F, Phase as P, Sweep as S, Timeseries as T,
     };
-    let owners: [(&str, bool, &[RawKind]); 24] = [
+    let owners: [(&str, bool, &[RawKind]); 25] = [
         ("trail", raw.trail.is_some(), &[A]),
         ("trail_seconds", raw.trail_seconds.is_some(), &[A]),
         ("speed", raw.speed.is_some(), &[A]),
@@ -287,7 +304,8 @@ fn check_output(
         ("trajectories", raw.trajectories.is_some(), &[P, B]),
         ("t", raw.t.is_some(), &[F, T]),
         ("joints", raw.joints.is_some(), &[T]),
-        ("angle_unit", raw.angle_unit.is_some(), &[P, B, T]),
+        ("angle_unit", raw.angle_unit.is_some(), &[P, B, T, A, F]),
+        ("angle_ticks", raw.angle_ticks.is_some(), &[P, B, T]),
         ("panels", raw.panels.is_some(), &[T]),
         ("legend", raw.legend.is_some(), &[P, T, B, S]),
         ("caption", raw.caption.is_some(), &[A, F]),
@@ -360,6 +378,7 @@ fn check_output(
         caption: raw.caption.unwrap_or(true),
         title: raw.title,
         degrees: raw.angle_unit == Some(AngleUnit::Deg),
+        pi_ticks: raw.angle_ticks != Some(AngleTicks::Decimal),
         kind,
     })
 }
