@@ -141,8 +141,17 @@ fn basin_trajectories_are_not_in_the_hue_of_a_region() {
     let toml = shipped.replace("resolution = [200, 150]", "resolution = [70, 50]");
     assert_ne!(toml, shipped);
     let dir = render(&toml);
-    let image = pixels(&dir.path().join("out/scenario/basins.png"));
+    let path = dir.path().join("out/scenario/basins.png");
+    let image = pixels(&path);
+    let width = image::image_dimensions(&path).unwrap().0 as usize;
     let counts = histogram(&image);
+    // A frame edge anti-aliased over a region is one column or row of one colour, not a
+    // trajectory.
+    let straight = |c: (u8, u8, u8)| {
+        let at: Vec<usize> = (0..image.len()).filter(|&i| image[i] == c).collect();
+        at.iter().all(|i| i % width == at[0] % width)
+            || at.iter().all(|i| i / width == at[0] / width)
+    };
     // Regions are the colours of at least 1 % of the image (no line or anti-aliased edge
     // has as many pixels of one colour), trajectories the strong colours (one channel
     // below 130) of 150 px or more. Greys have no hue and are left out.
@@ -156,7 +165,7 @@ fn basin_trajectories_are_not_in_the_hue_of_a_region() {
     let trajectories: Vec<(u8, u8, u8)> = counts
         .iter()
         .filter(|&(&c, &n)| n >= 150 && dark(c) < 130 && chroma(c) >= 60)
-        .filter(|(c, _)| !regions.contains(c))
+        .filter(|(c, _)| !regions.contains(c) && !straight(**c))
         .map(|(&c, _)| c)
         .collect();
     assert!(regions.len() >= 2, "{regions:?}");

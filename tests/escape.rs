@@ -439,8 +439,10 @@ fn a_failed_render_keeps_the_entries_of_files_still_on_disk() {
     let before = manifest_paths(&out);
     assert_eq!(before, ["a/f.png", "a/summary.json"]);
     // The next render's f.png is refused by the file system (RLIMIT_FSIZE: 1 KiB, as a disk
-    // that is full), so the render fails; the old f.png and summary.json are intact.
-    write(&scenario, tiny(3.0, "f.png").as_bytes());
+    // that is full), so the render fails; the old f.png and summary.json are intact. At
+    // 200×200 the picture is well over 1 KiB (at 64×64 it is about 1 KiB).
+    let larger = tiny(3.0, "f.png").replace("size = [64, 64]", "size = [200, 200]");
+    write(&scenario, larger.as_bytes());
     let binary = assert_cmd::cargo::cargo_bin("armsim");
     let output = std::process::Command::new("bash")
         .arg("-c")

@@ -41,7 +41,8 @@ arrows = [10, 8]
 /// Words the small phase plane shows: its title, axis labels and tick labels.
 const TITLE: &str = "Driven arm";
 const AXIS_LABELS: [&str; 3] = ["θ (rad)", "θ̇ (rad/s)", "speed |(θ̇, θ̈·1 s)| (rad/s)"];
-const X_TICKS: [&str; 7] = ["−1", "0", "1", "2", "3", "4", "5"];
+/// θ from −1 to 5 rad: multiples of π/4 (angle axes in rad tick at π fractions).
+const X_TICKS: [&str; 8] = ["−π/4", "0", "π/4", "π/2", "3π/4", "π", "5π/4", "3π/2"];
 const Y_TICKS: [&str; 7] = ["−2", "−1", "0", "1", "2", "3", "4"];
 
 /// matplotlib's Figure 2 PDF (`/work/shared/reference/fig2_phase_89mm_matplotlib.pdf`,

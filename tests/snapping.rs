@@ -186,9 +186,13 @@ fn check_snapped(scale: f64, width: usize) {
         y_ticks.len() >= 4 && x_ticks.len() >= 4,
         "{y_ticks:?} {x_ticks:?}"
     );
-    // Across each frame edge halfway between ticks, where no data is drawn over it.
+    // Across each frame edge a third and two thirds of the way between ticks, where no
+    // data is drawn over it (Figure 2's θ axis has five ticks, 0 to 8π).
     let between = |ticks: &[(usize, usize)]| -> Vec<usize> {
-        ticks.windows(2).map(|w| (w[0].0 + w[1].0) / 2).collect()
+        ticks
+            .windows(2)
+            .flat_map(|w| [(2 * w[0].0 + w[1].0) / 3, (w[0].0 + 2 * w[1].0) / 3])
+            .collect()
     };
     let clear = |profile: &[Option<u8>]| profile.iter().all(Option::is_some);
     let mut checked = 0;
