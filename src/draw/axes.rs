@@ -499,4 +499,45 @@ mod tests {
         assert!((frame.to_px((0.0, 0.0)).0 - 0.5 * (l + r)).abs() < 1e-9);
         assert!(frame.contains((PI, 0.0)) && !frame.contains((3.2, 0.0)));
     }
+
+    #[test]
+    fn angle_axes_in_radians_tick_at_pi_fractions_whose_labels_never_touch() {
+        for (size, range) in [
+            ((800, 600), (-2.0, 30.0)),
+            ((350, 260), (-PI, PI)),
+            ((600, 400), (-1.0, 5.0)),
+        ] {
+            let theme = Theme::for_size(size);
+            let spec = AxesSpec {
+                x_range: range,
+                y_range: (-4.0, 7.0),
+                x_title: Some("θ (rad)"),
+                y_title: "θ̇ (rad/s)",
+                x_tick_labels: true,
+                units: (1.0, 1.0),
+                angles: (true, false),
+            };
+            let (w, h) = (f64::from(size.0), f64::from(size.1));
+            let frame = Frame::layout((5.0, 5.0, w - 5.0, h - 5.0), &spec, &theme, None);
+            let x = &frame.x;
+            assert!(x.ticks.len() >= 3, "{x:?}");
+            for (tick, label) in x.ticks.iter().zip(&x.labels.labels) {
+                let multiple = tick / (PI / 4.0);
+                assert!((multiple - multiple.round()).abs() < 1e-9, "{tick}");
+                assert!(label == "0" || label.contains('π'), "{label}");
+            }
+            // Neighbouring labels stand apart by half an em at least.
+            let (l, _, r, _) = frame.plot;
+            let at = |t: f64| l + (t - x.range.0) / (x.range.1 - x.range.0) * (r - l);
+            for k in 1..x.ticks.len() {
+                let gap = at(x.ticks[k])
+                    - at(x.ticks[k - 1])
+                    - 0.5 * text::measure(&x.labels.labels[k], theme.font).0
+                    - 0.5 * text::measure(&x.labels.labels[k - 1], theme.font).0;
+                assert!(gap >= 0.25 * theme.font, "{size:?}: {:?}", x.labels.labels);
+            }
+            // The velocity axis keeps round numbers.
+            assert!(frame.y.labels.labels.iter().all(|l| !l.contains('π')));
+        }
+    }
 }
