@@ -486,10 +486,10 @@ t = 1.0
     );
     let svg = std::fs::read_to_string(out.join("labels/t1.svg")).unwrap();
     let tree = roxmltree::Document::parse(&svg).unwrap();
-    let note = format!("faint: {label}");
+    // The note is "faint:", a sample of the run's line style, then its name as written.
     assert!(
         tree.descendants()
-            .any(|n| n.attribute("aria-label") == Some(note.as_str())),
-        "{note:?} not in the frame"
+            .any(|n| n.attribute("aria-label") == Some(label)),
+        "{label:?} not in the frame"
     );
 }

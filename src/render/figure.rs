@@ -82,6 +82,7 @@ impl Figure<'_> {
                     title: *title,
                     legend,
                     degrees: output.degrees,
+                    pi_ticks: output.pi_ticks,
                 },
             )?,
             Figure::Basins(map, portrait, title) => draw_basins(
@@ -93,6 +94,7 @@ impl Figure<'_> {
                     title: *title,
                     legend,
                     degrees: output.degrees,
+                    pi_ticks: output.pi_ticks,
                 },
             )?,
             Figure::Sweep(steps, look) => draw_sweep(
@@ -111,6 +113,7 @@ impl Figure<'_> {
                     title: *title,
                     legend,
                     degrees: output.degrees,
+                    pi_ticks: output.pi_ticks,
                 },
             )?,
         }
