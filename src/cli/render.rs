@@ -84,11 +84,20 @@ pub(super) fn render_command(
     for line in invalid.iter().chain(&report.failed) {
         eprintln!("armsim: {}", crate::message::one_line(line));
     }
+    for line in &report.warnings {
+        eprintln!("armsim: warning: {}", crate::message::one_line(line));
+    }
     if let Some(file) = markdown {
         let problems: Vec<String> = invalid
             .iter()
             .chain(&report.failed)
             .map(|line| crate::message::one_line(line).into_owned())
+            .chain(
+                report
+                    .warnings
+                    .iter()
+                    .map(|line| format!("warning: {}", crate::message::one_line(line))),
+            )
             .collect();
         let text = crate::publish::markdown::render_summary(out, &report.gallery.cards, &problems);
         crate::publish::markdown::append(file, &text)?;

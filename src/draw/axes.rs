@@ -58,36 +58,55 @@ pub struct Frame {
     pub units: (f64, f64),
     /// Whether tick labels are drawn (dropped on images too small for them).
     pub tick_labels: (bool, bool),
+    /// What the layout could not fit ("axis titles", "tick labels"): named in the
+    /// render's warning by the figure's drawer.
+    pub left_out: Vec<&'static str>,
 }
 
-/// The smallest share of the space a plot keeps before labels are dropped to make room.
+/// The share of its space below which a plot is cramped: a chart then leaves its figure
+/// title out first ([`Frame::cramped`]).
 const MIN_PLOT_SHARE: f64 = 0.4;
+
+/// The share of its space a plot keeps before axis titles, then tick labels, are given
+/// up: only where nothing else is left to give (each named in [`Frame::left_out`]).
+const LAST_PLOT_SHARE: f64 = 0.15;
 
 impl Frame {
     /// Lays out `spec` inside `outer` (px). With `left` given, the plot starts there (to
-    /// line up stacked panels).
+    /// line up stacked panels). Axis titles and tick labels are kept (with fewer ticks
+    /// where short) unless the plot would all but vanish; what goes is in `left_out`.
     pub fn layout(outer: Rect, spec: &AxesSpec<'_>, theme: &Theme, left: Option<f64>) -> Self {
-        // Drop what does not fit, least important first: axis titles, then tick labels.
         let attempts = [(true, true), (false, true), (false, false)];
         let mut frame = None;
         for (titles, labels) in attempts {
-            let candidate = Self::try_layout(outer, spec, theme, left, titles, labels);
+            let mut candidate = Self::try_layout(outer, spec, theme, left, titles, labels);
             let (l, t, r, b) = candidate.plot;
-            // A title longer than its side would stand out past the frame.
-            let title_fits = !titles
-                || (text::measure(spec.y_title, theme.font).0 <= b - t + 2.0 * theme.gap
-                    && spec
-                        .x_title
-                        .is_none_or(|x| text::measure(x, theme.font).0 <= r - l));
-            let fits = (r - l) >= MIN_PLOT_SHARE * (outer.2 - outer.0)
-                && (b - t) >= MIN_PLOT_SHARE * (outer.3 - outer.1)
-                && title_fits;
+            let fits = (r - l) >= LAST_PLOT_SHARE * (outer.2 - outer.0)
+                && (b - t) >= LAST_PLOT_SHARE * (outer.3 - outer.1)
+                && r - l >= 1.0
+                && b - t >= 1.0;
+            if !titles {
+                candidate.left_out.push("axis titles");
+            }
+            if !labels {
+                candidate.left_out.push("tick labels");
+            }
             frame = Some(candidate);
             if fits {
                 break;
             }
         }
         frame.expect("three attempts")
+    }
+
+    /// Whether the plot is short of room: narrower or lower than 40 % of its space, or
+    /// with labels left out. A figure title goes first to make room.
+    pub fn cramped(&self) -> bool {
+        let (l, t, r, b) = self.plot;
+        let (ol, ot, or, ob) = self.outer;
+        !self.left_out.is_empty()
+            || (r - l) < MIN_PLOT_SHARE * (or - ol)
+            || (b - t) < MIN_PLOT_SHARE * (ob - ot)
     }
 
     fn try_layout(
@@ -163,6 +182,7 @@ impl Frame {
             y,
             units: spec.units,
             tick_labels: (x_labels, labels),
+            left_out: Vec::new(),
         }
     }
 
@@ -233,6 +253,32 @@ impl Frame {
     /// Grid, ticks, tick labels and axis titles (through plotters), then the frame and the
     /// axes' offset notes. Data drawn after this goes over the grid.
     pub fn draw(&self, canvas: &Canvas, theme: &Theme) -> Result<(), DrawError> {
+        self.draw_under(canvas, theme)?;
+        self.draw_spines(canvas, theme);
+        Ok(())
+    }
+
+    /// The frame's lines (spines) round the plot: drawn after the data, they lie over it,
+    /// as matplotlib's do.
+    pub fn draw_spines(&self, canvas: &Canvas, theme: &Theme) {
+        let (l, t, r, b) = self.plot;
+        canvas.stroke_snapped(
+            Path::rect(l, t, r, b),
+            Color::from(style::INK),
+            Stroke {
+                width: theme.axis,
+                cap: Cap::Square,
+                dash: None,
+            },
+        );
+    }
+
+    /// [`Self::draw`] without the spines: grid, ticks, labels, titles and offset notes;
+    /// what it could not fit is noted on `canvas`.
+    pub fn draw_under(&self, canvas: &Canvas, theme: &Theme) -> Result<(), DrawError> {
+        for what in &self.left_out {
+            canvas.leave_out(what);
+        }
         let root = canvas.area();
         let (width, height) = canvas.size();
         let (l, t, r, b) = self.plot;
@@ -292,15 +338,6 @@ impl Frame {
             mesh.y_desc(title.as_str());
         }
         mesh.draw()?;
-        canvas.stroke_snapped(
-            Path::rect(l, t, r, b),
-            Color::from(style::INK),
-            Stroke {
-                width: theme.axis,
-                cap: Cap::Square,
-                dash: None,
-            },
-        );
         let ink = Color::from(style::INK);
         if self.tick_labels.1 && !self.y.labels.offset.is_empty() {
             canvas.text(
@@ -379,6 +416,66 @@ pub fn begin(canvas: &Canvas, title: Option<&str>) -> (Theme, f64) {
         None => theme.pad,
     };
     (theme, top)
+}
+
+/// Starts a chart: the background, then `title` unless it is `dropped` to make room (a
+/// paper's caption replaces it; noted on the canvas as left out). Returns where the
+/// content starts, px.
+pub fn begin_chart(canvas: &Canvas, title: Option<&str>, dropped: bool) -> f64 {
+    let theme = canvas.theme();
+    canvas.clear(style::BACKGROUND.into());
+    match title {
+        Some(_) if dropped => {
+            canvas.leave_out("title");
+            theme.pad
+        }
+        Some(title) => heading_or(
+            canvas,
+            title,
+            theme.title,
+            style::INK.into(),
+            theme.pad,
+            &theme,
+            "title",
+        ),
+        None => theme.pad,
+    }
+}
+
+/// Where a chart's content would start below `title` (px), nothing drawn.
+pub fn below_title(canvas: &Canvas, title: Option<&str>) -> f64 {
+    let theme = canvas.theme();
+    match title {
+        Some(title) => heading_room(canvas, title, theme.title, theme.pad, &theme),
+        None => theme.pad,
+    }
+}
+
+/// Where the line after a heading of `line` at `top` would start (px), nothing drawn.
+pub fn heading_room(canvas: &Canvas, line: &str, size: f64, top: f64, theme: &Theme) -> f64 {
+    let width = canvas.size().0;
+    match text::fitting_size(line, size, width - 2.0 * theme.pad) {
+        Some(size) => top + text::line_height(size) + theme.gap,
+        None => top,
+    }
+}
+
+/// A centred line across the top of the figure at `top` (px), shrunk to fit its width or
+/// left out (noted on the canvas as `what`); returns where the next one goes.
+pub fn heading_or(
+    canvas: &Canvas,
+    line: &str,
+    size: f64,
+    color: Color,
+    top: f64,
+    theme: &Theme,
+    what: &'static str,
+) -> f64 {
+    let width = canvas.size().0;
+    if text::fitting_size(line, size, width - 2.0 * theme.pad).is_none() {
+        canvas.leave_out(what);
+    }
+    heading(canvas, line, size, color, top, theme)
 }
 
 /// A centred line across the top of the figure at `top` (px), shrunk to fit its width or

@@ -120,7 +120,7 @@ pub fn draw_basins(
     look: &BasinLook<'_>,
 ) -> Result<(), DrawError> {
     let (width, height) = canvas.size();
-    let (theme, top) = axes::begin(canvas, look.title);
+    let theme = canvas.theme();
     let spec = &map.spec;
     let theta_dot = dotted("θ");
     let (unit, factor) = angle_unit(look.degrees);
@@ -164,7 +164,16 @@ pub fn draw_basins(
             ),
         })
         .collect();
-    entries.extend(separatrix_entries(separatrices, &theme));
+    // Only the kinds of manifold with a branch in view get an entry.
+    let in_view = |&(x, y): &(f64, f64)| {
+        x >= spec.theta.0 && x <= spec.theta.1 && y >= spec.omega.0 && y <= spec.omega.1
+    };
+    let shown: Vec<Separatrix> = separatrices
+        .iter()
+        .filter(|s| s.points.iter().any(in_view))
+        .cloned()
+        .collect();
+    entries.extend(separatrix_entries(&shown, &theme));
     let colors = trajectory_colors();
     for (i, curve) in curves.iter().enumerate() {
         let (color, dash) = trajectory_look(i, &colors, theme.line);
@@ -177,19 +186,57 @@ pub fn draw_basins(
             ),
         });
     }
-    let outer: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
-    let mut frame = Frame::layout(outer, &axes_spec, &theme, None);
-    let size = legend::legend_size(&entries, &theme);
-    // The map fills the plot: the legend goes beside it where there is room.
-    let mut legend_at = None;
-    if look.legend != LegendPlace::None && size.0 < 0.45 * (outer.2 - outer.0) {
-        let narrowed = (outer.0, outer.1, outer.2 - size.0 - theme.gap, outer.3);
-        frame = Frame::layout(narrowed, &axes_spec, &theme, None);
-        if size.1 < frame.plot.3 - frame.plot.1 {
-            legend_at = Some((frame.outer.2 + theme.gap, frame.plot.1));
+    // The map fills the plot: the legend goes beside it where there is room, else below
+    // it in columns, else it is left out and said so.
+    let wanted = !entries.is_empty() && look.legend != LegendPlace::None;
+    let plan = |top: f64, with_legend: bool| -> (Frame, Option<(Point, usize)>, bool) {
+        let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
+        let frame = Frame::layout(room, &axes_spec, &theme, None);
+        if !(wanted && with_legend) {
+            return (frame, None, wanted);
         }
+        let size = legend::legend_size(&entries, &theme);
+        if size.0 < 0.45 * (room.2 - room.0) {
+            let frame = Frame::layout(
+                (room.0, room.1, room.2 - size.0 - theme.gap, room.3),
+                &axes_spec,
+                &theme,
+                None,
+            );
+            if size.1 < frame.plot.3 - frame.plot.1 && legend::roomy(frame.plot, room) {
+                let at = (frame.outer.2 + theme.gap, frame.plot.1);
+                return (frame, Some((at, 1)), false);
+            }
+        }
+        if let Some(columns) = legend::columns_within(&entries, &theme, room.2 - room.0) {
+            let size = legend::legend_size_in(&entries, &theme, columns);
+            if size.1 + theme.gap < 0.4 * (room.3 - room.1) {
+                let frame = Frame::layout(
+                    (room.0, room.1, room.2, room.3 - size.1 - theme.gap),
+                    &axes_spec,
+                    &theme,
+                    None,
+                );
+                if legend::roomy(frame.plot, room) && frame.left_out.is_empty() {
+                    let at = legend::below(frame.plot, frame.outer.3, size, width, &theme);
+                    return (frame, Some((at, columns)), false);
+                }
+            }
+        }
+        (frame, None, true)
+    };
+    let mut title_dropped = false;
+    let mut layout = plan(axes::below_title(canvas, look.title), true);
+    if (layout.0.cramped() || layout.2) && look.title.is_some() {
+        title_dropped = true;
+        layout = plan(theme.pad, true);
     }
-    frame.draw(canvas, &theme)?;
+    let (frame, legend_at, left_out) = layout;
+    axes::begin_chart(canvas, look.title, title_dropped);
+    if left_out {
+        canvas.leave_out("legend");
+    }
+    frame.draw_under(canvas, &theme)?;
     let (l, t, r, b) = frame.plot;
     canvas.clip(Some((l, t, r, b)));
     // The commonest fate (counts are sorted, most first) fills the plot under the cells.
@@ -221,13 +268,9 @@ pub fn draw_basins(
         draw_equilibrium(canvas, frame.to_px((saddle, 0.0)), false, &theme);
     }
     canvas.clip(None);
-    canvas.stroke(
-        Path::rect(l, t, r, b),
-        style::INK.into(),
-        Stroke::round(theme.axis),
-    );
-    if let Some(at) = legend_at {
-        legend::draw_legend(canvas, &entries, at, &theme);
+    frame.draw_spines(canvas, &theme);
+    if let Some((at, columns)) = legend_at {
+        legend::draw_legend_in(canvas, &entries, at, &theme, columns);
     }
     Ok(())
 }

@@ -41,6 +41,8 @@ pub fn px(units: i32) -> f64 {
 pub struct Canvas {
     scene: Rc<RefCell<Scene>>,
     theme: Theme,
+    /// What the drawers could not fit and left out ("legend", "colour bar"), in order.
+    left_out: Rc<RefCell<Vec<&'static str>>>,
 }
 
 impl Canvas {
@@ -58,6 +60,7 @@ impl Canvas {
         Self {
             scene: Rc::new(RefCell::new(Scene::new(extent.0, extent.1))),
             theme,
+            left_out: Rc::default(),
         }
     }
 
@@ -87,6 +90,30 @@ impl Canvas {
         let mut scene = self.scene.borrow_mut();
         let empty = Scene::new(scene.width, scene.height);
         std::mem::replace(&mut *scene, empty)
+    }
+
+    /// Records that `what` ("legend", "colour bar", "title") did not fit and is not drawn;
+    /// each is recorded once.
+    pub fn leave_out(&self, what: &'static str) {
+        let mut left_out = self.left_out.borrow_mut();
+        if !left_out.contains(&what) {
+            left_out.push(what);
+        }
+    }
+
+    /// What has been left out so far ([`Self::leave_out`]).
+    pub fn left_out(&self) -> Vec<&'static str> {
+        self.left_out.borrow().clone()
+    }
+
+    /// How many items have been drawn.
+    pub fn len(&self) -> usize {
+        self.scene.borrow().items.len()
+    }
+
+    /// Whether nothing has been drawn.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
     }
 
     pub fn push(&self, item: Item) {

@@ -15,6 +15,7 @@ use super::text::{self, Align, Baseline};
 use super::ticks;
 
 /// A vertical colour bar of the arrows' magnitude, right of the plot.
+#[derive(Clone)]
 pub(super) struct ColourBar {
     pub(super) low: f64,
     pub(super) high: f64,

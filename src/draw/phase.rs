@@ -5,7 +5,7 @@
 use super::axes::{self, AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
 use super::colourbar::{ColourBar, viridis};
-use super::legend::{self, Entry, LegendPlace, Swatch};
+use super::legend::{self, Entry, Ink, Inside, LegendPlace, Outside, Swatch};
 use super::scene::{Cap, Color, Path, Point, Stroke};
 use super::style::{self, Theme};
 use super::ticks;
@@ -31,6 +31,23 @@ pub fn angle_unit(degrees: bool) -> (&'static str, f64) {
     }
 }
 
+/// Where a figure's legend is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum LegendAt {
+    /// Top-left corner, px, and columns.
+    At(Point, usize),
+    None,
+}
+
+/// A phase plane's layout: the axes, the colour bar and its left edge, the legend.
+struct PhaseLayout {
+    frame: Frame,
+    bar: Option<(ColourBar, f64)>,
+    legend: LegendAt,
+    /// The legend did not fit anywhere.
+    legend_left_out: bool,
+}
+
 /// Draws `portrait` filling a canvas of `size` logical px.
 pub fn draw_phase(
     canvas: &Canvas,
@@ -38,35 +55,14 @@ pub fn draw_phase(
     look: &PhaseLook<'_>,
 ) -> Result<(), DrawError> {
     let (width, height) = canvas.size();
-    let (theme, mut top) = axes::begin(canvas, look.title);
+    let theme = canvas.theme();
     let spec = &portrait.spec;
-    if let Some(note) = &portrait.slice {
-        top = axes::heading(
-            canvas,
-            note,
-            theme.font,
-            style::GHOST_TEXT.into(),
-            top,
-            &theme,
-        );
-    }
-
     let magnitudes: Vec<f64> = portrait
         .arrows
         .iter()
         .map(|a| a.d_theta.hypot(a.d_omega))
         .collect();
     let (low, high) = finite_range(&magnitudes);
-    // A colour bar needs room; on thumbnails the arrows' colours go unexplained.
-    let bar = Some(ColourBar::new(low, high, &theme, height - top - theme.pad))
-        .filter(|bar| bar.width < 0.25 * width);
-    let bar_width = bar.as_ref().map_or(0.0, |bar| bar.width);
-    let outer: Rect = (
-        theme.pad,
-        top,
-        width - theme.pad - bar_width,
-        height - theme.pad,
-    );
     let theta = dotted("θ");
     let (unit, factor) = angle_unit(look.degrees);
     let y_title = format!("{theta} ({unit}/s)");
@@ -80,43 +76,173 @@ pub fn draw_phase(
         units: (factor, factor),
     };
     let entries = legend_entries(portrait, &theme, look.degrees);
-    let mut frame = Frame::layout(outer, &axes_spec, &theme, None);
-    let legend_size = legend::legend_size(&entries, &theme);
-    let mut legend_at = None;
-    if !entries.is_empty() && look.legend != LegendPlace::None {
-        let data = data_points(portrait, &frame);
-        legend_at =
-            legend::legend_corner(frame.plot, legend_size, look.legend, &data, &theme, false);
-        // Outside only where there is room for it (thumbnails go without a legend).
-        let fits = legend_size.0 < 0.4 * (outer.2 - outer.0)
-            && legend_size.1 < frame.plot.3 - frame.plot.1;
-        if legend_at.is_none() && fits {
-            let narrowed = (
-                outer.0,
-                outer.1,
-                outer.2 - legend_size.0 - theme.gap,
-                outer.3,
+    let wanted = !entries.is_empty() && look.legend != LegendPlace::None;
+    let size = legend::legend_size(&entries, &theme);
+    // The plot's ink for "best": drawn once on a scratch canvas per plot rectangle tried.
+    let ink_of = |frame: &Frame| {
+        let probe = Canvas::sized((width, height), theme);
+        let split = draw_plot(&probe, portrait, frame, &magnitudes, (low, high), &theme);
+        let items = probe.take().items;
+        let mut ink = Ink::new(frame.plot, &theme);
+        ink.add(&items[..split], false);
+        ink.add(&items[split..], true);
+        ink
+    };
+    let lay_out = |top: f64, with_legend: bool| -> PhaseLayout {
+        // The colour bar stays beside the axes; only where it would leave the plot less
+        // than half the width is it left out.
+        let bar = Some(ColourBar::new(low, high, &theme, height - top - theme.pad))
+            .filter(|bar| bar.width < 0.5 * (width - 2.0 * theme.pad));
+        let bar_width = bar.as_ref().map_or(0.0, |bar| bar.width);
+        let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
+        let outer: Rect = (room.0, room.1, room.2 - bar_width, room.3);
+        let frame = Frame::layout(outer, &axes_spec, &theme, None);
+        let with_bar = |frame: Frame, legend: LegendAt| PhaseLayout {
+            bar: bar
+                .as_ref()
+                .map(|b| (b.clone(), frame.outer.2 + 2.0 * theme.gap)),
+            frame,
+            legend,
+            legend_left_out: false,
+        };
+        if !(wanted && with_legend) {
+            let mut layout = with_bar(frame, LegendAt::None);
+            layout.legend_left_out = wanted;
+            return layout;
+        }
+        let inside = if look.legend == LegendPlace::Best {
+            legend::place_inside(frame.plot, size, look.legend, &ink_of(&frame), &theme)
+        } else {
+            legend::place_inside(
+                frame.plot,
+                size,
+                look.legend,
+                &Ink::new(frame.plot, &theme),
+                &theme,
+            )
+        };
+        match inside {
+            Inside::At(at) => return with_bar(frame, LegendAt::At(at, 1)),
+            Inside::None => return with_bar(frame, LegendAt::None),
+            Inside::Outside => {}
+        }
+        for plan in legend::plan_outside(&entries, &theme, room) {
+            let (frame, at, columns) = match plan {
+                Outside::Below {
+                    columns,
+                    height: taken,
+                } => {
+                    let frame = Frame::layout(
+                        (outer.0, outer.1, outer.2, outer.3 - taken),
+                        &axes_spec,
+                        &theme,
+                        None,
+                    );
+                    let size = legend::legend_size_in(&entries, &theme, columns);
+                    let at = legend::below(frame.plot, frame.outer.3, size, width, &theme);
+                    (frame, at, columns)
+                }
+                // Right of the colour bar: the bar stays beside the arrows it explains.
+                Outside::Right { width: taken } => {
+                    let frame = Frame::layout(
+                        (outer.0, outer.1, outer.2 - taken, outer.3),
+                        &axes_spec,
+                        &theme,
+                        None,
+                    );
+                    let at = (frame.outer.2 + bar_width + theme.gap, frame.plot.1);
+                    (frame, at, 1)
+                }
+            };
+            if legend::roomy(frame.plot, room) && frame.left_out.is_empty() {
+                return with_bar(frame, LegendAt::At(at, columns));
+            }
+        }
+        let mut layout = with_bar(frame, LegendAt::None);
+        layout.legend_left_out = true;
+        layout
+    };
+    // When space is short the title goes first, then the slice note, then the legend.
+    let titled = axes::below_title(canvas, look.title);
+    let top_with_note = |top: f64| match &portrait.slice {
+        Some(note) => axes::heading_room(canvas, note, theme.font, top, &theme),
+        None => top,
+    };
+    let mut title_dropped = false;
+    let mut note_dropped = false;
+    let mut layout = lay_out(top_with_note(titled), true);
+    let short = |layout: &PhaseLayout| layout.frame.cramped() || layout.legend_left_out;
+    if short(&layout) && look.title.is_some() {
+        title_dropped = true;
+        layout = lay_out(top_with_note(theme.pad), true);
+    }
+    if short(&layout) && portrait.slice.is_some() {
+        note_dropped = true;
+        layout = lay_out(theme.pad, true);
+    }
+    let mut top = axes::begin_chart(canvas, look.title, title_dropped);
+    if let Some(note) = &portrait.slice {
+        if note_dropped {
+            canvas.leave_out("slice note");
+        } else {
+            top = axes::heading_or(
+                canvas,
+                note,
+                theme.font,
+                style::GHOST_TEXT.into(),
+                top,
+                &theme,
+                "slice note",
             );
-            frame = Frame::layout(narrowed, &axes_spec, &theme, None);
-            legend_at = Some((frame.outer.2 + theme.gap, frame.plot.1));
         }
     }
-    frame.draw(canvas, &theme)?;
+    let _ = top;
+    if layout.bar.is_none() {
+        canvas.leave_out("colour bar");
+    }
+    if layout.legend_left_out {
+        canvas.leave_out("legend");
+    }
+    let frame = &layout.frame;
+    frame.draw_under(canvas, &theme)?;
+    draw_plot(canvas, portrait, frame, &magnitudes, (low, high), &theme);
+    frame.draw_spines(canvas, &theme);
+    if let Some((bar, left)) = &layout.bar {
+        bar.draw(canvas, frame, *left, &theme);
+    }
+    if let LegendAt::At(at, columns) = layout.legend {
+        legend::draw_legend_in(canvas, &entries, at, &theme, columns);
+    }
+    Ok(())
+}
+
+/// Everything inside the plot, clipped to it: the arrows, then trajectories, manifolds,
+/// rotations, held stretches and equilibria. Returns how many items the arrows took (the
+/// field is the plot's background, the rest its data).
+fn draw_plot(
+    canvas: &Canvas,
+    portrait: &PhasePortrait,
+    frame: &Frame,
+    magnitudes: &[f64],
+    (low, high): (f64, f64),
+    theme: &Theme,
+) -> usize {
     let (l, t, r, b) = frame.plot;
     canvas.clip(Some((l, t, r, b)));
-    draw_arrows(canvas, portrait, &frame, &magnitudes, (low, high), &theme);
+    draw_arrows(canvas, portrait, frame, magnitudes, (low, high), theme);
+    let split = canvas.len();
     for (i, curve) in portrait.curves.iter().enumerate() {
         let pixels: Vec<Point> = curve.points.iter().map(|&p| frame.to_px(p)).collect();
         canvas.stroke(
             Path::polyline(simplify(&pixels, 0.05)),
             style::series_color(i).into(),
             Stroke {
-                dash: trajectory_dash(i, &theme),
+                dash: trajectory_dash(i, theme),
                 ..Stroke::round(theme.line)
             },
         );
     }
-    draw_separatrices(canvas, &portrait.separatrices, &frame, &theme);
+    draw_separatrices(canvas, &portrait.separatrices, frame, theme);
     for (_, turn) in &portrait.rotations {
         for copy in orbit_copies(turn, portrait.spec.theta) {
             let pixels: Vec<Point> = copy.iter().map(|&p| frame.to_px(p)).collect();
@@ -144,17 +270,10 @@ pub fn draw_phase(
     }
     for equilibrium in &portrait.equilibria {
         let at = frame.to_px((equilibrium.theta, 0.0));
-        draw_equilibrium(canvas, at, equilibrium.stable, &theme);
+        draw_equilibrium(canvas, at, equilibrium.stable, theme);
     }
     canvas.clip(None);
-    if let Some(bar) = bar {
-        // Right of everything else, the legend included.
-        bar.draw(canvas, &frame, outer.2 + 2.0 * theme.gap, &theme);
-    }
-    if let Some(at) = legend_at {
-        legend::draw_legend(canvas, &entries, at, &theme);
-    }
-    Ok(())
+    split
 }
 
 /// The dash of trajectory `i`: solid through the first round of colours, then the next
@@ -174,10 +293,19 @@ fn legend_entries(portrait: &PhasePortrait, theme: &Theme, degrees: bool) -> Vec
             ticks::radians(v)
         }
     };
+    // Only what is in view gets an entry.
+    let (theta, omega) = (portrait.spec.theta, portrait.spec.omega);
+    let in_view = |&(x, y): &(f64, f64)| {
+        x >= theta.0.min(theta.1)
+            && x <= theta.0.max(theta.1)
+            && y >= omega.0.min(omega.1)
+            && y <= omega.0.max(omega.1)
+    };
     let mut entries: Vec<Entry> = portrait
         .curves
         .iter()
         .enumerate()
+        .filter(|(_, curve)| curve.points.iter().any(in_view))
         .map(|(i, curve)| Entry {
             swatch: Swatch::Line(
                 style::series_color(i).into(),
@@ -193,7 +321,13 @@ fn legend_entries(portrait: &PhasePortrait, theme: &Theme, degrees: bool) -> Vec
             ),
         })
         .collect();
-    for (rotation, _) in &portrait.rotations {
+    for (rotation, turn) in &portrait.rotations {
+        let seen = orbit_copies(turn, theta)
+            .iter()
+            .any(|copy| copy.iter().any(in_view));
+        if !seen {
+            continue;
+        }
         entries.push(Entry {
             swatch: Swatch::Line(
                 style::ORBIT.into(),
@@ -206,60 +340,43 @@ fn legend_entries(portrait: &PhasePortrait, theme: &Theme, degrees: bool) -> Vec
             ),
         });
     }
-    entries.extend(separatrix_entries(&portrait.separatrices, theme));
-    if !portrait.held.is_empty() {
+    let shown: Vec<Separatrix> = portrait
+        .separatrices
+        .iter()
+        .filter(|s| s.points.iter().any(in_view))
+        .cloned()
+        .collect();
+    entries.extend(separatrix_entries(&shown, theme));
+    let held = portrait.held.iter().any(|&(from, to)| {
+        in_view(&(from.clamp(theta.0, theta.1), 0.0))
+            && from.max(to) >= theta.0
+            && from.min(to) <= theta.1
+    });
+    if held {
         entries.push(Entry {
             swatch: Swatch::Line(style::EQUILIBRIUM.into(), 2.5 * theme.line, None),
             label: "held by static friction".into(),
         });
     }
-    if portrait.equilibria.iter().any(|e| e.stable) {
+    let equilibria = |stable: bool| {
+        portrait
+            .equilibria
+            .iter()
+            .any(|e| e.stable == stable && in_view(&(e.theta, 0.0)))
+    };
+    if equilibria(true) {
         entries.push(Entry {
             swatch: Swatch::Disc(style::EQUILIBRIUM.into()),
             label: "stable equilibrium".into(),
         });
     }
-    if portrait.equilibria.iter().any(|e| !e.stable) {
+    if equilibria(false) {
         entries.push(Entry {
             swatch: Swatch::Ring(style::EQUILIBRIUM.into()),
             label: "unstable equilibrium".into(),
         });
     }
     entries
-}
-
-/// The pixels a legend must not hide: trajectories and equilibria (the arrows fill the
-/// whole plane; they are its background).
-fn data_points(portrait: &PhasePortrait, frame: &Frame) -> Vec<Point> {
-    let mut points: Vec<Point> = portrait
-        .curves
-        .iter()
-        .flat_map(|c| c.points.iter())
-        .filter(|&&p| frame.contains(p))
-        .map(|&p| frame.to_px(p))
-        .collect();
-    for (_, turn) in &portrait.rotations {
-        for copy in orbit_copies(turn, portrait.spec.theta) {
-            points.extend(
-                copy.iter()
-                    .filter(|&&p| frame.contains(p))
-                    .map(|&p| frame.to_px(p)),
-            );
-        }
-    }
-    points.extend(
-        portrait
-            .equilibria
-            .iter()
-            .map(|e| frame.to_px((e.theta, 0.0))),
-    );
-    for &(from, to) in &portrait.held {
-        for k in 0..=20 {
-            let theta = from + (to - from) * f64::from(k) / 20.0;
-            points.push(frame.to_px((theta, 0.0)));
-        }
-    }
-    points
 }
 
 /// An equilibrium's marker at `at` px: filled where stable, a ring where not.

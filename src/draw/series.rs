@@ -4,7 +4,7 @@
 
 use super::axes::{self, AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
-use super::legend::{self, Entry, LegendPlace, Swatch};
+use super::legend::{self, Entry, Ink, Inside, LegendPlace, Outside, Swatch};
 use super::phase::simplify;
 use super::scene::{Color, Path, Point, Stroke};
 use super::style::{self, Theme};
@@ -136,6 +136,12 @@ struct Line<'a> {
     dashed: bool,
     /// The run it belongs to (0: the scenario's own): its line style.
     run: usize,
+    /// Its place in the figure's legend.
+    key: LineKey,
+    /// Its name where it stands for its joint on several panels ("joint 1 (rigid)").
+    joint_name: String,
+    /// Its name says more than its axis title (an energy note).
+    noted: bool,
 }
 
 /// One panel's axis title and lines.
@@ -147,7 +153,13 @@ struct PanelData<'a> {
     factor: f64,
 }
 
-/// Draws `panels` stacked on one time axis, filling the canvas.
+/// A line's place in the figure's one legend: its joint (none for energy), run, and
+/// whether it is a target.
+type LineKey = (Option<usize>, usize, bool);
+
+/// Draws `panels` stacked on one time axis, filling the canvas, with one legend for the
+/// figure: an entry per (run, joint, target) line, none when every panel has one line
+/// that its axis title names.
 pub fn draw_series(
     canvas: &Canvas,
     series: &TimeSeries,
@@ -155,7 +167,7 @@ pub fn draw_series(
     look: &SeriesLook<'_>,
 ) -> Result<(), DrawError> {
     let (width, height) = canvas.size();
-    let (theme, top) = axes::begin(canvas, look.title);
+    let theme = canvas.theme();
     let end = series
         .t
         .last()
@@ -167,16 +179,6 @@ pub fn draw_series(
         .iter()
         .map(|&p| panel_data(series, p, look.degrees))
         .collect();
-    let count = data.len().max(1) as f64;
-    let slot = (height - theme.pad - top) / count;
-    let outer_of = |k: usize, right: f64| -> Rect {
-        (
-            theme.pad,
-            top + slot * k as f64,
-            right,
-            top + slot * (k + 1) as f64 - if k + 1 < data.len() { theme.gap } else { 0.0 },
-        )
-    };
     // matplotlib's axes.xmargin = 0.05: 5 % of the span either side, so that the first and
     // last samples (a step at t = 0) stand clear of the frame.
     let margin = 0.05 * (end - start);
@@ -188,88 +190,182 @@ pub fn draw_series(
         x_tick_labels: k + 1 == data.len(),
         units: (1.0, data[k].factor),
     };
-    let lay_out = |right: f64| -> Vec<Frame> {
+    // The panels fill (left, top, right, bottom) px, one slot each.
+    let lay_out = |(left, top, right, bottom): Rect| -> Vec<Frame> {
+        let count = data.len().max(1) as f64;
+        let slot = (bottom - top) / count;
+        let outer_of = |k: usize| -> Rect {
+            (
+                left,
+                top + slot * k as f64,
+                right,
+                top + slot * (k + 1) as f64 - if k + 1 < data.len() { theme.gap } else { 0.0 },
+            )
+        };
         let first: Vec<Frame> = (0..data.len())
-            .map(|k| Frame::layout(outer_of(k, right), &spec_of(k), &theme, None))
+            .map(|k| Frame::layout(outer_of(k), &spec_of(k), &theme, None))
             .collect();
         // One left edge for all, so that the panels line up.
-        let left = first.iter().map(|f| f.plot.0).fold(0.0, f64::max);
+        let aligned = first.iter().map(|f| f.plot.0).fold(0.0, f64::max);
         (0..data.len())
-            .map(|k| Frame::layout(outer_of(k, right), &spec_of(k), &theme, Some(left)))
+            .map(|k| Frame::layout(outer_of(k), &spec_of(k), &theme, Some(aligned)))
             .collect()
     };
-    let entries: Vec<Vec<Entry>> = data
-        .iter()
-        .map(|panel| {
-            panel
-                .lines
-                .iter()
-                .map(|line| Entry {
-                    swatch: Swatch::Line(line.color, theme.line, dash(line, &theme)),
-                    label: line.name.clone(),
-                })
-                .collect()
-        })
-        .collect();
-    let sizes: Vec<(f64, f64)> = entries
-        .iter()
-        .map(|e| legend::legend_size(e, &theme))
-        .collect();
-    let mut frames = lay_out(width - theme.pad);
-    let mut corners: Vec<Option<Point>> = vec![None; data.len()];
-    let mut outside = false;
-    if look.legend != LegendPlace::None {
-        for (k, frame) in frames.iter().enumerate() {
-            let points = pixels(series, &data[k], frame);
-            corners[k] =
-                legend::legend_corner(frame.plot, sizes[k], look.legend, &points, &theme, false);
-            outside |= corners[k].is_none();
+    let entries = figure_entries(&data, &theme);
+    let wanted = !entries.is_empty() && look.legend != LegendPlace::None;
+    let size = legend::legend_size(&entries, &theme);
+    let ink_of = |frame: &Frame, k: usize| {
+        let probe = Canvas::sized((width, height), theme);
+        draw_lines(&probe, series, &data[k], frame, &theme);
+        let mut ink = Ink::new(frame.plot, &theme);
+        ink.add(&probe.take().items, true);
+        ink
+    };
+    // The layout under a content top of `top`: the frames, the legend and its columns.
+    let plan = |top: f64, with_legend: bool| -> (Vec<Frame>, Option<(Point, usize)>, bool) {
+        let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
+        let frames = lay_out(room);
+        if !(wanted && with_legend) {
+            return (frames, None, wanted);
         }
-        let widest = sizes.iter().map(|s| s.0).fold(0.0, f64::max);
-        let fits = widest < 0.4 * (width - 2.0 * theme.pad)
-            && frames
+        if frames.is_empty() {
+            return (frames, None, true);
+        }
+        // Inside: the top panel for a corner asked for; for "best", the first panel
+        // from the top with a spot that hides no line.
+        let tried: Vec<usize> = if look.legend == LegendPlace::Best {
+            (0..frames.len()).collect()
+        } else {
+            vec![0]
+        };
+        for k in tried {
+            let frame = &frames[k];
+            let ink = if look.legend == LegendPlace::Best {
+                ink_of(frame, k)
+            } else {
+                Ink::new(frame.plot, &theme)
+            };
+            if let Inside::At(at) =
+                legend::place_inside(frame.plot, size, look.legend, &ink, &theme)
+            {
+                return (frames, Some((at, 1)), false);
+            }
+        }
+        for plan in legend::plan_outside(&entries, &theme, room) {
+            let (frames, at, columns) = match plan {
+                Outside::Below {
+                    columns,
+                    height: taken,
+                } => {
+                    let frames = lay_out((room.0, room.1, room.2, room.3 - taken));
+                    let size = legend::legend_size_in(&entries, &theme, columns);
+                    let last = frames.last().map_or(room, |f| f.outer);
+                    let plot = frames.last().map_or(room, |f| f.plot);
+                    let at = legend::below(plot, last.3, size, width, &theme);
+                    (frames, at, columns)
+                }
+                Outside::Right { width: taken } => {
+                    let frames = lay_out((room.0, room.1, room.2 - taken, room.3));
+                    let at = (frames[0].outer.2 + theme.gap, frames[0].plot.1);
+                    (frames, at, 1)
+                }
+            };
+            // The panels together keep their share of the room, each its labels.
+            let plots: f64 = frames.iter().map(|f| f.plot.3 - f.plot.1).sum();
+            let widest = frames
                 .iter()
-                .zip(&sizes)
-                .all(|(frame, size)| size.1 < frame.plot.3 - frame.plot.1);
-        // Without room outside, the panels whose legend found a free corner keep it there;
-        // the others go without.
-        if outside && fits {
-            frames = lay_out(width - theme.pad - widest - theme.gap);
-            for (k, frame) in frames.iter().enumerate() {
-                corners[k] = Some((frame.outer.2 + theme.gap, frame.plot.1));
+                .map(|f| f.plot.2 - f.plot.0)
+                .fold(0.0, f64::max);
+            let stack = (room.0, room.1, room.0 + widest, room.1 + plots);
+            if legend::roomy(stack, room) && frames.iter().all(|f| f.left_out.is_empty()) {
+                return (frames, Some((at, columns)), false);
+            }
+        }
+        (frames, None, true)
+    };
+    let cramped = |frames: &[Frame]| frames.iter().any(Frame::cramped);
+    let mut title_dropped = false;
+    let mut layout = plan(axes::below_title(canvas, look.title), true);
+    if (cramped(&layout.0) || layout.2) && look.title.is_some() {
+        title_dropped = true;
+        layout = plan(theme.pad, true);
+    }
+    let (frames, legend_at, legend_left_out) = layout;
+    axes::begin_chart(canvas, look.title, title_dropped);
+    if legend_left_out {
+        canvas.leave_out("legend");
+    }
+    for (k, frame) in frames.iter().enumerate() {
+        frame.draw_under(canvas, &theme)?;
+        draw_lines(canvas, series, &data[k], frame, &theme);
+        frame.draw_spines(canvas, &theme);
+    }
+    if let Some((at, columns)) = legend_at {
+        legend::draw_legend_in(canvas, &entries, at, &theme, columns);
+    }
+    Ok(())
+}
+
+/// A panel's lines, clipped to its plot: the runs beside the scenario's own first, so
+/// that its lines lie on top where they agree.
+fn draw_lines(
+    canvas: &Canvas,
+    series: &TimeSeries,
+    panel: &PanelData<'_>,
+    frame: &Frame,
+    theme: &Theme,
+) {
+    canvas.clip(Some(frame.plot));
+    let mut order: Vec<&Line<'_>> = panel.lines.iter().collect();
+    order.sort_by_key(|line| std::cmp::Reverse(line.run));
+    for line in order {
+        let points: Vec<Point> = series
+            .t
+            .iter()
+            .zip(line.values)
+            .filter(|(_, v)| v.is_finite())
+            .map(|(&t, &v)| frame.to_px((t, v)))
+            .collect();
+        canvas.stroke(
+            Path::polyline(simplify(&points, 0.05)),
+            line.color,
+            Stroke {
+                dash: dash(line, theme),
+                ..Stroke::round(theme.line)
+            },
+        );
+    }
+    canvas.clip(None);
+}
+
+/// The figure's legend: one entry per distinct line (joint, run, target) in panel order.
+/// A line drawn on several panels (θ₁ and θ̇₁) is named by its joint ("joint 1"). No
+/// entries when every panel has a single line that its axis title names.
+fn figure_entries(data: &[PanelData<'_>], theme: &Theme) -> Vec<Entry> {
+    let alone = data
+        .iter()
+        .all(|panel| panel.lines.len() <= 1 && panel.lines.iter().all(|l| !l.noted));
+    if alone {
+        return Vec::new();
+    }
+    let mut keys: Vec<(LineKey, Entry, String)> = Vec::new();
+    for panel in data {
+        for line in &panel.lines {
+            let entry = Entry {
+                swatch: Swatch::Line(line.color, theme.line, dash(line, theme)),
+                label: line.name.clone(),
+            };
+            match keys.iter_mut().find(|(key, _, _)| *key == line.key) {
+                Some((_, entry, joint_name)) => {
+                    if entry.label != line.name {
+                        entry.label = joint_name.clone();
+                    }
+                }
+                None => keys.push((line.key, entry, line.joint_name.clone())),
             }
         }
     }
-    for (k, frame) in frames.iter().enumerate() {
-        frame.draw(canvas, &theme)?;
-        canvas.clip(Some(frame.plot));
-        // The runs beside the scenario's own first, so that its lines lie on top where
-        // they agree.
-        let mut order: Vec<&Line<'_>> = data[k].lines.iter().collect();
-        order.sort_by_key(|line| std::cmp::Reverse(line.run));
-        for line in order {
-            let points: Vec<Point> = series
-                .t
-                .iter()
-                .zip(line.values)
-                .filter(|(_, v)| v.is_finite())
-                .map(|(&t, &v)| frame.to_px((t, v)))
-                .collect();
-            canvas.stroke(
-                Path::polyline(simplify(&points, 0.05)),
-                line.color,
-                Stroke {
-                    dash: dash(line, &theme),
-                    ..Stroke::round(theme.line)
-                },
-            );
-        }
-        canvas.clip(None);
-        if let Some(at) = corners[k] {
-            legend::draw_legend(canvas, &entries[k], at, &theme);
-        }
-    }
-    Ok(())
+    keys.into_iter().map(|(_, entry, _)| entry).collect()
 }
 
 /// The dash of a line: a target's, else its run's line style.
@@ -279,22 +375,6 @@ fn dash(line: &Line<'_>, theme: &Theme) -> Option<(f64, f64)> {
     } else {
         style::line_dash(line.run, theme.line)
     }
-}
-
-/// Every sample of a panel, px.
-fn pixels(series: &TimeSeries, panel: &PanelData<'_>, frame: &Frame) -> Vec<Point> {
-    panel
-        .lines
-        .iter()
-        .flat_map(|line| {
-            series
-                .t
-                .iter()
-                .zip(line.values)
-                .filter(|(_, v)| v.is_finite())
-                .map(|(&t, &v)| frame.to_px((t, v)))
-        })
-        .collect()
 }
 
 /// Subscript digits of `n`.
@@ -357,12 +437,16 @@ fn panel_data(series: &TimeSeries, panel: Panel, degrees: bool) -> PanelData<'_>
                 Some(note) => format!("{}, {note}", symbol(0)),
                 None => symbol(0),
             };
+            // In ink, not a joint's colour: in the figure's legend it is no joint's line.
             lines.push(Line {
-                name: name(symbol, run),
+                name: name(symbol.clone(), run),
                 values: &run.energy,
-                color: style::series_color(r).into(),
+                color: style::INK.into(),
                 dashed: false,
                 run: r,
+                key: (None, r, false),
+                joint_name: name(symbol, run),
+                noted: run.energy_note.is_some(),
             });
             continue;
         }
@@ -388,6 +472,9 @@ fn panel_data(series: &TimeSeries, panel: Panel, degrees: bool) -> PanelData<'_>
                 color: style::run_color(i, r).into(),
                 dashed: false,
                 run: r,
+                key: (Some(i), r, false),
+                joint_name: name(format!("joint {}", i + 1), run),
+                noted: false,
             });
             if panel == Panel::Angle && r == 0 && !series.targets[i].is_empty() {
                 lines.push(Line {
@@ -396,6 +483,9 @@ fn panel_data(series: &TimeSeries, panel: Panel, degrees: bool) -> PanelData<'_>
                     color: style::series_color(i).into(),
                     dashed: true,
                     run: 0,
+                    key: (Some(i), 0, true),
+                    joint_name: format!("r{} (target)", subscript(i + 1)),
+                    noted: false,
                 });
             }
         }

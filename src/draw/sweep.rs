@@ -4,9 +4,9 @@
 
 use super::axes::{self, AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
-use super::legend::{self, Entry, LegendPlace, Swatch};
+use super::legend::{self, Entry, Ink, Inside, LegendPlace, Outside, Swatch};
 use super::scene::{Cap, Color, Path, Point, Stroke};
-use super::style;
+use super::style::{self, Theme};
 use super::{DrawError, dotted};
 use crate::analysis::sweep::{Step, jumps};
 
@@ -25,7 +25,7 @@ pub struct SweepLook<'a> {
 /// Draws `steps` filling the canvas.
 pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Result<(), DrawError> {
     let (width, height) = canvas.size();
-    let (theme, top) = axes::begin(canvas, look.title);
+    let theme = canvas.theme();
     let (x_low, x_high) = steps
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
@@ -82,26 +82,95 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
             label: "paper's estimate τ/(B m L²)".into(),
         });
     }
-    let outer: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
-    let mut frame = Frame::layout(outer, &spec, &theme, None);
     let size = legend::legend_size(&entries, &theme);
-    let points: Vec<Point> = steps
-        .iter()
-        .map(|s| frame.to_px((s.value, s.terminal_velocity)))
-        .collect();
-    let mut legend_at =
-        legend::legend_corner(frame.plot, size, look.legend, &points, &theme, false);
-    if legend_at.is_none() && look.legend != LegendPlace::None && size.0 < 0.4 * (outer.2 - outer.0)
-    {
-        frame = Frame::layout(
-            (outer.0, outer.1, outer.2 - size.0 - theme.gap, outer.3),
-            &spec,
-            &theme,
-            None,
-        );
-        legend_at = Some((frame.outer.2 + theme.gap, frame.plot.1));
+    let wanted = !entries.is_empty() && look.legend != LegendPlace::None;
+    let ink_of = |frame: &Frame| {
+        let probe = Canvas::sized((width, height), theme);
+        draw_steps(&probe, steps, &found, frame, look, &theme);
+        let mut ink = Ink::new(frame.plot, &theme);
+        ink.add(&probe.take().items, true);
+        ink
+    };
+    let plan = |top: f64, with_legend: bool| -> (Frame, Option<(Point, usize)>, bool) {
+        let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
+        let frame = Frame::layout(room, &spec, &theme, None);
+        if !(wanted && with_legend) {
+            return (frame, None, wanted);
+        }
+        let ink = ink_of(&frame);
+        if let Inside::At(at) = legend::place_inside(frame.plot, size, look.legend, &ink, &theme) {
+            return (frame, Some((at, 1)), false);
+        }
+        for plan in legend::plan_outside(&entries, &theme, room) {
+            let (frame, at, columns) = match plan {
+                Outside::Below {
+                    columns,
+                    height: taken,
+                } => {
+                    let frame = Frame::layout(
+                        (room.0, room.1, room.2, room.3 - taken),
+                        &spec,
+                        &theme,
+                        None,
+                    );
+                    let size = legend::legend_size_in(&entries, &theme, columns);
+                    let at = legend::below(frame.plot, frame.outer.3, size, width, &theme);
+                    (frame, at, columns)
+                }
+                Outside::Right { width: taken } => {
+                    let frame = Frame::layout(
+                        (room.0, room.1, room.2 - taken, room.3),
+                        &spec,
+                        &theme,
+                        None,
+                    );
+                    let at = (frame.outer.2 + theme.gap, frame.plot.1);
+                    (frame, at, 1)
+                }
+            };
+            if legend::roomy(frame.plot, room) && frame.left_out.is_empty() {
+                return (frame, Some((at, columns)), false);
+            }
+        }
+        (frame, None, true)
+    };
+    let mut title_dropped = false;
+    let mut layout = plan(axes::below_title(canvas, look.title), true);
+    if (layout.0.cramped() || layout.2) && look.title.is_some() {
+        title_dropped = true;
+        layout = plan(theme.pad, true);
     }
-    frame.draw(canvas, &theme)?;
+    let (frame, legend_at, left_out) = layout;
+    axes::begin_chart(canvas, look.title, title_dropped);
+    if left_out {
+        canvas.leave_out("legend");
+    }
+    frame.draw_under(canvas, &theme)?;
+    draw_steps(canvas, steps, &found, &frame, look, &theme);
+    frame.draw_spines(canvas, &theme);
+    if let Some((at, columns)) = legend_at {
+        legend::draw_legend_in(canvas, &entries, at, &theme, columns);
+    }
+    Ok(())
+}
+
+/// The steps, the estimate and the jumps, clipped to the plot.
+fn draw_steps(
+    canvas: &Canvas,
+    steps: &[Step],
+    found: &[(Step, Step)],
+    frame: &Frame,
+    look: &SweepLook<'_>,
+    theme: &Theme,
+) {
+    let theme = *theme;
+    let (x_low, x_high) = steps
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
+            (a.min(s.value), b.max(s.value))
+        });
+    let up: Color = style::series_color(0).into();
+    let down: Color = style::series_color(1).into();
     let (l, t, r, b) = frame.plot;
     canvas.clip(Some((l, t, r, b)));
     if let Some(slope) = look.estimate_slope {
@@ -149,7 +218,7 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
             canvas.fill(Path::circle(at, 0.3 * width + 0.3 * theme.marker), color);
         }
     }
-    for (a, b) in &found {
+    for (a, b) in found {
         let (p, q) = (
             frame.to_px((a.value, a.terminal_velocity)),
             frame.to_px((b.value, b.terminal_velocity)),
@@ -166,10 +235,6 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
         arrowhead(canvas, p, q, style::INK.into(), 3.0 * theme.line);
     }
     canvas.clip(None);
-    if let Some(at) = legend_at {
-        legend::draw_legend(canvas, &entries, at, &theme);
-    }
-    Ok(())
 }
 
 /// A filled arrowhead at the middle of p → q, pointing towards q.

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-use super::{Artifact, RenderError, render_scenario, scenario_folder, work_units};
+use super::{Artifact, RenderError, render_scenario_warned, scenario_folder, work_units};
 use crate::publish::confined;
 use crate::publish::lock::{self, Deadline};
 use crate::publish::manifest::{manifest_files, read_manifest, scenario_name, write_manifest};
@@ -37,6 +37,8 @@ pub struct BatchReport {
     pub invalid: Vec<String>,
     /// One line per scenario that failed while rendering (exit 1).
     pub failed: Vec<String>,
+    /// One line per output that left something out for want of room (exit 0).
+    pub warnings: Vec<String>,
     /// Every artifact of the scenarios rendered, in scenario and output order.
     pub artifacts: Vec<Artifact>,
     /// The gallery written: its file and the scenarios it shows.
@@ -104,7 +106,7 @@ pub fn render_batch(
         scenarios: scenarios.len(),
     });
     let own_manifest = out.join(manifest_name(shard));
-    let results: Vec<Result<Vec<Artifact>, RenderError>> = scenarios
+    let results: Vec<Result<(Vec<Artifact>, Vec<String>), RenderError>> = scenarios
         .par_iter()
         .map(|scenario| {
             // Each scenario's time limit starts when its own rendering does, and covers
@@ -119,9 +121,10 @@ pub fn render_batch(
         .collect();
     for result in results {
         match result {
-            Ok(artifacts) => {
+            Ok((artifacts, warnings)) => {
                 report.rendered += 1;
                 report.artifacts.extend(artifacts);
+                report.warnings.extend(warnings);
             }
             Err(error) => report.failed.push(error.to_string()),
         }
@@ -155,7 +158,7 @@ fn render_locked(
     own_manifest: &Path,
     deadline: Option<Deadline>,
     progress: &(dyn Fn(ProgressEvent<'_>) + Sync),
-) -> Result<Vec<Artifact>, RenderError> {
+) -> Result<(Vec<Artifact>, Vec<String>), RenderError> {
     let folder = scenario_folder(out, &scenario.path);
     let relative = folder
         .file_name()
@@ -172,15 +175,15 @@ fn render_locked(
         let _lock = lock::folder(out, deadline)?;
         folder_entries(out, &relative)?
     };
-    let result = render_scenario(scenario, &folder, &relative, &|done| {
+    let result = render_scenario_warned(scenario, &folder, &relative, &|done| {
         progress(ProgressEvent::Done(done))
     })
-    .and_then(|mut artifacts| {
+    .and_then(|(mut artifacts, warnings)| {
         artifacts.push(write_summary(scenario, out, &folder, &relative)?);
-        Ok(artifacts)
+        Ok((artifacts, warnings))
     });
     let listed = match &result {
-        Ok(artifacts) => artifacts.clone(),
+        Ok((artifacts, _)) => artifacts.clone(),
         Err(_) => still_on_disk(out, &previous),
     };
     // The work is done: this wait has no deadline, so the manifest always follows the disk

@@ -52,6 +52,12 @@ pub fn legend_place(legend: Legend) -> LegendPlace {
 impl Figure<'_> {
     /// The figure as a scene of `output`'s logical size.
     pub fn scene(&self, output: &Output) -> Result<Scene, DrawError> {
+        Ok(self.drawn(output)?.0)
+    }
+
+    /// The figure as a scene of `output`'s logical size, and what the drawing could not
+    /// fit and left out ("title", "legend", "colour bar", "slice note"), in order.
+    pub fn drawn(&self, output: &Output) -> Result<(Scene, Vec<&'static str>), DrawError> {
         let canvas = super::canvas(output);
         let legend = legend_place(output.legend);
         match self {
@@ -103,7 +109,7 @@ impl Figure<'_> {
                 },
             )?,
         }
-        Ok(canvas.take())
+        Ok((canvas.take(), canvas.left_out()))
     }
 }
 
@@ -144,7 +150,8 @@ impl Context<'_> {
     pub fn still(&self, output: &Output, figure: &Figure<'_>) -> Result<Artifact, RenderError> {
         let doing = || format!("drawing {}", output.file.display());
         self.check_time(doing)?;
-        let scene = figure.scene(output).map_err(|e| self.failure(output, e))?;
+        let (scene, left_out) = figure.drawn(output).map_err(|e| self.failure(output, e))?;
+        self.warn_left_out(output, &left_out);
         self.check_time(doing)?;
         let encoding = || format!("drawing and encoding {}", output.file.display());
         let bytes = if output.format == Format::Svg && output.physical.is_some() {

@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 
 pub use crate::publish::manifest::Artifact;
 pub use batch::{BatchReport, ProgressEvent, Shard, manifest_name, render_batch};
-pub use scenario::{render_scenario, work_units};
+pub use scenario::{render_scenario, render_scenario_warned, work_units};
 
 use crate::publish::output::OutputError;
 use crate::scenario::{Output, Scenario};
@@ -133,9 +133,53 @@ pub struct Context<'a> {
     pub relative: &'a str,
     /// The scenario file as manifests name it ([`crate::publish::manifest::scenario_name`]).
     pub name: String,
+    /// Warnings of the outputs rendered so far, with their output's index: what a figure
+    /// left out for want of room ([`Context::warn_left_out`]).
+    pub warnings: std::sync::Mutex<Vec<(usize, String)>>,
 }
 
 impl Context<'_> {
+    /// Notes that `output`'s figure left out `left_out` (nothing if empty), as one line:
+    /// `scenarios/x.toml: outputs[1]: legend left out: no room at 350×260` (the size as
+    /// the output gives it: `size` in px, or `width` × `height` in mm).
+    pub fn warn_left_out(&self, output: &Output, left_out: &[&str]) {
+        if left_out.is_empty() {
+            return;
+        }
+        let index = self
+            .scenario
+            .outputs
+            .iter()
+            .position(|o| std::ptr::eq(o, output))
+            .unwrap_or(0);
+        let at = match output.physical {
+            Some((w, h)) => {
+                let mm = |px: f64| crate::numbers::significant(px / 100.0 * 25.4);
+                format!("{}×{} mm", mm(w), mm(h))
+            }
+            None => format!("{}×{}", output.size.0, output.size.1),
+        };
+        let line = format!(
+            "{}: outputs[{index}]: {} left out: no room at {at}",
+            self.scenario.path.display(),
+            left_out.join(", ")
+        );
+        if let Ok(mut warnings) = self.warnings.lock() {
+            warnings.push((index, line));
+        }
+    }
+
+    /// The warnings noted so far, in output order.
+    pub fn take_warnings(&self) -> Vec<String> {
+        let mut warnings = self
+            .warnings
+            .lock()
+            .map(|mut w| std::mem::take(&mut *w))
+            .unwrap_or_default();
+        warnings.sort_by_key(|(index, _)| *index);
+        warnings.into_iter().map(|(_, line)| line).collect()
+    }
+
     pub fn artifact(
         &self,
         output: &Output,

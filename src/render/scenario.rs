@@ -14,6 +14,18 @@ pub fn render_scenario(
     relative: &str,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Vec<Artifact>, RenderError> {
+    render_scenario_warned(scenario, folder, relative, progress).map(|(artifacts, _)| artifacts)
+}
+
+/// [`render_scenario`], and one warning line per output whose figure left something out
+/// for want of room (`scenarios/x.toml: outputs[1]: legend left out: no room at 350×260`),
+/// in output order.
+pub fn render_scenario_warned(
+    scenario: &Scenario,
+    folder: &std::path::Path,
+    relative: &str,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<(Vec<Artifact>, Vec<String>), RenderError> {
     let mut artifacts: Vec<Option<Artifact>> = vec![None; scenario.outputs.len()];
     // CSV files written beside figures (basin maps' `data`).
     let mut data_artifacts = Vec::new();
@@ -22,6 +34,7 @@ pub fn render_scenario(
         folder,
         relative,
         name: crate::publish::manifest::scenario_name(&scenario.path),
+        warnings: Default::default(),
     };
     for output in &scenario.outputs {
         let path = folder.join(&output.file);
@@ -49,11 +62,12 @@ pub fn render_scenario(
         data_artifacts.extend(rendered.data);
         progress(1);
     }
-    Ok(artifacts
+    let artifacts = artifacts
         .into_iter()
         .flatten()
         .chain(data_artifacts)
-        .collect())
+        .collect();
+    Ok((artifacts, context.take_warnings()))
 }
 
 /// How much progress `render_scenario` reports for `scenario`.
