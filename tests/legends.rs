@@ -221,15 +221,19 @@ fn a_legend_is_drawn_or_named_in_a_warning_and_never_between_plot_and_colour_bar
                 let warned = warnings_of(&stderr, index);
                 if labels.is_empty() {
                     assert!(
-                        warned.iter().any(|w| w.contains("legend")
-                            && w.contains(" left out: no room at ")),
+                        warned
+                            .iter()
+                            .any(|w| w.contains("legend") && w.contains(" left out: no room at ")),
                         "{name} {pdf} {legend}: no legend and no warning: {stderr}"
                     );
                     continue;
                 }
                 assert!(warned.iter().all(|w| !w.contains("legend")), "{warned:?}");
                 let (x_title_top, bar_left) = landmarks(&words, pdf);
-                for word in find(&words, "θ₀").into_iter().chain(find(&words, "equilibrium")) {
+                for word in find(&words, "θ₀")
+                    .into_iter()
+                    .chain(find(&words, "equilibrium"))
+                {
                     let below = word.y0 >= x_title_top;
                     let right = word.x0 >= bar_left;
                     let inside = legend == "best" && word.x1 < bar_left && word.y1 < x_title_top;
@@ -258,10 +262,7 @@ fn the_warning_names_what_is_left_out_and_the_render_goes_on() {
     assert_eq!(warned.len(), 1, "{stderr}");
     let line = &warned[0];
     assert!(line.contains("x.toml: outputs[0]: "), "{line}");
-    assert!(
-        line.ends_with(" left out: no room at 89×66 mm"),
-        "{line}"
-    );
+    assert!(line.ends_with(" left out: no room at 89×66 mm"), "{line}");
     let (words, _) = words(&out.join("basins.pdf"));
     // What the line names is indeed not drawn; the axis titles are.
     if line.contains("legend") {
@@ -286,11 +287,17 @@ fn legends_list_only_what_is_in_view() {
         &[("low.pdf".into(), "legend = \"outside\"\n".into())],
     )
     .replace("omega = [-6.0, 22.0]", "omega = [-6.0, 12.0]");
-    assert!(text.contains("omega = [-6.0, 12.0]"), "the view was not changed");
+    assert!(
+        text.contains("omega = [-6.0, 12.0]"),
+        "the view was not changed"
+    );
     let (_folder, out, _) = render(&text);
     let (words, _) = words(&out.join("low.pdf"));
     assert!(!find(&words, "equilibrium").is_empty(), "no legend drawn");
-    assert!(find(&words, "rotation,").is_empty(), "a rotation out of view is listed");
+    assert!(
+        find(&words, "rotation,").is_empty(),
+        "a rotation out of view is listed"
+    );
 }
 
 #[test]
@@ -339,7 +346,10 @@ fn a_time_series_has_one_legend_for_the_figure_or_none() {
             .iter()
             .filter(|w| w.text.contains('₁') || w.text == "E")
             .collect();
-        assert!(named.is_empty(), "{file}: one-line panels with a legend: {named:?}");
+        assert!(
+            named.is_empty(),
+            "{file}: one-line panels with a legend: {named:?}"
+        );
     }
 }
 
@@ -386,9 +396,7 @@ fn a_best_legend_covers_no_data() {
                 continue;
             }
             let (x_title_top, bar_left) = landmarks(&words, tag);
-            let inside = labels
-                .iter()
-                .all(|w| w.y1 < x_title_top && w.x1 < bar_left);
+            let inside = labels.iter().all(|w| w.y1 < x_title_top && w.x1 < bar_left);
             if !inside {
                 continue;
             }

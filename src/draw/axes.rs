@@ -81,10 +81,21 @@ impl Frame {
         for (titles, labels) in attempts {
             let mut candidate = Self::try_layout(outer, spec, theme, left, titles, labels);
             let (l, t, r, b) = candidate.plot;
+            // A title is centred on its side; longer than its room, it would stand out
+            // past the frame's space (into the figure's edge on thumbnails).
+            let half = 0.5 * text::measure(spec.y_title, theme.font).0;
+            let middle = 0.5 * (t + b);
+            let title_fits = !titles
+                || (middle - half >= outer.1 - theme.gap
+                    && middle + half <= outer.3
+                    && spec
+                        .x_title
+                        .is_none_or(|x| text::measure(x, theme.font).0 <= outer.2 - l));
             let fits = (r - l) >= LAST_PLOT_SHARE * (outer.2 - outer.0)
                 && (b - t) >= LAST_PLOT_SHARE * (outer.3 - outer.1)
                 && r - l >= 1.0
-                && b - t >= 1.0;
+                && b - t >= 1.0
+                && title_fits;
             if !titles {
                 candidate.left_out.push("axis titles");
             }

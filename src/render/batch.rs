@@ -28,6 +28,9 @@ impl Shard {
     }
 }
 
+/// One scenario's artifacts and the warnings of its outputs.
+type Rendered = (Vec<Artifact>, Vec<String>);
+
 /// How a batch went.
 #[derive(Debug, Default)]
 pub struct BatchReport {
@@ -106,7 +109,7 @@ pub fn render_batch(
         scenarios: scenarios.len(),
     });
     let own_manifest = out.join(manifest_name(shard));
-    let results: Vec<Result<(Vec<Artifact>, Vec<String>), RenderError>> = scenarios
+    let results: Vec<Result<Rendered, RenderError>> = scenarios
         .par_iter()
         .map(|scenario| {
             // Each scenario's time limit starts when its own rendering does, and covers
@@ -158,7 +161,7 @@ fn render_locked(
     own_manifest: &Path,
     deadline: Option<Deadline>,
     progress: &(dyn Fn(ProgressEvent<'_>) + Sync),
-) -> Result<(Vec<Artifact>, Vec<String>), RenderError> {
+) -> Result<Rendered, RenderError> {
     let folder = scenario_folder(out, &scenario.path);
     let relative = folder
         .file_name()
