@@ -368,3 +368,29 @@ fn every_kind_takes_a_physical_size() {
         "{w} × {h}"
     );
 }
+
+#[test]
+fn the_last_row_and_column_of_a_physical_size_are_background() {
+    // 89 × 66 mm at 300 dpi is 1051.2 × 779.5 px: the PNG's last row and column are
+    // only partly inside the figure, and must still be its white, not half grey.
+    let (_dir, folder) = render(&phase(
+        "p.png",
+        "width = \"89mm\"\nheight = \"66mm\"\ndpi = 300\nfont_size = 8",
+    ));
+    let image = image::open(folder.join("p.png")).unwrap().to_rgb8();
+    let (w, h) = image.dimensions();
+    for x in 0..w {
+        assert_eq!(
+            image.get_pixel(x, h - 1).0,
+            [255, 255, 255],
+            "bottom row at x = {x}"
+        );
+    }
+    for y in 0..h {
+        assert_eq!(
+            image.get_pixel(w - 1, y).0,
+            [255, 255, 255],
+            "right column at y = {y}"
+        );
+    }
+}

@@ -155,10 +155,12 @@ impl Canvas {
         }
     }
 
-    /// Fills the whole canvas.
+    /// Fills the whole canvas, and a pixel past its right and bottom edges: a physical
+    /// size is rarely whole device pixels (89 × 66 mm at 300 dpi is 1051.2 × 779.5), and
+    /// the last row and column of the PNG would otherwise be half background, half nothing.
     pub fn clear(&self, color: Color) {
         let (w, h) = self.size();
-        self.fill(Path::rect(0.0, 0.0, w, h), color);
+        self.fill(Path::rect(0.0, 0.0, w + 1.0, h + 1.0), color);
     }
 
     /// Clips what follows to (left, top, right, bottom) px, or stops clipping.
