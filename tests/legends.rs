@@ -425,3 +425,45 @@ fn a_best_legend_covers_no_data() {
         }
     }
 }
+
+#[test]
+fn at_16_pt_on_89_mm_the_colour_bar_stays_and_a_missing_legend_is_named() {
+    if !available() {
+        return;
+    }
+    let copies = vec![(
+        "big.pdf".to_string(),
+        "width = \"89mm\"\nheight = \"66mm\"\ndpi = 300\nfont_size = 16\nlegend = \"best\"\n"
+            .to_string(),
+    )];
+    let (folder, out, stderr) = render(&variants("damped_driven", "fig2_phase.png", &copies));
+    let (words, _) = words(&out.join("big.pdf"));
+    let warned = warnings_of(&stderr, 0);
+    // The bar's title in one of its forms (all end in its unit) beside the y axis title.
+    let units = words
+        .iter()
+        .filter(|w| w.text.ends_with("rad/s)") || w.text == "rad/s")
+        .count();
+    assert!(
+        units >= 2 || warned.iter().any(|w| w.contains("colour bar")),
+        "colour bar gone without a word: {words:?} {stderr}"
+    );
+    assert!(
+        !find(&words, "θ₀").is_empty() || warned.iter().any(|w| w.contains("legend")),
+        "legend gone without a word: {stderr}"
+    );
+    // --markdown lists the warning among the problems.
+    let summary = folder.path().join("summary.md");
+    let input = folder.path().join("x.toml");
+    common::render(&input, &folder.path().join("again"))
+        .arg("--markdown")
+        .arg(&summary)
+        .assert()
+        .success();
+    let markdown = std::fs::read_to_string(&summary).unwrap();
+    for line in &warned {
+        let line = line.trim_start_matches("armsim: ");
+        let tail = &line[line.find("outputs[0]").unwrap()..];
+        assert!(markdown.contains(tail), "{tail:?} not in {markdown}");
+    }
+}

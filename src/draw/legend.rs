@@ -99,6 +99,8 @@ pub fn columns_within(entries: &[Entry], theme: &Theme, width: f64) -> Option<us
     (1..=entries.len().max(1))
         .rev()
         .find(|&n| legend_size_in(entries, theme, n).0 <= width)
+        // Columns as filled: 5 entries asked in 4 columns fill 3 of 2 rows.
+        .map(|n| entries.len().max(1).div_ceil(rows(entries.len(), n)))
 }
 
 /// Draws a one-column legend with its top-left corner at `at`, px.
@@ -492,4 +494,80 @@ pub fn below(plot: Rect, bottom: f64, size: (f64, f64), width: f64, theme: &Them
         x.min(width - theme.pad - size.0).max(theme.pad),
         bottom + theme.gap,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn theme() -> Theme {
+        Theme::for_size((600, 400))
+    }
+
+    #[test]
+    fn best_takes_matplotlibs_first_free_spot_and_counts_every_stroke() {
+        let theme = theme();
+        let plot = (50.0, 20.0, 550.0, 370.0);
+        let size = (100.0, 50.0);
+        let mut ink = Ink::new(plot, &theme);
+        // Nothing drawn: upper right, matplotlib's first.
+        let Inside::At(first) = place_inside(plot, size, LegendPlace::Best, &ink, &theme) else {
+            panic!("no spot in an empty plot");
+        };
+        assert!(first.0 > 400.0 && first.1 < 40.0, "{first:?}");
+        // A data line across the top: lower left (third) comes before lower right.
+        let line = Item::Stroke {
+            path: Path::polyline([(50.0, 60.0), (550.0, 60.0)]),
+            color: Color::rgb(0, 0, 0),
+            stroke: Stroke::round(1.0),
+            snap: false,
+        };
+        ink.add(std::slice::from_ref(&line), true);
+        let Inside::At(low) = place_inside(plot, size, LegendPlace::Best, &ink, &theme) else {
+            panic!("lower spots are free");
+        };
+        assert!(low.0 < 100.0 && low.1 > 300.0, "{low:?}");
+        // Background ink (arrows) never sends a legend outside; data everywhere does.
+        let mut field = Ink::new(plot, &theme);
+        let mut full = Ink::new(plot, &theme);
+        for k in 0..40 {
+            let y = 20.0 + 9.0 * f64::from(k);
+            let row = Item::Stroke {
+                path: Path::polyline([(50.0, y), (550.0, y)]),
+                color: Color::rgb(0, 0, 0),
+                stroke: Stroke::round(1.0),
+                snap: false,
+            };
+            field.add(std::slice::from_ref(&row), false);
+            full.add(std::slice::from_ref(&row), true);
+        }
+        assert!(matches!(
+            place_inside(plot, size, LegendPlace::Best, &field, &theme),
+            Inside::At(_)
+        ));
+        assert_eq!(
+            place_inside(plot, size, LegendPlace::Best, &full, &theme),
+            Inside::Outside
+        );
+    }
+
+    #[test]
+    fn columns_fill_top_to_bottom_and_fit_the_width() {
+        let theme = theme();
+        let entries: Vec<Entry> = (0..5)
+            .map(|k| Entry {
+                swatch: Swatch::Disc(Color::rgb(0, 0, 0)),
+                label: format!("entry {k}"),
+            })
+            .collect();
+        let one = legend_size_in(&entries, &theme, 1);
+        let three = legend_size_in(&entries, &theme, 3);
+        assert!(
+            three.0 > 2.0 * one.0 && three.1 < 0.5 * one.1,
+            "{one:?} {three:?}"
+        );
+        let n = columns_within(&entries, &theme, three.0).unwrap();
+        assert_eq!(n, 3);
+        assert_eq!(columns_within(&entries, &theme, 1.0), None);
+    }
 }
