@@ -180,12 +180,12 @@ pub fn draw_phase(
         note_dropped = true;
         layout = lay_out(theme.pad, true);
     }
-    let mut top = axes::begin_chart(canvas, look.title, title_dropped);
+    let top = axes::begin_chart(canvas, look.title, title_dropped);
     if let Some(note) = &portrait.slice {
         if note_dropped {
             canvas.leave_out("slice note");
         } else {
-            top = axes::heading_or(
+            axes::heading_or(
                 canvas,
                 note,
                 theme.font,
@@ -196,7 +196,6 @@ pub fn draw_phase(
             );
         }
     }
-    let _ = top;
     if layout.bar.is_none() {
         canvas.leave_out("colour bar");
     }
