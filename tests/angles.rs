@@ -81,10 +81,16 @@ fn figure_2_reads_pi_multiples_on_its_theta_axis_and_none_on_its_velocity_axis()
         .filter(|w| w.text == "(rad)")
         .max_by(|a, b| a.y.0.total_cmp(&b.y.0))
         .expect("the θ axis title");
-    let theta_ticks: Vec<&str> = words
+    let above: Vec<&Word> = words
         .iter()
         .filter(|w| w.y.1 <= title.y.0 + 0.5 && w.y.0 > title.y.0 - 0.12 * height)
         .filter(|w| w.x.0 > 0.09 * width && w.x.1 < 0.9 * width)
+        .collect();
+    // One row: the lowest line of words above the title (a legend may sit higher up).
+    let row = above.iter().map(|w| w.y.1).fold(f64::MIN, f64::max);
+    let theta_ticks: Vec<&str> = above
+        .iter()
+        .filter(|w| (w.y.1 - row).abs() < 1.0)
         .map(|w| w.text.as_str())
         .collect();
     // −2 to 30 rad: 0, 2π, 4π, 6π, 8π (main's code wrote 0, 5, 10, …, 30).

@@ -476,12 +476,13 @@ t = 1.0
     let out = folder.path().join("out");
     common::render(&input, &out).assert().success();
     let pieces = pieces(&out.join("labels/series.pdf"));
-    // "θ₁ (cost $y$ \ z)": the θ oblique, the user's words upright and whole.
-    let wanted = format!("₁ ({label})");
+    // "joint 1 (cost $y$ \ z)" in the figure's one legend: the user's words upright and
+    // whole.
+    let wanted = format!("({label})");
     assert!(
         pieces
             .iter()
-            .any(|(t, italic)| t.trim() == wanted && !italic),
+            .any(|(t, italic)| t.trim().ends_with(&wanted) && !italic),
         "{wanted:?} not upright in {pieces:?}"
     );
     let svg = std::fs::read_to_string(out.join("labels/t1.svg")).unwrap();

@@ -351,7 +351,12 @@ fn content_stream(pdf: &[u8]) -> String {
         start += 1;
     }
     let end = find(pdf, b"endstream", start).unwrap();
-    let data = pdf[start..end].trim_ascii_end();
+    // The stream ends with one end-of-line before `endstream`; the deflated bytes before it
+    // may themselves end in bytes that look like white space, so strip only that one.
+    let mut data = &pdf[start..end];
+    if let Some(rest) = data.strip_suffix(b"\n") {
+        data = rest.strip_suffix(b"\r").unwrap_or(rest);
+    }
     let inflated = miniz_oxide::inflate::decompress_to_vec_zlib(data).expect("a Flate stream");
     String::from_utf8_lossy(&inflated).into_owned()
 }

@@ -16,6 +16,7 @@ use super::ticks;
 pub use super::viridis::{viridis, viridis_stops};
 
 /// A vertical colour bar of the arrows' magnitude, right of the plot.
+#[derive(Clone)]
 pub(super) struct ColourBar {
     pub(super) low: f64,
     pub(super) high: f64,

@@ -63,6 +63,12 @@ impl Figure<'_> {
 
     /// The figure as a scene of `output`'s logical size.
     pub fn scene(&self, output: &Output) -> Result<Scene, DrawError> {
+        Ok(self.drawn(output)?.0)
+    }
+
+    /// The figure as a scene of `output`'s logical size, and what the drawing could not
+    /// fit and left out ("title", "legend", "colour bar", "slice note"), in order.
+    pub fn drawn(&self, output: &Output) -> Result<(Scene, Vec<&'static str>), DrawError> {
         let canvas = super::canvas(output);
         let legend = legend_place(output.legend);
         match self {
@@ -117,7 +123,7 @@ impl Figure<'_> {
                 },
             )?,
         }
-        Ok(canvas.take())
+        Ok((canvas.take(), canvas.left_out()))
     }
 }
 
@@ -158,7 +164,8 @@ impl Context<'_> {
     pub fn still(&self, output: &Output, figure: &Figure<'_>) -> Result<Artifact, RenderError> {
         let doing = || format!("drawing {}", output.file.display());
         self.check_time(doing)?;
-        let mut scene = figure.scene(output).map_err(|e| self.failure(output, e))?;
+        let (mut scene, left_out) = figure.drawn(output).map_err(|e| self.failure(output, e))?;
+        self.warn_left_out(output, &left_out);
         scene.title = figure.title().map(str::to_string).or_else(|| {
             output
                 .file
