@@ -467,3 +467,36 @@ fn at_16_pt_on_89_mm_the_colour_bar_stays_and_a_missing_legend_is_named() {
         assert!(markdown.contains(tail), "{tail:?} not in {markdown}");
     }
 }
+
+#[test]
+fn at_89_mm_a_long_legend_is_set_smaller_rather_than_left_out_and_never_under_6_pt() {
+    if !available() {
+        return;
+    }
+    let column = "width = \"89mm\"\nheight = \"66mm\"\ndpi = 300\nfont_size = 8\n";
+    for (name, file, word) in [
+        ("underpowered", "fig3_phase.png", "equilibrium"),
+        ("underpowered_negative", "fig5_phase.png", "equilibrium"),
+        ("underpowered_basins", "basins.png", "rest"),
+    ] {
+        let copies = vec![("column.pdf".to_string(), column.to_string())];
+        let (_folder, out, stderr) = render(&variants(name, file, &copies));
+        assert!(
+            warnings_of(&stderr, 0)
+                .iter()
+                .all(|w| !w.contains("legend")),
+            "{name}: {stderr}"
+        );
+        let (words, _) = words(&out.join("column.pdf"));
+        let found = find(&words, word);
+        assert!(!found.is_empty(), "{name}: no legend word {word:?}");
+        // pdftotext's box of a DejaVu word is its font size × 1.164 (ascender to
+        // descender) tall: 6 pt text is 6.98 pt; the 8 pt tick labels 9.3 pt.
+        let tick = find(&words, "0").first().map(|w| w.y1 - w.y0).unwrap();
+        for w in found {
+            let tall = w.y1 - w.y0;
+            assert!(tall >= 6.0 * 1.16, "{name}: {word:?} is {tall} pt tall");
+            assert!(tall <= tick + 0.01, "{name}: legend larger than the ticks");
+        }
+    }
+}

@@ -7,7 +7,7 @@ use super::canvas::Canvas;
 use super::legend::{self, Entry, LegendPlace, Swatch};
 use super::phase::{angle_unit, draw_equilibrium, draw_separatrices, separatrix_entries, simplify};
 use super::scene::{Color, Path, Point, Stroke};
-use super::style;
+use super::style::{self, Theme};
 use super::{DrawError, dotted};
 use crate::analysis::basins::{Attractor, BasinMap};
 use crate::analysis::phase::PhaseCurve;
@@ -192,13 +192,14 @@ pub fn draw_basins(
     // The map fills the plot: the legend goes beside it where there is room, else below
     // it in columns, else it is left out and said so.
     let wanted = !entries.is_empty() && look.legend != LegendPlace::None;
-    let plan = |top: f64, with_legend: bool| -> (Frame, Option<(Point, usize)>, bool) {
+    // `lt`: the legend's sizes (its text smaller than the figure's as a last resort).
+    let plan = |top: f64, with_legend: bool, lt: &Theme| -> (Frame, Option<(Point, usize)>, bool) {
         let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
         let frame = Frame::layout(room, &axes_spec, &theme, None);
         if !(wanted && with_legend) {
             return (frame, None, wanted);
         }
-        let size = legend::legend_size(&entries, &theme);
+        let size = legend::legend_size(&entries, lt);
         if size.0 < 0.45 * (room.2 - room.0) {
             let frame = Frame::layout(
                 (room.0, room.1, room.2 - size.0 - theme.gap, room.3),
@@ -211,8 +212,8 @@ pub fn draw_basins(
                 return (frame, Some((at, 1)), false);
             }
         }
-        if let Some(columns) = legend::columns_within(&entries, &theme, room.2 - room.0) {
-            let size = legend::legend_size_in(&entries, &theme, columns);
+        if let Some(columns) = legend::columns_within(&entries, lt, room.2 - room.0) {
+            let size = legend::legend_size_in(&entries, lt, columns);
             if size.1 + theme.gap < 0.4 * (room.3 - room.1) {
                 let frame = Frame::layout(
                     (room.0, room.1, room.2, room.3 - size.1 - theme.gap),
@@ -221,7 +222,7 @@ pub fn draw_basins(
                     None,
                 );
                 if legend::roomy(frame.plot, room) && frame.left_out.is_empty() {
-                    let at = legend::below(frame.plot, frame.outer.3, size, width, &theme);
+                    let at = legend::below(frame.plot, frame.outer.3, size, width, lt);
                     return (frame, Some((at, columns)), false);
                 }
             }
@@ -229,10 +230,23 @@ pub fn draw_basins(
         (frame, None, true)
     };
     let mut title_dropped = false;
-    let mut layout = plan(axes::below_title(canvas, look.title), true);
+    let mut lt = theme;
+    let mut top = axes::below_title(canvas, look.title);
+    let mut layout = plan(top, true, &lt);
     if (layout.0.cramped() || layout.2) && look.title.is_some() {
         title_dropped = true;
-        layout = plan(theme.pad, true);
+        top = theme.pad;
+        layout = plan(top, true, &lt);
+    }
+    // Then the legend's text gets smaller, as a matplotlib user would set its fontsize.
+    for smaller in legend::smaller(&theme) {
+        if !layout.2 {
+            break;
+        }
+        let tried = plan(top, true, &smaller);
+        if !tried.2 {
+            (layout, lt) = (tried, smaller);
+        }
     }
     let (frame, legend_at, left_out) = layout;
     axes::begin_chart(canvas, look.title, title_dropped);
@@ -273,7 +287,7 @@ pub fn draw_basins(
     canvas.clip(None);
     frame.draw_spines(canvas, &theme);
     if let Some((at, columns)) = legend_at {
-        legend::draw_legend_in(canvas, &entries, at, &theme, columns);
+        legend::draw_legend_in(canvas, &entries, at, &lt, columns);
     }
     Ok(())
 }

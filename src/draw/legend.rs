@@ -480,6 +480,21 @@ pub fn plan_outside(entries: &[Entry], theme: &Theme, room: Rect) -> Vec<Outside
     plans
 }
 
+/// The legend's sizes to try, in turn, when it fits nowhere at the figure's: its text at
+/// matplotlib's "small" (5/6) and then at 3/4 of the figure's, never under 6 pt (the
+/// least most journals print). Only the text shrinks; swatches keep their line widths.
+pub fn smaller(theme: &Theme) -> Vec<Theme> {
+    const LEAST_PT: f64 = 6.0;
+    [5.0 / 6.0, 0.75]
+        .into_iter()
+        .map(|scale| Theme {
+            font: scale * theme.font,
+            ..*theme
+        })
+        .filter(|t| t.font * style::POINTS_PER_PIXEL >= LEAST_PT - 1e-9)
+        .collect()
+}
+
 /// Whether a plot keeps enough of `room` (px) beside an outside legend: 35 % of its width
 /// and of its height, and no label left out.
 pub fn roomy(plot: Rect, room: Rect) -> bool {

@@ -80,7 +80,6 @@ pub fn draw_phase(
     };
     let entries = legend_entries(portrait, &theme, look.degrees);
     let wanted = !entries.is_empty() && look.legend != LegendPlace::None;
-    let size = legend::legend_size(&entries, &theme);
     // The plot's ink for "best": drawn once on a scratch canvas per plot rectangle tried.
     let ink_of = |frame: &Frame| {
         let probe = Canvas::sized((width, height), theme);
@@ -91,7 +90,8 @@ pub fn draw_phase(
         ink.add(&items[split..], true);
         ink
     };
-    let lay_out = |top: f64, with_legend: bool| -> PhaseLayout {
+    // `lt`: the legend's sizes (its text smaller than the figure's as a last resort).
+    let lay_out = |top: f64, with_legend: bool, lt: &Theme| -> PhaseLayout {
         // The colour bar stays beside the axes; only where it would leave the plot less
         // than half the width is it left out.
         let bar = Some(ColourBar::new(low, high, &theme, height - top - theme.pad))
@@ -113,15 +113,16 @@ pub fn draw_phase(
             layout.legend_left_out = wanted;
             return layout;
         }
+        let size = legend::legend_size(&entries, lt);
         let inside = if look.legend == LegendPlace::Best {
-            legend::place_inside(frame.plot, size, look.legend, &ink_of(&frame), &theme)
+            legend::place_inside(frame.plot, size, look.legend, &ink_of(&frame), lt)
         } else {
             legend::place_inside(
                 frame.plot,
                 size,
                 look.legend,
                 &Ink::new(frame.plot, &theme),
-                &theme,
+                lt,
             )
         };
         match inside {
@@ -129,7 +130,7 @@ pub fn draw_phase(
             Inside::None => return with_bar(frame, LegendAt::None),
             Inside::Outside => {}
         }
-        for plan in legend::plan_outside(&entries, &theme, room) {
+        for plan in legend::plan_outside(&entries, lt, room) {
             let (frame, at, columns) = match plan {
                 Outside::Below {
                     columns,
@@ -141,8 +142,8 @@ pub fn draw_phase(
                         &theme,
                         None,
                     );
-                    let size = legend::legend_size_in(&entries, &theme, columns);
-                    let at = legend::below(frame.plot, frame.outer.3, size, width, &theme);
+                    let size = legend::legend_size_in(&entries, lt, columns);
+                    let at = legend::below(frame.plot, frame.outer.3, size, width, lt);
                     (frame, at, columns)
                 }
                 // Right of the colour bar: the bar stays beside the arrows it explains.
@@ -173,15 +174,31 @@ pub fn draw_phase(
     };
     let mut title_dropped = false;
     let mut note_dropped = false;
-    let mut layout = lay_out(top_with_note(titled), true);
+    let mut lt = theme;
+    let mut layout = lay_out(top_with_note(titled), true, &lt);
     let short = |layout: &PhaseLayout| layout.frame.cramped() || layout.legend_left_out;
     if short(&layout) && look.title.is_some() {
         title_dropped = true;
-        layout = lay_out(top_with_note(theme.pad), true);
+        layout = lay_out(top_with_note(theme.pad), true, &lt);
     }
     if short(&layout) && portrait.slice.is_some() {
         note_dropped = true;
-        layout = lay_out(theme.pad, true);
+        layout = lay_out(theme.pad, true, &lt);
+    }
+    // Then the legend's text gets smaller, as a matplotlib user would set its fontsize.
+    let top = match (title_dropped, note_dropped) {
+        (_, true) => theme.pad,
+        (true, false) => top_with_note(theme.pad),
+        (false, false) => top_with_note(titled),
+    };
+    for smaller in legend::smaller(&theme) {
+        if !layout.legend_left_out {
+            break;
+        }
+        let tried = lay_out(top, true, &smaller);
+        if !tried.legend_left_out {
+            (layout, lt) = (tried, smaller);
+        }
     }
     let top = axes::begin_chart(canvas, look.title, title_dropped);
     if let Some(note) = &portrait.slice {
@@ -213,7 +230,7 @@ pub fn draw_phase(
         bar.draw(canvas, frame, *left, &theme);
     }
     if let LegendAt::At(at, columns) = layout.legend {
-        legend::draw_legend_in(canvas, &entries, at, &theme, columns);
+        legend::draw_legend_in(canvas, &entries, at, &lt, columns);
     }
     Ok(())
 }

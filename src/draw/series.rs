@@ -220,7 +220,6 @@ pub fn draw_series(
     };
     let entries = figure_entries(&data, &theme);
     let wanted = !entries.is_empty() && look.legend != LegendPlace::None;
-    let size = legend::legend_size(&entries, &theme);
     let ink_of = |frame: &Frame, k: usize| {
         let probe = Canvas::sized((width, height), theme);
         draw_lines(&probe, series, &data[k], frame, &theme);
@@ -229,7 +228,11 @@ pub fn draw_series(
         ink
     };
     // The layout under a content top of `top`: the frames, the legend and its columns.
-    let plan = |top: f64, with_legend: bool| -> (Vec<Frame>, Option<(Point, usize)>, bool) {
+    // `lt`: the legend's sizes (its text smaller than the figure's as a last resort).
+    let plan = |top: f64,
+                with_legend: bool,
+                lt: &Theme|
+     -> (Vec<Frame>, Option<(Point, usize)>, bool) {
         let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
         let frames = lay_out(room);
         if !(wanted && with_legend) {
@@ -252,23 +255,22 @@ pub fn draw_series(
             } else {
                 Ink::new(frame.plot, &theme)
             };
-            if let Inside::At(at) =
-                legend::place_inside(frame.plot, size, look.legend, &ink, &theme)
-            {
+            let size = legend::legend_size(&entries, lt);
+            if let Inside::At(at) = legend::place_inside(frame.plot, size, look.legend, &ink, lt) {
                 return (frames, Some((at, 1)), false);
             }
         }
-        for plan in legend::plan_outside(&entries, &theme, room) {
+        for plan in legend::plan_outside(&entries, lt, room) {
             let (frames, at, columns) = match plan {
                 Outside::Below {
                     columns,
                     height: taken,
                 } => {
                     let frames = lay_out((room.0, room.1, room.2, room.3 - taken));
-                    let size = legend::legend_size_in(&entries, &theme, columns);
+                    let size = legend::legend_size_in(&entries, lt, columns);
                     let last = frames.last().map_or(room, |f| f.outer);
                     let plot = frames.last().map_or(room, |f| f.plot);
-                    let at = legend::below(plot, last.3, size, width, &theme);
+                    let at = legend::below(plot, last.3, size, width, lt);
                     (frames, at, columns)
                 }
                 Outside::Right { width: taken } => {
@@ -292,10 +294,23 @@ pub fn draw_series(
     };
     let cramped = |frames: &[Frame]| frames.iter().any(Frame::cramped);
     let mut title_dropped = false;
-    let mut layout = plan(axes::below_title(canvas, look.title), true);
+    let mut lt = theme;
+    let mut top = axes::below_title(canvas, look.title);
+    let mut layout = plan(top, true, &lt);
     if (cramped(&layout.0) || layout.2) && look.title.is_some() {
         title_dropped = true;
-        layout = plan(theme.pad, true);
+        top = theme.pad;
+        layout = plan(top, true, &lt);
+    }
+    // Then the legend's text gets smaller, as a matplotlib user would set its fontsize.
+    for smaller in legend::smaller(&theme) {
+        if !layout.2 {
+            break;
+        }
+        let tried = plan(top, true, &smaller);
+        if !tried.2 {
+            (layout, lt) = (tried, smaller);
+        }
     }
     let (frames, legend_at, legend_left_out) = layout;
     axes::begin_chart(canvas, look.title, title_dropped);
@@ -308,7 +323,7 @@ pub fn draw_series(
         frame.draw_spines(canvas, &theme);
     }
     if let Some((at, columns)) = legend_at {
-        legend::draw_legend_in(canvas, &entries, at, &theme, columns);
+        legend::draw_legend_in(canvas, &entries, at, &lt, columns);
     }
     Ok(())
 }

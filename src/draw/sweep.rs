@@ -83,7 +83,6 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
             label: "paper's estimate $τ$/($B$ $m$ $L$²)".into(),
         });
     }
-    let size = legend::legend_size(&entries, &theme);
     let wanted = !entries.is_empty() && look.legend != LegendPlace::None;
     let ink_of = |frame: &Frame| {
         let probe = Canvas::sized((width, height), theme);
@@ -92,17 +91,19 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
         ink.add(&probe.take().items, true);
         ink
     };
-    let plan = |top: f64, with_legend: bool| -> (Frame, Option<(Point, usize)>, bool) {
+    // `lt`: the legend's sizes (its text smaller than the figure's as a last resort).
+    let plan = |top: f64, with_legend: bool, lt: &Theme| -> (Frame, Option<(Point, usize)>, bool) {
         let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
         let frame = Frame::layout(room, &spec, &theme, None);
         if !(wanted && with_legend) {
             return (frame, None, wanted);
         }
         let ink = ink_of(&frame);
-        if let Inside::At(at) = legend::place_inside(frame.plot, size, look.legend, &ink, &theme) {
+        let size = legend::legend_size(&entries, lt);
+        if let Inside::At(at) = legend::place_inside(frame.plot, size, look.legend, &ink, lt) {
             return (frame, Some((at, 1)), false);
         }
-        for plan in legend::plan_outside(&entries, &theme, room) {
+        for plan in legend::plan_outside(&entries, lt, room) {
             let (frame, at, columns) = match plan {
                 Outside::Below {
                     columns,
@@ -114,8 +115,8 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
                         &theme,
                         None,
                     );
-                    let size = legend::legend_size_in(&entries, &theme, columns);
-                    let at = legend::below(frame.plot, frame.outer.3, size, width, &theme);
+                    let size = legend::legend_size_in(&entries, lt, columns);
+                    let at = legend::below(frame.plot, frame.outer.3, size, width, lt);
                     (frame, at, columns)
                 }
                 Outside::Right { width: taken } => {
@@ -136,10 +137,23 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
         (frame, None, true)
     };
     let mut title_dropped = false;
-    let mut layout = plan(axes::below_title(canvas, look.title), true);
+    let mut lt = theme;
+    let mut top = axes::below_title(canvas, look.title);
+    let mut layout = plan(top, true, &lt);
     if (layout.0.cramped() || layout.2) && look.title.is_some() {
         title_dropped = true;
-        layout = plan(theme.pad, true);
+        top = theme.pad;
+        layout = plan(top, true, &lt);
+    }
+    // Then the legend's text gets smaller, as a matplotlib user would set its fontsize.
+    for smaller in legend::smaller(&theme) {
+        if !layout.2 {
+            break;
+        }
+        let tried = plan(top, true, &smaller);
+        if !tried.2 {
+            (layout, lt) = (tried, smaller);
+        }
     }
     let (frame, legend_at, left_out) = layout;
     axes::begin_chart(canvas, look.title, title_dropped);
@@ -150,7 +164,7 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
     draw_steps(canvas, steps, &found, &frame, look, &theme);
     frame.draw_spines(canvas, &theme);
     if let Some((at, columns)) = legend_at {
-        legend::draw_legend_in(canvas, &entries, at, &theme, columns);
+        legend::draw_legend_in(canvas, &entries, at, &lt, columns);
     }
     Ok(())
 }
