@@ -202,8 +202,16 @@ impl Frame {
         x.title = titles.then(|| spec.x_title.map(str::to_string)).flatten();
         y.title = titles.then(|| spec.y_title.to_string());
         let snap = |v: f64| px(units(v));
+        // The frame's edges on logical pixel centres: a line snapped there lies on the same
+        // logical pixel at every scale (one device px wide at scale 1, two at scale 2).
+        let centre = |v: f64| (v - 0.5).round() + 0.5;
         Self {
-            plot: (snap(plot_left), snap(top), snap(right), snap(bottom)),
+            plot: (
+                centre(plot_left),
+                centre(top),
+                centre(right),
+                centre(bottom),
+            ),
             outer: (snap(outer.0), snap(outer.1), snap(outer.2), snap(outer.3)),
             x,
             y,

@@ -197,18 +197,35 @@ pub fn draw_series(
             look.pi_ticks && !look.degrees && panels[k] == Panel::Angle,
         ),
     };
-    // The panels fill (left, top, right, bottom) px, one slot each.
+    // The panels fill (left, top, right, bottom) px, one slot each; the last slot also
+    // holds the x tick labels and title, so that every plot is as tall as the others (as
+    // matplotlib's shared-x subplots are).
     let lay_out = |(left, top, right, bottom): Rect| -> Vec<Frame> {
-        let count = data.len().max(1) as f64;
-        let slot = (bottom - top) / count;
-        let outer_of = |k: usize| -> Rect {
-            (
-                left,
-                top + slot * k as f64,
-                right,
-                top + slot * (k + 1) as f64 - if k + 1 < data.len() { theme.gap } else { 0.0 },
-            )
+        let count = data.len().max(1);
+        let outer_with = |extra: f64| {
+            let slot = (bottom - top - extra) / count as f64;
+            // On whole logical px, so that every scale snaps the frames alike.
+            move |k: usize| -> Rect {
+                let low = (top + slot * k as f64).round();
+                if k + 1 < count {
+                    (left, low, right, (low + slot - theme.gap).round())
+                } else {
+                    (left, low, right, bottom)
+                }
+            }
         };
+        let even: Vec<Frame> = (0..data.len())
+            .map(|k| Frame::layout(outer_with(0.0)(k), &spec_of(k), &theme, None))
+            .collect();
+        // What the last panel needs below its plot beyond what the others need.
+        let below = |f: &Frame| f.outer.3 - f.plot.3;
+        let extra = match (even.first(), even.last()) {
+            (Some(first), Some(last)) if count > 1 => {
+                (below(last) - below(first) - theme.gap).clamp(0.0, 0.5 * (bottom - top))
+            }
+            _ => 0.0,
+        };
+        let outer_of = outer_with(extra);
         let first: Vec<Frame> = (0..data.len())
             .map(|k| Frame::layout(outer_of(k), &spec_of(k), &theme, None))
             .collect();
