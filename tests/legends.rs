@@ -500,3 +500,106 @@ fn at_89_mm_a_long_legend_is_set_smaller_rather_than_left_out_and_never_under_6_
         }
     }
 }
+
+#[test]
+fn a_corner_asked_for_is_drawn_there_over_data_or_left_out_with_a_warning() {
+    if !available() {
+        return;
+    }
+    let column = "width = \"89mm\"\nheight = \"66mm\"\ndpi = 300\nfont_size = 8\n";
+    let copies = vec![
+        (
+            "ur.pdf".to_string(),
+            format!("{column}legend = \"upper-right\"\n"),
+        ),
+        (
+            "ll.pdf".to_string(),
+            format!("{column}legend = \"lower-left\"\n"),
+        ),
+        (
+            "tiny.pdf".to_string(),
+            "size = [250, 190]\nscale = 3\nlegend = \"upper-right\"\n".to_string(),
+        ),
+    ];
+    let (_folder, out, stderr) = render(&variants("free_pendulum", "fig1_phase.png", &copies));
+    for (index, (pdf, _)) in copies.iter().enumerate() {
+        let (words, _) = words(&out.join(pdf));
+        let (x_title_top, bar_left) = landmarks(&words, pdf);
+        let legend: Vec<&Word> = find(&words, "θ₀")
+            .into_iter()
+            .chain(find(&words, "equilibrium"))
+            .collect();
+        let warned = warnings_of(&stderr, index);
+        if legend.is_empty() {
+            assert!(
+                index == 2 && warned.iter().any(|w| w.contains("legend left out")),
+                "{pdf}: corner legend gone: {stderr}"
+            );
+            continue;
+        }
+        assert!(warned.iter().all(|w| !w.contains("legend")), "{warned:?}");
+        // Inside the plot (above the x axis title, left of the colour bar), in the corner.
+        let zero = find(&words, "0");
+        let plot_left = zero.iter().map(|w| w.x1).fold(f64::INFINITY, f64::min);
+        for w in &legend {
+            assert!(
+                w.y1 < x_title_top && w.x1 < bar_left,
+                "{pdf}: corner legend word {w:?} outside the plot"
+            );
+        }
+        let all = |f: fn(&Word) -> f64| legend.iter().map(|w| f(w)).collect::<Vec<f64>>();
+        let right = all(|w| w.x1).into_iter().fold(0.0, f64::max);
+        let left = all(|w| w.x0).into_iter().fold(f64::INFINITY, f64::min);
+        let top = all(|w| w.y0).into_iter().fold(f64::INFINITY, f64::min);
+        let bottom = all(|w| w.y1).into_iter().fold(0.0, f64::max);
+        let middle = 0.5 * (plot_left + bar_left);
+        if pdf.starts_with("ur") {
+            assert!(
+                right > middle && bar_left - right < right - plot_left,
+                "{pdf}: not right"
+            );
+            assert!(top < 0.3 * x_title_top, "{pdf}: not at the top");
+        } else if pdf.starts_with("ll") {
+            assert!(
+                left < middle && left - plot_left < bar_left - left,
+                "{pdf}: not left"
+            );
+            assert!(bottom > 0.6 * x_title_top, "{pdf}: not at the bottom");
+        }
+    }
+}
+
+#[test]
+fn an_outside_legend_at_column_size_leaves_the_plot_most_of_the_figure() {
+    if !available() {
+        return;
+    }
+    let column = "width = \"89mm\"\nheight = \"100mm\"\ndpi = 300\nfont_size = 8\n";
+    let copies = vec![("column.pdf".to_string(), column.to_string())];
+    let (_folder, out, _) = render(&variants("four_joint_compare", "series.png", &copies));
+    let (series, page) = words(&out.join("column.pdf"));
+    let model: Vec<&Word> = find(&series, "model)");
+    assert!(model.len() >= 8, "{model:?}");
+    let top = model.iter().map(|w| w.y0).fold(f64::INFINITY, f64::min);
+    let bottom = model.iter().map(|w| w.y1).fold(0.0, f64::max);
+    assert!(
+        bottom - top < 0.25 * page.1,
+        "four_joint_compare: the legend takes {:.0} of {:.0} pt",
+        bottom - top,
+        page.1
+    );
+    // fig1: the x axis title stands low in the figure, not pushed up by a tall legend.
+    let copies = vec![(
+        "fig1.pdf".to_string(),
+        "width = \"89mm\"\nheight = \"66mm\"\ndpi = 300\nfont_size = 8\nlegend = \"outside\"\n"
+            .to_string(),
+    )];
+    let (_folder, out, _) = render(&variants("free_pendulum", "fig1_phase.png", &copies));
+    let (fig1, page) = words(&out.join("fig1.pdf"));
+    let (x_title_top, _) = landmarks(&fig1, "fig1.pdf");
+    assert!(
+        x_title_top > 0.65 * page.1,
+        "fig1: the x axis title at {x_title_top:.0} of {:.0} pt",
+        page.1
+    );
+}

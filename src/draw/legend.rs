@@ -455,20 +455,32 @@ pub enum Outside {
     Right { width: f64 },
 }
 
-/// Where an outside legend may go for axes that fill `room` (px), best first: below
-/// them in as many columns as the width takes (the plot keeps its width), then right of
-/// them. The drawer takes the first that leaves the plot [`roomy`].
+/// Where an outside legend may go for axes that fill `room` (px): below them in every
+/// number of columns the width takes, most first (the plot keeps its width; fewer columns
+/// take more rows), then right of them. The drawer lays the plot out beside each, keeps
+/// those that leave it [`roomy`], and [`choose`]s among them.
 pub fn plan_outside(entries: &[Entry], theme: &Theme, room: Rect) -> Vec<Outside> {
     let (l, t, r, b) = room;
     let (width, height) = (r - l, b - t);
     let mut plans = Vec::new();
-    if let Some(columns) = columns_within(entries, theme, width) {
-        let size = legend_size_in(entries, theme, columns);
-        if size.1 + theme.gap <= 0.6 * height {
-            plans.push(Outside::Below {
-                columns,
-                height: size.1 + theme.gap,
-            });
+    if let Some(most) = columns_within(entries, theme, width) {
+        let mut last_rows = 0;
+        for n in (1..=most).rev() {
+            // Only column counts that change the rows (5 entries in 4 or 3 columns both
+            // fill 2 rows).
+            let rows = rows(entries.len(), n);
+            if rows == last_rows {
+                continue;
+            }
+            last_rows = rows;
+            let columns = entries.len().max(1).div_ceil(rows);
+            let size = legend_size_in(entries, theme, columns);
+            if size.1 + theme.gap <= 0.6 * height {
+                plans.push(Outside::Below {
+                    columns,
+                    height: size.1 + theme.gap,
+                });
+            }
         }
     }
     let size = legend_size(entries, theme);
@@ -478,6 +490,49 @@ pub fn plan_outside(entries: &[Entry], theme: &Theme, room: Rect) -> Vec<Outside
         });
     }
     plans
+}
+
+/// How much more plot area (as a factor) a legend set smaller must leave than one at a
+/// larger size for the smaller to be taken: 15 %. Below that the larger text wins, as a
+/// reader needs it more than a sliver of plot.
+pub const CLEAR_GAIN: f64 = 1.15;
+
+/// The outside layout to take among `candidates`, each (its legend size's rank: 0 for the
+/// figure's text size, then [`smaller`]'s in turn; the plot area it leaves, px²; the
+/// layout): the one leaving the largest plot area at the figure's text size, replaced by
+/// the best at each smaller size in turn only where that leaves at least [`CLEAR_GAIN`]
+/// times the area. Ties keep the first given.
+pub fn choose<T>(candidates: Vec<(usize, f64, T)>) -> Option<T> {
+    let ranks = candidates.iter().map(|c| c.0 + 1).max().unwrap_or(0);
+    let mut best: Vec<Option<(f64, T)>> = (0..ranks).map(|_| None).collect();
+    for (rank, area, layout) in candidates {
+        let better = best[rank].as_ref().is_none_or(|(a, _)| area > *a);
+        if better {
+            best[rank] = Some((area, layout));
+        }
+    }
+    let mut chosen: Option<(f64, T)> = None;
+    for found in best.into_iter().flatten() {
+        let take = chosen
+            .as_ref()
+            .is_none_or(|(area, _)| found.0 >= CLEAR_GAIN * area);
+        if take {
+            chosen = Some(found);
+        }
+    }
+    chosen.map(|(_, layout)| layout)
+}
+
+/// Whether `place` is a corner the user named: drawn there even over data, as matplotlib
+/// does, or left out where it is larger than the plot; never moved outside.
+pub fn is_corner(place: LegendPlace) -> bool {
+    matches!(
+        place,
+        LegendPlace::UpperLeft
+            | LegendPlace::UpperRight
+            | LegendPlace::LowerLeft
+            | LegendPlace::LowerRight
+    )
 }
 
 /// The legend's sizes to try, in turn, when it fits nowhere at the figure's: its text at
@@ -493,6 +548,12 @@ pub fn smaller(theme: &Theme) -> Vec<Theme> {
         })
         .filter(|t| t.font * style::POINTS_PER_PIXEL >= LEAST_PT - 1e-9)
         .collect()
+}
+
+/// Every size a legend may take, largest first: the figure's text size, then
+/// [`smaller`]'s.
+pub fn sizes(theme: &Theme) -> Vec<Theme> {
+    std::iter::once(*theme).chain(smaller(theme)).collect()
 }
 
 /// Whether a plot keeps enough of `room` (px) beside an outside legend: 35 % of its width
@@ -584,5 +645,21 @@ mod tests {
         let n = columns_within(&entries, &theme, three.0).unwrap();
         assert_eq!(n, 3);
         assert_eq!(columns_within(&entries, &theme, 1.0), None);
+    }
+
+    #[test]
+    fn smaller_text_is_taken_only_where_it_gains_clearly() {
+        // Full size leaves 100; 5/6 leaves 110 (not 15 % more); 3/4 leaves 130 (18 % more
+        // than 110, so taken).
+        assert_eq!(
+            choose(vec![(0, 100.0, "a"), (0, 90.0, "b"), (1, 110.0, "c")]),
+            Some("a")
+        );
+        assert_eq!(
+            choose(vec![(0, 100.0, "a"), (1, 110.0, "c"), (2, 130.0, "d")]),
+            Some("d")
+        );
+        assert_eq!(choose(vec![(1, 10.0, "c")]), Some("c"));
+        assert_eq!(choose::<&str>(Vec::new()), None);
     }
 }

@@ -90,8 +90,8 @@ pub fn draw_phase(
         ink.add(&items[split..], true);
         ink
     };
-    // `lt`: the legend's sizes (its text smaller than the figure's as a last resort).
-    let lay_out = |top: f64, with_legend: bool, lt: &Theme| -> PhaseLayout {
+    // `lts`: the legend's sizes to try, largest first; gives the layout and the size taken.
+    let lay_out = |top: f64, with_legend: bool, lts: &[Theme]| -> (PhaseLayout, Theme) {
         // The colour bar stays beside the axes; only where it would leave the plot less
         // than half the width is it left out.
         let bar = Some(ColourBar::new(low, high, &theme, height - top - theme.pad))
@@ -108,65 +108,80 @@ pub fn draw_phase(
             legend,
             legend_left_out: false,
         };
-        if !(wanted && with_legend) {
+        let left_out = |frame: Frame| {
             let mut layout = with_bar(frame, LegendAt::None);
             layout.legend_left_out = wanted;
-            return layout;
-        }
-        let size = legend::legend_size(&entries, lt);
-        let inside = if look.legend == LegendPlace::Best {
-            legend::place_inside(frame.plot, size, look.legend, &ink_of(&frame), lt)
-        } else {
-            legend::place_inside(
-                frame.plot,
-                size,
-                look.legend,
-                &Ink::new(frame.plot, &theme),
-                lt,
-            )
+            (layout, theme)
         };
-        match inside {
-            Inside::At(at) => return with_bar(frame, LegendAt::At(at, 1)),
-            Inside::None => return with_bar(frame, LegendAt::None),
-            Inside::Outside => {}
+        if !(wanted && with_legend) || lts.is_empty() {
+            return left_out(frame);
         }
-        for plan in legend::plan_outside(&entries, lt, room) {
-            let (frame, at, columns) = match plan {
-                Outside::Below {
-                    columns,
-                    height: taken,
-                } => {
-                    let frame = Frame::layout(
-                        (outer.0, outer.1, outer.2, outer.3 - taken),
-                        &axes_spec,
-                        &theme,
-                        None,
-                    );
-                    let size = legend::legend_size_in(&entries, lt, columns);
-                    let at = legend::below(frame.plot, frame.outer.3, size, width, lt);
-                    (frame, at, columns)
+        // A corner asked for: there at the first size that fits, even over data.
+        if legend::is_corner(look.legend) {
+            let empty = Ink::new(frame.plot, &theme);
+            for lt in lts {
+                let size = legend::legend_size(&entries, lt);
+                if let Inside::At(at) =
+                    legend::place_inside(frame.plot, size, look.legend, &empty, lt)
+                {
+                    return (with_bar(frame, LegendAt::At(at, 1)), *lt);
                 }
-                // Right of the colour bar: the bar stays beside the arrows it explains.
-                Outside::Right { width: taken } => {
-                    let frame = Frame::layout(
-                        (outer.0, outer.1, outer.2 - taken, outer.3),
-                        &axes_spec,
-                        &theme,
-                        None,
-                    );
-                    let at = (frame.outer.2 + bar_width + theme.gap, frame.plot.1);
-                    (frame, at, 1)
-                }
-            };
-            if legend::roomy(frame.plot, room) && frame.left_out.is_empty() {
-                return with_bar(frame, LegendAt::At(at, columns));
+            }
+            return left_out(frame);
+        }
+        if look.legend == LegendPlace::Best {
+            let lt = &lts[0];
+            let size = legend::legend_size(&entries, lt);
+            if let Inside::At(at) =
+                legend::place_inside(frame.plot, size, look.legend, &ink_of(&frame), lt)
+            {
+                return (with_bar(frame, LegendAt::At(at, 1)), *lt);
             }
         }
-        let mut layout = with_bar(frame, LegendAt::None);
-        layout.legend_left_out = true;
-        layout
+        // Outside: of every plan at every size, the one leaving the plot most area.
+        let mut candidates = Vec::new();
+        for (rank, lt) in lts.iter().enumerate() {
+            for plan in legend::plan_outside(&entries, lt, room) {
+                let (frame, at, columns) = match plan {
+                    Outside::Below {
+                        columns,
+                        height: taken,
+                    } => {
+                        let frame = Frame::layout(
+                            (outer.0, outer.1, outer.2, outer.3 - taken),
+                            &axes_spec,
+                            &theme,
+                            None,
+                        );
+                        let size = legend::legend_size_in(&entries, lt, columns);
+                        let at = legend::below(frame.plot, frame.outer.3, size, width, lt);
+                        (frame, at, columns)
+                    }
+                    // Right of the colour bar: the bar stays beside the arrows it explains.
+                    Outside::Right { width: taken } => {
+                        let frame = Frame::layout(
+                            (outer.0, outer.1, outer.2 - taken, outer.3),
+                            &axes_spec,
+                            &theme,
+                            None,
+                        );
+                        let at = (frame.outer.2 + bar_width + theme.gap, frame.plot.1);
+                        (frame, at, 1)
+                    }
+                };
+                if legend::roomy(frame.plot, room) && frame.left_out.is_empty() {
+                    let (l, t, r, b) = frame.plot;
+                    candidates.push((rank, (r - l) * (b - t), (frame, at, columns, *lt)));
+                }
+            }
+        }
+        match legend::choose(candidates) {
+            Some((frame, at, columns, lt)) => (with_bar(frame, LegendAt::At(at, columns)), lt),
+            None => left_out(frame),
+        }
     };
-    // When space is short the title goes first, then the slice note, then the legend.
+    // When space is short the title goes first, then the slice note, then the legend
+    // (at the figure's text size); then every size of legend is weighed.
     let titled = axes::below_title(canvas, look.title);
     let top_with_note = |top: f64| match &portrait.slice {
         Some(note) => axes::heading_room(canvas, note, theme.font, top, &theme),
@@ -174,32 +189,22 @@ pub fn draw_phase(
     };
     let mut title_dropped = false;
     let mut note_dropped = false;
-    let mut lt = theme;
-    let mut layout = lay_out(top_with_note(titled), true, &lt);
+    let full = [theme];
+    let mut layout = lay_out(top_with_note(titled), true, &full).0;
     let short = |layout: &PhaseLayout| layout.frame.cramped() || layout.legend_left_out;
     if short(&layout) && look.title.is_some() {
         title_dropped = true;
-        layout = lay_out(top_with_note(theme.pad), true, &lt);
+        layout = lay_out(top_with_note(theme.pad), true, &full).0;
     }
     if short(&layout) && portrait.slice.is_some() {
         note_dropped = true;
-        layout = lay_out(theme.pad, true, &lt);
     }
-    // Then the legend's text gets smaller, as a matplotlib user would set its fontsize.
     let top = match (title_dropped, note_dropped) {
         (_, true) => theme.pad,
         (true, false) => top_with_note(theme.pad),
         (false, false) => top_with_note(titled),
     };
-    for smaller in legend::smaller(&theme) {
-        if !layout.legend_left_out {
-            break;
-        }
-        let tried = lay_out(top, true, &smaller);
-        if !tried.legend_left_out {
-            (layout, lt) = (tried, smaller);
-        }
-    }
+    let (layout, lt) = lay_out(top, true, &legend::sizes(&theme));
     let top = axes::begin_chart(canvas, look.title, title_dropped);
     if let Some(note) = &portrait.slice {
         if note_dropped {

@@ -245,90 +245,94 @@ pub fn draw_series(
         ink
     };
     // The layout under a content top of `top`: the frames, the legend and its columns.
-    // `lt`: the legend's sizes (its text smaller than the figure's as a last resort).
-    let plan = |top: f64,
-                with_legend: bool,
-                lt: &Theme|
-     -> (Vec<Frame>, Option<(Point, usize)>, bool) {
+    // `lts`: the legend's sizes to try, largest first; gives the layout and the size taken.
+    type Laid = (Vec<Frame>, Option<(Point, usize)>, bool);
+    let plan = |top: f64, with_legend: bool, lts: &[Theme]| -> (Laid, Theme) {
         let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
         let frames = lay_out(room);
-        if !(wanted && with_legend) {
-            return (frames, None, wanted);
+        if !(wanted && with_legend) || lts.is_empty() {
+            return ((frames, None, wanted), theme);
         }
         if frames.is_empty() {
-            return (frames, None, true);
+            return ((frames, None, true), theme);
         }
-        // Inside: the top panel for a corner asked for; for "best", the first panel
-        // from the top with a spot that hides no line.
-        let tried: Vec<usize> = if look.legend == LegendPlace::Best {
-            (0..frames.len()).collect()
-        } else {
-            vec![0]
-        };
-        for k in tried {
-            let frame = &frames[k];
-            let ink = if look.legend == LegendPlace::Best {
-                ink_of(frame, k)
-            } else {
-                Ink::new(frame.plot, &theme)
-            };
-            let size = legend::legend_size(&entries, lt);
-            if let Inside::At(at) = legend::place_inside(frame.plot, size, look.legend, &ink, lt) {
-                return (frames, Some((at, 1)), false);
+        // A corner asked for: in the top panel at the first size that fits, even over
+        // data.
+        if legend::is_corner(look.legend) {
+            let frame = &frames[0];
+            let empty = Ink::new(frame.plot, &theme);
+            for lt in lts {
+                let size = legend::legend_size(&entries, lt);
+                if let Inside::At(at) =
+                    legend::place_inside(frame.plot, size, look.legend, &empty, lt)
+                {
+                    return ((frames, Some((at, 1)), false), *lt);
+                }
+            }
+            return ((frames, None, true), theme);
+        }
+        // "best": the first panel from the top with a spot that hides no line.
+        if look.legend == LegendPlace::Best {
+            let lt = &lts[0];
+            for (k, frame) in frames.iter().enumerate() {
+                let size = legend::legend_size(&entries, lt);
+                let ink = ink_of(frame, k);
+                if let Inside::At(at) =
+                    legend::place_inside(frame.plot, size, look.legend, &ink, lt)
+                {
+                    return ((frames, Some((at, 1)), false), *lt);
+                }
             }
         }
-        for plan in legend::plan_outside(&entries, lt, room) {
-            let (frames, at, columns) = match plan {
-                Outside::Below {
-                    columns,
-                    height: taken,
-                } => {
-                    let frames = lay_out((room.0, room.1, room.2, room.3 - taken));
-                    let size = legend::legend_size_in(&entries, lt, columns);
-                    let last = frames.last().map_or(room, |f| f.outer);
-                    let plot = frames.last().map_or(room, |f| f.plot);
-                    let at = legend::below(plot, last.3, size, width, lt);
-                    (frames, at, columns)
+        // Outside: of every plan at every size, the one leaving the panels most area.
+        let mut candidates = Vec::new();
+        for (rank, lt) in lts.iter().enumerate() {
+            for plan in legend::plan_outside(&entries, lt, room) {
+                let (frames, at, columns) = match plan {
+                    Outside::Below {
+                        columns,
+                        height: taken,
+                    } => {
+                        let frames = lay_out((room.0, room.1, room.2, room.3 - taken));
+                        let size = legend::legend_size_in(&entries, lt, columns);
+                        let last = frames.last().map_or(room, |f| f.outer);
+                        let plot = frames.last().map_or(room, |f| f.plot);
+                        let at = legend::below(plot, last.3, size, width, lt);
+                        (frames, at, columns)
+                    }
+                    Outside::Right { width: taken } => {
+                        let frames = lay_out((room.0, room.1, room.2 - taken, room.3));
+                        let at = (frames[0].outer.2 + theme.gap, frames[0].plot.1);
+                        (frames, at, 1)
+                    }
+                };
+                // The panels together keep their share of the room, each its labels.
+                let plots: f64 = frames.iter().map(|f| f.plot.3 - f.plot.1).sum();
+                let widest = frames
+                    .iter()
+                    .map(|f| f.plot.2 - f.plot.0)
+                    .fold(0.0, f64::max);
+                let stack = (room.0, room.1, room.0 + widest, room.1 + plots);
+                if legend::roomy(stack, room) && frames.iter().all(|f| f.left_out.is_empty()) {
+                    candidates.push((rank, widest * plots, (frames, at, columns, *lt)));
                 }
-                Outside::Right { width: taken } => {
-                    let frames = lay_out((room.0, room.1, room.2 - taken, room.3));
-                    let at = (frames[0].outer.2 + theme.gap, frames[0].plot.1);
-                    (frames, at, 1)
-                }
-            };
-            // The panels together keep their share of the room, each its labels.
-            let plots: f64 = frames.iter().map(|f| f.plot.3 - f.plot.1).sum();
-            let widest = frames
-                .iter()
-                .map(|f| f.plot.2 - f.plot.0)
-                .fold(0.0, f64::max);
-            let stack = (room.0, room.1, room.0 + widest, room.1 + plots);
-            if legend::roomy(stack, room) && frames.iter().all(|f| f.left_out.is_empty()) {
-                return (frames, Some((at, columns)), false);
             }
         }
-        (frames, None, true)
+        match legend::choose(candidates) {
+            Some((frames, at, columns, lt)) => ((frames, Some((at, columns)), false), lt),
+            None => ((frames, None, true), theme),
+        }
     };
     let cramped = |frames: &[Frame]| frames.iter().any(Frame::cramped);
     let mut title_dropped = false;
-    let mut lt = theme;
     let mut top = axes::below_title(canvas, look.title);
-    let mut layout = plan(top, true, &lt);
+    let layout = plan(top, true, &[theme]).0;
     if (cramped(&layout.0) || layout.2) && look.title.is_some() {
         title_dropped = true;
         top = theme.pad;
-        layout = plan(top, true, &lt);
     }
-    // Then the legend's text gets smaller, as a matplotlib user would set its fontsize.
-    for smaller in legend::smaller(&theme) {
-        if !layout.2 {
-            break;
-        }
-        let tried = plan(top, true, &smaller);
-        if !tried.2 {
-            (layout, lt) = (tried, smaller);
-        }
-    }
+    // Then every size of legend is weighed (the smaller only where it gains clearly).
+    let (layout, lt) = plan(top, true, &legend::sizes(&theme));
     let (frames, legend_at, legend_left_out) = layout;
     axes::begin_chart(canvas, look.title, title_dropped);
     if legend_left_out {

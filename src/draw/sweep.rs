@@ -91,70 +91,85 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
         ink.add(&probe.take().items, true);
         ink
     };
-    // `lt`: the legend's sizes (its text smaller than the figure's as a last resort).
-    let plan = |top: f64, with_legend: bool, lt: &Theme| -> (Frame, Option<(Point, usize)>, bool) {
+    // `lts`: the legend's sizes to try, largest first; gives the layout and the size taken.
+    type Laid = (Frame, Option<(Point, usize)>, bool);
+    let plan = |top: f64, with_legend: bool, lts: &[Theme]| -> (Laid, Theme) {
         let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
         let frame = Frame::layout(room, &spec, &theme, None);
-        if !(wanted && with_legend) {
-            return (frame, None, wanted);
+        if !(wanted && with_legend) || lts.is_empty() {
+            return ((frame, None, wanted), theme);
         }
-        let ink = ink_of(&frame);
-        let size = legend::legend_size(&entries, lt);
-        if let Inside::At(at) = legend::place_inside(frame.plot, size, look.legend, &ink, lt) {
-            return (frame, Some((at, 1)), false);
+        // A corner asked for: there at the first size that fits, even over data.
+        if legend::is_corner(look.legend) {
+            let empty = Ink::new(frame.plot, &theme);
+            for lt in lts {
+                let size = legend::legend_size(&entries, lt);
+                if let Inside::At(at) =
+                    legend::place_inside(frame.plot, size, look.legend, &empty, lt)
+                {
+                    return ((frame, Some((at, 1)), false), *lt);
+                }
+            }
+            return ((frame, None, true), theme);
         }
-        for plan in legend::plan_outside(&entries, lt, room) {
-            let (frame, at, columns) = match plan {
-                Outside::Below {
-                    columns,
-                    height: taken,
-                } => {
-                    let frame = Frame::layout(
-                        (room.0, room.1, room.2, room.3 - taken),
-                        &spec,
-                        &theme,
-                        None,
-                    );
-                    let size = legend::legend_size_in(&entries, lt, columns);
-                    let at = legend::below(frame.plot, frame.outer.3, size, width, lt);
-                    (frame, at, columns)
-                }
-                Outside::Right { width: taken } => {
-                    let frame = Frame::layout(
-                        (room.0, room.1, room.2 - taken, room.3),
-                        &spec,
-                        &theme,
-                        None,
-                    );
-                    let at = (frame.outer.2 + theme.gap, frame.plot.1);
-                    (frame, at, 1)
-                }
-            };
-            if legend::roomy(frame.plot, room) && frame.left_out.is_empty() {
-                return (frame, Some((at, columns)), false);
+        if look.legend == LegendPlace::Best {
+            let ink = ink_of(&frame);
+            let lt = &lts[0];
+            let size = legend::legend_size(&entries, lt);
+            if let Inside::At(at) = legend::place_inside(frame.plot, size, look.legend, &ink, lt) {
+                return ((frame, Some((at, 1)), false), *lt);
             }
         }
-        (frame, None, true)
+        // Outside: of every plan at every size, the one leaving the plot most area.
+        let mut candidates = Vec::new();
+        for (rank, lt) in lts.iter().enumerate() {
+            for plan in legend::plan_outside(&entries, lt, room) {
+                let (frame, at, columns) = match plan {
+                    Outside::Below {
+                        columns,
+                        height: taken,
+                    } => {
+                        let frame = Frame::layout(
+                            (room.0, room.1, room.2, room.3 - taken),
+                            &spec,
+                            &theme,
+                            None,
+                        );
+                        let size = legend::legend_size_in(&entries, lt, columns);
+                        let at = legend::below(frame.plot, frame.outer.3, size, width, lt);
+                        (frame, at, columns)
+                    }
+                    Outside::Right { width: taken } => {
+                        let frame = Frame::layout(
+                            (room.0, room.1, room.2 - taken, room.3),
+                            &spec,
+                            &theme,
+                            None,
+                        );
+                        let at = (frame.outer.2 + theme.gap, frame.plot.1);
+                        (frame, at, 1)
+                    }
+                };
+                if legend::roomy(frame.plot, room) && frame.left_out.is_empty() {
+                    let (l, t, r, b) = frame.plot;
+                    candidates.push((rank, (r - l) * (b - t), (frame, at, columns, *lt)));
+                }
+            }
+        }
+        match legend::choose(candidates) {
+            Some((frame, at, columns, lt)) => ((frame, Some((at, columns)), false), lt),
+            None => ((frame, None, true), theme),
+        }
     };
     let mut title_dropped = false;
-    let mut lt = theme;
     let mut top = axes::below_title(canvas, look.title);
-    let mut layout = plan(top, true, &lt);
+    let layout = plan(top, true, &[theme]).0;
     if (layout.0.cramped() || layout.2) && look.title.is_some() {
         title_dropped = true;
         top = theme.pad;
-        layout = plan(top, true, &lt);
     }
-    // Then the legend's text gets smaller, as a matplotlib user would set its fontsize.
-    for smaller in legend::smaller(&theme) {
-        if !layout.2 {
-            break;
-        }
-        let tried = plan(top, true, &smaller);
-        if !tried.2 {
-            (layout, lt) = (tried, smaller);
-        }
-    }
+    // Then every size of legend is weighed (the smaller only where it gains clearly).
+    let (layout, lt) = plan(top, true, &legend::sizes(&theme));
     let (frame, legend_at, left_out) = layout;
     axes::begin_chart(canvas, look.title, title_dropped);
     if left_out {
