@@ -331,8 +331,10 @@ fn a_time_series_has_one_legend_for_the_figure_or_none() {
             bottom - top,
             page.1
         );
-        // Each line once: 2 joints and the energy, for the scenario's own run.
-        assert_eq!(given.len(), 3, "{file}: {given:?}");
+        // Factored (2 runs of 2 joints): each joint once, each run once, and the energy
+        // line of the run "as given" once.
+        assert_eq!(given.len(), 1, "{file}: {given:?}");
+        assert_eq!(find(&words, "joint").len(), 2, "{file}");
     }
     // One joint, one run: every panel's one line is named by its axis title.
     let single = "duration = 3\n[[joints]]\nlength = 1\nmass = 1\nfriction = 0.2\ntorque = 2\n\
@@ -578,8 +580,12 @@ fn an_outside_legend_at_column_size_leaves_the_plot_most_of_the_figure() {
     let copies = vec![("column.pdf".to_string(), column.to_string())];
     let (_folder, out, _) = render(&variants("four_joint_compare", "series.png", &copies));
     let (series, page) = words(&out.join("column.pdf"));
-    let model: Vec<&Word> = find(&series, "model)");
-    assert!(model.len() >= 8, "{model:?}");
+    let model: Vec<&Word> = find(&series, "model)")
+        .into_iter()
+        .chain(find(&series, "model"))
+        .chain(find(&series, "joint"))
+        .collect();
+    assert!(model.len() >= 6, "{model:?}");
     let top = model.iter().map(|w| w.y0).fold(f64::INFINITY, f64::min);
     let bottom = model.iter().map(|w| w.y1).fold(0.0, f64::max);
     assert!(
@@ -602,4 +608,30 @@ fn an_outside_legend_at_column_size_leaves_the_plot_most_of_the_figure() {
         "fig1: the x axis title at {x_title_top:.0} of {:.0} pt",
         page.1
     );
+}
+
+#[test]
+fn several_runs_of_several_joints_share_a_factored_legend() {
+    if !available() {
+        return;
+    }
+    let copies = pdf_copies("series", "outside");
+    let (_folder, out, stderr) = render(&variants("four_joint_compare", "series.png", &copies));
+    for (index, (file, _)) in copies.iter().enumerate() {
+        let (words, _) = words(&out.join(file));
+        if find(&words, "joint").is_empty() {
+            let warned = warnings_of(&stderr, index);
+            assert!(
+                warned.iter().any(|w| w.contains("legend")),
+                "{file}: {stderr}"
+            );
+            continue;
+        }
+        // One entry per joint and one per run: "joint" four times, each run's name once
+        // beside the energy lines' (E (rigid model), E, not conserved (paper model)).
+        assert_eq!(find(&words, "joint").len(), 4, "{file}: {words:?}");
+        for run in ["model", "model)"] {
+            assert_eq!(find(&words, run).len(), 2, "{file}: {run:?}");
+        }
+    }
 }

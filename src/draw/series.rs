@@ -235,7 +235,7 @@ pub fn draw_series(
             .map(|k| Frame::layout(outer_of(k), &spec_of(k), &theme, Some(aligned)))
             .collect()
     };
-    let entries = figure_entries(&data, &theme);
+    let entries = figure_entries(&data, &series.runs, &theme);
     let wanted = !entries.is_empty() && look.legend != LegendPlace::None;
     let ink_of = |frame: &Frame, k: usize| {
         let probe = Canvas::sized((width, height), theme);
@@ -383,8 +383,11 @@ fn draw_lines(
 
 /// The figure's legend: one entry per distinct line (joint, run, target) in panel order.
 /// A line drawn on several panels (θ₁ and θ̇₁) is named by its joint ("joint 1"). No
-/// entries when every panel has a single line that its axis title names.
-fn figure_entries(data: &[PanelData<'_>], theme: &Theme) -> Vec<Entry> {
+/// entries when every panel has a single line that its axis title names. With several
+/// runs of several joints the legend is factored as matplotlib users do: one entry per
+/// joint (a solid swatch in its colour), one per run (a swatch in ink with its line
+/// style), then the targets and the energy lines as they are.
+fn figure_entries(data: &[PanelData<'_>], runs: &[SeriesRun], theme: &Theme) -> Vec<Entry> {
     let alone = data
         .iter()
         .all(|panel| panel.lines.len() <= 1 && panel.lines.iter().all(|l| !l.noted));
@@ -408,7 +411,46 @@ fn figure_entries(data: &[PanelData<'_>], theme: &Theme) -> Vec<Entry> {
             }
         }
     }
-    keys.into_iter().map(|(_, entry, _)| entry).collect()
+    let mut joints: Vec<usize> = Vec::new();
+    let mut drawn_runs: Vec<usize> = Vec::new();
+    for ((joint, run, target), _, _) in &keys {
+        if let (Some(j), false) = (joint, target) {
+            if !joints.contains(j) {
+                joints.push(*j);
+            }
+            if !drawn_runs.contains(run) {
+                drawn_runs.push(*run);
+            }
+        }
+    }
+    if joints.len() < 2 || drawn_runs.len() < 2 {
+        return keys.into_iter().map(|(_, entry, _)| entry).collect();
+    }
+    let mut entries: Vec<Entry> = joints
+        .iter()
+        .map(|&j| Entry {
+            swatch: Swatch::Line(style::series_color(j).into(), theme.line, None),
+            label: format!("joint {}", j + 1),
+        })
+        .collect();
+    entries.extend(drawn_runs.iter().map(|&r| Entry {
+        swatch: Swatch::Line(
+            style::INK.into(),
+            theme.line,
+            style::line_dash(r, theme.line),
+        ),
+        label: runs.get(r).map_or_else(
+            || format!("run {}", r + 1),
+            |run| super::text::literal(&run.label),
+        ),
+    }));
+    // Targets and energy lines keep their own entries.
+    entries.extend(
+        keys.into_iter()
+            .filter(|((joint, _, target), _, _)| *target || joint.is_none())
+            .map(|(_, entry, _)| entry),
+    );
+    entries
 }
 
 /// The dash of a line: a target's, else its run's line style.
