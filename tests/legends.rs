@@ -129,7 +129,8 @@ fn words(pdf: &Path) -> (Vec<Word>, (f64, f64)) {
         let text = text
             .replace("&amp;", "&")
             .replace("&lt;", "<")
-            .replace("&gt;", ">");
+            .replace("&gt;", ">")
+            .replace("&apos;", "'");
         found.push(Word {
             text,
             x0: attribute(tag, "xMin"),
@@ -634,4 +635,76 @@ fn several_runs_of_several_joints_share_a_factored_legend() {
             assert_eq!(find(&words, run).len(), 2, "{file}: {run:?}");
         }
     }
+}
+
+/// The dark runs (px) along row `y` from `x0` to `x1` of `image` darker than `limit`, and
+/// the darkest value seen.
+fn runs(image: &image::RgbImage, y: u32, (x0, x1): (u32, u32), limit: u8) -> (Vec<u32>, u8) {
+    let (mut found, mut run, mut darkest) = (Vec::new(), 0, 255);
+    for x in x0..x1 {
+        let p = image.get_pixel(x, y).0;
+        let v = *p.iter().max().unwrap();
+        darkest = darkest.min(v);
+        if v < limit {
+            run += 1;
+        } else if run > 0 {
+            found.push(run);
+            run = 0;
+        }
+    }
+    if run > 0 {
+        found.push(run);
+    }
+    (found, darkest)
+}
+
+#[test]
+fn the_sweep_legend_tells_a_jump_from_the_papers_estimate_and_shows_arrowheads() {
+    if !available() {
+        return;
+    }
+    let column = "width = \"89mm\"\nheight = \"66mm\"\ndpi = 300\nfont_size = 8\n";
+    let copies = vec![
+        ("s.pdf".to_string(), column.to_string()),
+        ("s.png".to_string(), column.to_string()),
+    ];
+    let (_folder, out, _) = render(&variants("underpowered_sweep", "sweep.png", &copies));
+    let (words, page) = words(&out.join("s.pdf"));
+    let png = image::open(out.join("s.png")).unwrap().to_rgb8();
+    let scale = f64::from(png.width()) / page.0;
+    let swatch = |word: &str| {
+        let w = find(&words, word)[0].clone();
+        let em = 8.0;
+        let y = (0.5 * (w.y0 + w.y1) * scale) as u32;
+        let left = ((w.x0 - 2.3 * em) * scale) as u32;
+        let right = ((w.x0 - 0.3 * em) * scale) as u32;
+        (y, left, right)
+    };
+    // The jump: short ink dashes over the swatch's first half, an arrowhead after them
+    // (rows above and below the line's middle dark there too).
+    let (y, left, right) = swatch("jump");
+    let middle = (left + right) / 2;
+    let (jump, jump_dark) = runs(&png, y, (left, middle), 128);
+    assert!(jump.len() >= 2 && jump_dark < 70, "{jump:?} {jump_dark}");
+    let beside = (y as f64 + 0.04 * 8.0 * scale) as u32;
+    let (head, _) = runs(&png, beside, (middle, right), 128);
+    assert!(!head.is_empty(), "no arrowhead on the jump's swatch");
+    // The estimate: grey, longer dashes.
+    let (y, left, right) = swatch("paper's");
+    let (estimate, estimate_dark) = runs(&png, y, (left, right), 200);
+    assert!(
+        estimate.len() >= 2 && estimate_dark > 80,
+        "{estimate:?} {estimate_dark}"
+    );
+    let mean = |r: &[u32]| r.iter().sum::<u32>() as f64 / r.len() as f64;
+    assert!(
+        mean(&estimate) > 2.0 * mean(&jump),
+        "dashes alike: jump {jump:?}, estimate {estimate:?}"
+    );
+    // Going up: the step dots and arrowheads of its line (thicker than the line where
+    // they stand).
+    let (y, left, right) = swatch("going");
+    let off = (y as f64 + 0.1 * 8.0 * scale) as u32;
+    let (marks, _) = runs(&png, off, (left, right), 200);
+    assert!(!marks.is_empty(), "the swatch shows no markers");
 }

@@ -24,6 +24,15 @@ pub enum Swatch {
     Ring(Color),
     /// A filled square (a map's colour).
     Block(Color),
+    /// A line as a marked curve is drawn: colour, width (px), dash, a dot of this radius
+    /// (px) at its middle, and an arrowhead of this length (px) pointing along it.
+    Marked {
+        color: Color,
+        width: f64,
+        dash: Option<(f64, f64)>,
+        dot: Option<f64>,
+        arrow: Option<f64>,
+    },
 }
 
 /// One legend entry.
@@ -72,8 +81,9 @@ fn column_widths(entries: &[Entry], theme: &Theme, columns: usize) -> Vec<f64> {
         .collect()
 }
 
-/// A swatch's room and the space before its label, in em.
-const SWATCH: f64 = 1.6;
+/// A swatch's room and the space before its label, in em (matplotlib's handlelength is
+/// 2.0: long enough for two periods of a dash).
+const SWATCH: f64 = 2.0;
 const SPACE: f64 = 0.4;
 /// Room between columns, em.
 const COLUMN_GAP: f64 = 1.2;
@@ -168,6 +178,39 @@ fn draw_entry(canvas: &Canvas, entry: &Entry, swatch_x: f64, middle: f64, theme:
                 Stroke::round(0.5 * theme.axis),
             );
         }
+        Swatch::Marked {
+            color,
+            width,
+            dash,
+            dot,
+            arrow,
+        } => {
+            let (a, b) = ((swatch_x, middle), (swatch_x + swatch_w, middle));
+            canvas.stroke(
+                Path::polyline([a, b]),
+                *color,
+                Stroke {
+                    width: *width,
+                    cap: Cap::Butt,
+                    dash: *dash,
+                },
+            );
+            // Towards the end, so that the dash shows before it.
+            if let Some(size) = arrow {
+                let from = (swatch_x + 0.5 * swatch_w, middle);
+                arrowhead(canvas, from, b, *color, *size);
+            }
+            if let Some(radius) = dot {
+                canvas.fill(
+                    Path::circle((swatch_x + 0.2 * swatch_w, middle), *radius),
+                    *color,
+                );
+                canvas.fill(
+                    Path::circle((swatch_x + 0.8 * swatch_w, middle), *radius),
+                    *color,
+                );
+            }
+        }
         Swatch::Ring(color) => canvas.stroke(
             Path::circle((swatch_x + 0.5 * swatch_w, middle), theme.marker),
             *color,
@@ -181,6 +224,30 @@ fn draw_entry(canvas: &Canvas, entry: &Entry, swatch_x: f64, middle: f64, theme:
         Color::from(style::INK),
         (Align::Start, Baseline::Middle),
         0,
+    );
+}
+
+/// A filled arrowhead at the middle of p → q, pointing towards q.
+pub fn arrowhead(canvas: &Canvas, p: Point, q: Point, color: Color, size: f64) {
+    let (dx, dy) = (q.0 - p.0, q.1 - p.1);
+    let length = dx.hypot(dy);
+    if length < 1e-9 {
+        return;
+    }
+    let (ux, uy) = (dx / length, dy / length);
+    let tip = (
+        0.5 * (p.0 + q.0) + 0.5 * size * ux,
+        0.5 * (p.1 + q.1) + 0.5 * size * uy,
+    );
+    let neck = (tip.0 - size * ux, tip.1 - size * uy);
+    let half = 0.45 * size;
+    canvas.fill(
+        Path::polygon([
+            tip,
+            (neck.0 - half * uy, neck.1 + half * ux),
+            (neck.0 + half * uy, neck.1 - half * ux),
+        ]),
+        color,
     );
 }
 

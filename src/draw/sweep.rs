@@ -58,10 +58,18 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
     let up: Color = style::series_color(0).into();
     let down: Color = style::series_color(1).into();
     let mut entries = Vec::new();
+    // Each swatch as its line is drawn: width, dash, step dots and arrowheads.
     for (is_up, color, label) in [(true, up, "going up"), (false, down, "going down")] {
         if steps.iter().any(|s| s.up == is_up) {
+            let width = branch_width(is_up, &theme);
             entries.push(Entry {
-                swatch: Swatch::Line(color, theme.line, None),
+                swatch: Swatch::Marked {
+                    color,
+                    width,
+                    dash: None,
+                    dot: Some(step_dot(width, &theme)),
+                    arrow: Some(ARROW * theme.line),
+                },
                 label: label.into(),
             });
         }
@@ -69,17 +77,19 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
     let found = jumps(steps);
     if !found.is_empty() {
         entries.push(Entry {
-            swatch: Swatch::Line(
-                style::INK.into(),
-                0.75 * theme.line,
-                Some((2.0 * theme.line, 1.5 * theme.line)),
-            ),
+            swatch: Swatch::Marked {
+                color: style::INK.into(),
+                width: 0.75 * theme.line,
+                dash: jump_dash(&theme),
+                dot: None,
+                arrow: Some(ARROW * theme.line),
+            },
             label: "jump".into(),
         });
     }
     if look.estimate_slope.is_some() {
         entries.push(Entry {
-            swatch: Swatch::Line(style::MANIFOLD.into(), theme.line, Some((6.0, 3.0))),
+            swatch: Swatch::Line(style::MANIFOLD.into(), theme.line, estimate_dash(&theme)),
             label: "paper's estimate $τ$/($B$ $m$ $L$²)".into(),
         });
     }
@@ -213,12 +223,13 @@ fn draw_steps(
             Stroke {
                 width: theme.line,
                 cap: Cap::Butt,
-                dash: Some((3.0 * theme.line, 1.5 * theme.line)),
+                dash: estimate_dash(&theme),
             },
         );
     }
     // Down first and wider: where the passes agree, both stay visible.
-    for (is_up, color, width) in [(false, down, 2.2 * theme.line), (true, up, theme.line)] {
+    for (is_up, color) in [(false, down), (true, up)] {
+        let width = branch_width(is_up, &theme);
         // A branch is drawn between its steps except across its jumps.
         let branch: Vec<&Step> = steps.iter().filter(|s| s.up == is_up).collect();
         let mut piece: Vec<Point> = Vec::new();
@@ -241,11 +252,11 @@ fn draw_steps(
                 frame.to_px((a.value, a.terminal_velocity)),
                 frame.to_px((b.value, b.terminal_velocity)),
             );
-            arrowhead(canvas, p, q, color, 3.0 * theme.line);
+            legend::arrowhead(canvas, p, q, color, ARROW * theme.line);
         }
         for step in &branch {
             let at = frame.to_px((step.value, step.terminal_velocity));
-            canvas.fill(Path::circle(at, 0.3 * width + 0.3 * theme.marker), color);
+            canvas.fill(Path::circle(at, step_dot(width, &theme)), color);
         }
     }
     for (a, b) in found {
@@ -259,34 +270,33 @@ fn draw_steps(
             Stroke {
                 width: 0.75 * theme.line,
                 cap: Cap::Butt,
-                dash: Some((2.0 * theme.line, 1.5 * theme.line)),
+                dash: jump_dash(&theme),
             },
         );
-        arrowhead(canvas, p, q, style::INK.into(), 3.0 * theme.line);
+        legend::arrowhead(canvas, p, q, style::INK.into(), ARROW * theme.line);
     }
     canvas.clip(None);
 }
 
-/// A filled arrowhead at the middle of p → q, pointing towards q.
-fn arrowhead(canvas: &Canvas, p: Point, q: Point, color: Color, size: f64) {
-    let (dx, dy) = (q.0 - p.0, q.1 - p.1);
-    let length = dx.hypot(dy);
-    if length < 1e-9 {
-        return;
-    }
-    let (ux, uy) = (dx / length, dy / length);
-    let tip = (
-        0.5 * (p.0 + q.0) + 0.5 * size * ux,
-        0.5 * (p.1 + q.1) + 0.5 * size * uy,
-    );
-    let neck = (tip.0 - size * ux, tip.1 - size * uy);
-    let half = 0.45 * size;
-    canvas.fill(
-        Path::polygon([
-            tip,
-            (neck.0 - half * uy, neck.1 + half * ux),
-            (neck.0 + half * uy, neck.1 - half * ux),
-        ]),
-        color,
-    );
+/// Arrowheads' length, in line widths.
+const ARROW: f64 = 3.0;
+
+/// A pass's line width, px: down wider, so that where the passes agree both show.
+fn branch_width(up: bool, theme: &Theme) -> f64 {
+    if up { theme.line } else { 2.2 * theme.line }
+}
+
+/// The radius of a step's dot on a line `width` px wide, px.
+fn step_dot(width: f64, theme: &Theme) -> f64 {
+    0.3 * width + 0.3 * theme.marker
+}
+
+/// A jump's dash: short dashes (ink).
+fn jump_dash(theme: &Theme) -> Option<(f64, f64)> {
+    Some((1.5 * theme.line, 1.5 * theme.line))
+}
+
+/// The paper's estimate's dash: long dashes (grey), unlike a jump's short ones.
+fn estimate_dash(theme: &Theme) -> Option<(f64, f64)> {
+    Some((4.5 * theme.line, 2.0 * theme.line))
 }
