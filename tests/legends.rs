@@ -708,3 +708,30 @@ fn the_sweep_legend_tells_a_jump_from_the_papers_estimate_and_shows_arrowheads()
     let (marks, _) = runs(&png, off, (left, right), 200);
     assert!(!marks.is_empty(), "the swatch shows no markers");
 }
+
+#[test]
+fn the_colour_bar_title_is_never_smaller_than_its_tick_labels_above_6_pt() {
+    if !available() {
+        return;
+    }
+    let column = "width = \"89mm\"\nheight = \"66mm\"\ndpi = 300\nfont_size = 8\n";
+    let copies = vec![("fig1.pdf".to_string(), column.to_string())];
+    let (_folder, out, stderr) = render(&variants("free_pendulum", "fig1_phase.png", &copies));
+    let (words, _) = words(&out.join("fig1.pdf"));
+    let tick = find(&words, "14").first().map(|w| w.y1 - w.y0).unwrap();
+    let speed = find(&words, "speed");
+    if speed.is_empty() {
+        assert!(
+            warnings_of(&stderr, 0)
+                .iter()
+                .any(|w| w.contains("colour bar title"))
+        );
+        return;
+    }
+    // Set vertically: the text's height is its box's width; "14"'s box is 8 pt × 1.164.
+    let tall = speed[0].x1 - speed[0].x0;
+    assert!(
+        tall >= tick - 0.01,
+        "bar title {tall} pt tall, ticks {tick} pt"
+    );
+}

@@ -94,11 +94,24 @@ impl ColourBar {
                 0,
             ));
         }
-        // The longest title that fits along the bar, shrunk if need be; none on a tiny plot.
+        // The longest title that fits along the bar at the tick labels' size; only then one
+        // set smaller, never under 6 pt; else none, and said so.
         let titles = label();
+        let length = bottom - top;
+        let least = 6.0 / style::POINTS_PER_PIXEL;
         let fitted = titles
             .iter()
-            .find_map(|t| text::fitting_size(t, theme.font, bottom - top).map(|size| (t, size)));
+            .find(|t| text::measure(t, theme.font).0 <= length)
+            .map(|t| (t, theme.font))
+            .or_else(|| {
+                titles.iter().find_map(|t| {
+                    let size = theme.font * length / text::measure(t, theme.font).0.max(1e-9);
+                    (size >= least - 1e-9).then_some((t, size.min(theme.font)))
+                })
+            });
+        if fitted.is_none() {
+            canvas.leave_out("colour bar title");
+        }
         if let Some((title, size)) = fitted {
             canvas.text(
                 title,
@@ -121,7 +134,7 @@ fn label() -> [String; 3] {
     let magnitude = format!("|({}, {}·1 s)|", dotted("θ"), double_dotted());
     [
         format!("speed {magnitude} (rad/s)"),
-        format!("{magnitude} (rad/s)"),
+        "speed (rad/s)".into(),
         "rad/s".into(),
     ]
 }
