@@ -9,6 +9,7 @@
 use super::DrawError;
 use super::axes::{AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
+use super::legend::Ink;
 use super::phase::simplify;
 use super::scene::{Color, Path, Point, Stroke};
 use super::style::{self, Theme};
@@ -176,11 +177,15 @@ fn ghost_stroke(k: usize, theme: &Theme) -> Stroke {
 
 /// Background, grid, axes, title, and a note naming the faint arms (`ghosts`) if any, each
 /// after a sample of its line style; the title and the names are user text, set as written.
+/// The note goes in the bottom or top-right corner of the plot where `poses` (those the
+/// background will be drawn under, none for an animation's) put the least ink, counted as
+/// legends count it; the top-left corner holds the caption.
 pub fn draw_background(
     canvas: &Canvas,
     layout: &ArmLayout,
     title: Option<&str>,
     ghosts: &[String],
+    poses: &[ArmPose<'_>],
 ) -> Result<(), DrawError> {
     let theme = &layout.theme;
     canvas.clear(style::BACKGROUND.into());
@@ -196,7 +201,7 @@ pub fn draw_background(
     }
     layout.frame.draw(canvas, theme)?;
     if !ghosts.is_empty() {
-        let (_, _, right, bottom) = layout.frame.plot;
+        let (left, top, right, bottom) = layout.frame.plot;
         let sample = 2.0 * theme.font;
         let names: Vec<String> = ghosts
             .iter()
@@ -218,7 +223,30 @@ pub fn draw_background(
             .collect();
         let (lead_width, height) = text::measure(lead, theme.font);
         let width = lead_width + widths.iter().map(|w| 2.0 * space + sample + w).sum::<f64>();
-        let anchor = (right - theme.gap, bottom - theme.gap);
+        // The note's bottom-right corner in each of the corners tried, in turn.
+        let corners = [
+            (right - theme.gap, bottom - theme.gap),
+            (left + theme.gap + width, bottom - theme.gap),
+            (right - theme.gap, top + theme.gap + height),
+        ];
+        let mut ink = Ink::new(layout.frame.plot, theme);
+        for pose in poses {
+            let probe = Canvas::sized(layout.size, *theme);
+            draw_pose(&probe, layout, pose);
+            ink.add(&probe.take().items, true);
+        }
+        let anchor = corners
+            .into_iter()
+            .min_by_key(|&(x, y)| {
+                ink.count((
+                    x - width - theme.gap,
+                    y - height - theme.gap,
+                    x + theme.gap,
+                    y + theme.gap,
+                ))
+                .0
+            })
+            .unwrap_or(corners[0]);
         let left = anchor.0 - width;
         // On a light box so that grid lines do not cut through it.
         canvas.fill(
@@ -417,7 +445,7 @@ mod tests {
             let size = (320u32, 240u32);
             let layout = ArmLayout::new(size, scale, 2.5, Some("title"));
             let canvas = Canvas::new(size);
-            draw_background(&canvas, &layout, Some("title"), &[]).unwrap();
+            draw_background(&canvas, &layout, Some("title"), &[], &[]).unwrap();
             let background = raster::render(&canvas.take(), scale);
             let mut state = 3u64;
             let mut random = || {

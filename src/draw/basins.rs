@@ -40,11 +40,16 @@ const FORWARD: Color = Color::rgb(238, 236, 156);
 const BACKWARD: Color = Color::rgb(178, 223, 205);
 const UNSETTLED: Color = Color::rgb(200, 200, 200);
 
+/// How much wider than a trajectory its white casing is, in units of the marker edge
+/// (1 pt at matplotlib's sizes).
+const HALO_PT: f64 = 1.0;
+
 /// The least angle (degrees) between the hue of a trajectory and that of any region.
 pub const MIN_HUE_DISTANCE: f64 = 30.0;
 
 /// The colours trajectories take on basin maps, in turn: those of the series cycle whose
-/// hue is far from every region's (greys have none).
+/// hue is far from every region's. No grey or black: a black line reads as the black
+/// dashed basin boundary.
 pub fn trajectory_colors() -> Vec<Color> {
     let regions: Vec<f64> = WELLS
         .iter()
@@ -57,7 +62,7 @@ pub fn trajectory_colors() -> Vec<Color> {
             Some(h) => regions
                 .iter()
                 .all(|&r| style::hue_distance(h, r) >= MIN_HUE_DISTANCE),
-            None => true,
+            None => false,
         })
         .map(|&c| Color::from(c))
         .collect()
@@ -260,11 +265,30 @@ pub fn draw_basins(
     let common = counts.first().map_or(Attractor::Unsettled, |(a, _)| *a);
     draw_cells(canvas, map, &frame, common);
     draw_separatrices(canvas, separatrices, &frame, &theme);
-    for (i, curve) in curves.iter().enumerate() {
-        let pixels: Vec<Point> = curve.points.iter().map(|&p| frame.to_px(p)).collect();
+    // Each trajectory on a white casing a point wider than itself (under all of them), so
+    // that it stands off the fills and the boundaries it crosses.
+    let paths: Vec<Path> = curves
+        .iter()
+        .map(|curve| {
+            let pixels: Vec<Point> = curve.points.iter().map(|&p| frame.to_px(p)).collect();
+            Path::polyline(simplify(&pixels, 0.05))
+        })
+        .collect();
+    for (i, path) in paths.iter().enumerate() {
+        let (_, dash) = trajectory_look(i, &colors, theme.line);
+        canvas.stroke(
+            path.clone(),
+            style::BACKGROUND.into(),
+            Stroke {
+                dash,
+                ..Stroke::round(theme.line + HALO_PT * theme.edge)
+            },
+        );
+    }
+    for (i, path) in paths.into_iter().enumerate() {
         let (color, dash) = trajectory_look(i, &colors, theme.line);
         canvas.stroke(
-            Path::polyline(simplify(&pixels, 0.05)),
+            path,
             color,
             Stroke {
                 dash,
@@ -343,8 +367,8 @@ mod tests {
     #[test]
     fn trajectories_have_colours_of_their_own() {
         let colors = trajectory_colors();
-        // Vermillion, reddish purple and black.
-        assert_eq!(colors.len(), 3, "{colors:?}");
-        assert!(colors.contains(&Color::rgb(0, 0, 0)));
+        // Vermillion and reddish purple; never black (the basin boundaries' ink).
+        assert_eq!(colors.len(), 2, "{colors:?}");
+        assert!(colors.iter().all(|c| style::hue((c.r, c.g, c.b)).is_some()));
     }
 }

@@ -235,8 +235,9 @@ pub fn draw_phase(
     Ok(())
 }
 
-/// Everything inside the plot, clipped to it: the arrows, then trajectories, manifolds,
-/// rotations, held stretches and equilibria. Returns how many items the arrows took (the
+/// Everything inside the plot, clipped to it: the arrows, then manifolds and rotations,
+/// the trajectories over them (so that no dashed line hides data), held stretches and
+/// the equilibria on top. Returns how many items the arrows took (the
 /// field is the plot's background, the rest its data).
 fn draw_plot(
     canvas: &Canvas,
@@ -250,17 +251,6 @@ fn draw_plot(
     canvas.clip(Some((l, t, r, b)));
     draw_arrows(canvas, portrait, frame, magnitudes, (low, high));
     let split = canvas.len();
-    for (i, curve) in portrait.curves.iter().enumerate() {
-        let pixels: Vec<Point> = curve.points.iter().map(|&p| frame.to_px(p)).collect();
-        canvas.stroke(
-            Path::polyline(simplify(&pixels, 0.05)),
-            style::series_color(i).into(),
-            Stroke {
-                dash: trajectory_dash(i, theme),
-                ..Stroke::round(theme.line)
-            },
-        );
-    }
     draw_separatrices(canvas, &portrait.separatrices, frame, theme);
     for (_, turn) in &portrait.rotations {
         for copy in orbit_copies(turn, portrait.spec.theta) {
@@ -275,6 +265,17 @@ fn draw_plot(
                 },
             );
         }
+    }
+    for (i, curve) in portrait.curves.iter().enumerate() {
+        let pixels: Vec<Point> = curve.points.iter().map(|&p| frame.to_px(p)).collect();
+        canvas.stroke(
+            Path::polyline(simplify(&pixels, 0.05)),
+            style::series_color(i).into(),
+            Stroke {
+                dash: trajectory_dash(i, theme),
+                ..Stroke::round(theme.line)
+            },
+        );
     }
     for &(from, to) in &portrait.held {
         canvas.stroke(
@@ -398,16 +399,19 @@ fn legend_entries(portrait: &PhasePortrait, theme: &Theme, degrees: bool) -> Vec
     entries
 }
 
-/// An equilibrium's marker at `at` px: filled where stable, a ring where not.
+/// An equilibrium's marker at `at` px: matplotlib's default `markersize`, 6 pt across
+/// over its edge, with a 1 pt edge (matplotlib centres the edge on the 6 pt circle, 7 pt
+/// across in all; here the edge lies inside it, so that the marks cover less of the
+/// trajectories around them): filled where stable, a ring where not.
 pub fn draw_equilibrium(canvas: &Canvas, at: Point, stable: bool, theme: &Theme) {
     if stable {
         canvas.fill(Path::circle(at, theme.marker), style::EQUILIBRIUM.into());
     } else {
         canvas.fill(Path::circle(at, theme.marker), style::BACKGROUND.into());
         canvas.stroke(
-            Path::circle(at, theme.marker),
+            Path::circle(at, theme.marker - 0.5 * theme.edge),
             style::EQUILIBRIUM.into(),
-            Stroke::round(0.75 * theme.line),
+            Stroke::round(theme.edge),
         );
     }
 }

@@ -355,8 +355,10 @@ fn draw_lines(
     theme: &Theme,
 ) {
     canvas.clip(Some(frame.plot));
+    // Targets last of all, thin and dashed, so that they show over the line that tracks
+    // them.
     let mut order: Vec<&Line<'_>> = panel.lines.iter().collect();
-    order.sort_by_key(|line| std::cmp::Reverse(line.run));
+    order.sort_by_key(|line| (line.dashed, std::cmp::Reverse(line.run)));
     for line in order {
         let points: Vec<Point> = series
             .t
@@ -370,7 +372,7 @@ fn draw_lines(
             line.color,
             Stroke {
                 dash: dash(line, theme),
-                ..Stroke::round(theme.line)
+                ..Stroke::round(line_width(line, theme))
             },
         );
     }
@@ -391,7 +393,7 @@ fn figure_entries(data: &[PanelData<'_>], theme: &Theme) -> Vec<Entry> {
     for panel in data {
         for line in &panel.lines {
             let entry = Entry {
-                swatch: Swatch::Line(line.color, theme.line, dash(line, theme)),
+                swatch: Swatch::Line(line.color, line_width(line, theme), dash(line, theme)),
                 label: line.name.clone(),
             };
             match keys.iter_mut().find(|(key, _, _)| *key == line.key) {
@@ -406,6 +408,18 @@ fn figure_entries(data: &[PanelData<'_>], theme: &Theme) -> Vec<Entry> {
     }
     keys.into_iter().map(|(_, entry, _)| entry).collect()
 }
+
+/// The width of a line, px: a target's [`TARGET_WIDTH`] of a data line's.
+fn line_width(line: &Line<'_>, theme: &Theme) -> f64 {
+    if line.dashed {
+        TARGET_WIDTH * theme.line
+    } else {
+        theme.line
+    }
+}
+
+/// A target's width per data line's: thin enough that the tracking line shows either side.
+const TARGET_WIDTH: f64 = 0.6;
 
 /// The dash of a line: a target's, else its run's line style.
 fn dash(line: &Line<'_>, theme: &Theme) -> Option<(f64, f64)> {

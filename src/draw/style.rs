@@ -12,10 +12,11 @@ pub const BACKGROUND: RGBColor = RGBColor(255, 255, 255);
 pub const GRID: RGBColor = RGBColor(230, 230, 230);
 /// Axes, ticks and all text.
 pub const INK: RGBColor = RGBColor(34, 34, 34);
-/// The arm's links and joints (matplotlib's first colour).
-pub const ARM: RGBColor = RGBColor(31, 119, 180);
-/// The point masses.
-pub const MASS: RGBColor = RGBColor(214, 39, 40);
+/// The arm's links and joints: the first colour of the figures' cycle ([`SERIES`]).
+pub const ARM: RGBColor = SERIES[0];
+/// The point masses: the cycle's vermillion, apart from the blue links under every
+/// colour-vision deficiency.
+pub const MASS: RGBColor = SERIES[1];
 /// The trail of the last mass: Okabe & Ito's bluish green ([`SERIES`]), apart from the
 /// blue links and the red masses under every colour-vision deficiency, and darker on white
 /// (3.3:1) than their orange (2.0:1), which a hairline needs.
@@ -34,20 +35,44 @@ pub const MANIFOLD: RGBColor = RGBColor(110, 110, 110);
 pub const EQUILIBRIUM: RGBColor = RGBColor(0, 0, 0);
 
 /// One colour per trajectory or joint: Okabe & Ito's colour-blind-safe cycle (2008),
-/// without its yellow (1.1:1 against white) and with its black last. Its colours stay
-/// apart under protanopia, deuteranopia and tritanopia and in greyscale print better than
-/// matplotlib's tab10 (whose green and red fall onto one olive for deuteranopes); it was
-/// chosen over tableau-colorblind10, of whose ten colours four are greys or pale tints that
-/// vanish on white or merge with the grid and the manifolds.
+/// without its yellow (1.1:1 against white), ordered so that neighbouring joints differ in
+/// hue (blue, vermillion, bluish green, reddish purple, orange, black, sky blue), with its
+/// orange and sky blue darkened to [`MIN_LINE_CONTRAST`] on white (theirs are 2.2:1 and
+/// 2.3:1, which print washes out). The orange is darkened to an ochre well below the
+/// vermillion's lightness, so that the two stay apart for deuteranopes (for whom both are
+/// one hue). Its colours stay apart under protanopia, deuteranopia and tritanopia and in
+/// greyscale print better than matplotlib's tab10 (whose green and red fall onto one olive
+/// for deuteranopes); it was chosen over tableau-colorblind10, of whose ten colours four
+/// are greys or pale tints that vanish on white or merge with the grid and the manifolds.
 pub const SERIES: [RGBColor; 7] = [
     RGBColor(0, 114, 178),
-    RGBColor(230, 159, 0),
-    RGBColor(0, 158, 115),
     RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
     RGBColor(204, 121, 167),
-    RGBColor(86, 180, 233),
+    RGBColor(140, 95, 0),
     RGBColor(0, 0, 0),
+    RGBColor(40, 140, 200),
 ];
+
+/// The least contrast ratio of a line's colour on white: WCAG 2.1's 3:1 for graphics
+/// (success criterion 1.4.11, non-text contrast).
+pub const MIN_LINE_CONTRAST: f64 = 3.0;
+
+/// WCAG 2.1's contrast ratio of two sRGB colours (1 to 21).
+pub fn contrast(a: (u8, u8, u8), b: (u8, u8, u8)) -> f64 {
+    let linear = |c: u8| {
+        let c = f64::from(c) / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    let luminance =
+        |(r, g, b): (u8, u8, u8)| 0.2126 * linear(r) + 0.7152 * linear(g) + 0.0722 * linear(b);
+    let (la, lb) = (luminance(a), luminance(b));
+    (la.max(lb) + 0.05) / (la.min(lb) + 0.05)
+}
 
 /// The colour of series `i`.
 pub fn series_color(i: usize) -> RGBColor {
@@ -55,15 +80,20 @@ pub fn series_color(i: usize) -> RGBColor {
 }
 
 /// The colour of joint `i` in run `run` of a time series: the scenario's own run (0) in
-/// the joint's colour, the runs beside it in that colour halfway to white.
+/// the joint's colour, the runs beside it in that colour darkened by [`RUN_SHADE`] (a
+/// second cue besides their line style; a pale tint would wash out in print).
 pub fn run_color(i: usize, run: usize) -> RGBColor {
     let c = series_color(i);
     if run == 0 {
         return c;
     }
-    let half = |c: u8| ((u16::from(c) + 255) / 2) as u8;
-    RGBColor(half(c.0), half(c.1), half(c.2))
+    let shade = |c: u8| (RUN_SHADE * f64::from(c)).round() as u8;
+    RGBColor(shade(c.0), shade(c.1), shade(c.2))
 }
+
+/// How much of a joint's colour the runs beside the scenario's own keep (the rest is
+/// black).
+pub const RUN_SHADE: f64 = 0.7;
 
 /// The dash of the `k`-th line style, for lines `width` px wide: solid, dashed, dotted,
 /// long-dashed (a second cue besides colour between runs, and between trajectories that
@@ -118,7 +148,7 @@ pub struct Theme {
     pub font: f64,
     /// Em size of titles.
     pub title: f64,
-    /// Width of data lines.
+    /// Width of data lines: matplotlib's default 1.5 pt (1.51).
     pub line: f64,
     /// Width of the frame and ticks.
     pub axis: f64,
@@ -130,8 +160,11 @@ pub struct Theme {
     pub gap: f64,
     /// Clear border around the figure: no ink within it.
     pub pad: f64,
-    /// Radius of markers (equilibria, legend discs).
+    /// Radius of markers (equilibria, legend discs) over their edge: matplotlib's default
+    /// `markersize`, 6 pt across.
     pub marker: f64,
+    /// Width of a marker's edge (matplotlib's `markeredgewidth`, 1 pt).
+    pub edge: f64,
     /// Width of the arm's links.
     pub link: f64,
     /// Radius of the dots at joints and masses.
@@ -177,7 +210,8 @@ impl Theme {
             tick: 4.9 * fit,
             gap: 5.0 * fit,
             pad: (6.0 * fit).max(3.0),
-            marker: 4.5 * fit,
+            marker: 3.0 / POINTS_PER_PIXEL * fit,
+            edge: 1.0 / POINTS_PER_PIXEL * fit,
             link: 3.0 * fit,
             dot: 6.0 * fit,
         }
@@ -196,7 +230,7 @@ mod tests {
         assert_eq!(hue((200, 200, 190)), None);
         assert_eq!(hue_distance(350.0, 10.0), 20.0);
         assert_eq!(run_color(0, 0), SERIES[0]);
-        assert_eq!(run_color(0, 1), RGBColor(127, 184, 216));
+        assert_eq!(run_color(0, 1), RGBColor(0, 80, 125));
     }
 
     #[test]
@@ -205,6 +239,10 @@ mod tests {
         assert!((theme.font * POINTS_PER_PIXEL - 8.0).abs() < 1e-12);
         assert!((theme.title * POINTS_PER_PIXEL - 9.6).abs() < 1e-12);
         assert_eq!(theme.line, Theme::for_size((600, 600)).line);
+        // matplotlib's markers: 6 pt across with a 1 pt edge, lines 1.5 pt.
+        assert!((theme.marker * POINTS_PER_PIXEL - 3.0).abs() < 1e-12);
+        assert!((theme.edge * POINTS_PER_PIXEL - 1.0).abs() < 1e-12);
+        assert!((theme.line * POINTS_PER_PIXEL - 1.5).abs() < 0.02);
         let default = Theme::for_output((1800, 1200), true, None);
         assert!((default.font * POINTS_PER_PIXEL - 10.0).abs() < 1e-12);
         // Without a physical size or a font size, as before.

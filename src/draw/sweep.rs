@@ -79,7 +79,11 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
     }
     if look.estimate_slope.is_some() {
         entries.push(Entry {
-            swatch: Swatch::Line(style::MANIFOLD.into(), theme.line, Some((6.0, 3.0))),
+            swatch: Swatch::Line(
+                style::MANIFOLD.into(),
+                estimate_stroke(&theme).width,
+                estimate_stroke(&theme).dash,
+            ),
             label: "paper's estimate $τ$/($B$ $m$ $L$²)".into(),
         });
     }
@@ -169,7 +173,7 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
     Ok(())
 }
 
-/// The steps, the estimate and the jumps, clipped to the plot.
+/// The steps, the jumps and the estimate over them, clipped to the plot.
 fn draw_steps(
     canvas: &Canvas,
     steps: &[Step],
@@ -188,20 +192,6 @@ fn draw_steps(
     let down: Color = style::series_color(1).into();
     let (l, t, r, b) = frame.plot;
     canvas.clip(Some((l, t, r, b)));
-    if let Some(slope) = look.estimate_slope {
-        canvas.stroke(
-            Path::polyline([
-                frame.to_px((x_low, slope * x_low)),
-                frame.to_px((x_high, slope * x_high)),
-            ]),
-            style::MANIFOLD.into(),
-            Stroke {
-                width: theme.line,
-                cap: Cap::Butt,
-                dash: Some((3.0 * theme.line, 1.5 * theme.line)),
-            },
-        );
-    }
     // Down first and wider: where the passes agree, both stay visible.
     for (is_up, color, width) in [(false, down, 2.2 * theme.line), (true, up, theme.line)] {
         // A branch is drawn between its steps except across its jumps.
@@ -249,7 +239,27 @@ fn draw_steps(
         );
         arrowhead(canvas, p, q, style::INK.into(), 3.0 * theme.line);
     }
+    // The estimate last, thin and dashed: over the branches it lies on, both show.
+    if let Some(slope) = look.estimate_slope {
+        canvas.stroke(
+            Path::polyline([
+                frame.to_px((x_low, slope * x_low)),
+                frame.to_px((x_high, slope * x_high)),
+            ]),
+            style::MANIFOLD.into(),
+            estimate_stroke(&theme),
+        );
+    }
     canvas.clip(None);
+}
+
+/// The paper's estimate's line: thin and dashed, drawn over the branches.
+fn estimate_stroke(theme: &Theme) -> Stroke {
+    Stroke {
+        width: 0.6 * theme.line,
+        cap: Cap::Butt,
+        dash: Some((4.0 * theme.line, 2.0 * theme.line)),
+    }
 }
 
 /// A filled arrowhead at the middle of p → q, pointing towards q.

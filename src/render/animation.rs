@@ -254,6 +254,7 @@ impl<'a> AnimationJob<'a> {
             layout,
             output.title.as_deref().or(scenario.title.as_deref()),
             &ghost_labels(scenario, output.degrees),
+            &[],
         )
         .map_err(|e| context.failure(output, e))?;
         let doing = || format!("drawing the background of {}", output.file.display());

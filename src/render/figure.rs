@@ -78,7 +78,7 @@ impl Figure<'_> {
                 ghosts,
                 pose,
             } => {
-                arm::draw_background(&canvas, layout, *title, ghosts)?;
+                arm::draw_background(&canvas, layout, *title, ghosts, std::slice::from_ref(pose))?;
                 arm::draw_pose(&canvas, layout, pose);
             }
             Figure::Phase(portrait, title) => draw_phase(
