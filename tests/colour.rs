@@ -115,7 +115,13 @@ fn the_first_trajectories_stay_apart_under_deuteranopia() {
         .collect();
     colours.sort_by_key(|&(_, n)| std::cmp::Reverse(n));
     assert!(colours.len() >= N, "{colours:?}");
-    let colours: Vec<(u8, u8, u8)> = colours[..N].iter().map(|&(c, _)| c).collect();
+    // Black (the cycle's sixth) has no chroma and is left out of the colours read; it
+    // stands apart from every colour under any colour vision.
+    let chromatic = style::SERIES[..N]
+        .iter()
+        .filter(|c| chroma((c.0, c.1, c.2)) >= 40)
+        .count();
+    let colours: Vec<(u8, u8, u8)> = colours[..chromatic].iter().map(|&(c, _)| c).collect();
     let mut worst = f64::INFINITY;
     for (i, &a) in colours.iter().enumerate() {
         for &b in &colours[i + 1..] {
@@ -214,5 +220,143 @@ fn the_reference_run_lies_on_top() {
             10 * shown >= 9 * all,
             "joint {joint}: {shown} px of the reference's colour beside the other run, {all} alone"
         );
+    }
+}
+
+#[test]
+fn manifolds_lie_under_the_trajectories() {
+    // fig5: the orange spiral in the left well lies among the dotted unstable manifolds
+    // and the dashed basin boundaries; drawn over it, they hid a third of its pixels.
+    let shipped = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/underpowered_negative.toml"),
+    )
+    .unwrap();
+    let with = shipped.replace("arrows = [36, 28]", "arrows = [36, 28]\nlegend = \"none\"");
+    let without = with.replace("legend = \"none\"", "legend = \"none\"\nseparatrices = false");
+    assert!(with != shipped && without != with);
+    let of = |toml: &str| {
+        histogram(&pixels(
+            &render(toml).path().join("out/scenario/fig5_phase.png"),
+        ))
+    };
+    let (with, without) = (of(&with), of(&without));
+    for i in 0..3 {
+        let c = style::series_color(i);
+        let count =
+            |h: &HashMap<(u8, u8, u8), usize>| h.get(&(c.0, c.1, c.2)).copied().unwrap_or(0);
+        let (shown, all) = (count(&with), count(&without));
+        eprintln!("trajectory {i}: {shown} px of its colour among the manifolds, {all} without");
+        assert!(all >= 300, "{all}");
+        assert!(
+            100 * shown >= 97 * all,
+            "trajectory {i}: {shown} px of its colour among the manifolds, {all} without"
+        );
+    }
+}
+
+/// Every colour a line can take: trajectories and joints, the runs beside the scenario's
+/// own, basin trajectories, rotations, manifolds, ink, the trail and the arm.
+fn line_colours() -> Vec<(String, (u8, u8, u8))> {
+    let rgb = |c: plotters::style::RGBColor| (c.0, c.1, c.2);
+    let mut all = Vec::new();
+    for i in 0..style::SERIES.len() {
+        for run in 0..4 {
+            all.push((format!("joint {i}, run {run}"), rgb(style::run_color(i, run))));
+        }
+    }
+    for c in armsim::draw::basins::trajectory_colors() {
+        all.push(("basin trajectory".into(), (c.r, c.g, c.b)));
+    }
+    for (name, c) in [
+        ("orbit", style::ORBIT),
+        ("manifold", style::MANIFOLD),
+        ("ink", style::INK),
+        ("trail", style::TRAIL),
+        ("arm", style::ARM),
+        ("mass", style::MASS),
+    ] {
+        all.push((name.into(), rgb(c)));
+    }
+    all
+}
+
+#[test]
+fn every_line_colour_has_3_to_1_contrast_on_white() {
+    // WCAG 2.1 non-text contrast, computed here from its definition (not the program's).
+    let luminance = |(r, g, b): (u8, u8, u8)| {
+        0.2126 * linear(r) + 0.7152 * linear(g) + 0.0722 * linear(b)
+    };
+    let ratio = |c| 1.05 / (luminance(c) + 0.05);
+    for (name, c) in line_colours() {
+        let r = ratio(c);
+        eprintln!("{name} {c:?}: {r:.2}:1 on white");
+        assert!(r >= 3.0, "{name} {c:?} has {r:.2}:1 on white");
+        assert!((style::contrast(c, (255, 255, 255)) - r).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn compared_runs_print_on_white() {
+    // four_joint_compare draws the paper model's run beside the rigid one: every line
+    // colour on its series (the commonest exact colours with a hue) has 3:1 on white.
+    let shipped = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/four_joint_compare.toml"),
+    )
+    .unwrap();
+    // At scale 3 a line is 6 px wide: its core pixels (all four neighbours alike) are its
+    // own colour, not an anti-aliased mix with the background.
+    let toml = shipped.replace("size = [800, 900]", "size = [800, 900]\nscale = 3");
+    assert_ne!(toml, shipped);
+    let dir = render(&toml);
+    let folder = dir.path().join("out/scenario");
+    let file = std::fs::read_dir(&folder)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| {
+            p.extension().is_some_and(|e| e == "png")
+                && p.file_name().unwrap().to_string_lossy().contains("series")
+        })
+        .expect("a series PNG");
+    let image = pixels(&file);
+    let width = image::image_dimensions(&file).unwrap().0 as usize;
+    let mut counts: HashMap<(u8, u8, u8), usize> = HashMap::new();
+    for i in width + 1..image.len() - width - 1 {
+        let c = image[i];
+        if [i - 1, i + 1, i - width, i + width].iter().all(|&j| image[j] == c) {
+            *counts.entry(c).or_insert(0) += 1;
+        }
+    }
+    let luminance = |(r, g, b): (u8, u8, u8)| {
+        0.2126 * linear(r) + 0.7152 * linear(g) + 0.0722 * linear(b)
+    };
+    let mut lines: Vec<((u8, u8, u8), usize)> = counts
+        .into_iter()
+        .filter(|&(c, n)| n >= 500 && chroma(c) >= 40)
+        .collect();
+    lines.sort_by_key(|&(_, n)| std::cmp::Reverse(n));
+    assert!(lines.len() >= 8, "{lines:?}");
+    for (c, n) in lines {
+        let r = 1.05 / (luminance(c) + 0.05);
+        eprintln!("{c:?}: {n} px, {r:.2}:1 on white");
+        assert!(r >= 3.0, "{c:?} ({n} px) has {r:.2}:1 on white");
+    }
+}
+
+#[test]
+fn neighbouring_joints_differ_in_hue_and_for_deuteranopes() {
+    // Joints 1–4 (four_joint, torque_ramp): each next to the other in the legend and
+    // often on the same curves. Two oranges (joints 2 and 4) were 18° apart in hue.
+    let rgb = |c: plotters::style::RGBColor| (c.0, c.1, c.2);
+    let first: Vec<(u8, u8, u8)> = style::SERIES[..4].iter().map(|&c| rgb(c)).collect();
+    for (i, &a) in first.iter().enumerate() {
+        for &b in &first[i + 1..] {
+            let d = delta_e(lab(deuteranopia(a)), lab(deuteranopia(b)));
+            assert!(d > MIN_DELTA_E, "{a:?} and {b:?}: ΔE {d:.1} under deuteranopia");
+            let (Some(ha), Some(hb)) = (style::hue(a), style::hue(b)) else {
+                continue;
+            };
+            let h = style::hue_distance(ha, hb);
+            assert!(h >= 30.0, "{a:?} and {b:?} are {h:.0}° apart in hue");
+        }
     }
 }

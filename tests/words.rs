@@ -264,3 +264,35 @@ arrows = [8, 6]
     assert!(found.iter().any(|l| l == bar), "{bar:?} not in {found:?}");
     assert!(!found.iter().any(|l| l == "|(θ̇, θ̈)|"), "{found:?}");
 }
+
+#[test]
+fn shipped_titles_and_labels_read_as_printed() {
+    // User-written words of the shipped scenarios: powers as 10⁻⁶, not 1e-6; symbols
+    // with subscript indices (τ₁), not τ1.
+    let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(folder).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        for line in text.lines() {
+            let line = line.trim();
+            if !(line.starts_with("title") || line.starts_with("label")) {
+                continue;
+            }
+            checked += 1;
+            let chars: Vec<char> = line.chars().collect();
+            let e_power = chars.windows(3).any(|w| {
+                w[0].is_ascii_digit() && w[1] == 'e' && (w[2] == '-' || w[2].is_ascii_digit())
+            });
+            let plain_index = chars
+                .windows(2)
+                .any(|w| "τθωBLm".contains(w[0]) && w[1].is_ascii_digit());
+            assert!(!e_power, "{}: {line}", path.display());
+            assert!(!plain_index, "{}: {line}", path.display());
+        }
+    }
+    assert!(checked >= 15, "{checked}");
+}
