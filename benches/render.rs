@@ -29,7 +29,7 @@ fn scenario(name: &str) -> Scenario {
 
 fn background(layout: &ArmLayout) -> Vec<u8> {
     let canvas = Canvas::new(SIZE);
-    arm::draw_background(&canvas, layout, Some("1-joint problem"), &[]).unwrap();
+    arm::draw_background(&canvas, layout, Some("1-joint problem"), &[], &[]).unwrap();
     raster::render(&canvas.take(), 1.0).take()
 }
 

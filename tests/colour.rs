@@ -232,7 +232,10 @@ fn manifolds_lie_under_the_trajectories() {
     )
     .unwrap();
     let with = shipped.replace("arrows = [36, 28]", "arrows = [36, 28]\nlegend = \"none\"");
-    let without = with.replace("legend = \"none\"", "legend = \"none\"\nseparatrices = false");
+    let without = with.replace(
+        "legend = \"none\"",
+        "legend = \"none\"\nseparatrices = false",
+    );
     assert!(with != shipped && without != with);
     let of = |toml: &str| {
         histogram(&pixels(
@@ -261,7 +264,10 @@ fn line_colours() -> Vec<(String, (u8, u8, u8))> {
     let mut all = Vec::new();
     for i in 0..style::SERIES.len() {
         for run in 0..4 {
-            all.push((format!("joint {i}, run {run}"), rgb(style::run_color(i, run))));
+            all.push((
+                format!("joint {i}, run {run}"),
+                rgb(style::run_color(i, run)),
+            ));
         }
     }
     for c in armsim::draw::basins::trajectory_colors() {
@@ -283,9 +289,8 @@ fn line_colours() -> Vec<(String, (u8, u8, u8))> {
 #[test]
 fn every_line_colour_has_3_to_1_contrast_on_white() {
     // WCAG 2.1 non-text contrast, computed here from its definition (not the program's).
-    let luminance = |(r, g, b): (u8, u8, u8)| {
-        0.2126 * linear(r) + 0.7152 * linear(g) + 0.0722 * linear(b)
-    };
+    let luminance =
+        |(r, g, b): (u8, u8, u8)| 0.2126 * linear(r) + 0.7152 * linear(g) + 0.0722 * linear(b);
     let ratio = |c| 1.05 / (luminance(c) + 0.05);
     for (name, c) in line_colours() {
         let r = ratio(c);
@@ -322,13 +327,15 @@ fn compared_runs_print_on_white() {
     let mut counts: HashMap<(u8, u8, u8), usize> = HashMap::new();
     for i in width + 1..image.len() - width - 1 {
         let c = image[i];
-        if [i - 1, i + 1, i - width, i + width].iter().all(|&j| image[j] == c) {
+        if [i - 1, i + 1, i - width, i + width]
+            .iter()
+            .all(|&j| image[j] == c)
+        {
             *counts.entry(c).or_insert(0) += 1;
         }
     }
-    let luminance = |(r, g, b): (u8, u8, u8)| {
-        0.2126 * linear(r) + 0.7152 * linear(g) + 0.0722 * linear(b)
-    };
+    let luminance =
+        |(r, g, b): (u8, u8, u8)| 0.2126 * linear(r) + 0.7152 * linear(g) + 0.0722 * linear(b);
     let mut lines: Vec<((u8, u8, u8), usize)> = counts
         .into_iter()
         .filter(|&(c, n)| n >= 500 && chroma(c) >= 40)
@@ -351,7 +358,10 @@ fn neighbouring_joints_differ_in_hue_and_for_deuteranopes() {
     for (i, &a) in first.iter().enumerate() {
         for &b in &first[i + 1..] {
             let d = delta_e(lab(deuteranopia(a)), lab(deuteranopia(b)));
-            assert!(d > MIN_DELTA_E, "{a:?} and {b:?}: ΔE {d:.1} under deuteranopia");
+            assert!(
+                d > MIN_DELTA_E,
+                "{a:?} and {b:?}: ΔE {d:.1} under deuteranopia"
+            );
             let (Some(ha), Some(hb)) = (style::hue(a), style::hue(b)) else {
                 continue;
             };
