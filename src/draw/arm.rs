@@ -235,16 +235,33 @@ pub fn draw_background(
             draw_pose(&probe, layout, pose);
             ink.add(&probe.take().items, true);
         }
+        // The caption's box (text is no ink to legends): a corner on it is never taken.
+        let captions: Vec<Rect> = poses
+            .iter()
+            .filter_map(|pose| {
+                let size = caption_size(layout, pose.caption)?;
+                let (x, y) = caption_origin(layout);
+                let (w, h) = text::measure(pose.caption, size);
+                Some((x, y, x + w, y + h))
+            })
+            .collect();
+        let overlaps = |(x, y): Point| {
+            captions.iter().any(|c| {
+                x - width - theme.gap < c.2
+                    && x + theme.gap > c.0
+                    && y - height - theme.gap < c.3
+                    && y + theme.gap > c.1
+            })
+        };
         let anchor = corners
             .into_iter()
+            .filter(|&corner| !overlaps(corner))
             .min_by_key(|&(x, y)| {
-                ink.count((
-                    x - width - theme.gap,
-                    y - height - theme.gap,
-                    x + theme.gap,
-                    y + theme.gap,
-                ))
-                .0
+                // With a clearance of a dot and a gap around the note: ink that only
+                // touches it counts.
+                let clear = theme.dot + theme.gap;
+                ink.count((x - width - clear, y - height - clear, x + clear, y + clear))
+                    .0
             })
             .unwrap_or(corners[0]);
         let left = anchor.0 - width;
