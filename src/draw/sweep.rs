@@ -89,7 +89,11 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
     }
     if look.estimate_slope.is_some() {
         entries.push(Entry {
-            swatch: Swatch::Line(style::MANIFOLD.into(), theme.line, estimate_dash(&theme)),
+            swatch: Swatch::Line(
+                style::MANIFOLD.into(),
+                estimate_stroke(&theme).width,
+                estimate_stroke(&theme).dash,
+            ),
             label: "paper's estimate $τ$/($B$ $m$ $L$²)".into(),
         });
     }
@@ -194,7 +198,7 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
     Ok(())
 }
 
-/// The steps, the estimate and the jumps, clipped to the plot.
+/// The steps, the jumps and the estimate over them, clipped to the plot.
 fn draw_steps(
     canvas: &Canvas,
     steps: &[Step],
@@ -213,20 +217,6 @@ fn draw_steps(
     let down: Color = style::series_color(1).into();
     let (l, t, r, b) = frame.plot;
     canvas.clip(Some((l, t, r, b)));
-    if let Some(slope) = look.estimate_slope {
-        canvas.stroke(
-            Path::polyline([
-                frame.to_px((x_low, slope * x_low)),
-                frame.to_px((x_high, slope * x_high)),
-            ]),
-            style::MANIFOLD.into(),
-            Stroke {
-                width: theme.line,
-                cap: Cap::Butt,
-                dash: estimate_dash(&theme),
-            },
-        );
-    }
     // Down first and wider: where the passes agree, both stay visible.
     for (is_up, color) in [(false, down), (true, up)] {
         let width = branch_width(is_up, &theme);
@@ -275,6 +265,17 @@ fn draw_steps(
         );
         legend::arrowhead(canvas, p, q, style::INK.into(), ARROW * theme.line);
     }
+    // The estimate last, thin and dashed: over the branches it lies on, both show.
+    if let Some(slope) = look.estimate_slope {
+        canvas.stroke(
+            Path::polyline([
+                frame.to_px((x_low, slope * x_low)),
+                frame.to_px((x_high, slope * x_high)),
+            ]),
+            style::MANIFOLD.into(),
+            estimate_stroke(&theme),
+        );
+    }
     canvas.clip(None);
 }
 
@@ -299,4 +300,13 @@ fn jump_dash(theme: &Theme) -> Option<(f64, f64)> {
 /// The paper's estimate's dash: long dashes (grey), unlike a jump's short ones.
 fn estimate_dash(theme: &Theme) -> Option<(f64, f64)> {
     Some((4.5 * theme.line, 2.0 * theme.line))
+}
+
+/// The paper's estimate's line: thin, in long grey dashes, drawn over the branches.
+fn estimate_stroke(theme: &Theme) -> Stroke {
+    Stroke {
+        width: 0.6 * theme.line,
+        cap: Cap::Butt,
+        dash: estimate_dash(theme),
+    }
 }
