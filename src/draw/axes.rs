@@ -477,26 +477,6 @@ impl Ranged for Ticked {
     }
 }
 
-/// Starts a chart figure on `canvas`: the sizes for its size, the background, and the
-/// title if any (user text, set as written: no markup). Returns the sizes and where the
-/// content below the title starts, px.
-pub fn begin(canvas: &Canvas, title: Option<&str>) -> (Theme, f64) {
-    let theme = canvas.theme();
-    canvas.clear(style::BACKGROUND.into());
-    let top = match title {
-        Some(title) => heading(
-            canvas,
-            &text::literal(title),
-            theme.title,
-            style::INK.into(),
-            theme.pad,
-            &theme,
-        ),
-        None => theme.pad,
-    };
-    (theme, top)
-}
-
 /// Starts a chart: the background, then `title` unless it is `dropped` to make room (a
 /// paper's caption replaces it; noted on the canvas as left out). Returns where the
 /// content starts, px.

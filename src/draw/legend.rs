@@ -7,7 +7,7 @@
 //! region edge — not the background arrow field), the legend goes outside the axes
 //! ([`plan_outside`]: below them in columns, or right of them).
 
-use super::axes::Rect;
+use super::axes::{AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
 use super::scene::{Cap, Color, Item, Path, Point, Segment, Stroke};
 use super::style::{self, Theme};
@@ -111,11 +111,6 @@ pub fn columns_within(entries: &[Entry], theme: &Theme, width: f64) -> Option<us
         .find(|&n| legend_size_in(entries, theme, n).0 <= width)
         // Columns as filled: 5 entries asked in 4 columns fill 3 of 2 rows.
         .map(|n| entries.len().max(1).div_ceil(rows(entries.len(), n)))
-}
-
-/// Draws a one-column legend with its top-left corner at `at`, px.
-pub fn draw_legend(canvas: &Canvas, entries: &[Entry], at: Point, theme: &Theme) {
-    draw_legend_in(canvas, entries, at, theme, 1);
 }
 
 /// Draws a legend in `columns` columns with its top-left corner at `at`, px. The box is
@@ -520,6 +515,50 @@ pub enum Outside {
     Below { columns: usize, height: f64 },
     /// Right of the axes (and of a colour bar); takes `width` px.
     Right { width: f64 },
+}
+
+impl Outside {
+    /// The axes of `spec` laid out in `outer` (px) beside this legend of `entries` set at
+    /// `lt`, the legend's top-left corner and its columns. `beside` is what stands right of
+    /// the axes before a legend there (a colour bar's width, px); the figure is `width` px.
+    #[allow(clippy::too_many_arguments)]
+    pub fn lay_out(
+        &self,
+        outer: Rect,
+        spec: &AxesSpec<'_>,
+        theme: &Theme,
+        entries: &[Entry],
+        lt: &Theme,
+        beside: f64,
+        width: f64,
+    ) -> (Frame, Point, usize) {
+        match *self {
+            Outside::Below {
+                columns,
+                height: taken,
+            } => {
+                let frame = Frame::layout(
+                    (outer.0, outer.1, outer.2, outer.3 - taken),
+                    spec,
+                    theme,
+                    None,
+                );
+                let size = legend_size_in(entries, lt, columns);
+                let at = below(frame.plot, frame.outer.3, size, width, lt);
+                (frame, at, columns)
+            }
+            Outside::Right { width: taken } => {
+                let frame = Frame::layout(
+                    (outer.0, outer.1, outer.2 - taken, outer.3),
+                    spec,
+                    theme,
+                    None,
+                );
+                let at = (frame.outer.2 + beside + theme.gap, frame.plot.1);
+                (frame, at, 1)
+            }
+        }
+    }
 }
 
 /// Where an outside legend may go for axes that fill `room` (px): below them in every

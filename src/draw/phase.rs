@@ -5,7 +5,7 @@
 use super::axes::{self, AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
 use super::colourbar::{ColourBar, viridis};
-use super::legend::{self, Entry, Ink, Inside, LegendPlace, Outside, Swatch};
+use super::legend::{self, Entry, Ink, Inside, LegendPlace, Swatch};
 use super::scene::{Cap, Color, Path, Point, Stroke};
 use super::style::{self, Theme};
 use super::ticks;
@@ -142,33 +142,9 @@ pub fn draw_phase(
         let mut candidates = Vec::new();
         for (rank, lt) in lts.iter().enumerate() {
             for plan in legend::plan_outside(&entries, lt, room) {
-                let (frame, at, columns) = match plan {
-                    Outside::Below {
-                        columns,
-                        height: taken,
-                    } => {
-                        let frame = Frame::layout(
-                            (outer.0, outer.1, outer.2, outer.3 - taken),
-                            &axes_spec,
-                            &theme,
-                            None,
-                        );
-                        let size = legend::legend_size_in(&entries, lt, columns);
-                        let at = legend::below(frame.plot, frame.outer.3, size, width, lt);
-                        (frame, at, columns)
-                    }
-                    // Right of the colour bar: the bar stays beside the arrows it explains.
-                    Outside::Right { width: taken } => {
-                        let frame = Frame::layout(
-                            (outer.0, outer.1, outer.2 - taken, outer.3),
-                            &axes_spec,
-                            &theme,
-                            None,
-                        );
-                        let at = (frame.outer.2 + bar_width + theme.gap, frame.plot.1);
-                        (frame, at, 1)
-                    }
-                };
+                // Right of the colour bar: the bar stays beside the arrows it explains.
+                let (frame, at, columns) =
+                    plan.lay_out(outer, &axes_spec, &theme, &entries, lt, bar_width, width);
                 if legend::roomy(frame.plot, room) && frame.left_out.is_empty() {
                     let (l, t, r, b) = frame.plot;
                     candidates.push((rank, (r - l) * (b - t), (frame, at, columns, *lt)));

@@ -4,7 +4,7 @@
 
 use super::axes::{self, AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
-use super::legend::{self, Entry, Ink, Inside, LegendPlace, Outside, Swatch};
+use super::legend::{self, Entry, Ink, Inside, LegendPlace, Swatch};
 use super::scene::{Cap, Color, Path, Point, Stroke};
 use super::style::{self, Theme};
 use super::{DrawError, dotted};
@@ -138,32 +138,8 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
         let mut candidates = Vec::new();
         for (rank, lt) in lts.iter().enumerate() {
             for plan in legend::plan_outside(&entries, lt, room) {
-                let (frame, at, columns) = match plan {
-                    Outside::Below {
-                        columns,
-                        height: taken,
-                    } => {
-                        let frame = Frame::layout(
-                            (room.0, room.1, room.2, room.3 - taken),
-                            &spec,
-                            &theme,
-                            None,
-                        );
-                        let size = legend::legend_size_in(&entries, lt, columns);
-                        let at = legend::below(frame.plot, frame.outer.3, size, width, lt);
-                        (frame, at, columns)
-                    }
-                    Outside::Right { width: taken } => {
-                        let frame = Frame::layout(
-                            (room.0, room.1, room.2 - taken, room.3),
-                            &spec,
-                            &theme,
-                            None,
-                        );
-                        let at = (frame.outer.2 + theme.gap, frame.plot.1);
-                        (frame, at, 1)
-                    }
-                };
+                let (frame, at, columns) =
+                    plan.lay_out(room, &spec, &theme, &entries, lt, 0.0, width);
                 if legend::roomy(frame.plot, room) && frame.left_out.is_empty() {
                     let (l, t, r, b) = frame.plot;
                     candidates.push((rank, (r - l) * (b - t), (frame, at, columns, *lt)));
