@@ -316,6 +316,7 @@ impl Frame {
     /// as matplotlib's do.
     pub fn draw_spines(&self, canvas: &Canvas, theme: &Theme) {
         let (l, t, r, b) = self.plot;
+        canvas.note_plot(self.plot);
         canvas.stroke_snapped(
             Path::rect(l, t, r, b),
             Color::from(style::INK),

@@ -43,6 +43,8 @@ pub struct Canvas {
     theme: Theme,
     /// What the drawers could not fit and left out ("legend", "colour bar"), in order.
     left_out: Rc<RefCell<Vec<&'static str>>>,
+    /// The plots' rectangles (left, top, right, bottom), px, as their frames were drawn.
+    plots: Rc<RefCell<Vec<(f64, f64, f64, f64)>>>,
 }
 
 impl Canvas {
@@ -61,6 +63,7 @@ impl Canvas {
             scene: Rc::new(RefCell::new(Scene::new(extent.0, extent.1))),
             theme,
             left_out: Rc::default(),
+            plots: Rc::default(),
         }
     }
 
@@ -104,6 +107,17 @@ impl Canvas {
     /// What has been left out so far ([`Self::leave_out`]).
     pub fn left_out(&self) -> Vec<&'static str> {
         self.left_out.borrow().clone()
+    }
+
+    /// Notes that a plot's frame is drawn round `rect` (left, top, right, bottom) px, so
+    /// that panels of a composed figure can line their plots up.
+    pub fn note_plot(&self, rect: (f64, f64, f64, f64)) {
+        self.plots.borrow_mut().push(rect);
+    }
+
+    /// The plots' rectangles noted so far ([`Self::note_plot`]).
+    pub fn plots(&self) -> Vec<(f64, f64, f64, f64)> {
+        self.plots.borrow().clone()
     }
 
     /// How many items have been drawn.

@@ -304,3 +304,140 @@ impl Scene {
         }
     }
 }
+
+/// A rectangle (left, top, right, bottom), px.
+pub type Rect = (f64, f64, f64, f64);
+
+impl Path {
+    /// The same path moved by `(dx, dy)` px.
+    pub fn moved(&self, (dx, dy): Point) -> Path {
+        let m = |(x, y): Point| (x + dx, y + dy);
+        Path {
+            segments: self
+                .segments
+                .iter()
+                .map(|s| match *s {
+                    Segment::Move(p) => Segment::Move(m(p)),
+                    Segment::Line(p) => Segment::Line(m(p)),
+                    Segment::Quad(c, p) => Segment::Quad(m(c), m(p)),
+                    Segment::Cubic(c1, c2, p) => Segment::Cubic(m(c1), m(c2), m(p)),
+                    Segment::Close => Segment::Close,
+                })
+                .collect(),
+        }
+    }
+}
+
+/// The rectangle both hold; an empty one well off the page when they do not meet (a
+/// zero-area clip would clip nothing in some encoders).
+fn intersect(a: Rect, b: Rect) -> Rect {
+    let (l, t, r, b) = (a.0.max(b.0), a.1.max(b.1), a.2.min(b.2), a.3.min(b.3));
+    if r > l && b > t {
+        (l, t, r, b)
+    } else {
+        (-2.0, -2.0, -1.0, -1.0)
+    }
+}
+
+impl Scene {
+    /// The clip in force after the last item (`None`: nothing clipped).
+    pub fn clip(&self) -> Option<Rect> {
+        self.items
+            .iter()
+            .rev()
+            .find_map(|item| match item {
+                Item::Clip(rect) => Some(*rect),
+                _ => None,
+            })
+            .flatten()
+    }
+
+    /// Draws `other` over this scene with its top-left corner at `offset` px: every path,
+    /// text origin, gradient and clip moved by it, all of it clipped to `other`'s own
+    /// rectangle there (within the clip in force here), and that clip restored after.
+    pub fn place(&mut self, other: Scene, offset: Point) {
+        let (dx, dy) = offset;
+        let outer = self.clip();
+        let own = (dx, dy, dx + other.width, dy + other.height);
+        let within = |rect: Rect| match outer {
+            Some(outer) => intersect(intersect(rect, own), outer),
+            None => intersect(rect, own),
+        };
+        self.items.push(Item::Clip(Some(within(own))));
+        for item in other.items {
+            self.items.push(match item {
+                Item::Fill { path, color } => Item::Fill {
+                    path: path.moved(offset),
+                    color,
+                },
+                Item::Stroke {
+                    path,
+                    color,
+                    stroke,
+                    snap,
+                } => Item::Stroke {
+                    path: path.moved(offset),
+                    color,
+                    stroke,
+                    snap,
+                },
+                Item::Gradient { rect, stops } => Item::Gradient {
+                    rect: (rect.0 + dx, rect.1 + dy, rect.2 + dx, rect.3 + dy),
+                    stops,
+                },
+                Item::Text(mut run) => {
+                    run.origin = (run.origin.0 + dx, run.origin.1 + dy);
+                    Item::Text(run)
+                }
+                Item::Clip(rect) => Item::Clip(Some(within(
+                    rect.map_or(own, |r| (r.0 + dx, r.1 + dy, r.2 + dx, r.3 + dy)),
+                ))),
+            });
+        }
+        self.items.push(Item::Clip(outer));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rect_item(l: f64, t: f64, r: f64, b: f64) -> Item {
+        Item::Fill {
+            path: Path::rect(l, t, r, b),
+            color: Color::rgb(0, 0, 0),
+        }
+    }
+
+    #[test]
+    fn placing_moves_everything_and_restores_the_clip() {
+        let mut panel = Scene::new(10.0, 20.0);
+        panel.items.push(rect_item(1.0, 2.0, 3.0, 4.0));
+        panel.items.push(Item::Clip(Some((-5.0, 5.0, 8.0, 30.0))));
+        panel.items.push(Item::Gradient {
+            rect: (0.0, 0.0, 1.0, 1.0),
+            stops: vec![(0.0, Color::rgb(1, 2, 3))],
+        });
+        panel.items.push(Item::Clip(None));
+        let mut figure = Scene::new(100.0, 100.0);
+        figure.items.push(Item::Clip(Some((0.0, 0.0, 50.0, 50.0))));
+        figure.place(panel, (40.0, 10.0));
+        let items = &figure.items;
+        // Clipped to the panel's rectangle within the figure's clip.
+        assert_eq!(items[1], Item::Clip(Some((40.0, 10.0, 50.0, 30.0))));
+        assert_eq!(items[2], rect_item(41.0, 12.0, 43.0, 14.0));
+        // The panel's own clip moved and intersected.
+        assert_eq!(items[3], Item::Clip(Some((40.0, 15.0, 48.0, 30.0))));
+        assert!(matches!(
+            items[4],
+            Item::Gradient {
+                rect: (40.0, 10.0, 41.0, 11.0),
+                ..
+            }
+        ));
+        // Its "no clip" is its rectangle, and the figure's clip is back after it.
+        assert_eq!(items[5], Item::Clip(Some((40.0, 10.0, 50.0, 30.0))));
+        assert_eq!(items[6], Item::Clip(Some((0.0, 0.0, 50.0, 50.0))));
+        assert_eq!(figure.clip(), Some((0.0, 0.0, 50.0, 50.0)));
+    }
+}

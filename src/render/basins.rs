@@ -3,14 +3,27 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::analysis::basins::{self, basin_map_counting};
-use crate::analysis::phase::portrait_at;
+use crate::analysis::basins::{self, BasinMap, basin_map_counting};
+use crate::analysis::phase::{PhasePortrait, portrait_at};
 use crate::analysis::separatrix::in_view;
 use crate::deadline::percent;
 use crate::scenario::{Basins, Output, Phase};
 
 use super::figure::Figure;
-use super::{Context, RenderError, Rendered};
+use super::{Context, RenderError, Rendered, Sheet};
+
+/// A basin map and its trajectories computed for one sheet, ready to draw.
+pub struct Prepared {
+    map: BasinMap,
+    portrait: PhasePortrait,
+    title: Option<String>,
+}
+
+impl Prepared {
+    pub fn figure(&self) -> Figure<'_> {
+        Figure::Basins(&self.map, &self.portrait, self.title.as_deref())
+    }
+}
 
 /// Computes and draws the basin map `spec` of `context`'s scenario.
 pub fn render(
@@ -18,6 +31,25 @@ pub fn render(
     output: &Output,
     spec: &Basins,
 ) -> Result<Rendered, RenderError> {
+    let title = output.title.as_ref().or(context.scenario.title.as_ref());
+    let prepared = prepare(context, output, spec, &Sheet::of(output), title.cloned())?;
+    let artifact = context.still(output, &prepared.figure())?;
+    let data = match &spec.data {
+        Some(data) => Some(context.data(data, basins::csv(&prepared.map).as_bytes())?),
+        None => None,
+    };
+    Ok(Rendered { artifact, data })
+}
+
+/// Computes the basin map `spec` of `context`'s scenario, with its trajectories and
+/// separatrices, for `sheet` (at its device pixels), titled `title`.
+pub fn prepare(
+    context: &Context<'_>,
+    output: &Output,
+    spec: &Basins,
+    sheet: &Sheet,
+    title: Option<String>,
+) -> Result<Prepared, RenderError> {
     let scenario = context.scenario;
     let done = AtomicU64::new(0);
     let cells = u64::from(spec.resolution.0) * u64::from(spec.resolution.1);
@@ -46,7 +78,7 @@ pub fn render(
         trajectories: spec.trajectories.clone(),
         separatrices: false,
     };
-    let (width, height) = super::pixel_size(output);
+    let (width, height) = sheet.pixels();
     let mut portrait = portrait_at(scenario, &plane, (f64::from(width), f64::from(height)))
         .map_err(|e| context.stopped(e, plane_doing))?;
     if spec.separatrices {
@@ -66,15 +98,9 @@ pub fn render(
             ))
         })?;
     }
-    let figure = Figure::Basins(
-        &map,
-        &portrait,
-        output.title.as_deref().or(scenario.title.as_deref()),
-    );
-    let artifact = context.still(output, &figure)?;
-    let data = match &spec.data {
-        Some(data) => Some(context.data(data, basins::csv(&map).as_bytes())?),
-        None => None,
-    };
-    Ok(Rendered { artifact, data })
+    Ok(Prepared {
+        map,
+        portrait,
+        title,
+    })
 }

@@ -36,6 +36,15 @@ pub enum Figure<'a> {
     Sweep(&'a [Step], SweepLook<'a>),
 }
 
+/// A figure drawn on a sheet.
+pub struct Drawn {
+    pub scene: Scene,
+    /// What the drawing could not fit and left out ("title", "legend" …), in order.
+    pub left_out: Vec<&'static str>,
+    /// The plots' rectangles (left, top, right, bottom), px, in drawing order.
+    pub plots: Vec<(f64, f64, f64, f64)>,
+}
+
 /// The drawing's legend placement for a scenario's.
 pub fn legend_place(legend: Legend) -> LegendPlace {
     match legend {
@@ -69,7 +78,14 @@ impl Figure<'_> {
     /// The figure as a scene of `output`'s logical size, and what the drawing could not
     /// fit and left out ("title", "legend", "colour bar", "slice note"), in order.
     pub fn drawn(&self, output: &Output) -> Result<(Scene, Vec<&'static str>), DrawError> {
-        let canvas = super::canvas(output);
+        let drawn = self.drawn_on(output, &super::Sheet::of(output))?;
+        Ok((drawn.scene, drawn.left_out))
+    }
+
+    /// [`Self::drawn`] on `sheet` (a panel of a composed figure), with `output`'s legend
+    /// and angle fields.
+    pub fn drawn_on(&self, output: &Output, sheet: &super::Sheet) -> Result<Drawn, DrawError> {
+        let canvas = sheet.canvas();
         let legend = legend_place(output.legend);
         match self {
             Figure::Arm {
@@ -123,7 +139,11 @@ impl Figure<'_> {
                 },
             )?,
         }
-        Ok((canvas.take(), canvas.left_out()))
+        Ok(Drawn {
+            scene: canvas.take(),
+            left_out: canvas.left_out(),
+            plots: canvas.plots(),
+        })
     }
 }
 
@@ -164,9 +184,21 @@ impl Context<'_> {
     pub fn still(&self, output: &Output, figure: &Figure<'_>) -> Result<Artifact, RenderError> {
         let doing = || format!("drawing {}", output.file.display());
         self.check_time(doing)?;
-        let (mut scene, left_out) = figure.drawn(output).map_err(|e| self.failure(output, e))?;
+        let (scene, left_out) = figure.drawn(output).map_err(|e| self.failure(output, e))?;
         self.warn_left_out(output, &left_out);
-        scene.title = figure.title().map(str::to_string).or_else(|| {
+        self.write_still(output, scene, figure.title())
+    }
+
+    /// Writes `scene` as the PNG, SVG or PDF `output` names, titled `title` (else by the
+    /// file's stem) for the document. The clock is read before encoding and writing.
+    pub fn write_still(
+        &self,
+        output: &Output,
+        mut scene: Scene,
+        title: Option<&str>,
+    ) -> Result<Artifact, RenderError> {
+        let doing = || format!("drawing {}", output.file.display());
+        scene.title = title.map(str::to_string).or_else(|| {
             output
                 .file
                 .file_stem()

@@ -1,22 +1,58 @@
 //! A `frame` output: the arm at one time t, with its variants drawn faint, as a still.
 
-use crate::draw::arm::{self, ArmPose};
+use crate::draw::arm::{self, ArmLayout, ArmPose};
 use crate::ode::SolverError;
 use crate::scenario::Output;
 use crate::trajectory::RunError;
 
 use super::figure::Figure;
 use super::run::{arm_points, ghost_labels, state_at, variant_failure, variant_models};
-use super::{Context, RenderError, Rendered};
+use super::{Context, RenderError, Rendered, Sheet};
+
+/// The arm at one time laid out on one sheet, ready to draw.
+pub struct Prepared {
+    layout: ArmLayout,
+    title: Option<String>,
+    labels: Vec<String>,
+    points: Vec<(f64, f64)>,
+    caption: String,
+    ghosts: Vec<Vec<(f64, f64)>>,
+}
+
+impl Prepared {
+    pub fn figure(&self) -> Figure<'_> {
+        Figure::Arm {
+            layout: &self.layout,
+            title: self.title.as_deref(),
+            ghosts: &self.labels,
+            pose: ArmPose {
+                points: &self.points,
+                trail: &[],
+                caption: &self.caption,
+                ghosts: &self.ghosts,
+            },
+        }
+    }
+}
 
 /// Draws the arm of `context`'s scenario at `t` (s) as `output` asks.
 pub fn render(context: &Context<'_>, output: &Output, t: f64) -> Result<Rendered, RenderError> {
+    let title = output.title.as_ref().or(context.scenario.title.as_ref());
+    let prepared = prepare(context, output, t, &Sheet::of(output), title.cloned())?;
+    Ok(Rendered::alone(context.still(output, &prepared.figure())?))
+}
+
+/// Simulates the arm of `context`'s scenario to `t` (s) and lays it out on `sheet`, titled
+/// `title`.
+pub fn prepare(
+    context: &Context<'_>,
+    output: &Output,
+    t: f64,
+    sheet: &Sheet,
+    title: Option<String>,
+) -> Result<Prepared, RenderError> {
     let scenario = context.scenario;
-    let layout = super::arm_layout(
-        output,
-        scenario.arm.reach(),
-        output.title.as_deref().or(scenario.title.as_deref()),
-    );
+    let layout = sheet.arm_layout(scenario.arm.reach(), title.as_deref());
     let model = scenario.build_model();
     let frame_doing = || format!("simulating the frame {}", output.file.display());
     let state =
@@ -54,17 +90,12 @@ pub fn render(context: &Context<'_>, output: &Output, t: f64) -> Result<Rendered
     } else {
         String::new()
     };
-    let labels = ghost_labels(scenario, output.degrees);
-    let figure = Figure::Arm {
-        layout: &layout,
-        title: output.title.as_deref().or(scenario.title.as_deref()),
-        ghosts: &labels,
-        pose: ArmPose {
-            points: &points,
-            trail: &[],
-            caption: &caption,
-            ghosts: &ghosts,
-        },
-    };
-    Ok(Rendered::alone(context.still(output, &figure)?))
+    Ok(Prepared {
+        layout,
+        title,
+        labels: ghost_labels(scenario, output.degrees),
+        points,
+        caption,
+        ghosts,
+    })
 }

@@ -10,6 +10,7 @@
 pub mod animation;
 pub mod basins;
 pub mod batch;
+pub mod composed;
 pub mod figure;
 pub mod frame;
 pub mod pass;
@@ -100,6 +101,44 @@ pub fn theme(output: &Output) -> crate::draw::style::Theme {
     crate::draw::style::Theme::for_output(output.size, output.physical.is_some(), output.font_size)
 }
 
+/// Where a figure is drawn: an output's whole image, or a panel of a composed figure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sheet {
+    /// Width and height, logical px.
+    pub extent: (f64, f64),
+    /// Device pixels per logical pixel.
+    pub scale: f64,
+    /// The sizes it is drawn with.
+    pub theme: crate::draw::style::Theme,
+}
+
+impl Sheet {
+    /// The whole image of `output`, in its own sizes.
+    pub fn of(output: &Output) -> Self {
+        Self {
+            extent: output.extent(),
+            scale: output.scale,
+            theme: theme(output),
+        }
+    }
+
+    /// Its size in device pixels, rounded (as [`pixel_size`]).
+    pub fn pixels(&self) -> (u32, u32) {
+        let side = |v: f64| (v * self.scale).round().max(1.0) as u32;
+        (side(self.extent.0), side(self.extent.1))
+    }
+
+    /// An empty canvas of it.
+    pub fn canvas(&self) -> crate::draw::canvas::Canvas {
+        crate::draw::canvas::Canvas::sized(self.extent, self.theme)
+    }
+
+    /// The arm's layout on it of an arm of `reach` m, with `title` above it.
+    pub fn arm_layout(&self, reach: f64, title: Option<&str>) -> crate::draw::arm::ArmLayout {
+        crate::draw::arm::ArmLayout::sized(self.extent, self.theme, self.scale, reach, title)
+    }
+}
+
 /// An empty canvas of `output`'s size and sizes.
 pub fn canvas(output: &Output) -> crate::draw::canvas::Canvas {
     crate::draw::canvas::Canvas::sized(output.extent(), theme(output))
@@ -142,7 +181,7 @@ impl Context<'_> {
     /// Notes that `output`'s figure left out `left_out` (nothing if empty), as one line:
     /// `scenarios/x.toml: outputs[1]: legend left out: no room at 350×260` (the size as
     /// the output gives it: `size` in px, or `width` × `height` in mm).
-    pub fn warn_left_out(&self, output: &Output, left_out: &[&str]) {
+    pub fn warn_left_out<S: AsRef<str>>(&self, output: &Output, left_out: &[S]) {
         if left_out.is_empty() {
             return;
         }
@@ -162,7 +201,11 @@ impl Context<'_> {
         let line = format!(
             "{}: outputs[{index}]: {} left out: no room at {at}",
             self.scenario.path.display(),
-            left_out.join(", ")
+            left_out
+                .iter()
+                .map(AsRef::as_ref)
+                .collect::<Vec<_>>()
+                .join(", ")
         );
         if let Ok(mut warnings) = self.warnings.lock() {
             warnings.push((index, line));

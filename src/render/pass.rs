@@ -65,6 +65,35 @@ pub fn render_moving(
     Ok(())
 }
 
+/// A time series of `context`'s scenario collected for `sheet` (a panel of a composed
+/// figure) by a run of its own, titled `title`: the shared runs of [`render_moving`] are
+/// over by the time composed figures are drawn, and one more run of the simulation costs
+/// far less than keeping every time series' samples at every panel's size.
+pub fn prepare_series(
+    context: &Context<'_>,
+    output: &crate::scenario::Output,
+    (panels, joints, span): (&[crate::scenario::Panel], &[usize], Option<(f64, f64)>),
+    sheet: &super::Sheet,
+    title: Option<String>,
+) -> Result<super::series::Prepared, RenderError> {
+    let scenario = context.scenario;
+    let index = scenario
+        .outputs
+        .iter()
+        .position(|o| std::ptr::eq(o, output))
+        .unwrap_or(0);
+    let job =
+        SeriesJob::new(index, output, panels, joints, span, scenario).for_columns(sheet.pixels().0);
+    let mut jobs = [job];
+    run(scenario, context, &[], &mut [], &mut jobs, &|_| {})?;
+    let [job] = jobs;
+    Ok(super::series::Prepared {
+        data: job.data,
+        panels: panels.to_vec(),
+        title,
+    })
+}
+
 /// Runs the scenario and its variants once, handing every frame and every sample between
 /// frames that some job asks for to the jobs, in time order.
 ///

@@ -57,6 +57,7 @@ pub fn render_scenario_warned(
             OutputKind::Basins(spec) => super::basins::render(&context, output, spec)?,
             OutputKind::Sweep(spec) => super::sweep::render(&context, output, spec)?,
             OutputKind::Phase(spec) => super::phase::render(&context, output, spec)?,
+            OutputKind::Figure(spec) => super::composed::render(&context, output, spec)?,
         };
         artifacts[i] = Some(rendered.artifact);
         data_artifacts.extend(rendered.data);

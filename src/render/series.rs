@@ -9,6 +9,19 @@ use crate::scenario::{Output, Panel, Scenario};
 use super::pixel_size;
 use super::run::{RunSample, run_labels, variant_models};
 
+/// A time series collected for one sheet, ready to draw.
+pub struct Prepared {
+    pub data: TimeSeries,
+    pub panels: Vec<Panel>,
+    pub title: Option<String>,
+}
+
+impl Prepared {
+    pub fn figure(&self) -> super::figure::Figure<'_> {
+        super::figure::Figure::Series(&self.data, &self.panels, self.title.as_deref())
+    }
+}
+
 /// Most samples kept per line of a time series.
 const MAX_SERIES_POINTS: f64 = 20_000.0;
 
@@ -81,6 +94,13 @@ impl<'a> SeriesJob<'a> {
             models,
             scenario,
         }
+    }
+
+    /// The job sampling for a figure `columns` device pixels wide (a panel's, not its
+    /// output's own).
+    pub fn for_columns(mut self, columns: u32) -> Self {
+        self.wanted = f64::from(columns).min(MAX_SERIES_POINTS);
+        self
     }
 
     /// Samples it wants between two frames when the run has `frames` frames.

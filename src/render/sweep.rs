@@ -3,7 +3,7 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::analysis::sweep::sweep_counting;
+use crate::analysis::sweep::{Step, sweep_counting};
 use crate::draw::legend::LegendPlace;
 use crate::draw::sweep::SweepLook;
 use crate::scenario::{Output, Parameter, Scenario, Sweep};
@@ -11,12 +11,55 @@ use crate::scenario::{Output, Parameter, Scenario, Sweep};
 use super::figure::Figure;
 use super::{Context, RenderError, Rendered};
 
+/// A sweep's steps and labels, ready to draw.
+pub struct Prepared {
+    steps: Vec<Step>,
+    title: Option<String>,
+    parameter: String,
+    estimate_slope: Option<f64>,
+}
+
+impl Prepared {
+    pub fn figure(&self) -> Figure<'_> {
+        Figure::Sweep(
+            &self.steps,
+            SweepLook {
+                title: self.title.as_deref(),
+                legend: LegendPlace::Best,
+                parameter: self.parameter.clone(),
+                estimate_slope: self.estimate_slope,
+            },
+        )
+    }
+}
+
 /// Runs and draws the sweep `spec` of `context`'s scenario.
 pub fn render(
     context: &Context<'_>,
     output: &Output,
     spec: &Sweep,
 ) -> Result<Rendered, RenderError> {
+    let title = output.title.as_ref().or(context.scenario.title.as_ref());
+    let prepared = prepare(context, output, spec, title.cloned())?;
+    let artifact = context.still(output, &prepared.figure())?;
+    let data = match &spec.data {
+        Some(data) => Some(context.data(
+            data,
+            crate::analysis::sweep::csv(&prepared.steps).as_bytes(),
+        )?),
+        None => None,
+    };
+    Ok(Rendered { artifact, data })
+}
+
+/// Runs the sweep `spec` of `context`'s scenario (nothing of it depends on a size), titled
+/// `title`.
+pub fn prepare(
+    context: &Context<'_>,
+    output: &Output,
+    spec: &Sweep,
+    title: Option<String>,
+) -> Result<Prepared, RenderError> {
     let scenario = context.scenario;
     let done = AtomicU64::new(0);
     let steps = sweep_counting(scenario, spec, &done).map_err(|e| {
@@ -29,22 +72,16 @@ pub fn render(
             )
         })
     })?;
-    let look = SweepLook {
-        title: output.title.as_deref().or(scenario.title.as_deref()),
-        legend: LegendPlace::Best,
+    Ok(Prepared {
+        steps,
+        title,
         parameter: format!(
             "{} ({})",
             crate::draw::text::math(&spec.parameter.symbol()),
             spec.parameter.unit()
         ),
         estimate_slope: paper_estimate(scenario, spec),
-    };
-    let artifact = context.still(output, &Figure::Sweep(&steps, look))?;
-    let data = match &spec.data {
-        Some(data) => Some(context.data(data, crate::analysis::sweep::csv(&steps).as_bytes())?),
-        None => None,
-    };
-    Ok(Rendered { artifact, data })
+    })
 }
 
 /// The paper's terminal velocity τ/(B m L²) per unit torque, for a torque sweep of a

@@ -32,8 +32,8 @@ mod raw;
 pub use load::MAX_PROBLEMS;
 
 pub use outputs::{
-    Animation, Basins, Direction, Format, Legend, MAX_PIXEL_SIDE, Output, OutputKind, Panel,
-    Parameter, Phase, Sweep,
+    Animation, Basins, Composed, Direction, Format, Legend, MAX_PIXEL_SIDE, Output, OutputKind,
+    Panel, Parameter, Phase, Sweep,
 };
 
 /// The most frames one run may have.

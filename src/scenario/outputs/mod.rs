@@ -10,6 +10,7 @@ use super::constant::Constant;
 
 mod animation;
 mod basins;
+mod figure;
 mod frame;
 mod phase;
 mod sizes;
@@ -18,6 +19,7 @@ mod timeseries;
 
 pub use animation::Animation;
 pub use basins::Basins;
+pub use figure::Composed;
 pub use phase::Phase;
 pub use sweep::{Direction, Parameter, Sweep};
 pub use timeseries::Panel;
@@ -106,6 +108,8 @@ pub enum OutputKind {
     Basins(Basins),
     /// Terminal velocity of one joint against a parameter, by continuation.
     Sweep(Sweep),
+    /// Other stills of the scenario as lettered panels of one figure.
+    Figure(Composed),
 }
 
 /// The unit figures label angles in.
@@ -144,6 +148,7 @@ impl OutputKind {
             OutputKind::Frame { .. } => "frame",
             OutputKind::Basins(_) => "basins",
             OutputKind::Sweep(_) => "sweep",
+            OutputKind::Figure(_) => "figure",
         }
     }
 }
@@ -157,6 +162,7 @@ enum RawKind {
     Frame,
     Basins,
     Sweep,
+    Figure,
 }
 
 impl RawKind {
@@ -168,6 +174,7 @@ impl RawKind {
             RawKind::Frame => "frame",
             RawKind::Basins => "basins",
             RawKind::Sweep => "sweep",
+            RawKind::Figure => "figure",
         }
     }
 }
@@ -192,7 +199,10 @@ pub(super) struct RawOutput {
     arrows: Option<[u32; 2]>,
     trajectories: Option<Vec<RawInitial>>,
     t: Option<toml::Value>,
-    panels: Option<Vec<Panel>>,
+    /// A time series' quantities (`Panel` names), or a figure's panels (files).
+    panels: Option<toml::Value>,
+    layout: Option<[u32; 2]>,
+    letters: Option<bool>,
     joints: Option<Vec<u64>>,
     title: Option<String>,
     angle_unit: Option<AngleUnit>,
@@ -278,6 +288,9 @@ pub(super) fn check_outputs(
         }
         outputs.push(checked);
     }
+    for i in 0..outputs.len() {
+        figure::resolve(&mut outputs, i)?;
+    }
     Ok(outputs)
 }
 
@@ -290,9 +303,10 @@ fn check_output(
     let kind_name = raw.kind.name();
     // Fields of the other kinds are mistakes, not silently ignored.
     use RawKind::{
-        Animation as A, Basins as B, Frame as F, Phase as P, Sweep as S, Timeseries as T,
+        Animation as A, Basins as B, Figure as C, Frame as F, Phase as P, Sweep as S,
+        Timeseries as T,
     };
-    let owners: [(&str, bool, &[RawKind]); 25] = [
+    let owners: [(&str, bool, &[RawKind]); 27] = [
         ("trail", raw.trail.is_some(), &[A]),
         ("trail_seconds", raw.trail_seconds.is_some(), &[A]),
         ("speed", raw.speed.is_some(), &[A]),
@@ -306,7 +320,9 @@ fn check_output(
         ("joints", raw.joints.is_some(), &[T]),
         ("angle_unit", raw.angle_unit.is_some(), &[P, B, T, A, F]),
         ("angle_ticks", raw.angle_ticks.is_some(), &[P, B, T]),
-        ("panels", raw.panels.is_some(), &[T]),
+        ("panels", raw.panels.is_some(), &[T, C]),
+        ("layout", raw.layout.is_some(), &[C]),
+        ("letters", raw.letters.is_some(), &[C]),
         ("legend", raw.legend.is_some(), &[P, T, B, S]),
         ("caption", raw.caption.is_some(), &[A, F]),
         ("resolution", raw.resolution.is_some(), &[B]),
@@ -366,6 +382,7 @@ fn check_output(
         RawKind::Sweep => sweep::check(&raw, context, field)?,
         RawKind::Timeseries => timeseries::check(&raw, context, field)?,
         RawKind::Frame => frame::check(&raw, context, field)?,
+        RawKind::Figure => figure::check(&raw, field)?,
     };
     Ok(Output {
         file,

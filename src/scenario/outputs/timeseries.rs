@@ -34,6 +34,31 @@ impl Panel {
     }
 }
 
+/// The quantities a time series' `panels` names, each checked as serde would (with the
+/// closest name suggested for a misspelt one).
+fn quantities(
+    value: &toml::Value,
+    field: &dyn Fn(&str) -> String,
+) -> Result<Vec<Panel>, FieldError> {
+    let Some(list) = value.as_array() else {
+        return Err((
+            field("panels"),
+            format!("must be a list of quantities such as [\"angle\", \"velocity\"] (got {value})"),
+        ));
+    };
+    list.iter()
+        .enumerate()
+        .map(|(k, item)| {
+            Panel::deserialize(item.clone()).map_err(|e| {
+                (
+                    field(&format!("panels[{k}]")),
+                    crate::scenario::hints::with_suggestion(e.message()),
+                )
+            })
+        })
+        .collect()
+}
+
 /// The most panels one time series draws.
 pub const MAX_PANELS: usize = 7;
 
@@ -44,10 +69,10 @@ pub(super) fn check(
     field: &dyn Fn(&str) -> String,
 ) -> Result<OutputKind, FieldError> {
     let fail = |name: &str, message: String| Err((field(name), message));
-    let panels = raw
-        .panels
-        .clone()
-        .unwrap_or_else(|| Panel::DEFAULT.to_vec());
+    let panels = match &raw.panels {
+        None => Panel::DEFAULT.to_vec(),
+        Some(value) => quantities(value, field)?,
+    };
     if panels.is_empty() || panels.len() > MAX_PANELS {
         return fail(
             "panels",

@@ -1,0 +1,274 @@
+//! A `figure` output: other stills of the scenario as the lettered panels of one figure.
+//!
+//! The figure's area below its title is cut into a grid of `layout` cells on whole device
+//! pixels. Each panel's data is prepared by its kind's room for its cell (at the cell's
+//! device pixels: whatever is sampled by pixel is fine enough for the panel, which is drawn
+//! no larger), drawn in the figure's sizes without its own title, and placed into the
+//! figure's one scene, so a PDF or SVG stays vector with real text. Panels of one row are
+//! then shrunk so that their plots share top and bottom edges, and panels of one column
+//! so that their plots share left and right edges (as matplotlib's constrained layout lines
+//! them up); a letter (a), (b) … stands in each cell's top-left corner, above its plot.
+
+use crate::draw::style;
+use crate::draw::text::{self, Align, Baseline};
+use crate::scenario::{Composed, Output, OutputKind};
+
+use super::figure::{Drawn, Figure};
+use super::{Context, RenderError, Rendered, Sheet};
+
+/// One panel's figure data, prepared by its kind's room.
+enum Prepared {
+    Phase(super::phase::Prepared),
+    Basins(super::basins::Prepared),
+    Sweep(super::sweep::Prepared),
+    Frame(super::frame::Prepared),
+    Series(super::series::Prepared),
+}
+
+impl Prepared {
+    fn figure(&self) -> Figure<'_> {
+        match self {
+            Prepared::Phase(p) => p.figure(),
+            Prepared::Basins(p) => p.figure(),
+            Prepared::Sweep(p) => p.figure(),
+            Prepared::Frame(p) => p.figure(),
+            Prepared::Series(p) => p.figure(),
+        }
+    }
+}
+
+/// How far a panel's sheet stands in from its cell's (below its letter), px: left, top,
+/// right, bottom.
+type Insets = [f64; 4];
+
+/// Rounds of lining the plots up (a plot's distance from its sheet's edges hardly changes
+/// when the sheet shrinks by a few px; a second round takes up what does).
+const ROUNDS: usize = 3;
+
+/// The letter of the `k`-th panel: (a) … (z).
+pub fn letter(k: usize) -> String {
+    format!("({})", char::from(b'a' + (k % 26) as u8))
+}
+
+/// Composes the panels of `spec` into `output`.
+pub fn render(
+    context: &Context<'_>,
+    output: &Output,
+    spec: &Composed,
+) -> Result<Rendered, RenderError> {
+    let sheet = Sheet::of(output);
+    let theme = sheet.theme;
+    let scale = output.scale;
+    // On whole device pixels, so that every panel's pixels fall as they would alone.
+    let snap = |v: f64| (v * scale).round() / scale;
+    let canvas = sheet.canvas();
+    canvas.clear(style::BACKGROUND.into());
+    let (width, height) = sheet.extent;
+    let top = match &output.title {
+        Some(title) => {
+            let below = crate::draw::axes::heading_or(
+                &canvas,
+                &text::literal(title),
+                theme.title,
+                style::INK.into(),
+                theme.pad,
+                &theme,
+                "title",
+            );
+            // The cells' own padding stands below the title.
+            snap((below - theme.pad).max(0.0))
+        }
+        None => 0.0,
+    };
+    let mut left_out: Vec<String> = canvas.left_out().iter().map(|s| s.to_string()).collect();
+    let (rows, columns) = (spec.layout.0 as usize, spec.layout.1 as usize);
+    let edges = |from: f64, to: f64, count: usize| -> Vec<f64> {
+        (0..=count)
+            .map(|i| {
+                if i == count {
+                    to
+                } else {
+                    snap(from + (to - from) * i as f64 / count as f64)
+                }
+            })
+            .collect()
+    };
+    let xs = edges(0.0, width, columns);
+    let ys = edges(top, height, rows);
+    // Room for the letters above the plots: a line and a gap.
+    let band = if spec.letters {
+        snap(text::line_height(theme.font) + theme.gap)
+    } else {
+        0.0
+    };
+    let cells: Vec<(f64, f64, f64, f64)> = (0..spec.panels.len())
+        .map(|k| {
+            let (r, c) = (k / columns, k % columns);
+            (xs[c], ys[r] + band, xs[c + 1], ys[r + 1])
+        })
+        .collect();
+    let mut prepared = Vec::with_capacity(spec.panels.len());
+    for (k, &index) in spec.panels.iter().enumerate() {
+        let panel = &context.scenario.outputs[index];
+        let (l, t, r, b) = cells[k];
+        let cell = Sheet {
+            extent: ((r - l).max(1.0), (b - t).max(1.0)),
+            scale,
+            theme,
+        };
+        prepared.push(prepare(context, panel, &cell)?);
+    }
+    let draw = |k: usize, insets: &Insets| -> Result<Drawn, RenderError> {
+        let panel = &context.scenario.outputs[spec.panels[k]];
+        let (l, t, r, b) = cells[k];
+        let panel_sheet = Sheet {
+            extent: (
+                (r - l - insets[0] - insets[2]).max(1.0),
+                (b - t - insets[1] - insets[3]).max(1.0),
+            ),
+            scale,
+            theme,
+        };
+        prepared[k]
+            .figure()
+            .drawn_on(panel, &panel_sheet)
+            .map_err(|e| context.failure(output, format!("panel {}: {e}", panel.file.display())))
+    };
+    let mut insets: Vec<Insets> = vec![[0.0; 4]; cells.len()];
+    let mut drawn: Vec<Drawn> = (0..cells.len())
+        .map(|k| draw(k, &insets[k]))
+        .collect::<Result<_, _>>()?;
+    for _ in 0..ROUNDS {
+        let wanted = lined_up(&cells, &insets, &drawn, (rows, columns), snap);
+        if wanted == insets {
+            break;
+        }
+        for k in 0..cells.len() {
+            if wanted[k] != insets[k] {
+                insets[k] = wanted[k];
+                drawn[k] = draw(k, &insets[k])?;
+            }
+        }
+    }
+    let mut scene = canvas.take();
+    for (k, panel) in drawn.into_iter().enumerate() {
+        let file = context.scenario.outputs[spec.panels[k]].file.display();
+        left_out.extend(
+            panel
+                .left_out
+                .iter()
+                .map(|what| format!("{what} of {file}")),
+        );
+        let (l, t, _, _) = cells[k];
+        scene.place(panel.scene, (l + insets[k][0], t + insets[k][1]));
+    }
+    if spec.letters {
+        for (k, &(l, t, _, _)) in cells.iter().enumerate() {
+            let shaped = text::shape(&letter(k), theme.font);
+            scene
+                .items
+                .push(crate::draw::scene::Item::Text(shaped.place(
+                    (l + theme.pad, t - band + theme.pad),
+                    Align::Start,
+                    Baseline::Top,
+                    0,
+                    style::INK.into(),
+                )));
+        }
+    }
+    context.warn_left_out(output, &left_out);
+    let artifact = context.write_still(output, scene, output.title.as_deref())?;
+    Ok(Rendered::alone(artifact))
+}
+
+/// The data of `panel`'s figure for `sheet`, untitled (its letter names it).
+fn prepare(context: &Context<'_>, panel: &Output, sheet: &Sheet) -> Result<Prepared, RenderError> {
+    Ok(match &panel.kind {
+        OutputKind::Phase(spec) => {
+            Prepared::Phase(super::phase::prepare(context, panel, spec, sheet, None)?)
+        }
+        OutputKind::Basins(spec) => {
+            Prepared::Basins(super::basins::prepare(context, panel, spec, sheet, None)?)
+        }
+        OutputKind::Sweep(spec) => {
+            Prepared::Sweep(super::sweep::prepare(context, panel, spec, None)?)
+        }
+        OutputKind::Frame { t } => {
+            Prepared::Frame(super::frame::prepare(context, panel, *t, sheet, None)?)
+        }
+        OutputKind::TimeSeries {
+            panels,
+            joints,
+            span,
+        } => Prepared::Series(super::pass::prepare_series(
+            context,
+            panel,
+            (panels, joints, *span),
+            sheet,
+            None,
+        )?),
+        // The scenario's check lets only stills be panels.
+        OutputKind::Animation(_) | OutputKind::Figure(_) => {
+            return Err(context.failure(panel, "a panel must be a still"));
+        }
+    })
+}
+
+/// The insets that line the plots up: in each row their tops and bottoms at the row's
+/// lowest top and highest bottom, and, with more than one row, in each column their left
+/// and right edges at the column's innermost. A panel without a plot keeps its insets.
+fn lined_up(
+    cells: &[(f64, f64, f64, f64)],
+    insets: &[Insets],
+    drawn: &[Drawn],
+    (rows, columns): (usize, usize),
+    snap: impl Fn(f64) -> f64,
+) -> Vec<Insets> {
+    // Each plot's (union's) distance from its cell's edges: left, top, right, bottom.
+    let margins: Vec<Option<Insets>> = drawn
+        .iter()
+        .zip(cells)
+        .zip(insets)
+        .map(|((panel, &(l, t, r, b)), inset)| {
+            let (pl, pt, pr, pb) = panel
+                .plots
+                .iter()
+                .copied()
+                .reduce(|a, p| (a.0.min(p.0), a.1.min(p.1), a.2.max(p.2), a.3.max(p.3)))?;
+            let (w, h) = (r - l - inset[0] - inset[2], b - t - inset[1] - inset[3]);
+            Some([
+                inset[0] + pl,
+                inset[1] + pt,
+                inset[2] + (w - pr),
+                inset[3] + (h - pb),
+            ])
+        })
+        .collect();
+    let mut wanted = insets.to_vec();
+    // Sides 1 and 3 (top, bottom) along rows; 0 and 2 (left, right) along columns.
+    let groups: Vec<(Vec<usize>, [usize; 2])> = (0..rows)
+        .map(|r| ((r * columns..(r + 1) * columns).collect(), [1, 3]))
+        .chain(
+            (0..columns)
+                .filter(|_| rows > 1)
+                .map(|c| ((0..rows).map(|r| r * columns + c).collect(), [0, 2])),
+        )
+        .collect();
+    for (members, sides) in groups {
+        let members: Vec<usize> = members
+            .into_iter()
+            .filter(|&k| k < cells.len() && margins[k].is_some())
+            .collect();
+        for side in sides {
+            let target = members
+                .iter()
+                .filter_map(|&k| margins[k].map(|m| m[side]))
+                .fold(f64::NEG_INFINITY, f64::max);
+            for &k in &members {
+                let Some(margin) = margins[k] else { continue };
+                wanted[k][side] = snap(insets[k][side] + (target - margin[side]));
+            }
+        }
+    }
+    wanted
+}
