@@ -29,10 +29,9 @@ pub(super) fn check(
 ) -> Result<OutputKind, FieldError> {
     let fail = |name: &str, message: String| Err((field(name), message));
     let Some(value) = &raw.panels else {
-        return fail(
-            "panels",
-            "a figure must list its panels, the files of other outputs (panels = [\"a.pdf\", \"b.pdf\"])".into(),
-        );
+        // As a missing required field is told everywhere (and recognised as following from
+        // an earlier problem when the panels were taken out for being wrong).
+        return fail("panels", "is required but missing".into());
     };
     let Some(list) = value.as_array() else {
         return fail(
