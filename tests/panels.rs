@@ -77,6 +77,17 @@ layout = [2, 3]
 
 [[outputs]]
 kind = "figure"
+file = "square.png"
+width = "120mm"
+height = "100mm"
+dpi = 150
+font_size = 8
+title = "Four views"
+panels = ["phase.pdf", "basins.pdf", "series.pdf", "frame.pdf"]
+layout = [2, 2]
+
+[[outputs]]
+kind = "figure"
 file = "figure.svg"
 width = "183mm"
 height = "110mm"
@@ -303,6 +314,79 @@ fn frame_rows(image: &image::RgbImage, (l, t, r, b): (u32, u32, u32, u32)) -> (u
         })
         .collect();
     (*rows.first().unwrap(), *rows.last().unwrap())
+}
+
+/// Whether no pixel of `image` within 2 px of the edges of `(left, top, right, bottom)`
+/// is inked: nothing of a panel reaches its cell's edge (where the cell would clip it).
+fn clear_border(image: &image::RgbImage, (l, t, r, b): (u32, u32, u32, u32)) -> Result<(), String> {
+    for y in t..b {
+        for x in l..r {
+            let edge = x < l + 2 || x + 2 >= r || y < t + 2 || y + 2 >= b;
+            if edge && image.get_pixel(x, y).0 != [255, 255, 255] {
+                return Err(format!(
+                    "ink at ({x}, {y}) in the cell ({l}, {t}, {r}, {b})"
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn under_a_title_panels_keep_inside_their_cells_and_line_up_by_row_and_column() {
+    let (_folder, out) = rendered(SCENARIO);
+    let image = png(&out.join("square.png"));
+    let (w, h) = image.dimensions();
+    // The title's band: the rows above the first letter's.
+    let first_letter_row = (0..h)
+        .find(|&y| (0..w / 8).any(|x| image.get_pixel(x, y).0 != [255, 255, 255]))
+        .unwrap();
+    let title_rows = (0..h)
+        .find(|&y| (w / 3..2 * w / 3).any(|x| image.get_pixel(x, y).0 != [255, 255, 255]))
+        .unwrap();
+    assert!(title_rows < first_letter_row, "a title above the letters");
+    // Cells below the title: find the title's bottom as the first blank row after it.
+    let below_title = (title_rows..h)
+        .find(|&y| (0..w).all(|x| image.get_pixel(x, y).0 == [255, 255, 255]))
+        .unwrap();
+    let (cw, ch) = (w / 2, (h - below_title) / 2);
+    let cells: Vec<(u32, u32, u32, u32)> = (0..4)
+        .map(|k| {
+            let (r, c) = (k / 2, k % 2);
+            let top = below_title + r * ch;
+            (c * cw, top, (c + 1) * cw, top + ch)
+        })
+        .collect();
+    for (k, &c) in cells.iter().enumerate() {
+        // The cell's edges, less a pixel of rounding of where the cells were cut.
+        let inner = (c.0 + 1, c.1 + 1, c.2 - 1, c.3 - 1);
+        clear_border(&image, inner).unwrap_or_else(|e| panic!("panel {k}: {e}"));
+    }
+    // The basin map over the arm: their plots share left and right edges.
+    let columns = |cell: (u32, u32, u32, u32)| -> (u32, u32) {
+        let (l, t, r, b) = cell;
+        let long = (b - t) / 3;
+        let xs: Vec<u32> = (l..r)
+            .filter(|&x| {
+                let (mut run, mut best) = (0, 0);
+                for y in t..b {
+                    run = if frame_ink(image.get_pixel(x, y)) {
+                        run + 1
+                    } else {
+                        0
+                    };
+                    best = best.max(run);
+                }
+                best >= long
+            })
+            .collect();
+        (*xs.first().unwrap(), *xs.last().unwrap())
+    };
+    let (upper, lower) = (columns(cells[1]), columns(cells[3]));
+    assert!(
+        upper.0.abs_diff(lower.0) <= 1 && upper.1.abs_diff(lower.1) <= 1,
+        "basin map {upper:?}, arm {lower:?}"
+    );
 }
 
 #[test]

@@ -19,7 +19,7 @@ use plotters_backend::{
     text_anchor::{HPos, VPos},
 };
 
-use super::scene::{Cap, Color, Item, Path, Point, Scene, Stroke};
+use super::scene::{Cap, Color, Item, Path, Point, Rect, Scene, Stroke};
 use super::style::Theme;
 use super::text::{self, Align, Baseline};
 
@@ -44,7 +44,7 @@ pub struct Canvas {
     /// What the drawers could not fit and left out ("legend", "colour bar"), in order.
     left_out: Rc<RefCell<Vec<&'static str>>>,
     /// The plots' rectangles (left, top, right, bottom), px, as their frames were drawn.
-    plots: Rc<RefCell<Vec<(f64, f64, f64, f64)>>>,
+    plots: Rc<RefCell<Vec<Rect>>>,
 }
 
 impl Canvas {
@@ -111,12 +111,12 @@ impl Canvas {
 
     /// Notes that a plot's frame is drawn round `rect` (left, top, right, bottom) px, so
     /// that panels of a composed figure can line their plots up.
-    pub fn note_plot(&self, rect: (f64, f64, f64, f64)) {
+    pub fn note_plot(&self, rect: Rect) {
         self.plots.borrow_mut().push(rect);
     }
 
     /// The plots' rectangles noted so far ([`Self::note_plot`]).
-    pub fn plots(&self) -> Vec<(f64, f64, f64, f64)> {
+    pub fn plots(&self) -> Vec<Rect> {
         self.plots.borrow().clone()
     }
 

@@ -129,7 +129,16 @@ pub fn render(
             scale,
             theme,
         };
-        prepared[k]
+        // An arm's layout is its sheet's: laid out again on the panel's.
+        let relaid;
+        let ready = match &prepared[k] {
+            Prepared::Frame(arm) => {
+                relaid = Prepared::Frame(arm.on(&panel_sheet));
+                &relaid
+            }
+            other => other,
+        };
+        ready
             .figure()
             .drawn_on(panel, &panel_sheet)
             .map_err(|e| context.failure(output, format!("panel {}: {e}", panel.file.display())))

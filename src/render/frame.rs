@@ -10,8 +10,11 @@ use super::run::{arm_points, ghost_labels, state_at, variant_failure, variant_mo
 use super::{Context, RenderError, Rendered, Sheet};
 
 /// The arm at one time laid out on one sheet, ready to draw.
+#[derive(Clone)]
 pub struct Prepared {
     layout: ArmLayout,
+    /// The arm's reach, m.
+    reach: f64,
     title: Option<String>,
     labels: Vec<String>,
     points: Vec<(f64, f64)>,
@@ -20,6 +23,14 @@ pub struct Prepared {
 }
 
 impl Prepared {
+    /// The same arm laid out on `sheet` instead (a panel shrunk to line its plot up).
+    pub fn on(&self, sheet: &Sheet) -> Prepared {
+        Prepared {
+            layout: sheet.arm_layout(self.reach, self.title.as_deref()),
+            ..self.clone()
+        }
+    }
+
     pub fn figure(&self) -> Figure<'_> {
         Figure::Arm {
             layout: &self.layout,
@@ -92,6 +103,7 @@ pub fn prepare(
     };
     Ok(Prepared {
         layout,
+        reach: scenario.arm.reach(),
         title,
         labels: ghost_labels(scenario, output.degrees),
         points,
