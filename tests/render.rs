@@ -161,12 +161,18 @@ fn every_artifact_decodes_as_asked_and_matches_the_manifest() {
                 "{relative}"
             );
             assert_eq!(entry["kind"], output.kind.name());
+            // Device pixels: the extent (inches × 100) times the scale (dpi / 100).
+            let device = {
+                let (w, h) = output.extent();
+                let side = |v: f64| (v * output.scale).round() as u32;
+                (side(w), side(h))
+            };
             assert_eq!(
                 (
                     entry["width"].as_u64().unwrap(),
                     entry["height"].as_u64().unwrap()
                 ),
-                (u64::from(output.size.0), u64::from(output.size.1))
+                (u64::from(device.0), u64::from(device.1))
             );
             match (&output.kind, output.format) {
                 (OutputKind::Animation(animation), Format::Gif) => {
@@ -179,7 +185,7 @@ fn every_artifact_decodes_as_asked_and_matches_the_manifest() {
                     );
                     assert_eq!(entry["frames"].as_u64().unwrap(), expected);
                     for frame in &frames {
-                        assert_eq!(frame.buffer().dimensions(), output.size, "{relative}");
+                        assert_eq!(frame.buffer().dimensions(), device, "{relative}");
                     }
                     let total_ms: f64 = frames
                         .iter()
@@ -198,7 +204,7 @@ fn every_artifact_decodes_as_asked_and_matches_the_manifest() {
                     let image =
                         image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
                             .unwrap();
-                    assert_eq!((image.width(), image.height()), output.size, "{relative}");
+                    assert_eq!((image.width(), image.height()), device, "{relative}");
                 }
                 (_, Format::Svg) => {
                     let text = String::from_utf8(bytes).unwrap();

@@ -55,8 +55,11 @@ pub(super) fn check(
             );
         };
         let file = check_file(text).map_err(|m| (field(&name), m))?;
-        if files.contains(&file) {
-            return fail(&name, format!("\"{text}\" is listed twice"));
+        if let Some(j) = files.iter().position(|f| *f == file) {
+            return fail(
+                &name,
+                format!("\"{text}\" is listed twice (panels[{j}] names the same file)"),
+            );
         }
         files.push(file);
     }
