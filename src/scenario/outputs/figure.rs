@@ -11,7 +11,7 @@ pub struct Composed {
     /// The panels' files, as `panels` lists them.
     pub files: Vec<PathBuf>,
     /// The panels: indices of the scenario's outputs, in `files`' order (filled in once
-    /// every output is checked, [`resolve`]).
+    /// every output is checked, by `resolve`).
     pub panels: Vec<usize>,
     /// Rows and columns of the grid; panels fill it row by row.
     pub layout: (u32, u32),
@@ -22,7 +22,7 @@ pub struct Composed {
 /// The most panels one figure composes.
 pub const MAX_PANELS: usize = 26;
 
-/// Checks the fields of a composed figure; its panels are resolved later ([`resolve`]).
+/// Checks the fields of a composed figure; its panels are resolved later (`resolve`).
 pub(super) fn check(
     raw: &RawOutput,
     field: &dyn Fn(&str) -> String,
