@@ -9,7 +9,7 @@ use super::phase::{angle_unit, draw_equilibrium, draw_separatrices, separatrix_e
 use super::scene::{Color, Path, Point, Stroke};
 use super::style::{self, Theme};
 use super::{DrawError, dotted};
-use crate::analysis::basins::{Attractor, BasinMap};
+use crate::analysis::basins::{Attractor, BasinMap, RefinedMap};
 use crate::analysis::phase::PhaseCurve;
 use crate::analysis::separatrix::Separatrix;
 
@@ -118,14 +118,41 @@ fn attractor_name(attractor: Attractor, degrees: bool, star: Option<f64>) -> Str
     }
 }
 
-/// Draws `map` with `curves` and `separatrices` over it, filling the canvas.
-pub fn draw_basins(
+/// Where the parts of a basin map go on its canvas, and what its legend says.
+struct Layout {
+    frame: Frame,
+    /// The legend's top-left corner and columns, if drawn.
+    legend_at: Option<(Point, usize)>,
+    /// Whether the legend was left out for want of room.
+    left_out: bool,
+    title_dropped: bool,
+    /// The legend's sizes.
+    lt: Theme,
+    entries: Vec<Entry>,
+    /// The commonest fate of the map's cells.
+    common: Attractor,
+}
+
+/// The plot's rectangle (left, top, right, bottom, logical px) where [`draw_basins`] draws
+/// `map` with `curves` and `separatrices` on `canvas`: what a picture of the map at
+/// device pixels has to cover.
+pub fn plot_rect(
     canvas: &Canvas,
     map: &BasinMap,
     curves: &[PhaseCurve],
     separatrices: &[Separatrix],
     look: &BasinLook<'_>,
-) -> Result<(), DrawError> {
+) -> Rect {
+    lay_out(canvas, map, curves, separatrices, look).frame.plot
+}
+
+fn lay_out(
+    canvas: &Canvas,
+    map: &BasinMap,
+    curves: &[PhaseCurve],
+    separatrices: &[Separatrix],
+    look: &BasinLook<'_>,
+) -> Layout {
     let (width, height) = canvas.size();
     let theme = canvas.theme();
     let spec = &map.spec;
@@ -254,6 +281,42 @@ pub fn draw_basins(
         }
     }
     let (frame, legend_at, left_out) = layout;
+    // The commonest fate (counts are sorted, most first) fills the plot under the cells.
+    let common = counts.first().map_or(Attractor::Unsettled, |(a, _)| *a);
+    Layout {
+        frame,
+        legend_at,
+        left_out,
+        title_dropped,
+        lt,
+        entries,
+        common,
+    }
+}
+
+/// Draws `map` with `curves` and `separatrices` over it, filling the canvas: as the
+/// pixels of `refined` where given (a map of the pixels of [`plot_rect`] at the output's
+/// device pixels), else as the map's cells.
+pub fn draw_basins(
+    canvas: &Canvas,
+    map: &BasinMap,
+    refined: Option<&RefinedMap>,
+    curves: &[PhaseCurve],
+    separatrices: &[Separatrix],
+    look: &BasinLook<'_>,
+) -> Result<(), DrawError> {
+    let theme = canvas.theme();
+    let spec = &map.spec;
+    let Layout {
+        frame,
+        legend_at,
+        left_out,
+        title_dropped,
+        lt,
+        entries,
+        common,
+    } = lay_out(canvas, map, curves, separatrices, look);
+    let colors = trajectory_colors();
     axes::begin_chart(canvas, look.title, title_dropped);
     if left_out {
         canvas.leave_out("legend");
@@ -261,9 +324,10 @@ pub fn draw_basins(
     frame.draw_under(canvas, &theme)?;
     let (l, t, r, b) = frame.plot;
     canvas.clip(Some((l, t, r, b)));
-    // The commonest fate (counts are sorted, most first) fills the plot under the cells.
-    let common = counts.first().map_or(Attractor::Unsettled, |(a, _)| *a);
-    draw_cells(canvas, map, &frame, common);
+    match refined {
+        Some(refined) => draw_pixels(canvas, refined, &frame),
+        None => draw_cells(canvas, map, &frame, common),
+    }
     draw_separatrices(canvas, separatrices, &frame, &theme);
     // Each trajectory on a white casing a point wider than itself (under all of them), so
     // that it stands off the fills and the boundaries it crosses.
@@ -324,6 +388,49 @@ fn share(fraction: f64) -> String {
     } else {
         format!("{percent:.0} %")
     }
+}
+
+/// The pixels of `refined` as one picture over the plot.
+fn draw_pixels(canvas: &Canvas, refined: &RefinedMap, frame: &Frame) {
+    let grid = &refined.grid;
+    let (left, top) = frame.to_px((grid.theta.0, grid.omega.0));
+    let (right, bottom) = frame.to_px((grid.theta.1, grid.omega.1));
+    canvas.image((left, top, right, bottom), grid.size, picture(refined));
+}
+
+/// The RGB pixels of `refined`, row by row from the top: a pixel inside a region in its
+/// colour; an edge pixel mixed from where its centre (half) and its four corners (an
+/// eighth each) end, a quincunx filter: its coverage, from points it shares with its
+/// neighbours, and the colour nearest to its own still that of its centre's region.
+pub fn picture(refined: &RefinedMap) -> Vec<u8> {
+    let colors: Vec<[f64; 3]> = refined
+        .attractors
+        .iter()
+        .map(|&a| {
+            let c = attractor_color(a);
+            [f64::from(c.r), f64::from(c.g), f64::from(c.b)]
+        })
+        .collect();
+    let color = |k: u16| colors.get(usize::from(k)).copied().unwrap_or([255.0; 3]);
+    let mut rgb: Vec<u8> = Vec::with_capacity(3 * refined.centres.len());
+    for &k in &refined.centres {
+        rgb.extend(color(k).map(|v| v as u8));
+    }
+    for edge in &refined.edges {
+        let mut mix = color(edge.centre).map(|v| 0.5 * v);
+        for &corner in &edge.corners {
+            for (m, v) in mix.iter_mut().zip(color(corner)) {
+                *m += 0.125 * v;
+            }
+        }
+        let at = 3 * edge.pixel as usize;
+        if let Some(out) = rgb.get_mut(at..at + 3) {
+            for (o, m) in out.iter_mut().zip(mix) {
+                *o = m.round().clamp(0.0, 255.0) as u8;
+            }
+        }
+    }
+    rgb
 }
 
 /// The cells, one rectangle per run of equal fates along a row.

@@ -155,6 +155,20 @@ impl Canvas {
         }
     }
 
+    /// Draws a picture of `size` (width, height) pixels, RGB row by row from the top,
+    /// over the rectangle (left, top, right, bottom) px.
+    pub fn image(&self, rect: (f64, f64, f64, f64), size: (u32, u32), rgb: Vec<u8>) {
+        let (width, height) = size;
+        if width > 0 && height > 0 && rgb.len() == 3 * width as usize * height as usize {
+            self.push(Item::Image {
+                rect,
+                width,
+                height,
+                rgb,
+            });
+        }
+    }
+
     /// Fills the whole canvas, and a pixel past its right and bottom edges: a physical
     /// size is rarely whole device pixels (89 × 66 mm at 300 dpi is 1051.2 × 779.5), and
     /// the last row and column of the PNG would otherwise be half background, half nothing.

@@ -289,7 +289,7 @@ impl Ink {
                         self.fill_rect((x0, y0, x1, y1), data);
                     }
                 }
-                Item::Gradient { .. } | Item::Text(_) | Item::Clip(_) => {}
+                Item::Gradient { .. } | Item::Image { .. } | Item::Text(_) | Item::Clip(_) => {}
             }
         }
     }

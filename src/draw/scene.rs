@@ -278,6 +278,16 @@ pub enum Item {
         stops: Vec<(f64, Color)>,
     },
     Text(TextRun),
+    /// A picture of `width` × `height` pixels (RGB, 8 bits each, row by row from the top)
+    /// stretched over the rectangle (left, top, right, bottom), px, each pixel a flat
+    /// square: blitted pixel for pixel in a PNG whose device pixels it lines up with, an
+    /// `<image>` that viewers do not smooth in an SVG, an image XObject in a PDF.
+    Image {
+        rect: (f64, f64, f64, f64),
+        width: u32,
+        height: u32,
+        rgb: Vec<u8>,
+    },
     /// Items after this are clipped to the rectangle (left, top, right, bottom), px, or no
     /// longer clipped for `None`.
     Clip(Option<(f64, f64, f64, f64)>),

@@ -58,6 +58,8 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
     let mut clipped = false;
     // One axial shading per gradient, named S0, S1, …: its rectangle and stops.
     let mut shadings: Vec<(Rect4, &[(f64, Color)])> = Vec::new();
+    // One image XObject per picture, named I0, I1, …: its size and RGB pixels.
+    let mut images: Vec<((u32, u32), &[u8])> = Vec::new();
     for item in &scene.items {
         match item {
             Item::Fill { path, color } => {
@@ -113,6 +115,27 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
                 show_run(&mut content, run, &fonts);
                 content.restore_state();
             }
+            Item::Image {
+                rect: (l, t, r, b),
+                width,
+                height,
+                rgb,
+            } => {
+                // The unit square, its top row first, onto the rectangle (y down).
+                let name = format!("I{}", images.len());
+                content.save_state();
+                content.transform([
+                    (r - l) as f32,
+                    0.0,
+                    0.0,
+                    -(b - t) as f32,
+                    *l as f32,
+                    *b as f32,
+                ]);
+                content.x_object(Name(name.as_bytes()));
+                content.restore_state();
+                images.push(((*width, *height), rgb.as_slice()));
+            }
             Item::Clip(rect) => {
                 if clipped {
                     content.restore_state();
@@ -139,8 +162,10 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
     let first_font = first_state + alphas.len() as i32;
     // Five objects for each font; the font used `k`-th is F`k`.
     let font_ref = |k: usize| Ref::new(first_font + 5 * k as i32);
-    // After the fonts' objects, each shading and then its functions.
-    let first_shading = first_font + 5 * fonts.used.len() as i32;
+    // After the fonts' objects, each image, then each shading and then its functions.
+    let first_image = first_font + 5 * fonts.used.len() as i32;
+    let image_ref = |k: usize| Ref::new(first_image + k as i32);
+    let first_shading = first_image + images.len() as i32;
     let shading_ref = |k: usize| Ref::new(first_shading + k as i32);
     pdf.catalog(catalog).pages(pages);
     pdf.pages(pages).kids([page]).count(1);
@@ -162,6 +187,13 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
                 names.pair(Name(subset.resource.as_bytes()), font_ref(k));
             }
         }
+        if !images.is_empty() {
+            let mut names = resources.x_objects();
+            for k in 0..images.len() {
+                let name = format!("I{k}");
+                names.pair(Name(name.as_bytes()), image_ref(k));
+            }
+        }
         if !shadings.is_empty() {
             let mut names = resources.shadings();
             for k in 0..shadings.len() {
@@ -181,6 +213,15 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
     }
     for (k, subset) in fonts.used.iter().enumerate() {
         subset.write(&mut pdf, font_ref(k));
+    }
+    for (k, &((w, h), rgb)) in images.iter().enumerate() {
+        // Flat pixels: no smoothing when a reader scales them.
+        let data = deflate(rgb);
+        let mut image = pdf.image_xobject(image_ref(k), &data);
+        image.filter(Filter::FlateDecode);
+        image.width(w as i32).height(h as i32);
+        image.color_space().device_rgb();
+        image.bits_per_component(8).interpolate(false);
     }
     let mut next = first_shading + shadings.len() as i32;
     for (k, ((l, t, _, b), stops)) in shadings.iter().enumerate() {

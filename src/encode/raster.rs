@@ -6,8 +6,8 @@ use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 
 use tiny_skia::{
-    FillRule, GradientStop, LineCap, LineJoin, LinearGradient, Mask, Paint, PathBuilder, Pixmap,
-    PixmapMut, PixmapPaint, SpreadMode, StrokeDash, Transform,
+    FillRule, FilterQuality, GradientStop, LineCap, LineJoin, LinearGradient, Mask, Paint,
+    PathBuilder, Pattern, Pixmap, PixmapMut, PixmapPaint, SpreadMode, StrokeDash, Transform,
 };
 
 use crate::draw::scene::{Cap, Color, Font, Item, Path, Point, Scene, Segment, Stroke};
@@ -168,6 +168,12 @@ pub fn draw_until(
                     }
                 }
             }
+            Item::Image {
+                rect,
+                width,
+                height,
+                rgb,
+            } => image(target, *rect, (*width, *height), rgb, scale, clip.as_ref()),
             Item::Clip(rect) => {
                 clip = rect.and_then(|(l, t, r, b)| {
                     let mut mask = Mask::new(target.width(), target.height())?;
@@ -179,6 +185,82 @@ pub fn draw_until(
         }
     }
     true
+}
+
+/// Draws the RGB picture `rgb` of `size` over `rect` (logical px) at `scale`, under
+/// `clip`: pixel for pixel where its pixels are the device pixels there (within rounding),
+/// else stretched, each pixel a flat square (nearest-neighbour sampling).
+fn image(
+    target: &mut PixmapMut<'_>,
+    (l, t, r, b): (f64, f64, f64, f64),
+    (width, height): (u32, u32),
+    rgb: &[u8],
+    scale: f64,
+    clip: Option<&Mask>,
+) {
+    let device = [l, t, r, b].map(|v| v * scale);
+    let whole = device.map(f64::round);
+    let aligned = device.iter().zip(&whole).all(|(v, w)| (v - w).abs() < 1e-6)
+        && whole[2] - whole[0] == f64::from(width)
+        && whole[3] - whole[1] == f64::from(height);
+    if aligned {
+        let (x0, y0) = (whole[0] as i64, whole[1] as i64);
+        let (w, h) = (i64::from(width), i64::from(height));
+        let (tw, th) = (i64::from(target.width()), i64::from(target.height()));
+        let mask = clip.map(Mask::data);
+        let pixels = target.data_mut();
+        for y in y0.max(0)..(y0 + h).min(th) {
+            for x in x0.max(0)..(x0 + w).min(tw) {
+                let s = 3 * ((y - y0) * w + (x - x0)) as usize;
+                let d = (y * tw + x) as usize;
+                // Opaque source over the target by the clip's coverage, premultiplied.
+                let a = u32::from(mask.map_or(255, |m| m[d]));
+                if a == 0 {
+                    continue;
+                }
+                let source = [rgb[s], rgb[s + 1], rgb[s + 2], 255];
+                for c in 0..4 {
+                    let below = u32::from(pixels[4 * d + c]) * (255 - a);
+                    pixels[4 * d + c] = ((u32::from(source[c]) * a + below + 127) / 255) as u8;
+                }
+            }
+        }
+        return;
+    }
+    let Some(mut picture) = Pixmap::new(width, height) else {
+        return;
+    };
+    for (out, p) in picture
+        .data_mut()
+        .chunks_exact_mut(4)
+        .zip(rgb.chunks_exact(3))
+    {
+        out.copy_from_slice(&[p[0], p[1], p[2], 255]);
+    }
+    let Some(area) = tiny_skia::Rect::from_ltrb(l as f32, t as f32, r as f32, b as f32) else {
+        return;
+    };
+    let placed = Transform::from_row(
+        ((r - l) / f64::from(width)) as f32,
+        0.0,
+        0.0,
+        ((b - t) / f64::from(height)) as f32,
+        l as f32,
+        t as f32,
+    );
+    let paint = Paint {
+        shader: Pattern::new(
+            picture.as_ref(),
+            SpreadMode::Pad,
+            FilterQuality::Nearest,
+            1.0,
+            placed,
+        ),
+        anti_alias: true,
+        ..Paint::default()
+    };
+    let base = Transform::from_scale(scale as f32, scale as f32);
+    target.fill_rect(area, &paint, base, clip);
 }
 
 /// Draws premultiplied `image` over `target` with its top-left corner at (`left`, `top`):

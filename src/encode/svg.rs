@@ -195,6 +195,26 @@ fn sized(scene: &Scene, scale: f64, (width, height): (String, String)) -> String
                 }
                 out.push_str("</g>\n");
             }
+            Item::Image {
+                rect: (l, t, r, b),
+                width,
+                height,
+                rgb,
+            } => {
+                // Its own pixels as a PNG, each a flat square where viewers scale it.
+                let dpi = 100.0 * f64::from(*width) / (r - l).max(f64::MIN_POSITIVE);
+                if let Ok(png) = crate::encode::still::png(rgb, (*width, *height), dpi) {
+                    let _ = writeln!(
+                        out,
+                        r#"<image x="{}" y="{}" width="{}" height="{}" preserveAspectRatio="none" image-rendering="optimizeSpeed" style="image-rendering:pixelated" xlink:href="data:image/png;base64,{}"/>"#,
+                        number(*l),
+                        number(*t),
+                        number(r - l),
+                        number(b - t),
+                        base64(&png)
+                    );
+                }
+            }
             Item::Clip(rect) => {
                 if clipped {
                     out.push_str("</g>\n");
@@ -212,6 +232,26 @@ fn sized(scene: &Scene, scale: f64, (width, height): (String, String)) -> String
         out.push_str("</g>\n");
     }
     out.push_str("</svg>\n");
+    out
+}
+
+/// `bytes` in base64 (RFC 4648, padded), as a data: URL holds them.
+fn base64(bytes: &[u8]) -> String {
+    const DIGITS: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let n = chunk
+            .iter()
+            .enumerate()
+            .fold(0u32, |n, (i, &b)| n | u32::from(b) << (16 - 8 * i));
+        for i in 0..4 {
+            if i <= chunk.len() {
+                out.push(char::from(DIGITS[(n >> (18 - 6 * i) & 63) as usize]));
+            } else {
+                out.push('=');
+            }
+        }
+    }
     out
 }
 

@@ -1,7 +1,7 @@
 //! Still figures: what each kind shows, drawn onto a canvas, and the scene written as the
 //! PNG, SVG or PDF an output names. One scene serves every format.
 
-use crate::analysis::basins::BasinMap;
+use crate::analysis::basins::{BasinMap, RefinedMap};
 use crate::analysis::phase::PhasePortrait;
 use crate::analysis::sweep::Step;
 use crate::deadline::Deadline;
@@ -29,8 +29,14 @@ pub enum Figure<'a> {
         pose: ArmPose<'a>,
     },
     Phase(&'a PhasePortrait, Option<&'a str>),
-    /// A basin map with the trajectories and separatrices of a portrait over it.
-    Basins(&'a BasinMap, &'a PhasePortrait, Option<&'a str>),
+    /// A basin map with the trajectories and separatrices of a portrait over it, and its
+    /// title; drawn from the map at device pixels where given.
+    Basins(
+        &'a BasinMap,
+        &'a PhasePortrait,
+        Option<&'a str>,
+        Option<&'a RefinedMap>,
+    ),
     Series(&'a TimeSeries, &'a [Panel], Option<&'a str>),
     /// A sweep's steps and how to label them.
     Sweep(&'a [Step], SweepLook<'a>),
@@ -49,13 +55,23 @@ pub fn legend_place(legend: Legend) -> LegendPlace {
     }
 }
 
+/// How `output` draws a basin map titled `title`.
+pub fn basin_look<'a>(output: &Output, title: Option<&'a str>) -> BasinLook<'a> {
+    BasinLook {
+        title,
+        legend: legend_place(output.legend),
+        degrees: output.degrees,
+        pi_ticks: output.pi_ticks,
+    }
+}
+
 impl Figure<'_> {
     /// The title the figure is drawn with, if any (user text).
     pub fn title(&self) -> Option<&str> {
         match self {
             Figure::Arm { title, .. }
             | Figure::Phase(_, title)
-            | Figure::Basins(_, _, title)
+            | Figure::Basins(_, _, title, _)
             | Figure::Series(_, _, title) => *title,
             Figure::Sweep(_, look) => look.title,
         }
@@ -91,17 +107,13 @@ impl Figure<'_> {
                     pi_ticks: output.pi_ticks,
                 },
             )?,
-            Figure::Basins(map, portrait, title) => draw_basins(
+            Figure::Basins(map, portrait, title, refined) => draw_basins(
                 &canvas,
                 map,
+                *refined,
                 &portrait.curves,
                 &portrait.separatrices,
-                &BasinLook {
-                    title: *title,
-                    legend,
-                    degrees: output.degrees,
-                    pi_ticks: output.pi_ticks,
-                },
+                &basin_look(output, *title),
             )?,
             Figure::Sweep(steps, look) => draw_sweep(
                 &canvas,

@@ -33,9 +33,11 @@ use crate::trajectory::Trajectory;
 use std::f64::consts::{PI, TAU};
 
 mod proof;
+pub mod refine;
 
 pub use proof::Pendulum;
 use proof::{Exact, crossing};
+pub use refine::{PixelGrid, RefinedMap, refine_counting};
 
 /// Where a run ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
