@@ -1,11 +1,15 @@
 //! Speed of the renderer: one arm frame drawn, one frame compressed, a phase plane, the
-//! §3.2 animation in process, and whole processes: the 8 s spin with a trail, the basin
-//! map of Figures 3–5's arm and every shipped scenario on one core.
+//! basin map of Figures 3–5's arm at 600 × 450 (its grid, its refinement to the plot's
+//! pixels, the whole render), the §3.2 animation in process, and whole processes: the 8 s
+//! spin with a trail, the basin map of Figures 3–5's arm and every shipped scenario on one
+//! core.
 
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::atomic::AtomicU64;
 
+use armsim::analysis::basins::{PixelGrid, basin_map, refine_counting};
 use armsim::analysis::phase::portrait;
 use armsim::draw::arm::{self, ArmLayout, ArmPose};
 use armsim::draw::canvas::Canvas;
@@ -103,6 +107,36 @@ fn phase_plane(c: &mut Criterion) {
     c.bench_function("figure2_phase_plane_png", |b| {
         b.iter(|| black_box(render_scenario(&only_phase, folder.path(), "x", &|_| {}).unwrap()))
     });
+}
+
+/// The target: a 600 × 450 map refined to its pixels within 3× the time of the
+/// 200 × 150 grid alone (what was drawn before, as cells).
+fn basin_maps(c: &mut Criterion) {
+    let mut scenario = scenario("underpowered_basins.toml");
+    scenario.outputs[0].size = (600, 450);
+    let output = scenario.outputs[0].clone();
+    let OutputKind::Basins(spec) = &output.kind else {
+        panic!("the first output is the basin map");
+    };
+    let mut group = c.benchmark_group("basins");
+    group.sample_size(10);
+    group.bench_function("underpowered_grid_200x150", |b| {
+        b.iter(|| black_box(basin_map(&scenario, spec).unwrap()))
+    });
+    let map = basin_map(&scenario, spec).unwrap();
+    let look = armsim::render::figure::basin_look(&output, scenario.title.as_deref());
+    let canvas = armsim::render::canvas(&output);
+    // The plot without the trajectories' legend entries is a little larger: a fair bound.
+    let plot = armsim::draw::basins::plot_rect(&canvas, &map, &[], &[], &look);
+    let grid = PixelGrid::covering(plot, spec.theta, spec.omega).unwrap();
+    group.bench_function("underpowered_refined_600x450_plot", |b| {
+        b.iter(|| black_box(refine_counting(&scenario, spec, &grid, &AtomicU64::new(0)).unwrap()))
+    });
+    let folder = tempfile::tempdir().unwrap();
+    group.bench_function("underpowered_600x450_png", |b| {
+        b.iter(|| black_box(render_scenario(&scenario, folder.path(), "x", &|_| {}).unwrap()))
+    });
+    group.finish();
 }
 
 fn whole_animation(c: &mut Criterion) {
@@ -231,6 +265,7 @@ criterion_group!(
     benches,
     drawing_and_encoding,
     phase_plane,
+    basin_maps,
     whole_animation,
     whole_process
 );

@@ -80,6 +80,18 @@ fn a_judged_basin_map_names_the_map_not_a_simulated_time() {
 }
 
 #[test]
+fn refining_a_basin_map_to_its_pixels_stops_at_the_limit() {
+    // A 4 × 4 grid is quick; the 4096 × 3000 pixels' lattice of a judged arm (each start
+    // run to the horizon) is not.
+    let text = "duration = 20\nfps = 30\n[[joints]]\nlength = 1\nmass = 1\nfriction = 0.2\ntorque = 4\n\
+        [[joints]]\nlength = 1\nmass = 1\nfriction = 0.2\n\
+        [[outputs]]\nkind = \"basins\"\nfile = \"b.png\"\nsize = [4096, 3000]\nresolution = [4, 4]\nhorizon = 60\n";
+    let (line, took) = timed_out("refined", text, "2", "refining the basin map b.png to its ");
+    assert!(line.ends_with(" starts done)"), "{line}");
+    assert!(took < Duration::from_secs(20), "took {took:?}");
+}
+
+#[test]
 fn a_sweep_stops_at_the_limit() {
     let text = format!(
         "{}[[outputs]]\nkind = \"sweep\"\nfile = \"s.png\"\nparameter = \"joints[0].torque\"\nvalues = [0, 12]\nsteps = 10000\ndirection = \"both\"\nwindow = 10\n",

@@ -631,3 +631,71 @@ pub fn rgb(pixmap: &Pixmap) -> Vec<u8> {
         .flat_map(|p| [p[0], p[1], p[2]])
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn picture(rect: (f64, f64, f64, f64), scale: f64) -> Pixmap {
+        let mut scene = Scene::new(10.0, 10.0);
+        // 4 × 2 pixels: a red and a blue column pair, the lower row green.
+        let rgb = [
+            [255, 0, 0],
+            [255, 0, 0],
+            [0, 0, 255],
+            [0, 0, 255],
+            [0, 255, 0],
+            [0, 255, 0],
+            [0, 255, 0],
+            [0, 255, 0],
+        ]
+        .concat();
+        scene.items.push(Item::Image {
+            rect,
+            width: 4,
+            height: 2,
+            rgb,
+        });
+        render(&scene, scale)
+    }
+
+    fn at(pixmap: &Pixmap, x: u32, y: u32) -> [u8; 4] {
+        let c = pixmap.pixel(x, y).unwrap();
+        [c.red(), c.green(), c.blue(), c.alpha()]
+    }
+
+    #[test]
+    fn an_image_on_whole_device_pixels_is_copied_pixel_for_pixel() {
+        // 2 logical px at scale 2 is 4 device px: each image pixel one device pixel.
+        let pixmap = picture((1.0, 2.0, 3.0, 3.0), 2.0);
+        assert_eq!(at(&pixmap, 2, 4), [255, 0, 0, 255]);
+        assert_eq!(at(&pixmap, 4, 4), [0, 0, 255, 255]);
+        assert_eq!(at(&pixmap, 5, 5), [0, 255, 0, 255]);
+        assert_eq!(at(&pixmap, 6, 4)[3], 0);
+        assert_eq!(at(&pixmap, 1, 4)[3], 0);
+    }
+
+    #[test]
+    fn a_stretched_image_keeps_flat_pixels() {
+        // Each image pixel two device pixels wide and tall: no smoothing between them.
+        let pixmap = picture((0.0, 0.0, 8.0, 4.0), 1.0);
+        assert_eq!(at(&pixmap, 3, 1), [255, 0, 0, 255]);
+        assert_eq!(at(&pixmap, 4, 1), [0, 0, 255, 255]);
+        assert_eq!(at(&pixmap, 4, 2), [0, 255, 0, 255]);
+    }
+
+    #[test]
+    fn a_clipped_image_is_drawn_inside_the_clip_only() {
+        let mut scene = Scene::new(4.0, 4.0);
+        scene.items.push(Item::Clip(Some((0.0, 0.0, 2.0, 4.0))));
+        scene.items.push(Item::Image {
+            rect: (0.0, 0.0, 4.0, 4.0),
+            width: 4,
+            height: 4,
+            rgb: vec![200; 48],
+        });
+        let pixmap = render(&scene, 1.0);
+        assert_eq!(at(&pixmap, 1, 1), [200, 200, 200, 255]);
+        assert_eq!(at(&pixmap, 2, 1)[3], 0);
+    }
+}

@@ -329,11 +329,17 @@ impl Work {
     /// until every pair of neighbours that end differently is classified.
     fn flood(&mut self, classify: &Classify<'_>) -> Result<(), SolverError> {
         let columns = self.grid.size.0;
-        let mut frontier: Vec<usize> = (0..self.fate.len()).collect();
+        // Every pixel at first, then those just classified.
+        let mut frontier: Option<Vec<usize>> = None;
         loop {
             let mut next: Vec<(u32, u32)> = Vec::new();
             let mut queued = std::collections::HashSet::new();
-            for &k in &frontier {
+            let all = 0..self.fate.len();
+            let pixels: Box<dyn Iterator<Item = usize>> = match &frontier {
+                None => Box::new(all),
+                Some(just) => Box::new(just.iter().copied()),
+            };
+            for k in pixels {
                 let (i, j) = ((k % columns as usize) as u32, (k / columns as usize) as u32);
                 for (x, y) in self.around(i, j) {
                     let n = self.index(x, y);
@@ -350,7 +356,7 @@ impl Work {
                 break;
             }
             next.sort_unstable_by_key(|&(i, j)| (j, i));
-            frontier = self.classify(&next, classify)?;
+            frontier = Some(self.classify(&next, classify)?);
         }
         Ok(())
     }
