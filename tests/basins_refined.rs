@@ -283,7 +283,7 @@ fn the_refinement_finds_what_classifying_every_pixel_finds() {
         for i in 0..columns {
             let fate = classifier.fate(grid.centre(i, j), spec.horizon).unwrap();
             let k = (j * columns + i) as usize;
-            if refined.centre(k) != fate.attractor {
+            if refined.centre(k) != Some(fate.attractor) {
                 differ.push((i, j));
             }
         }

@@ -1,5 +1,6 @@
 //! A `basins` output: the basin map of a plane of starts, with the trajectories and
-//! separatrices a phase plane of the same view has, as a still and optionally a CSV.
+//! separatrices a phase plane of the same view has, as a still and optionally a CSV. The
+//! CSV is the map's grid; the still is drawn from the map at its plot's device pixels.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 

@@ -106,9 +106,10 @@ pub struct RefinedMap {
 }
 
 impl RefinedMap {
-    /// Where pixel `pixel`'s centre ends.
-    pub fn centre(&self, pixel: usize) -> Attractor {
-        self.attractors[usize::from(self.centres[pixel])]
+    /// Where pixel `pixel`'s centre ends (`None` past the last pixel).
+    pub fn centre(&self, pixel: usize) -> Option<Attractor> {
+        let k = self.centres.get(pixel)?;
+        self.attractors.get(usize::from(*k)).copied()
     }
 }
 
