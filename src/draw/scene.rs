@@ -278,6 +278,16 @@ pub enum Item {
         stops: Vec<(f64, Color)>,
     },
     Text(TextRun),
+    /// A picture of `width` × `height` pixels (RGB, 8 bits each, row by row from the top)
+    /// stretched over the rectangle (left, top, right, bottom), px, each pixel a flat
+    /// square: blitted pixel for pixel in a PNG whose device pixels it lines up with, an
+    /// `<image>` that viewers do not smooth in an SVG, an image XObject in a PDF.
+    Image {
+        rect: (f64, f64, f64, f64),
+        width: u32,
+        height: u32,
+        rgb: Vec<u8>,
+    },
     /// Items after this are clipped to the rectangle (left, top, right, bottom), px, or no
     /// longer clipped for `None`.
     Clip(Option<(f64, f64, f64, f64)>),
@@ -353,7 +363,7 @@ impl Scene {
     }
 
     /// Draws `other` over this scene with its top-left corner at `offset` px: every path,
-    /// text origin, gradient and clip moved by it, all of it clipped to `other`'s own
+    /// text origin, gradient, image and clip moved by it, all of it clipped to `other`'s own
     /// rectangle there (within the clip in force here), and that clip restored after.
     pub fn place(&mut self, other: Scene, offset: Point) {
         let (dx, dy) = offset;
@@ -384,6 +394,17 @@ impl Scene {
                 Item::Gradient { rect, stops } => Item::Gradient {
                     rect: (rect.0 + dx, rect.1 + dy, rect.2 + dx, rect.3 + dy),
                     stops,
+                },
+                Item::Image {
+                    rect,
+                    width,
+                    height,
+                    rgb,
+                } => Item::Image {
+                    rect: (rect.0 + dx, rect.1 + dy, rect.2 + dx, rect.3 + dy),
+                    width,
+                    height,
+                    rgb,
                 },
                 Item::Text(mut run) => {
                     run.origin = (run.origin.0 + dx, run.origin.1 + dy);

@@ -6,8 +6,8 @@ use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 
 use tiny_skia::{
-    FillRule, GradientStop, LineCap, LineJoin, LinearGradient, Mask, Paint, PathBuilder, Pixmap,
-    PixmapMut, PixmapPaint, SpreadMode, StrokeDash, Transform,
+    FillRule, FilterQuality, GradientStop, LineCap, LineJoin, LinearGradient, Mask, Paint,
+    PathBuilder, Pattern, Pixmap, PixmapMut, PixmapPaint, SpreadMode, StrokeDash, Transform,
 };
 
 use crate::draw::scene::{Cap, Color, Font, Item, Path, Point, Scene, Segment, Stroke};
@@ -168,6 +168,12 @@ pub fn draw_until(
                     }
                 }
             }
+            Item::Image {
+                rect,
+                width,
+                height,
+                rgb,
+            } => image(target, *rect, (*width, *height), rgb, scale, clip.as_ref()),
             Item::Clip(rect) => {
                 clip = rect.and_then(|(l, t, r, b)| {
                     let mut mask = Mask::new(target.width(), target.height())?;
@@ -179,6 +185,82 @@ pub fn draw_until(
         }
     }
     true
+}
+
+/// Draws the RGB picture `rgb` of `size` over `rect` (logical px) at `scale`, under
+/// `clip`: pixel for pixel where its pixels are the device pixels there (within rounding),
+/// else stretched, each pixel a flat square (nearest-neighbour sampling).
+fn image(
+    target: &mut PixmapMut<'_>,
+    (l, t, r, b): (f64, f64, f64, f64),
+    (width, height): (u32, u32),
+    rgb: &[u8],
+    scale: f64,
+    clip: Option<&Mask>,
+) {
+    let device = [l, t, r, b].map(|v| v * scale);
+    let whole = device.map(f64::round);
+    let aligned = device.iter().zip(&whole).all(|(v, w)| (v - w).abs() < 1e-6)
+        && whole[2] - whole[0] == f64::from(width)
+        && whole[3] - whole[1] == f64::from(height);
+    if aligned {
+        let (x0, y0) = (whole[0] as i64, whole[1] as i64);
+        let (w, h) = (i64::from(width), i64::from(height));
+        let (tw, th) = (i64::from(target.width()), i64::from(target.height()));
+        let mask = clip.map(Mask::data);
+        let pixels = target.data_mut();
+        for y in y0.max(0)..(y0 + h).min(th) {
+            for x in x0.max(0)..(x0 + w).min(tw) {
+                let s = 3 * ((y - y0) * w + (x - x0)) as usize;
+                let d = (y * tw + x) as usize;
+                // Opaque source over the target by the clip's coverage, premultiplied.
+                let a = u32::from(mask.map_or(255, |m| m[d]));
+                if a == 0 {
+                    continue;
+                }
+                let source = [rgb[s], rgb[s + 1], rgb[s + 2], 255];
+                for c in 0..4 {
+                    let below = u32::from(pixels[4 * d + c]) * (255 - a);
+                    pixels[4 * d + c] = ((u32::from(source[c]) * a + below + 127) / 255) as u8;
+                }
+            }
+        }
+        return;
+    }
+    let Some(mut picture) = Pixmap::new(width, height) else {
+        return;
+    };
+    for (out, p) in picture
+        .data_mut()
+        .chunks_exact_mut(4)
+        .zip(rgb.chunks_exact(3))
+    {
+        out.copy_from_slice(&[p[0], p[1], p[2], 255]);
+    }
+    let Some(area) = tiny_skia::Rect::from_ltrb(l as f32, t as f32, r as f32, b as f32) else {
+        return;
+    };
+    let placed = Transform::from_row(
+        ((r - l) / f64::from(width)) as f32,
+        0.0,
+        0.0,
+        ((b - t) / f64::from(height)) as f32,
+        l as f32,
+        t as f32,
+    );
+    let paint = Paint {
+        shader: Pattern::new(
+            picture.as_ref(),
+            SpreadMode::Pad,
+            FilterQuality::Nearest,
+            1.0,
+            placed,
+        ),
+        anti_alias: true,
+        ..Paint::default()
+    };
+    let base = Transform::from_scale(scale as f32, scale as f32);
+    target.fill_rect(area, &paint, base, clip);
 }
 
 /// Draws premultiplied `image` over `target` with its top-left corner at (`left`, `top`):
@@ -548,4 +630,72 @@ pub fn rgb(pixmap: &Pixmap) -> Vec<u8> {
         .chunks_exact(4)
         .flat_map(|p| [p[0], p[1], p[2]])
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn picture(rect: (f64, f64, f64, f64), scale: f64) -> Pixmap {
+        let mut scene = Scene::new(10.0, 10.0);
+        // 4 × 2 pixels: a red and a blue column pair, the lower row green.
+        let rgb = [
+            [255, 0, 0],
+            [255, 0, 0],
+            [0, 0, 255],
+            [0, 0, 255],
+            [0, 255, 0],
+            [0, 255, 0],
+            [0, 255, 0],
+            [0, 255, 0],
+        ]
+        .concat();
+        scene.items.push(Item::Image {
+            rect,
+            width: 4,
+            height: 2,
+            rgb,
+        });
+        render(&scene, scale)
+    }
+
+    fn at(pixmap: &Pixmap, x: u32, y: u32) -> [u8; 4] {
+        let c = pixmap.pixel(x, y).unwrap();
+        [c.red(), c.green(), c.blue(), c.alpha()]
+    }
+
+    #[test]
+    fn an_image_on_whole_device_pixels_is_copied_pixel_for_pixel() {
+        // 2 logical px at scale 2 is 4 device px: each image pixel one device pixel.
+        let pixmap = picture((1.0, 2.0, 3.0, 3.0), 2.0);
+        assert_eq!(at(&pixmap, 2, 4), [255, 0, 0, 255]);
+        assert_eq!(at(&pixmap, 4, 4), [0, 0, 255, 255]);
+        assert_eq!(at(&pixmap, 5, 5), [0, 255, 0, 255]);
+        assert_eq!(at(&pixmap, 6, 4)[3], 0);
+        assert_eq!(at(&pixmap, 1, 4)[3], 0);
+    }
+
+    #[test]
+    fn a_stretched_image_keeps_flat_pixels() {
+        // Each image pixel two device pixels wide and tall: no smoothing between them.
+        let pixmap = picture((0.0, 0.0, 8.0, 4.0), 1.0);
+        assert_eq!(at(&pixmap, 3, 1), [255, 0, 0, 255]);
+        assert_eq!(at(&pixmap, 4, 1), [0, 0, 255, 255]);
+        assert_eq!(at(&pixmap, 4, 2), [0, 255, 0, 255]);
+    }
+
+    #[test]
+    fn a_clipped_image_is_drawn_inside_the_clip_only() {
+        let mut scene = Scene::new(4.0, 4.0);
+        scene.items.push(Item::Clip(Some((0.0, 0.0, 2.0, 4.0))));
+        scene.items.push(Item::Image {
+            rect: (0.0, 0.0, 4.0, 4.0),
+            width: 4,
+            height: 4,
+            rgb: vec![200; 48],
+        });
+        let pixmap = render(&scene, 1.0);
+        assert_eq!(at(&pixmap, 1, 1), [200, 200, 200, 255]);
+        assert_eq!(at(&pixmap, 2, 1)[3], 0);
+    }
 }

@@ -195,6 +195,26 @@ fn sized(scene: &Scene, scale: f64, (width, height): (String, String)) -> String
                 }
                 out.push_str("</g>\n");
             }
+            Item::Image {
+                rect: (l, t, r, b),
+                width,
+                height,
+                rgb,
+            } => {
+                // Its own pixels as a PNG, each a flat square where viewers scale it.
+                let dpi = 100.0 * f64::from(*width) / (r - l).max(f64::MIN_POSITIVE);
+                if let Ok(png) = crate::encode::still::png(rgb, (*width, *height), dpi) {
+                    let _ = writeln!(
+                        out,
+                        r#"<image x="{}" y="{}" width="{}" height="{}" preserveAspectRatio="none" image-rendering="optimizeSpeed" style="image-rendering:pixelated" xlink:href="data:image/png;base64,{}"/>"#,
+                        number(*l),
+                        number(*t),
+                        number(r - l),
+                        number(b - t),
+                        base64(&png)
+                    );
+                }
+            }
             Item::Clip(rect) => {
                 if clipped {
                     out.push_str("</g>\n");
@@ -212,6 +232,26 @@ fn sized(scene: &Scene, scale: f64, (width, height): (String, String)) -> String
         out.push_str("</g>\n");
     }
     out.push_str("</svg>\n");
+    out
+}
+
+/// `bytes` in base64 (RFC 4648, padded), as a data: URL holds them.
+fn base64(bytes: &[u8]) -> String {
+    const DIGITS: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let n = chunk
+            .iter()
+            .enumerate()
+            .fold(0u32, |n, (i, &b)| n | u32::from(b) << (16 - 8 * i));
+        for i in 0..4 {
+            if i <= chunk.len() {
+                out.push(char::from(DIGITS[(n >> (18 - 6 * i) & 63) as usize]));
+            } else {
+                out.push('=');
+            }
+        }
+    }
     out
 }
 
@@ -265,4 +305,26 @@ fn trim(text: String) -> String {
         text
     };
     if text == "-0" { "0".into() } else { text }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_is_rfc_4648s() {
+        // The RFC's test vectors.
+        for (bytes, text) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(base64(bytes.as_bytes()), text);
+        }
+        assert_eq!(base64(&[0xfb, 0xff]), "+/8=");
+    }
 }

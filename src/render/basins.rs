@@ -1,27 +1,54 @@
 //! A `basins` output: the basin map of a plane of starts, with the trajectories and
-//! separatrices a phase plane of the same view has, as a still and optionally a CSV.
+//! separatrices a phase plane of the same view has, as a still and optionally a CSV. The
+//! CSV is the map's grid; the still is drawn from the map at its plot's device pixels.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::analysis::basins::{self, BasinMap, basin_map_counting};
+use crate::analysis::basins::{self, BasinMap, PixelGrid, RefinedMap, basin_map_counting};
 use crate::analysis::phase::{PhasePortrait, portrait_at};
 use crate::analysis::separatrix::in_view;
 use crate::deadline::percent;
 use crate::scenario::{Basins, Output, Phase};
 
-use super::figure::Figure;
+use super::figure::{Figure, basin_look};
 use super::{Context, RenderError, Rendered, Sheet};
 
-/// A basin map and its trajectories computed for one sheet, ready to draw.
+/// A basin map and its trajectories computed for one sheet, ready to draw; refined to the
+/// device pixels of its plot on a sheet by [`Prepared::refine`].
 pub struct Prepared {
     map: BasinMap,
     portrait: PhasePortrait,
     title: Option<String>,
+    refined: Option<RefinedMap>,
 }
 
 impl Prepared {
     pub fn figure(&self) -> Figure<'_> {
-        Figure::Basins(&self.map, &self.portrait, self.title.as_deref())
+        Figure::Basins(
+            &self.map,
+            &self.portrait,
+            self.title.as_deref(),
+            self.refined.as_ref(),
+        )
+    }
+
+    /// Refines the map to the device pixels its plot covers on `sheet` (laid out as the
+    /// figure will be drawn there with `output`'s fields), unless its cells are as fine.
+    pub fn refine(
+        &mut self,
+        context: &Context<'_>,
+        output: &Output,
+        sheet: &Sheet,
+    ) -> Result<(), RenderError> {
+        self.refined = refined(
+            context,
+            output,
+            sheet,
+            &self.map,
+            &self.portrait,
+            self.title.as_deref(),
+        )?;
+        Ok(())
     }
 }
 
@@ -32,7 +59,9 @@ pub fn render(
     spec: &Basins,
 ) -> Result<Rendered, RenderError> {
     let title = output.title.as_ref().or(context.scenario.title.as_ref());
-    let prepared = prepare(context, output, spec, &Sheet::of(output), title.cloned())?;
+    let sheet = Sheet::of(output);
+    let mut prepared = prepare(context, output, spec, &sheet, title.cloned())?;
+    prepared.refine(context, output, &sheet)?;
     let artifact = context.still(output, &prepared.figure())?;
     let data = match &spec.data {
         Some(data) => Some(context.data(data, basins::csv(&prepared.map).as_bytes())?),
@@ -102,5 +131,45 @@ pub fn prepare(
         map,
         portrait,
         title,
+        refined: None,
     })
+}
+
+/// The map at the device pixels its plot covers (laid out as the figure will be), unless
+/// its cells are already as fine.
+fn refined(
+    context: &Context<'_>,
+    output: &Output,
+    sheet: &Sheet,
+    map: &BasinMap,
+    portrait: &PhasePortrait,
+    title: Option<&str>,
+) -> Result<Option<RefinedMap>, RenderError> {
+    let spec = &map.spec;
+    let look = basin_look(output, title);
+    let (curves, separatrices) = (&portrait.curves, &portrait.separatrices);
+    let plot =
+        crate::draw::basins::plot_rect(&sheet.canvas(), map, curves, separatrices, &look);
+    let s = sheet.scale;
+    let device = (plot.0 * s, plot.1 * s, plot.2 * s, plot.3 * s);
+    let Some(grid) = PixelGrid::covering(device, spec.theta, spec.omega) else {
+        return Ok(None);
+    };
+    if spec.resolution.0 >= grid.size.0 && spec.resolution.1 >= grid.size.1 {
+        return Ok(None);
+    }
+    let done = AtomicU64::new(0);
+    basins::refine_counting(context.scenario, spec, &grid, &done)
+        .map(Some)
+        .map_err(|e| {
+            context.stopped(e, || {
+                format!(
+                    "refining the basin map {} to its {}×{} pixels ({} starts done)",
+                    output.file.display(),
+                    grid.size.0,
+                    grid.size.1,
+                    done.load(Ordering::Relaxed)
+                )
+            })
+        })
 }

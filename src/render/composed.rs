@@ -118,17 +118,20 @@ pub fn render(
         };
         prepared.push(prepare(context, panel, &cell)?);
     }
-    let draw = |k: usize, insets: &Insets| -> Result<Drawn, RenderError> {
-        let panel = &context.scenario.outputs[spec.panels[k]];
+    let panel_sheet = |k: usize, insets: &Insets| -> Sheet {
         let (l, t, r, b) = cells[k];
-        let panel_sheet = Sheet {
+        Sheet {
             extent: (
                 (r - l - insets[0] - insets[2]).max(1.0),
                 (b - t - insets[1] - insets[3]).max(1.0),
             ),
             scale,
             theme,
-        };
+        }
+    };
+    let draw = |prepared: &[Prepared], k: usize, insets: &Insets| -> Result<Drawn, RenderError> {
+        let panel = &context.scenario.outputs[spec.panels[k]];
+        let panel_sheet = panel_sheet(k, insets);
         // An arm's layout is its sheet's: laid out again on the panel's.
         let relaid;
         let ready = match &prepared[k] {
@@ -145,7 +148,7 @@ pub fn render(
     };
     let mut insets: Vec<Insets> = vec![[0.0; 4]; cells.len()];
     let mut drawn: Vec<Drawn> = (0..cells.len())
-        .map(|k| draw(k, &insets[k]))
+        .map(|k| draw(&prepared, k, &insets[k]))
         .collect::<Result<_, _>>()?;
     for _ in 0..ROUNDS {
         let wanted = lined_up(&cells, &insets, &drawn, (rows, columns), snap);
@@ -155,8 +158,17 @@ pub fn render(
         for k in 0..cells.len() {
             if wanted[k] != insets[k] {
                 insets[k] = wanted[k];
-                drawn[k] = draw(k, &insets[k])?;
+                drawn[k] = draw(&prepared, k, &insets[k])?;
             }
+        }
+    }
+    // Basin maps refined at the device pixels of their plots where they finally stand
+    // (the layout does not depend on the refinement, so lining up could use the cells).
+    for k in 0..cells.len() {
+        if let Prepared::Basins(map) = &mut prepared[k] {
+            let panel = &context.scenario.outputs[spec.panels[k]];
+            map.refine(context, panel, &panel_sheet(k, &insets[k]))?;
+            drawn[k] = draw(&prepared, k, &insets[k])?;
         }
     }
     let mut scene = canvas.take();
