@@ -46,6 +46,22 @@ impl ArmLayout {
         reach: f64,
         title: Option<&str>,
     ) -> Self {
+        let half_span = 1.1 * reach.max(f64::MIN_POSITIVE);
+        let square = (-half_span, half_span);
+        Self::fitting(size, theme, scale, (square, square), title, 0.0)
+    }
+
+    /// A view of `extent` logical px showing at least `bounds` (x and y ranges, m, each
+    /// of positive length) with one scale on both axes, centred on the middle of `bounds`;
+    /// `right` logical px are kept free right of the axes (for a colour bar).
+    pub fn fitting(
+        size: (f64, f64),
+        theme: Theme,
+        scale: f64,
+        bounds: ((f64, f64), (f64, f64)),
+        title: Option<&str>,
+        right: f64,
+    ) -> Self {
         let (width, height) = size;
         // Small images shrink the title, or drop it before the plot gets too small.
         let title_size = title.and_then(|t| {
@@ -57,11 +73,10 @@ impl ArmLayout {
         let outer: Rect = (
             theme.pad,
             theme.pad + title_band.unwrap_or(0.0),
-            width - theme.pad,
+            width - theme.pad - right,
             height - theme.pad,
         );
-        let half_span = 1.1 * reach.max(f64::MIN_POSITIVE);
-        let mut ranges = ((-half_span, half_span), (-half_span, half_span));
+        let mut ranges = bounds;
         let spec = |ranges: ((f64, f64), (f64, f64))| AxesSpec {
             x_range: ranges.0,
             y_range: ranges.1,
@@ -73,11 +88,11 @@ impl ArmLayout {
         };
         let mut frame = Frame::layout(outer, &spec(ranges), &theme, None);
         for _ in 0..2 {
-            ranges = equal_aspect(frame.plot, half_span);
+            ranges = equal_aspect(frame.plot, bounds);
             frame = Frame::layout(outer, &spec(ranges), &theme, None);
         }
         // The final ranges fit the final plot exactly; ticks outside them are dropped.
-        let (x_range, y_range) = equal_aspect(frame.plot, half_span);
+        let (x_range, y_range) = equal_aspect(frame.plot, bounds);
         for (axis, range) in [(&mut frame.x, x_range), (&mut frame.y, y_range)] {
             axis.range = range;
             let keep: Vec<bool> = axis
@@ -107,20 +122,24 @@ impl ArmLayout {
     }
 }
 
-/// x and y ranges (m) of `plot` with one scale on both, the shorter side spanning
-/// ±`half_span`.
-fn equal_aspect((l, t, r, b): Rect, half_span: f64) -> ((f64, f64), (f64, f64)) {
+/// x and y ranges (m) of `plot` with one scale on both, holding `bounds` (m) with their
+/// middle at the plot's: the side `bounds` fill tightest spans them exactly.
+fn equal_aspect(
+    (l, t, r, b): Rect,
+    ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+) -> ((f64, f64), (f64, f64)) {
     let (width, height) = ((r - l).max(1.0), (b - t).max(1.0));
-    let metres_per_pixel = 2.0 * half_span / width.min(height);
+    let metres_per_pixel = ((x1 - x0) / width).max((y1 - y0) / height);
     let (half_x, half_y) = (
         0.5 * width * metres_per_pixel,
         0.5 * height * metres_per_pixel,
     );
-    ((-half_x, half_x), (-half_y, half_y))
+    let (x, y) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    ((x - half_x, x + half_x), (y - half_y, y + half_y))
 }
 
 /// Width of the trail in device px: just under one, so that it is drawn as a hairline.
-const TRAIL_WIDTH: f64 = 0.95;
+pub(super) const TRAIL_WIDTH: f64 = 0.95;
 
 /// What changes from frame to frame.
 pub struct ArmPose<'a> {
@@ -167,7 +186,7 @@ pub fn caption(t: f64, velocities: impl ExactSizeIterator<Item = f64>, degrees: 
 
 /// The links of faint arm `k` (0-based): the line style of its run (run k + 1) in the
 /// time series and phase planes, a second cue besides the faint colour.
-fn ghost_stroke(k: usize, theme: &Theme) -> Stroke {
+pub(super) fn ghost_stroke(k: usize, theme: &Theme) -> Stroke {
     let width = 0.67 * theme.link;
     Stroke {
         dash: style::line_dash(k + 1, width),
@@ -312,14 +331,14 @@ pub fn draw_background(
 pub type Extent = (usize, usize, usize, usize);
 
 /// Where the caption's top-left corner is, logical px.
-fn caption_origin(layout: &ArmLayout) -> Point {
+pub(super) fn caption_origin(layout: &ArmLayout) -> Point {
     let (left, top, _, _) = layout.frame.plot;
     (left + layout.theme.gap, top + layout.theme.gap)
 }
 
 /// The em size the caption is drawn at: the label size, smaller on a narrow plot, none
 /// when it does not fit at all.
-fn caption_size(layout: &ArmLayout, caption: &str) -> Option<f64> {
+pub(super) fn caption_size(layout: &ArmLayout, caption: &str) -> Option<f64> {
     if caption.is_empty() {
         return None;
     }

@@ -25,6 +25,8 @@ pub(super) struct ColourBar {
     /// Room it takes right of the plot, px.
     pub(super) width: f64,
     pub(super) bar: f64,
+    /// Its title along the bar, longest first: the first that fits is drawn.
+    titles: Vec<String>,
 }
 
 impl ColourBar {
@@ -50,6 +52,21 @@ impl ColourBar {
                 + theme.gap
                 + text::line_height(theme.font),
             bar,
+            titles: label().to_vec(),
+        }
+    }
+
+    /// A bar of [`ColourBar::new`] titled by the first of `titles` (longest first) that fits.
+    pub(super) fn titled(
+        low: f64,
+        high: f64,
+        theme: &Theme,
+        length: f64,
+        titles: Vec<String>,
+    ) -> Self {
+        Self {
+            titles,
+            ..Self::new(low, high, theme, length)
         }
     }
 
@@ -96,7 +113,7 @@ impl ColourBar {
         }
         // The longest title that fits along the bar at the tick labels' size; only then one
         // set smaller, never under 6 pt; else none, and said so.
-        let titles = label();
+        let titles = &self.titles;
         let length = bottom - top;
         let least = 6.0 / style::POINTS_PER_PIXEL;
         let fitted = titles

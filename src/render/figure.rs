@@ -12,6 +12,7 @@ use crate::draw::legend::LegendPlace;
 use crate::draw::phase::{PhaseLook, draw_phase};
 use crate::draw::scene::Scene;
 use crate::draw::series::{SeriesLook, TimeSeries, draw_series};
+use crate::draw::strobe::{StrobeLayout, StrobePicture, draw_strobe};
 use crate::draw::sweep::{SweepLook, draw_sweep};
 use crate::encode::{pdf, raster, still, svg};
 use crate::publish::output::{sha256, write_inside};
@@ -34,6 +35,14 @@ pub enum Figure<'a> {
     Series(&'a TimeSeries, &'a [Panel], Option<&'a str>),
     /// A sweep's steps and how to label them.
     Sweep(&'a [Step], SweepLook<'a>),
+    /// The arm at many instants, a multiple exposure.
+    Strobe {
+        layout: &'a StrobeLayout,
+        title: Option<&'a str>,
+        /// Names of the other runs, drawn grey and dashed.
+        ghosts: &'a [String],
+        picture: StrobePicture<'a>,
+    },
 }
 
 /// The drawing's legend placement for a scenario's.
@@ -54,6 +63,7 @@ impl Figure<'_> {
     pub fn title(&self) -> Option<&str> {
         match self {
             Figure::Arm { title, .. }
+            | Figure::Strobe { title, .. }
             | Figure::Phase(_, title)
             | Figure::Basins(_, _, title)
             | Figure::Series(_, _, title) => *title,
@@ -81,6 +91,12 @@ impl Figure<'_> {
                 arm::draw_background(&canvas, layout, *title, ghosts, std::slice::from_ref(pose))?;
                 arm::draw_pose(&canvas, layout, pose);
             }
+            Figure::Strobe {
+                layout,
+                title,
+                ghosts,
+                picture,
+            } => draw_strobe(&canvas, layout, *title, ghosts, picture)?,
             Figure::Phase(portrait, title) => draw_phase(
                 &canvas,
                 portrait,

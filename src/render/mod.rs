@@ -4,7 +4,7 @@
 //! and writes through [`crate::publish`]. [`scenario`] is a short dispatcher over the output
 //! kinds: the animations ([`animation`]) and time series ([`series`]) share runs of the
 //! simulation ([`pass`], samples as [`run`] has them); each still kind has its own room
-//! ([`frame`], [`phase`], [`basins`], [`sweep`]), drawn and encoded by [`figure`]. [`batch`]
+//! ([`frame`], [`strobe`], [`phase`], [`basins`], [`sweep`]), drawn and encoded by [`figure`]. [`batch`]
 //! renders folders of scenarios in parallel, with shards, the manifest and the gallery.
 
 pub mod animation;
@@ -17,6 +17,7 @@ pub mod phase;
 pub mod run;
 pub mod scenario;
 pub mod series;
+pub mod strobe;
 pub mod sweep;
 
 use std::path::{Path, PathBuf};

@@ -56,6 +56,7 @@ pub fn render_scenario_warned(
             OutputKind::Frame { t } => super::frame::render(&context, output, *t)?,
             OutputKind::Basins(spec) => super::basins::render(&context, output, spec)?,
             OutputKind::Sweep(spec) => super::sweep::render(&context, output, spec)?,
+            OutputKind::Strobe(spec) => super::strobe::render(&context, output, spec)?,
             OutputKind::Phase(spec) => super::phase::render(&context, output, spec)?,
         };
         artifacts[i] = Some(rendered.artifact);

@@ -33,7 +33,7 @@ pub use load::MAX_PROBLEMS;
 
 pub use outputs::{
     Animation, Basins, Direction, Format, Legend, MAX_PIXEL_SIDE, Output, OutputKind, Panel,
-    Parameter, Phase, Sweep,
+    Parameter, Phase, Shading, Strobe, Sweep,
 };
 
 /// The most frames one run may have.

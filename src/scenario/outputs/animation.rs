@@ -28,7 +28,22 @@ pub(super) fn check(
     if !(speed.is_finite() && speed > 0.0) {
         return fail("speed", format!("must be > 0 (got {speed})"));
     }
-    let every = raw.every.unwrap_or(1);
+    // A whole number of frames, as it has always been read (serde's words for the rest).
+    let every = match &raw.every {
+        None => 1,
+        Some(toml::Value::Integer(n)) => u64::try_from(*n).map_err(|_| {
+            (
+                field("every"),
+                format!("invalid value: integer `{n}`, expected u64"),
+            )
+        })?,
+        Some(value) => {
+            return fail(
+                "every",
+                format!("invalid type: {}, expected u64", value.type_str()),
+            );
+        }
+    };
     if every == 0 {
         return fail("every", "must be >= 1 (got 0)".into());
     }

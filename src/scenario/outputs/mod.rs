@@ -13,12 +13,14 @@ mod basins;
 mod frame;
 mod phase;
 mod sizes;
+mod strobe;
 mod sweep;
 mod timeseries;
 
 pub use animation::Animation;
 pub use basins::Basins;
 pub use phase::Phase;
+pub use strobe::{Shading, Strobe};
 pub use sweep::{Direction, Parameter, Sweep};
 pub use timeseries::Panel;
 
@@ -106,6 +108,8 @@ pub enum OutputKind {
     Basins(Basins),
     /// Terminal velocity of one joint against a parameter, by continuation.
     Sweep(Sweep),
+    /// The arm at many instants in one still, a multiple exposure.
+    Strobe(Strobe),
 }
 
 /// The unit figures label angles in.
@@ -144,6 +148,7 @@ impl OutputKind {
             OutputKind::Frame { .. } => "frame",
             OutputKind::Basins(_) => "basins",
             OutputKind::Sweep(_) => "sweep",
+            OutputKind::Strobe(_) => "strobe",
         }
     }
 }
@@ -157,6 +162,7 @@ enum RawKind {
     Frame,
     Basins,
     Sweep,
+    Strobe,
 }
 
 impl RawKind {
@@ -168,6 +174,7 @@ impl RawKind {
             RawKind::Frame => "frame",
             RawKind::Basins => "basins",
             RawKind::Sweep => "sweep",
+            RawKind::Strobe => "strobe",
         }
     }
 }
@@ -185,7 +192,11 @@ pub(super) struct RawOutput {
     trail: Option<bool>,
     trail_seconds: Option<f64>,
     speed: Option<f64>,
-    every: Option<u64>,
+    /// Frames for an animation (a whole number), s for a strobe.
+    every: Option<toml::Value>,
+    times: Option<Vec<f64>>,
+    fade: Option<bool>,
+    color: Option<String>,
     joint: Option<u64>,
     theta: Option<[Constant; 2]>,
     omega: Option<[Constant; 2]>,
@@ -290,25 +301,29 @@ fn check_output(
     let kind_name = raw.kind.name();
     // Fields of the other kinds are mistakes, not silently ignored.
     use RawKind::{
-        Animation as A, Basins as B, Frame as F, Phase as P, Sweep as S, Timeseries as T,
+        Animation as A, Basins as B, Frame as F, Phase as P, Strobe as St, Sweep as S,
+        Timeseries as T,
     };
-    let owners: [(&str, bool, &[RawKind]); 25] = [
+    let owners: [(&str, bool, &[RawKind]); 28] = [
         ("trail", raw.trail.is_some(), &[A]),
         ("trail_seconds", raw.trail_seconds.is_some(), &[A]),
         ("speed", raw.speed.is_some(), &[A]),
-        ("every", raw.every.is_some(), &[A]),
+        ("every", raw.every.is_some(), &[A, St]),
+        ("times", raw.times.is_some(), &[St]),
+        ("fade", raw.fade.is_some(), &[St]),
+        ("color", raw.color.is_some(), &[St]),
         ("joint", raw.joint.is_some(), &[P, B, S]),
         ("theta", raw.theta.is_some(), &[P, B]),
         ("omega", raw.omega.is_some(), &[P, B]),
         ("arrows", raw.arrows.is_some(), &[P]),
         ("trajectories", raw.trajectories.is_some(), &[P, B]),
-        ("t", raw.t.is_some(), &[F, T]),
+        ("t", raw.t.is_some(), &[F, T, St]),
         ("joints", raw.joints.is_some(), &[T]),
         ("angle_unit", raw.angle_unit.is_some(), &[P, B, T, A, F]),
         ("angle_ticks", raw.angle_ticks.is_some(), &[P, B, T]),
         ("panels", raw.panels.is_some(), &[T]),
         ("legend", raw.legend.is_some(), &[P, T, B, S]),
-        ("caption", raw.caption.is_some(), &[A, F]),
+        ("caption", raw.caption.is_some(), &[A, F, St]),
         ("resolution", raw.resolution.is_some(), &[B]),
         ("horizon", raw.horizon.is_some(), &[B]),
         ("data", raw.data.is_some(), &[B, S]),
@@ -366,6 +381,7 @@ fn check_output(
         RawKind::Sweep => sweep::check(&raw, context, field)?,
         RawKind::Timeseries => timeseries::check(&raw, context, field)?,
         RawKind::Frame => frame::check(&raw, context, field)?,
+        RawKind::Strobe => strobe::check(&raw, context, field)?,
     };
     Ok(Output {
         file,

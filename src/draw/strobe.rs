@@ -1,0 +1,327 @@
+//! A stroboscopic still: the arm at many instants on one set of axes, as a multiple
+//! exposure. Older poses are drawn lighter (or coloured by their time on viridis, with a
+//! colour bar in s), thin, under the newer; the tip's path is a hairline under them; the
+//! last pose and the base are drawn at a frame's full weight, on top. Other runs' poses are
+//! grey and dashed in their runs' line styles behind, named by the frame's note. Positions
+//! go through the same [`ArmLayout`] and rasterizer as frames: a pose sits where a frame of
+//! that instant would draw the arm.
+
+use super::DrawError;
+use super::arm::{self, ArmLayout, ArmPose};
+use super::canvas::Canvas;
+use super::colourbar::{ColourBar, viridis};
+use super::scene::{Color, Path, Point, Stroke};
+use super::style::{self, Theme};
+use super::text::{self, Align, Baseline};
+use crate::scenario::Shading;
+
+/// Base and masses of one arm at one instant, m.
+pub type Pose = Vec<(f64, f64)>;
+
+/// What a strobe shows, sampled.
+pub struct StrobePicture<'a> {
+    /// The instants drawn, s, increasing.
+    pub times: &'a [f64],
+    /// The stretch of time the colours span and the tip path covers, s.
+    pub window: (f64, f64),
+    /// The scenario's arm at each instant.
+    pub poses: &'a [Pose],
+    /// Its last mass over the window, m, oldest first.
+    pub path: &'a [(f64, f64)],
+    /// Each other run (`compare`, `variants`): its poses at the instants and its tip path.
+    pub ghosts: &'a [(Vec<Pose>, Vec<(f64, f64)>)],
+    pub shading: Shading,
+    /// Top-left note, for example `21 poses, t = 0–2 s every 0.1 s` (empty for none).
+    pub caption: &'a str,
+}
+
+/// Where a strobe's axes and colour bar go.
+pub struct StrobeLayout {
+    pub arm: ArmLayout,
+    /// The colour bar of `color = "time"` and its left edge, px; `None` without one or
+    /// when it did not fit.
+    bar: Option<(ColourBar, f64)>,
+    /// A colour bar was wanted and left out.
+    bar_left_out: bool,
+}
+
+/// Titles of the time colour bar, longest first.
+fn bar_titles() -> Vec<String> {
+    vec!["time $t$ (s)".into(), "$t$ (s)".into(), "s".into()]
+}
+
+impl StrobeLayout {
+    /// Axes of `size` logical px holding every pose and path of `picture` with a margin,
+    /// one scale on both axes; the caption's corner kept clear of ink.
+    pub fn new(
+        size: (f64, f64),
+        theme: Theme,
+        scale: f64,
+        picture: &StrobePicture<'_>,
+        title: Option<&str>,
+    ) -> Self {
+        let (width, height) = size;
+        let points = || {
+            picture
+                .poses
+                .iter()
+                .flatten()
+                .chain(picture.path)
+                .chain(
+                    picture
+                        .ghosts
+                        .iter()
+                        .flat_map(|(poses, path)| poses.iter().flatten().chain(path)),
+                )
+                .copied()
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+        };
+        let mut bounds = ((0.0f64, 0.0f64), (0.0f64, 0.0f64));
+        for (x, y) in points() {
+            bounds.0 = (bounds.0.0.min(x), bounds.0.1.max(x));
+            bounds.1 = (bounds.1.0.min(y), bounds.1.1.max(y));
+        }
+        let span = (bounds.0.1 - bounds.0.0)
+            .max(bounds.1.1 - bounds.1.0)
+            .max(f64::MIN_POSITIVE);
+        let margin = 0.06 * span;
+        let bounds = (
+            (bounds.0.0 - margin, bounds.0.1 + margin),
+            (bounds.1.0 - margin, bounds.1.1 + margin),
+        );
+        let wanted = picture.shading == Shading::Time;
+        let bar = wanted
+            .then(|| {
+                ColourBar::titled(
+                    picture.window.0,
+                    picture.window.1,
+                    &theme,
+                    height - 2.0 * theme.pad,
+                    bar_titles(),
+                )
+            })
+            .filter(|bar| bar.width < 0.5 * (width - 2.0 * theme.pad));
+        let right = bar.as_ref().map_or(0.0, |bar| bar.width);
+        let mut layout = ArmLayout::fitting(size, theme, scale, bounds, title, right);
+        // The caption's box at the top left: where ink would run under it, the view grows
+        // upward by the box's height, twice (the scale changes a little as it does).
+        if let Some(font) = arm::caption_size(&layout, picture.caption) {
+            let (w, h) = text::measure(picture.caption, font);
+            let mut grown = bounds;
+            for _ in 0..2 {
+                let (x, y) = arm::caption_origin(&layout);
+                let clear = theme.dot + theme.gap;
+                let under = points().any(|p| {
+                    let (px, py) = layout.to_px(p);
+                    px < x + w + clear && py < y + h + clear
+                });
+                if !under {
+                    break;
+                }
+                let (l, t, r, b) = layout.frame.plot;
+                let metres_per_px = ((layout.frame.x.range.1 - layout.frame.x.range.0)
+                    / (r - l).max(1.0))
+                .max((layout.frame.y.range.1 - layout.frame.y.range.0) / (b - t).max(1.0));
+                grown.1.1 += (h + clear + theme.gap) * metres_per_px;
+                layout = ArmLayout::fitting(size, theme, scale, grown, title, right);
+            }
+        }
+        let left = layout.frame.outer.2 + 2.0 * theme.gap;
+        Self {
+            bar_left_out: wanted && bar.is_none(),
+            bar: bar.map(|bar| (bar, left)),
+            arm: layout,
+        }
+    }
+}
+
+/// `color` lightened toward the background: `strength` 1 keeps it, 0 is the background.
+fn lighten(color: Color, strength: f64) -> Color {
+    let mix = |c: u8| {
+        let bg = 255.0;
+        (bg + (f64::from(c) - bg) * strength.clamp(0.0, 1.0)).round() as u8
+    };
+    Color::rgb(mix(color.r), mix(color.g), mix(color.b))
+}
+
+/// Strength of the oldest pose when fading.
+const OLDEST: f64 = 0.22;
+/// Link width and dot radius of the earlier poses, as fractions of the frame's.
+const THIN: (f64, f64) = (0.4, 0.4);
+/// Dot radius of the last pose, as a fraction of the frame's: many poses share the
+/// plot, and a frame's dots would cover their neighbours.
+const LAST_DOT: f64 = 0.75;
+
+/// Draws `picture` on `layout`; `title` and the other runs' names (`ghosts`) are user text.
+pub fn draw_strobe(
+    canvas: &Canvas,
+    layout: &StrobeLayout,
+    title: Option<&str>,
+    ghosts: &[String],
+    picture: &StrobePicture<'_>,
+) -> Result<(), DrawError> {
+    let arm_layout = &layout.arm;
+    let theme = arm_layout.theme;
+    // The note naming the other runs goes where the poses put least ink.
+    let empty: Vec<Pose> = Vec::new();
+    let ghosts_at: Vec<Vec<Pose>> = (0..picture.poses.len())
+        .map(|i| {
+            picture
+                .ghosts
+                .iter()
+                .map(|(poses, _)| poses.get(i).cloned().unwrap_or_default())
+                .collect()
+        })
+        .collect();
+    let probes: Vec<ArmPose<'_>> = picture
+        .poses
+        .iter()
+        .zip(&ghosts_at)
+        .enumerate()
+        .map(|(i, (points, ghosts))| ArmPose {
+            points,
+            trail: if i == 0 { picture.path } else { &[] },
+            caption: if i == 0 { picture.caption } else { "" },
+            ghosts: if ghosts.is_empty() { &empty } else { ghosts },
+        })
+        .collect();
+    arm::draw_background(canvas, arm_layout, title, ghosts, &probes)?;
+    let count = picture.poses.len();
+    let (first, last) = (
+        picture.times.first().copied().unwrap_or(0.0),
+        picture.times.last().copied().unwrap_or(0.0),
+    );
+    // How strong pose i is drawn when fading: by its age, oldest OLDEST, newest 1.
+    let strength = |i: usize| {
+        let t = picture.times.get(i).copied().unwrap_or(last);
+        if last > first {
+            OLDEST + (1.0 - OLDEST) * (t - first) / (last - first)
+        } else {
+            1.0
+        }
+    };
+    let px =
+        |pose: &[(f64, f64)]| -> Vec<Point> { pose.iter().map(|&p| arm_layout.to_px(p)).collect() };
+    let hairline = arm::TRAIL_WIDTH / arm_layout.scale;
+    // Other runs first, behind: their tip paths, then their poses, grey and dashed.
+    for (k, (poses, path)) in picture.ghosts.iter().enumerate() {
+        if path.len() > 1 {
+            let width = hairline.max(0.3 * theme.link);
+            canvas.stroke(
+                Path::polyline(px(path)),
+                lighten(style::GHOST.into(), 0.8),
+                Stroke {
+                    dash: style::line_dash(k + 1, width),
+                    ..Stroke::round(width)
+                },
+            );
+        }
+        for (i, pose) in poses.iter().enumerate() {
+            let newest = i + 1 == count;
+            let shade = match picture.shading {
+                Shading::Plain => 1.0,
+                _ => strength(i),
+            };
+            let color = lighten(style::GHOST.into(), shade);
+            let stroke = if newest {
+                arm::ghost_stroke(k, &theme)
+            } else {
+                let width = THIN.0 * theme.link;
+                Stroke {
+                    dash: style::line_dash(k + 1, width),
+                    ..Stroke::round(width)
+                }
+            };
+            let pixels = px(pose);
+            canvas.stroke(Path::polyline(pixels.iter().copied()), color, stroke);
+            let radius = if newest {
+                0.67 * LAST_DOT
+            } else {
+                THIN.1 * 0.67
+            } * theme.dot;
+            for &pixel in pixels.iter().skip(1) {
+                canvas.fill(Path::circle(pixel, radius), color);
+            }
+        }
+    }
+    // The tip's path: a hairline under the poses.
+    if picture.path.len() > 1 {
+        let color: Color = match picture.shading {
+            Shading::Time => style::MANIFOLD.into(),
+            _ => style::TRAIL.into(),
+        };
+        canvas.stroke(
+            Path::polyline(super::phase::simplify(
+                &px(picture.path),
+                0.1 / arm_layout.scale,
+            )),
+            color,
+            Stroke::round(hairline),
+        );
+    }
+    for (i, pose) in picture.poses.iter().enumerate() {
+        let newest = i + 1 == count;
+        let t = picture.times.get(i).copied().unwrap_or(last);
+        let (link, mass): (Color, Color) = match picture.shading {
+            Shading::Time => {
+                let (from, to) = picture.window;
+                let c = viridis((t - from) / (to - from).max(f64::MIN_POSITIVE));
+                (c, c)
+            }
+            Shading::Fade if !newest => (
+                lighten(style::ARM.into(), strength(i)),
+                lighten(style::MASS.into(), strength(i)),
+            ),
+            _ => (style::ARM.into(), style::MASS.into()),
+        };
+        let pixels = px(pose);
+        let (width, radius) = if newest {
+            (theme.link, LAST_DOT * theme.dot)
+        } else {
+            (THIN.0 * theme.link, THIN.1 * theme.dot)
+        };
+        // Coloured by time, the last pose is outlined in ink so that a light colour still
+        // reads as the strongest.
+        if newest && picture.shading == Shading::Time {
+            let edge = theme.edge.max(0.5 * hairline);
+            canvas.stroke(
+                Path::polyline(pixels.iter().copied()),
+                style::INK.into(),
+                Stroke::round(width + 2.0 * edge),
+            );
+            for &pixel in pixels.iter().skip(1) {
+                canvas.fill(Path::circle(pixel, radius + edge), style::INK.into());
+            }
+        }
+        canvas.stroke(
+            Path::polyline(pixels.iter().copied()),
+            link,
+            Stroke::round(width),
+        );
+        for &pixel in pixels.iter().skip(1) {
+            canvas.fill(Path::circle(pixel, radius), mass);
+        }
+    }
+    // The base, at full weight, on top.
+    canvas.fill(
+        Path::circle(arm_layout.to_px((0.0, 0.0)), theme.dot),
+        style::BASE.into(),
+    );
+    if let Some(size) = arm::caption_size(arm_layout, picture.caption) {
+        canvas.text(
+            picture.caption,
+            arm::caption_origin(arm_layout),
+            size,
+            style::INK.into(),
+            (Align::Start, Baseline::Top),
+            0,
+        );
+    }
+    if layout.bar_left_out {
+        canvas.leave_out("colour bar");
+    }
+    if let Some((bar, left)) = &layout.bar {
+        bar.draw(canvas, &arm_layout.frame, *left, &theme);
+    }
+    Ok(())
+}

@@ -1,0 +1,151 @@
+//! A `strobe` output: the arm at many instants of one run in one still, with its
+//! variants' poses behind. Each run is integrated once across the window and read at the
+//! instants and along the tip's path by dense output, as frames read theirs.
+
+use crate::draw::strobe::{Pose, StrobeLayout, StrobePicture};
+use crate::model::ArmModel;
+use crate::ode::SolverError;
+use crate::scenario::{Output, Scenario, Strobe};
+use crate::trajectory::{RunError, Trajectory};
+
+use super::figure::Figure;
+use super::run::{arm_points, ghost_labels, variant_failure, variant_models};
+use super::{Context, RenderError, Rendered};
+
+/// Points of the tip's path over the window.
+const PATH_SAMPLES: usize = 2000;
+
+/// A run read at the instants and along its path: the poses and the last mass's path, m.
+fn sample(
+    scenario: &Scenario,
+    model: &dyn ArmModel,
+    y0: &[f64],
+    spec: &Strobe,
+) -> Result<(Vec<Pose>, Vec<(f64, f64)>), SolverError> {
+    let (from, to) = spec.window;
+    let path_times =
+        (0..=PATH_SAMPLES).map(|k| (from + k as f64 * (to - from) / PATH_SAMPLES as f64).min(to));
+    // Both lists in time order, merged, so that one run serves both.
+    let mut wanted: Vec<(f64, bool)> = spec
+        .times
+        .iter()
+        .map(|&t| (t, true))
+        .chain(path_times.map(|t| (t, false)))
+        .collect();
+    wanted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut trajectory = Trajectory::new(
+        model,
+        &scenario.solver,
+        0.0,
+        y0,
+        scenario.frame_clock().end(),
+    );
+    let (mut poses, mut path) = (Vec::new(), Vec::new());
+    for (t, is_pose) in wanted {
+        let points = arm_points(&scenario.arm, trajectory.state_at(t)?);
+        if is_pose {
+            poses.push(points);
+        } else if let Some(&tip) = points.last() {
+            path.push(tip);
+        }
+    }
+    Ok((poses, path))
+}
+
+/// `21 poses, t = 0–2 s, every 0.1 s`; the step only when the instants are evenly spaced.
+fn caption(times: &[f64]) -> String {
+    let s = crate::numbers::significant;
+    let (Some(&first), Some(&last)) = (times.first(), times.last()) else {
+        return String::new();
+    };
+    if times.len() == 1 {
+        return format!("1 pose, $t$ = {} s", s(first));
+    }
+    let step = (last - first) / (times.len() - 1) as f64;
+    let even = times
+        .windows(2)
+        .all(|w| ((w[1] - w[0]) - step).abs() <= 1e-6 * step.abs().max(1e-12));
+    let mut text = format!("{} poses, $t$ = {}–{} s", times.len(), s(first), s(last));
+    if even {
+        text.push_str(&format!(", every {} s", s(step)));
+    }
+    text
+}
+
+/// Draws `spec`'s poses of `context`'s scenario as `output` asks.
+pub fn render(
+    context: &Context<'_>,
+    output: &Output,
+    spec: &Strobe,
+) -> Result<Rendered, RenderError> {
+    let scenario = context.scenario;
+    let doing = || format!("simulating the strobe {}", output.file.display());
+    let model = scenario.build_model();
+    let (poses, path) =
+        sample(scenario, model.as_ref(), &scenario.initial_state(), spec).map_err(|reason| {
+            context.stopped(
+                RunError {
+                    file: scenario.path.clone(),
+                    reason,
+                },
+                doing,
+            )
+        })?;
+    let mut ghosts = Vec::new();
+    for (model, variant) in variant_models(scenario).iter().zip(&scenario.variants) {
+        let ghost = sample(
+            scenario,
+            model.as_ref(),
+            &scenario.initial_state_of(variant),
+            spec,
+        )
+        .map_err(|reason| match reason {
+            SolverError::TimedOut { .. } => context.timed_out(doing()),
+            reason => variant_failure(scenario, variant, reason),
+        })?;
+        ghosts.push(ghost);
+    }
+    let caption = if output.caption {
+        caption(&spec.times)
+    } else {
+        String::new()
+    };
+    let title = output.title.as_deref().or(scenario.title.as_deref());
+    let picture = StrobePicture {
+        times: &spec.times,
+        window: spec.window,
+        poses: &poses,
+        path: &path,
+        ghosts: &ghosts,
+        shading: spec.shading,
+        caption: &caption,
+    };
+    let layout = StrobeLayout::new(
+        output.extent(),
+        super::theme(output),
+        output.scale,
+        &picture,
+        title,
+    );
+    let labels = ghost_labels(scenario, false);
+    let figure = Figure::Strobe {
+        layout: &layout,
+        title,
+        ghosts: &labels,
+        picture,
+    };
+    Ok(Rendered::alone(context.still(output, &figure)?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::caption;
+
+    #[test]
+    fn caption_names_the_step_only_when_even() {
+        let plain = |t: &[f64]| crate::draw::text::plain(&caption(t));
+        assert_eq!(plain(&[0.0, 0.1, 0.2]), "3 poses, t = 0–0.2 s, every 0.1 s");
+        assert_eq!(plain(&[0.0, 0.5, 2.0]), "3 poses, t = 0–2 s");
+        assert_eq!(plain(&[1.5]), "1 pose, t = 1.5 s");
+    }
+}
