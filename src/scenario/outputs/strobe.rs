@@ -92,6 +92,9 @@ pub(super) fn check(
                 .collect::<Vec<f64>>()
         }
         (None, Some(times)) => {
+            if times.is_empty() {
+                return fail("times", "must list at least one time, s".into());
+            }
             if times.len() > MAX_POSES {
                 return fail(
                     "times",
