@@ -18,6 +18,9 @@ use crate::scenario::Shading;
 /// Base and masses of one arm at one instant, m.
 pub type Pose = Vec<(f64, f64)>;
 
+/// One run's poses at the instants and its last mass's path over the window, m.
+pub type Exposure = (Vec<Pose>, Vec<(f64, f64)>);
+
 /// What a strobe shows, sampled.
 pub struct StrobePicture<'a> {
     /// The instants drawn, s, increasing.
@@ -29,7 +32,7 @@ pub struct StrobePicture<'a> {
     /// Its last mass over the window, m, oldest first.
     pub path: &'a [(f64, f64)],
     /// Each other run (`compare`, `variants`): its poses at the instants and its tip path.
-    pub ghosts: &'a [(Vec<Pose>, Vec<(f64, f64)>)],
+    pub ghosts: &'a [Exposure],
     pub shading: Shading,
     /// Top-left note, for example `21 poses, t = 0–2 s every 0.1 s` (empty for none).
     pub caption: &'a str,

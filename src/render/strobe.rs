@@ -2,7 +2,7 @@
 //! variants' poses behind. Each run is integrated once across the window and read at the
 //! instants and along the tip's path by dense output, as frames read theirs.
 
-use crate::draw::strobe::{Pose, StrobeLayout, StrobePicture};
+use crate::draw::strobe::{Exposure, StrobeLayout, StrobePicture};
 use crate::model::ArmModel;
 use crate::ode::SolverError;
 use crate::scenario::{Output, Scenario, Strobe};
@@ -21,7 +21,7 @@ fn sample(
     model: &dyn ArmModel,
     y0: &[f64],
     spec: &Strobe,
-) -> Result<(Vec<Pose>, Vec<(f64, f64)>), SolverError> {
+) -> Result<Exposure, SolverError> {
     let (from, to) = spec.window;
     let path_times =
         (0..=PATH_SAMPLES).map(|k| (from + k as f64 * (to - from) / PATH_SAMPLES as f64).min(to));
