@@ -470,3 +470,187 @@ fn every_format_renders_the_same_bytes_twice() {
         assert!(!read(&first).is_empty());
     }
 }
+
+/// The free double pendulum from horizontal under the rigid model, with the paper model's
+/// run as the compare ghost, at two instants in one colour.
+const DOUBLE: &str = r#"model = "rigid"
+compare = ["paper"]
+duration = 2.0
+fps = 30
+
+[solver]
+rtol = 1e-10
+atol = 1e-10
+
+[[joints]]
+length = 1.0
+mass = 1.0
+angle = 0.0
+
+[[joints]]
+length = 0.8
+mass = 0.5
+angle = 0.0
+
+[[outputs]]
+kind = "strobe"
+file = "s.png"
+size = [500, 500]
+scale = 2
+times = [0.45, 0.9]
+fade = false
+caption = false
+
+[[outputs]]
+kind = "strobe"
+file = "s.pdf"
+size = [500, 500]
+times = [0.45, 0.9]
+fade = false
+caption = false
+"#;
+
+const L1: f64 = 1.0;
+const L2: f64 = 0.8;
+const M1: f64 = 1.0;
+const M2: f64 = 0.5;
+
+/// RK4 with a 10 µs step of `f` on (θ₁, ω₁, θ₂, ω₂) from rest at the horizontal.
+fn double_at(t: f64, f: impl Fn([f64; 4]) -> [f64; 4]) -> [f64; 4] {
+    let h = 1e-5;
+    let add = |y: [f64; 4], k: [f64; 4], s: f64| std::array::from_fn(|i| y[i] + s * k[i]);
+    let mut y = [0.0; 4];
+    for _ in 0..(t / h).round() as usize {
+        let k1 = f(y);
+        let k2 = f(add(y, k1, 0.5 * h));
+        let k3 = f(add(y, k2, 0.5 * h));
+        let k4 = f(add(y, k3, h));
+        y = std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+    }
+    y
+}
+
+/// The exact (Lagrangian) double pendulum with point masses at the links' ends, absolute
+/// angles from the horizontal, y up:
+///   (m₁+m₂) L₁² θ₁'' + m₂ L₁ L₂ cos Δ θ₂'' = −m₂ L₁ L₂ sin Δ ω₂² − (m₁+m₂) g L₁ cos θ₁,
+///   m₂ L₁ L₂ cos Δ θ₁'' + m₂ L₂² θ₂''      =  m₂ L₁ L₂ sin Δ ω₁² − m₂ g L₂ cos θ₂, Δ = θ₁ − θ₂.
+fn rigid([t1, w1, t2, w2]: [f64; 4]) -> [f64; 4] {
+    let d = t1 - t2;
+    let (a, b, c, e) = (
+        (M1 + M2) * L1 * L1,
+        M2 * L1 * L2 * d.cos(),
+        M2 * L1 * L2 * d.cos(),
+        M2 * L2 * L2,
+    );
+    let r1 = -M2 * L1 * L2 * d.sin() * w2 * w2 - (M1 + M2) * G * L1 * t1.cos();
+    let r2 = M2 * L1 * L2 * d.sin() * w1 * w1 - M2 * G * L2 * t2.cos();
+    let det = a * e - b * c;
+    [w1, (r1 * e - b * r2) / det, w2, (a * r2 - c * r1) / det]
+}
+
+/// The paper's model (§3.1): joint a sees the inertia and gravity torque of the masses
+/// beyond it, θ_a'' = −g Σ_{k≥a} m_k x(u_{a,k}) / Σ_{k≥a} m_k |u_{a,k}|².
+fn paper([t1, w1, t2, w2]: [f64; 4]) -> [f64; 4] {
+    let (u1, u2) = (
+        (L1 * t1.cos(), L1 * t1.sin()),
+        (L2 * t2.cos(), L2 * t2.sin()),
+    );
+    let u12 = (u1.0 + u2.0, u1.1 + u2.1);
+    let inertia1 = M1 * (u1.0 * u1.0 + u1.1 * u1.1) + M2 * (u12.0 * u12.0 + u12.1 * u12.1);
+    let gravity1 = G * (M1 * u1.0 + M2 * u12.0);
+    let inertia2 = M2 * L2 * L2;
+    let gravity2 = G * M2 * u2.0;
+    [w1, -gravity1 / inertia1, w2, -gravity2 / inertia2]
+}
+
+/// Both masses of a state, m.
+fn masses([t1, _, t2, _]: [f64; 4]) -> [(f64, f64); 2] {
+    let first = (L1 * t1.cos(), L1 * t1.sin());
+    [first, (first.0 + L2 * t2.cos(), first.1 + L2 * t2.sin())]
+}
+
+/// How much of the other runs' grey lies within `radius` px of `at`.
+fn ghost_ink(image: &image::RgbImage, at: (f64, f64), radius: f64) -> f64 {
+    let r = radius.ceil() as i64;
+    let mut weight = 0.0;
+    for dy in -r..=r {
+        for dx in -r..=r {
+            let (x, y) = (at.0.floor() as i64 + dx, at.1.floor() as i64 + dy);
+            if x < 0 || y < 0 || x >= i64::from(image.width()) || y >= i64::from(image.height()) {
+                continue;
+            }
+            if (x as f64 + 0.5 - at.0).hypot(y as f64 + 0.5 - at.1) > radius {
+                continue;
+            }
+            let [r, g, b] = image.get_pixel(x as u32, y as u32).0.map(f64::from);
+            let d = ((r - 170.0).powi(2) + (g - 182.0).powi(2) + (b - 200.0).powi(2)).sqrt();
+            weight += (1.0 - d / 30.0).max(0.0);
+        }
+    }
+    weight
+}
+
+#[test]
+fn double_pendulum_poses_and_the_paper_ghost_sit_where_their_equations_put_them() {
+    if !available("pdftotext") {
+        return;
+    }
+    let (_folder, out) = rendered("double", DOUBLE);
+    let image = image::open(out.join("s.png")).unwrap().to_rgb8();
+    let (page_width, words) = words(&out.join("s.pdf"));
+    let px_per_pt = f64::from(image.width()) / page_width;
+    let ticks: Vec<(f64, f64)> = x_ticks(&words)
+        .iter()
+        .map(|(v, w)| (*v, 0.5 * (w.x.0 + w.x.1) * px_per_pt))
+        .collect();
+    let (zero, per_metre) = fit(&ticks);
+    let base = base_centre(&image);
+    assert!(
+        (base.0 - zero).abs() < 0.5,
+        "base {base:?}, x = 0 at {zero}"
+    );
+    let to_px = |(x, y): (f64, f64)| (base.0 + per_metre * x, base.1 - per_metre * y);
+    let radius = 6.0;
+    let mut worst: f64 = 0.0;
+    let mut ghosts_checked = 0;
+    for t in [0.45, 0.9] {
+        let own = masses(double_at(t, rigid)).map(to_px);
+        let ghost = masses(double_at(t, paper)).map(to_px);
+        for (k, at) in own.iter().enumerate() {
+            let (centre, weight) = mass_ink(&image, *at, radius);
+            assert!(weight > 5.0, "no mass {k} at t = {t} s near {at:?}");
+            let off = (centre.0 - at.0).hypot(centre.1 - at.1);
+            assert!(
+                off < 0.5,
+                "mass {k} at t = {t} s: {centre:?}, computed {at:?}"
+            );
+            worst = worst.max(off);
+        }
+        // The paper model's masses: grey ink where its equations put them, clear of the
+        // rigid arm's (the models part by then).
+        for (k, at) in ghost.iter().enumerate() {
+            let clear = own
+                .iter()
+                .all(|o| (o.0 - at.0).hypot(o.1 - at.1) > 3.0 * radius);
+            if clear {
+                assert!(
+                    ghost_ink(&image, *at, 2.0) > 2.0,
+                    "no grey mass {k} of the paper model at t = {t} s near {at:?}"
+                );
+                ghosts_checked += 1;
+            }
+        }
+    }
+    assert!(
+        ghosts_checked >= 2,
+        "only {ghosts_checked} ghost masses clear of the arm"
+    );
+    eprintln!("rigid masses within {worst:.3} device px of the Lagrangian integration");
+    // Where the rigid model's masses would be a little later, no mass is drawn.
+    for t in [0.45 + 0.1, 0.9 + 0.1] {
+        for at in masses(double_at(t, rigid)).map(to_px) {
+            let (_, weight) = mass_ink(&image, at, 2.0);
+            assert!(weight < 0.5, "mass ink at t = {t} s ({at:?})");
+        }
+    }
+}
