@@ -194,6 +194,56 @@ pub(super) fn ghost_stroke(k: usize, theme: &Theme) -> Stroke {
     }
 }
 
+/// The note naming the faint arms, measured: `faint:`, then a sample of each one's line
+/// style and its name.
+pub(super) struct GhostNote {
+    names: Vec<String>,
+    widths: Vec<f64>,
+    lead: &'static str,
+    lead_width: f64,
+    space: f64,
+    sample: f64,
+    /// Its size, logical px.
+    pub(super) width: f64,
+    pub(super) height: f64,
+}
+
+impl GhostNote {
+    pub(super) fn new(ghosts: &[String], theme: &Theme) -> Self {
+        let sample = 2.0 * theme.font;
+        let names: Vec<String> = ghosts
+            .iter()
+            .enumerate()
+            .map(|(k, name)| {
+                let name = text::literal(name);
+                if k + 1 < ghosts.len() {
+                    format!("{name},")
+                } else {
+                    name
+                }
+            })
+            .collect();
+        let lead = "faint:";
+        let space = text::measure(" ", theme.font).0.max(0.3 * theme.font);
+        let widths: Vec<f64> = names
+            .iter()
+            .map(|n| text::measure(n, theme.font).0)
+            .collect();
+        let (lead_width, height) = text::measure(lead, theme.font);
+        let width = lead_width + widths.iter().map(|w| 2.0 * space + sample + w).sum::<f64>();
+        Self {
+            names,
+            widths,
+            lead,
+            lead_width,
+            space,
+            sample,
+            width,
+            height,
+        }
+    }
+}
+
 /// Background, grid, axes, title, and a note naming the faint arms (`ghosts`) if any, each
 /// after a sample of its line style; the title and the names are user text, set as written.
 /// The note goes in the bottom or top-right corner of the plot where `poses` (those the
@@ -221,27 +271,16 @@ pub fn draw_background(
     layout.frame.draw(canvas, theme)?;
     if !ghosts.is_empty() {
         let (left, top, right, bottom) = layout.frame.plot;
-        let sample = 2.0 * theme.font;
-        let names: Vec<String> = ghosts
-            .iter()
-            .enumerate()
-            .map(|(k, name)| {
-                let name = text::literal(name);
-                if k + 1 < ghosts.len() {
-                    format!("{name},")
-                } else {
-                    name
-                }
-            })
-            .collect();
-        let lead = "faint:";
-        let space = text::measure(" ", theme.font).0.max(0.3 * theme.font);
-        let widths: Vec<f64> = names
-            .iter()
-            .map(|n| text::measure(n, theme.font).0)
-            .collect();
-        let (lead_width, height) = text::measure(lead, theme.font);
-        let width = lead_width + widths.iter().map(|w| 2.0 * space + sample + w).sum::<f64>();
+        let GhostNote {
+            names,
+            widths,
+            lead,
+            lead_width,
+            space,
+            sample,
+            width,
+            height,
+        } = GhostNote::new(ghosts, theme);
         // The note's bottom-right corner in each of the corners tried, in turn.
         let corners = [
             (right - theme.gap, bottom - theme.gap),

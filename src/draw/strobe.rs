@@ -55,13 +55,15 @@ fn bar_titles() -> Vec<String> {
 
 impl StrobeLayout {
     /// Axes of `size` logical px holding every pose and path of `picture` with a margin,
-    /// one scale on both axes; the caption's corner kept clear of ink.
+    /// one scale on both axes; the caption's corner kept clear of ink, and a bottom corner
+    /// for the note naming the other runs (`ghosts`).
     pub fn new(
         size: (f64, f64),
         theme: Theme,
         scale: f64,
         picture: &StrobePicture<'_>,
         title: Option<&str>,
+        ghosts: &[String],
     ) -> Self {
         let (width, height) = size;
         let points = || {
@@ -106,26 +108,68 @@ impl StrobeLayout {
             .filter(|bar| bar.width < 0.5 * (width - 2.0 * theme.pad));
         let right = bar.as_ref().map_or(0.0, |bar| bar.width);
         let mut layout = ArmLayout::fitting(size, theme, scale, bounds, title, right);
+        // Where ink lies: the paths, and each link at tenths of its length.
+        let ink: Vec<(f64, f64)> = picture
+            .poses
+            .iter()
+            .chain(picture.ghosts.iter().flat_map(|(poses, _)| poses))
+            .flat_map(|pose| {
+                pose.windows(2).flat_map(|link| {
+                    (0..10).map(move |k| {
+                        let f = f64::from(k) / 10.0;
+                        (
+                            link[0].0 + f * (link[1].0 - link[0].0),
+                            link[0].1 + f * (link[1].1 - link[0].1),
+                        )
+                    })
+                })
+            })
+            .chain(points())
+            .collect();
+        let clear = theme.dot + theme.gap;
+        let metres_per_px = |layout: &ArmLayout| {
+            let (l, t, r, b) = layout.frame.plot;
+            ((layout.frame.x.range.1 - layout.frame.x.range.0) / (r - l).max(1.0))
+                .max((layout.frame.y.range.1 - layout.frame.y.range.0) / (b - t).max(1.0))
+        };
+        let inked = |layout: &ArmLayout, (l, t, r, b): (f64, f64, f64, f64)| {
+            ink.iter().any(|&p| {
+                let (x, y) = layout.to_px(p);
+                x > l && x < r && y > t && y < b
+            })
+        };
+        let mut grown = bounds;
         // The caption's box at the top left: where ink would run under it, the view grows
         // upward by the box's height, twice (the scale changes a little as it does).
         if let Some(font) = arm::caption_size(&layout, picture.caption) {
             let (w, h) = text::measure(picture.caption, font);
-            let mut grown = bounds;
             for _ in 0..2 {
                 let (x, y) = arm::caption_origin(&layout);
-                let clear = theme.dot + theme.gap;
-                let under = points().any(|p| {
-                    let (px, py) = layout.to_px(p);
-                    px < x + w + clear && py < y + h + clear
-                });
-                if !under {
+                if !inked(
+                    &layout,
+                    (x - clear, y - clear, x + w + clear, y + h + clear),
+                ) {
                     break;
                 }
-                let (l, t, r, b) = layout.frame.plot;
-                let metres_per_px = ((layout.frame.x.range.1 - layout.frame.x.range.0)
-                    / (r - l).max(1.0))
-                .max((layout.frame.y.range.1 - layout.frame.y.range.0) / (b - t).max(1.0));
-                grown.1.1 += (h + clear + theme.gap) * metres_per_px;
+                grown.1.1 += (h + clear + theme.gap) * metres_per_px(&layout);
+                layout = ArmLayout::fitting(size, theme, scale, grown, title, right);
+            }
+        }
+        // The note naming the other runs goes in a bottom corner: where both have ink
+        // under them, the view grows downward by the note's height.
+        if !ghosts.is_empty() {
+            let note = arm::GhostNote::new(ghosts, &theme);
+            for _ in 0..2 {
+                let (l, _, r, b) = layout.frame.plot;
+                let (w, h) = (note.width, note.height);
+                let corners = [
+                    (r - theme.gap - w - clear, b - theme.gap - h - clear, r, b),
+                    (l, b - theme.gap - h - clear, l + theme.gap + w + clear, b),
+                ];
+                if corners.iter().any(|&c| !inked(&layout, c)) {
+                    break;
+                }
+                grown.1.0 -= (h + clear + theme.gap) * metres_per_px(&layout);
                 layout = ArmLayout::fitting(size, theme, scale, grown, title, right);
             }
         }
@@ -206,6 +250,8 @@ pub fn draw_strobe(
     let px =
         |pose: &[(f64, f64)]| -> Vec<Point> { pose.iter().map(|&p| arm_layout.to_px(p)).collect() };
     let hairline = arm::TRAIL_WIDTH / arm_layout.scale;
+    // Earlier poses' links: thin, but at least a device pixel, so that they stay solid.
+    let thin = (THIN.0 * theme.link).max(1.0 / arm_layout.scale);
     // Other runs first, behind: their tip paths, then their poses, grey and dashed.
     for (k, (poses, path)) in picture.ghosts.iter().enumerate() {
         if path.len() > 1 {
@@ -221,15 +267,16 @@ pub fn draw_strobe(
         }
         for (i, pose) in poses.iter().enumerate() {
             let newest = i + 1 == count;
+            // Grey is light already: the oldest ghost keeps half its strength.
             let shade = match picture.shading {
                 Shading::Plain => 1.0,
-                _ => strength(i),
+                _ => 0.5 + 0.5 * strength(i),
             };
             let color = lighten(style::GHOST.into(), shade);
             let stroke = if newest {
                 arm::ghost_stroke(k, &theme)
             } else {
-                let width = THIN.0 * theme.link;
+                let width = thin;
                 Stroke {
                     dash: style::line_dash(k + 1, width),
                     ..Stroke::round(width)
@@ -281,7 +328,7 @@ pub fn draw_strobe(
         let (width, radius) = if newest {
             (theme.link, LAST_DOT * theme.dot)
         } else {
-            (THIN.0 * theme.link, THIN.1 * theme.dot)
+            (thin, THIN.1 * theme.dot)
         };
         // Coloured by time, the last pose is outlined in ink so that a light colour still
         // reads as the strongest.

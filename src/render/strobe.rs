@@ -120,14 +120,15 @@ pub fn render(
         shading: spec.shading,
         caption: &caption,
     };
+    let labels = ghost_labels(scenario, false);
     let layout = StrobeLayout::new(
         output.extent(),
         super::theme(output),
         output.scale,
         &picture,
         title,
+        &labels,
     );
-    let labels = ghost_labels(scenario, false);
     let figure = Figure::Strobe {
         layout: &layout,
         title,
