@@ -375,3 +375,62 @@ pub fn draw_strobe(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_view_holds_every_pose_at_one_scale_and_clears_the_caption() {
+        let theme = Theme::for_size((400, 300));
+        // A two-link arm swinging over one side, its base at the edge of the poses.
+        let poses: Vec<Pose> = (0..12)
+            .map(|k| {
+                let a = -0.2 * f64::from(k);
+                let first = (2.0 * a.cos(), 2.0 * a.sin());
+                vec![(0.0, 0.0), first, (first.0 + a.sin(), first.1 - a.cos())]
+            })
+            .collect();
+        let path: Vec<(f64, f64)> = poses.iter().map(|p| p[2]).collect();
+        let times: Vec<f64> = (0..12).map(f64::from).collect();
+        for (caption, ghosts) in [
+            ("", vec![]),
+            ("12 poses, $t$ = 0–11 s", vec!["paper model".into()]),
+        ] {
+            let ghost_runs = vec![(poses.clone(), path.clone())];
+            let picture = StrobePicture {
+                times: &times,
+                window: (0.0, 11.0),
+                poses: &poses,
+                path: &path,
+                ghosts: if ghosts.is_empty() { &[] } else { &ghost_runs },
+                shading: Shading::Time,
+                caption,
+            };
+            let layout = StrobeLayout::new((400.0, 300.0), theme, 1.0, &picture, None, &ghosts);
+            let frame = &layout.arm.frame;
+            let (l, t, r, b) = frame.plot;
+            let x_scale = (r - l) / (frame.x.range.1 - frame.x.range.0);
+            let y_scale = (b - t) / (frame.y.range.1 - frame.y.range.0);
+            assert!((x_scale - y_scale).abs() < 1e-9 * x_scale);
+            for &point in poses.iter().flatten() {
+                let (x, y) = layout.arm.to_px(point);
+                assert!(x > l && x < r && y > t && y < b, "{point:?} at ({x}, {y})");
+            }
+            // The colour bar is right of the axes, inside the image.
+            let (bar, left) = layout.bar.as_ref().expect("a colour bar");
+            // (its width counts the gap of two left of it).
+            let end = left - 2.0 * theme.gap + bar.width;
+            assert!(*left > r && end <= 400.0 - theme.pad + 1e-9, "{left} {end}");
+            // No ink under the caption's box.
+            if let Some(size) = arm::caption_size(&layout.arm, caption) {
+                let (cx, cy) = arm::caption_origin(&layout.arm);
+                let (w, h) = text::measure(caption, size);
+                for &point in poses.iter().flatten() {
+                    let (x, y) = layout.arm.to_px(point);
+                    assert!(!(x < cx + w && y < cy + h), "{point:?} under the caption");
+                }
+            }
+        }
+    }
+}
