@@ -23,6 +23,7 @@ enum Prepared {
     Sweep(super::sweep::Prepared),
     Frame(super::frame::Prepared),
     Series(super::series::Prepared),
+    Strobe(super::strobe::Prepared),
 }
 
 impl Prepared {
@@ -33,6 +34,7 @@ impl Prepared {
             Prepared::Sweep(p) => p.figure(),
             Prepared::Frame(p) => p.figure(),
             Prepared::Series(p) => p.figure(),
+            Prepared::Strobe(p) => p.figure(),
         }
     }
 }
@@ -139,6 +141,10 @@ pub fn render(
                 relaid = Prepared::Frame(arm.on(&panel_sheet));
                 &relaid
             }
+            Prepared::Strobe(strobe) => {
+                relaid = Prepared::Strobe(strobe.on(&panel_sheet));
+                &relaid
+            }
             other => other,
         };
         ready
@@ -216,6 +222,9 @@ fn prepare(context: &Context<'_>, panel: &Output, sheet: &Sheet) -> Result<Prepa
         }
         OutputKind::Frame { t } => {
             Prepared::Frame(super::frame::prepare(context, panel, *t, sheet, None)?)
+        }
+        OutputKind::Strobe(spec) => {
+            Prepared::Strobe(super::strobe::prepare(context, panel, spec, sheet, None)?)
         }
         OutputKind::TimeSeries {
             panels,

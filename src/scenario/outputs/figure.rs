@@ -124,7 +124,7 @@ pub(super) fn resolve(outputs: &mut [Output], index: usize) -> Result<(), FieldE
                 return Err((
                     field(format!("panels[{k}]")),
                     format!(
-                        "\"{shown}\" is an animation; a panel is a still (phase, basins, sweep, timeseries or frame)"
+                        "\"{shown}\" is an animation; a panel is a still (phase, basins, sweep, timeseries, frame or strobe)"
                     ),
                 ));
             }
@@ -132,7 +132,7 @@ pub(super) fn resolve(outputs: &mut [Output], index: usize) -> Result<(), FieldE
                 return Err((
                     field(format!("panels[{k}]")),
                     format!(
-                        "\"{shown}\" is a figure itself; a panel is a still (phase, basins, sweep, timeseries or frame)"
+                        "\"{shown}\" is a figure itself; a panel is a still (phase, basins, sweep, timeseries, frame or strobe)"
                     ),
                 ));
             }

@@ -14,6 +14,7 @@ mod figure;
 mod frame;
 mod phase;
 mod sizes;
+mod strobe;
 mod sweep;
 mod timeseries;
 
@@ -21,6 +22,7 @@ pub use animation::Animation;
 pub use basins::Basins;
 pub use figure::Composed;
 pub use phase::Phase;
+pub use strobe::{Shading, Strobe};
 pub use sweep::{Direction, Parameter, Sweep};
 pub use timeseries::Panel;
 
@@ -108,6 +110,8 @@ pub enum OutputKind {
     Basins(Basins),
     /// Terminal velocity of one joint against a parameter, by continuation.
     Sweep(Sweep),
+    /// The arm at many instants in one still, a multiple exposure.
+    Strobe(Strobe),
     /// Other stills of the scenario as lettered panels of one figure.
     Figure(Composed),
 }
@@ -148,6 +152,7 @@ impl OutputKind {
             OutputKind::Frame { .. } => "frame",
             OutputKind::Basins(_) => "basins",
             OutputKind::Sweep(_) => "sweep",
+            OutputKind::Strobe(_) => "strobe",
             OutputKind::Figure(_) => "figure",
         }
     }
@@ -162,6 +167,7 @@ enum RawKind {
     Frame,
     Basins,
     Sweep,
+    Strobe,
     Figure,
 }
 
@@ -174,6 +180,7 @@ impl RawKind {
             RawKind::Frame => "frame",
             RawKind::Basins => "basins",
             RawKind::Sweep => "sweep",
+            RawKind::Strobe => "strobe",
             RawKind::Figure => "figure",
         }
     }
@@ -192,7 +199,11 @@ pub(super) struct RawOutput {
     trail: Option<bool>,
     trail_seconds: Option<f64>,
     speed: Option<f64>,
-    every: Option<u64>,
+    /// Frames for an animation (a whole number), s for a strobe.
+    every: Option<toml::Value>,
+    times: Option<Vec<f64>>,
+    fade: Option<bool>,
+    color: Option<String>,
     joint: Option<u64>,
     theta: Option<[Constant; 2]>,
     omega: Option<[Constant; 2]>,
@@ -303,20 +314,23 @@ fn check_output(
     let kind_name = raw.kind.name();
     // Fields of the other kinds are mistakes, not silently ignored.
     use RawKind::{
-        Animation as A, Basins as B, Figure as C, Frame as F, Phase as P, Sweep as S,
+        Animation as A, Basins as B, Figure as C, Frame as F, Phase as P, Strobe as St, Sweep as S,
         Timeseries as T,
     };
-    let owners: [(&str, bool, &[RawKind]); 27] = [
+    let owners: [(&str, bool, &[RawKind]); 30] = [
         ("trail", raw.trail.is_some(), &[A]),
         ("trail_seconds", raw.trail_seconds.is_some(), &[A]),
         ("speed", raw.speed.is_some(), &[A]),
-        ("every", raw.every.is_some(), &[A]),
+        ("every", raw.every.is_some(), &[A, St]),
+        ("times", raw.times.is_some(), &[St]),
+        ("fade", raw.fade.is_some(), &[St]),
+        ("color", raw.color.is_some(), &[St]),
         ("joint", raw.joint.is_some(), &[P, B, S]),
         ("theta", raw.theta.is_some(), &[P, B]),
         ("omega", raw.omega.is_some(), &[P, B]),
         ("arrows", raw.arrows.is_some(), &[P]),
         ("trajectories", raw.trajectories.is_some(), &[P, B]),
-        ("t", raw.t.is_some(), &[F, T]),
+        ("t", raw.t.is_some(), &[F, T, St]),
         ("joints", raw.joints.is_some(), &[T]),
         ("angle_unit", raw.angle_unit.is_some(), &[P, B, T, A, F]),
         ("angle_ticks", raw.angle_ticks.is_some(), &[P, B, T]),
@@ -324,7 +338,7 @@ fn check_output(
         ("layout", raw.layout.is_some(), &[C]),
         ("letters", raw.letters.is_some(), &[C]),
         ("legend", raw.legend.is_some(), &[P, T, B, S]),
-        ("caption", raw.caption.is_some(), &[A, F]),
+        ("caption", raw.caption.is_some(), &[A, F, St]),
         ("resolution", raw.resolution.is_some(), &[B]),
         ("horizon", raw.horizon.is_some(), &[B]),
         ("data", raw.data.is_some(), &[B, S]),
@@ -382,6 +396,7 @@ fn check_output(
         RawKind::Sweep => sweep::check(&raw, context, field)?,
         RawKind::Timeseries => timeseries::check(&raw, context, field)?,
         RawKind::Frame => frame::check(&raw, context, field)?,
+        RawKind::Strobe => strobe::check(&raw, context, field)?,
         RawKind::Figure => figure::check(&raw, field)?,
     };
     Ok(Output {
