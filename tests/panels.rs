@@ -57,12 +57,19 @@ file = "frame.pdf"
 t = 2.0
 
 [[outputs]]
+kind = "strobe"
+file = "strobe.pdf"
+t = [0.0, 2.0]
+every = 0.25
+color = "time"
+
+[[outputs]]
 kind = "figure"
 file = "figure.pdf"
 width = "183mm"
 height = "110mm"
 font_size = 8
-panels = ["phase.pdf", "basins.pdf", "sweep.pdf", "series.pdf", "frame.pdf"]
+panels = ["phase.pdf", "basins.pdf", "sweep.pdf", "series.pdf", "frame.pdf", "strobe.pdf"]
 layout = [2, 3]
 
 [[outputs]]
@@ -72,7 +79,7 @@ width = "183mm"
 height = "110mm"
 dpi = 150
 font_size = 8
-panels = ["phase.pdf", "basins.pdf", "sweep.pdf", "series.pdf", "frame.pdf"]
+panels = ["phase.pdf", "basins.pdf", "sweep.pdf", "series.pdf", "frame.pdf", "strobe.pdf"]
 layout = [2, 3]
 
 [[outputs]]
@@ -92,7 +99,7 @@ file = "figure.svg"
 width = "183mm"
 height = "110mm"
 font_size = 8
-panels = ["phase.pdf", "basins.pdf", "sweep.pdf", "series.pdf", "frame.pdf"]
+panels = ["phase.pdf", "basins.pdf", "sweep.pdf", "series.pdf", "frame.pdf", "strobe.pdf"]
 layout = [2, 3]
 "#;
 
@@ -100,15 +107,16 @@ layout = [2, 3]
 const LAYOUT: (usize, usize) = (2, 3);
 
 /// Words only one panel of [`SCENARIO`] shows, and that panel's place in the figure: the
-/// phase plane's colour bar, the basin map's −π tick, the sweep's, the time series' t axis
-/// and the frame's caption and x axis.
-const OWN_WORDS: [(&str, usize); 6] = [
+/// phase plane's colour bar, the basin map's −π tick, the sweep's axis, the time series' −π/4
+/// tick, the frame's caption (its time and velocity) and the strobe's colour bar's title.
+const OWN_WORDS: [(&str, usize); 7] = [
     ("speed", 0),
     ("−π", 1),
     ("terminal", 2),
-    ("t", 3),
+    ("−π/4", 3),
     ("Time", 4),
-    ("x", 4),
+    ("−0.4", 4),
+    ("time", 5),
 ];
 
 /// Whether a tool can be run; under `CI=true` a missing tool fails the test.
@@ -203,7 +211,10 @@ fn letters_stand_in_the_top_left_corner_of_their_own_cells_clear_of_other_words(
     }
     let (_folder, out) = rendered(SCENARIO);
     let (size, words) = words(&out.join("figure.pdf"));
-    for (k, letter) in ["(a)", "(b)", "(c)", "(d)", "(e)"].iter().enumerate() {
+    for (k, letter) in ["(a)", "(b)", "(c)", "(d)", "(e)", "(f)"]
+        .iter()
+        .enumerate()
+    {
         let found: Vec<&Word> = words.iter().filter(|w| w.text == *letter).collect();
         assert_eq!(found.len(), 1, "{letter}: {words:?}");
         let word = found[0];
@@ -228,7 +239,7 @@ fn letters_stand_in_the_top_left_corner_of_their_own_cells_clear_of_other_words(
             assert!(apart, "{letter} {word:?} touches {other:?}");
         }
     }
-    assert!(!words.iter().any(|w| w.text == "(f)"), "no sixth panel");
+    assert!(!words.iter().any(|w| w.text == "(g)"), "no seventh panel");
 }
 
 #[test]
@@ -394,23 +405,24 @@ fn the_plots_of_one_row_share_their_top_and_bottom_edges_and_every_cell_has_ink(
     let (_folder, out) = rendered(SCENARIO);
     let image = png(&out.join("figure.png"));
     let size = (f64::from(image.width()), f64::from(image.height()));
-    let cells: Vec<(u32, u32, u32, u32)> = (0..5)
+    let cells: Vec<(u32, u32, u32, u32)> = (0..6)
         .map(|k| {
             let (l, t, r, b) = cell(size, k);
             (l as u32, t as u32, r as u32, b as u32)
         })
         .collect();
-    for &(l, t, r, b) in &cells {
+    for (k, &(l, t, r, b)) in cells.iter().enumerate() {
         let inked = (t..b)
             .flat_map(|y| (l..r).map(move |x| (x, y)))
             .filter(|&(x, y)| image.get_pixel(x, y).0 != [255, 255, 255])
             .count();
+        // A strobe's thin links ink least: about 5 %.
         assert!(
-            inked as f64 > 0.05 * f64::from((r - l) * (b - t)),
-            "{inked}"
+            inked as f64 > 0.03 * f64::from((r - l) * (b - t)),
+            "cell {k}: {inked} px inked"
         );
     }
-    for row in [&cells[0..3], &cells[3..5]] {
+    for row in [&cells[0..3], &cells[3..6]] {
         let edges: Vec<(u32, u32)> = row.iter().map(|&c| frame_rows(&image, c)).collect();
         for pair in edges.windows(2) {
             let ((t0, b0), (t1, b1)) = (pair[0], pair[1]);

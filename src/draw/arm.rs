@@ -470,15 +470,19 @@ pub fn draw_pose(canvas: &Canvas, layout: &ArmLayout, pose: &ArmPose<'_>) {
         let color = if i == 0 { style::BASE } else { style::MASS };
         canvas.fill(Path::circle(pixel, theme.dot), color.into());
     }
-    if let Some(size) = caption_size(layout, pose.caption) {
-        canvas.text(
-            pose.caption,
-            caption_origin(layout),
-            size,
-            style::INK.into(),
-            (Align::Start, Baseline::Top),
-            0,
-        );
+    match caption_size(layout, pose.caption) {
+        Some(size) => {
+            canvas.text(
+                pose.caption,
+                caption_origin(layout),
+                size,
+                style::INK.into(),
+                (Align::Start, Baseline::Top),
+                0,
+            );
+        }
+        None if !pose.caption.is_empty() => canvas.leave_out("caption"),
+        None => {}
     }
 }
 

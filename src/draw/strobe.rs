@@ -357,15 +357,19 @@ pub fn draw_strobe(
         Path::circle(arm_layout.to_px((0.0, 0.0)), theme.dot),
         style::BASE.into(),
     );
-    if let Some(size) = arm::caption_size(arm_layout, picture.caption) {
-        canvas.text(
-            picture.caption,
-            arm::caption_origin(arm_layout),
-            size,
-            style::INK.into(),
-            (Align::Start, Baseline::Top),
-            0,
-        );
+    match arm::caption_size(arm_layout, picture.caption) {
+        Some(size) => {
+            canvas.text(
+                picture.caption,
+                arm::caption_origin(arm_layout),
+                size,
+                style::INK.into(),
+                (Align::Start, Baseline::Top),
+                0,
+            );
+        }
+        None if !picture.caption.is_empty() => canvas.leave_out("caption"),
+        None => {}
     }
     if layout.bar_left_out {
         canvas.leave_out("colour bar");
