@@ -229,10 +229,11 @@ fn segment_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
 /// kind, to `tolerance` in view units (a view side is 1).
 fn compare(name: &str, arm: Arm, view: View, horizon: f64, drawn: &[Separatrix]) {
     let tolerance = 2e-3;
-    // Unstable branches: every drawn point lies on a reference followed a little past one
-    // turn, and every point of a reference stopped a little short of it is drawn.
+    // Unstable branches: every drawn point lies on a reference followed a little past two
+    // turns (the last copy in view runs on to the view's edge within its second turn),
+    // and every point of a reference stopped a little short of one turn is drawn.
     let reference = independent(arm, view, horizon, TAU - 0.2);
-    let longer = independent(arm, view, horizon, TAU + 0.2);
+    let longer = independent(arm, view, horizon, 2.0 * TAU + 0.2);
     for stable in [true, false] {
         let ours: Vec<Vec<(f64, f64)>> = longer
             .iter()
@@ -328,6 +329,38 @@ fn the_basin_map_has_every_branch_of_every_saddle_in_view() {
         spec.horizon,
         &drawn,
     );
+}
+
+#[test]
+fn the_last_turning_branch_in_a_basin_map_runs_out_of_the_view() {
+    let (_, scenario) = shipped("underpowered_basins.toml");
+    let OutputKind::Basins(spec) = &scenario.outputs[0].kind else {
+        panic!("the first output is the basin map");
+    };
+    let model = scenario.build_model();
+    let drawn = in_view(
+        model.as_ref(),
+        &[],
+        (spec.theta, spec.omega),
+        spec.horizon,
+        None,
+    )
+    .unwrap();
+    // The unstable branch from the saddle one turn left of the view climbs over the well
+    // and turns on: it must leave through the right edge, not stop in mid-air above the
+    // saddle (where its first turn ends).
+    let (t1, (w0, w1)) = (spec.theta.1, spec.omega);
+    let running_out = drawn.iter().filter(|s| !s.stable).any(|s| {
+        let high = s.points.iter().all(|&(_, w)| w > 2.0);
+        let last = s.points.last().copied().unwrap_or((f64::NAN, f64::NAN));
+        high && (last.0 >= t1 || last.1 <= w0 || last.1 >= w1)
+    });
+    let ends: Vec<_> = drawn
+        .iter()
+        .filter(|s| !s.stable)
+        .filter_map(|s| s.points.last())
+        .collect();
+    assert!(running_out, "unstable branches end at {ends:?}");
 }
 
 #[test]

@@ -179,7 +179,8 @@ fn branches<'a>(
 /// until it has left the view past the θ̇ beyond which it can only run off (θ̇ > (c + k)/β
 /// or θ̇ < (c − k)/β), an unstable one for one turn (until it reaches the next copy of
 /// the saddle's angle, 2π on: its later turns close in on the steady rotation and, drawn
-/// for every copy, would stack into a band), both for at most `horizon` s and never less
+/// for every copy, would stack into a band) or, where the view's edge comes within the
+/// turn after, on to that edge, so that no branch stops in mid-air at the view's end; both for at most `horizon` s and never less
 /// than [`LEAST_HORIZON`] (a branch falling into a well spirals in for that long). Other
 /// two-state arms get the branches of `saddles`, followed until they
 /// leave the view by a quarter of its size. `Err(TimedOut)` when `deadline` passes.
@@ -217,11 +218,13 @@ pub fn in_view(
         if stable {
             return Box::new(move |point, _| escaped(point));
         }
-        // One turn: a branch that leaves the well goes round to the next copy of the
-        // saddle's angle and no further. Its later turns close in on the steady rotation,
-        // and with every copy θs + 2πk drawn they would stack into a dark band; a branch
-        // that falls into the well never gets there and spirals in for the whole horizon.
-        Box::new(move |(theta, _), _| (theta - saddle).abs() >= TAU)
+        // Two turns: a branch that leaves the well goes round to the copy of the saddle's
+        // angle two turns on and no further; each copy is then drawn for one turn, or to
+        // the view's edge within the next ([`one_turn`]). Its later turns close in on the
+        // steady rotation, and with every copy θs + 2πk drawn they would stack into a dark
+        // band; a branch that falls into the well never gets there and spirals in for the
+        // whole horizon.
+        Box::new(move |(theta, _), _| (theta - saddle).abs() >= 2.0 * TAU)
     };
     let raw = branches(model, saddle, horizon, &settings, deadline, &ends)?;
     let ((t0, t1), _) = view;
@@ -236,10 +239,45 @@ pub fn in_view(
         let from = ((t0 - high) / TAU).floor() as i64;
         let to = ((t1 - low) / TAU).ceil() as i64;
         for turns in from..=to {
-            pieces.extend(clip(branch, TAU * turns as f64, view));
+            let shift = TAU * turns as f64;
+            pieces.extend(clip(&one_turn(branch, shift, view), shift, view));
         }
     }
     Ok(pieces)
+}
+
+/// An unstable `branch` (followed for up to two turns) as its copy moved by `shift` is
+/// drawn: for one turn, to the next copy of its saddle's angle, unless the view's edge
+/// comes within the turn after; then on to that edge, so that the last copy in view runs
+/// out of the frame rather than stopping in mid-air. (Every copy drawn for two turns would
+/// stack near the steady rotation.) Stable branches and branches that never turn are kept.
+fn one_turn(branch: &Separatrix, shift: f64, view: ((f64, f64), (f64, f64))) -> Separatrix {
+    let Some(&(last, _)) = branch.points.last() else {
+        return branch.clone();
+    };
+    let turned = last - branch.saddle;
+    if branch.stable || turned.abs() < TAU {
+        return branch.clone();
+    }
+    let direction = turned.signum();
+    let ((t0, t1), _) = view;
+    let edge = if direction > 0.0 { t1 } else { t0 };
+    // How far past the saddle's copy the view's edge stands, along the turning.
+    let to_edge = direction * (edge - (branch.saddle + shift));
+    let keep = if to_edge > TAU && to_edge <= 2.0 * TAU {
+        to_edge
+    } else {
+        TAU
+    };
+    let end = branch
+        .points
+        .iter()
+        .position(|&(theta, _)| direction * (theta - branch.saddle) >= keep)
+        .map_or(branch.points.len(), |i| i + 1);
+    Separatrix {
+        points: branch.points[..end].to_vec(),
+        ..branch.clone()
+    }
 }
 
 /// The pieces of `branch`, moved by `shift` in θ, inside `view`, each with its neighbours

@@ -1,6 +1,6 @@
 //! A stroboscopic still: the arm at many instants on one set of axes, as a multiple
 //! exposure. Older poses are drawn lighter (or coloured by their time on viridis, with a
-//! colour bar in s), thin, under the newer; the tip's path is a hairline under them; the
+//! colour bar in s), thin, under the newer; the tip's path is a thin line (0.6 pt) under them; the
 //! last pose and the base are drawn at a frame's full weight, on top. Other runs' poses are
 //! grey and dashed in their runs' line styles behind, named by the frame's note. Positions
 //! go through the same [`ArmLayout`] and rasterizer as frames: a pose sits where a frame of
@@ -250,12 +250,15 @@ pub fn draw_strobe(
     let px =
         |pose: &[(f64, f64)]| -> Vec<Point> { pose.iter().map(|&p| arm_layout.to_px(p)).collect() };
     let hairline = arm::TRAIL_WIDTH / arm_layout.scale;
+    // Tip paths: thin lines of their own weight (0.6 pt at matplotlib's sizes), at least
+    // a hairline, the same for every run, so that no path outweighs another.
+    let path_width = (0.4 * theme.line).max(hairline);
     // Earlier poses' links: thin, but at least a device pixel, so that they stay solid.
     let thin = (THIN.0 * theme.link).max(1.0 / arm_layout.scale);
     // Other runs first, behind: their tip paths, then their poses, grey and dashed.
     for (k, (poses, path)) in picture.ghosts.iter().enumerate() {
         if path.len() > 1 {
-            let width = hairline.max(0.3 * theme.link);
+            let width = path_width;
             canvas.stroke(
                 Path::polyline(px(path)),
                 lighten(style::GHOST.into(), 0.8),
@@ -294,7 +297,7 @@ pub fn draw_strobe(
             }
         }
     }
-    // The tip's path: a hairline under the poses.
+    // The tip's path: a thin line under the poses.
     if picture.path.len() > 1 {
         let color: Color = match picture.shading {
             Shading::Time => style::MANIFOLD.into(),
@@ -306,7 +309,7 @@ pub fn draw_strobe(
                 0.1 / arm_layout.scale,
             )),
             color,
-            Stroke::round(hairline),
+            Stroke::round(path_width),
         );
     }
     for (i, pose) in picture.poses.iter().enumerate() {
