@@ -328,9 +328,9 @@ pub fn draw_basins(
         Some(refined) => draw_pixels(canvas, refined, &frame),
         None => draw_cells(canvas, map, &frame, common),
     }
-    draw_separatrices(canvas, separatrices, &frame, &theme);
     // Each trajectory on a white casing a point wider than itself (under all of them), so
-    // that it stands off the fills and the boundaries it crosses.
+    // that it stands off the fills; the separatrices go over the casings, so that a
+    // boundary a trajectory runs along or crosses stays unbroken, and under the lines.
     let paths: Vec<Path> = curves
         .iter()
         .map(|curve| {
@@ -349,6 +349,7 @@ pub fn draw_basins(
             },
         );
     }
+    draw_separatrices(canvas, separatrices, &frame, &theme);
     for (i, path) in paths.into_iter().enumerate() {
         let (color, dash) = trajectory_look(i, &colors, theme.line);
         canvas.stroke(
