@@ -9,6 +9,9 @@ use std::io::Write;
 use gif::{DisposalMethod, Encoder, Frame, Repeat};
 
 use super::EncodeError;
+use super::changes::Changes;
+#[cfg(test)]
+use super::changes::changed_columns;
 use super::palette::{Palette, TRANSPARENT};
 
 /// Frame delays in GIF's centiseconds, spread so that `count` frames last `total_cs` in
@@ -37,7 +40,7 @@ impl DelaySchedule {
 
 /// Bytes per pixel of the frames given to [`encode_frame`]: RGBA, as tiny-skia draws them
 /// (opaque, so premultiplied equals straight).
-pub const BYTES: usize = 4;
+pub const BYTES: usize = super::changes::BYTES;
 
 /// Quantizes `current` (RGBA, `width`×`height`) against the palette and compresses it: the
 /// whole image for the first frame, else the smallest rectangle holding every pixel that
@@ -64,31 +67,10 @@ pub fn encode_frame_until(
     deadline: Option<crate::deadline::Deadline>,
 ) -> Option<Frame<'static>> {
     let (w, h) = (usize::from(width), usize::from(height));
-    let (window_left, window_top, window_right, window_bottom) = window.unwrap_or((0, 0, w, h));
-    let span = |y: usize| BYTES * (y * w + window_left)..BYTES * (y * w + window_right);
-    // Which rows changed, and the columns of the first and last changed pixel of each.
-    let changes: Vec<Option<(usize, usize)>> = (0..h)
-        .map(|y| match previous {
-            None => Some((0, w)),
-            Some(_) if !(window_top..window_bottom).contains(&y) || window_left >= window_right => {
-                None
-            }
-            Some(previous) => changed_columns(&previous[span(y)], &current[span(y)])
-                .map(|(first, last)| (first + window_left, last + window_left)),
-        })
-        .collect();
-    let top = changes.iter().position(Option::is_some);
-    let (left, top, right, bottom) = match top {
-        None => (0, 0, 1, 1),
-        Some(top) => {
-            let bottom = changes.iter().rposition(Option::is_some).map_or(top, |b| b) + 1;
-            let (left, right) = changes[top..bottom]
-                .iter()
-                .flatten()
-                .fold((w, 0), |(l, r), &(a, b)| (l.min(a), r.max(b)));
-            (left, top, right, bottom)
-        }
-    };
+    let Changes {
+        rows: changes,
+        rect: (left, top, right, bottom),
+    } = Changes::find(previous, current, (w, h), window);
     let width_in_rect = right - left;
     let mut indices = vec![TRANSPARENT; width_in_rect * (bottom - top)];
     let mut cache = ([0u8; 3], palette.index([0, 0, 0]));
@@ -138,49 +120,6 @@ pub fn encode_frame_until(
         dispose: DisposalMethod::Keep,
         ..Frame::default()
     })
-}
-
-/// The first changed pixel and one past the last of an RGBA row, or `None` if none changed.
-fn changed_columns(before: &[u8], after: &[u8]) -> Option<(usize, usize)> {
-    const CHUNK: usize = 32;
-    if before == after {
-        return None;
-    }
-    let chunks = before.len() / CHUNK;
-    let differs =
-        |i: usize| before[CHUNK * i..CHUNK * (i + 1)] != after[CHUNK * i..CHUNK * (i + 1)];
-    // Whole chunks compare as vectors; bytes only inside the first and last changed chunk.
-    let first_chunk = (0..chunks).find(|&i| differs(i)).unwrap_or(chunks);
-    let last_chunk = (first_chunk..chunks).rev().find(|&i| differs(i));
-    let from = CHUNK * first_chunk;
-    let first = from
-        + before[from..]
-            .iter()
-            .zip(&after[from..])
-            .position(|(a, b)| a != b)?;
-    let to = last_chunk
-        .map_or(before.len(), |i| CHUNK * (i + 1))
-        .max(first + 1);
-    let tail_start = if last_chunk.is_some() {
-        CHUNK * chunks
-    } else {
-        to
-    };
-    let tail_last = before[tail_start..]
-        .iter()
-        .zip(&after[tail_start..])
-        .rposition(|(a, b)| a != b);
-    let last = match tail_last {
-        Some(offset) => tail_start + offset,
-        None => {
-            first
-                + before[first..to]
-                    .iter()
-                    .zip(&after[first..to])
-                    .rposition(|(a, b)| a != b)?
-        }
-    };
-    Some((first / BYTES, last / BYTES + 1))
 }
 
 /// Writes compressed frames, in order, as one looping GIF.

@@ -2,6 +2,8 @@
 //! animations with a fixed palette and changed rectangles, PNG, SVG and PDF stills. Pure
 //! functions over buffers; files are written by [`crate::publish::output`].
 
+pub mod apng;
+pub mod changes;
 pub mod gif;
 pub mod lzw;
 pub mod palette;

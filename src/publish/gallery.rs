@@ -62,10 +62,20 @@ pub struct GalleryReport {
     pub cards: Vec<Card>,
 }
 
-/// Whether an artifact is shown as an image (GIF, PNG, SVG) rather than linked.
+/// Whether an artifact is shown as an image (GIF, PNG or APNG, SVG) rather than linked.
 pub fn is_image(path: &str) -> bool {
     let lower = path.to_ascii_lowercase();
     [".png", ".gif", ".svg"].iter().any(|e| lower.ends_with(e))
+}
+
+/// Whether an artifact is shown as a video (MP4), in a `<video>` element.
+pub fn is_video(path: &str) -> bool {
+    path.to_ascii_lowercase().ends_with(".mp4")
+}
+
+/// Whether an artifact is shown (an image or a video) rather than linked.
+pub fn is_shown(path: &str) -> bool {
+    is_image(path) || is_video(path)
 }
 
 /// The scenarios of every manifest in `out`, sorted by scenario file.
@@ -216,7 +226,7 @@ fn section(html: &mut String, card: &Card) {
         numbers(html, summary);
     }
     let (images, others): (Vec<&Artifact>, Vec<&Artifact>) =
-        card.artifacts.iter().partition(|a| is_image(&a.path));
+        card.artifacts.iter().partition(|a| is_shown(&a.path));
     if !images.is_empty() {
         html.push_str("<div class=\"images\">\n");
         for image in images {
@@ -226,13 +236,31 @@ fn section(html: &mut String, card: &Card) {
             if let Some(frames) = image.frames {
                 caption.push(format!("{frames} frames"));
             }
+            if let Some(duration) = image.duration {
+                caption.push(format!("{} s", number(duration)));
+            }
             caption.push(size(image.bytes));
+            let alt = escape(&format!("{} of {}", image.kind, name));
+            let shown = if is_video(&image.path) {
+                // Muted, so that browsers let it play; its own controls, no script.
+                format!(
+                    "<video src=\"{0}\" width=\"{1}\" height=\"{2}\" controls loop muted playsinline preload=\"metadata\" aria-label=\"{3}\"><a href=\"{0}\">{3}</a></video>",
+                    href(&image.path),
+                    image.width,
+                    image.height,
+                    alt
+                )
+            } else {
+                format!(
+                    "<a href=\"{0}\"><img src=\"{0}\" width=\"{1}\" height=\"{2}\" alt=\"{3}\"></a>",
+                    href(&image.path),
+                    image.width,
+                    image.height,
+                    alt
+                )
+            };
             html.push_str(&format!(
-                "<figure><a href=\"{0}\"><img src=\"{0}\" width=\"{1}\" height=\"{2}\" alt=\"{3}\"></a><figcaption>{4}</figcaption></figure>\n",
-                href(&image.path),
-                image.width,
-                image.height,
-                escape(&format!("{} of {}", image.kind, name)),
+                "<figure>{shown}<figcaption>{}</figcaption></figure>\n",
                 caption.join(" · ")
             ));
         }
@@ -290,6 +318,7 @@ mod tests {
             width: 60,
             height: 40,
             frames: None,
+            duration: None,
             sha256: String::new(),
         }
     }
@@ -309,6 +338,8 @@ mod tests {
             }),
             artifacts: vec![
                 artifact("a b/arm.gif", "animation"),
+                artifact("a b/arm.png", "animation"),
+                artifact("a b/arm.mp4", "animation"),
                 artifact("a b/plane.svg", "phase"),
                 artifact("a b/plane.pdf", "phase"),
                 artifact("a b/basins.csv", "data"),
@@ -318,8 +349,16 @@ mod tests {
         assert!(!page.contains("<script>"), "{page}");
         assert!(page.contains("&lt;script&gt;x&lt;/script&gt;"));
         assert!(page.contains("scenarios/&lt;a &amp; b&gt;.toml"));
-        assert_eq!(page.matches("<img ").count(), 2);
+        assert_eq!(page.matches("<img ").count(), 3);
         assert!(page.contains("src=\"a%20b/arm.gif\""));
+        // An APNG is an image, an MP4 a video with its controls, looping, muted.
+        assert!(page.contains("<img src=\"a%20b/arm.png\""), "{page}");
+        assert_eq!(page.matches("<video ").count(), 1);
+        assert!(
+            page.contains("<video src=\"a%20b/arm.mp4\" width=\"60\" height=\"40\" controls loop muted playsinline"),
+            "{page}"
+        );
+        assert!(!page.contains("<img src=\"a%20b/arm.mp4\""));
         assert!(page.contains("<a href=\"a%20b/plane.pdf\">plane.pdf</a>"));
         assert!(page.contains("<a href=\"a%20b/basins.csv\">basins.csv</a>"));
         assert!(page.contains("3.970 rad/s mean, period 1.583 s"));

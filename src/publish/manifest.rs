@@ -13,7 +13,7 @@ use crate::names::is_manifest_name;
 use crate::publish::output::{OutputError, write_inside};
 
 /// One file written: the manifest's entries (a contract: fields are added, never renamed).
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Artifact {
     /// The scenario file, relative to the current directory, `/`-separated.
     pub scenario: String,
@@ -30,6 +30,9 @@ pub struct Artifact {
     /// Frames of an animation.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub frames: Option<u64>,
+    /// How long an animation plays, s (one loop, as its file's frame delays add up).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
     /// SHA-256 of the file, lowercase hex.
     pub sha256: String,
 }
@@ -45,6 +48,7 @@ impl Artifact {
             width: 0,
             height: 0,
             frames: None,
+            duration: None,
             sha256: crate::publish::output::sha256(bytes),
         }
     }

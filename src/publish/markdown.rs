@@ -7,7 +7,7 @@ use std::path::Path;
 use crate::message::count;
 use crate::publish::diff::report::note;
 use crate::publish::diff::{Difference, Status, counts};
-use crate::publish::gallery::{Card, is_image};
+use crate::publish::gallery::{Card, is_shown};
 use crate::publish::html::{number, size};
 use crate::publish::output::OutputError;
 
@@ -110,11 +110,17 @@ pub fn render_summary(out: &Path, cards: &[Card], problems: &[String]) -> String
             .iter()
             .filter(|a| a.kind != "summary")
             .map(|a| {
-                let what = if is_image(&a.path) {
+                let mut what = if is_shown(&a.path) {
                     format!("{}×{}, ", a.width, a.height)
                 } else {
                     String::new()
                 };
+                if let Some(frames) = a.frames {
+                    what.push_str(&format!("{frames} frames, "));
+                }
+                if let Some(duration) = a.duration {
+                    what.push_str(&format!("{} s, ", number(duration)));
+                }
                 format!("{} ({what}{})", code(a.file_name()), size(a.bytes))
             })
             .collect();

@@ -11,12 +11,13 @@ use tiny_skia::PixmapMut;
 use crate::draw::arm::{self, ArmLayout, ArmPose, Extent};
 use crate::draw::canvas::Canvas;
 use crate::encode::EncodeError;
+use crate::encode::apng::{self, ApngFrame, ApngWriter};
 use crate::encode::gif::{BYTES, DelaySchedule, GifWriter, encode_frame_until};
 use crate::encode::palette::Palette;
 use crate::encode::raster;
 use crate::model::Arm;
 use crate::publish::output::{AtomicFile, Hashing, OutputError};
-use crate::scenario::{Animation, Output};
+use crate::scenario::{Animation, Format, Output};
 
 use super::run::{RunSample, arm_points, ghost_labels};
 use super::{Artifact, Context, RenderError, pixel_size};
@@ -226,11 +227,45 @@ pub fn groups(plans: &[AnimationPlan<'_>], budget: usize) -> Vec<std::ops::Range
     ranges
 }
 
+/// The file an animation is written to, by its format.
+enum Writer {
+    Gif(GifWriter<Hashing<AtomicFile>>),
+    /// A `.png` file: an APNG.
+    Apng(ApngWriter<Hashing<AtomicFile>>),
+}
+
+/// A frame compressed for its [`Writer`].
+enum Encoded {
+    Gif(gif::Frame<'static>),
+    Apng(ApngFrame),
+}
+
+/// How long each frame of an APNG lasts: `every` frames of the run, played at `speed`,
+/// as an exact fraction of a second.
+pub fn apng_delay(fps: f64, spec: &Animation) -> (u16, u16) {
+    apng::delay_fraction(spec.every as f64 / (fps * spec.speed))
+}
+
+/// How long an animation of `frames` frames plays, s, as its file says: the GIF's
+/// centisecond delays summed, or `frames` × the APNG's frame delay (another format: its
+/// frames at `every / (fps · speed)` s each).
+pub fn playback_seconds(output: &Output, spec: &Animation, fps: f64, end: f64, frames: u64) -> f64 {
+    match output.format {
+        Format::Gif => DelaySchedule::new(frames, end / spec.speed).total_cs as f64 / 100.0,
+        Format::Png => {
+            let (num, den) = apng_delay(fps, spec);
+            frames as f64 * f64::from(num) / f64::from(den.max(1))
+        }
+        #[allow(unreachable_patterns)]
+        _ => frames as f64 * spec.every as f64 / (fps * spec.speed),
+    }
+}
+
 /// An animation being written.
 pub struct AnimationJob<'a> {
     plan: AnimationPlan<'a>,
     background: Vec<u8>,
-    writer: GifWriter<Hashing<AtomicFile>>,
+    writer: Writer,
     batch: Vec<PoseData>,
     /// The last frame written and where its pose was drawn.
     previous: Option<Drawn>,
@@ -266,14 +301,28 @@ impl<'a> AnimationJob<'a> {
         let count = (scenario.frame_clock().count - 1) / spec.every + 1;
         let delays = DelaySchedule::new(count, scenario.frame_clock().end() / spec.speed);
         let file = AtomicFile::create_inside(context.folder, &context.folder.join(&output.file))?;
-        let writer = GifWriter::new(
-            Hashing::new(file),
-            size.0 as u16,
-            size.1 as u16,
-            Palette::arm(),
-            delays,
-        )
-        .map_err(|e| context.failure(output, e))?;
+        let writer = match output.format {
+            Format::Png => Writer::Apng(
+                ApngWriter::new(
+                    Hashing::new(file),
+                    size,
+                    u32::try_from(count).unwrap_or(u32::MAX),
+                    apng_delay(scenario.fps, spec),
+                    100.0 * output.scale,
+                )
+                .map_err(|e| context.failure(output, e))?,
+            ),
+            _ => Writer::Gif(
+                GifWriter::new(
+                    Hashing::new(file),
+                    size.0 as u16,
+                    size.1 as u16,
+                    Palette::arm(),
+                    delays,
+                )
+                .map_err(|e| context.failure(output, e))?,
+            ),
+        };
         Ok(Self {
             batch: Vec::with_capacity(plan.batch),
             plan,
@@ -401,7 +450,8 @@ impl<'a> AnimationJob<'a> {
         let previous = self.previous.as_ref();
         let dimensions = (size.0 as u16, size.1 as u16);
         let deadline = context.scenario.solver.deadline;
-        let frames: Vec<Option<gif::Frame<'static>>> = (0..images.len())
+        let apng = matches!(self.writer, Writer::Apng(_));
+        let frames: Vec<Option<Encoded>> = (0..images.len())
             .into_par_iter()
             .map(|i| {
                 let before = if i == 0 {
@@ -413,14 +463,21 @@ impl<'a> AnimationJob<'a> {
                 let window = before
                     .and_then(|(_, extent)| *extent)
                     .map(|old| union(old, extents[i]));
-                encode_frame_until(
-                    Palette::arm(),
-                    before.map(|(rgba, _)| rgba.as_slice()),
-                    &images[i].0,
-                    dimensions,
-                    window,
-                    deadline,
-                )
+                let previous = before.map(|(rgba, _)| rgba.as_slice());
+                if apng {
+                    apng::encode_frame_until(previous, &images[i].0, size, window, deadline)
+                        .map(Encoded::Apng)
+                } else {
+                    encode_frame_until(
+                        Palette::arm(),
+                        previous,
+                        &images[i].0,
+                        dimensions,
+                        window,
+                        deadline,
+                    )
+                    .map(Encoded::Gif)
+                }
             })
             .collect();
         for (i, frame) in frames.into_iter().enumerate() {
@@ -432,9 +489,16 @@ impl<'a> AnimationJob<'a> {
                     self.count,
                 )));
             };
-            self.writer
-                .write(frame)
-                .map_err(|e| self.write_failure(context, e))?;
+            let written = match (&mut self.writer, frame) {
+                (Writer::Gif(writer), Encoded::Gif(frame)) => writer.write(frame),
+                (Writer::Apng(writer), Encoded::Apng(frame)) => {
+                    writer.write(&frame).map_err(gif::EncodingError::Io)
+                }
+                _ => Err(gif::EncodingError::Io(std::io::Error::other(
+                    "a frame of another format",
+                ))),
+            };
+            written.map_err(|e| self.write_failure(context, e))?;
         }
         self.frames += images.len() as u64;
         progress(images.len() as u64);
@@ -458,7 +522,11 @@ impl<'a> AnimationJob<'a> {
             other => context.failure(
                 self.plan.output,
                 EncodeError {
-                    what: "GIF",
+                    what: if matches!(self.writer, Writer::Apng(_)) {
+                        "APNG"
+                    } else {
+                        "GIF"
+                    },
                     reason: other.to_string(),
                 },
             ),
@@ -478,7 +546,11 @@ impl<'a> AnimationJob<'a> {
                 reason,
             })
         };
-        let hashing = match self.writer.finish() {
+        let finished = match self.writer {
+            Writer::Gif(writer) => writer.finish(),
+            Writer::Apng(writer) => writer.finish().map_err(gif::EncodingError::Io),
+        };
+        let hashing = match finished {
             Ok(hashing) => hashing,
             Err(gif::EncodingError::Io(reason)) => return Err(io_failure(reason)),
             Err(other) => return Err(context.failure(self.plan.output, other)),

@@ -237,6 +237,19 @@ impl Context<'_> {
             .map(|c| c.as_os_str().to_string_lossy().into_owned())
             .collect();
         let (width, height) = pixel_size(output);
+        let duration = match (&output.kind, frames) {
+            (crate::scenario::OutputKind::Animation(spec), Some(frames)) => {
+                let clock = self.scenario.frame_clock();
+                Some(animation::playback_seconds(
+                    output,
+                    spec,
+                    clock.fps,
+                    clock.end(),
+                    frames,
+                ))
+            }
+            _ => None,
+        };
         Artifact {
             scenario: self.name.clone(),
             kind: output.kind.name().to_string(),
@@ -245,6 +258,7 @@ impl Context<'_> {
             width,
             height,
             frames,
+            duration,
             sha256,
         }
     }

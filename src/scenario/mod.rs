@@ -437,8 +437,8 @@ mod tests {
                 "x.toml: outputs[0].kind: unknown variant `movie`",
             ),
             (
-                format!("{ONE_JOINT}[[outputs]]\nkind = \"animation\"\nfile = \"a.png\"\n"),
-                "x.toml: outputs[0].file: an animation is a .gif",
+                format!("{ONE_JOINT}[[outputs]]\nkind = \"animation\"\nfile = \"a.svg\"\n"),
+                "x.toml: outputs[0].file: an animation is a .gif or .png",
             ),
             (
                 format!("{ONE_JOINT}[[outputs]]\nkind = \"phase\"\nfile = \"a.gif\"\n"),

@@ -1,6 +1,7 @@
-//! Two GIFs compared frame by frame at the cost of what changes between frames.
+//! Two GIFs, or two APNGs, compared frame by frame at the cost of what changes between
+//! frames.
 //!
-//! armsim's GIFs redraw only the rectangle that changed, so composing every frame onto a
+//! armsim's GIFs and APNGs redraw only the rectangle that changed, so composing every frame onto a
 //! whole canvas and comparing whole canvases (what the image crate's decoder and a plain
 //! RMS do) costs a full image per frame: about 2 ms for 600 × 600. Here each file's shown
 //! frame is kept, and the sums behind the RMS are updated over the rectangles that change:
@@ -10,7 +11,9 @@
 //!
 //! Frames are composed as the image crate does: transparent pixels keep what was there;
 //! after a frame, disposal `Background` clears its rectangle to transparent and `Previous`
-//! restores what was under it.
+//! restores what was under it. An APNG frame is decoded by the `png` crate and composed as
+//! its specification says: `APNG_BLEND_OP_SOURCE` replaces its rectangle, `OVER` blends
+//! over it (straight alpha); the default image is skipped when it is not a frame.
 
 use std::io::Cursor;
 
@@ -27,9 +30,163 @@ struct Rect {
     height: usize,
 }
 
+/// The animation formats compared frame by frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Gif,
+    /// An APNG (or a still PNG, one frame).
+    Png,
+}
+
+/// What a frame's disposal does once the next frame comes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Dispose {
+    Keep,
+    Background,
+    Previous,
+}
+
+/// One frame as its file holds it: a rectangle of RGBA pixels.
+struct RawFrame {
+    left: usize,
+    top: usize,
+    width: usize,
+    height: usize,
+    rgba: Vec<u8>,
+    dispose: Dispose,
+    /// Replaces its rectangle (APNG `SOURCE`) rather than blending over it.
+    source: bool,
+}
+
+/// Where a file's frames come from.
+enum Frames<'a> {
+    Gif(Box<gif::Decoder<Cursor<&'a [u8]>>>),
+    Png {
+        reader: Box<png::Reader<Cursor<&'a [u8]>>>,
+        buffer: Vec<u8>,
+        /// Frames still to read.
+        left: u32,
+        /// Whether the next frame read is the first.
+        first: bool,
+    },
+}
+
+impl Frames<'_> {
+    fn next(&mut self) -> Result<Option<RawFrame>, DecodeError> {
+        match self {
+            Frames::Gif(decoder) => {
+                let Some(frame) = decoder.read_next_frame().map_err(unreadable)? else {
+                    return Ok(None);
+                };
+                Ok(Some(RawFrame {
+                    left: usize::from(frame.left),
+                    top: usize::from(frame.top),
+                    width: usize::from(frame.width),
+                    height: usize::from(frame.height),
+                    rgba: frame.buffer.to_vec(),
+                    dispose: match frame.dispose {
+                        gif::DisposalMethod::Background => Dispose::Background,
+                        gif::DisposalMethod::Previous => Dispose::Previous,
+                        _ => Dispose::Keep,
+                    },
+                    source: false,
+                }))
+            }
+            Frames::Png {
+                reader,
+                buffer,
+                left,
+                first,
+            } => {
+                if *left == 0 {
+                    return Ok(None);
+                }
+                *left -= 1;
+                let output = reader.next_frame(buffer).map_err(png_unreadable)?;
+                let control = reader.info().frame_control;
+                let (x, y) = control.map_or((0, 0), |c| (c.x_offset, c.y_offset));
+                let (dispose, source) = control.map_or((Dispose::Keep, true), |c| {
+                    let dispose = match c.dispose_op {
+                        png::DisposeOp::Background => Dispose::Background,
+                        // On the first frame, `PREVIOUS` is `BACKGROUND`.
+                        png::DisposeOp::Previous if *first => Dispose::Background,
+                        png::DisposeOp::Previous => Dispose::Previous,
+                        png::DisposeOp::None => Dispose::Keep,
+                    };
+                    (dispose, c.blend_op == png::BlendOp::Source)
+                });
+                *first = false;
+                let (width, height) = (output.width as usize, output.height as usize);
+                let rgba = to_rgba(
+                    &buffer[..output.line_size * height],
+                    output.line_size,
+                    width,
+                    output.color_type,
+                )?;
+                Ok(Some(RawFrame {
+                    left: x as usize,
+                    top: y as usize,
+                    width,
+                    height,
+                    rgba,
+                    dispose,
+                    source,
+                }))
+            }
+        }
+    }
+}
+
+/// Rows of 8-bit pixels of `color` (`line` bytes each) as RGBA.
+fn to_rgba(
+    rows: &[u8],
+    line: usize,
+    width: usize,
+    color: png::ColorType,
+) -> Result<Vec<u8>, DecodeError> {
+    let channels = match color {
+        png::ColorType::Grayscale => 1,
+        png::ColorType::GrayscaleAlpha => 2,
+        png::ColorType::Rgb => 3,
+        png::ColorType::Rgba => 4,
+        png::ColorType::Indexed => {
+            return Err(DecodeError::new(
+                "not a readable PNG: palette left unexpanded".into(),
+            ));
+        }
+    };
+    let mut rgba = Vec::with_capacity(width * 4 * rows.len() / line.max(1));
+    for row in rows.chunks_exact(line.max(1)) {
+        for pixel in row[..width * channels].chunks_exact(channels) {
+            rgba.extend_from_slice(&match channels {
+                1 => [pixel[0], pixel[0], pixel[0], 255],
+                2 => [pixel[0], pixel[0], pixel[0], pixel[1]],
+                3 => [pixel[0], pixel[1], pixel[2], 255],
+                _ => [pixel[0], pixel[1], pixel[2], pixel[3]],
+            });
+        }
+    }
+    Ok(rgba)
+}
+
+/// `source` over `target`, straight alpha, on 0–255.
+fn over(target: &mut [u8], source: &[u8]) {
+    let (sa, da) = (f64::from(source[3]) / 255.0, f64::from(target[3]) / 255.0);
+    let alpha = sa + da * (1.0 - sa);
+    if alpha <= 0.0 {
+        target.copy_from_slice(&[0, 0, 0, 0]);
+        return;
+    }
+    for c in 0..3 {
+        let value = (f64::from(source[c]) * sa + f64::from(target[c]) * da * (1.0 - sa)) / alpha;
+        target[c] = value.round().clamp(0.0, 255.0) as u8;
+    }
+    target[3] = (255.0 * alpha).round() as u8;
+}
+
 /// One file's frames as shown, one at a time.
 struct Player<'a> {
-    decoder: gif::Decoder<Cursor<&'a [u8]>>,
+    decoder: Frames<'a>,
     width: usize,
     height: usize,
     /// The frame shown, RGBA.
@@ -46,7 +203,10 @@ struct Change {
 }
 
 impl<'a> Player<'a> {
-    fn new(bytes: &'a [u8]) -> Result<Self, DecodeError> {
+    fn new(bytes: &'a [u8], kind: Kind) -> Result<Self, DecodeError> {
+        if kind == Kind::Png {
+            return Self::png(bytes);
+        }
         let mut options = gif::DecodeOptions::new();
         options.set_color_output(gif::ColorOutput::RGBA);
         // A frame's RGBA buffer is at most a whole canvas of the largest size allowed.
@@ -63,7 +223,47 @@ impl<'a> Player<'a> {
         )?;
         let (width, height) = (usize::from(decoder.width()), usize::from(decoder.height()));
         Ok(Self {
-            decoder,
+            decoder: Frames::Gif(Box::new(decoder)),
+            width,
+            height,
+            shown: vec![0; width * height * 4],
+            pending: None,
+        })
+    }
+
+    fn png(bytes: &'a [u8]) -> Result<Self, DecodeError> {
+        let limits = png::Limits {
+            bytes: usize::try_from(super::compare::MAX_DECODE_BYTES).unwrap_or(usize::MAX),
+        };
+        let mut decoder = png::Decoder::new_with_limits(Cursor::new(bytes), limits);
+        decoder.set_transformations(png::Transformations::normalize_to_color8());
+        let header = decoder.read_header_info().map_err(png_unreadable)?;
+        check_declared("PNG", header.width, header.height)?;
+        let mut reader = decoder.read_info().map_err(png_unreadable)?;
+        let (width, height) = (reader.info().width as usize, reader.info().height as usize);
+        let size = reader
+            .output_buffer_size()
+            .ok_or_else(|| DecodeError::new("not a readable PNG: too large".into()))?;
+        let mut buffer = vec![0; size];
+        let info = reader.info();
+        let left = match info.animation_control {
+            None => 1,
+            Some(control) => {
+                let default_is_frame = info.frame_control.is_some();
+                if !default_is_frame {
+                    // The default image is not part of the animation.
+                    reader.next_frame(&mut buffer).map_err(png_unreadable)?;
+                }
+                control.num_frames
+            }
+        };
+        Ok(Self {
+            decoder: Frames::Png {
+                reader: Box::new(reader),
+                buffer,
+                left,
+                first: true,
+            },
             width,
             height,
             shown: vec![0; width * height * 4],
@@ -78,16 +278,16 @@ impl<'a> Player<'a> {
             let pixels = saved.unwrap_or_else(|| vec![0; rect.width * rect.height * 4]);
             changes.push(Change { rect, pixels });
         }
-        let Some(frame) = self.decoder.read_next_frame().map_err(unreadable)? else {
+        let Some(frame) = self.decoder.next()? else {
             return Ok(None);
         };
-        let (left, top) = (usize::from(frame.left), usize::from(frame.top));
-        let frame_width = usize::from(frame.width);
+        let (left, top) = (frame.left, frame.top);
+        let frame_width = frame.width;
         let rect = Rect {
             x: left.min(self.width),
             y: top.min(self.height),
             width: frame_width.min(self.width.saturating_sub(left)),
-            height: usize::from(frame.height).min(self.height.saturating_sub(top)),
+            height: frame.height.min(self.height.saturating_sub(top)),
         };
         // What is under the frame once the pending disposal is done.
         let mut under = region(&self.shown, self.width, rect);
@@ -95,21 +295,24 @@ impl<'a> Player<'a> {
             overlay(&mut under, rect, &first.pixels, first.rect);
         }
         // Only `Previous` needs what was under the frame again, after it.
-        let saved = (frame.dispose == gif::DisposalMethod::Previous).then(|| under.clone());
+        let saved = (frame.dispose == Dispose::Previous).then(|| under.clone());
         let mut pixels = under;
         for row in 0..rect.height {
             for column in 0..rect.width {
                 let source = ((row * frame_width) + column) * 4;
                 let target = (row * rect.width + column) * 4;
-                if frame.buffer[source + 3] != 0 {
-                    pixels[target..target + 4].copy_from_slice(&frame.buffer[source..source + 4]);
+                let new = &frame.rgba[source..source + 4];
+                if frame.source || new[3] == 255 {
+                    pixels[target..target + 4].copy_from_slice(new);
+                } else if new[3] != 0 {
+                    over(&mut pixels[target..target + 4], new);
                 }
             }
         }
         self.pending = match frame.dispose {
-            gif::DisposalMethod::Background => Some((rect, None)),
-            gif::DisposalMethod::Previous => Some((rect, saved)),
-            _ => None,
+            Dispose::Background => Some((rect, None)),
+            Dispose::Previous => Some((rect, saved)),
+            Dispose::Keep => None,
         };
         changes.push(Change { rect, pixels });
         Ok(Some(changes))
@@ -162,6 +365,10 @@ fn unreadable(error: gif::DecodingError) -> DecodeError {
     DecodeError::new(format!("not a readable GIF: {error}"))
 }
 
+fn png_unreadable(error: png::DecodingError) -> DecodeError {
+    DecodeError::new(format!("not a readable PNG: {error}"))
+}
+
 /// Applies `change` to player `mine` (0 or 1), keeping `sums` right: one pass over the
 /// rectangle, skipping the pixels it does not change (most of a redrawn rectangle).
 fn apply(players: &mut [Player<'_>; 2], mine: usize, change: &Change, sums: &mut Sums) {
@@ -195,7 +402,12 @@ fn apply(players: &mut [Player<'_>; 2], mine: usize, change: &Change, sums: &mut
 
 /// Compares two GIFs frame by frame; see the module's comment.
 pub fn compare_gif(baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
-    let per_frame = match frame_rms(baseline, new)? {
+    compare_animation(baseline, new, Kind::Gif)
+}
+
+/// Compares two animations of `kind` frame by frame; see the module's comment.
+pub fn compare_animation(baseline: &[u8], new: &[u8], kind: Kind) -> Result<Comparison, Side> {
+    let per_frame = match frame_rms(baseline, new, kind)? {
         Ok(per_frame) => per_frame,
         Err(reason) => return Ok(Comparison::Incomparable(reason)),
     };
@@ -214,15 +426,15 @@ pub fn compare_gif(baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
         rms,
         frame,
         frames: per_frame.len() as u64,
-        baseline: frame_image(baseline, frame).map_err(Side::Baseline)?,
-        new: frame_image(new, frame).map_err(Side::New)?,
+        baseline: frame_image(baseline, frame, kind).map_err(Side::Baseline)?,
+        new: frame_image(new, frame, kind).map_err(Side::New)?,
     })
 }
 
 /// The RMS of every pair of frames, or why the two cannot be compared frame by frame.
-fn frame_rms(baseline: &[u8], new: &[u8]) -> Result<Result<Vec<f64>, String>, Side> {
-    let a = Player::new(baseline).map_err(Side::Baseline)?;
-    let b = Player::new(new).map_err(Side::New)?;
+fn frame_rms(baseline: &[u8], new: &[u8], kind: Kind) -> Result<Result<Vec<f64>, String>, Side> {
+    let a = Player::new(baseline, kind).map_err(Side::Baseline)?;
+    let b = Player::new(new, kind).map_err(Side::New)?;
     let size = |p: &Player<'_>| (p.width as u32, p.height as u32);
     if let Some(reason) = size_change(size(&a), size(&b)) {
         return Ok(Err(reason));
@@ -268,9 +480,9 @@ fn frame_rms(baseline: &[u8], new: &[u8]) -> Result<Result<Vec<f64>, String>, Si
     Ok(Ok(per_frame))
 }
 
-/// Frame `index` (from 0) of a GIF as shown.
-fn frame_image(bytes: &[u8], index: u64) -> Result<RgbaImage, DecodeError> {
-    let mut player = Player::new(bytes)?;
+/// Frame `index` (from 0) of an animation as shown.
+pub fn frame_image(bytes: &[u8], index: u64, kind: Kind) -> Result<RgbaImage, DecodeError> {
+    let mut player = Player::new(bytes, kind)?;
     for _ in 0..=index {
         for change in player.next()?.unwrap_or_default() {
             player.show(&change);
@@ -391,7 +603,7 @@ mod tests {
             panic!("not compared");
         };
         assert_eq!(count, 6);
-        let per_frame = frame_rms(&a, &b).ok().unwrap().unwrap();
+        let per_frame = frame_rms(&a, &b, Kind::Gif).ok().unwrap().unwrap();
         assert_eq!(per_frame.len(), 6);
         for (k, (x, y)) in per_frame.iter().zip(&whole).enumerate() {
             assert!((x - y).abs() < 1e-12, "frame {k}: {x} vs {y}");
@@ -403,7 +615,11 @@ mod tests {
         assert_eq!(new, fb[frame]);
         // Each frame's picture is the image crate's.
         for (k, expected) in fa.iter().enumerate() {
-            assert_eq!(&frame_image(&a, k as u64).unwrap(), expected, "frame {k}");
+            assert_eq!(
+                &frame_image(&a, k as u64, Kind::Gif).unwrap(),
+                expected,
+                "frame {k}"
+            );
         }
     }
 }

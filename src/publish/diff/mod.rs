@@ -207,6 +207,10 @@ fn compare_one(
         return Ok(difference);
     }
     difference.status = Status::Changed;
+    if raster::is_video(path) {
+        difference.reason = Some(video_reason(a, b));
+        return Ok(difference);
+    }
     if !raster::is_raster(path) {
         difference.reason = Some("not a raster: only byte-equal files match".into());
         return Ok(difference);
@@ -226,7 +230,7 @@ fn compare_one(
             ..
         }) => {
             difference.rms = Some(rms);
-            difference.frame = raster::is_gif(path).then_some(frame);
+            difference.frame = raster::is_animation(path, &bytes_a, &bytes_b).then_some(frame);
             if rms <= tolerance {
                 difference.status = Status::WithinTolerance;
             } else {
@@ -235,6 +239,39 @@ fn compare_one(
         }
     }
     Ok(difference)
+}
+
+/// Why two MP4s that differ in bytes are not compared by pixels, and what their manifest
+/// entries say changed: H.264 is lossy and armsim decodes no video (no pure-Rust decoder is
+/// at hand), so an MP4 matches only byte for byte (its encoding is deterministic).
+fn video_reason(a: Option<&Artifact>, b: Option<&Artifact>) -> String {
+    let mut changes = Vec::new();
+    if let (Some(a), Some(b)) = (a, b) {
+        if (a.width, a.height) != (b.width, b.height) {
+            changes.push(format!(
+                "{}×{} px → {}×{} px",
+                a.width, a.height, b.width, b.height
+            ));
+        }
+        if a.frames != b.frames {
+            let frames = |e: &Artifact| e.frames.map_or("?".to_string(), |f| f.to_string());
+            changes.push(format!("{} frames → {} frames", frames(a), frames(b)));
+        }
+        if a.duration != b.duration {
+            let seconds = |e: &Artifact| {
+                e.duration.map_or("?".to_string(), |d| {
+                    format!("{} s", crate::publish::html::number(d))
+                })
+            };
+            changes.push(format!("{} → {}", seconds(a), seconds(b)));
+        }
+    }
+    let what = if changes.is_empty() {
+        "same size, frames and duration".to_string()
+    } else {
+        changes.join(", ")
+    };
+    format!("a video (lossy H.264): compared by bytes only, armsim decodes no video; {what}")
 }
 
 /// Counts of each status, in the order [`Status`] lists them.

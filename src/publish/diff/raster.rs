@@ -1,6 +1,6 @@
-//! Pixel comparison of two raster artifacts (PNG, or every frame of a GIF): RMS over
-//! channels on 0–255, the frame that differs most, and a picture of where. A PNG is
-//! compared here; a GIF frame by frame in [`super::animation`].
+//! Pixel comparison of two raster artifacts (PNG, or every frame of a GIF or APNG): RMS
+//! over channels on 0–255, the frame that differs most, and a picture of where. A still PNG
+//! is compared here; a GIF or an APNG frame by frame in [`super::animation`].
 
 use image::RgbaImage;
 
@@ -18,12 +18,43 @@ pub fn is_gif(path: &str) -> bool {
     path.to_ascii_lowercase().ends_with(".gif")
 }
 
+/// Whether `bytes` are an APNG: a PNG with an `acTL` chunk before its image data.
+pub fn is_apng(bytes: &[u8]) -> bool {
+    if !bytes.starts_with(b"\x89PNG\r\n\x1a\n") {
+        return false;
+    }
+    let mut at = 8;
+    while at + 8 <= bytes.len() {
+        let length =
+            u32::from_be_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]) as usize;
+        match &bytes[at + 4..at + 8] {
+            b"acTL" => return true,
+            b"IDAT" | b"IEND" => return false,
+            _ => at = at.saturating_add(12).saturating_add(length),
+        }
+    }
+    false
+}
+
+/// Whether two files at `path` are compared frame by frame (GIFs, APNGs).
+pub fn is_animation(path: &str, baseline: &[u8], new: &[u8]) -> bool {
+    is_gif(path) || is_apng(baseline) || is_apng(new)
+}
+
+/// Whether `path` names a video (an MP4), which `diff` compares by bytes only.
+pub fn is_video(path: &str) -> bool {
+    path.to_ascii_lowercase().ends_with(".mp4")
+}
+
 /// Compares two files of the raster format `path` names, `baseline` and `new` being their
 /// bytes. GIF frames are compared one pair at a time ([`super::animation`]), so a long GIF
 /// is never held whole.
 pub fn compare(path: &str, baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
     if is_gif(path) {
         super::animation::compare_gif(baseline, new)
+    } else if is_apng(baseline) || is_apng(new) {
+        // Frame by frame; a still PNG on the other side is one frame.
+        super::animation::compare_animation(baseline, new, super::animation::Kind::Png)
     } else {
         let a = decode_png(baseline).map_err(Side::Baseline)?;
         let b = decode_png(new).map_err(Side::New)?;

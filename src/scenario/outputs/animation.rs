@@ -1,9 +1,12 @@
-//! `kind = "animation"`: the arm moving, as a GIF.
+//! `kind = "animation"`: the arm moving, as a GIF (or an APNG, for a `.png` file).
 
-use super::{Context, FieldError, OutputKind, RawOutput};
+use super::{Context, FieldError, Format, OutputKind, RawOutput};
 
 /// GIF delays are whole centiseconds and viewers slow down frames shorter than 2 cs.
 pub const MIN_FRAME_DELAY: f64 = 0.02;
+/// Browsers show an APNG frame of 10 ms or less for 100 ms, as they do GIF frames: an APNG
+/// frame lasts more (120 fps is 8.3 ms, so `every = 2` there; 60 fps plays).
+pub const MIN_APNG_FRAME_DELAY: f64 = 0.0105;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Animation {
@@ -22,6 +25,7 @@ pub(super) fn check(
     raw: &RawOutput,
     context: &Context,
     field: &dyn Fn(&str) -> String,
+    format: Format,
 ) -> Result<OutputKind, FieldError> {
     let fail = |name: &str, message: String| Err((field(name), message));
     let speed = raw.speed.unwrap_or(1.0);
@@ -48,7 +52,17 @@ pub(super) fn check(
         return fail("every", "must be >= 1 (got 0)".into());
     }
     let delay = every as f64 / context.fps / speed;
-    if delay < MIN_FRAME_DELAY {
+    if format == Format::Png && delay < MIN_APNG_FRAME_DELAY {
+        let needed = (MIN_APNG_FRAME_DELAY * context.fps * speed).ceil();
+        return fail(
+            "every",
+            format!(
+                "frames would last {:.1} ms; browsers show APNG frames of 10 ms or less for 100 ms, so set every >= {needed}",
+                1000.0 * delay
+            ),
+        );
+    }
+    if format == Format::Gif && delay < MIN_FRAME_DELAY {
         let needed = (MIN_FRAME_DELAY * context.fps * speed).ceil();
         return fail(
             "every",

@@ -92,7 +92,7 @@ pub struct Output {
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum OutputKind {
-    /// The arm moving, as a GIF.
+    /// The arm moving, as a GIF (or an APNG, for a `.png` file).
     Animation(Animation),
     /// θ' against θ for one joint: a vector field with trajectories.
     Phase(Phase),
@@ -369,10 +369,12 @@ fn check_output(
         .unwrap_or_default();
     let format = match (raw.kind, extension.as_str()) {
         (RawKind::Animation, "gif") => Format::Gif,
+        // A `.png` animation is an APNG.
+        (RawKind::Animation, "png") => Format::Png,
         (RawKind::Animation, _) => {
             return fail(
                 "file",
-                format!("an animation is a .gif (got \"{}\")", raw.file),
+                format!("an animation is a .gif or .png (got \"{}\")", raw.file),
             );
         }
         (_, "png") => Format::Png,
@@ -390,7 +392,7 @@ fn check_output(
     };
     let sizes = sizes::check(&raw, field)?;
     let kind = match raw.kind {
-        RawKind::Animation => animation::check(&raw, context, field)?,
+        RawKind::Animation => animation::check(&raw, context, field, format)?,
         RawKind::Phase => phase::check(&raw, context, field)?,
         RawKind::Basins => basins::check(&raw, context, field)?,
         RawKind::Sweep => sweep::check(&raw, context, field)?,
