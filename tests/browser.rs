@@ -269,3 +269,27 @@ fn the_gallery_and_the_diff_report_load_every_image_and_resolve_every_link() {
     // The GIF, the two PNGs (3 pictures each) and the SVG (2) changed.
     assert_eq!(images, 3 * 3 + 2, "{images} images, {links} links");
 }
+
+/// An APNG animation (`.png`) shows inline in the gallery: Chromium decodes it, at its size.
+#[test]
+fn the_gallery_shows_an_apng_inline() {
+    let Some(browser) = Browser::start() else {
+        return;
+    };
+    let root = tempfile::tempdir().unwrap();
+    let root = root.path().canonicalize().unwrap();
+    let input = root.join("spin.toml");
+    let text = "duration = 1\nfps = 10\n[[joints]]\nlength = 1\nmass = 1\ntorque = 30\nfriction = 2\n[[outputs]]\nkind = \"animation\"\nfile = \"arm.png\"\nsize = [160, 120]\ntrail = true\n";
+    std::fs::write(&input, text).unwrap();
+    let out = root.join("out");
+    render(&input, &out).assert().success();
+    let (images, _) = check_page(&browser, &out, &out.join("index.html"));
+    assert_eq!(images, 1);
+    let found = browser.run(INSPECT);
+    let image = &found["images"][0];
+    assert!(
+        image["src"].as_str().unwrap().ends_with("spin/arm.png"),
+        "{image}"
+    );
+    assert_eq!(image["width"], 160, "{image}");
+}
