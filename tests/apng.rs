@@ -183,6 +183,21 @@ fn the_manifest_says_how_long_each_animation_plays_as_its_file_does() {
     assert!(page.contains("<img src=\"swing/arm.png\""), "{page}");
     assert!(page.contains("31 frames · 1.033 s"), "{page}");
     assert!(!page.contains("<video"), "{page}");
+    // --markdown says them too.
+    let input = root.path().join("swing.toml");
+    let assert = render(&input, &root.path().join("md"))
+        .args(["--markdown", "-"])
+        .assert()
+        .success();
+    let markdown = String::from_utf8(assert.get_output().stdout.clone()).unwrap();
+    assert!(
+        markdown.contains("`arm.png` (160×120, 31 frames, 1.033 s, "),
+        "{markdown}"
+    );
+    assert!(
+        markdown.contains("`arm.gif` (160×120, 31 frames, 1.000 s, "),
+        "{markdown}"
+    );
 }
 
 #[test]

@@ -256,7 +256,6 @@ pub fn playback_seconds(output: &Output, spec: &Animation, fps: f64, end: f64, f
             let (num, den) = apng_delay(fps, spec);
             frames as f64 * f64::from(num) / f64::from(den.max(1))
         }
-        #[allow(unreachable_patterns)]
         _ => frames as f64 * spec.every as f64 / (fps * spec.speed),
     }
 }

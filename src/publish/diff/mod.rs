@@ -287,3 +287,30 @@ pub fn counts(differences: &[Difference]) -> Vec<(Status, usize)> {
     .map(|s| (s, differences.iter().filter(|d| d.status == s).count()))
     .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_changed_video_says_it_was_compared_by_bytes_and_what_its_entries_changed() {
+        let entry = |frames: u64, duration: f64| Artifact {
+            scenario: "s.toml".into(),
+            kind: "animation".into(),
+            path: "s/arm.mp4".into(),
+            bytes: 10,
+            width: 600,
+            height: 600,
+            frames: Some(frames),
+            duration: Some(duration),
+            sha256: String::new(),
+        };
+        let same = video_reason(Some(&entry(241, 8.0)), Some(&entry(241, 8.0)));
+        assert!(same.contains("compared by bytes only"), "{same}");
+        assert!(same.contains("same size, frames and duration"), "{same}");
+        let longer = video_reason(Some(&entry(241, 8.0)), Some(&entry(301, 10.0)));
+        assert!(longer.contains("241 frames → 301 frames"), "{longer}");
+        assert!(longer.contains("8.000 s → 10.00 s"), "{longer}");
+        assert!(raster::is_video("s/ARM.mp4") && !raster::is_raster("s/arm.mp4"));
+    }
+}
