@@ -261,3 +261,39 @@ fn diff_finds_the_apng_frame_that_changed() {
         .assert()
         .code(0);
 }
+
+#[test]
+fn an_apng_plays_60_fps_and_refuses_frames_browsers_would_slow_down() {
+    let root = tempfile::tempdir().unwrap();
+    let scenario = |fps: u32, every: u32, file: &str| {
+        format!(
+            "duration = 0.2\nfps = {fps}\n[[joints]]\nlength = 1.0\nmass = 1.0\ntorque = 10.0\n\
+             [[outputs]]\nkind = \"animation\"\nfile = \"{file}\"\nsize = [64, 64]\nevery = {every}\n"
+        )
+    };
+    let input = root.path().join("fast.toml");
+    std::fs::write(&input, scenario(60, 1, "arm.png")).unwrap();
+    render(&input, &root.path().join("out")).assert().success();
+    let (count, _, delays) =
+        controls(&std::fs::read(root.path().join("out/fast/arm.png")).unwrap());
+    assert_eq!(count, 13);
+    assert!(
+        delays
+            .iter()
+            .all(|&(n, d)| 60 * u64::from(n) == u64::from(d)),
+        "{delays:?}"
+    );
+    // The GIF of it is refused (2 cs), as it always was.
+    std::fs::write(&input, scenario(60, 1, "arm.gif")).unwrap();
+    render(&input, &root.path().join("out")).assert().code(2);
+    // 120 fps: 8.3 ms frames, shown as 100 ms; every = 2 plays.
+    std::fs::write(&input, scenario(120, 1, "arm.png")).unwrap();
+    let assert = render(&input, &root.path().join("out")).assert().code(2);
+    let stderr = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
+    assert!(
+        stderr.contains("outputs[0].every") && stderr.contains("every >= 2"),
+        "{stderr}"
+    );
+    std::fs::write(&input, scenario(120, 2, "arm.png")).unwrap();
+    render(&input, &root.path().join("out")).assert().success();
+}
