@@ -33,7 +33,7 @@ fn scenario(name: &str) -> Scenario {
 
 fn background(layout: &ArmLayout) -> Vec<u8> {
     let canvas = Canvas::new(SIZE);
-    arm::draw_background(&canvas, layout, Some("1-joint problem"), &[], &[]).unwrap();
+    arm::draw_background(&canvas, layout, Some("1-joint problem"), &[], false, &[]).unwrap();
     raster::render(&canvas.take(), 1.0).take()
 }
 
@@ -46,6 +46,7 @@ fn frame(background: &[u8], layout: &ArmLayout, angle: f64) -> Vec<u8> {
         trail: &[],
         caption: &caption,
         ghosts: &[],
+        ..ArmPose::default()
     };
     draw_pose_pixels(&mut rgba, SIZE, layout, &pose);
     rgba

@@ -133,6 +133,7 @@ fn pose_image(size: (u32, u32), points: &[(f64, f64)]) -> (Image, ArmLayout) {
             trail: &[],
             caption: "",
             ghosts: &[],
+            ..ArmPose::default()
         },
     );
     let pixmap = raster::render(&canvas.take(), 1.0);
@@ -246,7 +247,10 @@ fn still_outputs() -> (Scenario, Vec<(&'static str, Output)>) {
         .unwrap()
         .clone();
     let frame = Output {
-        kind: OutputKind::Frame { t: 7.3 },
+        kind: OutputKind::Frame {
+            t: 7.3,
+            show_target: false,
+        },
         ..series.clone()
     };
     (

@@ -142,6 +142,7 @@ fn equal_aspect(
 pub(super) const TRAIL_WIDTH: f64 = 0.95;
 
 /// What changes from frame to frame.
+#[derive(Default)]
 pub struct ArmPose<'a> {
     /// Base, then each mass, m.
     pub points: &'a [(f64, f64)],
@@ -151,6 +152,12 @@ pub struct ArmPose<'a> {
     pub caption: &'a str,
     /// Other runs' base and masses, m, drawn faintly behind (empty for none).
     pub ghosts: &'a [Vec<(f64, f64)>],
+    /// Each trail point's age as a fraction of the trail's length (0 newest, 1 oldest): the
+    /// trail fades toward the background with age. Empty: one colour throughout.
+    pub trail_age: &'a [f64],
+    /// The pose the controllers aim at, base and masses, m, drawn faint and dashed under
+    /// the arm (empty for none).
+    pub target: &'a [(f64, f64)],
 }
 
 /// The caption the paper shows: time and each joint's angular velocity (rad/s; shown in °/s
@@ -194,10 +201,43 @@ pub(super) fn ghost_stroke(k: usize, theme: &Theme) -> Stroke {
     }
 }
 
+/// Bands a fading trail is drawn in, newest (0) to oldest.
+pub const TRAIL_BANDS: usize = 8;
+
+/// How much of the trail's colour its oldest band keeps: the rest is the background's.
+pub const TRAIL_OLDEST: f64 = 0.2;
+
+/// The band of a trail point `age` (a fraction of the trail's length, 0 newest) old.
+fn trail_band(age: f64) -> usize {
+    ((age.clamp(0.0, 1.0) * TRAIL_BANDS as f64) as usize).min(TRAIL_BANDS - 1)
+}
+
+/// The colour of trail band `band`: the trail's colour mixed with the background, opaque,
+/// from all of it (newest) to [`TRAIL_OLDEST`] of it (oldest), on the steps of the GIF
+/// palette's ramp between the two (thirtieths) so that a GIF shows it undithered.
+pub fn trail_color(band: usize) -> Color {
+    let kept = 1.0 - (1.0 - TRAIL_OLDEST) * band as f64 / (TRAIL_BANDS - 1) as f64;
+    let f = (kept * 30.0).round() / 30.0;
+    let (a, b) = (style::BACKGROUND, style::TRAIL);
+    let mix = |a: u8, b: u8| (f64::from(a) + (f64::from(b) - f64::from(a)) * f).round() as u8;
+    Color::rgb(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// The links of the target pose: faint, thin and short-dashed, unlike any run's style.
+pub(super) fn target_stroke(theme: &Theme) -> Stroke {
+    let width = 0.5 * theme.link;
+    Stroke {
+        dash: Some((2.0 * width, 2.0 * width)),
+        ..Stroke::round(width)
+    }
+}
+
 /// The note naming the faint arms, measured: `faint:`, then a sample of each one's line
 /// style and its name.
 pub(super) struct GhostNote {
     names: Vec<String>,
+    /// Each name's line style.
+    strokes: Vec<Stroke>,
     widths: Vec<f64>,
     lead: &'static str,
     lead_width: f64,
@@ -209,14 +249,21 @@ pub(super) struct GhostNote {
 }
 
 impl GhostNote {
-    pub(super) fn new(ghosts: &[String], theme: &Theme) -> Self {
+    /// The note of runs `ghosts`, then of the controllers' target pose when `target`.
+    pub(super) fn new(ghosts: &[String], target: bool, theme: &Theme) -> Self {
         let sample = 2.0 * theme.font;
-        let names: Vec<String> = ghosts
-            .iter()
+        let mut strokes: Vec<Stroke> = (0..ghosts.len()).map(|k| ghost_stroke(k, theme)).collect();
+        let mut entries: Vec<String> = ghosts.iter().map(|name| text::literal(name)).collect();
+        if target {
+            strokes.push(target_stroke(theme));
+            entries.push("target".into());
+        }
+        let count = entries.len();
+        let names: Vec<String> = entries
+            .into_iter()
             .enumerate()
             .map(|(k, name)| {
-                let name = text::literal(name);
-                if k + 1 < ghosts.len() {
+                if k + 1 < count {
                     format!("{name},")
                 } else {
                     name
@@ -233,6 +280,7 @@ impl GhostNote {
         let width = lead_width + widths.iter().map(|w| 2.0 * space + sample + w).sum::<f64>();
         Self {
             names,
+            strokes,
             widths,
             lead,
             lead_width,
@@ -244,8 +292,9 @@ impl GhostNote {
     }
 }
 
-/// Background, grid, axes, title, and a note naming the faint arms (`ghosts`) if any, each
-/// after a sample of its line style; the title and the names are user text, set as written.
+/// Background, grid, axes, title, and a note naming the faint arms (`ghosts`, then the
+/// controllers' target pose when `target`) if any, each after a sample of its line style;
+/// the title and the names are user text, set as written.
 /// The note goes in the bottom or top-right corner of the plot where `poses` (those the
 /// background will be drawn under, none for an animation's) put the least ink, counted as
 /// legends count it; the top-left corner holds the caption.
@@ -254,6 +303,7 @@ pub fn draw_background(
     layout: &ArmLayout,
     title: Option<&str>,
     ghosts: &[String],
+    target: bool,
     poses: &[ArmPose<'_>],
 ) -> Result<(), DrawError> {
     let theme = &layout.theme;
@@ -269,10 +319,11 @@ pub fn draw_background(
         );
     }
     layout.frame.draw(canvas, theme)?;
-    if !ghosts.is_empty() {
+    if !ghosts.is_empty() || target {
         let (left, top, right, bottom) = layout.frame.plot;
         let GhostNote {
             names,
+            strokes,
             widths,
             lead,
             lead_width,
@@ -280,7 +331,7 @@ pub fn draw_background(
             sample,
             width,
             height,
-        } = GhostNote::new(ghosts, theme);
+        } = GhostNote::new(ghosts, target, theme);
         // The note's bottom-right corner in each of the corners tried, in turn.
         let corners = [
             (right - theme.gap, bottom - theme.gap),
@@ -298,9 +349,7 @@ pub fn draw_background(
             .iter()
             .filter_map(|pose| {
                 let size = caption_size(layout, pose.caption)?;
-                let (x, y) = caption_origin(layout);
-                let (w, h) = text::measure(pose.caption, size);
-                Some((x, y, x + w, y + h))
+                Some(caption_box(layout, pose.caption, size))
             })
             .collect();
         let overlaps = |(x, y): Point| {
@@ -344,12 +393,12 @@ pub fn draw_background(
             0,
         );
         let mut x = left + lead_width;
-        for (k, (name, w)) in names.iter().zip(&widths).enumerate() {
+        for ((name, w), stroke) in names.iter().zip(&widths).zip(strokes) {
             x += space;
             canvas.stroke(
                 Path::polyline([(x, middle), (x + sample, middle)]),
                 style::GHOST.into(),
-                ghost_stroke(k, theme),
+                stroke,
             );
             x += sample + space;
             canvas.text(
@@ -412,14 +461,14 @@ pub fn pose_extent(layout: &ArmLayout, pose: &ArmPose<'_>) -> Extent {
         .iter()
         .chain(pose.trail)
         .chain(pose.ghosts.iter().flatten())
+        .chain(pose.target)
     {
         include(layout.to_px(point), margin);
     }
     if let Some(size) = caption_size(layout, pose.caption) {
-        let (x, y) = caption_origin(layout);
-        let (width, height) = text::measure(pose.caption, size);
-        include((x, y), 2.0);
-        include((x + width, y + height), 2.0);
+        let (left, top, right, bottom) = caption_box(layout, pose.caption, size);
+        include((left, top), 2.0);
+        include((right, bottom), 2.0);
     }
     let s = layout.scale;
     let (w, h) = ((layout.size.0 * s).round(), (layout.size.1 * s).round());
@@ -443,11 +492,43 @@ pub fn draw_pose(canvas: &Canvas, layout: &ArmLayout, pose: &ArmPose<'_>) {
         // Thinner than a device pixel, tiny-skia draws an anti-aliased hairline, several
         // times faster than stroking an outline; a trail of a long fast spin has thousands
         // of points.
+        let stroke = Stroke::round(TRAIL_WIDTH / layout.scale);
+        if pose.trail_age.len() == pixels.len() {
+            // Oldest band first, so that where the path crosses itself the newer one is
+            // on top; neighbouring bands share their end point.
+            let band = |age: f64| trail_band(age);
+            let mut start = 0;
+            while start + 1 < pixels.len() {
+                let b = band(pose.trail_age[start + 1]);
+                let mut end = start + 1;
+                while end + 1 < pixels.len() && band(pose.trail_age[end + 1]) == b {
+                    end += 1;
+                }
+                canvas.stroke(
+                    Path::polyline(simplify(&pixels[start..=end], 0.1 / layout.scale)),
+                    trail_color(b),
+                    stroke,
+                );
+                start = end;
+            }
+        } else {
+            canvas.stroke(
+                Path::polyline(simplify(&pixels, 0.1 / layout.scale)),
+                style::TRAIL.into(),
+                stroke,
+            );
+        }
+    }
+    if pose.target.len() > 1 {
+        let pixels: Vec<Point> = pose.target.iter().map(|&p| layout.to_px(p)).collect();
         canvas.stroke(
-            Path::polyline(simplify(&pixels, 0.1 / layout.scale)),
-            style::TRAIL.into(),
-            Stroke::round(TRAIL_WIDTH / layout.scale),
+            Path::polyline(pixels.iter().copied()),
+            style::GHOST.into(),
+            target_stroke(theme),
         );
+        for &pixel in &pixels[1..] {
+            canvas.fill(Path::circle(pixel, 0.5 * theme.dot), style::GHOST.into());
+        }
     }
     for (k, ghost) in pose.ghosts.iter().enumerate() {
         let pixels: Vec<Point> = ghost.iter().map(|&p| layout.to_px(p)).collect();
@@ -470,10 +551,34 @@ pub fn draw_pose(canvas: &Canvas, layout: &ArmLayout, pose: &ArmPose<'_>) {
         let color = if i == 0 { style::BASE } else { style::MASS };
         canvas.fill(Path::circle(pixel, theme.dot), color.into());
     }
-    match caption_size(layout, pose.caption) {
+    draw_caption(canvas, layout, pose.caption);
+}
+
+/// The light box the caption of em size `size` sits on: its measured box with a small
+/// padding, logical px (left, top, right, bottom).
+pub(super) fn caption_box(layout: &ArmLayout, caption: &str, size: f64) -> Rect {
+    let (x, y) = caption_origin(layout);
+    let (width, height) = text::measure(caption, size);
+    let pad = 0.4 * layout.theme.gap;
+    (x - pad, y - pad, x + width + pad, y + height + pad)
+}
+
+/// How opaque the caption's box is (matplotlib's `bbox=dict(facecolor="white",
+/// alpha=0.85, edgecolor="none")`): what passes under it shows only as a faint tint.
+pub const CAPTION_BOX_ALPHA: f64 = 0.85;
+
+/// The caption at the plot's top-left corner on its light box (drawn over everything
+/// before it, so the arm never covers it), or its name left out when it does not fit.
+pub(super) fn draw_caption(canvas: &Canvas, layout: &ArmLayout, caption: &str) {
+    match caption_size(layout, caption) {
         Some(size) => {
+            let (left, top, right, bottom) = caption_box(layout, caption, size);
+            canvas.fill(
+                Path::rect(left, top, right, bottom),
+                Color::from(style::BACKGROUND).alpha(CAPTION_BOX_ALPHA),
+            );
             canvas.text(
-                pose.caption,
+                caption,
                 caption_origin(layout),
                 size,
                 style::INK.into(),
@@ -481,7 +586,7 @@ pub fn draw_pose(canvas: &Canvas, layout: &ArmLayout, pose: &ArmPose<'_>) {
                 0,
             );
         }
-        None if !pose.caption.is_empty() => canvas.leave_out("caption"),
+        None if !caption.is_empty() => canvas.leave_out("caption"),
         None => {}
     }
 }
@@ -524,7 +629,7 @@ mod tests {
             let size = (320u32, 240u32);
             let layout = ArmLayout::new(size, scale, 2.5, Some("title"));
             let canvas = Canvas::new(size);
-            draw_background(&canvas, &layout, Some("title"), &[], &[]).unwrap();
+            draw_background(&canvas, &layout, Some("title"), &[], false, &[]).unwrap();
             let background = raster::render(&canvas.take(), scale);
             let mut state = 3u64;
             let mut random = || {
@@ -546,11 +651,15 @@ mod tests {
                     false,
                 );
                 let ghosts = vec![points.iter().map(|(x, y)| (-y, *x)).collect::<Vec<_>>()];
+                let target: Vec<(f64, f64)> = points.iter().map(|(x, y)| (*y, -x)).collect();
+                let ages: Vec<f64> = (0..trail.len()).map(|i| 1.0 - i as f64 / 4.0).collect();
                 let pose = ArmPose {
                     points: &points,
                     trail: &trail,
                     caption: &caption,
                     ghosts: &ghosts,
+                    trail_age: &ages,
+                    target: &target,
                 };
                 let mut pixmap = background.clone();
                 let canvas = Canvas::new(size);

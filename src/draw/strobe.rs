@@ -12,7 +12,7 @@ use super::canvas::Canvas;
 use super::colourbar::{ColourBar, viridis};
 use super::scene::{Color, Path, Point, Stroke};
 use super::style::{self, Theme};
-use super::text::{self, Align, Baseline};
+use super::text;
 use crate::scenario::Shading;
 
 /// Base and masses of one arm at one instant, m.
@@ -158,7 +158,7 @@ impl StrobeLayout {
         // The note naming the other runs goes in a bottom corner: where both have ink
         // under them, the view grows downward by the note's height.
         if !ghosts.is_empty() {
-            let note = arm::GhostNote::new(ghosts, &theme);
+            let note = arm::GhostNote::new(ghosts, false, &theme);
             for _ in 0..2 {
                 let (l, _, r, b) = layout.frame.plot;
                 let (w, h) = (note.width, note.height);
@@ -230,9 +230,10 @@ pub fn draw_strobe(
             trail: if i == 0 { picture.path } else { &[] },
             caption: if i == 0 { picture.caption } else { "" },
             ghosts: if ghosts.is_empty() { &empty } else { ghosts },
+            ..ArmPose::default()
         })
         .collect();
-    arm::draw_background(canvas, arm_layout, title, ghosts, &probes)?;
+    arm::draw_background(canvas, arm_layout, title, ghosts, false, &probes)?;
     let count = picture.poses.len();
     let (first, last) = (
         picture.times.first().copied().unwrap_or(0.0),
@@ -360,20 +361,7 @@ pub fn draw_strobe(
         Path::circle(arm_layout.to_px((0.0, 0.0)), theme.dot),
         style::BASE.into(),
     );
-    match arm::caption_size(arm_layout, picture.caption) {
-        Some(size) => {
-            canvas.text(
-                picture.caption,
-                arm::caption_origin(arm_layout),
-                size,
-                style::INK.into(),
-                (Align::Start, Baseline::Top),
-                0,
-            );
-        }
-        None if !picture.caption.is_empty() => canvas.leave_out("caption"),
-        None => {}
-    }
+    arm::draw_caption(canvas, arm_layout, picture.caption);
     if layout.bar_left_out {
         canvas.leave_out("colour bar");
     }

@@ -19,6 +19,7 @@ use crate::publish::output::{AtomicFile, Hashing, OutputError};
 use crate::scenario::{Animation, Output};
 
 use super::run::{RunSample, arm_points, ghost_labels};
+use super::target::TargetPose;
 use super::{Artifact, Context, RenderError, pixel_size};
 
 /// Most frames drawn and compressed together; enough to keep every core busy.
@@ -71,6 +72,9 @@ struct PoseData {
     trail: Vec<(f64, f64)>,
     caption: String,
     ghosts: Vec<Vec<(f64, f64)>>,
+    /// Each trail point's age, a fraction of the trail's length (empty: no fading).
+    trail_age: Vec<f64>,
+    target: Vec<(f64, f64)>,
 }
 
 impl PoseData {
@@ -80,6 +84,8 @@ impl PoseData {
             trail: &self.trail,
             caption: &self.caption,
             ghosts: &self.ghosts,
+            trail_age: &self.trail_age,
+            target: &self.target,
         }
     }
 }
@@ -114,11 +120,11 @@ pub fn draw_pose_pixels(rgba: &mut [u8], size: (u32, u32), layout: &ArmLayout, p
 /// The newest stretch of a one-joint arm's trail that goes once round the base: the tip
 /// of one link moves on a circle, so older laps only draw the same pixels again (a 2 s
 /// trail at 40 rad/s is 13 laps).
-fn one_lap(trail: &VecDeque<(f64, (f64, f64))>) -> Vec<(f64, f64)> {
+fn one_lap(trail: &VecDeque<(f64, (f64, f64))>) -> Vec<(f64, (f64, f64))> {
     let mut kept = Vec::new();
     let mut turned = 0.0f64;
     let mut last_angle: Option<f64> = None;
-    for &(_, point) in trail.iter().rev() {
+    for &(t, point) in trail.iter().rev() {
         let angle = point.1.atan2(point.0);
         if let Some(last) = last_angle {
             let mut step = angle - last;
@@ -126,7 +132,7 @@ fn one_lap(trail: &VecDeque<(f64, (f64, f64))>) -> Vec<(f64, f64)> {
             turned += step;
         }
         last_angle = Some(angle);
-        kept.push(point);
+        kept.push((t, point));
         if turned.abs() >= std::f64::consts::TAU {
             break;
         }
@@ -148,6 +154,8 @@ pub struct AnimationPlan<'a> {
     size: (u32, u32),
     /// Frames drawn together.
     batch: usize,
+    /// The controllers' aim, when the target pose is shown.
+    target: Option<TargetPose>,
 }
 
 impl<'a> AnimationPlan<'a> {
@@ -171,6 +179,7 @@ impl<'a> AnimationPlan<'a> {
             layout,
             size,
             batch: batch_len(size),
+            target: spec.show_target.then(|| TargetPose::new(scenario)),
         }
     }
 
@@ -254,6 +263,7 @@ impl<'a> AnimationJob<'a> {
             layout,
             output.title.as_deref().or(scenario.title.as_deref()),
             &ghost_labels(scenario, output.degrees),
+            spec.show_target,
             &[],
         )
         .map_err(|e| context.failure(output, e))?;
@@ -334,11 +344,23 @@ impl<'a> AnimationJob<'a> {
         if frame % spec.every != 0 {
             return Ok(());
         }
-        let trail = if arm.joint_count() == 1 {
+        let timed: Vec<(f64, (f64, f64))> = if arm.joint_count() == 1 {
             one_lap(&self.trail)
         } else {
-            self.trail.iter().map(|(_, p)| *p).collect()
+            self.trail.iter().copied().collect()
         };
+        let trail_age = if spec.trail_fade {
+            timed
+                .iter()
+                .map(|(t, _)| (sample.t - t) / spec.trail_seconds)
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let trail = timed.into_iter().map(|(_, p)| p).collect();
+        let target = self.plan.target.as_ref().map_or_else(Vec::new, |aim| {
+            aim.points(context.scenario, sample.t, sample.state)
+        });
         self.batch.push(PoseData {
             points,
             trail,
@@ -356,6 +378,8 @@ impl<'a> AnimationJob<'a> {
                 .iter()
                 .map(|state| arm_points(arm, state))
                 .collect(),
+            trail_age,
+            target,
         });
         if self.batch.len() == self.plan.batch {
             self.flush(context, progress)?;

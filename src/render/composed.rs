@@ -220,9 +220,13 @@ fn prepare(context: &Context<'_>, panel: &Output, sheet: &Sheet) -> Result<Prepa
         OutputKind::Sweep(spec) => {
             Prepared::Sweep(super::sweep::prepare(context, panel, spec, None)?)
         }
-        OutputKind::Frame { t } => {
-            Prepared::Frame(super::frame::prepare(context, panel, *t, sheet, None)?)
-        }
+        OutputKind::Frame { t, show_target } => Prepared::Frame(super::frame::prepare(
+            context,
+            panel,
+            (*t, *show_target),
+            sheet,
+            None,
+        )?),
         OutputKind::Strobe(spec) => {
             Prepared::Strobe(super::strobe::prepare(context, panel, spec, sheet, None)?)
         }

@@ -120,7 +120,15 @@ impl Figure<'_> {
                 ghosts,
                 pose,
             } => {
-                arm::draw_background(&canvas, layout, *title, ghosts, std::slice::from_ref(pose))?;
+                let target = !pose.target.is_empty();
+                arm::draw_background(
+                    &canvas,
+                    layout,
+                    *title,
+                    ghosts,
+                    target,
+                    std::slice::from_ref(pose),
+                )?;
                 arm::draw_pose(&canvas, layout, pose);
             }
             Figure::Strobe {

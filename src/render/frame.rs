@@ -7,6 +7,7 @@ use crate::trajectory::RunError;
 
 use super::figure::Figure;
 use super::run::{arm_points, ghost_labels, state_at, variant_failure, variant_models};
+use super::target::TargetPose;
 use super::{Context, RenderError, Rendered, Sheet};
 
 /// The arm at one time laid out on one sheet, ready to draw.
@@ -20,6 +21,8 @@ pub struct Prepared {
     points: Vec<(f64, f64)>,
     caption: String,
     ghosts: Vec<Vec<(f64, f64)>>,
+    /// The controllers' target pose (empty unless asked for).
+    target: Vec<(f64, f64)>,
 }
 
 impl Prepared {
@@ -41,24 +44,38 @@ impl Prepared {
                 trail: &[],
                 caption: &self.caption,
                 ghosts: &self.ghosts,
+                target: &self.target,
+                ..ArmPose::default()
             },
         }
     }
 }
 
-/// Draws the arm of `context`'s scenario at `t` (s) as `output` asks.
-pub fn render(context: &Context<'_>, output: &Output, t: f64) -> Result<Rendered, RenderError> {
+/// Draws the arm of `context`'s scenario at `t` (s) as `output` asks, with the target pose
+/// when `show_target`.
+pub fn render(
+    context: &Context<'_>,
+    output: &Output,
+    t: f64,
+    show_target: bool,
+) -> Result<Rendered, RenderError> {
     let title = output.title.as_ref().or(context.scenario.title.as_ref());
-    let prepared = prepare(context, output, t, &Sheet::of(output), title.cloned())?;
+    let prepared = prepare(
+        context,
+        output,
+        (t, show_target),
+        &Sheet::of(output),
+        title.cloned(),
+    )?;
     Ok(Rendered::alone(context.still(output, &prepared.figure())?))
 }
 
 /// Simulates the arm of `context`'s scenario to `t` (s) and lays it out on `sheet`, titled
-/// `title`.
+/// `title`, with the controllers' target pose when `show_target`.
 pub fn prepare(
     context: &Context<'_>,
     output: &Output,
-    t: f64,
+    (t, show_target): (f64, bool),
     sheet: &Sheet,
     title: Option<String>,
 ) -> Result<Prepared, RenderError> {
@@ -92,6 +109,11 @@ pub fn prepare(
     }
     let points = arm_points(&scenario.arm, &state);
     let arm_state = &state[..2 * scenario.joints.len()];
+    let target = if show_target {
+        TargetPose::new(scenario).points(scenario, t, arm_state)
+    } else {
+        Vec::new()
+    };
     let caption = if output.caption {
         arm::caption(
             t,
@@ -109,5 +131,6 @@ pub fn prepare(
         points,
         caption,
         ghosts,
+        target,
     })
 }

@@ -20,6 +20,7 @@ pub mod scenario;
 pub mod series;
 pub mod strobe;
 pub mod sweep;
+pub mod target;
 
 use std::path::{Path, PathBuf};
 

@@ -53,7 +53,9 @@ pub fn render_scenario_warned(
     for (i, output) in scenario.outputs.iter().enumerate() {
         let rendered = match &output.kind {
             OutputKind::Animation(_) | OutputKind::TimeSeries { .. } => continue,
-            OutputKind::Frame { t } => super::frame::render(&context, output, *t)?,
+            OutputKind::Frame { t, show_target } => {
+                super::frame::render(&context, output, *t, *show_target)?
+            }
             OutputKind::Basins(spec) => super::basins::render(&context, output, spec)?,
             OutputKind::Sweep(spec) => super::sweep::render(&context, output, spec)?,
             OutputKind::Strobe(spec) => super::strobe::render(&context, output, spec)?,

@@ -116,6 +116,7 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
             end_time: FrameClock::new(duration, fps).end(),
             initial: &initial,
             motors: joints.iter().any(|j| j.drive.motor.is_some()),
+            controllers: joints.iter().any(|j| j.drive.controller.is_some()),
             formula_torques: joints
                 .iter()
                 .map(|j| j.drive.torque.as_constant().is_none())

@@ -11,6 +11,10 @@ pub struct Animation {
     pub trail: bool,
     /// Length of the trail, simulated s.
     pub trail_seconds: f64,
+    /// The trail fades with age toward the background (needs `trail`).
+    pub trail_fade: bool,
+    /// The controllers' target pose drawn faint under the arm.
+    pub show_target: bool,
     /// Playback speed: simulated seconds per second of GIF.
     pub speed: f64,
     /// Every `every`-th frame of the run is drawn.
@@ -65,9 +69,20 @@ pub(super) fn check(
             format!("must be > 0 (got {trail_seconds})"),
         );
     }
+    let trail = raw.trail.unwrap_or(false);
+    let trail_fade = raw.trail_fade.unwrap_or(false);
+    if trail_fade && !trail {
+        return fail(
+            "trail_fade",
+            "fades the trail, so it needs trail = true".into(),
+        );
+    }
+    let show_target = super::frame::check_show_target(raw, context, field)?;
     Ok(OutputKind::Animation(Animation {
-        trail: raw.trail.unwrap_or(false),
+        trail,
         trail_seconds,
+        trail_fade,
+        show_target,
         speed,
         every,
     }))

@@ -30,5 +30,23 @@ pub(super) fn check(
             ),
         );
     }
-    Ok(OutputKind::Frame { t })
+    let show_target = check_show_target(raw, context, field)?;
+    Ok(OutputKind::Frame { t, show_target })
+}
+
+/// `show_target` of an animation or frame: only where some joint has a controller, whose
+/// target there is to show.
+pub(super) fn check_show_target(
+    raw: &RawOutput,
+    context: &Context,
+    field: &dyn Fn(&str) -> String,
+) -> Result<bool, FieldError> {
+    let show = raw.show_target.unwrap_or(false);
+    if show && !context.controllers {
+        return Err((
+            field("show_target"),
+            "no joint has a controller, so there is no target to show".into(),
+        ));
+    }
+    Ok(show)
 }

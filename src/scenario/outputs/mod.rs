@@ -104,8 +104,9 @@ pub enum OutputKind {
         /// The stretch of time shown, s; the whole run when `None`.
         span: Option<(f64, f64)>,
     },
-    /// One still of the arm at time `t`, s.
-    Frame { t: f64 },
+    /// One still of the arm at time `t`, s, with the controllers' target pose drawn faint
+    /// when `show_target`.
+    Frame { t: f64, show_target: bool },
     /// Where each start (θ₀, θ̇₀) of one joint ends, as a map coloured by attractor.
     Basins(Basins),
     /// Terminal velocity of one joint against a parameter, by continuation.
@@ -198,6 +199,8 @@ pub(super) struct RawOutput {
     font_size: Option<f64>,
     trail: Option<bool>,
     trail_seconds: Option<f64>,
+    trail_fade: Option<bool>,
+    show_target: Option<bool>,
     speed: Option<f64>,
     /// Frames for an animation (a whole number), s for a strobe.
     every: Option<toml::Value>,
@@ -248,6 +251,8 @@ pub(super) struct Context<'a> {
     pub initial: &'a [(f64, f64)],
     /// Whether some joint has a motor.
     pub motors: bool,
+    /// Whether some joint has a controller (and so a target).
+    pub controllers: bool,
     /// Whether each joint's applied torque is a formula (a sweep cannot vary it).
     pub formula_torques: Vec<bool>,
     /// Simulated time, s.
@@ -278,6 +283,8 @@ pub(super) fn check_outputs(
             kind: OutputKind::Animation(Animation {
                 trail: false,
                 trail_seconds: 2.0,
+                trail_fade: false,
+                show_target: false,
                 speed: 1.0,
                 every: 1,
             }),
@@ -317,9 +324,11 @@ fn check_output(
         Animation as A, Basins as B, Figure as C, Frame as F, Phase as P, Strobe as St, Sweep as S,
         Timeseries as T,
     };
-    let owners: [(&str, bool, &[RawKind]); 30] = [
+    let owners: [(&str, bool, &[RawKind]); 32] = [
         ("trail", raw.trail.is_some(), &[A]),
         ("trail_seconds", raw.trail_seconds.is_some(), &[A]),
+        ("trail_fade", raw.trail_fade.is_some(), &[A]),
+        ("show_target", raw.show_target.is_some(), &[A, F]),
         ("speed", raw.speed.is_some(), &[A]),
         ("every", raw.every.is_some(), &[A, St]),
         ("times", raw.times.is_some(), &[St]),
