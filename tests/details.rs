@@ -428,3 +428,21 @@ fn bad_detail_fields_are_refused_in_one_line() {
         assert!(!out.join("bad").exists(), "{output}: something was written");
     }
 }
+
+#[test]
+fn every_band_of_a_fading_trail_is_a_colour_of_the_gif_palette() {
+    use armsim::draw::arm::{TRAIL_BANDS, trail_color};
+    use armsim::encode::palette::Palette;
+    let palette = Palette::arm();
+    let mut last = 0;
+    for band in 0..TRAIL_BANDS {
+        let c = trail_color(band);
+        let rgb = [c.r, c.g, c.b];
+        // Drawn exactly, not the nearest of its neighbours (no odd colours in the GIF).
+        assert_eq!(palette.color(palette.index(rgb)), rgb, "band {band}");
+        // Lighter with age.
+        assert!(u32::from(c.r) > last || band == 0, "band {band}: {rgb:?}");
+        last = u32::from(c.r);
+    }
+    assert_eq!(trail_color(0).hex(), "#009e73");
+}

@@ -30,7 +30,8 @@ impl TargetPose {
     }
 
     /// Base and masses, m, of the arm of `scenario` in the pose aimed at, at `t` (s) in
-    /// state `state` = [θ₁, θ₁', …] (the arm's part; target formulas may read it).
+    /// state `state` = [θ₁, θ₁', …] (the arm's part; target formulas may read it); none
+    /// where a target is not a number.
     pub fn points(&self, scenario: &Scenario, t: f64, state: &[f64]) -> Vec<(f64, f64)> {
         let n = self.targets.len();
         let mut context = Vec::with_capacity(1 + 2 * n);
@@ -50,6 +51,12 @@ impl TargetPose {
             absolute[2 * i] = theta;
             before = theta;
         }
-        arm_points(&scenario.arm, &absolute)
+        let points = arm_points(&scenario.arm, &absolute);
+        // A target formula undefined here (√ of a negative …) draws no target pose.
+        if points.iter().all(|(x, y)| x.is_finite() && y.is_finite()) {
+            points
+        } else {
+            Vec::new()
+        }
     }
 }
