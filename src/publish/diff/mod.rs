@@ -207,6 +207,10 @@ fn compare_one(
         return Ok(difference);
     }
     difference.status = Status::Changed;
+    if raster::is_video(path) {
+        difference.reason = Some(video_reason(a, b));
+        return Ok(difference);
+    }
     if !raster::is_raster(path) {
         difference.reason = Some("not a raster: only byte-equal files match".into());
         return Ok(difference);
@@ -226,7 +230,7 @@ fn compare_one(
             ..
         }) => {
             difference.rms = Some(rms);
-            difference.frame = raster::is_gif(path).then_some(frame);
+            difference.frame = raster::is_animation(path, &bytes_a, &bytes_b).then_some(frame);
             if rms <= tolerance {
                 difference.status = Status::WithinTolerance;
             } else {
@@ -235,6 +239,39 @@ fn compare_one(
         }
     }
     Ok(difference)
+}
+
+/// Why two MP4s that differ in bytes are not compared by pixels, and what their manifest
+/// entries say changed: H.264 is lossy and armsim decodes no video (no pure-Rust decoder is
+/// at hand), so an MP4 matches only byte for byte (its encoding is deterministic).
+fn video_reason(a: Option<&Artifact>, b: Option<&Artifact>) -> String {
+    let mut changes = Vec::new();
+    if let (Some(a), Some(b)) = (a, b) {
+        if (a.width, a.height) != (b.width, b.height) {
+            changes.push(format!(
+                "{}×{} px → {}×{} px",
+                a.width, a.height, b.width, b.height
+            ));
+        }
+        if a.frames != b.frames {
+            let frames = |e: &Artifact| e.frames.map_or("?".to_string(), |f| f.to_string());
+            changes.push(format!("{} frames → {} frames", frames(a), frames(b)));
+        }
+        if a.duration != b.duration {
+            let seconds = |e: &Artifact| {
+                e.duration.map_or("?".to_string(), |d| {
+                    format!("{} s", crate::publish::html::number(d))
+                })
+            };
+            changes.push(format!("{} → {}", seconds(a), seconds(b)));
+        }
+    }
+    let what = if changes.is_empty() {
+        "same size, frames and duration".to_string()
+    } else {
+        changes.join(", ")
+    };
+    format!("a video (lossy H.264): compared by bytes only, armsim decodes no video; {what}")
 }
 
 /// Counts of each status, in the order [`Status`] lists them.
@@ -249,4 +286,31 @@ pub fn counts(differences: &[Difference]) -> Vec<(Status, usize)> {
     .into_iter()
     .map(|s| (s, differences.iter().filter(|d| d.status == s).count()))
     .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_changed_video_says_it_was_compared_by_bytes_and_what_its_entries_changed() {
+        let entry = |frames: u64, duration: f64| Artifact {
+            scenario: "s.toml".into(),
+            kind: "animation".into(),
+            path: "s/arm.mp4".into(),
+            bytes: 10,
+            width: 600,
+            height: 600,
+            frames: Some(frames),
+            duration: Some(duration),
+            sha256: String::new(),
+        };
+        let same = video_reason(Some(&entry(241, 8.0)), Some(&entry(241, 8.0)));
+        assert!(same.contains("compared by bytes only"), "{same}");
+        assert!(same.contains("same size, frames and duration"), "{same}");
+        let longer = video_reason(Some(&entry(241, 8.0)), Some(&entry(301, 10.0)));
+        assert!(longer.contains("241 frames → 301 frames"), "{longer}");
+        assert!(longer.contains("8.000 s → 10.00 s"), "{longer}");
+        assert!(raster::is_video("s/ARM.mp4") && !raster::is_raster("s/arm.mp4"));
+    }
 }
