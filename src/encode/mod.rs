@@ -1,14 +1,16 @@
 //! Turning drawn scenes into file bytes: pixels with tiny-skia ([`raster`]), GIF
-//! animations with a fixed palette and changed rectangles, PNG, SVG and PDF stills. Pure
+//! animations with a fixed palette and changed rectangles, H.264 MP4 videos, PNG, SVG and PDF stills. Pure
 //! functions over buffers; files are written by [`crate::publish::output`].
 
 pub mod gif;
 pub mod lzw;
+pub mod mp4;
 pub mod palette;
 pub mod pdf;
 pub mod raster;
 pub mod still;
 pub mod svg;
+pub mod yuv;
 
 /// Encoding failed.
 #[derive(Debug, thiserror::Error)]

@@ -1,5 +1,6 @@
 //! The animation job: frames drawn onto a copy of the rasterized background, in parallel
-//! batches, each reduced to what changed and compressed, then written in order. The trail
+//! batches, each reduced to what changed and compressed, then written in order (a GIF), or
+//! given whole to the H.264 coder in order (an MP4). The trail
 //! is drawn through every sample between frames, not only the frames.
 
 use std::collections::VecDeque;
@@ -12,11 +13,12 @@ use crate::draw::arm::{self, ArmLayout, ArmPose, Extent};
 use crate::draw::canvas::Canvas;
 use crate::encode::EncodeError;
 use crate::encode::gif::{BYTES, DelaySchedule, GifWriter, encode_frame_until};
+use crate::encode::mp4::{Mp4Encoder, Timing};
 use crate::encode::palette::Palette;
 use crate::encode::raster;
 use crate::model::Arm;
 use crate::publish::output::{AtomicFile, Hashing, OutputError};
-use crate::scenario::{Animation, Output};
+use crate::scenario::{Animation, Format, Output};
 
 use super::run::{RunSample, arm_points, ghost_labels};
 use super::{Artifact, Context, RenderError, pixel_size};
@@ -226,11 +228,18 @@ pub fn groups(plans: &[AnimationPlan<'_>], budget: usize) -> Vec<std::ops::Range
     ranges
 }
 
+/// Where an animation's frames go.
+enum Sink {
+    Gif(GifWriter<Hashing<AtomicFile>>),
+    /// The coder, and the file its bytes go to at the end.
+    Mp4(Box<Mp4Encoder>, AtomicFile),
+}
+
 /// An animation being written.
 pub struct AnimationJob<'a> {
     plan: AnimationPlan<'a>,
     background: Vec<u8>,
-    writer: GifWriter<Hashing<AtomicFile>>,
+    writer: Sink,
     batch: Vec<PoseData>,
     /// The last frame written and where its pose was drawn.
     previous: Option<Drawn>,
@@ -266,14 +275,25 @@ impl<'a> AnimationJob<'a> {
         let count = (scenario.frame_clock().count - 1) / spec.every + 1;
         let delays = DelaySchedule::new(count, scenario.frame_clock().end() / spec.speed);
         let file = AtomicFile::create_inside(context.folder, &context.folder.join(&output.file))?;
-        let writer = GifWriter::new(
-            Hashing::new(file),
-            size.0 as u16,
-            size.1 as u16,
-            Palette::arm(),
-            delays,
-        )
-        .map_err(|e| context.failure(output, e))?;
+        let writer = if output.format == Format::Mp4 {
+            // Each frame lasts `every` frames of the run, played at `speed`.
+            let timing = Timing::new(scenario.fps * spec.speed / spec.every as f64);
+            let quality = spec.quality.unwrap_or(crate::scenario::DEFAULT_MP4_QUALITY);
+            let encoder =
+                Mp4Encoder::new(size, timing, quality).map_err(|e| context.failure(output, e))?;
+            Sink::Mp4(Box::new(encoder), file)
+        } else {
+            Sink::Gif(
+                GifWriter::new(
+                    Hashing::new(file),
+                    size.0 as u16,
+                    size.1 as u16,
+                    Palette::arm(),
+                    delays,
+                )
+                .map_err(|e| context.failure(output, e))?,
+            )
+        };
         Ok(Self {
             batch: Vec::with_capacity(plan.batch),
             plan,
@@ -398,6 +418,27 @@ impl<'a> AnimationJob<'a> {
                 }
                 draw_pose_pixels(rgba, size, layout, &pose.as_pose());
             });
+        if let Sink::Mp4(encoder, _) = &mut self.writer {
+            let deadline = context.scenario.solver.deadline;
+            for (i, (rgba, _)) in images.iter().enumerate() {
+                if crate::deadline::Deadline::has_passed(deadline) {
+                    return Err(context.timed_out(format!(
+                        "rendering {} (encoding frame {} of {})",
+                        self.plan.output.file.display(),
+                        self.frames + i as u64 + 1,
+                        self.count,
+                    )));
+                }
+                encoder
+                    .write(rgba)
+                    .map_err(|e| context.failure(self.plan.output, e))?;
+            }
+            self.batch_written(images, progress);
+            return Ok(());
+        }
+        let Sink::Gif(writer) = &mut self.writer else {
+            unreachable!("the MP4 returned above");
+        };
         let previous = self.previous.as_ref();
         let dimensions = (size.0 as u16, size.1 as u16);
         let deadline = context.scenario.solver.deadline;
@@ -432,10 +473,16 @@ impl<'a> AnimationJob<'a> {
                     self.count,
                 )));
             };
-            self.writer
-                .write(frame)
-                .map_err(|e| self.write_failure(context, e))?;
+            if let Err(e) = writer.write(frame) {
+                return Err(write_failure(context, self.plan.output, e));
+            }
         }
+        self.batch_written(images, progress);
+        Ok(())
+    }
+
+    /// Counts a written batch and keeps its buffers for the next.
+    fn batch_written(&mut self, mut images: Vec<Drawn>, progress: &(dyn Fn(u64) + Sync)) {
         self.frames += images.len() as u64;
         progress(images.len() as u64);
         // The batch's last image is the next batch's previous; the old previous is reused.
@@ -446,23 +493,6 @@ impl<'a> AnimationJob<'a> {
         }
         self.spare = images;
         self.batch.clear();
-        Ok(())
-    }
-
-    fn write_failure(&self, context: &Context<'_>, error: gif::EncodingError) -> RenderError {
-        match error {
-            gif::EncodingError::Io(reason) => RenderError::Output(OutputError {
-                path: context.folder.join(&self.plan.output.file),
-                reason,
-            }),
-            other => context.failure(
-                self.plan.output,
-                EncodeError {
-                    what: "GIF",
-                    reason: other.to_string(),
-                },
-            ),
-        }
     }
 
     pub fn finish(
@@ -478,14 +508,40 @@ impl<'a> AnimationJob<'a> {
                 reason,
             })
         };
-        let hashing = match self.writer.finish() {
-            Ok(hashing) => hashing,
-            Err(gif::EncodingError::Io(reason)) => return Err(io_failure(reason)),
-            Err(other) => return Err(context.failure(self.plan.output, other)),
+        let hashing = match self.writer {
+            Sink::Gif(writer) => match writer.finish() {
+                Ok(hashing) => hashing,
+                Err(gif::EncodingError::Io(reason)) => return Err(io_failure(reason)),
+                Err(other) => return Err(context.failure(self.plan.output, other)),
+            },
+            Sink::Mp4(encoder, file) => {
+                let video = encoder
+                    .finish()
+                    .map_err(|e| context.failure(self.plan.output, e))?;
+                let mut hashing = Hashing::new(file);
+                hashing.write_all(&video).map_err(io_failure)?;
+                hashing
+            }
         };
         let (mut file, bytes, digest) = hashing.finish();
         file.flush().map_err(io_failure)?;
         file.commit()?;
         Ok(context.artifact(self.plan.output, bytes, digest, Some(self.frames)))
+    }
+}
+
+fn write_failure(context: &Context<'_>, output: &Output, error: gif::EncodingError) -> RenderError {
+    match error {
+        gif::EncodingError::Io(reason) => RenderError::Output(OutputError {
+            path: context.folder.join(&output.file),
+            reason,
+        }),
+        other => context.failure(
+            output,
+            EncodeError {
+                what: "GIF",
+                reason: other.to_string(),
+            },
+        ),
     }
 }

@@ -191,7 +191,7 @@ pub fn encode_until(
     match format {
         Format::Svg => Ok(Some(svg::svg(scene, scale).into_bytes())),
         Format::Pdf => Ok(Some(pdf::pdf(scene))),
-        Format::Png | Format::Gif => {
+        Format::Png | Format::Gif | Format::Mp4 => {
             let Some(pixmap) = raster::render_until(scene, scale, deadline) else {
                 return Ok(None);
             };

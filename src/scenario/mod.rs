@@ -32,8 +32,8 @@ mod raw;
 pub use load::MAX_PROBLEMS;
 
 pub use outputs::{
-    Animation, Basins, Composed, Direction, Format, Legend, MAX_PIXEL_SIDE, Output, OutputKind,
-    Panel, Parameter, Phase, Shading, Strobe, Sweep,
+    Animation, Basins, Composed, DEFAULT_MP4_QUALITY, Direction, Format, Legend, MAX_PIXEL_SIDE,
+    Output, OutputKind, Panel, Parameter, Phase, Shading, Strobe, Sweep,
 };
 
 /// The most frames one run may have.

@@ -1,6 +1,6 @@
-//! `kind = "animation"`: the arm moving, as a GIF.
+//! `kind = "animation"`: the arm moving, as a GIF or an MP4.
 
-use super::{Context, FieldError, OutputKind, RawOutput};
+use super::{Context, FieldError, Format, OutputKind, RawOutput};
 
 /// GIF delays are whole centiseconds and viewers slow down frames shorter than 2 cs.
 pub const MIN_FRAME_DELAY: f64 = 0.02;
@@ -15,11 +15,19 @@ pub struct Animation {
     pub speed: f64,
     /// Every `every`-th frame of the run is drawn.
     pub every: u64,
+    /// An MP4's quality, 0–100 (higher is better, larger files); `None` for a GIF.
+    pub quality: Option<u8>,
 }
+
+/// `quality` when an MP4 gives none (H.264 quantizer 31).
+pub const DEFAULT_QUALITY: u8 = 40;
+/// Most frames a second an MP4 plays (`fps × speed / every`).
+pub const MAX_MP4_RATE: f64 = 120.0;
 
 /// Checks the fields of an animation.
 pub(super) fn check(
     raw: &RawOutput,
+    format: Format,
     context: &Context,
     field: &dyn Fn(&str) -> String,
 ) -> Result<OutputKind, FieldError> {
@@ -48,7 +56,18 @@ pub(super) fn check(
         return fail("every", "must be >= 1 (got 0)".into());
     }
     let delay = every as f64 / context.fps / speed;
-    if delay < MIN_FRAME_DELAY {
+    if format == Format::Mp4 {
+        if delay < 1.0 / MAX_MP4_RATE * (1.0 - 1e-12) {
+            let needed = (context.fps * speed / MAX_MP4_RATE).ceil();
+            return fail(
+                "every",
+                format!(
+                    "the video would play {:.1} frames a second, more than {MAX_MP4_RATE}; set every >= {needed}",
+                    1.0 / delay
+                ),
+            );
+        }
+    } else if delay < MIN_FRAME_DELAY {
         let needed = (MIN_FRAME_DELAY * context.fps * speed).ceil();
         return fail(
             "every",
@@ -65,10 +84,25 @@ pub(super) fn check(
             format!("must be > 0 (got {trail_seconds})"),
         );
     }
+    let quality = match (&raw.quality, format) {
+        (None, Format::Mp4) => Some(DEFAULT_QUALITY),
+        (None, _) => None,
+        (Some(_), f) if f != Format::Mp4 => {
+            return fail("quality", "belongs to .mp4 animations, not a .gif".into());
+        }
+        (Some(toml::Value::Integer(q)), _) if (0..=100).contains(q) => Some(*q as u8),
+        (Some(value), _) => {
+            return fail(
+                "quality",
+                format!("must be a whole number from 0 to 100 (got {value})"),
+            );
+        }
+    };
     Ok(OutputKind::Animation(Animation {
         trail: raw.trail.unwrap_or(false),
         trail_seconds,
         speed,
         every,
+        quality,
     }))
 }

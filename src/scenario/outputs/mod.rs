@@ -18,7 +18,7 @@ mod strobe;
 mod sweep;
 mod timeseries;
 
-pub use animation::Animation;
+pub use animation::{Animation, DEFAULT_QUALITY as DEFAULT_MP4_QUALITY};
 pub use basins::Basins;
 pub use figure::Composed;
 pub use phase::Phase;
@@ -32,6 +32,8 @@ pub const IMAGE_SIDE: (u32, u32) = (64, 4096);
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
     Gif,
+    /// H.264 in MP4 (animations only).
+    Mp4,
     Png,
     Svg,
     Pdf,
@@ -230,6 +232,8 @@ pub(super) struct RawOutput {
     steps: Option<u64>,
     direction: Option<Direction>,
     window: Option<f64>,
+    /// An MP4 animation's quality, 0–100.
+    quality: Option<toml::Value>,
 }
 
 #[derive(Deserialize)]
@@ -280,6 +284,7 @@ pub(super) fn check_outputs(
                 trail_seconds: 2.0,
                 speed: 1.0,
                 every: 1,
+                quality: None,
             }),
         }]);
     };
@@ -317,7 +322,7 @@ fn check_output(
         Animation as A, Basins as B, Figure as C, Frame as F, Phase as P, Strobe as St, Sweep as S,
         Timeseries as T,
     };
-    let owners: [(&str, bool, &[RawKind]); 30] = [
+    let owners: [(&str, bool, &[RawKind]); 31] = [
         ("trail", raw.trail.is_some(), &[A]),
         ("trail_seconds", raw.trail_seconds.is_some(), &[A]),
         ("speed", raw.speed.is_some(), &[A]),
@@ -347,6 +352,7 @@ fn check_output(
         ("steps", raw.steps.is_some(), &[S]),
         ("direction", raw.direction.is_some(), &[S]),
         ("window", raw.window.is_some(), &[S]),
+        ("quality", raw.quality.is_some(), &[A]),
         ("separatrices", raw.separatrices.is_some(), &[P, B]),
     ];
     for (name, set, kinds) in owners {
@@ -369,10 +375,11 @@ fn check_output(
         .unwrap_or_default();
     let format = match (raw.kind, extension.as_str()) {
         (RawKind::Animation, "gif") => Format::Gif,
+        (RawKind::Animation, "mp4") => Format::Mp4,
         (RawKind::Animation, _) => {
             return fail(
                 "file",
-                format!("an animation is a .gif (got \"{}\")", raw.file),
+                format!("an animation is a .gif or .mp4 (got \"{}\")", raw.file),
             );
         }
         (_, "png") => Format::Png,
@@ -390,7 +397,7 @@ fn check_output(
     };
     let sizes = sizes::check(&raw, field)?;
     let kind = match raw.kind {
-        RawKind::Animation => animation::check(&raw, context, field)?,
+        RawKind::Animation => animation::check(&raw, format, context, field)?,
         RawKind::Phase => phase::check(&raw, context, field)?,
         RawKind::Basins => basins::check(&raw, context, field)?,
         RawKind::Sweep => sweep::check(&raw, context, field)?,
