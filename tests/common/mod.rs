@@ -4,6 +4,8 @@
 
 use std::path::Path;
 
+pub mod webdriver;
+
 use armsim::scenario::Scenario;
 use assert_cmd::Command;
 
