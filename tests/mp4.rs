@@ -78,7 +78,10 @@ fn rgb(file: &Path, frame: Option<u64>) -> Vec<u8> {
     let mut command = Command::new("ffmpeg");
     command.args(["-v", "error", "-i"]).arg(file);
     if let Some(n) = frame {
-        command.args(["-vf", &format!("select=eq(n\\,{n})"), "-frames:v", "1"]);
+        // Decoded as the stream says it is coded (BT.709, limited range), whatever
+        // ffmpeg's default.
+        let filter = format!("select=eq(n\\,{n}),scale=in_color_matrix=bt709:in_range=tv");
+        command.args(["-vf", &filter, "-frames:v", "1"]);
     }
     let output = command
         .args(["-f", "rawvideo", "-pix_fmt", "rgb24", "-"])
@@ -311,8 +314,10 @@ const loaded = new Promise((r, j) => {
   if (video.readyState >= 1) r(); else { video.onloadedmetadata = r; video.onerror = () => j(video.error && video.error.message); }
 });
 const pictured = still.complete ? Promise.resolve() : new Promise(r => { still.onload = r; });
+let shown = null;
 Promise.all([loaded, pictured]).then(() => new Promise(r => {
-  video.onseeked = r;
+  // Drawn once the sought frame is presented, not merely once the seek ends.
+  video.requestVideoFrameCallback((now, meta) => { shown = meta.mediaTime; r(); });
   video.currentTime = (frame + 0.5) / fps;
 })).then(() => {
   const [w, h] = [still.naturalWidth, still.naturalHeight];
@@ -328,7 +333,7 @@ Promise.all([loaded, pictured]).then(() => new Promise(r => {
   for (let i = 0; i < a.length; i += 4) {
     for (let k = 0; k < 3; k++) { const d = a[i + k] - b[i + k]; se += d * d; n++; }
   }
-  done({ duration: video.duration, width: video.videoWidth, height: video.videoHeight,
+  done({ duration: video.duration, shown, width: video.videoWidth, height: video.videoHeight,
          psnr: 10 * Math.log10(255 * 255 / Math.max(se / n, 1e-12)) });
 }).catch(fail);
 "#;
@@ -362,6 +367,9 @@ fn chromium_plays_the_mp4_and_draws_the_frame_of_the_still() {
         (reply["width"].as_u64(), reply["height"].as_u64()),
         (Some(320), Some(240))
     );
+    // The frame shown is frame 45, t = 1.5 s.
+    let shown = reply["shown"].as_f64().unwrap();
+    assert!((shown - 1.5).abs() < 1e-6, "{reply}");
     let db = reply["psnr"].as_f64().unwrap();
     eprintln!("Chromium: {reply}");
     assert!(db >= 35.0, "Chromium's frame against the still: {db:.1} dB");

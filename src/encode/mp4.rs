@@ -116,9 +116,9 @@ impl Mp4Encoder {
             .adaptive_quantization(false)
             .rate_control_mode(RateControlMode::Quality)
             .qp(QpRange::new(qp, qp))
-            .usage_type(UsageType::ScreenContentRealTime)
+            .usage_type(UsageType::CameraVideoRealTime)
             .background_detection(false)
-            .complexity(Complexity::High)
+            .complexity(Complexity::Low)
             .scene_change_detect(true)
             .intra_frame_period(IntraFramePeriod::from_num_frames(key_every))
             .vui(VuiConfig::bt709());
@@ -134,9 +134,27 @@ impl Mp4Encoder {
         })
     }
 
-    /// Codes an opaque RGBA frame of the encoder's size.
-    pub fn write(&mut self, rgba: &[u8]) -> Result<(), EncodeError> {
-        let picture = yuv::from_rgba(rgba, self.size);
+    /// The picture it codes of an opaque RGBA frame of its size (a pure function: frames
+    /// may be converted in parallel).
+    pub fn picture(&self, rgba: &[u8]) -> yuv::Yuv420 {
+        yuv::from_rgba(rgba, self.size)
+    }
+
+    /// The picture of an RGBA frame that differs from the frame `base` is the picture of
+    /// only inside `window` (left, top, right, bottom px).
+    pub fn picture_from(
+        &self,
+        base: &yuv::Yuv420,
+        rgba: &[u8],
+        window: (usize, usize, usize, usize),
+    ) -> yuv::Yuv420 {
+        let mut picture = base.clone();
+        yuv::update(&mut picture, rgba, self.size, window);
+        picture
+    }
+
+    /// Codes the next frame, a [`Mp4Encoder::picture`].
+    pub fn write(&mut self, picture: &yuv::Yuv420) -> Result<(), EncodeError> {
         let (w, h) = (picture.size.0 as usize, picture.size.1 as usize);
         let source = YUVSlices::new(
             (&picture.y, &picture.u, &picture.v),

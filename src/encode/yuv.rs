@@ -29,62 +29,113 @@ pub struct Yuv420 {
     pub v: Vec<u8>,
 }
 
+/// `a / b` rounded to the nearest integer (b > 0).
+const fn div_round(a: i64, b: i64) -> i64 {
+    (2 * a + b).div_euclid(2 * b)
+}
+
+/// Y = 16 + 219 Y' / 255: the weights of R, G, B × [`ONE`].
+const Y_RGB: [i64; 3] = [
+    div_round(KR * 219, 255),
+    div_round(KG * 219, 255),
+    div_round(KB * 219, 255),
+];
+/// Cb = 128 + 224 (B − Y') / (1.8556 × 255) and Cr = 128 + 224 (R − Y') / (1.5748 × 255):
+/// the weights of R, G, B × [`ONE`].
+const CB_RGB: [i64; 3] = [
+    div_round(-KR * 224 * 10000, 18556 * 255),
+    div_round(-KG * 224 * 10000, 18556 * 255),
+    div_round((ONE - KB) * 224 * 10000, 18556 * 255),
+];
+const CR_RGB: [i64; 3] = [
+    div_round((ONE - KR) * 224 * 10000, 15748 * 255),
+    div_round(-KG * 224 * 10000, 15748 * 255),
+    div_round(-KB * 224 * 10000, 15748 * 255),
+];
+
+/// `weights` · (r, g, b).
+fn dot(weights: &[i64; 3], r: i64, g: i64, b: i64) -> i64 {
+    weights[0] * r + weights[1] * g + weights[2] * b
+}
+
 /// Rounds `value / ONE` to the nearest integer and clamps it to `low..=high`.
 fn scaled(value: i64, low: i64, high: i64) -> u8 {
     ((value + ONE / 2).div_euclid(ONE)).clamp(low, high) as u8
 }
 
-/// Luma × [`ONE`] × 255 of a gamma-coded pixel (0–255 each).
-fn luma(r: i64, g: i64, b: i64) -> i64 {
-    KR * r + KG * g + KB * b
-}
-
 /// Converts an opaque RGBA image of `size` px (row-major, [`BYTES`] per pixel) to I420,
 /// padded to [`even`] sides.
 pub fn from_rgba(rgba: &[u8], size: (u32, u32)) -> Yuv420 {
-    let (w, h) = (size.0 as usize, size.1 as usize);
     let (ew, eh) = even(size);
-    let (ew, eh) = (ew as usize, eh as usize);
-    let pixel = |x: usize, y: usize| {
-        let i = BYTES * (y.min(h - 1) * w + x.min(w - 1));
-        (
-            i64::from(rgba[i]),
-            i64::from(rgba[i + 1]),
-            i64::from(rgba[i + 2]),
-        )
+    let n = ew as usize * eh as usize;
+    let mut picture = Yuv420 {
+        size: (ew, eh),
+        y: vec![0; n],
+        u: vec![0; n / 4],
+        v: vec![0; n / 4],
     };
-    let mut y_plane = Vec::with_capacity(ew * eh);
-    for y in 0..eh {
-        for x in 0..ew {
-            let (r, g, b) = pixel(x, y);
-            // Y = 16 + 219 Y' / 255.
-            y_plane.push(scaled(16 * ONE + 219 * luma(r, g, b) / 255, 16, 235));
+    update(
+        &mut picture,
+        rgba,
+        size,
+        (0, 0, size.0 as usize, size.1 as usize),
+    );
+    picture
+}
+
+/// Converts again the part of `picture` that `rgba` (of `size` px, the picture's image)
+/// may have changed inside `(left, top, right, bottom)` px: widened to even bounds, and to
+/// the padding when it reaches the last column or row. Outside, `picture` is kept, so a
+/// frame that differs from a background only there is the background's picture updated.
+pub fn update(
+    picture: &mut Yuv420,
+    rgba: &[u8],
+    size: (u32, u32),
+    (left, top, right, bottom): (usize, usize, usize, usize),
+) {
+    let (w, h) = (size.0 as usize, size.1 as usize);
+    let (ew, eh) = (picture.size.0 as usize, picture.size.1 as usize);
+    let widen = |end: usize, side: usize, padded: usize| {
+        if end >= side { padded } else { (end + 1) & !1 }
+    };
+    let (x0, y0) = (left.min(w) & !1, top.min(h) & !1);
+    let (x1, y1) = (widen(right, w, ew), widen(bottom, h, eh));
+    if x0 >= x1 || y0 >= y1 {
+        return;
+    }
+    // Row y of the image, the last one repeated below it.
+    let row = |y: usize| &rgba[BYTES * w * y.min(h - 1)..][..BYTES * w];
+    for y in y0..y1 {
+        let line = row(y);
+        let out = &mut picture.y[y * ew..][x0..x1];
+        for (x, value) in (x0..x1).zip(out) {
+            let p = &line[BYTES * x.min(w - 1)..];
+            let l = dot(&Y_RGB, i64::from(p[0]), i64::from(p[1]), i64::from(p[2]));
+            *value = scaled(16 * ONE + l, 16, 235);
         }
     }
-    let mut u_plane = Vec::with_capacity(ew * eh / 4);
-    let mut v_plane = Vec::with_capacity(ew * eh / 4);
-    for y in (0..eh).step_by(2) {
-        for x in (0..ew).step_by(2) {
-            // The mean of the 2 × 2 block (sums, 4 × the mean).
+    for y in (y0..y1).step_by(2) {
+        let (top, bottom) = (row(y), row(y + 1));
+        for x in (x0..x1).step_by(2) {
+            // The sums of the 2 × 2 block (4 × its mean), the last column repeated.
             let (mut r, mut g, mut b) = (0, 0, 0);
-            for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                let p = pixel(x + dx, y + dy);
-                (r, g, b) = (r + p.0, g + p.1, b + p.2);
+            for line in [top, bottom] {
+                for column in [x, x + 1] {
+                    let p = &line[BYTES * column.min(w - 1)..];
+                    (r, g, b) = (
+                        r + i64::from(p[0]),
+                        g + i64::from(p[1]),
+                        b + i64::from(p[2]),
+                    );
+                }
             }
-            let l = luma(r, g, b);
-            // Cb = 128 + 224 (B − Y') / (1.8556 × 255), Cr = 128 + 224 (R − Y') /
-            // (1.5748 × 255); the sums are 4 × and the weights ONE ×.
-            let cb = 224 * (b * ONE - l) * 10000 / (18556 * 255 * 4);
-            let cr = 224 * (r * ONE - l) * 10000 / (15748 * 255 * 4);
-            u_plane.push(scaled(128 * ONE + cb, 16, 240));
-            v_plane.push(scaled(128 * ONE + cr, 16, 240));
+            // 4 × 128 + weights · sums, over 4 ONE.
+            let cb = 512 * ONE + dot(&CB_RGB, r, g, b);
+            let cr = 512 * ONE + dot(&CR_RGB, r, g, b);
+            let at = (y / 2) * (ew / 2) + x / 2;
+            picture.u[at] = scaled(cb.div_euclid(4), 16, 240);
+            picture.v[at] = scaled(cr.div_euclid(4), 16, 240);
         }
-    }
-    Yuv420 {
-        size: (ew as u32, eh as u32),
-        y: y_plane,
-        u: u_plane,
-        v: v_plane,
     }
 }
 
@@ -135,5 +186,41 @@ mod tests {
             p.y[16..20],
             "the padding row repeats the last one"
         );
+    }
+
+    #[test]
+    fn updating_a_region_is_converting_the_whole_frame() {
+        let size = (37u32, 23u32);
+        let image = |seed: u32| -> Vec<u8> {
+            (0..size.0 * size.1)
+                .flat_map(|i| {
+                    let v = (i.wrapping_mul(2654435761).wrapping_add(seed << 24) >> 13) as u8;
+                    [v, v.wrapping_mul(3), v ^ 0x5a, 255]
+                })
+                .collect()
+        };
+        let background = image(0);
+        let base = from_rgba(&background, size);
+        // A frame that differs from the background only inside each region (odd bounds,
+        // the last column and row too).
+        for region in [
+            (3, 5, 11, 9),
+            (30, 17, 37, 23),
+            (0, 0, 1, 1),
+            (36, 0, 37, 23),
+        ] {
+            let changed: Vec<u8> = background.iter().map(|v| v ^ 0x80).collect();
+            let mut frame = background.clone();
+            for y in region.1..region.3 {
+                for x in region.0..region.2 {
+                    let i = 4 * (y * size.0 as usize + x);
+                    frame[i..i + 3].copy_from_slice(&changed[i..i + 3]);
+                }
+            }
+            let mut picture = base.clone();
+            update(&mut picture, &frame, size, region);
+            assert_eq!(picture, from_rgba(&frame, size), "{region:?}");
+            assert_ne!(picture, base, "{region:?}");
+        }
     }
 }

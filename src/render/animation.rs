@@ -16,6 +16,7 @@ use crate::encode::gif::{BYTES, DelaySchedule, GifWriter, encode_frame_until};
 use crate::encode::mp4::{Mp4Encoder, Timing};
 use crate::encode::palette::Palette;
 use crate::encode::raster;
+use crate::encode::yuv::Yuv420;
 use crate::model::Arm;
 use crate::publish::output::{AtomicFile, Hashing, OutputError};
 use crate::scenario::{Animation, Format, Output};
@@ -240,6 +241,8 @@ pub struct AnimationJob<'a> {
     plan: AnimationPlan<'a>,
     background: Vec<u8>,
     writer: Sink,
+    /// An MP4's background as the coder's picture, converted once.
+    background_picture: Option<Yuv420>,
     batch: Vec<PoseData>,
     /// The last frame written and where its pose was drawn.
     previous: Option<Drawn>,
@@ -299,6 +302,7 @@ impl<'a> AnimationJob<'a> {
             plan,
             background,
             writer,
+            background_picture: None,
             previous: None,
             spare: Vec::new(),
             trail: VecDeque::new(),
@@ -420,7 +424,17 @@ impl<'a> AnimationJob<'a> {
             });
         if let Sink::Mp4(encoder, _) = &mut self.writer {
             let deadline = context.scenario.solver.deadline;
-            for (i, (rgba, _)) in images.iter().enumerate() {
+            // Converted in parallel, coded in order; only where the pose was drawn does a
+            // frame differ from the background.
+            let base = self
+                .background_picture
+                .get_or_insert_with(|| encoder.picture(background));
+            let pictures: Vec<_> = images
+                .par_iter()
+                .zip(&extents)
+                .map(|((rgba, _), &extent)| encoder.picture_from(base, rgba, extent))
+                .collect();
+            for (i, picture) in pictures.iter().enumerate() {
                 if crate::deadline::Deadline::has_passed(deadline) {
                     return Err(context.timed_out(format!(
                         "rendering {} (encoding frame {} of {})",
@@ -430,7 +444,7 @@ impl<'a> AnimationJob<'a> {
                     )));
                 }
                 encoder
-                    .write(rgba)
+                    .write(picture)
                     .map_err(|e| context.failure(self.plan.output, e))?;
             }
             self.batch_written(images, progress);
