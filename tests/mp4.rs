@@ -255,6 +255,11 @@ fn bad_mp4_fields_are_one_line_errors() {
         ),
         (30, "file = \"a.webm\"", "an animation is a .gif or .mp4"),
         (
+            30,
+            "file = \"a.mp4\"\nsize = [4000, 600]",
+            "outputs[0].size: an MP4 is at most 3840 × 2160 device px",
+        ),
+        (
             60,
             "file = \"a.gif\"",
             "outputs[0].every: frames would last",

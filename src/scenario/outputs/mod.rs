@@ -406,7 +406,7 @@ fn check_output(
         RawKind::Strobe => strobe::check(&raw, context, field)?,
         RawKind::Figure => figure::check(&raw, field)?,
     };
-    Ok(Output {
+    let output = Output {
         file,
         format,
         size: sizes.size,
@@ -419,7 +419,25 @@ fn check_output(
         degrees: raw.angle_unit == Some(AngleUnit::Deg),
         pi_ticks: raw.angle_ticks != Some(AngleTicks::Decimal),
         kind,
-    })
+    };
+    if output.format == Format::Mp4 {
+        // OpenH264 codes up to level 5.2: 3840 × 2160 px either way round (sides even).
+        let (width, height) = output.extent();
+        let side = |v: f64| {
+            let px = (v * output.scale).round().max(1.0);
+            px + px % 2.0
+        };
+        let (w, h) = (side(width), side(height));
+        if w.max(h) > 3840.0 || w.min(h) > 2160.0 {
+            return fail(
+                "size",
+                format!(
+                    "an MP4 is at most 3840 × 2160 device px (or 2160 × 3840); this one is {w} × {h}"
+                ),
+            );
+        }
+    }
+    Ok(output)
 }
 
 /// A joint number as written (from 1) of an arm of `joints` joints.
