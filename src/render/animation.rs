@@ -1,5 +1,6 @@
 //! The animation job: frames drawn onto a copy of the rasterized background, in parallel
-//! batches, each reduced to what changed and compressed, then written in order. The trail
+//! batches, each reduced to what changed and compressed, then written in order (a GIF or
+//! an APNG), or given whole to the H.264 coder in order (an MP4). The trail
 //! is drawn through every sample between frames, not only the frames.
 
 use std::collections::VecDeque;
@@ -13,8 +14,10 @@ use crate::draw::canvas::Canvas;
 use crate::encode::EncodeError;
 use crate::encode::apng::{self, ApngFrame, ApngWriter};
 use crate::encode::gif::{BYTES, DelaySchedule, GifWriter, encode_frame_until};
+use crate::encode::mp4::{Mp4Encoder, Timing};
 use crate::encode::palette::Palette;
 use crate::encode::raster;
+use crate::encode::yuv::Yuv420;
 use crate::model::Arm;
 use crate::publish::output::{AtomicFile, Hashing, OutputError};
 use crate::scenario::{Animation, Format, Output};
@@ -241,6 +244,8 @@ enum Writer {
     Gif(GifWriter<Hashing<AtomicFile>>),
     /// A `.png` file: an APNG.
     Apng(ApngWriter<Hashing<AtomicFile>>),
+    /// A `.mp4` file: the coder, and the file its bytes go to at the end.
+    Mp4(Box<Mp4Encoder>, AtomicFile),
 }
 
 /// A frame compressed for its [`Writer`].
@@ -274,6 +279,8 @@ pub struct AnimationJob<'a> {
     plan: AnimationPlan<'a>,
     background: Vec<u8>,
     writer: Writer,
+    /// An MP4's background as the coder's picture, converted once.
+    background_picture: Option<Yuv420>,
     batch: Vec<PoseData>,
     /// The last frame written and where its pose was drawn.
     previous: Option<Drawn>,
@@ -311,6 +318,14 @@ impl<'a> AnimationJob<'a> {
         let delays = DelaySchedule::new(count, scenario.frame_clock().end() / spec.speed);
         let file = AtomicFile::create_inside(context.folder, &context.folder.join(&output.file))?;
         let writer = match output.format {
+            Format::Mp4 => {
+                // Each frame lasts `every` frames of the run, played at `speed`.
+                let timing = Timing::new(scenario.fps * spec.speed / spec.every as f64);
+                let quality = spec.quality.unwrap_or(crate::scenario::DEFAULT_MP4_QUALITY);
+                let encoder = Mp4Encoder::new(size, timing, quality)
+                    .map_err(|e| context.failure(output, e))?;
+                Writer::Mp4(Box::new(encoder), file)
+            }
             Format::Png => Writer::Apng(
                 ApngWriter::new(
                     Hashing::new(file),
@@ -334,6 +349,7 @@ impl<'a> AnimationJob<'a> {
         };
         Ok(Self {
             batch: Vec::with_capacity(plan.batch),
+            background_picture: None,
             plan,
             background,
             writer,
@@ -470,6 +486,34 @@ impl<'a> AnimationJob<'a> {
                 }
                 draw_pose_pixels(rgba, size, layout, &pose.as_pose());
             });
+        if let Writer::Mp4(encoder, _) = &mut self.writer {
+            let deadline = context.scenario.solver.deadline;
+            // Converted in parallel, coded in order; only where the pose was drawn does a
+            // frame differ from the background.
+            let base = self
+                .background_picture
+                .get_or_insert_with(|| encoder.picture(background));
+            let pictures: Vec<_> = images
+                .par_iter()
+                .zip(&extents)
+                .map(|((rgba, _), &extent)| encoder.picture_from(base, rgba, extent))
+                .collect();
+            for (i, picture) in pictures.iter().enumerate() {
+                if crate::deadline::Deadline::has_passed(deadline) {
+                    return Err(context.timed_out(format!(
+                        "rendering {} (encoding frame {} of {})",
+                        self.plan.output.file.display(),
+                        self.frames + i as u64 + 1,
+                        self.count,
+                    )));
+                }
+                encoder
+                    .write(picture)
+                    .map_err(|e| context.failure(self.plan.output, e))?;
+            }
+            self.batch_written(images, progress);
+            return Ok(());
+        }
         let previous = self.previous.as_ref();
         let dimensions = (size.0 as u16, size.1 as u16);
         let deadline = context.scenario.solver.deadline;
@@ -523,6 +567,12 @@ impl<'a> AnimationJob<'a> {
             };
             written.map_err(|e| self.write_failure(context, e))?;
         }
+        self.batch_written(images, progress);
+        Ok(())
+    }
+
+    /// Counts a written batch and keeps its buffers for the next.
+    fn batch_written(&mut self, mut images: Vec<Drawn>, progress: &(dyn Fn(u64) + Sync)) {
         self.frames += images.len() as u64;
         progress(images.len() as u64);
         // The batch's last image is the next batch's previous; the old previous is reused.
@@ -533,7 +583,6 @@ impl<'a> AnimationJob<'a> {
         }
         self.spare = images;
         self.batch.clear();
-        Ok(())
     }
 
     fn write_failure(&self, context: &Context<'_>, error: gif::EncodingError) -> RenderError {
@@ -572,6 +621,14 @@ impl<'a> AnimationJob<'a> {
         let finished = match self.writer {
             Writer::Gif(writer) => writer.finish(),
             Writer::Apng(writer) => writer.finish().map_err(gif::EncodingError::Io),
+            Writer::Mp4(encoder, file) => {
+                let video = encoder
+                    .finish()
+                    .map_err(|e| context.failure(self.plan.output, e))?;
+                let mut hashing = Hashing::new(file);
+                hashing.write_all(&video).map_err(io_failure)?;
+                Ok(hashing)
+            }
         };
         let hashing = match finished {
             Ok(hashing) => hashing,

@@ -1,4 +1,4 @@
-//! `kind = "animation"`: the arm moving, as a GIF (or an APNG, for a `.png` file).
+//! `kind = "animation"`: the arm moving, as a GIF, an APNG (a `.png` file) or an MP4.
 
 use super::{Context, FieldError, Format, OutputKind, RawOutput};
 
@@ -22,7 +22,14 @@ pub struct Animation {
     pub speed: f64,
     /// Every `every`-th frame of the run is drawn.
     pub every: u64,
+    /// An MP4's quality, 0–100 (higher is better, larger files); `None` for a GIF.
+    pub quality: Option<u8>,
 }
+
+/// `quality` when an MP4 gives none (H.264 quantizer 31).
+pub const DEFAULT_QUALITY: u8 = 40;
+/// Most frames a second an MP4 plays (`fps × speed / every`).
+pub const MAX_MP4_RATE: f64 = 120.0;
 
 /// Checks the fields of an animation.
 pub(super) fn check(
@@ -66,7 +73,18 @@ pub(super) fn check(
             ),
         );
     }
-    if format == Format::Gif && delay < MIN_FRAME_DELAY {
+    if format == Format::Mp4 {
+        if delay < 1.0 / MAX_MP4_RATE * (1.0 - 1e-12) {
+            let needed = (context.fps * speed / MAX_MP4_RATE).ceil();
+            return fail(
+                "every",
+                format!(
+                    "the video would play {:.1} frames a second, more than {MAX_MP4_RATE}; set every >= {needed}",
+                    1.0 / delay
+                ),
+            );
+        }
+    } else if format == Format::Gif && delay < MIN_FRAME_DELAY {
         let needed = (MIN_FRAME_DELAY * context.fps * speed).ceil();
         return fail(
             "every",
@@ -92,6 +110,23 @@ pub(super) fn check(
         );
     }
     let show_target = super::frame::check_show_target(raw, context, field)?;
+    let quality = match (&raw.quality, format) {
+        (None, Format::Mp4) => Some(DEFAULT_QUALITY),
+        (None, _) => None,
+        (Some(_), f) if f != Format::Mp4 => {
+            return fail(
+                "quality",
+                "belongs to .mp4 animations, not a .gif or .png".into(),
+            );
+        }
+        (Some(toml::Value::Integer(q)), _) if (0..=100).contains(q) => Some(*q as u8),
+        (Some(value), _) => {
+            return fail(
+                "quality",
+                format!("must be a whole number from 0 to 100 (got {value})"),
+            );
+        }
+    };
     Ok(OutputKind::Animation(Animation {
         trail,
         trail_seconds,
@@ -99,5 +134,6 @@ pub(super) fn check(
         show_target,
         speed,
         every,
+        quality,
     }))
 }

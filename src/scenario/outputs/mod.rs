@@ -18,7 +18,7 @@ mod strobe;
 mod sweep;
 mod timeseries;
 
-pub use animation::Animation;
+pub use animation::{Animation, DEFAULT_QUALITY as DEFAULT_MP4_QUALITY};
 pub use basins::Basins;
 pub use figure::Composed;
 pub use phase::Phase;
@@ -32,6 +32,8 @@ pub const IMAGE_SIDE: (u32, u32) = (64, 4096);
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
     Gif,
+    /// H.264 in MP4 (animations only).
+    Mp4,
     Png,
     Svg,
     Pdf,
@@ -233,6 +235,8 @@ pub(super) struct RawOutput {
     steps: Option<u64>,
     direction: Option<Direction>,
     window: Option<f64>,
+    /// An MP4 animation's quality, 0–100.
+    quality: Option<toml::Value>,
 }
 
 #[derive(Deserialize)]
@@ -287,6 +291,7 @@ pub(super) fn check_outputs(
                 show_target: false,
                 speed: 1.0,
                 every: 1,
+                quality: None,
             }),
         }]);
     };
@@ -324,7 +329,7 @@ fn check_output(
         Animation as A, Basins as B, Figure as C, Frame as F, Phase as P, Strobe as St, Sweep as S,
         Timeseries as T,
     };
-    let owners: [(&str, bool, &[RawKind]); 32] = [
+    let owners: [(&str, bool, &[RawKind]); 33] = [
         ("trail", raw.trail.is_some(), &[A]),
         ("trail_seconds", raw.trail_seconds.is_some(), &[A]),
         ("trail_fade", raw.trail_fade.is_some(), &[A]),
@@ -356,6 +361,7 @@ fn check_output(
         ("steps", raw.steps.is_some(), &[S]),
         ("direction", raw.direction.is_some(), &[S]),
         ("window", raw.window.is_some(), &[S]),
+        ("quality", raw.quality.is_some(), &[A]),
         ("separatrices", raw.separatrices.is_some(), &[P, B]),
     ];
     for (name, set, kinds) in owners {
@@ -380,10 +386,14 @@ fn check_output(
         (RawKind::Animation, "gif") => Format::Gif,
         // A `.png` animation is an APNG.
         (RawKind::Animation, "png") => Format::Png,
+        (RawKind::Animation, "mp4") => Format::Mp4,
         (RawKind::Animation, _) => {
             return fail(
                 "file",
-                format!("an animation is a .gif or .png (got \"{}\")", raw.file),
+                format!(
+                    "an animation is a .gif, .png or .mp4 (got \"{}\")",
+                    raw.file
+                ),
             );
         }
         (_, "png") => Format::Png,
@@ -410,7 +420,7 @@ fn check_output(
         RawKind::Strobe => strobe::check(&raw, context, field)?,
         RawKind::Figure => figure::check(&raw, field)?,
     };
-    Ok(Output {
+    let output = Output {
         file,
         format,
         size: sizes.size,
@@ -423,7 +433,25 @@ fn check_output(
         degrees: raw.angle_unit == Some(AngleUnit::Deg),
         pi_ticks: raw.angle_ticks != Some(AngleTicks::Decimal),
         kind,
-    })
+    };
+    if output.format == Format::Mp4 {
+        // OpenH264 codes up to level 5.2: 3840 × 2160 px either way round (sides even).
+        let (width, height) = output.extent();
+        let side = |v: f64| {
+            let px = (v * output.scale).round().max(1.0);
+            px + px % 2.0
+        };
+        let (w, h) = (side(width), side(height));
+        if w.max(h) > 3840.0 || w.min(h) > 2160.0 {
+            return fail(
+                "size",
+                format!(
+                    "an MP4 is at most 3840 × 2160 device px (or 2160 × 3840); this one is {w} × {h}"
+                ),
+            );
+        }
+    }
+    Ok(output)
 }
 
 /// A joint number as written (from 1) of an arm of `joints` joints.
