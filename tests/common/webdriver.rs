@@ -1,5 +1,5 @@
-//! Debian's Chromium driven by its ChromeDriver over WebDriver (the same driver as
-//! tests/browser.rs): one headless session, commands and async scripts.
+//! Debian's Chromium driven by its ChromeDriver over WebDriver, for tests/browser.rs and
+//! tests/mp4.rs: one headless session, commands and async scripts.
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpStream;
