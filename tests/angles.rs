@@ -6,63 +6,10 @@
 
 mod common;
 
-use std::path::Path;
-use std::process::Command;
+use common::pdf::{Word, available, words};
 
 use armsim::render::render_scenario;
 use armsim::scenario::Format;
-
-/// Whether a tool can be run; under `CI=true` a missing tool fails the test.
-fn available(tool: &str) -> bool {
-    let found = Command::new(tool).arg("-v").output().is_ok();
-    if !found {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "{tool} is not installed (.ci/run installs poppler-utils)"
-        );
-        eprintln!("skipped: {tool} is not installed");
-    }
-    found
-}
-
-/// A word of `pdftotext -bbox`: its text and box (pt, y down).
-#[derive(Debug)]
-struct Word {
-    text: String,
-    x: (f64, f64),
-    y: (f64, f64),
-}
-
-/// The page size and words of a PDF, read by poppler.
-fn words(pdf: &Path) -> ((f64, f64), Vec<Word>) {
-    let output = Command::new("pdftotext")
-        .arg("-bbox")
-        .arg(pdf)
-        .arg("-")
-        .output()
-        .unwrap();
-    assert!(output.status.success(), "{output:?}");
-    let html = String::from_utf8(output.stdout).unwrap();
-    let attribute = |tag: &str, name: &str| -> f64 {
-        let start = tag.find(&format!("{name}=\"")).unwrap() + name.len() + 2;
-        let end = start + tag[start..].find('"').unwrap();
-        tag[start..end].parse().unwrap()
-    };
-    let page = html.find("<page").map(|at| &html[at..]).unwrap();
-    let page_size = (attribute(page, "width"), attribute(page, "height"));
-    let mut found = Vec::new();
-    for piece in html.split("<word ").skip(1) {
-        let (tag, rest) = piece.split_once('>').unwrap();
-        let text = rest.split_once("</word>").unwrap().0;
-        let text = text.replace("&amp;", "&").replace("&lt;", "<");
-        found.push(Word {
-            text,
-            x: (attribute(tag, "xMin"), attribute(tag, "xMax")),
-            y: (attribute(tag, "yMin"), attribute(tag, "yMax")),
-        });
-    }
-    (page_size, found)
-}
 
 #[test]
 fn figure_2_reads_pi_multiples_on_its_theta_axis_and_none_on_its_velocity_axis() {

@@ -7,6 +7,8 @@
 
 mod common;
 
+use common::pdf::available;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -61,19 +63,6 @@ trajectories = [{ angle = 0.0, velocity = 0.0 }, { angle = 0.0, velocity = 4.8 }
 
 /// The title as the user wrote it (TOML's `\\` is one backslash).
 const TITLE: &str = r"Cost $x$ \ $5";
-
-/// Whether a tool can be run; under `CI=true` a missing tool fails the test.
-fn available(tool: &str) -> bool {
-    let found = Command::new(tool).arg("-v").output().is_ok();
-    if !found {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "{tool} is not installed (.ci/run installs poppler-utils)"
-        );
-        eprintln!("skipped: {tool} is not installed");
-    }
-    found
-}
 
 /// The scenario rendered by the `armsim` binary; returns the folder and its outputs' folder.
 fn rendered() -> (tempfile::TempDir, PathBuf) {

@@ -5,6 +5,8 @@
 
 mod common;
 
+use common::pdf::{Word, available, words};
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -119,19 +121,6 @@ const OWN_WORDS: [(&str, usize); 7] = [
     ("time", 5),
 ];
 
-/// Whether a tool can be run; under `CI=true` a missing tool fails the test.
-fn available(tool: &str) -> bool {
-    let found = Command::new(tool).arg("-v").output().is_ok();
-    if !found {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "{tool} is not installed (.ci/run installs poppler-utils)"
-        );
-        eprintln!("skipped: {tool} is not installed");
-    }
-    found
-}
-
 /// `text` rendered by the `armsim` binary into a temporary folder; returns the folder and
 /// the folder of its outputs.
 fn rendered(text: &str) -> (tempfile::TempDir, PathBuf) {
@@ -141,45 +130,6 @@ fn rendered(text: &str) -> (tempfile::TempDir, PathBuf) {
     let out = folder.path().join("out");
     common::render(&input, &out).assert().success();
     (folder, out.join("small"))
-}
-
-/// A word of `pdftotext -bbox`: its text and box (pt, y down).
-#[derive(Debug)]
-struct Word {
-    text: String,
-    x: (f64, f64),
-    y: (f64, f64),
-}
-
-/// The page size and words of a PDF, read by poppler.
-fn words(pdf: &Path) -> ((f64, f64), Vec<Word>) {
-    let output = Command::new("pdftotext")
-        .arg("-bbox")
-        .arg(pdf)
-        .arg("-")
-        .output()
-        .unwrap();
-    assert!(output.status.success(), "{output:?}");
-    let html = String::from_utf8(output.stdout).unwrap();
-    let attribute = |tag: &str, name: &str| -> f64 {
-        let start = tag.find(&format!("{name}=\"")).unwrap() + name.len() + 2;
-        let end = start + tag[start..].find('"').unwrap();
-        tag[start..end].parse().unwrap()
-    };
-    let page = html.find("<page").map(|at| &html[at..]).unwrap();
-    let page_size = (attribute(page, "width"), attribute(page, "height"));
-    let mut found = Vec::new();
-    for piece in html.split("<word ").skip(1) {
-        let (tag, rest) = piece.split_once('>').unwrap();
-        let text = rest.split_once("</word>").unwrap().0;
-        let text = text.replace("&amp;", "&").replace("&lt;", "<");
-        found.push(Word {
-            text,
-            x: (attribute(tag, "xMin"), attribute(tag, "xMax")),
-            y: (attribute(tag, "yMin"), attribute(tag, "yMax")),
-        });
-    }
-    (page_size, found)
 }
 
 /// The `k`-th cell (row by row) of a page of `size` cut into `LAYOUT`: left, top, right,

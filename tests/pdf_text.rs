@@ -4,6 +4,8 @@
 
 mod common;
 
+use common::pdf::available;
+
 use std::path::Path;
 use std::process::Command;
 
@@ -48,19 +50,6 @@ const Y_TICKS: [&str; 7] = ["−2", "−1", "0", "1", "2", "3", "4"];
 /// matplotlib's Figure 2 PDF (`/work/shared/reference/fig2_phase_89mm_matplotlib.pdf`,
 /// written by its `make_reference.py`), bytes.
 const MATPLOTLIB_FIGURE_2_BYTES: usize = 86_692;
-
-/// Whether a tool can be run; under `CI=true` a missing tool fails the test.
-fn available(tool: &str) -> bool {
-    let found = Command::new(tool).arg("-v").output().is_ok();
-    if !found {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "{tool} is not installed (.ci/run installs poppler-utils)"
-        );
-        eprintln!("skipped: {tool} is not installed");
-    }
-    found
-}
 
 /// The small scenario rendered by the `armsim` binary into a temporary folder; returns the
 /// folder and the folder of its outputs.

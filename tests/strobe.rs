@@ -4,8 +4,9 @@
 
 mod common;
 
+use common::pdf::{Word, available, words};
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// One joint of the paper's model (exact for one joint), swinging down from 0.5 rad under
 /// a torque too weak to hold it, drawn at t = 0.2, 0.5, …, 2.0 s in one colour.
@@ -78,61 +79,6 @@ fn rendered(name: &str, text: &str) -> (tempfile::TempDir, PathBuf) {
     let out = folder.path().join("out");
     common::render(&input, &out).assert().success();
     (folder, out.join(name))
-}
-
-/// Whether a tool can be run; under `CI=true` a missing tool fails the test.
-fn available(tool: &str) -> bool {
-    let found = Command::new(tool).arg("-v").output().is_ok();
-    if !found {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "{tool} is not installed"
-        );
-        eprintln!("skipped: {tool} is not installed");
-    }
-    found
-}
-
-/// A word of `pdftotext -bbox`: its text and box, pt.
-struct Word {
-    text: String,
-    x: (f64, f64),
-    y: (f64, f64),
-}
-
-/// The page's width (pt) and its words.
-fn words(pdf: &Path) -> (f64, Vec<Word>) {
-    let output = Command::new("pdftotext")
-        .arg("-bbox")
-        .arg(pdf)
-        .arg("-")
-        .output()
-        .unwrap();
-    assert!(output.status.success(), "{output:?}");
-    let text = String::from_utf8(output.stdout).unwrap();
-    let attribute = |line: &str, name: &str| -> f64 {
-        let start = line.find(&format!("{name}=\"")).unwrap() + name.len() + 2;
-        let end = start + line[start..].find('"').unwrap();
-        line[start..end].parse().unwrap()
-    };
-    let width = text
-        .lines()
-        .find(|l| l.trim_start().starts_with("<page "))
-        .map(|l| attribute(l, "width"))
-        .unwrap();
-    let words = text
-        .lines()
-        .filter(|l| l.trim_start().starts_with("<word "))
-        .map(|l| {
-            let text = l[l.find('>').unwrap() + 1..l.rfind("</word>").unwrap()].to_string();
-            Word {
-                text,
-                x: (attribute(l, "xMin"), attribute(l, "xMax")),
-                y: (attribute(l, "yMin"), attribute(l, "yMax")),
-            }
-        })
-        .collect();
-    (width, words)
 }
 
 /// A tick label's value (with a Unicode minus).
@@ -270,7 +216,7 @@ fn poses_sit_where_an_independent_integration_puts_the_arm() {
     let image = image::open(out.join("s.png")).unwrap().to_rgb8();
     // Metres to device px, measured on the figure: the x tick labels' centres (the PDF of
     // the same size) give px per metre, the base's disc where (0, 0) is.
-    let (page_width, words) = words(&out.join("s.pdf"));
+    let ((page_width, _), words) = words(&out.join("s.pdf"));
     let px_per_pt = f64::from(image.width()) / page_width;
     let ticks: Vec<(f64, f64)> = x_ticks(&words)
         .iter()
@@ -597,7 +543,7 @@ fn double_pendulum_poses_and_the_paper_ghost_sit_where_their_equations_put_them(
     }
     let (_folder, out) = rendered("double", DOUBLE);
     let image = image::open(out.join("s.png")).unwrap().to_rgb8();
-    let (page_width, words) = words(&out.join("s.pdf"));
+    let ((page_width, _), words) = words(&out.join("s.pdf"));
     let px_per_pt = f64::from(image.width()) / page_width;
     let ticks: Vec<(f64, f64)> = x_ticks(&words)
         .iter()

@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+pub mod pdf;
 pub mod webdriver;
 
 use armsim::scenario::Scenario;
