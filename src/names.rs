@@ -10,6 +10,12 @@ use std::ffi::OsStr;
 /// The gallery's file name in the output folder.
 pub const GALLERY_FILE: &str = "index.html";
 
+/// The copy of the scenario file a render keeps in each scenario folder.
+pub const INPUT_FILE: &str = "scenario.toml";
+
+/// The manifest kind of [`INPUT_FILE`].
+pub const INPUT_KIND: &str = "scenario";
+
 /// Whether `name` is a manifest's file name: `manifest.json` or `manifest-K-of-N.json`.
 pub fn is_manifest_name(name: &str) -> bool {
     if name == "manifest.json" {

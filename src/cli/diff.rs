@@ -10,7 +10,7 @@ use super::Failure;
 pub(super) fn diff_command(
     baseline: &Path,
     new: &Path,
-    tolerance: f64,
+    tolerance: crate::publish::diff::Tolerances,
     report: Option<&Path>,
     markdown: Option<&Path>,
 ) -> Result<(), Failure> {
@@ -49,6 +49,17 @@ pub(super) fn diff_command(
             d.status.name(),
             crate::message::one_line(&d.path)
         );
+        // What changed inside: the scenario's unified diff, as `diff -u` prints it, and
+        // each value of a JSON file that moved, indented under its line.
+        if let Some(text) = &d.text_diff {
+            print!("{text}");
+        }
+        for change in d.values.iter().flatten() {
+            println!("    {}", change.line());
+        }
+        if let Some(layout) = &d.layout {
+            println!("    {layout}");
+        }
     }
     let counts: Vec<String> = crate::publish::diff::counts(&differences)
         .into_iter()

@@ -19,7 +19,9 @@ pub(super) fn collect_scenario_files(paths: &[PathBuf]) -> (Vec<PathBuf>, Vec<St
     (files, problems)
 }
 
-/// `path` itself if it is a file, else every `.toml` file below it, sorted.
+/// `path` itself if it is a file, else every `.toml` file below it, sorted. Folders below it
+/// that are output folders (they hold a manifest) are skipped: the `scenario.toml` copies a
+/// render keeps there are records of earlier renders, not scenarios to render again.
 pub fn scenario_files(path: &Path) -> Result<Vec<PathBuf>, String> {
     let metadata =
         std::fs::metadata(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
@@ -35,7 +37,11 @@ pub fn scenario_files(path: &Path) -> Result<Vec<PathBuf>, String> {
             let entry = entry.map_err(|e| format!("{}: cannot read: {e}", folder.display()))?;
             let entry_path = entry.path();
             if entry_path.is_dir() {
-                folders.push(entry_path);
+                let output_folder = crate::publish::manifest::manifest_files(&entry_path)
+                    .is_ok_and(|manifests| !manifests.is_empty());
+                if !output_folder {
+                    folders.push(entry_path);
+                }
             } else if entry_path.extension().is_some_and(|e| e == "toml") {
                 files.push(entry_path);
             }

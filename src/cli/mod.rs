@@ -98,6 +98,11 @@ enum Command {
         /// Largest RMS difference over channels, on 0–255, that still matches (rasters).
         #[arg(long, value_name = "RMS", default_value_t = crate::publish::diff::DEFAULT_TOLERANCE, value_parser = tolerance)]
         tolerance: f64,
+        /// Largest relative change |new − old| / max(|old|, |new|) of a number in a
+        /// summary.json (or any JSON artifact) that still matches; numbers that moved more
+        /// are listed, old → new.
+        #[arg(long, value_name = "REL", default_value_t = 0.0, value_parser = relative_tolerance)]
+        summary_tolerance: f64,
         /// Write report.json, baseline/new/difference pictures of every changed raster and
         /// an index.html showing them side by side into DIR.
         #[arg(long, value_name = "DIR")]
@@ -143,6 +148,15 @@ fn tolerance(text: &str) -> Result<f64, String> {
         Ok(value) if value.is_finite() && (0.0..=255.0).contains(&value) => Ok(value),
         _ => Err(format!(
             "must be an RMS on 0–255, from 0 to 255 (got {text})"
+        )),
+    }
+}
+
+fn relative_tolerance(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(value) if value.is_finite() && value >= 0.0 => Ok(value),
+        _ => Err(format!(
+            "must be a relative change, a number ≥ 0 (0.001 is 0.1 %; got {text})"
         )),
     }
 }
@@ -257,12 +271,16 @@ pub fn main() -> ExitCode {
             baseline,
             new,
             tolerance,
+            summary_tolerance,
             report,
             markdown,
         } => diff::diff_command(
             &baseline,
             &new,
-            tolerance,
+            crate::publish::diff::Tolerances {
+                rms: tolerance,
+                summary: summary_tolerance,
+            },
             report.as_deref(),
             markdown.as_deref(),
         ),

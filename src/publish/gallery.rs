@@ -46,12 +46,20 @@ pub struct KeyNumbers {
     pub joints: Vec<JointNumbers>,
     /// J, at the start and at the end.
     pub energy: (f64, f64),
+    /// θ*, rad, and whether each is stable, where the summary lists them (one-joint arms
+    /// under a constant torque).
+    pub equilibria: Vec<(f64, bool)>,
 }
 
 #[derive(Debug, Clone, Default)]
 pub struct JointNumbers {
+    /// rad/s.
     pub terminal_velocity: f64,
     pub rotation: Option<(f64, f64)>,
+    /// The absolute angle at the end, rad (NaN when the summary has none).
+    pub final_angle: f64,
+    /// The joint's own angle at the end, θᵢ − θᵢ₋₁, rad, where the summary has it.
+    pub joint_angle: Option<f64>,
 }
 
 /// What writing the gallery did.
@@ -127,6 +135,8 @@ fn key_numbers(json: &serde_json::Value) -> KeyNumbers {
                     .iter()
                     .map(|joint| JointNumbers {
                         terminal_velocity: f(&joint["terminal_velocity"]),
+                        final_angle: f(&joint["final_angle"]),
+                        joint_angle: joint["joint_angle"].as_f64(),
                         rotation: joint["rotation"].is_object().then(|| {
                             (
                                 f(&joint["rotation"]["mean_velocity"]),
@@ -138,6 +148,14 @@ fn key_numbers(json: &serde_json::Value) -> KeyNumbers {
             })
             .unwrap_or_default(),
         energy: (f(&json["energy"]["initial"]), f(&json["energy"]["final"])),
+        equilibria: json["equilibria"]
+            .as_array()
+            .map(|all| {
+                all.iter()
+                    .filter_map(|e| Some((e["angle"].as_f64()?, e["stable"].as_bool()?)))
+                    .collect()
+            })
+            .unwrap_or_default(),
     }
 }
 
@@ -223,7 +241,7 @@ fn section(html: &mut String, card: &Card) {
     }
     html.push_str(&format!("<p class=\"meta\">{}</p>\n", meta.join(" · ")));
     if let Some(summary) = &card.summary {
-        numbers(html, summary);
+        key_list(html, summary);
     }
     let (images, others): (Vec<&Artifact>, Vec<&Artifact>) =
         card.artifacts.iter().partition(|a| is_shown(&a.path));
@@ -282,27 +300,72 @@ fn section(html: &mut String, card: &Card) {
     html.push_str("</section>\n");
 }
 
-fn numbers(html: &mut String, summary: &KeyNumbers) {
-    html.push_str(
-        "<table class=\"numbers\">\n<tr><th>joint</th><th>terminal velocity</th><th>steady rotation</th></tr>\n",
-    );
+/// The scenario's key numbers, one line of labelled values: each joint's final angle (and
+/// its own angle, θᵢ − θᵢ₋₁, when the summary has it), terminal velocity and steady
+/// rotation, the equilibria, the energy at the start and the end.
+fn key_list(html: &mut String, summary: &KeyNumbers) {
+    let mut items: Vec<String> = Vec::new();
+    let degrees = |rad: f64| format!("{} rad ({}°)", number(rad), number(rad.to_degrees()));
+    let many = summary.joints.len() > 1;
     for (i, joint) in summary.joints.iter().enumerate() {
-        let rotation = joint.rotation.map_or_else(
-            || "none".to_string(),
-            |(mean, period)| format!("{} rad/s mean, period {} s", number(mean), number(period)),
-        );
-        html.push_str(&format!(
-            "<tr><td>{}</td><td class=\"num\">{} rad/s</td><td>{}</td></tr>\n",
-            i + 1,
-            number(joint.terminal_velocity),
-            rotation
-        ));
+        let who = |what: &str| {
+            if many {
+                format!("{what} θ<sub>{}</sub>", i + 1)
+            } else {
+                what.to_string()
+            }
+        };
+        if joint.final_angle.is_finite() {
+            items.push(format!(
+                "<b>{}</b> {}",
+                who("final angle"),
+                degrees(joint.final_angle)
+            ));
+        }
+        if let Some(q) = joint.joint_angle
+            && many
+        {
+            items.push(format!(
+                "<b>joint angle q<sub>{}</sub></b> {}",
+                i + 1,
+                degrees(q)
+            ));
+        }
+        let velocity = match joint.rotation {
+            Some((mean, period)) => format!(
+                "{} rad/s (steady rotation, {} rad/s mean, period {} s)",
+                number(joint.terminal_velocity),
+                number(mean),
+                number(period)
+            ),
+            None => format!("{} rad/s", number(joint.terminal_velocity)),
+        };
+        items.push(format!("<b>{}</b> {velocity}", who("terminal velocity")));
     }
-    html.push_str(&format!(
-        "</table>\n<p>Energy {} J at the start, {} J at the end.</p>\n",
+    if !summary.equilibria.is_empty() {
+        let all: Vec<String> = summary
+            .equilibria
+            .iter()
+            .map(|(angle, stable)| {
+                format!(
+                    "{} rad ({})",
+                    number(*angle),
+                    if *stable { "stable" } else { "unstable" }
+                )
+            })
+            .collect();
+        items.push(format!("<b>θ*</b> {}", all.join(", ")));
+    }
+    items.push(format!(
+        "<b>energy</b> {} → {} J",
         number(summary.energy.0),
         number(summary.energy.1)
     ));
+    html.push_str("<ul class=\"keys\">\n");
+    for item in items {
+        html.push_str(&format!("<li>{item}</li>\n"));
+    }
+    html.push_str("</ul>\n");
 }
 
 #[cfg(test)]
@@ -362,6 +425,7 @@ mod tests {
         assert!(page.contains("<a href=\"a%20b/plane.pdf\">plane.pdf</a>"));
         assert!(page.contains("<a href=\"a%20b/basins.csv\">basins.csv</a>"));
         assert!(page.contains("3.970 rad/s mean, period 1.583 s"));
+        assert!(page.contains("<ul class=\"keys\">"), "{page}");
         assert!(!page.contains("http"), "nothing is fetched");
     }
 }

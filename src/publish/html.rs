@@ -89,7 +89,7 @@ pub const FOOT: &str = "</body>\n</html>\n";
 
 /// The style sheet of every page, inline.
 pub const STYLE: &str = "
-body{font-family:system-ui,-apple-system,'Segoe UI',sans-serif;margin:0 auto;max-width:1400px;
+body{font-family:system-ui,-apple-system,'Segoe UI',sans-serif;margin:0 auto;max-width:2400px;
 padding:1rem 1.5rem;color:#1a1a1a;background:#fff;line-height:1.4}
 h1{font-size:1.5rem;margin:.5rem 0}
 h2{font-size:1.2rem;margin:0 0 .3rem}
@@ -100,13 +100,25 @@ table{border-collapse:collapse;margin:.4rem 0}
 th,td{border:1px solid #ddd;padding:.2rem .6rem;text-align:left;vertical-align:top}
 th{background:#f5f5f5}
 td.num{text-align:right;font-variant-numeric:tabular-nums}
-.images{display:flex;flex-wrap:wrap;gap:1rem;align-items:flex-start}
+.images{display:grid;grid-template-columns:repeat(auto-fill,minmax(min(100%,480px),1fr));gap:1rem;align-items:start}
 figure{margin:0;max-width:100%}
-.side-by-side{display:grid;grid-template-columns:repeat(3,minmax(0,1fr));gap:1rem}
-.side-by-side figure img{max-width:100%}
-figure img{max-width:min(100%,560px);height:auto;border:1px solid #eee;display:block}
+figure img,figure video{max-width:100%;height:auto;border:1px solid #eee;display:block}
 figcaption{font-size:.85rem;color:#555;margin-top:.2rem}
 nav ul{columns:3 16rem;padding-left:1.2rem}
+.keys{display:flex;flex-wrap:wrap;gap:.3rem 1.2rem;margin:.3rem 0 .8rem;padding:0;list-style:none}
+.keys li{font-variant-numeric:tabular-nums}.keys b{font-weight:600;color:#555}
+.swap>input{position:absolute;opacity:0}
+.swap>label{display:inline-block;padding:.15rem .7rem;margin:0 .3rem .5rem 0;border:1px solid #bbb;border-radius:4px;cursor:pointer}
+.swap>input:checked+label{background:#1a1a1a;color:#fff;border-color:#1a1a1a}
+.swap>input:focus-visible+label{outline:2px solid #1f5fa8}
+.swap>figure{display:none}
+.show-baseline:checked~figure.baseline,.show-new:checked~figure.new,.show-difference:checked~figure.difference{display:block}
+.show-side-by-side:checked~figure{display:inline-block;width:calc(33.3% - .7rem);margin-right:.5rem;vertical-align:top}
+pre.unified{background:#f8f8f8;border:1px solid #ddd;padding:.5rem;overflow-x:auto}
+pre.unified .add{color:#116611;background:#e6ffec}pre.unified .del{color:#b00020;background:#ffebe9}
+pre.unified .hunk{color:#6a4fa0}pre.unified .file{color:#555}
+.layout{font-weight:600}
+details.identical-rows>summary{cursor:pointer;color:#2a7a2a}
 .identical{color:#2a7a2a}.within-tolerance{color:#6a6a00}
 .changed,.missing{color:#b00020;font-weight:600}.added{color:#1f5fa8}
 ";

@@ -18,7 +18,8 @@ pub struct Artifact {
     /// The scenario file, relative to the current directory, `/`-separated.
     pub scenario: String,
     /// `animation`, `phase`, `timeseries`, `frame`, `basins`, `sweep`, `data` for a CSV
-    /// written beside a figure, or `summary` for the scenario's `summary.json`.
+    /// written beside a figure, `summary` for the scenario's `summary.json`, or `scenario`
+    /// for `scenario.toml`, the copy of the scenario file it was rendered from.
     pub kind: String,
     /// Relative to the output folder, with `/` separators.
     pub path: String,

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use crate::message::count;
 use crate::publish::diff::report::note;
-use crate::publish::diff::{Difference, Status, counts};
+use crate::publish::diff::{Difference, Status, Tolerances, counts};
 use crate::publish::gallery::{Card, is_shown};
 use crate::publish::html::{number, size};
 use crate::publish::output::OutputError;
@@ -141,22 +141,28 @@ pub fn render_summary(out: &Path, cards: &[Card], problems: &[String]) -> String
 }
 
 /// The summary of a diff: the counts, then a row for every artifact that is not identical.
-pub fn diff_summary(differences: &[Difference], tolerance: f64) -> String {
+pub fn diff_summary(differences: &[Difference], tolerance: Tolerances) -> String {
     let counts = counts(differences);
     let failed = differences.iter().any(|d| d.status.fails());
     let line: Vec<String> = counts
         .iter()
         .map(|(status, n)| format!("{} {n}", status.name()))
         .collect();
+    let images_failed = differences
+        .iter()
+        .any(|d| d.status.fails() && (d.rms.is_some() || d.images.is_some()));
     let mut md = format!(
-        "### armsim diff: {}\n\n{} (tolerance: RMS {} on 0–255)\n\n",
-        if failed {
+        "### armsim diff: {}\n\n{} (tolerance: RMS {} on 0–255; summary: {} relative)\n\n",
+        if images_failed {
             "images changed"
+        } else if failed {
+            "files changed"
         } else {
             "no image changed"
         },
         line.join(" · "),
-        tolerance
+        tolerance.rms,
+        tolerance.summary
     );
     let mut shown: Vec<&Difference> = differences
         .iter()
@@ -167,7 +173,7 @@ pub fn diff_summary(differences: &[Difference], tolerance: f64) -> String {
         md.push_str(
             "| Status | Artifact | Kind | RMS | Note |\n| --- | --- | --- | ---: | --- |\n",
         );
-        for d in shown {
+        for d in &shown {
             md.push_str(&format!(
                 "| {} | {} | {} | {} | {} |\n",
                 if d.status.fails() {
@@ -181,9 +187,47 @@ pub fn diff_summary(differences: &[Difference], tolerance: f64) -> String {
                 cell(&note(d))
             ));
         }
+        md.push('\n');
+        for d in shown {
+            explained(&mut md, d);
+        }
     }
     md.push('\n');
     md
+}
+
+/// What changed inside one artifact: the layout note, the scenario's unified diff (a
+/// `diff` code block) and each value that moved, old → new.
+fn explained(md: &mut String, d: &Difference) {
+    if d.layout.is_none() && d.text_diff.is_none() && d.values.is_none() {
+        return;
+    }
+    md.push_str(&format!("**{}**", code(&d.path)));
+    if let Some(layout) = &d.layout {
+        md.push_str(&format!(": {}", cell(layout)));
+    }
+    md.push_str("\n\n");
+    if let Some(text) = &d.text_diff {
+        let fence = fence(text);
+        md.push_str(&format!("{fence}diff\n{text}{fence}\n\n"));
+    }
+    if let Some(values) = &d.values {
+        for change in values {
+            md.push_str(&format!("- {}\n", cell(&change.line()).replace('`', "'")));
+        }
+        md.push('\n');
+    }
+}
+
+/// A code fence longer than any run of backticks in `text`, so that none ends it.
+fn fence(text: &str) -> String {
+    let mut longest = 0;
+    let mut run = 0;
+    for c in text.chars() {
+        run = if c == '`' { run + 1 } else { 0 };
+        longest = longest.max(run);
+    }
+    "`".repeat((longest + 1).max(3))
 }
 
 fn problems_list(md: &mut String, problems: &[String]) {
@@ -227,5 +271,7 @@ mod tests {
         assert_eq!(cell("a | b\nc <i>"), "a \\| b c &lt;i>");
         assert_eq!(code("x`y|z"), "`x'y\\|z`");
         assert_eq!(code("a\nb.png"), "`a\\nb.png`");
+        assert_eq!(fence("a ``` b ````x"), "`````");
+        assert_eq!(fence("plain"), "```");
     }
 }

@@ -183,6 +183,7 @@ fn render_locked(
     })
     .and_then(|(mut artifacts, warnings)| {
         artifacts.push(write_summary(scenario, out, &folder, &relative)?);
+        artifacts.push(write_input(scenario, out, &folder, &relative)?);
         Ok((artifacts, warnings))
     });
     let listed = match &result {
@@ -257,8 +258,30 @@ fn write_summary(
     ))
 }
 
+/// The scenario's `scenario.toml`: a byte-for-byte copy of the text it was rendered from,
+/// so that the folder says what made it and `diff` can show how two inputs differ. A
+/// file rather than text inside `summary.json`: it reads (and renders) as the scenario
+/// itself, and the manifest's SHA-256 of it is the input's hash.
+fn write_input(
+    scenario: &Scenario,
+    out: &Path,
+    folder: &Path,
+    relative: &str,
+) -> Result<Artifact, RenderError> {
+    let bytes = scenario.text.as_bytes();
+    let name = crate::names::INPUT_FILE;
+    write_inside(out, &folder.join(name), bytes)?;
+    Ok(Artifact::file(
+        scenario_name(&scenario.path),
+        crate::names::INPUT_KIND,
+        format!("{relative}/{name}"),
+        bytes,
+    ))
+}
+
 /// The file every render writes beside a scenario's outputs.
 pub const SUMMARY_FILE: &str = "summary.json";
+
 /// The averaging window of `summary.json`'s terminal velocities, s (`simulate`'s default).
 pub const SUMMARY_WINDOW: f64 = 10.0;
 

@@ -127,6 +127,8 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
             .or_else(|(field, message)| self.fail(field, message))?;
         Ok(Scenario {
             path: self.path.to_path_buf(),
+            // Filled in by `Scenario::parse`, which holds the text.
+            text: String::new(),
             title: raw.title,
             model: raw.model,
             arm: Arm { links, gravity },

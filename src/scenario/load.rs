@@ -114,11 +114,13 @@ impl Scenario {
             let hint = layout_hint(&field, message);
             error(field, with_suggestion(message) + &hint)
         })?;
-        Checker {
+        let mut scenario = Checker {
             path,
             errors: error,
         }
-        .scenario(raw)
+        .scenario(raw)?;
+        scenario.text = text.to_string();
+        Ok(scenario)
     }
 }
 

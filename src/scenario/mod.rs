@@ -137,6 +137,9 @@ pub struct Joint {
 pub struct Scenario {
     /// The file it came from.
     pub path: PathBuf,
+    /// The file's text, as it was read and checked: `render` keeps a copy of it beside the
+    /// outputs (`scenario.toml`), so that `diff` can show what the input changed.
+    pub text: String,
     /// Shown on figures.
     pub title: Option<String>,
     pub model: ModelKind,

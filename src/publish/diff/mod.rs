@@ -1,13 +1,17 @@
 //! `armsim diff`: takes two output folders and gives, artifact by artifact, whether each is
 //! identical, within tolerance, changed, missing or added, compared through their manifests
 //! ([`compare_folders`]), pixel by pixel where they are rasters ([`raster`] for a PNG,
-//! [`animation`] frame by frame for a GIF, on the arithmetic of [`compare`]), and the report
-//! of what changed ([`report`]).
+//! [`animation`] frame by frame for a GIF, on the arithmetic of [`compare`]), by value
+//! where they are JSON ([`values`]: each number that moved), line by line where they are
+//! the scenario text a render kept ([`text`]: a unified diff), and the report of what
+//! changed ([`report`]).
 
 pub mod animation;
 pub mod compare;
 pub mod raster;
 pub mod report;
+pub mod text;
+pub mod values;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -21,6 +25,25 @@ use compare::{Comparison, Side};
 
 /// pytest-mpl's default tolerance: RMS on 0–255.
 pub const DEFAULT_TOLERANCE: f64 = 2.0;
+
+/// How far two artifacts may differ and still match.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerances {
+    /// Rasters: the largest RMS over channels on 0–255.
+    pub rms: f64,
+    /// JSON files: the largest relative change of a number, |a − b| / max(|a|, |b|)
+    /// (0: exact).
+    pub summary: f64,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Self {
+            rms: DEFAULT_TOLERANCE,
+            summary: 0.0,
+        }
+    }
+}
 
 /// What happened to one artifact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
@@ -71,6 +94,16 @@ pub struct Difference {
     /// The pictures in the report folder (changed rasters only), relative to it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub images: Option<Images>,
+    /// The unified diff of a changed `scenario.toml`: what the input changed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub text_diff: Option<String>,
+    /// The values of a JSON file (`summary.json`) that differ beyond the summary tolerance.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub values: Option<Vec<values::ValueChange>>,
+    /// What the two pictures' layouts say about the difference (a plot or a legend that
+    /// moved), when their boxes can be found.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub layout: Option<String>,
     /// The differing frames, kept for the report's pictures.
     #[serde(skip)]
     pub frames: Option<(image::RgbaImage, image::RgbaImage)>,
@@ -96,7 +129,7 @@ pub struct InputError(pub String);
 pub fn compare_folders(
     baseline: &Path,
     new: &Path,
-    tolerance: f64,
+    tolerance: Tolerances,
 ) -> Result<Vec<Difference>, Vec<InputError>> {
     let lock = |folder: &Path| {
         crate::publish::lock::folder_shared(folder).map_err(|e| vec![InputError(e.to_string())])
@@ -108,7 +141,7 @@ pub fn compare_folders(
 fn compare_unlocked(
     baseline: &Path,
     new: &Path,
-    tolerance: f64,
+    tolerance: Tolerances,
 ) -> Result<Vec<Difference>, Vec<InputError>> {
     let entries = |folder: &Path| read_folder(folder).map_err(|e| InputError(e.to_string()));
     let (a, b) = match (entries(baseline), entries(new)) {
@@ -172,7 +205,7 @@ fn compare_one(
     new: &Path,
     a: Option<&Artifact>,
     b: Option<&Artifact>,
-    tolerance: f64,
+    tolerance: Tolerances,
 ) -> Result<Difference, InputError> {
     let kind = a.or(b).map(|e| e.kind.clone()).unwrap_or_default();
     let mut difference = Difference {
@@ -185,6 +218,9 @@ fn compare_one(
         baseline_sha256: None,
         new_sha256: None,
         images: None,
+        text_diff: None,
+        values: None,
+        layout: None,
         frames: None,
     };
     let bytes_a = a.map(|_| read(baseline, path)).transpose()?;
@@ -207,6 +243,50 @@ fn compare_one(
         return Ok(difference);
     }
     difference.status = Status::Changed;
+    if is_json(path)
+        && let (Ok(x), Ok(y)) = (
+            serde_json::from_slice::<serde_json::Value>(&bytes_a),
+            serde_json::from_slice::<serde_json::Value>(&bytes_b),
+        )
+    {
+        let changes = values::compare(&x, &y, tolerance.summary);
+        if changes.is_empty() {
+            difference.status = Status::WithinTolerance;
+            difference.reason = Some(if tolerance.summary == 0.0 {
+                "the same values, written differently".into()
+            } else {
+                "every number within the summary tolerance".into()
+            });
+        } else {
+            difference.reason = Some(format!(
+                "{} {}",
+                crate::message::count(changes.len(), "value"),
+                if changes.len() == 1 {
+                    "differs"
+                } else {
+                    "differ"
+                }
+            ));
+            difference.values = Some(changes);
+        }
+        return Ok(difference);
+    }
+    if is_scenario(a, b) {
+        let text = |bytes: &[u8]| String::from_utf8_lossy(bytes).into_owned();
+        let name = |side: &str| format!("{side}/{path}");
+        difference.text_diff = text::unified(
+            &text(&bytes_a),
+            &text(&bytes_b),
+            &name("baseline"),
+            &name("new"),
+        );
+        difference.reason = Some(if difference.text_diff.is_some() {
+            "the scenario changed".into()
+        } else {
+            "the scenario's lines are the same, its bytes not (line endings?)".into()
+        });
+        return Ok(difference);
+    }
     if raster::is_video(path) {
         difference.reason = Some(video_reason(a, b));
         return Ok(difference);
@@ -231,7 +311,7 @@ fn compare_one(
         }) => {
             difference.rms = Some(rms);
             difference.frame = raster::is_animation(path, &bytes_a, &bytes_b).then_some(frame);
-            if rms <= tolerance {
+            if rms <= tolerance.rms {
                 difference.status = Status::WithinTolerance;
             } else {
                 difference.frames = Some((baseline, new));
@@ -239,6 +319,19 @@ fn compare_one(
         }
     }
     Ok(difference)
+}
+
+/// Whether `path` names a JSON file, compared by value.
+pub fn is_json(path: &str) -> bool {
+    path.to_ascii_lowercase().ends_with(".json")
+}
+
+/// Whether the entries are the copy of the scenario a render kept, compared line by line.
+fn is_scenario(a: Option<&Artifact>, b: Option<&Artifact>) -> bool {
+    [a, b]
+        .into_iter()
+        .flatten()
+        .all(|e| e.kind == crate::names::INPUT_KIND)
 }
 
 /// Why two MP4s that differ in bytes are not compared by pixels, and what their manifest

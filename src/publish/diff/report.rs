@@ -1,11 +1,13 @@
 //! The report folder of `armsim diff`: `report.json`, for each changed raster its baseline,
 //! new and difference pictures (for a GIF, of the frame that differs most), and
-//! `index.html` showing them side by side. Self-contained, like the gallery: the pictures
+//! `index.html`: what changed first (the identical rows folded away), then each changed
+//! artifact with its pictures at full size (baseline, new and difference swapped in place,
+//! or side by side), the scenario's unified diff and the values that moved. Self-contained, like the gallery: the pictures
 //! are copied in, so the folder can be kept as a CI artifact on its own.
 
 use std::path::Path;
 
-use super::{Difference, Images, Status, counts};
+use super::{Difference, Images, Status, Tolerances, counts};
 use crate::publish::html::{escape, href, number};
 use crate::publish::output::OutputError;
 
@@ -19,7 +21,7 @@ pub fn write_report(
     differences: &mut [Difference],
     baseline: &Path,
     new: &Path,
-    tolerance: f64,
+    tolerance: Tolerances,
 ) -> Result<(), OutputError> {
     std::fs::create_dir_all(folder).map_err(|reason| OutputError {
         path: folder.to_path_buf(),
@@ -128,66 +130,167 @@ fn remove_previous_pictures(folder: &Path) {
     }
 }
 
-fn page(differences: &[Difference], baseline: &Path, new: &Path, tolerance: f64) -> String {
+fn page(differences: &[Difference], baseline: &Path, new: &Path, tolerance: Tolerances) -> String {
     let mut html = crate::publish::html::head("armsim diff");
     html.push_str(&format!(
-        "<p class=\"meta\">baseline <code>{}</code>, new <code>{}</code>, tolerance RMS {} on 0–255</p>\n<p>",
+        "<p class=\"meta\">baseline <code>{}</code>, new <code>{}</code>, tolerance RMS {} on 0–255, summary tolerance {} (relative)</p>\n<p>",
         escape(&baseline.display().to_string()),
         escape(&new.display().to_string()),
-        tolerance
+        tolerance.rms,
+        tolerance.summary
     ));
     let summary: Vec<String> = counts(differences)
         .into_iter()
         .map(|(status, n)| format!("<span class=\"{0}\">{0}</span>: {1}", status.name(), n))
         .collect();
     html.push_str(&summary.join(" · "));
-    html.push_str("</p>\n<table>\n<tr><th>status</th><th>artifact</th><th>kind</th><th>RMS</th><th>note</th></tr>\n");
+    html.push_str("</p>\n");
+    // Changed, missing and added first, then within tolerance; identical rows folded away.
     let mut sorted: Vec<&Difference> = differences.iter().collect();
     sorted.sort_by(|a, b| a.status.cmp(&b.status).then(a.path.cmp(&b.path)));
-    for d in &sorted {
-        let target = if d.images.is_some() {
-            format!(
-                "<a href=\"#{}\">{}</a>",
-                escape(&anchor(&d.path)),
-                escape(&d.path)
-            )
-        } else {
-            escape(&d.path)
-        };
-        html.push_str(&format!(
-            "<tr><td class=\"{0}\">{0}</td><td><code>{1}</code></td><td>{2}</td><td class=\"num\">{3}</td><td>{4}</td></tr>\n",
-            d.status.name(),
-            target,
-            escape(&d.kind),
-            d.rms.map(number).unwrap_or_default(),
-            escape(&note(d))
-        ));
+    let (identical, shown): (Vec<&Difference>, Vec<&Difference>) =
+        sorted.iter().partition(|d| d.status == Status::Identical);
+    const HEADER: &str =
+        "<tr><th>status</th><th>artifact</th><th>kind</th><th>RMS</th><th>note</th></tr>\n";
+    if !shown.is_empty() {
+        html.push_str("<table class=\"differences\">\n");
+        html.push_str(HEADER);
+        for d in &shown {
+            row(&mut html, d);
+        }
+        html.push_str("</table>\n");
     }
-    html.push_str("</table>\n");
-    for d in sorted.iter().filter(|d| d.images.is_some()) {
-        let Some(images) = &d.images else { continue };
+    if !identical.is_empty() {
         html.push_str(&format!(
-            "<section id=\"{}\">\n<h2><code>{}</code></h2>\n<p class=\"meta\">{}</p>\n<div class=\"side-by-side\">\n",
-            escape(&anchor(&d.path)),
-            escape(&d.path),
-            escape(&note(d))
+            "<details class=\"identical-rows\"><summary>{} identical</summary>\n<table>\n{HEADER}",
+            crate::message::count(identical.len(), "artifact")
         ));
+        for d in &identical {
+            row(&mut html, d);
+        }
+        html.push_str("</table>\n</details>\n");
+    }
+    for d in shown.iter().filter(|d| has_section(d)) {
+        section(&mut html, d);
+    }
+    html.push_str(crate::publish::html::FOOT);
+    html
+}
+
+/// Whether an artifact gets a section of its own: pictures, a scenario's diff, values.
+fn has_section(d: &Difference) -> bool {
+    d.images.is_some() || d.text_diff.is_some() || d.values.is_some() || d.layout.is_some()
+}
+
+fn row(html: &mut String, d: &Difference) {
+    let target = if has_section(d) {
+        format!(
+            "<a href=\"#{}\">{}</a>",
+            escape(&anchor(&d.path)),
+            escape(&d.path)
+        )
+    } else {
+        escape(&d.path)
+    };
+    html.push_str(&format!(
+        "<tr><td class=\"{0}\">{0}</td><td><code>{1}</code></td><td>{2}</td><td class=\"num\">{3}</td><td>{4}</td></tr>\n",
+        d.status.name(),
+        target,
+        escape(&d.kind),
+        d.rms.map(number).unwrap_or_default(),
+        escape(&note(d))
+    ));
+}
+
+/// One artifact's section: its note and layout, the pictures (one at a time at full size,
+/// baseline / new / difference swapped by radio buttons, no script; or side by side),
+/// the scenario's unified diff, and the values that moved.
+fn section(html: &mut String, d: &Difference) {
+    let id = anchor(&d.path);
+    html.push_str(&format!(
+        "<section id=\"{}\">\n<h2><span class=\"{}\">{}</span> <code>{}</code></h2>\n<p class=\"meta\">{}</p>\n",
+        escape(&id),
+        d.status.name(),
+        d.status.name(),
+        escape(&d.path),
+        escape(&note(d))
+    ));
+    if let Some(layout) = &d.layout {
+        html.push_str(&format!("<p class=\"layout\">{}</p>\n", escape(layout)));
+    }
+    if let Some(images) = &d.images {
         let mut pictures = vec![("baseline", &images.baseline), ("new", &images.new)];
         if let Some(diff) = &images.diff {
             pictures.push(("difference", diff));
         }
+        html.push_str("<div class=\"swap\">\n");
+        let mut choices: Vec<&str> = pictures.iter().map(|(label, _)| *label).collect();
+        choices.push("side by side");
+        for (k, label) in choices.iter().enumerate() {
+            let key = label.replace(' ', "-");
+            html.push_str(&format!(
+                "<input type=\"radio\" name=\"{0}\" id=\"{0}-{1}\" class=\"show-{1}\"{2}><label for=\"{0}-{1}\">{3}</label>\n",
+                escape(&id),
+                key,
+                // The new picture first, full size; the buttons swap it in place.
+                if k == 1 { " checked" } else { "" },
+                label
+            ));
+        }
         for (label, path) in pictures {
             html.push_str(&format!(
-                "<figure><a href=\"{0}\"><img src=\"{0}\" alt=\"{1} of {2}\"></a><figcaption>{1}</figcaption></figure>\n",
+                "<figure class=\"{1}\"><a href=\"{0}\" title=\"full size\"><img src=\"{0}\" alt=\"{1} of {2}\"></a><figcaption>{1}</figcaption></figure>\n",
                 href(path),
                 label,
                 escape(&d.path)
             ));
         }
-        html.push_str("</div>\n</section>\n");
+        html.push_str("</div>\n");
     }
-    html.push_str(crate::publish::html::FOOT);
-    html
+    if let Some(text) = &d.text_diff {
+        html.push_str("<pre class=\"unified\">");
+        for line in text.lines() {
+            let class = if line.starts_with("+++") || line.starts_with("---") {
+                "file"
+            } else if line.starts_with("@@") {
+                "hunk"
+            } else if line.starts_with('+') {
+                "add"
+            } else if line.starts_with('-') {
+                "del"
+            } else {
+                "same"
+            };
+            html.push_str(&format!(
+                "<span class=\"{class}\">{}</span>\n",
+                escape(line)
+            ));
+        }
+        html.push_str("</pre>\n");
+    }
+    if let Some(values) = &d.values {
+        html.push_str(
+            "<table class=\"values\">\n<tr><th>value</th><th>baseline</th><th>new</th><th>change</th></tr>\n",
+        );
+        let show = |v: &Option<serde_json::Value>| {
+            v.as_ref()
+                .map_or_else(|| "—".to_string(), |v| escape(&v.to_string()))
+        };
+        for change in values {
+            html.push_str(&format!(
+                "<tr><td><code>{}</code></td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
+                escape(&change.path),
+                show(&change.old),
+                show(&change.new),
+                change
+                    .relative
+                    .map(|r| format!("{} %", number(100.0 * r)))
+                    .unwrap_or_default()
+            ));
+        }
+        html.push_str("</table>\n");
+    }
+    html.push_str("</section>\n");
 }
 
 fn anchor(path: &str) -> String {
