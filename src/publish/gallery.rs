@@ -396,6 +396,7 @@ mod tests {
                 joints: vec![JointNumbers {
                     terminal_velocity: 3.9,
                     rotation: Some((3.9699724, 1.5826773)),
+                    ..JointNumbers::default()
                 }],
                 ..KeyNumbers::default()
             }),

@@ -8,6 +8,7 @@
 
 pub mod animation;
 pub mod compare;
+pub mod layout;
 pub mod raster;
 pub mod report;
 pub mod text;
@@ -314,6 +315,7 @@ fn compare_one(
             if rms <= tolerance.rms {
                 difference.status = Status::WithinTolerance;
             } else {
+                difference.layout = layout::explain(&baseline, &new, tolerance.rms);
                 difference.frames = Some((baseline, new));
             }
         }

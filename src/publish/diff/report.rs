@@ -39,7 +39,7 @@ pub fn write_report(
                 write_inside(folder, &relative, &png(image))?;
                 Ok(relative)
             };
-            let diff = super::raster::difference_image(&a, &b);
+            let diff = super::layout::difference_image(&a, &b);
             difference.images = Some(Images {
                 baseline: picture("baseline", &a)?,
                 new: picture("new", &b)?,

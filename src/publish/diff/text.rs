@@ -146,7 +146,13 @@ mod tests {
     #[test]
     fn far_apart_changes_make_two_hunks_and_insertions_name_the_line_before() {
         let old: String = (1..=20).map(|i| format!("{i}\n")).collect();
-        let new = old.replace("2\n", "two\n").replacen("15\n", "15\nnew\n", 1);
+        let new: String = (1..=20)
+            .map(|i| match i {
+                2 => "two\n".to_string(),
+                15 => "15\nnew\n".to_string(),
+                i => format!("{i}\n"),
+            })
+            .collect();
         let diff = unified(&old, &new, "a", "b").unwrap();
         assert_eq!(diff.matches("@@ ").count(), 2, "{diff}");
         assert!(

@@ -1,0 +1,415 @@
+//! Layout apart from data: the plot frames and legend boxes of two pictures, found in
+//! their pixels, say whether a difference is the layout's (a plot resized, a legend moved)
+//! or the data's, and the difference picture colours the two apart.
+//!
+//! Found in the pixels, not read from the renderer, so that a baseline rendered by any
+//! earlier armsim is read the same way. A plot frame is a rectangle of four straight runs
+//! of the spines' dark ink ([`style::INK`](crate::draw::style::INK)); a legend box one of
+//! its edge's light grey ([`style::LEGEND_EDGE`](crate::draw::style::LEGEND_EDGE), as
+//! antialiasing leaves it over white). Cheap: one pass for runs, then pairs of runs.
+
+use image::RgbaImage;
+
+/// A rectangle, device px: left, top, right, bottom (inclusive).
+pub type Rect = (u32, u32, u32, u32);
+
+/// The boxes found in one picture.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Boxes {
+    /// Plot frames (spines), largest first.
+    pub plots: Vec<Rect>,
+    /// Legend boxes, largest first.
+    pub legends: Vec<Rect>,
+}
+
+/// The shortest edge of a box, px.
+const MIN_SIDE: u32 = 24;
+/// How far two edges may be apart and be one (antialiasing spreads a line over two px).
+const SLACK: u32 = 2;
+
+fn luma(p: &[u8]) -> f64 {
+    // Over white, as the pictures are shown.
+    let a = f64::from(p[3]) / 255.0;
+    let c = |v: u8| f64::from(v) * a + 255.0 * (1.0 - a);
+    0.299 * c(p[0]) + 0.587 * c(p[1]) + 0.114 * c(p[2])
+}
+
+fn grey(p: &[u8]) -> bool {
+    let max = p[0].max(p[1]).max(p[2]);
+    let min = p[0].min(p[1]).min(p[2]);
+    max - min <= 12
+}
+
+/// The spines' ink: dark grey.
+fn is_spine(p: &[u8]) -> bool {
+    grey(p) && luma(p) < 90.0
+}
+
+/// A legend box's edge: light grey (204 at full cover, lighter where antialiased).
+fn is_legend_edge(p: &[u8]) -> bool {
+    grey(p) && (185.0..=242.0).contains(&luma(p))
+}
+
+/// The plot frames and legend boxes of `image`.
+pub fn find(image: &RgbaImage) -> Boxes {
+    Boxes {
+        plots: rectangles(image, is_spine),
+        legends: rectangles(image, is_legend_edge),
+    }
+}
+
+/// Rectangles whose four edges are runs of pixels `ink` accepts, at least [`MIN_SIDE`] px a
+/// side, without repeats, largest first.
+fn rectangles(image: &RgbaImage, ink: fn(&[u8]) -> bool) -> Vec<Rect> {
+    let (w, h) = image.dimensions();
+    let at = |x: u32, y: u32| ink(&image.get_pixel(x, y).0);
+    // Runs: (fixed coordinate, from, to), inclusive.
+    let mut rows: Vec<(u32, u32, u32)> = Vec::new();
+    for y in 0..h {
+        let mut x = 0;
+        while x < w {
+            if !at(x, y) {
+                x += 1;
+                continue;
+            }
+            let start = x;
+            while x < w && at(x, y) {
+                x += 1;
+            }
+            if x - start >= MIN_SIDE {
+                rows.push((y, start, x - 1));
+            }
+        }
+    }
+    let mut columns: Vec<(u32, u32, u32)> = Vec::new();
+    for x in 0..w {
+        let mut y = 0;
+        while y < h {
+            if !at(x, y) {
+                y += 1;
+                continue;
+            }
+            let start = y;
+            while y < h && at(x, y) {
+                y += 1;
+            }
+            if y - start >= MIN_SIDE {
+                columns.push((x, start, y - 1));
+            }
+        }
+    }
+    let near = |a: u32, b: u32| a.abs_diff(b) <= SLACK;
+    // A side at `x` covering `top..=bottom`, give or take the slack at both ends.
+    let side = |x: u32, top: u32, bottom: u32| {
+        columns
+            .iter()
+            .any(|&(cx, y0, y1)| near(cx, x) && y0 <= top + SLACK && y1 + SLACK >= bottom)
+    };
+    let mut found: Vec<Rect> = Vec::new();
+    for (i, &(top, l, r)) in rows.iter().enumerate() {
+        for &(bottom, l2, r2) in &rows[i + 1..] {
+            if bottom < top + MIN_SIDE || !near(l, l2) || !near(r, r2) {
+                continue;
+            }
+            if side(l.min(l2), top, bottom) && side(r.max(r2), top, bottom)
+                || side(l.max(l2), top, bottom) && side(r.min(r2), top, bottom)
+            {
+                let rect = (l.min(l2), top, r.max(r2), bottom);
+                let same = |o: &Rect| {
+                    near(o.0, rect.0) && near(o.1, rect.1) && near(o.2, rect.2) && near(o.3, rect.3)
+                };
+                if !found.iter().any(same) {
+                    found.push(rect);
+                }
+            }
+        }
+    }
+    found.sort_by_key(|r| std::cmp::Reverse(area(r)));
+    found
+}
+
+fn area(r: &Rect) -> u64 {
+    u64::from(r.2 - r.0 + 1) * u64::from(r.3 - r.1 + 1)
+}
+
+fn same_rect(a: &Rect, b: &Rect) -> bool {
+    [
+        a.0.abs_diff(b.0),
+        a.1.abs_diff(b.1),
+        a.2.abs_diff(b.2),
+        a.3.abs_diff(b.3),
+    ]
+    .iter()
+    .all(|d| *d <= SLACK)
+}
+
+fn same_set(a: &[Rect], b: &[Rect]) -> bool {
+    a.len() == b.len() && a.iter().all(|r| b.iter().any(|s| same_rect(r, s)))
+}
+
+fn inside(r: &Rect, x: u32, y: u32) -> bool {
+    (r.0..=r.2).contains(&x) && (r.1..=r.3).contains(&y)
+}
+
+fn size(r: &Rect) -> String {
+    format!(
+        "{}×{} px at ({}, {})",
+        r.2 - r.0 + 1,
+        r.3 - r.1 + 1,
+        r.0,
+        r.1
+    )
+}
+
+/// Where `legend` is with respect to `plots`: inside one, or beside them.
+fn place(legend: &Rect, plots: &[Rect]) -> &'static str {
+    let centre = ((legend.0 + legend.2) / 2, (legend.1 + legend.3) / 2);
+    if plots.iter().any(|p| inside(p, centre.0, centre.1)) {
+        return "inside the plot";
+    }
+    let Some(p) = plots.first() else {
+        return "";
+    };
+    if legend.1 > p.3 {
+        "below the plot"
+    } else if legend.3 < p.1 {
+        "above the plot"
+    } else if legend.0 > p.2 {
+        "right of the plot"
+    } else {
+        "left of the plot"
+    }
+}
+
+/// What the layouts of `baseline` and `new` (same size) say about where they differ, in
+/// one sentence; `None` when neither has a plot frame or a legend box, or they do not
+/// differ. `tolerance` is the RMS on 0–255 under which the rest counts as unchanged.
+pub fn explain(baseline: &RgbaImage, new: &RgbaImage, tolerance: f64) -> Option<String> {
+    let (a, b) = (find(baseline), find(new));
+    if a.plots.is_empty() && b.plots.is_empty() && a.legends.is_empty() && b.legends.is_empty() {
+        return None;
+    }
+    let legends_moved = !same_set(&a.legends, &b.legends);
+    let legend_words = || {
+        let one = |boxes: &Boxes| {
+            boxes.legends.first().map_or_else(
+                || "none".to_string(),
+                |l| format!("{} {}", size(l), place(l, &boxes.plots)),
+            )
+        };
+        format!("legend {} → {}", one(&a), one(&b))
+    };
+    if !same_set(&a.plots, &b.plots) {
+        let mut words = vec![];
+        for (p, q) in a.plots.iter().zip(&b.plots) {
+            if !same_rect(p, q) {
+                words.push(format!("plot {} → {}", size(p), size(q)));
+            }
+        }
+        if a.plots.len() != b.plots.len() {
+            words.push(format!("{} plots → {}", a.plots.len(), b.plots.len()));
+        }
+        if legends_moved {
+            words.push(legend_words());
+        }
+        let cause = if legends_moved { " (legend moved)" } else { "" };
+        return Some(format!(
+            "layout changed{cause}: {}; the data cannot be compared pixel by pixel (the \
+             difference picture outlines the baseline's boxes in blue, the new in orange)",
+            words.join("; ")
+        ));
+    }
+    // The same plots: changed pixels inside them (and outside any legend box) are data.
+    let legends: Vec<Rect> = a.legends.iter().chain(&b.legends).copied().collect();
+    let mut changed = [0u64; 3]; // data, legend, outside the plots
+    let mut outside_legends = super::compare::Sums::default();
+    let mut pixels_outside_legends = 0u64;
+    for (x, y, p) in baseline.enumerate_pixels() {
+        let q = new.get_pixel(x, y);
+        let in_legend = legends.iter().any(|l| inside(l, x, y));
+        if !in_legend {
+            outside_legends.account(&p.0, &q.0, 1);
+            pixels_outside_legends += 1;
+        }
+        if p == q {
+            continue;
+        }
+        let k = if in_legend {
+            1
+        } else if a.plots.iter().any(|r| inside(r, x, y)) {
+            0
+        } else {
+            2
+        };
+        changed[k] += 1;
+    }
+    let total: u64 = changed.iter().sum();
+    if total == 0 {
+        return None;
+    }
+    let share = |n: u64| 100.0 * n as f64 / total as f64;
+    if legends_moved {
+        let rest = outside_legends.rms(pixels_outside_legends);
+        let verdict = if rest <= tolerance {
+            "only the legend moved"
+        } else {
+            "the legend moved and the data changed"
+        };
+        return Some(format!(
+            "{verdict}: {}; outside the legend boxes RMS {}",
+            legend_words(),
+            crate::publish::html::number(rest)
+        ));
+    }
+    if share(changed[1]) >= 80.0 {
+        return Some(format!(
+            "the difference is in the legend box ({:.0} % of changed pixels)",
+            share(changed[1])
+        ));
+    }
+    Some(format!(
+        "same layout: {:.0} % of changed pixels in the plot (data), {:.0} % in legends, {:.0} % \
+         outside the plot (labels, ticks)",
+        share(changed[0]),
+        share(changed[1]),
+        share(changed[2])
+    ))
+}
+
+/// Where two same-sized pictures differ, layout apart from data:
+/// - the same plot frames in the same places: changed pixels inside a plot (outside legend
+///   boxes) in red, those in a legend box or outside the plots in blue, over the baseline
+///   faded to grey;
+/// - plot frames that moved or resized (the layout changed, so no pixel compares with its
+///   counterpart): the new picture faded to grey, no pixel marked;
+/// - no plot frame: every changed pixel red ([`super::raster::difference_image`]).
+///
+/// The baseline's plot frames and legend boxes are outlined in blue, the new ones in orange.
+pub fn difference_image(baseline: &RgbaImage, new: &RgbaImage) -> RgbaImage {
+    let (a, b) = (find(baseline), find(new));
+    let moved = !same_set(&a.plots, &b.plots);
+    let mut out = if moved {
+        // Against itself: the faded picture with nothing marked.
+        super::raster::difference_image(new, new)
+    } else {
+        super::raster::difference_image(baseline, new)
+    };
+    let legends: Vec<Rect> = a.legends.iter().chain(&b.legends).copied().collect();
+    if !a.plots.is_empty() && !moved {
+        for (x, y, o) in out.enumerate_pixels_mut() {
+            let (p, q) = (baseline.get_pixel(x, y), new.get_pixel(x, y));
+            if p == q {
+                continue;
+            }
+            let data =
+                a.plots.iter().any(|r| inside(r, x, y)) && !legends.iter().any(|l| inside(l, x, y));
+            if !data {
+                // Red to blue, at the same strength.
+                o.0 = [o.0[2], o.0[1], o.0[0], 255];
+            }
+        }
+    }
+    let mut outline = |r: &Rect, colour: [u8; 4]| {
+        for x in r.0..=r.2 {
+            for y in [r.1, r.3] {
+                out.put_pixel(x, y, image::Rgba(colour));
+            }
+        }
+        for y in r.1..=r.3 {
+            for x in [r.0, r.2] {
+                out.put_pixel(x, y, image::Rgba(colour));
+            }
+        }
+    };
+    const BASELINE: [u8; 4] = [31, 95, 168, 255];
+    const NEW: [u8; 4] = [230, 120, 0, 255];
+    for r in a.plots.iter().chain(&a.legends) {
+        outline(r, BASELINE);
+    }
+    for r in b.plots.iter().chain(&b.legends) {
+        outline(r, NEW);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A white picture with a plot frame and a legend box drawn as armsim draws them.
+    fn picture(legend: Rect, plot: Rect) -> RgbaImage {
+        let mut image = RgbaImage::from_pixel(300, 200, image::Rgba([255, 255, 255, 255]));
+        let mut rect = |r: Rect, c: [u8; 4]| {
+            for x in r.0..=r.2 {
+                image.put_pixel(x, r.1, image::Rgba(c));
+                image.put_pixel(x, r.3, image::Rgba(c));
+            }
+            for y in r.1..=r.3 {
+                image.put_pixel(r.0, y, image::Rgba(c));
+                image.put_pixel(r.2, y, image::Rgba(c));
+            }
+        };
+        rect(plot, [34, 34, 34, 255]);
+        rect(legend, [204, 204, 204, 255]);
+        // A grid line through the plot, the legend's colour: not a box.
+        for x in plot.0 + 1..plot.2 {
+            image.put_pixel(x, 100, image::Rgba([230, 230, 230, 255]));
+        }
+        // Some "data": a diagonal, and legend text.
+        for k in 0..60 {
+            image.put_pixel(
+                plot.0 + 20 + k,
+                plot.1 + 20 + k,
+                image::Rgba([0, 114, 178, 255]),
+            );
+        }
+        for x in legend.0 + 5..legend.0 + 25 {
+            image.put_pixel(x, legend.1 + 8, image::Rgba([34, 34, 34, 255]));
+        }
+        image
+    }
+
+    #[test]
+    fn frames_and_legend_boxes_are_found_and_a_moved_legend_is_told() {
+        let plot = (40, 20, 280, 170);
+        let a = picture((200, 30, 270, 60), plot);
+        let boxes = find(&a);
+        assert_eq!(boxes.plots, vec![plot]);
+        assert_eq!(boxes.legends, vec![(200, 30, 270, 60)]);
+        let b = picture((50, 130, 120, 160), plot);
+        let said = explain(&a, &b, 0.0).unwrap();
+        assert!(said.starts_with("only the legend moved"), "{said}");
+        assert!(
+            said.contains("71×31 px at (200, 30) inside the plot"),
+            "{said}"
+        );
+        // The plot itself resized (its legend now outside): the layout changed.
+        let c = picture((40, 170, 200, 198), (40, 20, 280, 165));
+        let said = explain(&a, &c, 0.0).unwrap();
+        assert!(said.starts_with("layout changed (legend moved)"), "{said}");
+        assert!(said.contains("below the plot"), "{said}");
+        // The difference picture: legend pixels blue, not red, when the plot stayed.
+        let d = difference_image(&a, &b);
+        let p = d.get_pixel(205, 38);
+        assert!(p[2] > p[0] + 40, "{p:?}");
+    }
+
+    #[test]
+    fn changed_data_in_the_same_layout_is_counted_as_data() {
+        let plot = (40, 20, 280, 170);
+        let a = picture((200, 30, 270, 60), plot);
+        let mut b = a.clone();
+        for k in 0..40 {
+            b.put_pixel(100 + k, 120, image::Rgba([213, 94, 0, 255]));
+        }
+        let said = explain(&a, &b, 0.0).unwrap();
+        assert!(
+            said.starts_with("same layout: 100 % of changed pixels in the plot"),
+            "{said}"
+        );
+        let d = difference_image(&a, &b);
+        let p = d.get_pixel(110, 120);
+        assert!(p[0] > p[2] + 40, "data stays red: {p:?}");
+        assert_eq!(explain(&a, &a, 0.0), None);
+    }
+}
