@@ -92,10 +92,10 @@ fn the_gallery_and_the_diff_report_load_every_image_and_resolve_every_link() {
     let out = root.join("out");
     render(&scenarios, &out).assert().success();
     let (images, links) = check_page(&browser, &out, &out.join("index.html"));
-    // Per scenario: GIF, SVG, two PNGs shown; the PDF, the CSV and summary.json linked, and
-    // each image links to itself.
+    // Per scenario: GIF, SVG, two PNGs shown; the PDF, the CSV, summary.json and
+    // scenario.toml linked, and each image links to itself.
     assert_eq!(images, 8);
-    assert_eq!(links, 2 * 3 + 8 + 2, "and a table of contents of two");
+    assert_eq!(links, 2 * 4 + 8 + 2, "and a table of contents of two");
 
     // The report of a change: baseline, new and difference pictures side by side.
     let baseline = root.join("baseline");
@@ -118,6 +118,63 @@ fn the_gallery_and_the_diff_report_load_every_image_and_resolve_every_link() {
     let (images, links) = check_page(&browser, &report, &report.join("index.html"));
     // The GIF, the two PNGs (3 pictures each) and the SVG (2) changed.
     assert_eq!(images, 3 * 3 + 2, "{images} images, {links} links");
+    // One picture at a time, the new one first; the baseline button swaps it in place.
+    let shown = browser.run(SWAP);
+    assert_eq!(shown["before"], serde_json::json!(["new"]), "{shown}");
+    assert_eq!(shown["after"], serde_json::json!(["baseline"]), "{shown}");
+    assert_eq!(shown["side_by_side"], 3, "{shown}");
+}
+
+/// Which figures of the report's first picture section are displayed: at first, after a
+/// click on its "baseline" label, and after one on "side by side".
+const SWAP: &str = r#"
+const swap = document.querySelector('.swap');
+const shown = () => Array.from(swap.querySelectorAll('figure'))
+  .filter(f => getComputedStyle(f).display !== 'none').map(f => f.className);
+const before = shown();
+swap.querySelector('label[for$="-baseline"]').click();
+const after = shown();
+swap.querySelector('label[for$="-side-by-side"]').click();
+done({ before, after, side_by_side: shown().length });
+"#;
+
+/// In a window 1400 px wide the gallery's figures fill more than one column, and a
+/// 800 px figure is shown wider than 600 px (the old column held it to 560 px).
+#[test]
+fn the_gallery_uses_the_width_of_a_1400_px_window() {
+    let Some(browser) = Browser::start() else {
+        return;
+    };
+    let root = tempfile::tempdir().unwrap();
+    let root = root.path().canonicalize().unwrap();
+    let input = root.join("wide.toml");
+    let text = "duration = 1\nfps = 10\n[[joints]]\nlength = 1\nmass = 1\ntorque = 3\n[[outputs]]\nkind = \"phase\"\nfile = \"plane.png\"\nsize = [800, 600]\n[[outputs]]\nkind = \"timeseries\"\nfile = \"series.png\"\nsize = [800, 600]\n";
+    std::fs::write(&input, text).unwrap();
+    let out = root.join("out");
+    render(&input, &out).assert().success();
+    browser.command(
+        "POST",
+        "window/rect",
+        serde_json::json!({"width": 1400, "height": 1000}),
+    );
+    check_page(&browser, &out, &out.join("index.html"));
+    let found = browser.run(
+        r#"const figures = Array.from(document.querySelectorAll('.images figure'));
+        done({ window: window.innerWidth,
+               lefts: figures.map(f => Math.round(f.getBoundingClientRect().left)),
+               tops: figures.map(f => Math.round(f.getBoundingClientRect().top)),
+               widths: figures.map(f => f.querySelector('img').getBoundingClientRect().width) });"#,
+    );
+    let window = found["window"].as_f64().unwrap();
+    assert!((1300.0..=1400.0).contains(&window), "{found}");
+    let tops = found["tops"].as_array().unwrap();
+    let lefts = found["lefts"].as_array().unwrap();
+    assert_eq!(tops.len(), 2, "{found}");
+    assert_eq!(tops[0], tops[1], "two figures side by side: {found}");
+    assert_ne!(lefts[0], lefts[1], "{found}");
+    for width in found["widths"].as_array().unwrap() {
+        assert!(width.as_f64().unwrap() > 600.0, "{found}");
+    }
 }
 
 /// An APNG animation (`.png`) shows inline in the gallery: Chromium decodes it, at its size.
