@@ -69,10 +69,13 @@ fn rendering_some_scenarios_keeps_the_others_and_removes_what_is_no_longer_writt
         paths(&entries),
         set(&[
             "a/a.gif",
+            "a/scenario.toml",
             "a/summary.json",
+            "b/scenario.toml",
             "b/stills/b.png",
             "b/summary.json",
             "c/a.gif",
+            "c/scenario.toml",
             "c/summary.json"
         ])
     );
@@ -114,12 +117,12 @@ fn a_scenario_moves_between_manifests_and_is_listed_once() {
             .as_array()
             .unwrap()
             .len(),
-        4
+        6
     );
     // A whole render afterwards takes every scenario into manifest.json.
     render(&scenarios, &out).assert().success();
     let entries = all_entries(&out);
-    assert_eq!(entries.len(), 8, "each file listed once: {entries:?}");
+    assert_eq!(entries.len(), 12, "each file listed once: {entries:?}");
     assert_eq!(
         read_json(&out.join("manifest-1-of-2.json")),
         Value::Array(vec![])
@@ -271,7 +274,7 @@ fn shards_into_one_folder_run_side_by_side_and_make_one_gallery() {
             "shards share no scenario: {stderr}"
         );
     }
-    assert_eq!(all_entries(&out).len(), 8);
+    assert_eq!(all_entries(&out).len(), 12);
     let gallery = std::fs::read_to_string(out.join("index.html")).unwrap();
     assert_eq!(gallery.matches("<section").count(), 4, "{gallery}");
 }
@@ -336,7 +339,7 @@ fn markdown_summaries_are_appended() {
         .code(2);
     let text = std::fs::read_to_string(&summary).unwrap();
     assert!(
-        text.starts_with("earlier step\n### armsim render: 1 scenario, 2 files"),
+        text.starts_with("earlier step\n### armsim render: 1 scenario, 3 files"),
         "{text}"
     );
     assert!(text.contains("| Scenario | Model |"), "{text}");
@@ -567,7 +570,7 @@ fn diff_of_two_renders_of_the_same_scenarios_is_identical() {
         .success();
     diff(&one, &two, &[])
         .success()
-        .stdout("changed 0, missing 0, added 0, within-tolerance 0, identical 2\n");
+        .stdout("changed 0, missing 0, added 0, within-tolerance 0, identical 3\n");
     // A heavier mass changes the animation and the summary.
     write(
         &scenarios,

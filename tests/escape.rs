@@ -198,7 +198,7 @@ fn stale_files_under_a_linked_folder_are_not_deleted() {
     );
     assert_eq!(std::fs::read(outside.join("f.png")).unwrap(), b"precious");
     // The manifest already lists what is there now, not the stale file.
-    assert_eq!(manifest_paths(&out), ["a/y/f.png", "a/summary.json"]);
+    assert_eq!(manifest_paths(&out), ["a/y/f.png", "a/summary.json", "a/scenario.toml"]);
     render(&scenario, &out).assert().success();
 }
 
@@ -437,7 +437,7 @@ fn a_failed_render_keeps_the_entries_of_files_still_on_disk() {
     let root = tempfile::tempdir().unwrap();
     let (scenario, out) = rendered(root.path(), "f.png");
     let before = manifest_paths(&out);
-    assert_eq!(before, ["a/f.png", "a/summary.json"]);
+    assert_eq!(before, ["a/f.png", "a/summary.json", "a/scenario.toml"]);
     // The next render's f.png is refused by the file system (RLIMIT_FSIZE: 1 KiB, as a disk
     // that is full), so the render fails; the old f.png and summary.json are intact. At
     // 200×200 the picture is well over 1 KiB (at 64×64 it is about 1 KiB).
@@ -481,7 +481,9 @@ fn a_failed_render_keeps_the_entries_of_files_still_on_disk() {
         stderr_text(&assert)
     );
     // The new f.png was written, so the old entry is gone; no entry names a missing file.
-    assert_eq!(manifest_paths(&out), Vec::<String>::new());
+    // The first render's scenario.toml was not rewritten (the render stopped before it), so
+    // its entry stays, as on disk.
+    assert_eq!(manifest_paths(&out), ["a/scenario.toml"]);
 }
 
 #[test]

@@ -223,7 +223,7 @@ fn a_killed_render_leaves_no_truncated_file_and_a_rerun_gives_the_same_bytes() {
     names.sort();
     assert_eq!(
         names,
-        ["a.gif", "summary.json"],
+        ["a.gif", "scenario.toml", "summary.json"],
         "the rerun cleared what the killed run left"
     );
 }
@@ -250,7 +250,11 @@ fn a_batch_of_200_with_5_broken_renders_195() {
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
     let images = manifest.iter().filter(|e| e["kind"] == "animation").count();
     let summaries = manifest.iter().filter(|e| e["kind"] == "summary").count();
-    assert_eq!((images, summaries, manifest.len()), (195, 195, 390));
+    let inputs = manifest.iter().filter(|e| e["kind"] == "scenario").count();
+    assert_eq!(
+        (images, summaries, inputs, manifest.len()),
+        (195, 195, 195, 585)
+    );
 }
 
 #[test]

@@ -55,12 +55,12 @@ fn scenarios_listed(out: &Path) -> Vec<String> {
         })
         .collect();
     for folder in &folders {
-        for file in ["a.gif", "summary.json"] {
+        for file in ["a.gif", "summary.json", "scenario.toml"] {
             let path = format!("{folder}/{file}");
             assert!(entries.iter().any(|e| e["path"] == path.as_str()), "{path}");
         }
     }
-    assert_eq!(entries.len(), 2 * folders.len());
+    assert_eq!(entries.len(), 3 * folders.len());
     folders.into_iter().collect()
 }
 
@@ -112,6 +112,16 @@ fn every_artifact_decodes_as_asked_and_matches_the_manifest() {
         assert_eq!(written, simulated, "{relative}");
         assert_eq!(entry["scenario"], simulated["scenario"]);
         expected_paths.insert(relative);
+        // Beside it, the very bytes the scenario was rendered from.
+        let input = format!("{stem}/scenario.toml");
+        assert_eq!(
+            std::fs::read(out.join(&input)).unwrap(),
+            std::fs::read(&scenario.path).unwrap(),
+            "{input}"
+        );
+        let entry = entries.iter().find(|e| e["path"] == input.as_str()).unwrap();
+        assert_eq!(entry["kind"], "scenario");
+        expected_paths.insert(input);
         for output in &scenario.outputs {
             let data = match &output.kind {
                 OutputKind::Basins(spec) => spec

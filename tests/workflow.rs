@@ -436,7 +436,7 @@ fn the_workflow_renders_shards_keeps_them_and_diffs_pull_requests_against_main()
         "{}",
         diff.summary
     );
-    assert!(diff.summary.contains("identical 9"), "{}", diff.summary);
+    assert!(diff.summary.contains("identical 12"), "{}", diff.summary);
 
     // A pull request that changes b: the diff fails, saying what changed, and the report
     // and the whole gallery are kept.
