@@ -198,7 +198,10 @@ fn stale_files_under_a_linked_folder_are_not_deleted() {
     );
     assert_eq!(std::fs::read(outside.join("f.png")).unwrap(), b"precious");
     // The manifest already lists what is there now, not the stale file.
-    assert_eq!(manifest_paths(&out), ["a/y/f.png", "a/summary.json", "a/scenario.toml"]);
+    assert_eq!(
+        manifest_paths(&out),
+        ["a/y/f.png", "a/summary.json", "a/scenario.toml"]
+    );
     render(&scenario, &out).assert().success();
 }
 

@@ -119,7 +119,10 @@ fn every_artifact_decodes_as_asked_and_matches_the_manifest() {
             std::fs::read(&scenario.path).unwrap(),
             "{input}"
         );
-        let entry = entries.iter().find(|e| e["path"] == input.as_str()).unwrap();
+        let entry = entries
+            .iter()
+            .find(|e| e["path"] == input.as_str())
+            .unwrap();
         assert_eq!(entry["kind"], "scenario");
         expected_paths.insert(input);
         for output in &scenario.outputs {
