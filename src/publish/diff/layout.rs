@@ -24,6 +24,9 @@ pub struct Boxes {
 
 /// The shortest edge of a box, px.
 const MIN_SIDE: u32 = 24;
+/// The largest picture whose boxes are looked for, px (a 300 dpi figure of 183 × 247 mm
+/// has 5.6 M): beyond it `diff` says nothing of the layout, and stays as fast as before.
+pub const MAX_PIXELS: u64 = 40_000_000;
 /// How far two edges may be apart and be one (antialiasing spreads a line over two px).
 const SLACK: u32 = 2;
 
@@ -50,8 +53,11 @@ fn is_legend_edge(p: &[u8]) -> bool {
     grey(p) && (185.0..=242.0).contains(&luma(p))
 }
 
-/// The plot frames and legend boxes of `image`.
+/// The plot frames and legend boxes of `image` (none beyond [`MAX_PIXELS`]).
 pub fn find(image: &RgbaImage) -> Boxes {
+    if u64::from(image.width()) * u64::from(image.height()) > MAX_PIXELS {
+        return Boxes::default();
+    }
     Boxes {
         plots: rectangles(image, is_spine),
         legends: rectangles(image, is_legend_edge),
@@ -62,53 +68,35 @@ pub fn find(image: &RgbaImage) -> Boxes {
 /// side, without repeats, largest first.
 fn rectangles(image: &RgbaImage, ink: fn(&[u8]) -> bool) -> Vec<Rect> {
     let (w, h) = image.dimensions();
-    let at = |x: u32, y: u32| ink(&image.get_pixel(x, y).0);
-    // Runs: (fixed coordinate, from, to), inclusive.
-    let mut rows: Vec<(u32, u32, u32)> = Vec::new();
-    for y in 0..h {
-        let mut x = 0;
-        while x < w {
-            if !at(x, y) {
-                x += 1;
-                continue;
-            }
-            let start = x;
-            while x < w && at(x, y) {
-                x += 1;
-            }
-            if x - start >= MIN_SIDE {
-                rows.push((y, start, x - 1));
-            }
-        }
-    }
-    let mut columns: Vec<(u32, u32, u32)> = Vec::new();
-    for x in 0..w {
-        let mut y = 0;
-        while y < h {
-            if !at(x, y) {
-                y += 1;
-                continue;
-            }
-            let start = y;
-            while y < h && at(x, y) {
-                y += 1;
-            }
-            if y - start >= MIN_SIDE {
-                columns.push((x, start, y - 1));
-            }
-        }
+    let rows = bands(h, w, |y, x| ink(&image.get_pixel(x, y).0));
+    let columns = bands(w, h, |x, y| ink(&image.get_pixel(x, y).0));
+    if rows.len() > MAX_BANDS || columns.len() > MAX_BANDS {
+        // Not a figure of lines (a photograph, noise): no boxes to tell.
+        return Vec::new();
     }
     let near = |a: u32, b: u32| a.abs_diff(b) <= SLACK;
     // A side at `x` covering `top..=bottom`, give or take the slack at both ends.
     let side = |x: u32, top: u32, bottom: u32| {
-        columns
-            .iter()
-            .any(|&(cx, y0, y1)| near(cx, x) && y0 <= top + SLACK && y1 + SLACK >= bottom)
+        columns.iter().any(|b| {
+            b.across.0 <= x + SLACK
+                && b.across.1 + SLACK >= x
+                && b.along.0 <= top + SLACK
+                && b.along.1 + SLACK >= bottom
+        })
     };
+    // Pairs of bands that start within the slack of each other: sorted by start, each band
+    // is paired only with the few that follow it there.
+    let mut rows = rows;
+    rows.sort_by_key(|b| (b.along, b.across));
     let mut found: Vec<Rect> = Vec::new();
-    for (i, &(top, l, r)) in rows.iter().enumerate() {
-        for &(bottom, l2, r2) in &rows[i + 1..] {
-            if bottom < top + MIN_SIDE || !near(l, l2) || !near(r, r2) {
+    for (i, one) in rows.iter().enumerate() {
+        let (l, r) = one.along;
+        for other in rows[i + 1..].iter().take_while(|b| b.along.0 <= l + SLACK) {
+            let (l2, r2) = other.along;
+            let top = one.across.0.min(other.across.0);
+            let bottom = one.across.1.max(other.across.1);
+            let apart = one.across.1 < other.across.0 || other.across.1 < one.across.0;
+            if !apart || bottom < top + MIN_SIDE || !near(r, r2) {
                 continue;
             }
             if side(l.min(l2), top, bottom) && side(r.max(r2), top, bottom)
@@ -126,6 +114,60 @@ fn rectangles(image: &RgbaImage, ink: fn(&[u8]) -> bool) -> Vec<Rect> {
     }
     found.sort_by_key(|r| std::cmp::Reverse(area(r)));
     found
+}
+
+/// The most bands of one direction a picture may have for its boxes to be looked for.
+const MAX_BANDS: usize = 20_000;
+
+/// A straight line of ink: runs of at least [`MIN_SIDE`] px along one direction, the same
+/// run on neighbouring lines merged into one band (a line drawn 2 px wide, a filled block).
+#[derive(Debug, Clone, Copy)]
+struct Band {
+    /// From, to along the run, px (inclusive).
+    along: (u32, u32),
+    /// From, to across it: the first and last line it is on (inclusive).
+    across: (u32, u32),
+}
+
+/// The bands of a picture `lines` lines of `length` px, `ink(line, position)`.
+fn bands(lines: u32, length: u32, ink: impl Fn(u32, u32) -> bool) -> Vec<Band> {
+    let mut done: Vec<Band> = Vec::new();
+    let mut open: std::collections::HashMap<(u32, u32), Band> = Default::default();
+    for line in 0..lines {
+        let mut next: std::collections::HashMap<(u32, u32), Band> = Default::default();
+        let mut at = 0;
+        while at < length {
+            if !ink(line, at) {
+                at += 1;
+                continue;
+            }
+            let start = at;
+            while at < length && ink(line, at) {
+                at += 1;
+            }
+            if at - start >= MIN_SIDE {
+                let along = (start, at - 1);
+                let band = match open.remove(&along) {
+                    Some(band) => Band {
+                        across: (band.across.0, line),
+                        ..band
+                    },
+                    None => Band {
+                        along,
+                        across: (line, line),
+                    },
+                };
+                next.insert(along, band);
+            }
+        }
+        done.extend(open.into_values());
+        if done.len() > MAX_BANDS {
+            return done;
+        }
+        open = next;
+    }
+    done.extend(open.into_values());
+    done
 }
 
 fn area(r: &Rect) -> u64 {
