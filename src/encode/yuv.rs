@@ -7,12 +7,12 @@
 use super::gif::BYTES;
 
 /// Fixed-point scale of the coefficients (2^16).
-const ONE: i64 = 1 << 16;
+const ONE: i32 = 1 << 16;
 /// BT.709 luma weights of R, G, B, × [`ONE`] (0.2126, 0.7152, 0.0722; they add up to
 /// [`ONE`]).
-const KR: i64 = 13933;
-const KG: i64 = 46871;
-const KB: i64 = ONE - KR - KG;
+const KR: i32 = 13933;
+const KG: i32 = 46871;
+const KB: i32 = ONE - KR - KG;
 
 /// Width and height made even: the size of the encoded picture.
 pub fn even(size: (u32, u32)) -> (u32, u32) {
@@ -30,37 +30,37 @@ pub struct Yuv420 {
 }
 
 /// `a / b` rounded to the nearest integer (b > 0).
-const fn div_round(a: i64, b: i64) -> i64 {
-    (2 * a + b).div_euclid(2 * b)
+const fn div_round(a: i64, b: i64) -> i32 {
+    (2 * a + b).div_euclid(2 * b) as i32
 }
 
 /// Y = 16 + 219 Y' / 255: the weights of R, G, B × [`ONE`].
-const Y_RGB: [i64; 3] = [
-    div_round(KR * 219, 255),
-    div_round(KG * 219, 255),
-    div_round(KB * 219, 255),
+const Y_RGB: [i32; 3] = [
+    div_round((KR as i64) * 219, 255),
+    div_round((KG as i64) * 219, 255),
+    div_round((KB as i64) * 219, 255),
 ];
 /// Cb = 128 + 224 (B − Y') / (1.8556 × 255) and Cr = 128 + 224 (R − Y') / (1.5748 × 255):
 /// the weights of R, G, B × [`ONE`].
-const CB_RGB: [i64; 3] = [
-    div_round(-KR * 224 * 10000, 18556 * 255),
-    div_round(-KG * 224 * 10000, 18556 * 255),
-    div_round((ONE - KB) * 224 * 10000, 18556 * 255),
+const CB_RGB: [i32; 3] = [
+    div_round(-(KR as i64) * 224 * 10000, 18556 * 255),
+    div_round(-(KG as i64) * 224 * 10000, 18556 * 255),
+    div_round(((ONE - KB) as i64) * 224 * 10000, 18556 * 255),
 ];
-const CR_RGB: [i64; 3] = [
-    div_round((ONE - KR) * 224 * 10000, 15748 * 255),
-    div_round(-KG * 224 * 10000, 15748 * 255),
-    div_round(-KB * 224 * 10000, 15748 * 255),
+const CR_RGB: [i32; 3] = [
+    div_round(((ONE - KR) as i64) * 224 * 10000, 15748 * 255),
+    div_round(-(KG as i64) * 224 * 10000, 15748 * 255),
+    div_round(-(KB as i64) * 224 * 10000, 15748 * 255),
 ];
 
 /// `weights` · (r, g, b).
-fn dot(weights: &[i64; 3], r: i64, g: i64, b: i64) -> i64 {
+fn dot(weights: &[i32; 3], r: i32, g: i32, b: i32) -> i32 {
     weights[0] * r + weights[1] * g + weights[2] * b
 }
 
 /// Rounds `value / ONE` to the nearest integer and clamps it to `low..=high`.
-fn scaled(value: i64, low: i64, high: i64) -> u8 {
-    ((value + ONE / 2).div_euclid(ONE)).clamp(low, high) as u8
+fn scaled(value: i32, low: i32, high: i32) -> u8 {
+    ((value + ONE / 2) >> 16).clamp(low, high) as u8
 }
 
 /// Converts an opaque RGBA image of `size` px (row-major, [`BYTES`] per pixel) to I420,
@@ -105,38 +105,45 @@ pub fn update(
     }
     // Row y of the image, the last one repeated below it.
     let row = |y: usize| &rgba[BYTES * w * y.min(h - 1)..][..BYTES * w];
+    // Columns x0..x1 of the image: those inside it, then the last one repeated.
+    let inside = x1.min(w);
     for y in y0..y1 {
         let line = row(y);
         let out = &mut picture.y[y * ew..][x0..x1];
-        for (x, value) in (x0..x1).zip(out) {
-            let p = &line[BYTES * x.min(w - 1)..];
-            let l = dot(&Y_RGB, i64::from(p[0]), i64::from(p[1]), i64::from(p[2]));
-            *value = scaled(16 * ONE + l, 16, 235);
+        let pixels = line[BYTES * x0..BYTES * inside].chunks_exact(BYTES);
+        let (within, padding) = out.split_at_mut(inside - x0);
+        for (value, p) in within.iter_mut().zip(pixels) {
+            *value = luma(p);
         }
+        padding.fill(luma(&line[BYTES * (w - 1)..]));
     }
+    let half = ew / 2;
     for y in (y0..y1).step_by(2) {
         let (top, bottom) = (row(y), row(y + 1));
+        let at = (y / 2) * half;
         for x in (x0..x1).step_by(2) {
             // The sums of the 2 × 2 block (4 × its mean), the last column repeated.
-            let (mut r, mut g, mut b) = (0, 0, 0);
-            for line in [top, bottom] {
-                for column in [x, x + 1] {
-                    let p = &line[BYTES * column.min(w - 1)..];
-                    (r, g, b) = (
-                        r + i64::from(p[0]),
-                        g + i64::from(p[1]),
-                        b + i64::from(p[2]),
-                    );
-                }
-            }
+            let (a, b) = (BYTES * x.min(w - 1), BYTES * (x + 1).min(w - 1));
+            let sum = |c: usize| {
+                i32::from(top[a + c])
+                    + i32::from(top[b + c])
+                    + i32::from(bottom[a + c])
+                    + i32::from(bottom[b + c])
+            };
+            let (r, g, b) = (sum(0), sum(1), sum(2));
             // 4 × 128 + weights · sums, over 4 ONE.
             let cb = 512 * ONE + dot(&CB_RGB, r, g, b);
             let cr = 512 * ONE + dot(&CR_RGB, r, g, b);
-            let at = (y / 2) * (ew / 2) + x / 2;
-            picture.u[at] = scaled(cb.div_euclid(4), 16, 240);
-            picture.v[at] = scaled(cr.div_euclid(4), 16, 240);
+            picture.u[at + x / 2] = scaled(cb >> 2, 16, 240);
+            picture.v[at + x / 2] = scaled(cr >> 2, 16, 240);
         }
     }
+}
+
+/// The Y of one RGBA pixel.
+fn luma(p: &[u8]) -> u8 {
+    let l = dot(&Y_RGB, i32::from(p[0]), i32::from(p[1]), i32::from(p[2]));
+    scaled(16 * ONE + l, 16, 235)
 }
 
 #[cfg(test)]
@@ -221,6 +228,80 @@ mod tests {
             update(&mut picture, &frame, size, region);
             assert_eq!(picture, from_rgba(&frame, size), "{region:?}");
             assert_ne!(picture, base, "{region:?}");
+        }
+    }
+
+    /// The conversion written plainly, pixel by pixel in 64-bit arithmetic (how it was
+    /// first written): the fast loops must give the same bytes.
+    fn plain(rgba: &[u8], size: (u32, u32)) -> Yuv420 {
+        let (w, h) = (size.0 as usize, size.1 as usize);
+        let (ew, eh) = (w + w % 2, h + h % 2);
+        let pixel = |x: usize, y: usize| {
+            let p = &rgba[BYTES * (y.min(h - 1) * w + x.min(w - 1))..];
+            [i64::from(p[0]), i64::from(p[1]), i64::from(p[2])]
+        };
+        let round =
+            |v: i64, low: i64, high: i64| ((v + 32768).div_euclid(65536)).clamp(low, high) as u8;
+        let weights = |k: &[i32; 3]| k.map(i64::from);
+        let (yw, cbw, crw) = (weights(&Y_RGB), weights(&CB_RGB), weights(&CR_RGB));
+        let mut out = Yuv420 {
+            size: (ew as u32, eh as u32),
+            y: vec![],
+            u: vec![],
+            v: vec![],
+        };
+        for y in 0..eh {
+            for x in 0..ew {
+                let [r, g, b] = pixel(x, y);
+                out.y.push(round(
+                    16 * 65536 + yw[0] * r + yw[1] * g + yw[2] * b,
+                    16,
+                    235,
+                ));
+            }
+        }
+        for y in (0..eh).step_by(2) {
+            for x in (0..ew).step_by(2) {
+                let mut s = [0i64; 3];
+                for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                    let p = pixel(x + dx, y + dy);
+                    (0..3).for_each(|c| s[c] += p[c]);
+                }
+                let cb = 512 * 65536 + cbw[0] * s[0] + cbw[1] * s[1] + cbw[2] * s[2];
+                let cr = 512 * 65536 + crw[0] * s[0] + crw[1] * s[1] + crw[2] * s[2];
+                out.u.push(round(cb.div_euclid(4), 16, 240));
+                out.v.push(round(cr.div_euclid(4), 16, 240));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn fast_conversion_equals_the_plain_one() {
+        for size in [(1u32, 1u32), (2, 2), (37, 23), (64, 9), (5, 40)] {
+            for seed in 0..4u32 {
+                let rgba: Vec<u8> = (0..size.0 * size.1)
+                    .flat_map(|i| {
+                        let v = (i.wrapping_add(seed * 977).wrapping_mul(2654435761) >> 11) as u8;
+                        let extreme = [0, 255][(i as usize + seed as usize) % 2];
+                        [
+                            v,
+                            if seed == 3 {
+                                extreme
+                            } else {
+                                v.wrapping_mul(7)
+                            },
+                            v ^ 0xa5,
+                            255,
+                        ]
+                    })
+                    .collect();
+                assert_eq!(
+                    from_rgba(&rgba, size),
+                    plain(&rgba, size),
+                    "{size:?} {seed}"
+                );
+            }
         }
     }
 }
