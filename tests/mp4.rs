@@ -383,3 +383,167 @@ fn chromium_plays_the_mp4_and_draws_the_frame_of_the_still() {
     eprintln!("Chromium: {reply}");
     assert!(db >= 35.0, "Chromium's frame against the still: {db:.1} dB");
 }
+
+/// Every frame of a video or an APNG as RGB, decoded by ffmpeg (a video as the stream says
+/// it is coded: BT.709, limited range).
+fn all_frames(file: &Path, size: (u32, u32)) -> Vec<Vec<u8>> {
+    let mut command = Command::new("ffmpeg");
+    command.args(["-v", "error"]);
+    if file.extension().is_some_and(|e| e == "png") {
+        command.args(["-f", "apng"]);
+    }
+    command.arg("-i").arg(file);
+    if file.extension().is_some_and(|e| e == "mp4") {
+        command.args(["-vf", "scale=in_color_matrix=bt709:in_range=tv"]);
+    }
+    let output = command
+        .args([
+            "-vsync",
+            "passthrough",
+            "-f",
+            "rawvideo",
+            "-pix_fmt",
+            "rgb24",
+            "-",
+        ])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{output:?}");
+    let frame = (size.0 * size.1 * 3) as usize;
+    assert_eq!(output.stdout.len() % frame, 0);
+    output.stdout.chunks(frame).map(<[u8]>::to_vec).collect()
+}
+
+/// RMS over channels on 0–255 of two equal-length buffers.
+fn rms(a: &[u8], b: &[u8]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let se: f64 = a
+        .iter()
+        .zip(b)
+        .map(|(&x, &y)| (f64::from(x) - f64::from(y)).powi(2))
+        .sum();
+    (se / a.len() as f64).sqrt()
+}
+
+#[test]
+fn the_coding_error_diff_allows_bounds_every_decoded_frame() {
+    if !available("ffmpeg") {
+        return;
+    }
+    // The same frames as an MP4 at three qualities and as a lossless APNG: every decoded
+    // frame is within `coding_rms` of its lossless original (ffmpeg decodes both).
+    let root = tempfile::tempdir().unwrap();
+    let size = (300, 300);
+    let mut outputs = String::new();
+    for quality in [100, 60, 40, 20, 0] {
+        outputs += &format!(
+            "[[outputs]]\nkind = \"animation\"\nfile = \"q{quality}.mp4\"\nsize = [300, 300]\n\
+             trail = true\nquality = {quality}\n"
+        );
+    }
+    outputs += "[[outputs]]\nkind = \"animation\"\nfile = \"lossless.png\"\nsize = [300, 300]\ntrail = true\n";
+    let out = render_text(root.path(), &spin(3.0, 30, &outputs));
+    let lossless = all_frames(&out.join("lossless.png"), size);
+    assert_eq!(lossless.len(), 91);
+    for quality in [100u8, 60, 40, 20, 0] {
+        let video = all_frames(&out.join(format!("q{quality}.mp4")), size);
+        assert_eq!(video.len(), lossless.len());
+        let worst = video
+            .iter()
+            .zip(&lossless)
+            .map(|(a, b)| rms(a, b))
+            .fold(0.0, f64::max);
+        let bound =
+            armsim::publish::diff::video::coding_rms(armsim::scenario::mp4_quantizer(quality));
+        eprintln!("quality {quality}: worst frame RMS {worst:.2}, allowance per coding {bound:.2}");
+        assert!(
+            worst <= bound,
+            "quality {quality}: RMS {worst:.2} > {bound:.2}"
+        );
+        // Not a bound so loose that it says nothing: the worst frame takes a good part of it
+        // (at quality 0, QP 51, the coder's error saturates: 17.5 measured).
+        assert!(
+            quality == 0 || worst >= 0.5 * bound,
+            "quality {quality}: RMS {worst:.2} ≪ {bound:.2}"
+        );
+    }
+}
+
+#[test]
+fn diff_decodes_mp4_frames_as_ffmpeg_does_and_judges_them_beyond_the_coding_error() {
+    if !available("ffmpeg") {
+        return;
+    }
+    let root = tempfile::tempdir().unwrap();
+    let size = (240u32, 240u32);
+    let outputs = "[[outputs]]\nkind = \"animation\"\nfile = \"arm.mp4\"\nsize = [240, 240]\n\
+                   [[outputs]]\nkind = \"animation\"\nfile = \"arm.png\"\nsize = [240, 240]\n";
+    let render_torque = |name: &str, torque: &str| {
+        let folder = root.path().join(name);
+        std::fs::create_dir_all(&folder).unwrap();
+        let text = spin(2.0, 30, outputs).replace("torque = 10.0", &format!("torque = {torque}"));
+        render_text(&folder, &text);
+        folder.join("out")
+    };
+    let baseline = render_torque("a", "10.0");
+    // armsim's decoding of a frame is ffmpeg's, to rounding.
+    let bytes = std::fs::read(baseline.join("spin/arm.mp4")).unwrap();
+    let ours = armsim::publish::diff::video::frame(&bytes, 40).unwrap();
+    let ours: Vec<u8> = ours.pixels().flat_map(|p| [p[0], p[1], p[2]]).collect();
+    let theirs = &all_frames(&baseline.join("spin/arm.mp4"), size)[40];
+    let decoded = rms(&ours, theirs);
+    assert!(
+        decoded < 1.0,
+        "armsim's decoding is {decoded:.2} RMS from ffmpeg's"
+    );
+    let report_of = |new: &Path, code: i32| -> serde_json::Value {
+        let report = new.parent().unwrap().join("report");
+        common::armsim()
+            .arg("diff")
+            .arg(&baseline)
+            .arg(new)
+            .arg("--report")
+            .arg(&report)
+            .assert()
+            .code(code);
+        serde_json::from_slice(&std::fs::read(report.join("report.json")).unwrap()).unwrap()
+    };
+    let entry = |report: &serde_json::Value, path: &str| {
+        report
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["path"] == path)
+            .unwrap_or_else(|| panic!("no {path} in {report}"))
+            .clone()
+    };
+    let allowance = armsim::publish::diff::video::allowance(Some(40), Some(40));
+    // A tiny change moves a few edge pixels: the APNG's frames differ by little, and the
+    // MP4's decoded frames by no more than that and the two codings' error.
+    let close = report_of(&render_torque("b", "10.001"), 1);
+    let (apng, mp4) = (entry(&close, "spin/arm.png"), entry(&close, "spin/arm.mp4"));
+    let (lossless, lossy) = (apng["rms"].as_f64().unwrap(), mp4["rms"].as_f64().unwrap());
+    assert!(lossy > 0.0 && lossy <= lossless + allowance, "{apng} {mp4}");
+    assert_eq!(mp4["status"], "within-tolerance", "{mp4}");
+    assert!(
+        mp4["reason"].as_str().unwrap().contains("codings' error"),
+        "{mp4}"
+    );
+    // A real change is found, at a frame where the lossless frames differ about most.
+    let new = render_torque("c", "14.0");
+    let far = report_of(&new, 1);
+    let (apng, mp4) = (entry(&far, "spin/arm.png"), entry(&far, "spin/arm.mp4"));
+    assert_eq!(mp4["status"], "changed", "{mp4}");
+    let (lossless, lossy) = (apng["rms"].as_f64().unwrap(), mp4["rms"].as_f64().unwrap());
+    assert!((lossy - lossless).abs() <= allowance, "{apng} {mp4}");
+    let per_frame: Vec<f64> = all_frames(&baseline.join("spin/arm.png"), size)
+        .iter()
+        .zip(&all_frames(&new.join("spin/arm.png"), size))
+        .map(|(a, b)| rms(a, b))
+        .collect();
+    let at = per_frame[mp4["frame"].as_u64().unwrap() as usize];
+    assert!(
+        at >= lossless - allowance,
+        "frame {mp4}: lossless RMS {at:.2} of {lossless:.2}"
+    );
+}

@@ -26,11 +26,7 @@ const MAX_BITRATE: u32 = 100_000_000;
 /// A key frame at least every this many seconds of playback, so players can seek.
 const KEY_EVERY: f64 = 5.0;
 
-/// The H.264 quantizer of a `quality` (0–100, higher is better): QP = 51 (100 − q) / 100,
-/// rounded; the default 40 is QP 31.
-pub fn quantizer(quality: u8) -> u8 {
-    ((51 * u32::from(100 - quality.min(100)) + 50) / 100) as u8
-}
+pub use crate::scenario::mp4_quantizer as quantizer;
 
 /// How frames map to MP4 time: `timescale` ticks a second, frame i starts at tick
 /// `start(i)`. When the frame rate is a ratio of small whole numbers (any fps × speed /

@@ -319,6 +319,7 @@ mod tests {
             height: 40,
             frames: None,
             duration: None,
+            quality: None,
             sha256: String::new(),
         }
     }

@@ -33,6 +33,9 @@ pub struct Artifact {
     /// How long an animation plays, s (one loop, as its file's frame delays add up).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub duration: Option<f64>,
+    /// An MP4's `quality` (0–100), from which `diff` knows its coding error.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub quality: Option<u8>,
     /// SHA-256 of the file, lowercase hex.
     pub sha256: String,
 }
@@ -49,6 +52,7 @@ impl Artifact {
             height: 0,
             frames: None,
             duration: None,
+            quality: None,
             sha256: crate::publish::output::sha256(bytes),
         }
     }

@@ -251,6 +251,10 @@ impl Context<'_> {
             }
             _ => None,
         };
+        let quality = match &output.kind {
+            crate::scenario::OutputKind::Animation(spec) => spec.quality,
+            _ => None,
+        };
         Artifact {
             scenario: self.name.clone(),
             kind: output.kind.name().to_string(),
@@ -260,6 +264,7 @@ impl Context<'_> {
             height,
             frames,
             duration,
+            quality,
             sha256,
         }
     }

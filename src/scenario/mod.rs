@@ -33,7 +33,7 @@ pub use load::MAX_PROBLEMS;
 
 pub use outputs::{
     Animation, Basins, Composed, DEFAULT_MP4_QUALITY, Direction, Format, Legend, MAX_PIXEL_SIDE,
-    Output, OutputKind, Panel, Parameter, Phase, Shading, Strobe, Sweep,
+    Output, OutputKind, Panel, Parameter, Phase, Shading, Strobe, Sweep, mp4_quantizer,
 };
 
 /// The most frames one run may have.

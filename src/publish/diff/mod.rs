@@ -8,6 +8,7 @@ pub mod animation;
 pub mod compare;
 pub mod raster;
 pub mod report;
+pub mod video;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -207,11 +208,16 @@ fn compare_one(
         return Ok(difference);
     }
     difference.status = Status::Changed;
+    // An MP4's frames differ by more than its pictures do: each coding adds its error.
+    let mut tolerance = tolerance;
     if raster::is_video(path) {
-        difference.reason = Some(video_reason(a, b));
-        return Ok(difference);
-    }
-    if !raster::is_raster(path) {
+        let allowance = video::allowance(a.and_then(|e| e.quality), b.and_then(|e| e.quality));
+        difference.reason = Some(format!(
+            "decoded H.264 frames: tolerance {} + {allowance:.1} for the two codings' error",
+            crate::publish::html::number(tolerance)
+        ));
+        tolerance += allowance;
+    } else if !raster::is_raster(path) {
         difference.reason = Some("not a raster: only byte-equal files match".into());
         return Ok(difference);
     }
@@ -241,39 +247,6 @@ fn compare_one(
     Ok(difference)
 }
 
-/// Why two MP4s that differ in bytes are not compared by pixels, and what their manifest
-/// entries say changed: H.264 is lossy and armsim decodes no video (no pure-Rust decoder is
-/// at hand), so an MP4 matches only byte for byte (its encoding is deterministic).
-fn video_reason(a: Option<&Artifact>, b: Option<&Artifact>) -> String {
-    let mut changes = Vec::new();
-    if let (Some(a), Some(b)) = (a, b) {
-        if (a.width, a.height) != (b.width, b.height) {
-            changes.push(format!(
-                "{}×{} px → {}×{} px",
-                a.width, a.height, b.width, b.height
-            ));
-        }
-        if a.frames != b.frames {
-            let frames = |e: &Artifact| e.frames.map_or("?".to_string(), |f| f.to_string());
-            changes.push(format!("{} frames → {} frames", frames(a), frames(b)));
-        }
-        if a.duration != b.duration {
-            let seconds = |e: &Artifact| {
-                e.duration.map_or("?".to_string(), |d| {
-                    format!("{} s", crate::publish::html::number(d))
-                })
-            };
-            changes.push(format!("{} → {}", seconds(a), seconds(b)));
-        }
-    }
-    let what = if changes.is_empty() {
-        "same size, frames and duration".to_string()
-    } else {
-        changes.join(", ")
-    };
-    format!("a video (lossy H.264): compared by bytes only, armsim decodes no video; {what}")
-}
-
 /// Counts of each status, in the order [`Status`] lists them.
 pub fn counts(differences: &[Difference]) -> Vec<(Status, usize)> {
     [
@@ -293,24 +266,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_changed_video_says_it_was_compared_by_bytes_and_what_its_entries_changed() {
-        let entry = |frames: u64, duration: f64| Artifact {
-            scenario: "s.toml".into(),
-            kind: "animation".into(),
-            path: "s/arm.mp4".into(),
-            bytes: 10,
-            width: 600,
-            height: 600,
-            frames: Some(frames),
-            duration: Some(duration),
-            sha256: String::new(),
-        };
-        let same = video_reason(Some(&entry(241, 8.0)), Some(&entry(241, 8.0)));
-        assert!(same.contains("compared by bytes only"), "{same}");
-        assert!(same.contains("same size, frames and duration"), "{same}");
-        let longer = video_reason(Some(&entry(241, 8.0)), Some(&entry(301, 10.0)));
-        assert!(longer.contains("241 frames → 301 frames"), "{longer}");
-        assert!(longer.contains("8.000 s → 10.00 s"), "{longer}");
+    fn videos_are_decoded_not_compared_by_bytes() {
         assert!(raster::is_video("s/ARM.mp4") && !raster::is_raster("s/arm.mp4"));
     }
 }

@@ -36,12 +36,12 @@ pub fn is_apng(bytes: &[u8]) -> bool {
     false
 }
 
-/// Whether two files at `path` are compared frame by frame (GIFs, APNGs).
+/// Whether two files at `path` are compared frame by frame (GIFs, APNGs, MP4s).
 pub fn is_animation(path: &str, baseline: &[u8], new: &[u8]) -> bool {
-    is_gif(path) || is_apng(baseline) || is_apng(new)
+    is_gif(path) || is_video(path) || is_apng(baseline) || is_apng(new)
 }
 
-/// Whether `path` names a video (an MP4), which `diff` compares by bytes only.
+/// Whether `path` names a video (an MP4), decoded frame by frame ([`super::video`]).
 pub fn is_video(path: &str) -> bool {
     path.to_ascii_lowercase().ends_with(".mp4")
 }
@@ -50,7 +50,9 @@ pub fn is_video(path: &str) -> bool {
 /// bytes. GIF frames are compared one pair at a time ([`super::animation`]), so a long GIF
 /// is never held whole.
 pub fn compare(path: &str, baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
-    if is_gif(path) {
+    if is_video(path) {
+        super::video::compare(baseline, new)
+    } else if is_gif(path) {
         super::animation::compare_gif(baseline, new)
     } else if is_apng(baseline) || is_apng(new) {
         // Frame by frame; a still PNG on the other side is one frame.

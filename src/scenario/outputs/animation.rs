@@ -28,6 +28,13 @@ pub struct Animation {
 
 /// `quality` when an MP4 gives none (H.264 quantizer 31).
 pub const DEFAULT_QUALITY: u8 = 40;
+
+/// The H.264 quantizer of an MP4's `quality` (0–100, higher is better): QP = 51 (100 − q)
+/// / 100, rounded; the default 40 is QP 31. The coder sets it, and `diff` reads an MP4's
+/// coding error from it.
+pub fn quantizer(quality: u8) -> u8 {
+    ((51 * u32::from(100 - quality.min(100)) + 50) / 100) as u8
+}
 /// Most frames a second an MP4 plays (`fps × speed / every`).
 pub const MAX_MP4_RATE: f64 = 120.0;
 

@@ -18,7 +18,9 @@ mod strobe;
 mod sweep;
 mod timeseries;
 
-pub use animation::{Animation, DEFAULT_QUALITY as DEFAULT_MP4_QUALITY};
+pub use animation::{
+    Animation, DEFAULT_QUALITY as DEFAULT_MP4_QUALITY, quantizer as mp4_quantizer,
+};
 pub use basins::Basins;
 pub use figure::Composed;
 pub use phase::Phase;
