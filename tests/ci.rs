@@ -682,3 +682,27 @@ fn diff_of_bad_input_is_one_line_per_problem_exit_2_and_writes_nothing() {
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
     diff(&with_b, &with_b, &["--tolerance", "-1"]).code(2);
 }
+
+#[test]
+fn ci_runs_the_readme_s_two_commands_as_written() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let ci = std::fs::read_to_string(root.join(".ci/run")).unwrap();
+    let block: Vec<&str> = readme
+        .split("## Two commands")
+        .nth(1)
+        .expect("a \"Two commands\" section")
+        .lines()
+        .skip_while(|l| l.trim().is_empty())
+        .take_while(|l| l.starts_with("    "))
+        .map(str::trim)
+        .collect();
+    assert_eq!(block.len(), 2, "{block:?}");
+    assert!(block[1].starts_with("cargo test"), "{block:?}");
+    for command in block {
+        assert!(
+            ci.lines().any(|l| l.trim() == command),
+            ".ci/run does not run the README's `{command}`"
+        );
+    }
+}
