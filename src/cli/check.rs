@@ -1,4 +1,5 @@
-//! `armsim check`: every problem of each scenario file, one line each.
+//! `armsim check`: every problem of each scenario file, one line each on stdout; the
+//! warnings of valid ones ([`crate::scenario::Scenario::warnings`]) on stderr.
 
 use std::path::PathBuf;
 
@@ -10,18 +11,26 @@ use super::inputs::collect_scenario_files;
 
 pub(super) fn check_command(paths: &[PathBuf]) -> Result<(), Failure> {
     let (files, mut problems) = collect_scenario_files(paths);
+    let mut warnings = Vec::new();
     for file in &files {
-        if let Err(errors) = render::load_for_render(file) {
-            let shown = errors.len().min(crate::scenario::MAX_PROBLEMS);
-            problems.extend(errors[..shown].iter().map(ToString::to_string));
-            if errors.len() > shown {
-                problems.push(format!(
-                    "{}: … and {} more",
-                    file.display(),
-                    errors.len() - shown
-                ));
+        match render::load_for_render(file) {
+            Ok(scenario) => warnings.extend(scenario.warnings.iter().map(ToString::to_string)),
+            Err(errors) => {
+                let shown = errors.len().min(crate::scenario::MAX_PROBLEMS);
+                problems.extend(errors[..shown].iter().map(ToString::to_string));
+                if errors.len() > shown {
+                    problems.push(format!(
+                        "{}: … and {} more",
+                        file.display(),
+                        errors.len() - shown
+                    ));
+                }
             }
         }
+    }
+    // Warnings do not make a file invalid: stderr, as `render` and `simulate` say them.
+    for warning in &warnings {
+        eprintln!("armsim: warning: {}", crate::message::one_line(warning));
     }
     for problem in &problems {
         println!("{}", crate::message::one_line(problem));

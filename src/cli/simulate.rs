@@ -38,6 +38,9 @@ pub(super) fn simulate_command(
     signals: bool,
 ) -> Result<(), Failure> {
     let mut scenario = Scenario::load(scenario_path)?;
+    for warning in &scenario.warnings {
+        eprintln!("armsim: warning: {warning}");
+    }
     let model = signals.then(|| scenario.build_model());
     let deadline = timeout.map(|seconds| {
         crate::deadline::Deadline::after(std::time::Duration::from_secs_f64(seconds))

@@ -1,9 +1,39 @@
 //! Formula mistakes said in the writer's words, found before the parser sees the text: an
 //! empty formula, unbalanced parentheses, `**` for a power, a missing operator between
 //! two values, an unknown function or name (with the nearest valid one), a character no
-//! formula holds. Columns count characters from 1.
+//! formula holds, degrees written `90°` or `90 deg`. Columns count characters from 1.
+//!
+//! Every such mistake is found, not only the first: each comes with the edits that mend
+//! its tokens (`**` read as `^`, an unknown name as 1, an unknown function as one taking as
+//! many values, a missing operator put in, a stray `)` dropped), so the parser can then
+//! look for what else is wrong in the mended formula without echoes of the first.
 
 use super::lex::{Kind, Token};
+
+/// Words that mean degrees after a number (`90 deg`, `90degrees`); a formula says `90*deg`.
+const DEGREE_WORDS: [&str; 4] = ["deg", "degs", "degree", "degrees"];
+
+/// One mistake of a formula, and how to mend its tokens so that the rest of the formula can
+/// still be checked without the mistake echoing into more.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mistake<'a> {
+    /// The mistake as a sentence naming its column.
+    pub reason: String,
+    /// What the parser sees instead; empty when nothing more can be checked.
+    pub edits: Vec<Edit<'a>>,
+}
+
+/// A change to the tokens of a formula, by the index of the token it is at.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Edit<'a> {
+    /// The token becomes one of this kind and text (an operator keeps the text written,
+    /// for later messages to quote).
+    Replace(usize, Kind, &'a str),
+    /// The token is dropped.
+    Remove(usize),
+    /// A token of this kind and text goes before this index (the length: at the end).
+    Insert(usize, Kind, &'a str),
+}
 
 /// The first mistake in the formula of `tokens`, as a sentence naming its column, or `None`. `functions`
 /// and `names` are what the formula may call and read.
@@ -13,92 +43,258 @@ pub fn lint(
     names: &[&str],
     available: &str,
 ) -> Option<String> {
+    mistakes(tokens, functions, names, available)
+        .into_iter()
+        .next()
+        .map(|m| m.reason)
+}
+
+/// Every mistake in the formula of `tokens`, in the order of their columns within each
+/// check (characters, parentheses, then words and operators), each with the edits that
+/// mend it. The edits of different mistakes touch different tokens, so applying them all
+/// ([`mend`]) gives a formula with none of these mistakes: what is still wrong with it is
+/// independent of them.
+pub fn mistakes<'a>(
+    tokens: &[Token<'a>],
+    functions: &[&str],
+    names: &[&str],
+    available: &str,
+) -> Vec<Mistake<'a>> {
     if tokens.is_empty() {
-        return Some("the formula is empty".into());
+        return vec![Mistake {
+            reason: "the formula is empty".into(),
+            edits: Vec::new(),
+        }];
     }
-    if let Some(token) = tokens.iter().find(|t| t.kind == Kind::Unknown) {
-        let hint = match token.text {
-            "°" => "; write degrees as 90*deg",
-            "=" => "; compare with ==",
-            _ => " (a formula has + - * / ^, comparisons, parentheses and commas)",
+    let called = |k: usize| tokens.get(k + 1).is_some_and(|n| n.kind == Kind::Open);
+    // Whether the token at k ends a value, or starts one.
+    let ends_value = |k: usize| {
+        tokens.get(k).is_some_and(|t| {
+            matches!(t.kind, Kind::Number | Kind::Close) || (t.kind == Kind::Word && !called(k))
+        })
+    };
+    let starts_value = |k: usize| {
+        tokens
+            .get(k)
+            .is_some_and(|t| matches!(t.kind, Kind::Number | Kind::Word | Kind::Open))
+    };
+    let mut found = Vec::new();
+    for (k, token) in tokens.iter().enumerate() {
+        if token.kind != Kind::Unknown {
+            continue;
+        }
+        let previous = k.checked_sub(1).and_then(|p| tokens.get(p));
+        let hint = match (token.text, previous) {
+            ("°", Some(number)) if number.kind == Kind::Number => {
+                format!("; write degrees as {}*deg", number.text)
+            }
+            ("°", _) => "; write degrees as 90*deg".into(),
+            ("=", _) => "; compare with ==".into(),
+            _ => " (a formula has + - * / ^, comparisons, parentheses and commas)".into(),
         };
-        return Some(format!(
-            "`{}` at column {} is not part of a formula{hint}",
-            token.text, token.column
-        ));
+        // Between two values it stands for an operator; anywhere else it is dropped.
+        let between = k > 0 && ends_value(k - 1) && starts_value(k + 1);
+        let edit = if between {
+            Edit::Replace(k, Kind::Operator("*"), token.text)
+        } else {
+            Edit::Remove(k)
+        };
+        found.push(Mistake {
+            reason: format!(
+                "`{}` at column {} is not part of a formula{hint}",
+                token.text, token.column
+            ),
+            edits: vec![edit],
+        });
     }
     // Parentheses.
     let mut open: Vec<usize> = Vec::new();
-    for token in tokens {
+    for (k, token) in tokens.iter().enumerate() {
         match token.kind {
-            Kind::Open => open.push(token.column),
-            Kind::Close if open.pop().is_none() => {
-                return Some(format!("the ')' at column {} closes nothing", token.column));
-            }
+            Kind::Open => open.push(k),
+            Kind::Close if open.pop().is_none() => found.push(Mistake {
+                reason: format!("the ')' at column {} closes nothing", token.column),
+                edits: vec![Edit::Remove(k)],
+            }),
             _ => {}
         }
     }
-    if let Some(column) = open.first() {
-        return Some(format!("the '(' at column {column} is never closed"));
+    for &k in &open {
+        found.push(Mistake {
+            reason: format!("the '(' at column {} is never closed", tokens[k].column),
+            edits: vec![Edit::Insert(tokens.len(), Kind::Close, ")")],
+        });
     }
+    let mut skip = None;
     for (k, token) in tokens.iter().enumerate() {
+        if skip == Some(k) {
+            continue;
+        }
         let next = tokens.get(k + 1);
-        match &token.kind {
-            Kind::Operator("**") => {
-                return Some(format!(
-                    "use ^ for powers, not ** (column {})",
-                    token.column
-                ));
+        // `90 deg`, `90degrees`: one mistake, not an unknown name and a missing operator.
+        if token.kind == Kind::Number
+            && let Some(word) = next
+            && word.kind == Kind::Word
+            && DEGREE_WORDS.contains(&word.text)
+            && !called(k + 1)
+        {
+            let mut edits = vec![Edit::Insert(k + 1, Kind::Operator("*"), "*")];
+            if word.text != "deg" {
+                edits.push(Edit::Replace(k + 1, Kind::Word, "deg"));
             }
+            let space = if word.column == token.column + token.text.chars().count() {
+                ""
+            } else {
+                " "
+            };
+            found.push(Mistake {
+                reason: format!(
+                    "`{}{space}{}` at column {}: write degrees as {}*deg",
+                    token.text, word.text, token.column, token.text
+                ),
+                edits,
+            });
+            skip = Some(k + 1);
+            continue;
+        }
+        match &token.kind {
+            Kind::Operator("**") => found.push(Mistake {
+                reason: format!("use ^ for powers, not ** (column {})", token.column),
+                edits: vec![Edit::Replace(k, Kind::Operator("^"), token.text)],
+            }),
             Kind::Word => {
                 let word = token.text;
-                let called = next.is_some_and(|n| n.kind == Kind::Open);
-                let known = if called {
+                let is_called = called(k);
+                let known = if is_called {
                     functions.contains(&word)
                 } else {
                     names.contains(&word) || functions.contains(&word)
                 };
                 if !known {
-                    let (what, pool): (&str, Vec<&str>) = if called {
-                        ("function", functions.to_vec())
-                    } else {
-                        ("name", names.to_vec())
-                    };
-                    let mut sentence =
-                        format!("unknown {what} `{word}` at column {}", token.column);
-                    let joint_variable = ["theta", "omega"].iter().any(|prefix| {
-                        word.strip_prefix(prefix)
-                            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+                    found.push(Mistake {
+                        reason: unknown_word(
+                            word,
+                            token.column,
+                            is_called,
+                            functions,
+                            names,
+                            available,
+                        ),
+                        edits: vec![if is_called {
+                            Edit::Replace(k, Kind::Word, stand_in_function(tokens, k + 1))
+                        } else {
+                            Edit::Replace(k, Kind::Number, "1")
+                        }],
                     });
-                    if joint_variable && !called {
-                        sentence.push_str(&format!(
-                            ", a joint the arm does not have (a formula may read {available})"
-                        ));
-                    } else if let Some(near) = nearest(word, &pool) {
-                        sentence.push_str(&format!("; did you mean `{near}`?"));
-                    } else if !called {
-                        sentence.push_str(&format!(" (a formula may read {available})"));
-                    }
-                    return Some(sentence);
                 }
             }
             _ => {}
         }
         // Two values side by side: `10 sin(t)`, `2t`, `(t)(t)`.
-        if let Some(next) = next {
-            let ends_value = matches!(token.kind, Kind::Number | Kind::Close)
-                || (token.kind == Kind::Word
-                    && !(functions.contains(&token.text) && next.kind == Kind::Open));
-            let starts_value = matches!(next.kind, Kind::Number | Kind::Word | Kind::Open);
-            if ends_value && starts_value {
-                return Some(format!(
+        if let Some(next) = next
+            && ends_value(k)
+            && starts_value(k + 1)
+        {
+            found.push(Mistake {
+                reason: format!(
                     "missing an operator between `{}` and `{}` (column {})",
                     token.text, next.text, next.column
-                ));
+                ),
+                edits: vec![Edit::Insert(k + 1, Kind::Operator("*"), "*")],
+            });
+        }
+    }
+    found
+}
+
+/// "unknown function `sinn` at column 4; did you mean `sin`?", or of a name.
+fn unknown_word(
+    word: &str,
+    column: usize,
+    called: bool,
+    functions: &[&str],
+    names: &[&str],
+    available: &str,
+) -> String {
+    let (what, pool) = if called {
+        ("function", functions)
+    } else {
+        ("name", names)
+    };
+    let mut sentence = format!("unknown {what} `{word}` at column {column}");
+    let joint_variable = ["theta", "omega"].iter().any(|prefix| {
+        word.strip_prefix(prefix)
+            .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+    });
+    if joint_variable && !called {
+        sentence.push_str(&format!(
+            ", a joint the arm does not have (a formula may read {available})"
+        ));
+    } else if let Some(near) = nearest(word, pool) {
+        sentence.push_str(&format!("; did you mean `{near}`?"));
+    } else if !called {
+        sentence.push_str(&format!(" (a formula may read {available})"));
+    }
+    sentence
+}
+
+/// A known function taking as many values as the call whose `(` is at `open` passes, to
+/// stand in for an unknown one: `abs` for one value (or none), `max` for more.
+fn stand_in_function(tokens: &[Token<'_>], open: usize) -> &'static str {
+    let mut depth = 0usize;
+    let mut commas = 0;
+    for token in &tokens[open..] {
+        match token.kind {
+            Kind::Open => depth += 1,
+            Kind::Close => {
+                depth -= 1;
+                if depth == 0 {
+                    break;
+                }
+            }
+            Kind::Comma if depth == 1 => commas += 1,
+            _ => {}
+        }
+    }
+    if commas == 0 { "abs" } else { "max" }
+}
+
+/// `tokens` with the edits of `mistakes` made: what the parser reads to find the problems
+/// that remain. An inserted token takes the column of the token it goes before.
+pub fn mend<'a>(tokens: &[Token<'a>], mistakes: &[Mistake<'a>]) -> Vec<Token<'a>> {
+    let mut replaced: Vec<Option<Token<'a>>> = tokens.iter().cloned().map(Some).collect();
+    let mut inserted: Vec<Vec<Token<'a>>> = vec![Vec::new(); tokens.len() + 1];
+    let end_column = tokens
+        .last()
+        .map_or(1, |t| t.column + t.text.chars().count());
+    for edit in mistakes.iter().flat_map(|m| &m.edits) {
+        match *edit {
+            Edit::Replace(k, kind, text) => {
+                if let Some(Some(token)) = replaced.get_mut(k) {
+                    token.kind = kind;
+                    token.text = text;
+                }
+            }
+            Edit::Remove(k) => {
+                if let Some(slot) = replaced.get_mut(k) {
+                    *slot = None;
+                }
+            }
+            Edit::Insert(k, kind, text) => {
+                let column = tokens.get(k).map_or(end_column, |t| t.column);
+                if let Some(list) = inserted.get_mut(k) {
+                    list.push(Token { kind, text, column });
+                }
             }
         }
     }
-    None
+    let mut mended = Vec::with_capacity(tokens.len() + 4);
+    for (k, token) in replaced.into_iter().enumerate() {
+        mended.append(&mut inserted[k]);
+        mended.extend(token);
+    }
+    mended.append(&mut inserted[tokens.len()]);
+    mended
 }
 
 /// The valid name closest to `word`: the same letters in another case, else one within an
@@ -174,6 +370,79 @@ mod tests {
             said("2t").unwrap(),
             "missing an operator between `2` and `t` (column 2)"
         );
+    }
+
+    fn all(text: &str) -> Vec<String> {
+        mistakes(
+            &super::super::lex::tokenize(text),
+            &FUNCTIONS,
+            &NAMES,
+            "t, theta1",
+        )
+        .into_iter()
+        .map(|m| m.reason)
+        .collect()
+    }
+
+    fn mended(text: &str) -> String {
+        let tokens = super::super::lex::tokenize(text);
+        let found = mistakes(&tokens, &FUNCTIONS, &NAMES, "t, theta1");
+        mend(&tokens, &found)
+            .iter()
+            .map(|t| match t.kind {
+                Kind::Operator(op) => op,
+                _ => t.text,
+            })
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
+    #[test]
+    fn independent_mistakes_are_all_found_and_none_twice() {
+        assert_eq!(
+            all("12*sinn(2*t) + 3*t**2"),
+            [
+                "unknown function `sinn` at column 4; did you mean `sin`?",
+                "use ^ for powers, not ** (column 19)"
+            ]
+        );
+        // An unknown function is not also a value missing an operator before its `(`.
+        assert_eq!(all("foo(t) + 1").len(), 1);
+        // `90 deg` is one mistake, not a missing operator and an unknown name.
+        assert_eq!(
+            all("90 degrees + 2t"),
+            [
+                "`90 degrees` at column 1: write degrees as 90*deg",
+                "missing an operator between `2` and `t` (column 15)"
+            ]
+        );
+        assert_eq!(
+            all("45°"),
+            ["`°` at column 3 is not part of a formula; write degrees as 45*deg"]
+        );
+        assert_eq!(
+            all("((t"),
+            [
+                "the '(' at column 1 is never closed",
+                "the '(' at column 2 is never closed"
+            ]
+        );
+        assert_eq!(all("10*sin(2*t)"), Vec::<String>::new());
+    }
+
+    #[test]
+    fn mended_formulas_read_without_the_mistakes() {
+        assert_eq!(
+            mended("12*sinn(2*t) + 3*t**2"),
+            "12 * abs ( 2 * t ) + 3 * t ^ 2"
+        );
+        assert_eq!(mended("hypt(t, 1) + zz"), "max ( t , 1 ) + 1");
+        assert_eq!(mended("90deg"), "90 * deg");
+        assert_eq!(mended("90 degrees"), "90 * deg");
+        assert_eq!(mended("t % 2"), "t * 2");
+        assert_eq!(mended("90° + t"), "90 + t");
+        assert_eq!(mended("t) + (t"), "t + ( t )");
+        assert_eq!(mended("2t"), "2 * t");
     }
 
     #[test]

@@ -86,10 +86,27 @@ impl Expression {
             reason,
         };
         let tokens = lex::tokenize(text);
-        if let Some(reason) = lint::lint(&tokens, &functions, &names, available) {
-            return Err(mistake(reason));
+        let found = lint::mistakes(&tokens, &functions, &names, available);
+        let mut reasons: Vec<String> = found.iter().map(|m| m.reason.clone()).collect();
+        let mendable = found.iter().all(|m| !m.edits.is_empty());
+        // The parser reads the formula with the linter's mistakes mended, so that what it
+        // still finds is a problem of its own (a missing value, a chained comparison, a
+        // call with the wrong count), not an echo of one already said.
+        let compiled = if mendable {
+            compile::compile(&lint::mend(&tokens, &found), variables)
+        } else {
+            Err(String::new())
+        };
+        if let Err(reason) = &compiled
+            && !reason.is_empty()
+            && !reasons.contains(reason)
+        {
+            reasons.push(reason.clone());
         }
-        let program = compile::compile(&tokens, variables).map_err(mistake)?;
+        let program = match compiled {
+            Ok(program) if reasons.is_empty() => program,
+            _ => return Err(mistake(joined(reasons))),
+        };
         if let Some(value) = program.as_constant() {
             if !value.is_finite() {
                 return Err(ExprError::NotFinite {
@@ -136,6 +153,22 @@ impl Expression {
         match self.kind {
             Kind::Constant(value) => Some(value),
             Kind::Formula(_) => None,
+        }
+    }
+}
+
+/// One problem as it is; several numbered on one line: "2 problems: (1) … (2) …".
+fn joined(mut reasons: Vec<String>) -> String {
+    match reasons.len() {
+        0 => "cannot be read".into(),
+        1 => reasons.remove(0),
+        n => {
+            let listed: Vec<String> = reasons
+                .iter()
+                .enumerate()
+                .map(|(i, reason)| format!("({}) {reason}", i + 1))
+                .collect();
+            format!("{n} problems: {}", listed.join(" "))
         }
     }
 }

@@ -190,7 +190,21 @@ fn problems_list(md: &mut String, problems: &[String]) {
     if problems.is_empty() {
         return;
     }
-    md.push_str(&format!("\n**{}:**\n\n", count(problems.len(), "problem")));
+    // Warnings (`warning: …`) are counted apart: they do not fail the render.
+    let warnings = problems
+        .iter()
+        .filter(|p| p.starts_with("warning: "))
+        .count();
+    let heading = match (problems.len() - warnings, warnings) {
+        (errors, 0) => count(errors, "problem"),
+        (0, warnings) => count(warnings, "warning"),
+        (errors, warnings) => format!(
+            "{}, {}",
+            count(errors, "problem"),
+            count(warnings, "warning")
+        ),
+    };
+    md.push_str(&format!("\n**{heading}:**\n\n"));
     for problem in problems {
         md.push_str(&format!("- {}\n", cell(problem)));
     }

@@ -40,7 +40,9 @@ pub struct BatchReport {
     pub invalid: Vec<String>,
     /// One line per scenario that failed while rendering (exit 1).
     pub failed: Vec<String>,
-    /// One line per output that left something out for want of room (exit 0).
+    /// One line per plain number of a scenario that reads like a slip of units
+    /// ([`Scenario::warnings`]), then per output that left something out for want of room,
+    /// scenario by scenario (exit 0).
     pub warnings: Vec<String>,
     /// Every artifact of the scenarios rendered, in scenario and output order.
     pub artifacts: Vec<Artifact>,
@@ -122,7 +124,11 @@ pub fn render_batch(
             result
         })
         .collect();
-    for result in results {
+    for (scenario, result) in scenarios.iter().zip(results) {
+        // Said whether or not the run went well: a wrong start may be why it failed.
+        report
+            .warnings
+            .extend(scenario.warnings.iter().map(ToString::to_string));
         match result {
             Ok((artifacts, warnings)) => {
                 report.rendered += 1;

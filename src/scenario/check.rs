@@ -8,6 +8,7 @@ use crate::trajectory::FrameClock;
 
 use super::fields::Checker;
 use super::raw::{RawMethod, RawScenario, RawSolver, RawVariant};
+use super::warning::Quantity;
 use super::{
     Joint, MAX_FRAMES, MAX_JOINTS, MAX_VARIANTS, ModelKind, Scenario, ScenarioError, Variant,
     joints, outputs,
@@ -48,6 +49,10 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
         let mut initial = Vec::with_capacity(raw.joints.len());
         for (i, joint) in raw.joints.iter().enumerate() {
             let field = |name: &str| format!("joints[{i}].{name}");
+            self.notes
+                .constant(&field("angle"), Quantity::Angle, joint.angle.as_ref());
+            self.notes
+                .constant(&field("velocity"), Quantity::Rate, joint.velocity.as_ref());
             initial.push((
                 self.constant(&field("angle"), joint.angle.as_ref())?,
                 self.constant(&field("velocity"), joint.velocity.as_ref())?,
@@ -122,6 +127,7 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
                 .map(|j| j.drive.torque.as_constant().is_none())
                 .collect(),
             duration,
+            notes: &self.notes,
         };
         let outputs = outputs::check_outputs(raw.outputs, &context)
             .or_else(|(field, message)| self.fail(field, message))?;
@@ -136,6 +142,7 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
             solver,
             outputs,
             variants,
+            warnings: self.notes.warnings(self.path),
         })
     }
 
@@ -158,10 +165,10 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
         }
         for (i, variant) in raw.unwrap_or_default().into_iter().enumerate() {
             let kind = variant.model.unwrap_or(model);
-            let angle_offset = self.constant(
-                &format!("variants[{i}].angle_offset"),
-                variant.angle_offset.as_ref(),
-            )?;
+            let field = format!("variants[{i}].angle_offset");
+            self.notes
+                .constant(&field, Quantity::Angle, variant.angle_offset.as_ref());
+            let angle_offset = self.constant(&field, variant.angle_offset.as_ref())?;
             let label = variant
                 .label
                 .unwrap_or_else(|| super::variant_label(model, kind, angle_offset, false));

@@ -3,12 +3,15 @@
 
 use std::path::Path;
 
+use super::warning::Notes;
 use super::{ScenarioError, constant};
 
 /// Turns raw values into checked ones, one field at a time.
 pub(super) struct Checker<'a, E: Fn(String, String) -> ScenarioError> {
     pub(super) path: &'a Path,
     pub(super) errors: E,
+    /// Warnings noted along the way (`warning.rs`).
+    pub(super) notes: Notes,
 }
 
 impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {

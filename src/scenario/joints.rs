@@ -5,6 +5,7 @@ use serde::Deserialize;
 
 use super::ScenarioError;
 use super::fields::Checker;
+use super::warning::Quantity;
 use crate::drive::{
     Controller, DEFAULT_STICK_VELOCITY, DEFAULT_STRIBECK_VELOCITY, Friction, JointDrive, Motor,
 };
@@ -239,6 +240,13 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
         context: &FormulaContext,
     ) -> Result<Controller, ScenarioError> {
         let field = |name: &str| format!("{field}.{name}");
+        self.notes
+            .value(&field("target"), Quantity::Angle, Some(&raw.target));
+        self.notes.value(
+            &field("target_rate"),
+            Quantity::Rate,
+            raw.target_rate.as_ref(),
+        );
         Ok(Controller {
             target: self.formula(&field("target"), Some(raw.target), "rad", context)?,
             target_rate: raw

@@ -5,7 +5,9 @@
 use std::path::Path;
 
 use super::fields::Checker;
-use super::hints::{layout_hint, location, with_suggestion};
+use super::hints::{
+    JOINT_FIELDS, degrees_hint, joint_fields_at_top, layout_hint, location, with_suggestion,
+};
 use super::raw::RawScenario;
 use super::{MAX_FILE_BYTES, Scenario, ScenarioError};
 
@@ -89,8 +91,10 @@ impl Scenario {
             field,
             message,
         };
-        let deserializer = toml::Deserializer::parse(text)
-            .map_err(|e| error(location(text, e.span()), e.message().to_string()))?;
+        let deserializer = toml::Deserializer::parse(text).map_err(|e| {
+            let hint = degrees_hint(text, e.span());
+            error(location(text, e.span()), e.message().to_string() + &hint)
+        })?;
         let raw: RawScenario = serde_path_to_error::deserialize(deserializer).map_err(|e| {
             let path = e.path().to_string();
             let inner = e.into_inner();
@@ -106,6 +110,15 @@ impl Scenario {
                 };
                 return error(field, "is required but missing".into());
             }
+            let top_unknown = message
+                .strip_prefix("unknown field `")
+                .and_then(|rest| rest.split_once('`'))
+                .filter(|(name, _)| (path == "." || path == *name) && JOINT_FIELDS.contains(name));
+            if top_unknown.is_some()
+                && let Some((fields, message)) = joint_fields_at_top(text)
+            {
+                return error(fields, message);
+            }
             let field = if path == "." {
                 location(text, inner.span())
             } else {
@@ -117,6 +130,7 @@ impl Scenario {
         Checker {
             path,
             errors: error,
+            notes: Default::default(),
         }
         .scenario(raw)
     }

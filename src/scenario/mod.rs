@@ -28,8 +28,10 @@ mod joints;
 mod load;
 mod outputs;
 mod raw;
+mod warning;
 
 pub use load::MAX_PROBLEMS;
+pub use warning::{MAX_PLAIN_ANGLE, MAX_PLAIN_RATE, MAX_PLAIN_VIEW_ANGLE, ScenarioWarning};
 
 pub use outputs::{
     Animation, Basins, Composed, DEFAULT_MP4_QUALITY, Direction, Format, Legend, MAX_PIXEL_SIDE,
@@ -151,6 +153,9 @@ pub struct Scenario {
     pub outputs: Vec<Output>,
     /// Other runs drawn beside this one (from `compare` and `[[variants]]`).
     pub variants: Vec<Variant>,
+    /// Plain numbers that read like a slip of units (`angle = 90`), in the order of the
+    /// file's fields: the scenario runs, and commands print these.
+    pub warnings: Vec<ScenarioWarning>,
 }
 /// The most variants one scenario may draw.
 pub const MAX_VARIANTS: usize = 8;

@@ -261,6 +261,8 @@ pub(super) struct Context<'a> {
     pub formula_torques: Vec<bool>,
     /// Simulated time, s.
     pub duration: f64,
+    /// Where plain numbers that read like a slip of units are noted.
+    pub notes: &'a super::warning::Notes,
 }
 
 /// A field error: field path and message.

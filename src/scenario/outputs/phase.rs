@@ -3,6 +3,7 @@
 
 use super::constant::Constant;
 use super::{Context, FieldError, OutputKind, RawOutput, check_joint};
+use crate::scenario::warning::Quantity;
 
 /// Most arrows along one side of a phase-plane grid.
 pub const MAX_ARROWS: u32 = 200;
@@ -88,6 +89,17 @@ pub(super) fn check_plane(
                 .map_err(|m| (field(&format!("{name}[1]")), m))?,
         ]),
     };
+    // A view may span turns (an arm over the top); its plain ends warn only far past one.
+    for (name, quantity, given) in [
+        ("theta", Quantity::ViewAngle, &raw.theta),
+        ("omega", Quantity::Rate, &raw.omega),
+    ] {
+        for (k, end) in given.iter().flatten().enumerate() {
+            context
+                .notes
+                .constant(&field(&format!("{name}[{k}]")), quantity, Some(end));
+        }
+    }
     let theta = finite_range(
         "theta",
         ends(
@@ -124,6 +136,13 @@ pub(super) fn check_plane(
             let mut checked = Vec::with_capacity(list.len());
             for (k, start) in list.iter().enumerate() {
                 let value = |name: &str, c: &Constant| {
+                    let quantity = if name == "angle" {
+                        Quantity::Angle
+                    } else {
+                        Quantity::Rate
+                    };
+                    let at = field(&format!("trajectories[{k}].{name}"));
+                    context.notes.constant(&at, quantity, Some(c));
                     c.value()
                         .map_err(|m| (field(&format!("trajectories[{k}].{name}")), m))
                 };
