@@ -41,7 +41,7 @@ fn warnings(stderr: &[u8]) -> Vec<String> {
 }
 
 const NINETY: &str = "duration = 1.0\nmodel = \"rigid\"\n[[joints]]\nlength = 1.0\nmass = 1.0\n\
-                      angle = 90\n[[outputs]]\nkind = \"phase\"\nfile = \"p.png\"\nsize = [200, 160]\n";
+                      angle = 90\n[[outputs]]\nkind = \"phase\"\nfile = \"p.png\"\n";
 
 #[test]
 fn a_plain_angle_past_a_turn_warns_and_the_run_goes_on() {
@@ -57,7 +57,7 @@ fn a_plain_angle_past_a_turn_warns_and_the_run_goes_on() {
     assert_eq!(output.status.code(), Some(0), "{output:?}");
     let line = expected(&file, "joints[0].angle", 90.0, false);
     assert!(line.contains("(5157°)"), "{line}");
-    assert_eq!(warnings(&output.stderr), [line.clone()]);
+    assert_eq!(warnings(&output.stderr), std::slice::from_ref(&line));
     // The run went on from 90 rad: the PNG is written, and the summary's initial energy is
     // m g L sin(90 rad) (m = L = 1, at rest), not m g L sin(90°).
     let png = std::fs::read(out.join("ninety/p.png")).unwrap();

@@ -101,10 +101,12 @@ impl Notes {
         }
     }
 
-    /// The warnings noted, for `file`.
+    /// The warnings noted, for `file`, in the order a file lists its tables: joints, then
+    /// variants, then outputs, each by its index (within one, in the order checked).
     pub(super) fn warnings(&self, file: &std::path::Path) -> Vec<ScenarioWarning> {
-        self.0
-            .borrow()
+        let mut noted = self.0.borrow().clone();
+        noted.sort_by_key(|(field, _)| table_order(field));
+        noted
             .iter()
             .map(|(field, message)| ScenarioWarning {
                 file: file.to_path_buf(),
@@ -113,6 +115,21 @@ impl Notes {
             })
             .collect()
     }
+}
+
+/// Where the table of `field` ("joints[2].angle") comes in a file: its list's place among
+/// joints, variants and outputs, then its index.
+fn table_order(field: &str) -> (usize, usize) {
+    let (list, rest) = field.split_once('[').unwrap_or((field, ""));
+    let index = rest
+        .split_once(']')
+        .and_then(|(index, _)| index.parse().ok())
+        .unwrap_or(0);
+    let list = ["joints", "variants", "outputs"]
+        .iter()
+        .position(|name| *name == list)
+        .unwrap_or(3);
+    (list, index)
 }
 
 #[cfg(test)]
