@@ -125,6 +125,7 @@ pub fn mistakes<'a>(
             edits: vec![Edit::Insert(tokens.len(), Kind::Close, ")")],
         });
     }
+    let commas = commas_within(tokens);
     let mut skip = None;
     for (k, token) in tokens.iter().enumerate() {
         if skip == Some(k) {
@@ -181,7 +182,7 @@ pub fn mistakes<'a>(
                             available,
                         ),
                         edits: vec![if is_called {
-                            Edit::Replace(k, Kind::Word, stand_in_function(tokens, k + 1))
+                            Edit::Replace(k, Kind::Word, stand_in_function(commas[k + 1]))
                         } else {
                             Edit::Replace(k, Kind::Number, "1")
                         }],
@@ -238,24 +239,31 @@ fn unknown_word(
     sentence
 }
 
-/// A known function taking as many values as the call whose `(` is at `open` passes, to
-/// stand in for an unknown one: `abs` for one value (or none), `max` for more.
-fn stand_in_function(tokens: &[Token<'_>], open: usize) -> &'static str {
-    let mut depth = 0usize;
-    let mut commas = 0;
-    for token in &tokens[open..] {
+/// For each token that is a `(`, how many top-level commas its parentheses hold (0 for
+/// any other token): one pass, so that finding every unknown function stays linear.
+fn commas_within(tokens: &[Token<'_>]) -> Vec<usize> {
+    let mut commas = vec![0; tokens.len()];
+    let mut open: Vec<usize> = Vec::new();
+    for (k, token) in tokens.iter().enumerate() {
         match token.kind {
-            Kind::Open => depth += 1,
+            Kind::Open => open.push(k),
             Kind::Close => {
-                depth -= 1;
-                if depth == 0 {
-                    break;
+                open.pop();
+            }
+            Kind::Comma => {
+                if let Some(&at) = open.last() {
+                    commas[at] += 1;
                 }
             }
-            Kind::Comma if depth == 1 => commas += 1,
             _ => {}
         }
     }
+    commas
+}
+
+/// A known function taking as many values as a call with `commas` top-level commas
+/// passes, to stand in for an unknown one: `abs` for one value (or none), `max` for more.
+fn stand_in_function(commas: usize) -> &'static str {
     if commas == 0 { "abs" } else { "max" }
 }
 

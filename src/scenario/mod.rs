@@ -153,8 +153,8 @@ pub struct Scenario {
     pub outputs: Vec<Output>,
     /// Other runs drawn beside this one (from `compare` and `[[variants]]`).
     pub variants: Vec<Variant>,
-    /// Plain numbers that read like a slip of units (`angle = 90`), in the order of the
-    /// file's fields: the scenario runs, and commands print these.
+    /// Plain numbers that read like a slip of units (`angle = 90`), joints' first, then
+    /// variants' and outputs': the scenario runs, and commands print these.
     pub warnings: Vec<ScenarioWarning>,
 }
 /// The most variants one scenario may draw.
