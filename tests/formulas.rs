@@ -358,6 +358,14 @@ fn parsing_is_linear_and_nesting_is_bounded() {
         "{}",
         &refused[refused.len() - 80..]
     );
+    // Every mistake is found in one pass too, and the error lists the first ten.
+    let unknown = format!("{}t{}", "sinn(".repeat(50_000), ")".repeat(50_000));
+    let refused = Expression::parse(&unknown, &["t"]).unwrap_err().to_string();
+    assert!(refused.contains(": 50001 problems: (1) unknown function `sinn` at column 1;"));
+    assert!(refused.ends_with("… and 49991 more"), "{refused}");
+    // Beside the formula it quotes.
+    let said = refused.len() - unknown.len();
+    assert!(said < 2_000, "{said} characters");
     let deep = format!("{}t{}", "min(1, ".repeat(200), ")".repeat(200));
     assert_eq!(Expression::parse(&deep, &["t"]).unwrap().eval(&[2.0]), 1.0);
 }

@@ -157,17 +157,25 @@ impl Expression {
     }
 }
 
-/// One problem as it is; several numbered on one line: "2 problems: (1) … (2) …".
+/// The most problems of one formula its error lists; the rest are counted.
+pub const MAX_LISTED: usize = 10;
+
+/// One problem as it is; several numbered on one line: "2 problems: (1) … (2) …", the
+/// first [`MAX_LISTED`] of them, then "… and N more".
 fn joined(mut reasons: Vec<String>) -> String {
     match reasons.len() {
         0 => "cannot be read".into(),
         1 => reasons.remove(0),
         n => {
-            let listed: Vec<String> = reasons
+            let mut listed: Vec<String> = reasons
                 .iter()
+                .take(MAX_LISTED)
                 .enumerate()
                 .map(|(i, reason)| format!("({}) {reason}", i + 1))
                 .collect();
+            if n > MAX_LISTED {
+                listed.push(format!("… and {} more", n - MAX_LISTED));
+            }
             format!("{n} problems: {}", listed.join(" "))
         }
     }
