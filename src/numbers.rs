@@ -45,6 +45,25 @@ pub fn significant(v: f64) -> String {
     trimmed(fixed(round_to(v, decimals as i32), decimals))
 }
 
+/// The interval [`low`, `high`] as "9.7–9.8" (an en dash): both ends with the fewest
+/// decimals (at most 12) that write each of them to a millionth of `high − low`, so a
+/// bracket of a step 0.01 wide reads "15.69–15.70" and one of 0.25 "9.75–10.00".
+pub fn bracket(low: f64, high: f64) -> String {
+    let width = (high - low).abs();
+    let decimals = (0..=12)
+        .find(|&d| {
+            [low, high]
+                .iter()
+                .all(|v| (round_to(*v, d) - v).abs() <= 1e-6 * width)
+        })
+        .unwrap_or(12);
+    format!(
+        "{}–{}",
+        fixed(low, decimals as usize),
+        fixed(high, decimals as usize)
+    )
+}
+
 /// `text` without trailing zeros after its decimal point, nor the point itself then.
 fn trimmed(text: String) -> String {
     if text.contains('.') {
@@ -95,6 +114,15 @@ pub fn superscript(n: i32) -> String {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn brackets_keep_the_decimals_of_their_step() {
+        assert_eq!(bracket(9.700000000000001, 9.8), "9.7–9.8");
+        assert_eq!(bracket(15.69, 15.700000000000001), "15.69–15.70");
+        assert_eq!(bracket(9.75, 10.0), "9.75–10.00");
+        assert_eq!(bracket(-0.5, 0.5), "\u{2212}0.5–0.5");
+        assert_eq!(bracket(1.0, 2.0), "1–2");
+    }
+
     use super::*;
 
     #[test]

@@ -4,6 +4,7 @@ use serde::Serialize;
 
 use crate::analysis::AveragingWindow;
 use crate::analysis::rotation::{Rotation, steady_rotation};
+use crate::arm::statics::Equilibrium;
 use crate::scenario::Scenario;
 pub use crate::trajectory::RunError;
 use crate::trajectory::Trajectory;
@@ -38,12 +39,20 @@ pub struct Summary {
     pub window: f64,
     pub joints: Vec<JointSummary>,
     pub energy: EnergySummary,
+    /// θ*, where a one-joint arm under a constant torque can rest (τ = m g L cos θ*), with
+    /// stability, lowest angle first; left out where that is not the question (two or more
+    /// joints, a torque that is a formula of time or state, a motor or a controller: see
+    /// [`Scenario::equilibria`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub equilibria: Option<Vec<Equilibrium>>,
 }
 
 #[derive(Debug, Clone, Serialize)]
 pub struct JointSummary {
     /// Absolute angle at the end, rad.
     pub final_angle: f64,
+    /// The joint's own angle at the end, θᵢ − θᵢ₋₁ (θ₁ for the first joint), rad.
+    pub joint_angle: f64,
     /// Angular velocity at the end, rad/s.
     pub final_velocity: f64,
     /// (θ(T) − θ(T − window)) / window, rad/s.
@@ -118,6 +127,11 @@ pub fn simulate<E: From<RunError>>(
             .enumerate()
             .map(|(i, &start)| JointSummary {
                 final_angle: last_state[2 * i],
+                joint_angle: if i == 0 {
+                    last_state[0]
+                } else {
+                    last_state[2 * i] - last_state[2 * (i - 1)]
+                },
                 final_velocity: last_state[2 * i + 1],
                 terminal_velocity: averaging.average_velocity(start, last_state[2 * i]),
                 rotation: steady_rotation(system, &last_state, clock.end()),
@@ -127,5 +141,6 @@ pub fn simulate<E: From<RunError>>(
             initial: arm.energy(&y0).total(),
             last: arm.energy(&last_state).total(),
         },
+        equilibria: scenario.equilibria(),
     })
 }

@@ -290,3 +290,75 @@ fn runs_that_do_not_end_rotating_have_no_rotation() {
         );
     }
 }
+
+/// `armsim simulate` of the scenario `text` (written to a temporary file), its summary as
+/// JSON.
+fn summary_of(text: &str) -> serde_json::Value {
+    let folder = tempfile::tempdir().unwrap();
+    let file = folder.path().join("s.toml");
+    std::fs::write(&file, text).unwrap();
+    let output = common::armsim()
+        .arg("simulate")
+        .arg(&file)
+        .args(["--summary", "-"])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{output:?}");
+    serde_json::from_slice(&output.stdout).unwrap()
+}
+
+#[test]
+fn the_summary_lists_where_a_constant_torque_balances_gravity() {
+    // m g L = 1.5 · 9.81 · 0.8 = 11.772 N·m; τ = 4 N·m balances it at cos θ* = τ/(m g L):
+    // below the horizontal (stable, the well's bottom) and above it (the saddle).
+    let one_joint = |torque: &str| {
+        format!(
+            "duration = 150\nfps = 1\n[[joints]]\nlength = 0.8\nmass = 1.5\nfriction = 0.3\ntorque = {torque}\nangle = -1.3\n"
+        )
+    };
+    let summary = summary_of(&one_joint("4"));
+    let root = (4.0f64 / (1.5 * 9.81 * 0.8)).acos();
+    let equilibria = summary["equilibria"].as_array().expect("equilibria listed");
+    let found: Vec<(f64, bool)> = equilibria
+        .iter()
+        .map(|e| {
+            (
+                e["angle"].as_f64().unwrap(),
+                e["stable"].as_bool().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(found.len(), 2, "{found:?}");
+    assert!((found[0].0 + root).abs() < 1e-12 && found[0].1, "{found:?}");
+    assert!((found[1].0 - root).abs() < 1e-12 && !found[1].1, "{found:?}");
+    // The stable one is where the run comes to rest.
+    let settled = summary["joints"][0]["final_angle"].as_f64().unwrap();
+    assert!((settled + root).abs() < 1e-6, "{settled} vs {}", -root);
+    // The saddle is not: started a hundredth of a radian above it, the arm leaves.
+    let above = summary_of(&one_joint("4").replace("angle = -1.3", &format!("angle = {}", root + 0.01)));
+    let left = above["joints"][0]["final_angle"].as_f64().unwrap();
+    assert!((left - root).abs() > 0.5, "{left} stayed near {root}");
+    // Beyond m g L nothing balances; a torque of time has no fixed balance to list.
+    assert_eq!(summary_of(&one_joint("12"))["equilibria"], serde_json::json!([]));
+    let varying = summary_of(&one_joint("\"4 + sin(t)\""));
+    assert!(varying.get("equilibria").is_none(), "{varying}");
+}
+
+#[test]
+fn the_summary_gives_each_joints_own_angle_beside_the_absolute_one() {
+    // The shipped swing-up reaches q₁ = 60°, q₂ = 30° (link 2 relative to link 1) with zero
+    // steady-state error: absolute θ₂ = 90°, its joint angle 30°.
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/two_joint_pd_swing_up.toml"),
+    )
+    .unwrap();
+    let summary = summary_of(&text);
+    let joint = |i: usize, field: &str| summary["joints"][i][field].as_f64().unwrap();
+    let degree = std::f64::consts::PI / 180.0;
+    assert!((joint(0, "joint_angle") - 60.0 * degree).abs() < 1e-4);
+    assert_eq!(joint(0, "joint_angle"), joint(0, "final_angle"));
+    assert!((joint(1, "final_angle") - 90.0 * degree).abs() < 1e-4);
+    assert!((joint(1, "joint_angle") - 30.0 * degree).abs() < 1e-4);
+    // Two joints: no one-joint balance to list.
+    assert!(summary.get("equilibria").is_none());
+}

@@ -6,9 +6,11 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use serde::Serialize;
+
 use crate::deadline::Deadline;
 use crate::ode::SolverError;
-use crate::scenario::{Direction, Scenario, Sweep};
+use crate::scenario::{Direction, Scenario, Start, Sweep};
 use crate::trajectory::RunError;
 use crate::trajectory::Trajectory;
 
@@ -26,8 +28,9 @@ pub struct Step {
     pub final_velocity: f64,
 }
 
-/// Every step of `spec` in run order: up (from the scenario's initial state), down (from
-/// it, or from where up ended for `both`).
+/// Every step of `spec` in run order: up (from the scenario's initial state, or at rest in
+/// the stable equilibrium of the first value for `start = "rest"`), down (the same, or from
+/// where up ended for `both`).
 pub fn sweep(scenario: &Scenario, spec: &Sweep) -> Result<Vec<Step>, RunError> {
     sweep_counting(scenario, spec, &AtomicU64::new(0))
 }
@@ -64,8 +67,8 @@ pub fn sweep_counting(
     let mut state = scenario.initial_state();
     let mut steps = Vec::with_capacity(count * runs.len());
     for (up, values) in runs {
-        if !up && spec.direction == Direction::Down {
-            state = scenario.initial_state();
+        if up || spec.direction == Direction::Down {
+            state = pass_start(scenario, spec, values[0]);
         }
         for value in values {
             if Deadline::has_passed(scenario.solver.deadline) {
@@ -98,6 +101,24 @@ pub fn sweep_counting(
     Ok(steps)
 }
 
+/// The state a pass whose first value is `first` starts from: the scenario's, or for
+/// `start = "rest"` the same with the joint at rest in its stable equilibrium at `first`
+/// (the scenario check has made sure there is one; were there none, the scenario's angle).
+fn pass_start(scenario: &Scenario, spec: &Sweep, first: f64) -> Vec<f64> {
+    let mut state = scenario.initial_state();
+    if spec.start == Start::Rest {
+        let stepped = scenario.with_parameter(spec.parameter, first);
+        let rest = stepped
+            .equilibria()
+            .and_then(|found| found.into_iter().find(|e| e.stable));
+        if let Some(rest) = rest {
+            state[0] = rest.angle;
+            state[1] = 0.0;
+        }
+    }
+    state
+}
+
 /// The CSV of a sweep: `direction,value,terminal_velocity,final_angle,final_velocity`,
 /// rows in run order.
 pub fn csv(steps: &[Step]) -> String {
@@ -115,9 +136,20 @@ pub fn csv(steps: &[Step]) -> String {
     text
 }
 
-/// Where a pass jumps: consecutive steps of which one is at rest (terminal velocity below
-/// 0.01 rad/s) and the other turning (above 0.1 rad/s), or whose terminal velocities differ
-/// by more than a quarter of the whole diagram's range.
+/// Where a pass jumps: two consecutive steps of one pass whose settled states are of
+/// different kinds, or far apart. Each step's settled state is its terminal velocity v;
+/// the kinds are at rest (|v| < 0.01 rad/s) and turning (|v| > 0.1 rad/s), with a gap
+/// between so that a slow creep is neither. A jump is
+///
+/// - a change of kind, at rest ↔ turning (the saddle-node going up, where the well that
+///   held the arm vanishes; the homoclinic torque going down, where the rotation ends), or
+/// - a change of v between the two steps of more than a quarter of the whole diagram's
+///   range (and more than 0.5 rad/s): a jump from one rotation to another, far larger than
+///   the change from step to step along a branch, which for a smooth branch shrinks with
+///   the step.
+///
+/// The jump happened somewhere between the two steps' parameter values: it is bracketed
+/// to the step, no finer.
 pub fn jumps(steps: &[Step]) -> Vec<(Step, Step)> {
     let (low, high) = steps
         .iter()
@@ -137,4 +169,58 @@ pub fn jumps(steps: &[Step]) -> Vec<(Step, Step)> {
         })
         .map(|w| (w[0], w[1]))
         .collect()
+}
+
+/// One jump of a sweep's settled branch, as the JSON beside its CSV and the figure's
+/// legend give it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Jump {
+    /// The pass, "up" or "down".
+    pub direction: &'static str,
+    /// The two consecutive parameter values between which it jumps, lower first, in the
+    /// parameter's unit.
+    pub bracket: [f64; 2],
+    /// The settled terminal velocity it jumps from (the earlier step in run order), rad/s.
+    pub from: f64,
+    /// The settled terminal velocity it jumps to, rad/s.
+    pub to: f64,
+}
+
+/// The jumps of `steps` (see [`jumps`]) in run order.
+pub fn jump_list(steps: &[Step]) -> Vec<Jump> {
+    jumps(steps)
+        .into_iter()
+        .map(|(a, b)| Jump {
+            direction: if a.up { "up" } else { "down" },
+            bracket: [a.value.min(b.value), a.value.max(b.value)],
+            from: a.terminal_velocity,
+            to: b.terminal_velocity,
+        })
+        .collect()
+}
+
+/// The JSON of a sweep's jumps: what was swept (`parameter`, `unit`, `step`, the spacing
+/// of its values) and `jumps`, each `{direction, bracket, from, to}` (see [`Jump`]).
+pub fn jumps_json(spec: &Sweep, steps: &[Step]) -> String {
+    #[derive(Serialize)]
+    struct Jumps<'a> {
+        parameter: String,
+        unit: &'a str,
+        /// The spacing of the parameter's values, in its unit.
+        step: f64,
+        /// What `from` and `to` are.
+        settled: &'a str,
+        jumps: Vec<Jump>,
+    }
+    let (from, to) = spec.values;
+    let jumps = Jumps {
+        parameter: spec.parameter.path(),
+        unit: spec.parameter.unit(),
+        step: (to - from).abs() / (spec.steps - 1) as f64,
+        settled: "terminal_velocity (rad/s)",
+        jumps: jump_list(steps),
+    };
+    let mut text = serde_json::to_string_pretty(&jumps).unwrap_or_default();
+    text.push('\n');
+    text
 }

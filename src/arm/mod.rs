@@ -2,6 +2,7 @@
 //! (positions, velocities, energy), whatever the equations of motion. Models and drives
 //! both build on it; it depends on neither.
 
+pub mod statics;
 pub mod trig;
 
 /// One link: a massless rod with a point mass at its far end.

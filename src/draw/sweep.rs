@@ -17,6 +17,8 @@ pub struct SweepLook<'a> {
     pub legend: LegendPlace,
     /// The x axis' title, e.g. "τ₁ (N·m)".
     pub parameter: String,
+    /// The parameter's unit, e.g. "N·m": the legend brackets each jump in it.
+    pub unit: String,
     /// The paper's estimate as terminal velocity per unit of the parameter (τ/(B m L²) is
     /// 1/(B m L²) times τ), drawn dashed.
     pub estimate_slope: Option<f64>,
@@ -75,16 +77,17 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
         }
     }
     let found = jumps(steps);
-    if !found.is_empty() {
+    let jump_swatch = Swatch::Marked {
+        color: style::INK.into(),
+        width: 0.75 * theme.line,
+        dash: jump_dash(&theme),
+        dot: None,
+        arrow: Some(ARROW * theme.line),
+    };
+    for label in jump_labels(&found, &look.unit) {
         entries.push(Entry {
-            swatch: Swatch::Marked {
-                color: style::INK.into(),
-                width: 0.75 * theme.line,
-                dash: jump_dash(&theme),
-                dot: None,
-                arrow: Some(ARROW * theme.line),
-            },
-            label: "jump".into(),
+            swatch: jump_swatch.clone(),
+            label,
         });
     }
     if look.estimate_slope.is_some() {
@@ -172,6 +175,30 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
         legend::draw_legend_in(canvas, &entries, at, &lt, columns);
     }
     Ok(())
+}
+
+/// Most jumps the legend names one by one; beyond, the first few and how many more.
+const NAMED_JUMPS: usize = 4;
+
+/// The legend's words for the jumps `found`: "jump up at 9.7–9.8 N·m" each (bracketed to
+/// the step: the jump lies somewhere between the two values), or for more than
+/// [`NAMED_JUMPS`] the first three and "4 more jumps".
+fn jump_labels(found: &[(Step, Step)], unit: &str) -> Vec<String> {
+    let label = |(a, b): &(Step, Step)| {
+        format!(
+            "jump {} at {} {}",
+            if a.up { "up" } else { "down" },
+            crate::numbers::bracket(a.value.min(b.value), a.value.max(b.value)),
+            super::text::literal(unit)
+        )
+    };
+    if found.len() <= NAMED_JUMPS {
+        return found.iter().map(label).collect();
+    }
+    let named = NAMED_JUMPS - 1;
+    let mut labels: Vec<String> = found[..named].iter().map(label).collect();
+    labels.push(format!("{} more jumps", found.len() - named));
+    labels
 }
 
 /// The steps, the jumps and the estimate over them, clipped to the plot.

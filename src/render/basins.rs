@@ -64,8 +64,8 @@ pub fn render(
     prepared.refine(context, output, &sheet)?;
     let artifact = context.still(output, &prepared.figure())?;
     let data = match &spec.data {
-        Some(data) => Some(context.data(data, basins::csv(&prepared.map).as_bytes())?),
-        None => None,
+        Some(data) => vec![context.data(data, basins::csv(&prepared.map).as_bytes())?],
+        None => Vec::new(),
     };
     Ok(Rendered { artifact, data })
 }

@@ -151,10 +151,11 @@ pub fn arm_layout(output: &Output, reach: f64, title: Option<&str>) -> crate::dr
     crate::draw::arm::ArmLayout::sized(output.extent(), theme(output), output.scale, reach, title)
 }
 
-/// What rendering one still output wrote: its own file and the data file beside it, if any.
+/// What rendering one still output wrote: its own file and the data files beside it (a
+/// CSV, a sweep's jumps), if any.
 pub struct Rendered {
     pub artifact: Artifact,
-    pub data: Option<Artifact>,
+    pub data: Vec<Artifact>,
 }
 
 impl Rendered {
@@ -162,7 +163,7 @@ impl Rendered {
     pub fn alone(artifact: Artifact) -> Self {
         Self {
             artifact,
-            data: None,
+            data: Vec::new(),
         }
     }
 }

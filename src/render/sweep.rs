@@ -16,6 +16,7 @@ pub struct Prepared {
     steps: Vec<Step>,
     title: Option<String>,
     parameter: String,
+    unit: String,
     estimate_slope: Option<f64>,
 }
 
@@ -27,6 +28,7 @@ impl Prepared {
                 title: self.title.as_deref(),
                 legend: LegendPlace::Best,
                 parameter: self.parameter.clone(),
+                unit: self.unit.clone(),
                 estimate_slope: self.estimate_slope,
             },
         )
@@ -42,13 +44,14 @@ pub fn render(
     let title = output.title.as_ref().or(context.scenario.title.as_ref());
     let prepared = prepare(context, output, spec, title.cloned())?;
     let artifact = context.still(output, &prepared.figure())?;
-    let data = match &spec.data {
-        Some(data) => Some(context.data(
-            data,
-            crate::analysis::sweep::csv(&prepared.steps).as_bytes(),
-        )?),
-        None => None,
-    };
+    // The CSV, and the jumps beside it (`sweep.csv` → `sweep.jumps.json`).
+    let mut data = Vec::new();
+    if let (Some(csv), Some(jumps)) = (&spec.data, spec.jumps_file()) {
+        let rows = crate::analysis::sweep::csv(&prepared.steps);
+        data.push(context.data(csv, rows.as_bytes())?);
+        let json = crate::analysis::sweep::jumps_json(spec, &prepared.steps);
+        data.push(context.data(&jumps, json.as_bytes())?);
+    }
     Ok(Rendered { artifact, data })
 }
 
@@ -80,6 +83,7 @@ pub fn prepare(
             crate::draw::text::math(&spec.parameter.symbol()),
             spec.parameter.unit()
         ),
+        unit: spec.parameter.unit().into(),
         estimate_slope: paper_estimate(scenario, spec),
     })
 }

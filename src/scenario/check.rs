@@ -121,6 +121,12 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
                 .iter()
                 .map(|j| j.drive.torque.as_constant().is_none())
                 .collect(),
+            links: &links,
+            gravity,
+            torques: joints
+                .iter()
+                .map(|j| j.drive.torque.as_constant())
+                .collect(),
             duration,
         };
         let outputs = outputs::check_outputs(raw.outputs, &context)

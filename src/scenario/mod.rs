@@ -33,7 +33,7 @@ pub use load::MAX_PROBLEMS;
 
 pub use outputs::{
     Animation, Basins, Composed, DEFAULT_MP4_QUALITY, Direction, Format, Legend, MAX_PIXEL_SIDE,
-    Output, OutputKind, Panel, Parameter, Phase, Shading, Strobe, Sweep,
+    Output, OutputKind, Panel, Parameter, Phase, Shading, Start, Strobe, Sweep,
 };
 
 /// The most frames one run may have.
@@ -218,6 +218,21 @@ impl Scenario {
             Parameter::Damping(i) => scenario.joints[i].damping = value,
         }
         scenario
+    }
+
+    /// θ*, the equilibria of a one-joint arm driven by a constant torque alone (no motor,
+    /// no controller), lowest angle first (see [`crate::arm::statics`]). `None` where that
+    /// is not the question: two or more joints, a torque formula (of time or state), a
+    /// motor or a controller (whose rest depends on its own state), or no gravity.
+    pub fn equilibria(&self) -> Option<Vec<crate::arm::statics::Equilibrium>> {
+        let [joint] = self.joints.as_slice() else {
+            return None;
+        };
+        if joint.drive.motor.is_some() || joint.drive.controller.is_some() {
+            return None;
+        }
+        let torque = joint.drive.torque.as_constant()?;
+        crate::arm::statics::one_joint_equilibria(self.arm.links[0], self.arm.gravity, torque)
     }
 
     /// The initial state of `variant`: the scenario's, every angle offset.

@@ -23,7 +23,7 @@ pub use basins::Basins;
 pub use figure::Composed;
 pub use phase::Phase;
 pub use strobe::{Shading, Strobe};
-pub use sweep::{Direction, Parameter, Sweep};
+pub use sweep::{Direction, Parameter, Start, Sweep};
 pub use timeseries::Panel;
 
 /// Smallest and largest image side, px.
@@ -235,6 +235,8 @@ pub(super) struct RawOutput {
     steps: Option<u64>,
     direction: Option<Direction>,
     window: Option<f64>,
+    /// A sweep's start: "scenario" or "rest".
+    start: Option<String>,
     /// An MP4 animation's quality, 0–100.
     quality: Option<toml::Value>,
 }
@@ -261,6 +263,11 @@ pub(super) struct Context<'a> {
     pub formula_torques: Vec<bool>,
     /// Simulated time, s.
     pub duration: f64,
+    /// The links and g, m/s² (a sweep's `start = "rest"` is worked out from them).
+    pub links: &'a [crate::arm::Link],
+    pub gravity: f64,
+    /// Each joint's applied torque where it is a number, N·m.
+    pub torques: Vec<Option<f64>>,
 }
 
 /// A field error: field path and message.
@@ -329,7 +336,7 @@ fn check_output(
         Animation as A, Basins as B, Figure as C, Frame as F, Phase as P, Strobe as St, Sweep as S,
         Timeseries as T,
     };
-    let owners: [(&str, bool, &[RawKind]); 33] = [
+    let owners: [(&str, bool, &[RawKind]); 34] = [
         ("trail", raw.trail.is_some(), &[A]),
         ("trail_seconds", raw.trail_seconds.is_some(), &[A]),
         ("trail_fade", raw.trail_fade.is_some(), &[A]),
@@ -361,6 +368,7 @@ fn check_output(
         ("steps", raw.steps.is_some(), &[S]),
         ("direction", raw.direction.is_some(), &[S]),
         ("window", raw.window.is_some(), &[S]),
+        ("start", raw.start.is_some(), &[S]),
         ("quality", raw.quality.is_some(), &[A]),
         ("separatrices", raw.separatrices.is_some(), &[P, B]),
     ];

@@ -122,6 +122,27 @@ pub enum Direction {
     Both,
 }
 
+/// Where each pass of a sweep starts (`start`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Start {
+    /// From the scenario's `angle` and `velocity` (the default).
+    Scenario,
+    /// At rest in the arm's stable equilibrium at the pass's first value: the root of
+    /// τ = m g L cos θ below the horizontal (a one-joint arm under a constant torque). The
+    /// down pass of `both` still goes on from where up ended.
+    Rest,
+}
+
+impl Start {
+    /// The name in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Start::Scenario => "scenario",
+            Start::Rest => "rest",
+        }
+    }
+}
+
 /// Most steps of a sweep.
 pub const MAX_STEPS: u64 = 10_000;
 
@@ -138,8 +159,28 @@ pub struct Sweep {
     pub window: f64,
     /// Index of the joint (0-based).
     pub joint: usize,
-    /// A CSV file beside the figure with one row per step.
+    /// A CSV file beside the figure with one row per step (and its jumps beside it, see
+    /// [`Sweep::jumps_file`]).
     pub data: Option<PathBuf>,
+    pub start: Start,
+}
+
+impl Sweep {
+    /// The JSON of the jumps beside the CSV `data`: `sweep.csv` → `sweep.jumps.json`.
+    pub fn jumps_file(&self) -> Option<PathBuf> {
+        self.data
+            .as_ref()
+            .map(|data| data.with_extension("jumps.json"))
+    }
+
+    /// The parameter's value at which each pass starts, in run order: `from` going up,
+    /// `to` going down (only up's for `both`, whose down pass goes on from where up ended).
+    pub fn pass_starts(&self) -> Vec<(bool, f64)> {
+        match self.direction {
+            Direction::Up | Direction::Both => vec![(true, self.values.0)],
+            Direction::Down => vec![(false, self.values.1)],
+        }
+    }
 }
 
 /// Checks the fields of a sweep.
@@ -202,7 +243,7 @@ pub(super) fn check(
     let joint = raw.joint.unwrap_or(1);
     check_joint(joint, context.joints).map_err(|m| (field("joint"), m))?;
     let data = check_data(raw.data.as_deref()).map_err(|m| (field("data"), m))?;
-    Ok(OutputKind::Sweep(Sweep {
+    let mut sweep = Sweep {
         parameter,
         values: (from, to),
         steps,
@@ -210,5 +251,61 @@ pub(super) fn check(
         window,
         joint: joint as usize - 1,
         data,
-    }))
+        start: Start::Scenario,
+    };
+    sweep.start = check_start(raw.start.as_deref(), &sweep, context).map_err(|m| (field("start"), m))?;
+    Ok(OutputKind::Sweep(sweep))
+}
+
+/// `start`: "scenario" (the default), or "rest" where every pass's first value leaves the
+/// arm a stable rest to start from.
+fn check_start(text: Option<&str>, sweep: &Sweep, context: &Context) -> Result<Start, String> {
+    let start = match text {
+        None | Some("scenario") => return Ok(Start::Scenario),
+        Some("rest") => Start::Rest,
+        Some(other) => {
+            return Err(format!(
+                "must be \"scenario\" (the scenario's angle and velocity) or \"rest\" (the arm's stable rest at the first value), got \"{other}\""
+            ));
+        }
+    };
+    let instead = "; use start = \"scenario\" and set the joint's angle";
+    if context.joints != 1 || context.motors || context.controllers {
+        return Err(format!(
+            "\"rest\" is the stable rest of a one-joint arm driven by a constant torque alone, not of this arm ({} joint{}{}){instead}",
+            context.joints,
+            if context.joints == 1 { "" } else { "s" },
+            if context.motors || context.controllers {
+                ", with a motor or controller"
+            } else {
+                ""
+            }
+        ));
+    }
+    let (mut link, mut gravity) = (context.links[0], context.gravity);
+    for (up, value) in sweep.pass_starts() {
+        let mut torque = context.torques[0];
+        match sweep.parameter {
+            Parameter::Gravity => gravity = value,
+            Parameter::Torque(_) => torque = Some(value),
+            Parameter::Mass(_) => link.mass = value,
+            Parameter::Length(_) => link.length = value,
+            Parameter::Friction(_) | Parameter::Damping(_) => {}
+        }
+        let Some(torque) = torque else {
+            return Err(format!(
+                "\"rest\" needs a constant torque, and joints[0].torque is a formula{instead}"
+            ));
+        };
+        if crate::arm::statics::one_joint_rest(link, gravity, torque).is_none() {
+            let weight = link.mass * gravity * link.length;
+            return Err(format!(
+                "\"rest\": at {} = {value} {} (where the {} pass starts) the arm has no stable rest: τ = {torque} N·m is not below m g L = {weight} N·m in magnitude{instead}",
+                sweep.parameter.path(),
+                sweep.parameter.unit(),
+                if up { "up" } else { "down" },
+            ));
+        }
+    }
+    Ok(start)
 }
