@@ -519,3 +519,38 @@ fn a_servo_holds_with_the_voltage_that_balances_gravity() {
         assert_eq!(pid.signals[1][0].voltage, 5.0);
     }
 }
+
+#[test]
+fn a_target_line_says_which_angle_it_is_a_target_of() {
+    if !common::pdf::available("pdftotext") {
+        return;
+    }
+    // The shipped swing-up aims q₂ = θ₂ − θ₁ at 30°; the angle panel shows absolute angles,
+    // so joint 2's target line is θ₁ + r₂ and its legend must say so. In the paper model a
+    // controller targets θ₂ itself.
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/two_joint_pd_swing_up.toml"),
+    )
+    .unwrap();
+    let (arm, _) = text.split_once("[[outputs]]").unwrap();
+    let series = "[[outputs]]\nkind = \"timeseries\"\nfile = \"series.pdf\"\nsize = [800, 900]\npanels = [\"angle\", \"velocity\"]\n";
+    let legend_of = |text: String| {
+        let folder = tempfile::tempdir().unwrap();
+        let file = folder.path().join("swing.toml");
+        std::fs::write(&file, text).unwrap();
+        let out = folder.path().join("out");
+        common::render(&file, &out).assert().success();
+        let (_, words) = common::pdf::words(&out.join("swing/series.pdf"));
+        words.iter().map(|w| w.text.as_str()).collect::<String>()
+    };
+    let rigid = legend_of(format!("{arm}{series}"));
+    assert!(rigid.contains("r₁(targetofθ₁)"), "{rigid}");
+    assert!(rigid.contains("θ₁+r₂(targetofq₂=θ₂−θ₁)"), "{rigid}");
+    let paper = legend_of(
+        format!("{arm}{series}")
+            .replace("model = \"rigid\"", "model = \"paper\"")
+            .replace("damping = 0.1", "friction = 0.1"),
+    );
+    assert!(paper.contains("r₂(targetofθ₂)"), "{paper}");
+    assert!(!paper.contains("θ₁+r₂"), "{paper}");
+}

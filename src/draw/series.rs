@@ -25,9 +25,13 @@ pub struct TimeSeries {
     pub shown: Vec<usize>,
     /// The stretch of time shown, s; all of it when `None`.
     pub span: Option<(f64, f64)>,
-    /// A controller's target of each joint's angle at each sample, rad (empty for joints
-    /// without a controller), drawn dashed on the angle panel.
+    /// A controller's target of each joint's angle at each sample, as an absolute angle,
+    /// rad (empty for joints without a controller), drawn dashed on the angle panel.
     pub targets: Vec<Vec<f64>>,
+    /// Whether joint i's controller targets its own angle qᵢ = θᵢ − θᵢ₋₁ (the rigid
+    /// model's joint coordinate), so that its line is θᵢ₋₁ + rᵢ on the absolute angle
+    /// panel, and its legend says so; else the target is of θᵢ itself.
+    pub relative_targets: Vec<bool>,
 }
 
 /// One run's samples: `angles[i][k]` is θ of joint i at t[k], and so on.
@@ -87,6 +91,7 @@ impl TimeSeries {
             shown: Vec::new(),
             span: None,
             targets: vec![Vec::new(); joints],
+            relative_targets: vec![false; joints],
         }
     }
 
@@ -485,6 +490,20 @@ pub(crate) fn subscript(n: usize) -> String {
         .collect()
 }
 
+/// The legend's name of joint `i`'s (0-based) target line on the angle panel, which shows
+/// absolute angles: "r₁ (target of θ₁)" where the controller targets θᵢ itself, and
+/// "θ₁ + r₂ (target of q₂ = θ₂ − θ₁)" where it targets the joint's own angle (the rigid
+/// model's): the line is then its parent's angle plus the target, and says so, so that a
+/// 45° joint target drawn from −45° to 135° is read for what it is.
+fn target_name(i: usize, relative: bool) -> String {
+    let (this, parent) = (subscript(i + 1), subscript(i));
+    if relative && i > 0 {
+        format!("$θ${parent} + $r${this} (target of $q${this} = $θ${this} − $θ${parent})")
+    } else {
+        format!("$r${this} (target of $θ${this})")
+    }
+}
+
 /// The lines and axis of one panel.
 fn panel_data(series: &TimeSeries, panel: Panel, degrees: bool) -> PanelData<'_> {
     let theta_dot = dotted("θ");
@@ -576,14 +595,15 @@ fn panel_data(series: &TimeSeries, panel: Panel, degrees: bool) -> PanelData<'_>
                 noted: false,
             });
             if panel == Panel::Angle && r == 0 && !series.targets[i].is_empty() {
+                let name = target_name(i, series.relative_targets.get(i) == Some(&true));
                 lines.push(Line {
-                    name: format!("$r${} (target)", subscript(i + 1)),
+                    name: name.clone(),
                     values: &series.targets[i],
                     color: style::series_color(i).into(),
                     dashed: true,
                     run: 0,
                     key: (Some(i), 0, true),
-                    joint_name: format!("r{} (target)", subscript(i + 1)),
+                    joint_name: name,
                     noted: false,
                 });
             }
