@@ -529,7 +529,8 @@ fn a_target_line_says_which_angle_it_is_a_target_of() {
     // so joint 2's target line is θ₁ + r₂ and its legend must say so. In the paper model a
     // controller targets θ₂ itself.
     let text = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/two_joint_pd_swing_up.toml"),
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenarios/two_joint_pd_swing_up.toml"),
     )
     .unwrap();
     let (arm, _) = text.split_once("[[outputs]]").unwrap();

@@ -321,25 +321,27 @@ fn the_summary_lists_where_a_constant_torque_balances_gravity() {
     let equilibria = summary["equilibria"].as_array().expect("equilibria listed");
     let found: Vec<(f64, bool)> = equilibria
         .iter()
-        .map(|e| {
-            (
-                e["angle"].as_f64().unwrap(),
-                e["stable"].as_bool().unwrap(),
-            )
-        })
+        .map(|e| (e["angle"].as_f64().unwrap(), e["stable"].as_bool().unwrap()))
         .collect();
     assert_eq!(found.len(), 2, "{found:?}");
     assert!((found[0].0 + root).abs() < 1e-12 && found[0].1, "{found:?}");
-    assert!((found[1].0 - root).abs() < 1e-12 && !found[1].1, "{found:?}");
+    assert!(
+        (found[1].0 - root).abs() < 1e-12 && !found[1].1,
+        "{found:?}"
+    );
     // The stable one is where the run comes to rest.
     let settled = summary["joints"][0]["final_angle"].as_f64().unwrap();
     assert!((settled + root).abs() < 1e-6, "{settled} vs {}", -root);
     // The saddle is not: started a hundredth of a radian above it, the arm leaves.
-    let above = summary_of(&one_joint("4").replace("angle = -1.3", &format!("angle = {}", root + 0.01)));
+    let above =
+        summary_of(&one_joint("4").replace("angle = -1.3", &format!("angle = {}", root + 0.01)));
     let left = above["joints"][0]["final_angle"].as_f64().unwrap();
     assert!((left - root).abs() > 0.5, "{left} stayed near {root}");
     // Beyond m g L nothing balances; a torque of time has no fixed balance to list.
-    assert_eq!(summary_of(&one_joint("12"))["equilibria"], serde_json::json!([]));
+    assert_eq!(
+        summary_of(&one_joint("12"))["equilibria"],
+        serde_json::json!([])
+    );
     let varying = summary_of(&one_joint("\"4 + sin(t)\""));
     assert!(varying.get("equilibria").is_none(), "{varying}");
 }

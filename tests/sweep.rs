@@ -90,7 +90,10 @@ fn the_jumps_json_and_the_legend_bracket_the_independent_thresholds() {
     let json: serde_json::Value = serde_json::from_str(&read("sweep.jumps.json").unwrap()).unwrap();
     // 0.3 to 12.3 N·m in 121 steps.
     let values: Vec<f64> = (0..121).map(|k| 0.3 + 0.1 * k as f64).collect();
-    assert!((json["step"].as_f64().unwrap() - 0.1).abs() < 1e-12, "{json}");
+    assert!(
+        (json["step"].as_f64().unwrap() - 0.1).abs() < 1e-12,
+        "{json}"
+    );
     assert_eq!(json["parameter"], "joints[0].torque");
     assert_eq!(json["unit"], "N·m");
     let jumps = json["jumps"].as_array().unwrap();
@@ -166,14 +169,20 @@ fn start_rest_begins_each_pass_at_the_bottom_of_its_well() {
     let rested = first_step("start = \"rest\"\n");
     let bottom = -(9.0f64 / 9.81).acos();
     assert!(rested.terminal_velocity.abs() < 1e-6, "{rested:?}");
-    assert!((rested.final_angle - bottom).abs() < 1e-6, "{rested:?} vs {bottom}");
+    assert!(
+        (rested.final_angle - bottom).abs() < 1e-6,
+        "{rested:?} vs {bottom}"
+    );
     // Up, from rest at 0.3 N·m: θ* = −arccos(0.3 / 9.81), not the scenario's −π/2.
     let up = common::scenario(&text("start = \"rest\"\n").replace("\"down\"", "\"up\""));
     let OutputKind::Sweep(spec) = &up.outputs[0].kind else {
         panic!("a sweep");
     };
     let first = sweep(&up, spec).unwrap()[0];
-    assert!((first.final_angle + (0.3f64 / 9.81).acos()).abs() < 1e-6, "{first:?}");
+    assert!(
+        (first.final_angle + (0.3f64 / 9.81).acos()).abs() < 1e-6,
+        "{first:?}"
+    );
 }
 
 #[test]

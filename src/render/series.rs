@@ -81,7 +81,9 @@ impl<'a> SeriesJob<'a> {
         }
         // The rigid model's controllers target each joint's own angle q = θᵢ − θᵢ₋₁.
         let relative = scenario.model == crate::scenario::ModelKind::Rigid;
-        data.relative_targets = (0..scenario.joints.len()).map(|i| relative && i > 0).collect();
+        data.relative_targets = (0..scenario.joints.len())
+            .map(|i| relative && i > 0)
+            .collect();
         data.shown = shown.to_vec();
         data.span = span;
         // One sample per device pixel column of the whole image bounds the plot's.

@@ -253,7 +253,8 @@ pub(super) fn check(
         data,
         start: Start::Scenario,
     };
-    sweep.start = check_start(raw.start.as_deref(), &sweep, context).map_err(|m| (field("start"), m))?;
+    sweep.start =
+        check_start(raw.start.as_deref(), &sweep, context).map_err(|m| (field("start"), m))?;
     Ok(OutputKind::Sweep(sweep))
 }
 
