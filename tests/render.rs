@@ -142,6 +142,25 @@ fn every_artifact_decodes_as_asked_and_matches_the_manifest() {
                 assert!(bytes.starts_with(header.as_bytes()), "{relative}");
                 expected_paths.insert(relative);
             }
+            // Beside a sweep's CSV, its jumps: `sweep.csv` → `sweep.jumps.json`, also data.
+            if let OutputKind::Sweep(spec) = &output.kind
+                && let Some(data) = &spec.data
+            {
+                let relative = format!("{stem}/{}", data.with_extension("jumps.json").display());
+                let bytes = std::fs::read(out.join(&relative)).unwrap();
+                let entry = entries
+                    .iter()
+                    .find(|e| e["path"] == relative.as_str())
+                    .unwrap_or_else(|| panic!("{relative} is not in the manifest"));
+                assert_eq!(entry["kind"], "data");
+                assert_eq!(
+                    entry["sha256"].as_str().unwrap(),
+                    hex(&Sha256::digest(&bytes))
+                );
+                let json: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+                assert!(json["jumps"].is_array(), "{relative}");
+                expected_paths.insert(relative);
+            }
             let relative = format!("{stem}/{}", output.file.display());
             expected_paths.insert(relative.clone());
             let path = out.join(&relative);
