@@ -139,7 +139,12 @@ fn the_jumps_json_and_the_legend_bracket_the_independent_thresholds() {
     }
     let (_, words) = common::pdf::words(&out.join("underpowered_sweep/sweep.pdf"));
     let line: String = words.iter().map(|w| w.text.as_str()).collect();
-    for (direction, (low, high)) in [("up", expected), ("down", (0.7, 0.8))] {
+    let around = values
+        .windows(2)
+        .find(|pair| pair[0] < homoclinic && homoclinic < pair[1])
+        .map(|pair| (pair[0], pair[1]))
+        .unwrap();
+    for (direction, (low, high)) in [("up", expected), ("down", around)] {
         let wanted = format!("jump{direction}at{low:.1}–{high:.1}N·m");
         assert!(line.contains(&wanted), "{wanted:?} not in {line:?}");
     }
