@@ -25,7 +25,7 @@ pub use basins::Basins;
 pub use figure::Composed;
 pub use phase::Phase;
 pub use strobe::{Shading, Strobe};
-pub use sweep::{Direction, Parameter, Sweep};
+pub use sweep::{Direction, Parameter, Start, Sweep};
 pub use timeseries::Panel;
 
 /// Smallest and largest image side, px.
@@ -237,6 +237,8 @@ pub(super) struct RawOutput {
     steps: Option<u64>,
     direction: Option<Direction>,
     window: Option<f64>,
+    /// A sweep's start: "scenario" or "rest".
+    start: Option<String>,
     /// An MP4 animation's quality, 0–100.
     quality: Option<toml::Value>,
 }
@@ -265,6 +267,11 @@ pub(super) struct Context<'a> {
     pub duration: f64,
     /// Where plain numbers that read like a slip of units are noted.
     pub notes: &'a super::warning::Notes,
+    /// The links and g, m/s² (a sweep's `start = "rest"` is worked out from them).
+    pub links: &'a [crate::arm::Link],
+    pub gravity: f64,
+    /// Each joint's applied torque where it is a number, N·m.
+    pub torques: Vec<Option<f64>>,
 }
 
 /// A field error: field path and message.
@@ -333,7 +340,7 @@ fn check_output(
         Animation as A, Basins as B, Figure as C, Frame as F, Phase as P, Strobe as St, Sweep as S,
         Timeseries as T,
     };
-    let owners: [(&str, bool, &[RawKind]); 33] = [
+    let owners: [(&str, bool, &[RawKind]); 34] = [
         ("trail", raw.trail.is_some(), &[A]),
         ("trail_seconds", raw.trail_seconds.is_some(), &[A]),
         ("trail_fade", raw.trail_fade.is_some(), &[A]),
@@ -365,6 +372,7 @@ fn check_output(
         ("steps", raw.steps.is_some(), &[S]),
         ("direction", raw.direction.is_some(), &[S]),
         ("window", raw.window.is_some(), &[S]),
+        ("start", raw.start.is_some(), &[S]),
         ("quality", raw.quality.is_some(), &[A]),
         ("separatrices", raw.separatrices.is_some(), &[P, B]),
     ];
