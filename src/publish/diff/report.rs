@@ -282,10 +282,7 @@ fn section(html: &mut String, d: &Difference) {
                 escape(&change.path),
                 show(&change.old),
                 show(&change.new),
-                change
-                    .relative
-                    .map(|r| format!("{} %", number(100.0 * r)))
-                    .unwrap_or_default()
+                escape(&change.change().unwrap_or_default())
             ));
         }
         html.push_str("</table>\n");

@@ -32,11 +32,8 @@ impl ValueChange {
         let show = |v: &Value| crate::message::one_line(&v.to_string()).to_string();
         match (&self.old, &self.new) {
             (Some(old), Some(new)) => {
-                let relative = self
-                    .relative
-                    .map(|r| format!(" ({})", percent(r)))
-                    .unwrap_or_default();
-                format!("{path}: {} → {}{relative}", show(old), show(new))
+                let change = self.change().map(|c| format!(" ({c})")).unwrap_or_default();
+                format!("{path}: {} → {}{change}", show(old), show(new))
             }
             (None, Some(new)) => format!("{path}: added {}", show(new)),
             (Some(old), None) => format!("{path}: removed (was {})", show(old)),
@@ -45,12 +42,30 @@ impl ValueChange {
     }
 }
 
-/// A relative change for people: `0.0012 %`, `12 %`.
-fn percent(relative: f64) -> String {
-    format!(
-        "{} %",
-        crate::publish::html::number(relative * 100.0).replace('\u{2212}', "-")
-    )
+impl ValueChange {
+    /// How a number moved, for people: the signed change and its share of the baseline,
+    /// `+0.1486, +947 %`, `-0.0100, -1.25 %`; `+0.16, from 0` when the baseline is 0, and
+    /// `sign flips` when the two have opposite signs. (The tolerance is judged on the
+    /// symmetric [`ValueChange::relative`] instead.)
+    pub fn change(&self) -> Option<String> {
+        let (x, y) = (self.old.as_ref()?.as_f64()?, self.new.as_ref()?.as_f64()?);
+        self.relative?;
+        let signed = |v: f64| {
+            let text = crate::publish::html::number(v.abs()).replace('\u{2212}', "-");
+            format!("{}{text}", if v < 0.0 { "-" } else { "+" })
+        };
+        let d = y - x;
+        Some(if x == 0.0 {
+            format!("{}, from 0", signed(d))
+        } else {
+            let share = format!("{} %", signed(100.0 * d / x.abs()));
+            if x.signum() != y.signum() && y != 0.0 {
+                format!("{}, {share}, sign flips", signed(d))
+            } else {
+                format!("{}, {share}", signed(d))
+            }
+        })
+    }
 }
 
 /// Every value of `old` and `new` that differs, keys in sorted order (as serde_json holds
@@ -151,6 +166,19 @@ mod tests {
     use serde_json::json;
 
     #[test]
+    fn a_change_is_signed_and_a_share_of_the_baseline() {
+        let change = |a: Value, b: Value| compare(&a, &b, 0.0)[0].change().unwrap();
+        // The reviewer's case: 0.0157 → 0.1643 is +947 %, not the symmetric 90 %.
+        assert_eq!(change(json!(0.0157), json!(0.1643)), "+0.1486, +946.5 %");
+        assert_eq!(
+            change(json!(0.0028), json!(-0.0080)),
+            "-0.01080, -385.7 %, sign flips"
+        );
+        assert_eq!(change(json!(0.0), json!(0.5)), "+0.5000, from 0");
+        assert_eq!(change(json!(-2.0), json!(0.0)), "+2.000, +100.0 %");
+    }
+
+    #[test]
     fn each_moved_number_is_named_by_its_path_and_tolerance_is_relative() {
         let old = json!({"end_time": 20.0, "frames": 601, "joints": [
             {"final_angle": -1.0, "rotation": null}, {"final_angle": 2.0}],
@@ -162,9 +190,9 @@ mod tests {
         assert_eq!(
             lines,
             [
-                "energy.final: -8.0 → -8.0001 (0.001250 %)",
+                "energy.final: -8.0 → -8.0001 (-1.000e-4, -0.001250 %)",
                 "gone: removed (was 1)",
-                "joints[0].final_angle: -1.0 → -1.1 (9.091 %)",
+                "joints[0].final_angle: -1.0 → -1.1 (-0.1000, -10.00 %)",
                 "joints[0].rotation: null → {\"period\":0.5}",
                 "joints[1]: removed (was {\"final_angle\":2.0})",
                 "extra: added \"x\"",
