@@ -735,3 +735,30 @@ fn the_colour_bar_title_is_never_smaller_than_its_tick_labels_above_6_pt() {
         "bar title {tall} pt tall, ticks {tick} pt"
     );
 }
+
+#[test]
+fn a_steady_rotation_above_the_view_is_named_not_dropped_silently() {
+    // The under-powered arm at τ = 4.5 N·m ends in a steady rotation near
+    // τ/(B m L²) = 22.5 rad/s: a view up to 22 rad/s cannot show it or its legend entry.
+    let scenario = |top: f64| {
+        format!(
+            "duration = 10\n[[joints]]\nlength = 1.0\nmass = 1.0\nfriction = 0.2\ntorque = 4.5\n\
+             angle = -1.5707963267948966\n[[outputs]]\nkind = \"phase\"\nfile = \"p.png\"\n\
+             size = [400, 300]\ntheta = [-4.0, 26.0]\nomega = [-6.0, {top}]\n\
+             trajectories = [{{ angle = -3.141592653589793, velocity = 0.0 }}]\n"
+        )
+    };
+    let (_folder, out, stderr) = render(&scenario(22.0));
+    assert!(out.join("p.png").is_file());
+    let line: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.contains("steady rotation"))
+        .collect();
+    assert_eq!(line.len(), 1, "{stderr}");
+    assert!(
+        line[0].contains("outputs[0]") && line[0].contains("outside omega"),
+        "{stderr}"
+    );
+    let (_folder, _, stderr) = render(&scenario(30.0));
+    assert!(!stderr.contains("steady rotation"), "{stderr}");
+}

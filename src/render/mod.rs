@@ -181,6 +181,24 @@ pub struct Context<'a> {
 }
 
 impl Context<'_> {
+    /// Where `output` stands in its scenario's outputs.
+    fn index_of(&self, output: &Output) -> usize {
+        self.scenario
+            .outputs
+            .iter()
+            .position(|o| std::ptr::eq(o, output))
+            .unwrap_or(0)
+    }
+
+    /// Notes a warning about `output` as one line: `scenarios/x.toml: outputs[1]: what`.
+    pub fn warn(&self, output: &Output, what: &str) {
+        let index = self.index_of(output);
+        let line = format!("{}: outputs[{index}]: {what}", self.scenario.path.display());
+        if let Ok(mut warnings) = self.warnings.lock() {
+            warnings.push((index, line));
+        }
+    }
+
     /// Notes that `output`'s figure left out `left_out` (nothing if empty), as one line:
     /// `scenarios/x.toml: outputs[1]: legend left out: no room at 350×260` (the size as
     /// the output gives it: `size` in px, or `width` × `height` in mm).
@@ -188,12 +206,7 @@ impl Context<'_> {
         if left_out.is_empty() {
             return;
         }
-        let index = self
-            .scenario
-            .outputs
-            .iter()
-            .position(|o| std::ptr::eq(o, output))
-            .unwrap_or(0);
+        let index = self.index_of(output);
         let at = match output.physical {
             Some((w, h)) => {
                 let mm = |px: f64| crate::numbers::significant(px / 100.0 * 25.4);
@@ -223,7 +236,13 @@ impl Context<'_> {
             .map(|mut w| std::mem::take(&mut *w))
             .unwrap_or_default();
         warnings.sort_by_key(|(index, _)| *index);
-        warnings.into_iter().map(|(_, line)| line).collect()
+        // A panel drawn alone and in a figure may warn the same twice.
+        let mut seen = std::collections::HashSet::new();
+        warnings
+            .into_iter()
+            .map(|(_, line)| line)
+            .filter(|line| seen.insert(line.clone()))
+            .collect()
     }
 
     pub fn artifact(

@@ -39,7 +39,37 @@ pub fn prepare(
             format!("computing the phase plane {}", output.file.display())
         })
     })?;
+    warn_rotations_out_of_view(context, output, &portrait);
     Ok(Prepared { portrait, title })
+}
+
+/// A steady rotation the trajectories end in but that runs above or below the view is
+/// named, with its speeds, in a warning: the figure cannot show it or its legend entry.
+fn warn_rotations_out_of_view(context: &Context<'_>, output: &Output, portrait: &PhasePortrait) {
+    let (low, high) = portrait.spec.omega;
+    let (low, high) = (low.min(high), low.max(high));
+    for (rotation, turn) in &portrait.rotations {
+        let speeds = turn.iter().map(|&(_, omega)| omega);
+        let (slowest, fastest) = speeds.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), w| {
+            (a.min(w), b.max(w))
+        });
+        if turn.is_empty() || (fastest >= low && slowest <= high) {
+            continue;
+        }
+        let n = crate::numbers::significant;
+        context.warn(
+            output,
+            &format!(
+                "steady rotation (T = {} s, θ̇ {} to {} rad/s) is outside omega = [{}, {}]: \
+                 not drawn, no legend entry; widen omega to show it",
+                n(rotation.period),
+                n(slowest),
+                n(fastest),
+                n(low),
+                n(high)
+            ),
+        );
+    }
 }
 
 /// Computes and draws the phase portrait `spec` of `context`'s scenario.
