@@ -546,7 +546,7 @@ fn a_target_line_says_which_angle_it_is_a_target_of() {
     };
     let rigid = legend_of(format!("{arm}{series}"));
     assert!(rigid.contains("r₁(targetofθ₁)"), "{rigid}");
-    assert!(rigid.contains("θ₁+r₂(targetofq₂=θ₂−θ₁)"), "{rigid}");
+    assert!(rigid.contains("θ₁+r₂(θ₂whenq₂=θ₂−θ₁isr₂)"), "{rigid}");
     let paper = legend_of(
         format!("{arm}{series}")
             .replace("model = \"rigid\"", "model = \"paper\"")

@@ -492,13 +492,15 @@ pub(crate) fn subscript(n: usize) -> String {
 
 /// The legend's name of joint `i`'s (0-based) target line on the angle panel, which shows
 /// absolute angles: "r₁ (target of θ₁)" where the controller targets θᵢ itself, and
-/// "θ₁ + r₂ (target of q₂ = θ₂ − θ₁)" where it targets the joint's own angle (the rigid
+/// "θ₁ + r₂ (θ₂ when q₂ = θ₂ − θ₁ is r₂)" where it targets the joint's own angle (the rigid
 /// model's): the line is then its parent's angle plus the target, and says so, so that a
 /// 45° joint target drawn from −45° to 135° is read for what it is.
 fn target_name(i: usize, relative: bool) -> String {
     let (this, parent) = (subscript(i + 1), subscript(i));
     if relative && i > 0 {
-        format!("$θ${parent} + $r${this} (target of $q${this} = $θ${this} − $θ${parent})")
+        format!(
+            "$θ${parent} + $r${this} ($θ${this} when $q${this} = $θ${this} − $θ${parent} is $r${this})"
+        )
     } else {
         format!("$r${this} (target of $θ${this})")
     }
