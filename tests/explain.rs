@@ -236,14 +236,19 @@ fn the_gallery_is_a_grid_with_a_table_of_contents_and_key_numbers() {
     let section = &page[page.find("<section id=\"scenario-a\">").unwrap()..];
     let keys = section.find("<ul class=\"keys\">").expect("key numbers");
     assert!(keys < section.find("<img").unwrap());
-    for label in ["final angle", "terminal velocity", "energy"] {
+    for label in ["final angle", "final velocity", "energy"] {
         assert!(
             section[keys..].contains(&format!("<b>{label}</b>")),
             "{label}"
         );
     }
-    // The final angle in degrees too, from the summary (4 significant digits).
+    // The terminal velocity is a mean over the window: shown only for a steady rotation,
+    // and a (held at θ*) has none.
     let summary = json(&base.join("a/summary.json"));
+    assert!(summary["joints"][0]["rotation"].is_null());
+    let a_section = &section[..section.find("</section>").unwrap()];
+    assert!(!a_section.contains("terminal velocity"), "{a_section}");
+    // The final angle in degrees too, from the summary (4 significant digits).
     let degrees = summary["joints"][0]["final_angle"]
         .as_f64()
         .unwrap()

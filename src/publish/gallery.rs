@@ -53,8 +53,11 @@ pub struct KeyNumbers {
 
 #[derive(Debug, Clone, Default)]
 pub struct JointNumbers {
-    /// rad/s.
+    /// The mean velocity over the scenario's window, rad/s: only a steady rotation's
+    /// speed when `rotation` is set, otherwise Δθ/window and not shown.
     pub terminal_velocity: f64,
+    /// The velocity at the end, rad/s (NaN when the summary has none).
+    pub final_velocity: f64,
     pub rotation: Option<(f64, f64)>,
     /// The absolute angle at the end, rad (NaN when the summary has none).
     pub final_angle: f64,
@@ -135,6 +138,7 @@ fn key_numbers(json: &serde_json::Value) -> KeyNumbers {
                     .iter()
                     .map(|joint| JointNumbers {
                         terminal_velocity: f(&joint["terminal_velocity"]),
+                        final_velocity: f(&joint["final_velocity"]),
                         final_angle: f(&joint["final_angle"]),
                         joint_angle: joint["joint_angle"].as_f64(),
                         rotation: joint["rotation"].is_object().then(|| {
@@ -301,8 +305,8 @@ fn section(html: &mut String, card: &Card) {
 }
 
 /// The scenario's key numbers, one line of labelled values: each joint's final angle (and
-/// its own angle, θᵢ − θᵢ₋₁, when the summary has it), terminal velocity and steady
-/// rotation, the equilibria, the energy at the start and the end.
+/// its own angle, θᵢ − θᵢ₋₁, when the summary has it), final velocity, the terminal
+/// velocity only when the run ends in a steady rotation, the equilibria, the energy at the start and the end.
 fn key_list(html: &mut String, summary: &KeyNumbers) {
     let mut items: Vec<String> = Vec::new();
     let degrees = |rad: f64| format!("{} rad ({}°)", number(rad), number(rad.to_degrees()));
@@ -331,16 +335,24 @@ fn key_list(html: &mut String, summary: &KeyNumbers) {
                 degrees(q)
             ));
         }
-        let velocity = match joint.rotation {
-            Some((mean, period)) => format!(
-                "{} rad/s (steady rotation, {} rad/s mean, period {} s)",
+        if joint.final_velocity.is_finite() {
+            items.push(format!(
+                "<b>{}</b> {} rad/s",
+                who("final velocity"),
+                number(joint.final_velocity)
+            ));
+        }
+        // The terminal velocity is the mean over the scenario's window: a speed only
+        // when the summary finds a steady rotation, Δθ/window of a transient otherwise.
+        if let Some((mean, period)) = joint.rotation {
+            items.push(format!(
+                "<b>{}</b> {} rad/s (steady rotation, {} rad/s mean, period {} s)",
+                who("terminal velocity"),
                 number(joint.terminal_velocity),
                 number(mean),
                 number(period)
-            ),
-            None => format!("{} rad/s", number(joint.terminal_velocity)),
-        };
-        items.push(format!("<b>{}</b> {velocity}", who("terminal velocity")));
+            ));
+        }
     }
     if !summary.equilibria.is_empty() {
         let all: Vec<String> = summary
