@@ -177,6 +177,45 @@ fn the_gallery_uses_the_width_of_a_1400_px_window() {
     }
 }
 
+/// In a window 1920 px wide two 800 px figures share a row at their native width (three
+/// 480 px columns held them to ~615 px), and a 1200 px composite spans a row of its own.
+#[test]
+fn the_gallery_keeps_800_px_figures_whole_at_1920_px_and_wide_ones_span_the_row() {
+    let Some(browser) = Browser::start() else {
+        return;
+    };
+    let root = tempfile::tempdir().unwrap();
+    let root = root.path().canonicalize().unwrap();
+    let input = root.join("wide.toml");
+    let text = "duration = 1\nfps = 10\n[[joints]]\nlength = 1\nmass = 1\ntorque = 3\n[[outputs]]\nkind = \"phase\"\nfile = \"plane.png\"\nsize = [800, 600]\n[[outputs]]\nkind = \"timeseries\"\nfile = \"series.png\"\nsize = [800, 600]\n[[outputs]]\nkind = \"phase\"\nfile = \"wide.png\"\nsize = [1200, 400]\n";
+    std::fs::write(&input, text).unwrap();
+    let out = root.join("out");
+    render(&input, &out).assert().success();
+    browser.command(
+        "POST",
+        "window/rect",
+        serde_json::json!({"width": 1920, "height": 1000}),
+    );
+    check_page(&browser, &out, &out.join("index.html"));
+    let found = browser.run(
+        r#"const figures = Array.from(document.querySelectorAll('.images figure'));
+        done({ window: window.innerWidth,
+               tops: figures.map(f => Math.round(f.getBoundingClientRect().top)),
+               lefts: figures.map(f => Math.round(f.getBoundingClientRect().left)),
+               figures: figures.map(f => f.getBoundingClientRect().width),
+               widths: figures.map(f => f.querySelector('img').getBoundingClientRect().width) });"#,
+    );
+    let window = found["window"].as_f64().unwrap();
+    assert!((1800.0..=1920.0).contains(&window), "{found}");
+    let at = |key: &str, i: usize| found[key][i].as_f64().unwrap();
+    assert_eq!(at("tops", 0), at("tops", 1), "two in a row: {found}");
+    assert!(at("widths", 0) > 799.0 && at("widths", 1) > 799.0, "{found}");
+    assert!(at("tops", 2) > at("tops", 0), "the wide one below: {found}");
+    assert_eq!(at("lefts", 2), at("lefts", 0), "{found}");
+    assert!(at("figures", 2) > at("figures", 0) * 2.0, "a whole row: {found}");
+    assert!(at("widths", 2) > 1199.0, "{found}");
+}
+
 /// An APNG animation (`.png`) shows inline in the gallery: Chromium decodes it, at its size.
 #[test]
 fn the_gallery_shows_an_apng_inline() {

@@ -216,7 +216,7 @@ fn the_gallery_is_a_grid_with_a_table_of_contents_and_key_numbers() {
     let (base, _) = two_renders(root.path());
     let page = std::fs::read_to_string(base.join("index.html")).unwrap();
     assert!(
-        page.contains("grid-template-columns:repeat(auto-fill,minmax(min(100%,480px),1fr))"),
+        page.contains("grid-template-columns:repeat(auto-fill,minmax(min(100%,640px),1fr))"),
         "a grid as wide as the window"
     );
     for (folder, title) in [("a", "Held"), ("b", "b")] {

@@ -73,6 +73,10 @@ pub struct GalleryReport {
     pub cards: Vec<Card>,
 }
 
+/// Pictures wider than this, px (as the manifest gives them), span the whole row of the
+/// grid: a column is at least 640 px, so two columns would shrink them below half.
+pub const WIDE_PX: u32 = 1000;
+
 /// Whether an artifact is shown as an image (GIF, PNG or APNG, SVG) rather than linked.
 pub fn is_image(path: &str) -> bool {
     let lower = path.to_ascii_lowercase();
@@ -281,8 +285,14 @@ fn section(html: &mut String, card: &Card) {
                     alt
                 )
             };
+            // A composite wider than two columns spans the row rather than shrinking.
+            let class = if image.width > WIDE_PX {
+                " class=\"wide\""
+            } else {
+                ""
+            };
             html.push_str(&format!(
-                "<figure>{shown}<figcaption>{}</figcaption></figure>\n",
+                "<figure{class}>{shown}<figcaption>{}</figcaption></figure>\n",
                 caption.join(" · ")
             ));
         }

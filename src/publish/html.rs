@@ -100,7 +100,8 @@ table{border-collapse:collapse;margin:.4rem 0}
 th,td{border:1px solid #ddd;padding:.2rem .6rem;text-align:left;vertical-align:top}
 th{background:#f5f5f5}
 td.num{text-align:right;font-variant-numeric:tabular-nums}
-.images{display:grid;grid-template-columns:repeat(auto-fill,minmax(min(100%,480px),1fr));gap:1rem;align-items:start}
+.images{display:grid;grid-template-columns:repeat(auto-fill,minmax(min(100%,640px),1fr));gap:1rem;align-items:start}
+.images>figure.wide{grid-column:1/-1}
 figure{margin:0;max-width:100%}
 figure img,figure video{max-width:100%;height:auto;border:1px solid #eee;display:block}
 figcaption{font-size:.85rem;color:#555;margin-top:.2rem}
