@@ -278,3 +278,22 @@ fn a_folder_render_skips_output_folders_and_their_scenario_copies() {
         .collect();
     assert!(folders.iter().all(|f| *f == "b"), "{folders:?}");
 }
+
+/// A sweep's key line gives its jumps, not the base run's final angle: going up the arm
+/// leaves its well where τ passes m g L = 9.81 N·m, coming down it stops rotating below the
+/// homoclinic torque ≈ 0.80 N·m; with steps of 1 N·m those fall in 9.5–10.5 and 0.5–1.5.
+#[test]
+fn a_sweep_shows_its_jumps_in_the_gallery() {
+    let root = tempfile::tempdir().unwrap();
+    let input = root.path().join("sweep.toml");
+    let text = "duration = 30\nfps = 10\n[[joints]]\nlength = 1.0\nmass = 1.0\nfriction = 0.2\ntorque = 0.5\nangle = -1.5707963267948966\n[[outputs]]\nkind = \"sweep\"\nfile = \"sweep.png\"\nsize = [400, 300]\nparameter = \"joints[0].torque\"\nvalues = [0.5, 12.5]\nsteps = 13\ndirection = \"both\"\nwindow = 10.0\ndata = \"sweep.csv\"\n";
+    std::fs::write(&input, text).unwrap();
+    let out = root.path().join("out");
+    render(&input, &out).assert().success();
+    let page = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(
+        page.contains("<li><b>jumps</b> up at 9.5–10.5 N·m, down at 0.5–1.5 N·m</li>"),
+        "{page}"
+    );
+    assert!(!page.contains("final angle"), "{page}");
+}

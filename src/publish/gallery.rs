@@ -21,6 +21,18 @@ pub struct Card {
     pub summary: Option<KeyNumbers>,
     /// Every file of the scenario, in manifest order.
     pub artifacts: Vec<Artifact>,
+    /// A sweep's jumps, from the `*.jumps.json` beside its CSV, when it has one.
+    pub jumps: Option<SweepJumps>,
+}
+
+/// A sweep's jumps as its `*.jumps.json` gives them.
+#[derive(Debug, Clone, Default)]
+pub struct SweepJumps {
+    /// The swept parameter's unit ("N·m").
+    pub unit: String,
+    /// Each jump: its pass ("up", "down") and the two consecutive parameter values it
+    /// falls between, lower first, in `unit`.
+    pub jumps: Vec<(String, [f64; 2])>,
 }
 
 impl Card {
@@ -105,6 +117,7 @@ pub fn collect(out: &Path) -> Result<Vec<Card>, ManifestError> {
                 folder,
                 summary: None,
                 artifacts: vec![artifact],
+                jumps: None,
             }),
         }
     }
@@ -123,6 +136,20 @@ pub fn collect(out: &Path) -> Result<Vec<Card>, ManifestError> {
             })
             .and_then(|bytes| serde_json::from_slice(&bytes).ok())
             .map(|json: serde_json::Value| key_numbers(&json));
+        card.jumps = card
+            .artifacts
+            .iter()
+            .find(|a| a.kind == "data" && a.path.ends_with(".jumps.json"))
+            .and_then(|a| {
+                crate::publish::confined::read(
+                    out,
+                    &out.join(&a.path),
+                    crate::publish::confined::MAX_READ_BYTES,
+                )
+                .ok()
+            })
+            .and_then(|bytes| serde_json::from_slice(&bytes).ok())
+            .and_then(|json: serde_json::Value| sweep_jumps(&json));
     }
     cards.sort_by(|a, b| a.scenario.cmp(&b.scenario).then(a.folder.cmp(&b.folder)));
     Ok(cards)
@@ -165,6 +192,26 @@ fn key_numbers(json: &serde_json::Value) -> KeyNumbers {
             })
             .unwrap_or_default(),
     }
+}
+
+fn sweep_jumps(json: &serde_json::Value) -> Option<SweepJumps> {
+    let jumps = json["jumps"]
+        .as_array()?
+        .iter()
+        .filter_map(|jump| {
+            Some((
+                jump["direction"].as_str()?.to_string(),
+                [
+                    jump["bracket"][0].as_f64()?,
+                    jump["bracket"][1].as_f64()?,
+                ],
+            ))
+        })
+        .collect();
+    Some(SweepJumps {
+        unit: json["unit"].as_str().unwrap_or_default().to_string(),
+        jumps,
+    })
 }
 
 /// Rebuilds `out/index.html` from every manifest in `out`, atomically. A folder without a
@@ -248,7 +295,9 @@ fn section(html: &mut String, card: &Card) {
         ));
     }
     html.push_str(&format!("<p class=\"meta\">{}</p>\n", meta.join(" · ")));
-    if let Some(summary) = &card.summary {
+    if let Some(jumps) = &card.jumps {
+        jump_list(html, jumps);
+    } else if let Some(summary) = &card.summary {
         key_list(html, summary);
     }
     let (images, others): (Vec<&Artifact>, Vec<&Artifact>) =
@@ -390,6 +439,32 @@ fn key_list(html: &mut String, summary: &KeyNumbers) {
     html.push_str("</ul>\n");
 }
 
+/// A sweep's key line: where its settled branch jumps, each to the step ("jumps up at
+/// 9.8–9.9 N·m, down at 0.7–0.8 N·m"). Not the summary's numbers: those are of the
+/// single run at the scenario's own parameter value, not of the sweep.
+fn jump_list(html: &mut String, sweep: &SweepJumps) {
+    let text = if sweep.jumps.is_empty() {
+        "none".to_string()
+    } else {
+        sweep
+            .jumps
+            .iter()
+            .map(|(direction, [low, high])| {
+                format!(
+                    "{} at {} {}",
+                    escape(direction),
+                    crate::numbers::bracket(*low, *high),
+                    escape(&sweep.unit)
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    html.push_str(&format!(
+        "<ul class=\"keys\">\n<li><b>jumps</b> {text}</li>\n</ul>\n"
+    ));
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -431,6 +506,7 @@ mod tests {
                 artifact("a b/plane.pdf", "phase"),
                 artifact("a b/basins.csv", "data"),
             ],
+            jumps: None,
         };
         let page = page(&[card]);
         assert!(!page.contains("<script>"), "{page}");
