@@ -123,6 +123,20 @@ fn the_gallery_and_the_diff_report_load_every_image_and_resolve_every_link() {
     assert_eq!(shown["before"], serde_json::json!(["new"]), "{shown}");
     assert_eq!(shown["after"], serde_json::json!(["baseline"]), "{shown}");
     assert_eq!(shown["side_by_side"], 3, "{shown}");
+    // Side by side: baseline and new half the row each, in a row of their own under the
+    // buttons; the difference under them at the row's full width.
+    let at = |figure: &str, key: &str| shown[figure][key].as_f64().unwrap();
+    let row = shown["row"].as_f64().unwrap();
+    let buttons = shown["buttons"].as_f64().unwrap();
+    assert!(at("baseline", "top") >= buttons, "{shown}");
+    assert_eq!(at("baseline", "top"), at("new", "top"), "{shown}");
+    assert!(at("new", "left") > at("baseline", "left"), "{shown}");
+    for figure in ["baseline", "new"] {
+        let width = at(figure, "width");
+        assert!((0.45 * row..=0.5 * row).contains(&width), "{figure}: {shown}");
+    }
+    assert!(at("difference", "top") > at("baseline", "top"), "{shown}");
+    assert!(at("difference", "width") > 0.99 * row, "{shown}");
 }
 
 /// Which figures of the report's first picture section are displayed: at first, after a
@@ -135,7 +149,12 @@ const before = shown();
 swap.querySelector('label[for$="-baseline"]').click();
 const after = shown();
 swap.querySelector('label[for$="-side-by-side"]').click();
-done({ before, after, side_by_side: shown().length });
+const rect = c => swap.querySelector('figure.' + c).getBoundingClientRect();
+const box = c => ({ top: rect(c).top, left: rect(c).left, width: rect(c).width });
+done({ before, after, side_by_side: shown().length,
+       buttons: swap.querySelector('label[for$="-side-by-side"]').getBoundingClientRect().bottom,
+       row: swap.getBoundingClientRect().width,
+       baseline: box('baseline'), new: box('new'), difference: box('difference') });
 "#;
 
 /// In a window 1400 px wide the gallery's figures fill more than one column, and a

@@ -112,9 +112,11 @@ nav ul{columns:3 16rem;padding-left:1.2rem}
 .swap>label{display:inline-block;padding:.15rem .7rem;margin:0 .3rem .5rem 0;border:1px solid #bbb;border-radius:4px;cursor:pointer}
 .swap>input:checked+label{background:#1a1a1a;color:#fff;border-color:#1a1a1a}
 .swap>input:focus-visible+label{outline:2px solid #1f5fa8}
-.swap>figure{display:none}
-.show-baseline:checked~figure.baseline,.show-new:checked~figure.new,.show-difference:checked~figure.difference{display:block}
-.show-side-by-side:checked~figure{display:inline-block;width:calc(33.3% - .7rem);margin-right:.5rem;vertical-align:top}
+.swap>.pictures>figure{display:none}
+.show-baseline:checked~.pictures>figure.baseline,.show-new:checked~.pictures>figure.new,.show-difference:checked~.pictures>figure.difference{display:block}
+.show-side-by-side:checked~.pictures{display:flex;flex-wrap:wrap;gap:1rem;align-items:flex-start}
+.show-side-by-side:checked~.pictures>figure{display:block;flex:0 0 calc(50% - .5rem);min-width:0}
+.show-side-by-side:checked~.pictures>figure.difference{flex-basis:100%}
 pre.unified{background:#f8f8f8;border:1px solid #ddd;padding:.5rem;overflow-x:auto}
 pre.unified .add{color:#116611;background:#e6ffec}pre.unified .del{color:#b00020;background:#ffebe9}
 pre.unified .hunk{color:#6a4fa0}pre.unified .file{color:#555}

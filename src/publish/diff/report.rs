@@ -237,6 +237,9 @@ fn section(html: &mut String, d: &Difference) {
                 label
             ));
         }
+        // The pictures in a row of their own under the buttons: side by side, baseline
+        // and new share it half and half, the difference under them at full width.
+        html.push_str("<div class=\"pictures\">\n");
         for (label, path) in pictures {
             html.push_str(&format!(
                 "<figure class=\"{1}\"><a href=\"{0}\" title=\"full size\"><img src=\"{0}\" alt=\"{1} of {2}\"></a><figcaption>{1}</figcaption></figure>\n",
@@ -245,7 +248,7 @@ fn section(html: &mut String, d: &Difference) {
                 escape(&d.path)
             ));
         }
-        html.push_str("</div>\n");
+        html.push_str("</div>\n</div>\n");
     }
     if let Some(text) = &d.text_diff {
         html.push_str("<pre class=\"unified\">");
