@@ -156,6 +156,21 @@ fn the_report_and_the_markdown_put_what_changed_first_and_explain_it() {
         "{page}"
     );
     assert!(page.contains("<span class=\"add\">+torque = 4.5</span>"));
+    // The changed scenario's section first, before any picture; each changed artifact of
+    // that scenario says, in its row, what its input changed.
+    let scenario = page
+        .find("<section id=\"artifact-a-scenario.toml\">")
+        .expect("the scenario's section");
+    assert!(scenario < page.find("<section").unwrap() + 1, "{page}");
+    assert!(scenario < page.find("<img").unwrap(), "{page}");
+    for changed in ["a/plane.png", "a/summary.json"] {
+        let at = page.find(&format!(">{changed}</a>")).unwrap();
+        let row = &page[at..at + page[at..].find("</tr>").unwrap()];
+        assert!(
+            row.contains("input changed: torque = 4.0 → 4.5"),
+            "{changed}: {row}"
+        );
+    }
     // Pictures one at a time, baseline and new swapped by radio buttons, no script.
     assert!(page.contains("type=\"radio\""));
     assert!(!page.contains("<script"));

@@ -152,11 +152,22 @@ fn page(differences: &[Difference], baseline: &Path, new: &Path, tolerance: Tole
         sorted.iter().partition(|d| d.status == Status::Identical);
     const HEADER: &str =
         "<tr><th>status</th><th>artifact</th><th>kind</th><th>RMS</th><th>note</th></tr>\n";
+    // What each changed scenario's input changed, by folder, for its artifacts' rows.
+    let inputs: Vec<(&str, String)> = shown
+        .iter()
+        .filter_map(|d| Some((folder(&d.path), input_change(d.text_diff.as_deref()?)?)))
+        .collect();
+    let input_of = |d: &Difference| {
+        inputs
+            .iter()
+            .find(|(f, _)| d.text_diff.is_none() && *f == folder(&d.path))
+            .map(|(_, change)| change.as_str())
+    };
     if !shown.is_empty() {
         html.push_str("<table class=\"differences\">\n");
         html.push_str(HEADER);
         for d in &shown {
-            row(&mut html, d);
+            row(&mut html, d, input_of(d));
         }
         html.push_str("</table>\n");
     }
@@ -166,11 +177,16 @@ fn page(differences: &[Difference], baseline: &Path, new: &Path, tolerance: Tole
             crate::message::count(identical.len(), "artifact")
         ));
         for d in &identical {
-            row(&mut html, d);
+            row(&mut html, d, None);
         }
         html.push_str("</table>\n</details>\n");
     }
-    for d in shown.iter().filter(|d| has_section(d)) {
+    // The changed scenarios first: what the input changed, before the pictures it moved.
+    let (scenarios, others): (Vec<&&Difference>, Vec<&&Difference>) = shown
+        .iter()
+        .filter(|d| has_section(d))
+        .partition(|d| d.text_diff.is_some());
+    for d in scenarios.into_iter().chain(others) {
         section(&mut html, d);
     }
     html.push_str(crate::publish::html::FOOT);
@@ -182,7 +198,64 @@ fn has_section(d: &Difference) -> bool {
     d.images.is_some() || d.text_diff.is_some() || d.values.is_some() || d.layout.is_some()
 }
 
-fn row(html: &mut String, d: &Difference) {
+/// The folder of a `/`-separated artifact path ("" at the top).
+fn folder(path: &str) -> &str {
+    path.rsplit_once('/').map_or("", |(folder, _)| folder)
+}
+
+/// The changed lines of a scenario's unified diff in one short line: "input changed:
+/// torque = 4.0 → 4.5" (a line whose key stayed shows old → new of its value), at most
+/// three changes, each cut to 60 characters. None when no line changed.
+pub fn input_change(text_diff: &str) -> Option<String> {
+    let lines = |sign: char, file: &str| -> Vec<&str> {
+        text_diff
+            .lines()
+            .filter(|l| l.starts_with(sign) && !l.starts_with(file))
+            .map(|l| l[1..].trim())
+            .filter(|l| !l.is_empty())
+            .collect()
+    };
+    let (removed, added) = (lines('-', "---"), lines('+', "+++"));
+    fn key(line: &str) -> Option<(&str, &str)> {
+        line.split_once('=').map(|(k, v)| (k.trim(), v.trim()))
+    }
+    let mut changes: Vec<String> = Vec::new();
+    let mut unpaired_added: Vec<&str> = added.clone();
+    for old in &removed {
+        let partner = key(old).and_then(|(k, _)| {
+            unpaired_added
+                .iter()
+                .position(|new| key(new).is_some_and(|(k2, _)| k2 == k))
+        });
+        match partner {
+            Some(i) => {
+                let new = unpaired_added.remove(i);
+                let (k, a) = key(old).unwrap_or_default();
+                let b = key(new).map(|(_, v)| v).unwrap_or_default();
+                changes.push(format!("{k} = {a} → {b}"));
+            }
+            None => changes.push(format!("−{old}")),
+        }
+    }
+    changes.extend(unpaired_added.iter().map(|new| format!("+{new}")));
+    if changes.is_empty() {
+        return None;
+    }
+    let cut = |text: &String| {
+        if text.chars().count() > 60 {
+            format!("{}…", text.chars().take(59).collect::<String>())
+        } else {
+            text.clone()
+        }
+    };
+    let mut shown: Vec<String> = changes.iter().take(3).map(cut).collect();
+    if changes.len() > 3 {
+        shown.push(format!("{} more", changes.len() - 3));
+    }
+    Some(format!("input changed: {}", shown.join("; ")))
+}
+
+fn row(html: &mut String, d: &Difference, input: Option<&str>) {
     let target = if has_section(d) {
         format!(
             "<a href=\"#{}\">{}</a>",
@@ -198,7 +271,13 @@ fn row(html: &mut String, d: &Difference) {
         target,
         escape(&d.kind),
         d.rms.map(number).unwrap_or_default(),
-        escape(&note(d))
+        escape(
+            &[note(d), input.unwrap_or_default().to_string()]
+                .into_iter()
+                .filter(|n| !n.is_empty())
+                .collect::<Vec<_>>()
+                .join("; ")
+        )
     ));
 }
 
@@ -312,4 +391,19 @@ pub fn note(d: &Difference) -> String {
         parts.push(reason.clone());
     }
     parts.join("; ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::input_change;
+
+    #[test]
+    fn the_input_change_pairs_lines_by_key_and_stays_short() {
+        let diff = "--- baseline/a/scenario.toml\n+++ new/a/scenario.toml\n@@ -1,3 +1,3 @@\n title = \"x\"\n-torque = 4.0\n+torque = 4.5\n+fps = 30\n";
+        assert_eq!(
+            input_change(diff).as_deref(),
+            Some("input changed: torque = 4.0 → 4.5; +fps = 30")
+        );
+        assert_eq!(input_change("--- a\n+++ b\n same\n"), None);
+    }
 }
