@@ -133,7 +133,10 @@ fn the_gallery_and_the_diff_report_load_every_image_and_resolve_every_link() {
     assert!(at("new", "left") > at("baseline", "left"), "{shown}");
     for figure in ["baseline", "new"] {
         let width = at(figure, "width");
-        assert!((0.45 * row..=0.5 * row).contains(&width), "{figure}: {shown}");
+        assert!(
+            (0.45 * row..=0.5 * row).contains(&width),
+            "{figure}: {shown}"
+        );
     }
     assert!(at("difference", "top") > at("baseline", "top"), "{shown}");
     assert!(at("difference", "width") > 0.99 * row, "{shown}");
@@ -228,10 +231,16 @@ fn the_gallery_keeps_800_px_figures_whole_at_1920_px_and_wide_ones_span_the_row(
     assert!((1800.0..=1920.0).contains(&window), "{found}");
     let at = |key: &str, i: usize| found[key][i].as_f64().unwrap();
     assert_eq!(at("tops", 0), at("tops", 1), "two in a row: {found}");
-    assert!(at("widths", 0) > 799.0 && at("widths", 1) > 799.0, "{found}");
+    assert!(
+        at("widths", 0) > 799.0 && at("widths", 1) > 799.0,
+        "{found}"
+    );
     assert!(at("tops", 2) > at("tops", 0), "the wide one below: {found}");
     assert_eq!(at("lefts", 2), at("lefts", 0), "{found}");
-    assert!(at("figures", 2) > at("figures", 0) * 2.0, "a whole row: {found}");
+    assert!(
+        at("figures", 2) > at("figures", 0) * 2.0,
+        "a whole row: {found}"
+    );
     assert!(at("widths", 2) > 1199.0, "{found}");
 }
 

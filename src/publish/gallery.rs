@@ -201,10 +201,7 @@ fn sweep_jumps(json: &serde_json::Value) -> Option<SweepJumps> {
         .filter_map(|jump| {
             Some((
                 jump["direction"].as_str()?.to_string(),
-                [
-                    jump["bracket"][0].as_f64()?,
-                    jump["bracket"][1].as_f64()?,
-                ],
+                [jump["bracket"][0].as_f64()?, jump["bracket"][1].as_f64()?],
             ))
         })
         .collect();
