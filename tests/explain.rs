@@ -156,6 +156,21 @@ fn the_report_and_the_markdown_put_what_changed_first_and_explain_it() {
         "{page}"
     );
     assert!(page.contains("<span class=\"add\">+torque = 4.5</span>"));
+    // The changed scenario's section first, before any picture; each changed artifact of
+    // that scenario says, in its row, what its input changed.
+    let scenario = page
+        .find("<section id=\"artifact-a-scenario.toml\">")
+        .expect("the scenario's section");
+    assert!(scenario < page.find("<section").unwrap() + 1, "{page}");
+    assert!(scenario < page.find("<img").unwrap(), "{page}");
+    for changed in ["a/plane.png", "a/summary.json"] {
+        let at = page.find(&format!(">{changed}</a>")).unwrap();
+        let row = &page[at..at + page[at..].find("</tr>").unwrap()];
+        assert!(
+            row.contains("input changed: torque = 4.0 → 4.5"),
+            "{changed}: {row}"
+        );
+    }
     // Pictures one at a time, baseline and new swapped by radio buttons, no script.
     assert!(page.contains("type=\"radio\""));
     assert!(!page.contains("<script"));
@@ -216,7 +231,7 @@ fn the_gallery_is_a_grid_with_a_table_of_contents_and_key_numbers() {
     let (base, _) = two_renders(root.path());
     let page = std::fs::read_to_string(base.join("index.html")).unwrap();
     assert!(
-        page.contains("grid-template-columns:repeat(auto-fill,minmax(min(100%,480px),1fr))"),
+        page.contains("grid-template-columns:repeat(auto-fill,minmax(min(100%,640px),1fr))"),
         "a grid as wide as the window"
     );
     for (folder, title) in [("a", "Held"), ("b", "b")] {
@@ -236,14 +251,19 @@ fn the_gallery_is_a_grid_with_a_table_of_contents_and_key_numbers() {
     let section = &page[page.find("<section id=\"scenario-a\">").unwrap()..];
     let keys = section.find("<ul class=\"keys\">").expect("key numbers");
     assert!(keys < section.find("<img").unwrap());
-    for label in ["final angle", "terminal velocity", "energy"] {
+    for label in ["final angle", "final velocity", "energy"] {
         assert!(
             section[keys..].contains(&format!("<b>{label}</b>")),
             "{label}"
         );
     }
-    // The final angle in degrees too, from the summary (4 significant digits).
+    // The terminal velocity is a mean over the window: shown only for a steady rotation,
+    // and a (held at θ*) has none.
     let summary = json(&base.join("a/summary.json"));
+    assert!(summary["joints"][0]["rotation"].is_null());
+    let a_section = &section[..section.find("</section>").unwrap()];
+    assert!(!a_section.contains("terminal velocity"), "{a_section}");
+    // The final angle in degrees too, from the summary (4 significant digits).
     let degrees = summary["joints"][0]["final_angle"]
         .as_f64()
         .unwrap()
@@ -272,4 +292,23 @@ fn a_folder_render_skips_output_folders_and_their_scenario_copies() {
         .map(|e| e["path"].as_str().unwrap().split('/').next().unwrap())
         .collect();
     assert!(folders.iter().all(|f| *f == "b"), "{folders:?}");
+}
+
+/// A sweep's key line gives its jumps, not the base run's final angle: going up the arm
+/// leaves its well where τ passes m g L = 9.81 N·m, coming down it stops rotating below the
+/// homoclinic torque ≈ 0.80 N·m; with steps of 1 N·m those fall in 9.5–10.5 and 0.5–1.5.
+#[test]
+fn a_sweep_shows_its_jumps_in_the_gallery() {
+    let root = tempfile::tempdir().unwrap();
+    let input = root.path().join("sweep.toml");
+    let text = "duration = 30\nfps = 10\n[[joints]]\nlength = 1.0\nmass = 1.0\nfriction = 0.2\ntorque = 0.5\nangle = -1.5707963267948966\n[[outputs]]\nkind = \"sweep\"\nfile = \"sweep.png\"\nsize = [400, 300]\nparameter = \"joints[0].torque\"\nvalues = [0.5, 12.5]\nsteps = 13\ndirection = \"both\"\nwindow = 10.0\ndata = \"sweep.csv\"\n";
+    std::fs::write(&input, text).unwrap();
+    let out = root.path().join("out");
+    render(&input, &out).assert().success();
+    let page = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(
+        page.contains("<li><b>jumps</b> up at 9.5–10.5 N·m, down at 0.5–1.5 N·m</li>"),
+        "{page}"
+    );
+    assert!(!page.contains("final angle"), "{page}");
 }

@@ -21,6 +21,18 @@ pub struct Card {
     pub summary: Option<KeyNumbers>,
     /// Every file of the scenario, in manifest order.
     pub artifacts: Vec<Artifact>,
+    /// A sweep's jumps, from the `*.jumps.json` beside its CSV, when it has one.
+    pub jumps: Option<SweepJumps>,
+}
+
+/// A sweep's jumps as its `*.jumps.json` gives them.
+#[derive(Debug, Clone, Default)]
+pub struct SweepJumps {
+    /// The swept parameter's unit ("N·m").
+    pub unit: String,
+    /// Each jump: its pass ("up", "down") and the two consecutive parameter values it
+    /// falls between, lower first, in `unit`.
+    pub jumps: Vec<(String, [f64; 2])>,
 }
 
 impl Card {
@@ -53,8 +65,11 @@ pub struct KeyNumbers {
 
 #[derive(Debug, Clone, Default)]
 pub struct JointNumbers {
-    /// rad/s.
+    /// The mean velocity over the scenario's window, rad/s: only a steady rotation's
+    /// speed when `rotation` is set, otherwise Δθ/window and not shown.
     pub terminal_velocity: f64,
+    /// The velocity at the end, rad/s (NaN when the summary has none).
+    pub final_velocity: f64,
     pub rotation: Option<(f64, f64)>,
     /// The absolute angle at the end, rad (NaN when the summary has none).
     pub final_angle: f64,
@@ -69,6 +84,10 @@ pub struct GalleryReport {
     pub path: Option<PathBuf>,
     pub cards: Vec<Card>,
 }
+
+/// Pictures wider than this, px (as the manifest gives them), span the whole row of the
+/// grid: a column is at least 640 px, so two columns would shrink them below half.
+pub const WIDE_PX: u32 = 1000;
 
 /// Whether an artifact is shown as an image (GIF, PNG or APNG, SVG) rather than linked.
 pub fn is_image(path: &str) -> bool {
@@ -98,6 +117,7 @@ pub fn collect(out: &Path) -> Result<Vec<Card>, ManifestError> {
                 folder,
                 summary: None,
                 artifacts: vec![artifact],
+                jumps: None,
             }),
         }
     }
@@ -116,6 +136,20 @@ pub fn collect(out: &Path) -> Result<Vec<Card>, ManifestError> {
             })
             .and_then(|bytes| serde_json::from_slice(&bytes).ok())
             .map(|json: serde_json::Value| key_numbers(&json));
+        card.jumps = card
+            .artifacts
+            .iter()
+            .find(|a| a.kind == "data" && a.path.ends_with(".jumps.json"))
+            .and_then(|a| {
+                crate::publish::confined::read(
+                    out,
+                    &out.join(&a.path),
+                    crate::publish::confined::MAX_READ_BYTES,
+                )
+                .ok()
+            })
+            .and_then(|bytes| serde_json::from_slice(&bytes).ok())
+            .and_then(|json: serde_json::Value| sweep_jumps(&json));
     }
     cards.sort_by(|a, b| a.scenario.cmp(&b.scenario).then(a.folder.cmp(&b.folder)));
     Ok(cards)
@@ -135,6 +169,7 @@ fn key_numbers(json: &serde_json::Value) -> KeyNumbers {
                     .iter()
                     .map(|joint| JointNumbers {
                         terminal_velocity: f(&joint["terminal_velocity"]),
+                        final_velocity: f(&joint["final_velocity"]),
                         final_angle: f(&joint["final_angle"]),
                         joint_angle: joint["joint_angle"].as_f64(),
                         rotation: joint["rotation"].is_object().then(|| {
@@ -157,6 +192,23 @@ fn key_numbers(json: &serde_json::Value) -> KeyNumbers {
             })
             .unwrap_or_default(),
     }
+}
+
+fn sweep_jumps(json: &serde_json::Value) -> Option<SweepJumps> {
+    let jumps = json["jumps"]
+        .as_array()?
+        .iter()
+        .filter_map(|jump| {
+            Some((
+                jump["direction"].as_str()?.to_string(),
+                [jump["bracket"][0].as_f64()?, jump["bracket"][1].as_f64()?],
+            ))
+        })
+        .collect();
+    Some(SweepJumps {
+        unit: json["unit"].as_str().unwrap_or_default().to_string(),
+        jumps,
+    })
 }
 
 /// Rebuilds `out/index.html` from every manifest in `out`, atomically. A folder without a
@@ -240,7 +292,9 @@ fn section(html: &mut String, card: &Card) {
         ));
     }
     html.push_str(&format!("<p class=\"meta\">{}</p>\n", meta.join(" · ")));
-    if let Some(summary) = &card.summary {
+    if let Some(jumps) = &card.jumps {
+        jump_list(html, jumps);
+    } else if let Some(summary) = &card.summary {
         key_list(html, summary);
     }
     let (images, others): (Vec<&Artifact>, Vec<&Artifact>) =
@@ -277,8 +331,14 @@ fn section(html: &mut String, card: &Card) {
                     alt
                 )
             };
+            // A composite wider than two columns spans the row rather than shrinking.
+            let class = if image.width > WIDE_PX {
+                " class=\"wide\""
+            } else {
+                ""
+            };
             html.push_str(&format!(
-                "<figure>{shown}<figcaption>{}</figcaption></figure>\n",
+                "<figure{class}>{shown}<figcaption>{}</figcaption></figure>\n",
                 caption.join(" · ")
             ));
         }
@@ -301,8 +361,8 @@ fn section(html: &mut String, card: &Card) {
 }
 
 /// The scenario's key numbers, one line of labelled values: each joint's final angle (and
-/// its own angle, θᵢ − θᵢ₋₁, when the summary has it), terminal velocity and steady
-/// rotation, the equilibria, the energy at the start and the end.
+/// its own angle, θᵢ − θᵢ₋₁, when the summary has it), final velocity, the terminal
+/// velocity only when the run ends in a steady rotation, the equilibria, the energy at the start and the end.
 fn key_list(html: &mut String, summary: &KeyNumbers) {
     let mut items: Vec<String> = Vec::new();
     let degrees = |rad: f64| format!("{} rad ({}°)", number(rad), number(rad.to_degrees()));
@@ -331,16 +391,24 @@ fn key_list(html: &mut String, summary: &KeyNumbers) {
                 degrees(q)
             ));
         }
-        let velocity = match joint.rotation {
-            Some((mean, period)) => format!(
-                "{} rad/s (steady rotation, {} rad/s mean, period {} s)",
+        if joint.final_velocity.is_finite() {
+            items.push(format!(
+                "<b>{}</b> {} rad/s",
+                who("final velocity"),
+                number(joint.final_velocity)
+            ));
+        }
+        // The terminal velocity is the mean over the scenario's window: a speed only
+        // when the summary finds a steady rotation, Δθ/window of a transient otherwise.
+        if let Some((mean, period)) = joint.rotation {
+            items.push(format!(
+                "<b>{}</b> {} rad/s (steady rotation, {} rad/s mean, period {} s)",
+                who("terminal velocity"),
                 number(joint.terminal_velocity),
                 number(mean),
                 number(period)
-            ),
-            None => format!("{} rad/s", number(joint.terminal_velocity)),
-        };
-        items.push(format!("<b>{}</b> {velocity}", who("terminal velocity")));
+            ));
+        }
     }
     if !summary.equilibria.is_empty() {
         let all: Vec<String> = summary
@@ -366,6 +434,32 @@ fn key_list(html: &mut String, summary: &KeyNumbers) {
         html.push_str(&format!("<li>{item}</li>\n"));
     }
     html.push_str("</ul>\n");
+}
+
+/// A sweep's key line: where its settled branch jumps, each to the step ("jumps up at
+/// 9.8–9.9 N·m, down at 0.7–0.8 N·m"). Not the summary's numbers: those are of the
+/// single run at the scenario's own parameter value, not of the sweep.
+fn jump_list(html: &mut String, sweep: &SweepJumps) {
+    let text = if sweep.jumps.is_empty() {
+        "none".to_string()
+    } else {
+        sweep
+            .jumps
+            .iter()
+            .map(|(direction, [low, high])| {
+                format!(
+                    "{} at {} {}",
+                    escape(direction),
+                    crate::numbers::bracket(*low, *high),
+                    escape(&sweep.unit)
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    html.push_str(&format!(
+        "<ul class=\"keys\">\n<li><b>jumps</b> {text}</li>\n</ul>\n"
+    ));
 }
 
 #[cfg(test)]
@@ -409,6 +503,7 @@ mod tests {
                 artifact("a b/plane.pdf", "phase"),
                 artifact("a b/basins.csv", "data"),
             ],
+            jumps: None,
         };
         let page = page(&[card]);
         assert!(!page.contains("<script>"), "{page}");
