@@ -160,6 +160,25 @@ done({ before, after, side_by_side: shown().length,
        baseline: box('baseline'), new: box('new'), difference: box('difference') });
 "#;
 
+/// Renders `text` (as `wide.toml`) into a temporary folder's `out/`, opens its gallery in
+/// a window `width` px wide and checks that every image loads and every link resolves; the
+/// folder (kept while it lives) and `out/`.
+fn gallery_in_window(browser: &Browser, text: &str, width: u32) -> (tempfile::TempDir, PathBuf) {
+    let root = tempfile::tempdir().unwrap();
+    let folder = root.path().canonicalize().unwrap();
+    let input = folder.join("wide.toml");
+    std::fs::write(&input, text).unwrap();
+    let out = folder.join("out");
+    render(&input, &out).assert().success();
+    browser.command(
+        "POST",
+        "window/rect",
+        serde_json::json!({"width": width, "height": 1000}),
+    );
+    check_page(browser, &out, &out.join("index.html"));
+    (root, out)
+}
+
 /// In a window 1400 px wide the gallery's figures fill more than one column, and a
 /// 800 px figure is shown wider than 600 px (the old column held it to 560 px).
 #[test]
@@ -167,19 +186,11 @@ fn the_gallery_uses_the_width_of_a_1400_px_window() {
     let Some(browser) = Browser::start() else {
         return;
     };
-    let root = tempfile::tempdir().unwrap();
-    let root = root.path().canonicalize().unwrap();
-    let input = root.join("wide.toml");
-    let text = "duration = 1\nfps = 10\n[[joints]]\nlength = 1\nmass = 1\ntorque = 3\n[[outputs]]\nkind = \"phase\"\nfile = \"plane.png\"\nsize = [800, 600]\n[[outputs]]\nkind = \"timeseries\"\nfile = \"series.png\"\nsize = [800, 600]\n";
-    std::fs::write(&input, text).unwrap();
-    let out = root.join("out");
-    render(&input, &out).assert().success();
-    browser.command(
-        "POST",
-        "window/rect",
-        serde_json::json!({"width": 1400, "height": 1000}),
+    let (_root, _out) = gallery_in_window(
+        &browser,
+        "duration = 1\nfps = 10\n[[joints]]\nlength = 1\nmass = 1\ntorque = 3\n[[outputs]]\nkind = \"phase\"\nfile = \"plane.png\"\nsize = [800, 600]\n[[outputs]]\nkind = \"timeseries\"\nfile = \"series.png\"\nsize = [800, 600]\n",
+        1400,
     );
-    check_page(&browser, &out, &out.join("index.html"));
     let found = browser.run(
         r#"const figures = Array.from(document.querySelectorAll('.images figure'));
         done({ window: window.innerWidth,
@@ -206,19 +217,11 @@ fn the_gallery_keeps_800_px_figures_whole_at_1920_px_and_wide_ones_span_the_row(
     let Some(browser) = Browser::start() else {
         return;
     };
-    let root = tempfile::tempdir().unwrap();
-    let root = root.path().canonicalize().unwrap();
-    let input = root.join("wide.toml");
-    let text = "duration = 1\nfps = 10\n[[joints]]\nlength = 1\nmass = 1\ntorque = 3\n[[outputs]]\nkind = \"phase\"\nfile = \"plane.png\"\nsize = [800, 600]\n[[outputs]]\nkind = \"timeseries\"\nfile = \"series.png\"\nsize = [800, 600]\n[[outputs]]\nkind = \"phase\"\nfile = \"wide.png\"\nsize = [1200, 400]\n";
-    std::fs::write(&input, text).unwrap();
-    let out = root.join("out");
-    render(&input, &out).assert().success();
-    browser.command(
-        "POST",
-        "window/rect",
-        serde_json::json!({"width": 1920, "height": 1000}),
+    let (_root, _out) = gallery_in_window(
+        &browser,
+        "duration = 1\nfps = 10\n[[joints]]\nlength = 1\nmass = 1\ntorque = 3\n[[outputs]]\nkind = \"phase\"\nfile = \"plane.png\"\nsize = [800, 600]\n[[outputs]]\nkind = \"timeseries\"\nfile = \"series.png\"\nsize = [800, 600]\n[[outputs]]\nkind = \"phase\"\nfile = \"wide.png\"\nsize = [1200, 400]\n",
+        1920,
     );
-    check_page(&browser, &out, &out.join("index.html"));
     let found = browser.run(
         r#"const figures = Array.from(document.querySelectorAll('.images figure'));
         done({ window: window.innerWidth,

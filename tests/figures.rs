@@ -323,17 +323,9 @@ fn the_svg_rasterized_by_resvg_is_the_png() {
     }
 }
 
-/// Whether a tool can be run; under `CI=true` a missing tool fails the test.
+/// Whether a poppler tool can be run; under `CI=true` a missing tool fails the test.
 fn available(tool: &str) -> bool {
-    let found = std::process::Command::new(tool).arg("-v").output().is_ok();
-    if !found {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "{tool} is not installed (.ci/run installs poppler-utils)"
-        );
-        eprintln!("skipped: {tool} is not installed");
-    }
-    found
+    common::pdf::available(tool)
 }
 
 #[test]

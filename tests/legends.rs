@@ -34,15 +34,7 @@ const SIZES: [(&str, &str); 4] = [
 
 /// Whether poppler's tools are here; under `CI=true` they must be.
 fn available() -> bool {
-    let found = Command::new("pdftotext").arg("-v").output().is_ok();
-    if !found {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "pdftotext is not installed"
-        );
-        eprintln!("skipped: pdftotext is not installed");
-    }
-    found
+    common::pdf::available("pdftotext")
 }
 
 /// The text of `scenarios/<name>.toml`.

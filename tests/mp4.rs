@@ -16,15 +16,7 @@ use std::process::Command;
 
 /// Whether a tool can be run; under `CI=true` a missing tool fails the test.
 fn available(tool: &str) -> bool {
-    let found = Command::new(tool).arg("-version").output().is_ok();
-    if !found {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "{tool} is not installed (.ci/run installs ffmpeg)"
-        );
-        eprintln!("skipped: {tool} is not installed");
-    }
-    found
+    common::tool_available(tool, "-version", "ffmpeg")
 }
 
 /// A one-joint arm spinning up for `duration` s at `fps`, with `outputs` after it.

@@ -122,34 +122,20 @@ pub fn collect(out: &Path) -> Result<Vec<Card>, ManifestError> {
         }
     }
     for card in &mut cards {
-        card.summary = card
-            .artifacts
-            .iter()
-            .find(|a| a.kind == "summary")
-            .and_then(|a| {
-                crate::publish::confined::read(
-                    out,
-                    &out.join(&a.path),
-                    crate::publish::confined::MAX_READ_BYTES,
-                )
-                .ok()
-            })
-            .and_then(|bytes| serde_json::from_slice(&bytes).ok())
-            .map(|json: serde_json::Value| key_numbers(&json));
-        card.jumps = card
-            .artifacts
-            .iter()
-            .find(|a| a.kind == "data" && a.path.ends_with(".jumps.json"))
-            .and_then(|a| {
-                crate::publish::confined::read(
-                    out,
-                    &out.join(&a.path),
-                    crate::publish::confined::MAX_READ_BYTES,
-                )
-                .ok()
-            })
-            .and_then(|bytes| serde_json::from_slice(&bytes).ok())
-            .and_then(|json: serde_json::Value| sweep_jumps(&json));
+        // The JSON of the card's first artifact that `wanted` picks, if it reads and parses.
+        let json = |wanted: &dyn Fn(&Artifact) -> bool| -> Option<serde_json::Value> {
+            let artifact = card.artifacts.iter().find(|a| wanted(a))?;
+            let bytes = crate::publish::confined::read(
+                out,
+                &out.join(&artifact.path),
+                crate::publish::confined::MAX_READ_BYTES,
+            )
+            .ok()?;
+            serde_json::from_slice(&bytes).ok()
+        };
+        card.summary = json(&|a| a.kind == "summary").map(|json| key_numbers(&json));
+        card.jumps = json(&|a| a.kind == "data" && a.path.ends_with(".jumps.json"))
+            .and_then(|json| sweep_jumps(&json));
     }
     cards.sort_by(|a, b| a.scenario.cmp(&b.scenario).then(a.folder.cmp(&b.folder)));
     Ok(cards)

@@ -41,3 +41,20 @@ pub fn render(input: &Path, out: &Path) -> Command {
         .arg("--quiet");
     command
 }
+
+/// Whether `tool` runs (asked for its version with `version_flag`); under `CI=true` a
+/// missing tool fails the test, naming the Debian `package` that `.ci/run` installs.
+pub fn tool_available(tool: &str, version_flag: &str, package: &str) -> bool {
+    let found = std::process::Command::new(tool)
+        .arg(version_flag)
+        .output()
+        .is_ok();
+    if !found {
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "{tool} is not installed (.ci/run installs {package})"
+        );
+        eprintln!("skipped: {tool} is not installed");
+    }
+    found
+}

@@ -6,15 +6,7 @@ use std::process::Command;
 
 /// Whether a poppler tool can be run; under `CI=true` a missing tool fails the test.
 pub fn available(tool: &str) -> bool {
-    let found = Command::new(tool).arg("-v").output().is_ok();
-    if !found {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "{tool} is not installed (.ci/run installs poppler-utils)"
-        );
-        eprintln!("skipped: {tool} is not installed");
-    }
-    found
+    super::tool_available(tool, "-v", "poppler-utils")
 }
 
 /// A word of `pdftotext -bbox`: its text and box (pt, y down).
