@@ -12,6 +12,7 @@ pub mod legend;
 pub mod phase;
 pub mod scene;
 pub mod series;
+pub mod shaping;
 pub mod strobe;
 pub mod style;
 pub mod sweep;

@@ -13,6 +13,7 @@ use rustybuzz::ttf_parser::{GlyphId, OutlineBuilder};
 
 pub use super::scene::Font;
 use super::scene::{Color, Path, PlacedGlyph, TextRun};
+use super::shaping;
 
 /// The fonts text is set in, compiled into the binary (no system fonts): DejaVu Sans and
 /// DejaVu Sans Oblique, the faces matplotlib's default mathtext font set uses.
@@ -192,28 +193,25 @@ pub fn line_height(size: f64) -> f64 {
 }
 
 /// Shapes `markup` (see [`spans`]) at em `size` px: each run in its font, one after the
-/// other on the baseline.
+/// other on the baseline ([`shaping`] keeps the runs a thread shaped lately).
 pub fn shape(markup: &str, size: f64) -> Shaped {
     let scale = size / units_per_em();
     let mut pen = 0.0;
     let mut text = String::new();
     let mut glyphs = Vec::new();
     for (font, span) in spans(markup) {
-        let mut buffer = rustybuzz::UnicodeBuffer::new();
-        buffer.push_str(&span);
-        let output = rustybuzz::shape(face_of(font), &[], buffer);
         let start = text.len() as u32;
-        for (info, position) in output.glyph_infos().iter().zip(output.glyph_positions()) {
+        for glyph in shaping::shape_run(font, &span).iter() {
             glyphs.push(PlacedGlyph {
-                id: info.glyph_id as u16,
+                id: glyph.id,
                 font,
                 offset: (
-                    pen + f64::from(position.x_offset) * scale,
-                    -f64::from(position.y_offset) * scale,
+                    pen + f64::from(glyph.x_offset) * scale,
+                    -f64::from(glyph.y_offset) * scale,
                 ),
-                cluster: start + info.cluster,
+                cluster: start + glyph.cluster,
             });
-            pen += f64::from(position.x_advance) * scale;
+            pen += f64::from(glyph.x_advance) * scale;
         }
         text.push_str(&span);
     }
