@@ -113,7 +113,11 @@ impl Mp4Encoder {
             .rate_control_mode(RateControlMode::Quality)
             .qp(QpRange::new(qp, qp))
             .usage_type(UsageType::CameraVideoRealTime)
-            .background_detection(false)
+            // Background detection codes the still parts of a frame as skipped blocks
+            // without transforming them: the spin with a trail codes in 0.52-0.60 s instead
+            // of 0.62-0.65 s, 0.6 % smaller, 37.5 dB mean PSNR against the APNG instead of
+            // 37.7 (lowest frame 35.8 dB instead of 35.9).
+            .background_detection(true)
             .complexity(Complexity::Low)
             .scene_change_detect(true)
             .intra_frame_period(IntraFramePeriod::from_num_frames(key_every))
