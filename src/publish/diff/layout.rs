@@ -87,6 +87,7 @@ fn rectangles(image: &RgbaImage, ink: fn(&[u8]) -> bool) -> Vec<Rect> {
     // Pairs of bands that start within the slack of each other: sorted by start, each band
     // is paired only with the few that follow it there.
     let mut rows = rows;
+    trim_ticks(&mut rows, &columns);
     rows.sort_by_key(|b| (b.along, b.across));
     let mut found: Vec<Rect> = Vec::new();
     for (i, one) in rows.iter().enumerate() {
@@ -114,6 +115,63 @@ fn rectangles(image: &RgbaImage, ink: fn(&[u8]) -> bool) -> Vec<Rect> {
     }
     found.sort_by_key(|r| std::cmp::Reverse(area(r)));
     found
+}
+
+/// Rows cut back to the frame they are the top or bottom of. Where an axis has a tick at
+/// a corner of its frame (a y range from −10 to 10 ticked at both ends, ticks outside),
+/// the tick continues the spine's row past the frame's side, so the row starts at the
+/// tick's end, where no side is. Such an end is moved in to the outermost side that meets
+/// the row within a quarter of its length (a column band of the same ink through the
+/// row's lines); a row with no such side is left as it is.
+fn trim_ticks(rows: &mut [Band], columns: &[Band]) {
+    let mut by_left: Vec<&Band> = columns.iter().collect();
+    by_left.sort_by_key(|c| c.across.0);
+    let mut by_right: Vec<&Band> = columns.iter().collect();
+    by_right.sort_by_key(|c| c.across.1);
+    for row in rows.iter_mut() {
+        let (l, r) = row.along;
+        let reach = (r - l) / 4;
+        let meets =
+            |c: &Band| c.along.0 <= row.across.0 + SLACK && c.along.1 + SLACK >= row.across.1;
+        // Sides whose left column is in `from..=to`, in order of it.
+        let from_left = |from: u32, to: u32| {
+            let start = by_left.partition_point(|c| c.across.0 < from);
+            by_left[start..]
+                .iter()
+                .take_while(move |c| c.across.0 <= to)
+                .filter(|c| meets(c))
+        };
+        let at_left = from_left(l.saturating_sub(SLACK), l + SLACK)
+            .next()
+            .is_some();
+        let left = if at_left {
+            l
+        } else {
+            from_left(l + SLACK + 1, l + reach)
+                .next()
+                .map_or(l, |c| c.across.0)
+        };
+        // Sides whose right column is in `from..=to`, the rightmost first.
+        let from_right = |from: u32, to: u32| {
+            let end = by_right.partition_point(|c| c.across.1 <= to);
+            by_right[..end]
+                .iter()
+                .rev()
+                .take_while(move |c| c.across.1 >= from)
+                .filter(|c| meets(c))
+        };
+        let at_right = from_right(r.saturating_sub(SLACK), r + SLACK)
+            .next()
+            .is_some();
+        let right = if at_right {
+            r
+        } else {
+            from_right(r.saturating_sub(reach), r.saturating_sub(SLACK + 1))
+                .next()
+                .map_or(r, |c| c.across.1)
+        };
+        row.along = (left, right);
+    }
 }
 
 /// The most bands of one direction a picture may have for its boxes to be looked for.
@@ -434,6 +492,43 @@ mod tests {
         let d = difference_image(&a, &b);
         let p = d.get_pixel(205, 38);
         assert!(p[2] > p[0] + 40, "{p:?}");
+    }
+
+    #[test]
+    fn ticks_at_a_frames_corners_do_not_hide_it() {
+        // Ticks outside the frame at its corners (the y axis ticked at both ends, the x
+        // axis at its left end), 2 px thick as armsim draws them at 300 dpi, and one at
+        // a single corner of a second frame.
+        let plot = (60, 20, 280, 170);
+        let mut image = picture((200, 30, 270, 60), plot);
+        let ink = image::Rgba([34, 34, 34, 255]);
+        for (x, y) in [(60 - 12, 20), (60 - 12, 169), (60, 170)] {
+            for k in 0..12 {
+                for w in 0..2 {
+                    if y == 170 {
+                        image.put_pixel(x + w, y + k, ink);
+                    } else {
+                        image.put_pixel(x + k, y + w, ink);
+                    }
+                }
+            }
+        }
+        let boxes = find(&image);
+        assert_eq!(boxes.plots, vec![plot]);
+        let mut small = RgbaImage::from_pixel(200, 120, image::Rgba([255, 255, 255, 255]));
+        let frame = (40, 10, 180, 100);
+        for x in frame.0..=frame.2 {
+            small.put_pixel(x, frame.1, ink);
+            small.put_pixel(x, frame.3, ink);
+        }
+        for y in frame.1..=frame.3 {
+            small.put_pixel(frame.0, y, ink);
+            small.put_pixel(frame.2, y, ink);
+        }
+        for k in 1..10 {
+            small.put_pixel(frame.0 - k, frame.1, ink);
+        }
+        assert_eq!(find(&small).plots, vec![frame]);
     }
 
     #[test]
