@@ -59,14 +59,17 @@ pub fn find(image: &RgbaImage) -> Boxes {
         return Boxes::default();
     }
     Boxes {
-        plots: rectangles(image, is_spine),
-        legends: rectangles(image, is_legend_edge),
+        plots: rectangles(image, is_spine, true),
+        legends: rectangles(image, is_legend_edge, false),
     }
 }
 
 /// Rectangles whose four edges are runs of pixels `ink` accepts, at least [`MIN_SIDE`] px a
-/// side, without repeats, largest first.
-fn rectangles(image: &RgbaImage, ink: fn(&[u8]) -> bool) -> Vec<Rect> {
+/// side, without repeats, largest first; with `ticks`, rows are first cut back to the sides
+/// they meet ([`trim_ticks`]: frames have ticks, legend boxes none, and a grid's lines,
+/// the legend edge's grey too, cut back to its outermost lines would make boxes of its
+/// cells).
+fn rectangles(image: &RgbaImage, ink: fn(&[u8]) -> bool, ticks: bool) -> Vec<Rect> {
     let (w, h) = image.dimensions();
     let rows = bands(h, w, |y, x| ink(&image.get_pixel(x, y).0));
     let columns = bands(w, h, |x, y| ink(&image.get_pixel(x, y).0));
@@ -87,7 +90,9 @@ fn rectangles(image: &RgbaImage, ink: fn(&[u8]) -> bool) -> Vec<Rect> {
     // Pairs of bands that start within the slack of each other: sorted by start, each band
     // is paired only with the few that follow it there.
     let mut rows = rows;
-    trim_ticks(&mut rows, &columns);
+    if ticks {
+        trim_ticks(&mut rows, &columns);
+    }
     rows.sort_by_key(|b| (b.along, b.across));
     let mut found: Vec<Rect> = Vec::new();
     for (i, one) in rows.iter().enumerate() {
@@ -513,8 +518,21 @@ mod tests {
                 }
             }
         }
+        // A grid in the legend edge's grey across the plot: its cells are no legend boxes.
+        let grid = image::Rgba([230, 230, 230, 255]);
+        for x in plot.0 + 1..plot.2 {
+            for y in [50, 140] {
+                image.put_pixel(x, y, grid);
+            }
+        }
+        for y in plot.1 + 1..plot.3 {
+            for x in [80, 170, 260] {
+                image.put_pixel(x, y, grid);
+            }
+        }
         let boxes = find(&image);
         assert_eq!(boxes.plots, vec![plot]);
+        assert_eq!(boxes.legends, vec![(200, 30, 270, 60)]);
         let mut small = RgbaImage::from_pixel(200, 120, image::Rgba([255, 255, 255, 255]));
         let frame = (40, 10, 180, 100);
         for x in frame.0..=frame.2 {
