@@ -12,10 +12,9 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use rustybuzz::{Direction, Script, ShapePlan, UnicodeBuffer, script};
+use rustybuzz::{Direction, Face, Script, ShapePlan, UnicodeBuffer, script};
 
 use super::scene::Font;
-use super::text::face_of;
 
 /// One glyph of a shaped run, font units (y up), as rustybuzz places it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,8 +47,9 @@ thread_local! {
     static KEPT: RefCell<Kept> = RefCell::default();
 }
 
-/// `text` shaped in `font` with no features, as `rustybuzz::shape` shapes it.
-pub fn shape_run(font: Font, text: &str) -> Rc<[Glyph]> {
+/// `text` shaped in `font`, whose face is `face`, with no features, as `rustybuzz::shape`
+/// shapes it (what is kept is kept under `font`: pass each font its one face).
+pub fn shape_run(font: Font, face: &Face<'_>, text: &str) -> Rc<[Glyph]> {
     KEPT.with(|kept| {
         let mut kept = kept.borrow_mut();
         if let Some(k) = kept
@@ -62,7 +62,7 @@ pub fn shape_run(font: Font, text: &str) -> Rc<[Glyph]> {
             kept.runs.push(run);
             return glyphs;
         }
-        let glyphs = shape_afresh(&mut kept.plans, font, text);
+        let glyphs = shape_afresh(&mut kept.plans, font, face, text);
         if kept.runs.len() == KEPT_RUNS {
             kept.runs.remove(0);
         }
@@ -72,8 +72,12 @@ pub fn shape_run(font: Font, text: &str) -> Rc<[Glyph]> {
 }
 
 /// Shapes `text` with a kept plan, building it when this thread has none for its key.
-fn shape_afresh(plans: &mut Vec<(PlanKey, Rc<ShapePlan>)>, font: Font, text: &str) -> Rc<[Glyph]> {
-    let face = face_of(font);
+fn shape_afresh(
+    plans: &mut Vec<(PlanKey, Rc<ShapePlan>)>,
+    font: Font,
+    face: &Face<'_>,
+    text: &str,
+) -> Rc<[Glyph]> {
     let mut buffer = UnicodeBuffer::new();
     buffer.push_str(text);
     // What `rustybuzz::shape` does first: the script of the first character that has one
@@ -107,6 +111,22 @@ fn shape_afresh(plans: &mut Vec<(PlanKey, Rc<ShapePlan>)>, font: Font, text: &st
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The shipped faces, read here (the module itself is handed them).
+    fn face_of(font: Font) -> &'static Face<'static> {
+        static FACES: std::sync::OnceLock<[Face<'static>; 2]> = std::sync::OnceLock::new();
+        &FACES.get_or_init(|| {
+            [
+                include_bytes!("../../assets/DejaVuSans.ttf").as_slice(),
+                include_bytes!("../../assets/DejaVuSans-Oblique.ttf").as_slice(),
+            ]
+            .map(|data| Face::from_slice(data, 0).unwrap())
+        })[font as usize]
+    }
+
+    fn shape_run(font: Font, text: &str) -> Rc<[Glyph]> {
+        super::shape_run(font, face_of(font), text)
+    }
 
     /// What rustybuzz's own `shape` gives, without anything kept.
     fn reference(font: Font, text: &str) -> Vec<Glyph> {

@@ -201,7 +201,7 @@ pub fn shape(markup: &str, size: f64) -> Shaped {
     let mut glyphs = Vec::new();
     for (font, span) in spans(markup) {
         let start = text.len() as u32;
-        for glyph in shaping::shape_run(font, &span).iter() {
+        for glyph in shaping::shape_run(font, face_of(font), &span).iter() {
             glyphs.push(PlacedGlyph {
                 id: glyph.id,
                 font,
