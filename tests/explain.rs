@@ -312,3 +312,95 @@ fn a_sweep_shows_its_jumps_in_the_gallery() {
     );
     assert!(!page.contains("final angle"), "{page}");
 }
+
+/// The under-powered arm's phase plane (as `scenarios/underpowered.toml` draws it) at
+/// τ = 4.0 N·m and 4.5 N·m. Both have a steady rotation besides the well; its mean speed
+/// is near τ/(B m L²) (20 and 22.5 rad/s), so with ω up to 22 rad/s the first is on the
+/// plane and named in its legend and the second runs above it, with no entry.
+#[test]
+fn diff_names_the_legend_entries_a_figure_gained_or_lost() {
+    let plane = |torque: &str| {
+        format!(
+            "duration = 20.0\nfps = 10\n[[joints]]\nlength = 1.0\nmass = 1.0\nfriction = 0.2\ntorque = {torque}\nangle = -1.5707963267948966\n[[outputs]]\nkind = \"phase\"\nfile = \"plane.png\"\nsize = [480, 360]\ntheta = [-4.0, 26.0]\nomega = [-6.0, 22.0]\ntrajectories = [\n  {{ angle = -1.5707963267948966, velocity = 0.0 }},\n  {{ angle = -3.141592653589793, velocity = 0.0 }},\n]\n"
+        )
+    };
+    let root = tempfile::tempdir().unwrap();
+    let scenarios = root.path().join("scenarios");
+    std::fs::create_dir_all(&scenarios).unwrap();
+    let (base, new) = (root.path().join("base"), root.path().join("new"));
+    std::fs::write(scenarios.join("arm.toml"), plane("4.0")).unwrap();
+    render(&scenarios, &base).assert().success();
+    std::fs::write(scenarios.join("arm.toml"), plane("4.5")).unwrap();
+    render(&scenarios, &new).assert().success();
+    let legend = |folder: &Path| -> Vec<String> {
+        let manifest = json(&folder.join("manifest.json"));
+        let entry = manifest
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|a| a["path"] == "arm/plane.png")
+            .unwrap()
+            .clone();
+        serde_json::from_value(entry["legend"].clone()).unwrap()
+    };
+    let (before, after) = (legend(&base), legend(&new));
+    // The rotation's entry, with its period near 2π B m L²/τ = 0.314 s.
+    let rotation = before
+        .iter()
+        .find(|l| l.starts_with("steady rotation"))
+        .unwrap_or_else(|| panic!("{before:?}"));
+    let period: f64 = rotation
+        .split("T = ")
+        .nth(1)
+        .and_then(|t| t.trim_end_matches(" s").parse().ok())
+        .unwrap_or_else(|| panic!("{rotation}"));
+    assert!(
+        (period / (2.0 * std::f64::consts::PI * 0.2 / 4.0) - 1.0).abs() < 0.02,
+        "{rotation}"
+    );
+    assert!(
+        after.iter().all(|l| !l.starts_with("steady rotation")),
+        "{after:?}"
+    );
+    // Every other entry is in both (the same trajectories, equilibria and field).
+    let others = |labels: &[String]| -> Vec<String> {
+        labels.iter().filter(|l| *l != rotation).cloned().collect()
+    };
+    assert_eq!(others(&before), after);
+    let output = armsim().arg("diff").arg(&base).arg(&new).output().unwrap();
+    let text = stdout(&output);
+    assert!(
+        text.contains(&format!("    legend: − \"{rotation}\"\n")),
+        "{text}"
+    );
+    // The same in the report and the markdown.
+    let report = root.path().join("report");
+    let md = root.path().join("diff.md");
+    armsim()
+        .arg("diff")
+        .arg(&base)
+        .arg(&new)
+        .arg("--report")
+        .arg(&report)
+        .arg("--markdown")
+        .arg(&md)
+        .assert()
+        .code(1);
+    let rows = json(&report.join("report.json"));
+    let row = rows
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["path"] == "arm/plane.png")
+        .unwrap();
+    assert_eq!(row["legend"], format!("legend: − \"{rotation}\""));
+    let page = std::fs::read_to_string(report.join("index.html")).unwrap();
+    assert!(
+        page.contains(&format!(
+            "<p class=\"layout\">legend: − &quot;{rotation}&quot;</p>"
+        )),
+        "{page}"
+    );
+    let md = std::fs::read_to_string(md).unwrap();
+    assert!(md.contains(&format!("legend: − \"{rotation}\"")), "{md}");
+}

@@ -60,6 +60,9 @@ pub(super) fn diff_command(
         if let Some(layout) = &d.layout {
             println!("    {layout}");
         }
+        if let Some(legend) = &d.legend {
+            println!("    {legend}");
+        }
     }
     let counts: Vec<String> = crate::publish::diff::counts(&differences)
         .into_iter()

@@ -120,6 +120,14 @@ impl Canvas {
         self.plots.borrow().clone()
     }
 
+    /// Notes the labels of a legend's entries as drawn (markup), kept in plain text.
+    pub fn note_legend<'a>(&self, labels: impl IntoIterator<Item = &'a str>) {
+        let mut scene = self.scene.borrow_mut();
+        scene
+            .legend
+            .extend(labels.into_iter().map(super::text::plain));
+    }
+
     /// How many items have been drawn.
     pub fn len(&self) -> usize {
         self.scene.borrow().items.len()

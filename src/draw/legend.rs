@@ -123,6 +123,7 @@ pub fn draw_legend_in(
     columns: usize,
 ) {
     let (w, h) = legend_size_in(entries, theme, columns);
+    canvas.note_legend(entries.iter().map(|e| e.label.as_str()));
     let line = text::line_height(theme.font);
     let box_path = Path::rect(at.0, at.1, at.0 + w, at.1 + h);
     canvas.fill(box_path.clone(), Color::from(style::BACKGROUND));

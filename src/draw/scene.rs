@@ -302,6 +302,9 @@ pub struct Scene {
     /// What the figure is, in plain words (its title, or its file's stem), for a document
     /// title (the SVG's `<title>`); `None` for none.
     pub title: Option<String>,
+    /// The labels of the legend entries drawn, plain text, in the order drawn (a composed
+    /// figure's in the order of its panels), for the manifest.
+    pub legend: Vec<String>,
 }
 
 impl Scene {
@@ -311,6 +314,7 @@ impl Scene {
             height,
             items: Vec::new(),
             title: None,
+            legend: Vec::new(),
         }
     }
 }
@@ -374,6 +378,7 @@ impl Scene {
             None => intersect(rect, own),
         };
         self.items.push(Item::Clip(Some(within(own))));
+        self.legend.extend(other.legend);
         for item in other.items {
             self.items.push(match item {
                 Item::Fill { path, color } => Item::Fill {

@@ -463,6 +463,7 @@ mod tests {
             frames: None,
             duration: None,
             quality: None,
+            legend: None,
             sha256: String::new(),
         }
     }

@@ -37,6 +37,11 @@ pub struct Artifact {
     /// An MP4's `quality` (0–100), from which `diff` knows its coding error.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub quality: Option<u8>,
+    /// A still figure's legend entries, plain text, in the order drawn (a composed
+    /// figure's panel by panel; `[]` for none): what `diff` names when a legend gains or
+    /// loses one. Absent for other files (and from renders before the field).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub legend: Option<Vec<String>>,
     /// SHA-256 of the file, lowercase hex.
     pub sha256: String,
 }
@@ -54,6 +59,7 @@ impl Artifact {
             frames: None,
             duration: None,
             quality: None,
+            legend: None,
             sha256: crate::publish::output::sha256(bytes),
         }
     }

@@ -199,12 +199,17 @@ pub fn diff_summary(differences: &[Difference], tolerance: Tolerances) -> String
 /// What changed inside one artifact: the layout note, the scenario's unified diff (a
 /// `diff` code block) and each value that moved, old → new.
 fn explained(md: &mut String, d: &Difference) {
-    if d.layout.is_none() && d.text_diff.is_none() && d.values.is_none() {
+    if d.layout.is_none() && d.legend.is_none() && d.text_diff.is_none() && d.values.is_none() {
         return;
     }
     md.push_str(&format!("**{}**", code(&d.path)));
-    if let Some(layout) = &d.layout {
-        md.push_str(&format!(": {}", cell(layout)));
+    let notes: Vec<&str> = [&d.layout, &d.legend]
+        .into_iter()
+        .flatten()
+        .map(String::as_str)
+        .collect();
+    if !notes.is_empty() {
+        md.push_str(&format!(": {}", cell(&notes.join("; "))));
     }
     md.push_str("\n\n");
     if let Some(text) = &d.text_diff {

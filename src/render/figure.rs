@@ -241,6 +241,7 @@ impl Context<'_> {
                 .map(|stem| stem.to_string_lossy().into_owned())
         });
         self.check_time(doing)?;
+        let legend = std::mem::take(&mut scene.legend);
         let encoding = || format!("drawing and encoding {}", output.file.display());
         let bytes = if output.format == Format::Svg && output.physical.is_some() {
             // Placed at the size asked for, not at the PNG's pixels read as 96 to the inch.
@@ -257,6 +258,8 @@ impl Context<'_> {
         };
         self.check_time(encoding)?;
         write_inside(self.folder, &self.folder.join(&output.file), &bytes)?;
-        Ok(self.artifact(output, bytes.len() as u64, sha256(&bytes), None))
+        let mut artifact = self.artifact(output, bytes.len() as u64, sha256(&bytes), None);
+        artifact.legend = Some(legend);
+        Ok(artifact)
     }
 }

@@ -285,6 +285,7 @@ impl Context<'_> {
             frames,
             duration,
             quality,
+            legend: None,
             sha256,
         }
     }

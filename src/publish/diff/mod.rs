@@ -9,6 +9,7 @@
 pub mod animation;
 pub mod compare;
 pub mod layout;
+pub mod legend;
 pub mod raster;
 pub mod report;
 pub mod text;
@@ -106,6 +107,10 @@ pub struct Difference {
     /// moved), when their boxes can be found.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub layout: Option<String>,
+    /// The legend entries a figure gained or lost (`legend: − "…"; + "…"`), from the
+    /// manifests.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub legend: Option<String>,
     /// The differing frames, kept for the report's pictures.
     #[serde(skip)]
     pub frames: Option<(image::RgbaImage, image::RgbaImage)>,
@@ -223,6 +228,7 @@ fn compare_one(
         text_diff: None,
         values: None,
         layout: None,
+        legend: None,
         frames: None,
     };
     let bytes_a = a.map(|_| read(baseline, path)).transpose()?;
@@ -245,6 +251,7 @@ fn compare_one(
         return Ok(difference);
     }
     difference.status = Status::Changed;
+    difference.legend = legend::change(a, b);
     if is_json(path)
         && let (Ok(x), Ok(y)) = (
             serde_json::from_slice::<serde_json::Value>(&bytes_a),

@@ -195,7 +195,11 @@ fn page(differences: &[Difference], baseline: &Path, new: &Path, tolerance: Tole
 
 /// Whether an artifact gets a section of its own: pictures, a scenario's diff, values.
 fn has_section(d: &Difference) -> bool {
-    d.images.is_some() || d.text_diff.is_some() || d.values.is_some() || d.layout.is_some()
+    d.images.is_some()
+        || d.text_diff.is_some()
+        || d.values.is_some()
+        || d.layout.is_some()
+        || d.legend.is_some()
 }
 
 /// The folder of a `/`-separated artifact path ("" at the top).
@@ -294,8 +298,8 @@ fn section(html: &mut String, d: &Difference) {
         escape(&d.path),
         escape(&note(d))
     ));
-    if let Some(layout) = &d.layout {
-        html.push_str(&format!("<p class=\"layout\">{}</p>\n", escape(layout)));
+    for note in [&d.layout, &d.legend].into_iter().flatten() {
+        html.push_str(&format!("<p class=\"layout\">{}</p>\n", escape(note)));
     }
     if let Some(images) = &d.images {
         let mut pictures = vec![("baseline", &images.baseline), ("new", &images.new)];
