@@ -303,9 +303,9 @@ fn bad_mp4_fields_are_one_line_errors() {
     assert!(render_text(folder.path(), &ok).join("a.mp4").exists());
 }
 
-/// Loads the video and the still, checks the video's duration and size, seeks to the
-/// middle of frame `frame` and returns the PSNR of the canvas-drawn frame against the
-/// still (over RGB), and what the element said.
+/// Loads the video and the still, seeks to the middle of frame `frame` and returns the
+/// PSNR of the canvas-drawn frame against the still (over RGB), with what the element
+/// said: its duration and size, the time of the frame shown and that of its last frame.
 const PLAY: &str = r#"
 const [fps, frame] = [FPS, FRAME];
 const video = document.getElementById('v');
@@ -334,8 +334,13 @@ Promise.all([loaded, pictured]).then(() => new Promise(r => {
   for (let i = 0; i < a.length; i += 4) {
     for (let k = 0; k < 3; k++) { const d = a[i + k] - b[i + k]; se += d * d; n++; }
   }
-  done({ duration: video.duration, shown, width: video.videoWidth, height: video.videoHeight,
-         psnr: 10 * Math.log10(255 * 255 / Math.max(se / n, 1e-12)) });
+  const psnr = 10 * Math.log10(255 * 255 / Math.max(se / n, 1e-12));
+  // The last frame: sought half a frame before the end, it starts at (frames - 1) / fps.
+  return new Promise(r => {
+    video.requestVideoFrameCallback((now, meta) => r(meta.mediaTime));
+    video.currentTime = video.duration - 0.5 / fps;
+  }).then(last => done({ duration: video.duration, shown, last, width: video.videoWidth,
+                         height: video.videoHeight, psnr }));
 }).catch(fail);
 "#;
 
@@ -371,6 +376,9 @@ fn chromium_plays_the_mp4_and_draws_the_frame_of_the_still() {
     // The frame shown is frame 45, t = 1.5 s.
     let shown = reply["shown"].as_f64().unwrap();
     assert!((shown - 1.5).abs() < 1e-6, "{reply}");
+    // Its last frame starts at 60/30 s and lasts to the end: 61 frames, as ffprobe counts.
+    let last = reply["last"].as_f64().unwrap();
+    assert!((last - 60.0 / 30.0).abs() < 1e-6, "{reply}");
     let db = reply["psnr"].as_f64().unwrap();
     eprintln!("Chromium: {reply}");
     assert!(db >= 35.0, "Chromium's frame against the still: {db:.1} dB");
