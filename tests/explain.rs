@@ -34,6 +34,27 @@ fn two_renders(root: &Path) -> (std::path::PathBuf, std::path::PathBuf) {
     (base, new)
 }
 
+/// `armsim diff BASE NEW --report ROOT/report --markdown ROOT/summary.md`, which finds
+/// changes (exit 1); the report folder and the markdown file.
+fn report_and_markdown(
+    root: &Path,
+    base: &Path,
+    new: &Path,
+) -> (std::path::PathBuf, std::path::PathBuf) {
+    let (report, markdown) = (root.join("report"), root.join("summary.md"));
+    armsim()
+        .arg("diff")
+        .arg(base)
+        .arg(new)
+        .arg("--report")
+        .arg(&report)
+        .arg("--markdown")
+        .arg(&markdown)
+        .assert()
+        .code(1);
+    (report, markdown)
+}
+
 fn stdout(output: &std::process::Output) -> String {
     String::from_utf8(output.stdout.clone()).unwrap()
 }
@@ -122,18 +143,7 @@ fn diff_shows_the_scenario_change_and_each_number_that_moved() {
 fn the_report_and_the_markdown_put_what_changed_first_and_explain_it() {
     let root = tempfile::tempdir().unwrap();
     let (base, new) = two_renders(root.path());
-    let report = root.path().join("report");
-    let markdown = root.path().join("summary.md");
-    armsim()
-        .arg("diff")
-        .arg(&base)
-        .arg(&new)
-        .arg("--report")
-        .arg(&report)
-        .arg("--markdown")
-        .arg(&markdown)
-        .assert()
-        .code(1);
+    let (report, markdown) = report_and_markdown(root.path(), &base, &new);
     let page = std::fs::read_to_string(report.join("index.html")).unwrap();
     // Changed rows, then the identical ones folded in one <details>.
     let details = page.find("<details").expect("identical rows folded");
@@ -374,18 +384,7 @@ fn diff_names_the_legend_entries_a_figure_gained_or_lost() {
         "{text}"
     );
     // The same in the report and the markdown.
-    let report = root.path().join("report");
-    let md = root.path().join("diff.md");
-    armsim()
-        .arg("diff")
-        .arg(&base)
-        .arg(&new)
-        .arg("--report")
-        .arg(&report)
-        .arg("--markdown")
-        .arg(&md)
-        .assert()
-        .code(1);
+    let (report, md) = report_and_markdown(root.path(), &base, &new);
     let rows = json(&report.join("report.json"));
     let row = rows
         .as_array()

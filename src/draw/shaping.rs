@@ -12,7 +12,7 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use rustybuzz::{Direction, Face, Script, ShapePlan, UnicodeBuffer, script};
+use rustybuzz::{Direction, Face, GlyphBuffer, Script, ShapePlan, UnicodeBuffer, script};
 
 use super::scene::Font;
 
@@ -93,7 +93,11 @@ fn shape_afresh(
             plan
         }
     };
-    let output = rustybuzz::shape_with_plan(face, &plan, buffer);
+    glyphs(&rustybuzz::shape_with_plan(face, &plan, buffer)).collect()
+}
+
+/// The glyphs rustybuzz placed, as kept.
+fn glyphs(output: &GlyphBuffer) -> impl Iterator<Item = Glyph> + '_ {
     output
         .glyph_infos()
         .iter()
@@ -105,7 +109,6 @@ fn shape_afresh(
             x_offset: position.x_offset,
             y_offset: position.y_offset,
         })
-        .collect()
 }
 
 #[cfg(test)]
@@ -132,19 +135,7 @@ mod tests {
     fn reference(font: Font, text: &str) -> Vec<Glyph> {
         let mut buffer = UnicodeBuffer::new();
         buffer.push_str(text);
-        let output = rustybuzz::shape(face_of(font), &[], buffer);
-        output
-            .glyph_infos()
-            .iter()
-            .zip(output.glyph_positions())
-            .map(|(info, position)| Glyph {
-                id: info.glyph_id as u16,
-                cluster: info.cluster,
-                x_advance: position.x_advance,
-                x_offset: position.x_offset,
-                y_offset: position.y_offset,
-            })
-            .collect()
+        glyphs(&rustybuzz::shape(face_of(font), &[], buffer)).collect()
     }
 
     #[test]
