@@ -216,15 +216,7 @@ fn diff_finds_the_apng_frame_that_changed() {
         .code(1);
     let entries: Value =
         serde_json::from_slice(&std::fs::read(report.join("report.json")).unwrap()).unwrap();
-    let of = |path: &str| {
-        entries
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|e| e["path"] == path)
-            .unwrap()
-            .clone()
-    };
+    let of = |path: &str| common::by_path(&entries, path);
     let apng = of("swing/arm.png");
     assert_eq!(apng["status"], "changed", "{apng}");
     // Frame 0 is the same start; the arm then moves apart, most at the end.

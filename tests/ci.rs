@@ -476,15 +476,7 @@ fn diff_sorts_every_artifact_into_its_status_with_the_rms_it_should_have() {
         "{stdout}"
     );
     let entries = read_json(&report.join("report.json"));
-    let by_path = |path: &str| -> Value {
-        entries
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|e| e["path"] == path)
-            .unwrap_or_else(|| panic!("{path}"))
-            .clone()
-    };
+    let by_path = |path: &str| common::by_path(&entries, path);
     let expect = [
         ("s/same.png", "identical"),
         ("s/data.csv", "identical"),
@@ -613,12 +605,7 @@ fn diff_of_two_renders_of_the_same_scenarios_is_identical() {
         );
     assert!(rms > 2.0, "{whole:?}");
     let entries = read_json(&report.join("report.json"));
-    let gif = entries
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|e| e["path"] == "a/a.gif")
-        .unwrap();
+    let gif = common::by_path(&entries, "a/a.gif");
     assert!(
         (gif["rms"].as_f64().unwrap() - rms).abs() < 1e-9,
         "{gif} vs {rms}"

@@ -198,23 +198,9 @@ fn the_report_and_the_markdown_put_what_changed_first_and_explain_it() {
     );
     // report.json: the same, as data.
     let entries = json(&report.join("report.json"));
-    let entry = |path: &str| {
-        entries
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|e| e["path"] == path)
-            .unwrap()
-            .clone()
-    };
+    let entry = |path: &str| common::by_path(&entries, path);
     let summary = entry("a/summary.json");
-    let value = summary["values"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|v| v["path"] == "joints[0].final_angle")
-        .unwrap()
-        .clone();
+    let value = common::by_path(&summary["values"], "joints[0].final_angle");
     assert_eq!((&value["old"], &value["new"]), (a, b));
     assert!(
         entry("a/scenario.toml")["text_diff"]
@@ -343,14 +329,7 @@ fn diff_names_the_legend_entries_a_figure_gained_or_lost() {
     std::fs::write(scenarios.join("arm.toml"), plane("4.5")).unwrap();
     render(&scenarios, &new).assert().success();
     let legend = |folder: &Path| -> Vec<String> {
-        let manifest = json(&folder.join("manifest.json"));
-        let entry = manifest
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|a| a["path"] == "arm/plane.png")
-            .unwrap()
-            .clone();
+        let entry = common::by_path(&json(&folder.join("manifest.json")), "arm/plane.png");
         serde_json::from_value(entry["legend"].clone()).unwrap()
     };
     let (before, after) = (legend(&base), legend(&new));
@@ -385,13 +364,7 @@ fn diff_names_the_legend_entries_a_figure_gained_or_lost() {
     );
     // The same in the report and the markdown.
     let (report, md) = report_and_markdown(root.path(), &base, &new);
-    let rows = json(&report.join("report.json"));
-    let row = rows
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|r| r["path"] == "arm/plane.png")
-        .unwrap();
+    let row = common::by_path(&json(&report.join("report.json")), "arm/plane.png");
     assert_eq!(row["legend"], format!("legend: − \"{rotation}\""));
     let page = std::fs::read_to_string(report.join("index.html")).unwrap();
     assert!(

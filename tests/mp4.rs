@@ -508,15 +508,7 @@ fn diff_decodes_mp4_frames_as_ffmpeg_does_and_judges_them_beyond_the_coding_erro
             .code(code);
         serde_json::from_slice(&std::fs::read(report.join("report.json")).unwrap()).unwrap()
     };
-    let entry = |report: &serde_json::Value, path: &str| {
-        report
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|e| e["path"] == path)
-            .unwrap_or_else(|| panic!("no {path} in {report}"))
-            .clone()
-    };
+    let entry = common::by_path;
     let allowance = armsim::publish::diff::video::allowance(Some(40), Some(40));
     // A tiny change moves a few edge pixels: the APNG's frames differ by little, and the
     // MP4's decoded frames by no more than that and the two codings' error.

@@ -126,12 +126,7 @@ fn the_jumps_json_and_the_legend_bracket_the_independent_thresholds() {
     // The manifest lists the JSON as data beside the CSV.
     let manifest = std::fs::read_to_string(out.join("manifest.json")).unwrap();
     let manifest: serde_json::Value = serde_json::from_str(&manifest).unwrap();
-    let listed = manifest
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|e| e["path"] == "underpowered_sweep/sweep.jumps.json")
-        .expect("the jumps in the manifest");
+    let listed = common::by_path(&manifest, "underpowered_sweep/sweep.jumps.json");
     assert_eq!(listed["kind"], "data");
     // The legend says both, bracketed to the step as the independent numbers give them.
     if !common::pdf::available("pdftotext") {

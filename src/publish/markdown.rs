@@ -196,18 +196,18 @@ pub fn diff_summary(differences: &[Difference], tolerance: Tolerances) -> String
     md
 }
 
-/// What changed inside one artifact: the layout note, the scenario's unified diff (a
+/// What changed inside one artifact: the layout and legend notes, the scenario's unified diff (a
 /// `diff` code block) and each value that moved, old → new.
 fn explained(md: &mut String, d: &Difference) {
-    if d.layout.is_none() && d.legend.is_none() && d.text_diff.is_none() && d.values.is_none() {
-        return;
-    }
-    md.push_str(&format!("**{}**", code(&d.path)));
     let notes: Vec<&str> = [&d.layout, &d.legend]
         .into_iter()
         .flatten()
         .map(String::as_str)
         .collect();
+    if notes.is_empty() && d.text_diff.is_none() && d.values.is_none() {
+        return;
+    }
+    md.push_str(&format!("**{}**", code(&d.path)));
     if !notes.is_empty() {
         md.push_str(&format!(": {}", cell(&notes.join("; "))));
     }

@@ -25,6 +25,17 @@ pub fn load(name: &str) -> Scenario {
     .unwrap()
 }
 
+/// The entry of a manifest or of a diff's `report.json` (a JSON array) whose `path` is
+/// `path`; it must be there.
+pub fn by_path(list: &serde_json::Value, path: &str) -> serde_json::Value {
+    list.as_array()
+        .unwrap_or_else(|| panic!("not a list: {list}"))
+        .iter()
+        .find(|e| e["path"] == path)
+        .unwrap_or_else(|| panic!("no {path} in {list}"))
+        .clone()
+}
+
 /// The `armsim` binary built for these tests.
 pub fn armsim() -> Command {
     Command::cargo_bin("armsim").unwrap()

@@ -138,43 +138,32 @@ fn trim_ticks(rows: &mut [Band], columns: &[Band]) {
         let reach = (r - l) / 4;
         let meets =
             |c: &Band| c.along.0 <= row.across.0 + SLACK && c.along.1 + SLACK >= row.across.1;
-        // Sides whose left column is in `from..=to`, in order of it.
-        let from_left = |from: u32, to: u32| {
-            let start = by_left.partition_point(|c| c.across.0 < from);
-            by_left[start..]
-                .iter()
-                .take_while(move |c| c.across.0 <= to)
-                .filter(|c| meets(c))
-        };
-        let at_left = from_left(l.saturating_sub(SLACK), l + SLACK)
-            .next()
-            .is_some();
-        let left = if at_left {
-            l
-        } else {
-            from_left(l + SLACK + 1, l + reach)
-                .next()
-                .map_or(l, |c| c.across.0)
-        };
-        // Sides whose right column is in `from..=to`, the rightmost first.
-        let from_right = |from: u32, to: u32| {
-            let end = by_right.partition_point(|c| c.across.1 <= to);
-            by_right[..end]
-                .iter()
-                .rev()
-                .take_while(move |c| c.across.1 >= from)
-                .filter(|c| meets(c))
-        };
-        let at_right = from_right(r.saturating_sub(SLACK), r + SLACK)
-            .next()
-            .is_some();
-        let right = if at_right {
-            r
-        } else {
-            from_right(r.saturating_sub(reach), r.saturating_sub(SLACK + 1))
-                .next()
-                .map_or(r, |c| c.across.1)
-        };
+        // The outermost side from each end inwards; one within the slack of the end keeps it.
+        let start = by_left.partition_point(|c| c.across.0 < l.saturating_sub(SLACK));
+        let left = by_left[start..]
+            .iter()
+            .take_while(|c| c.across.0 <= l + reach)
+            .find(|c| meets(c))
+            .map_or(l, |c| {
+                if c.across.0 <= l + SLACK {
+                    l
+                } else {
+                    c.across.0
+                }
+            });
+        let end = by_right.partition_point(|c| c.across.1 <= r + SLACK);
+        let right = by_right[..end]
+            .iter()
+            .rev()
+            .take_while(|c| c.across.1 + reach >= r)
+            .find(|c| meets(c))
+            .map_or(r, |c| {
+                if c.across.1 + SLACK >= r {
+                    r
+                } else {
+                    c.across.1
+                }
+            });
         row.along = (left, right);
     }
 }
