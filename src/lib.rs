@@ -19,8 +19,9 @@
 //!
 //! Imports run the other way, each module using only those below it in this list (checked
 //! by `tests/layout.rs`, which also refuses any circle between files): `message`,
-//! `deadline`, `names`, `numbers` (small helpers every stage may use: one-line messages,
-//! the time limit, the names inside an output folder, numbers as a figure prints them),
+//! `deadline`, `names`, `numbers`, `geometry` (small helpers every stage may use: one-line
+//! messages, the time limit, the names inside an output folder, numbers as a figure prints
+//! them, rectangles and the rounding to device pixels),
 //! `expr`, `arm`, `drive`, `ode`, `trajectory`,
 //! `model`, `scenario` (it builds the models it names), `analysis`, `simulate`, `publish`,
 //! `draw`, `encode`, `render`, `cli`.
@@ -33,6 +34,7 @@ pub mod draw;
 pub mod drive;
 pub mod encode;
 pub mod expr;
+pub mod geometry;
 pub mod message;
 pub mod model;
 pub mod names;

@@ -13,6 +13,7 @@ const STAGES: &[&str] = &[
     "deadline",
     "names",
     "numbers",
+    "geometry",
     "expr",
     "arm",
     "drive",
