@@ -18,7 +18,7 @@
 //! ```
 //!
 //! Imports run the other way, each module using only those below it in this list (checked
-//! by `tests/layout.rs`, which also refuses any circle between files): `message`,
+//! by `tests/it/layout.rs`, which also refuses any circle between files): `message`,
 //! `deadline`, `names`, `numbers`, `geometry` (small helpers every stage may use: one-line
 //! messages, the time limit, the names inside an output folder, numbers as a figure prints
 //! them, rectangles and the rounding to device pixels),

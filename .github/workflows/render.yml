@@ -2,7 +2,7 @@
 # a pull request compare them with the main branch's latest render.
 #
 # To use it in your own repository, copy this file to .github/workflows/render.yml; the
-# scenarios are read from `scenarios/`. tests/workflow.rs runs these steps locally.
+# scenarios are read from `scenarios/`. tests/it/workflow.rs runs these steps locally.
 name: render
 
 on:

@@ -1,5 +1,5 @@
 """An independent classification of the pixel centres of a refined basin map, for
-tests/basins_refined.rs (which reads the file this writes; it needs no Python).
+tests/it/basins_refined.rs (which reads the file this writes; it needs no Python).
 
 The arm of the test's scenario, the under-powered one of the paper's Figures 3-5:
     theta'' = (tau - m g L cos theta) / (m L^2) - B theta',
@@ -92,7 +92,7 @@ def main():
     kinds = sorted(set(f for f in fates if f != "?"))
     keys = {kind: "0123456789abcdefghijklmnopqrstuvwxyz"[i] for i, kind in enumerate(kinds)}
     keys["?"] = "?"
-    print("# Written by tests/data/basins_reference.py (see it); read by tests/basins_refined.rs.")
+    print("# Written by tests/data/basins_reference.py (see it); read by tests/it/basins_refined.rs.")
     print("rect %s %s %s %s" % RECT)
     print("view %s %s %s %s" % (*THETA, *OMEGA))
     print("pixels %d %d %d %d" % (x0, y0, columns, rows))

@@ -6,7 +6,7 @@
 //! RMS do) costs a full image per frame: about 2 ms for 600 × 600. Here each file's shown
 //! frame is kept, and the sums behind the RMS are updated over the rectangles that change:
 //! before a rectangle of one file changes its part of the sums is taken out, after it is put
-//! back. The RMS of every frame is exactly the whole-frame RMS (`tests/ci.rs` checks it
+//! back. The RMS of every frame is exactly the whole-frame RMS (`tests/it/ci.rs` checks it
 //! against the image crate's frames).
 //!
 //! Frames are composed as the image crate does: transparent pixels keep what was there;

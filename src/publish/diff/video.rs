@@ -24,14 +24,14 @@ const MAX_FRAMES: u32 = 300_000;
 
 /// The colour an MP4 loses by keeping one chroma sample per 2 × 2 pixels (4:2:0), as RMS
 /// on 0–255: thin coloured lines on paper, armsim's frames, lose up to about 2.6 at any
-/// quantizer (`tests/mp4.rs` measures it at quality 100).
+/// quantizer (`tests/it/mp4.rs` measures it at quality 100).
 pub const CHROMA_RMS: f64 = 3.0;
 
 /// The RMS coding error, on 0–255, that armsim's MP4 at quantizer `qp` adds to a frame at
 /// most: the chroma subsampling's [`CHROMA_RMS`] and a sixth of the quantizer step
 /// 0.625 · 2^(QP/6), independent, so added as √(a² + b²). (Uniform quantization errs by
 /// step/√12 on a coefficient it quantizes at all; armsim's frames are mostly flat paper
-/// coded exactly.) `tests/mp4.rs` decodes a spin's frames with ffmpeg at qualities 0–100
+/// coded exactly.) `tests/it/mp4.rs` decodes a spin's frames with ffmpeg at qualities 0–100
 /// against its lossless APNG: every frame is within this and its worst is at least half
 /// of it (RMS 4.1 at the default QP 31, against 4.8).
 pub fn coding_rms(qp: u8) -> f64 {

@@ -1,0 +1,40 @@
+//! The integration tests, one binary: each file below is a module (one concern each), so a
+//! cold build links one test executable instead of one per file.
+
+mod common;
+
+mod angles;
+mod apng;
+mod basins;
+mod basins_refined;
+mod browser;
+mod ci;
+mod cli;
+mod colour;
+mod details;
+mod drives;
+mod escape;
+mod explain;
+mod figures;
+mod formulas;
+mod italic;
+mod layout;
+mod legends;
+mod limits;
+mod mp4;
+mod panels;
+mod pdf_text;
+mod physics;
+mod properties;
+mod reliability;
+mod render;
+mod rigid;
+mod separatrices;
+mod shipped;
+mod sizes;
+mod snapping;
+mod strobe;
+mod sweep;
+mod words;
+mod workflow;
+mod wrong_start;
