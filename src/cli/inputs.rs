@@ -21,7 +21,8 @@ pub(super) fn collect_scenario_files(paths: &[PathBuf]) -> (Vec<PathBuf>, Vec<St
 
 /// `path` itself if it is a file, else every `.toml` file below it, sorted. Folders below it
 /// that are output folders (they hold a manifest) are skipped: the `scenario.toml` copies a
-/// render keeps there are records of earlier renders, not scenarios to render again.
+/// render keeps there are records of earlier renders, not scenarios to render again. Links
+/// to folders below it are not followed, so each file is found once.
 pub fn scenario_files(path: &Path) -> Result<Vec<PathBuf>, String> {
     let metadata =
         std::fs::metadata(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
@@ -36,7 +37,15 @@ pub fn scenario_files(path: &Path) -> Result<Vec<PathBuf>, String> {
         for entry in entries {
             let entry = entry.map_err(|e| format!("{}: cannot read: {e}", folder.display()))?;
             let entry_path = entry.path();
-            if entry_path.is_dir() {
+            // The entry's own type: a link to a folder is not followed (a `self -> .` link
+            // would list every file again, once per lap), a link to a file is read.
+            let file_type = entry
+                .file_type()
+                .map_err(|e| format!("{}: cannot read: {e}", entry_path.display()))?;
+            if file_type.is_symlink() && entry_path.is_dir() {
+                continue;
+            }
+            if file_type.is_dir() {
                 let output_folder = crate::publish::manifest::manifest_files(&entry_path)
                     .is_ok_and(|manifests| !manifests.is_empty());
                 if !output_folder {

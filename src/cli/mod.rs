@@ -233,6 +233,7 @@ pub fn capped_jobs(asked: Option<u16>, cores: usize) -> (usize, Option<String>) 
 
 /// Parses the process arguments and runs the command.
 pub fn main() -> ExitCode {
+    ignore_file_size_signal();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Simulate {
@@ -307,6 +308,18 @@ fn is_broken_pipe(error: &anyhow::Error) -> bool {
     error
         .downcast_ref::<crate::publish::output::OutputError>()
         .is_some_and(|e| e.reason.kind() == std::io::ErrorKind::BrokenPipe)
+}
+
+/// Past a file-size limit (`ulimit -f`) the kernel sends SIGXFSZ, whose default kills the
+/// process without a word; ignored, the write fails with EFBIG instead, and armsim says
+/// "cannot write …: File too large" and exits 1 like any other failed write.
+fn ignore_file_size_signal() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to SIG_IGN, before any thread is started;
+    // no handler runs.
+    unsafe {
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+    }
 }
 
 #[cfg(test)]

@@ -273,11 +273,11 @@ pub fn append(path: &Path, text: &str) -> Result<(), OutputError> {
             .and_then(|()| out.flush())
             .map_err(fail);
     }
-    let mut file = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(path)
-        .map_err(fail)?;
+    let mut file = crate::publish::output::open_without_waiting(
+        std::fs::OpenOptions::new().create(true).append(true),
+        path,
+    )
+    .map_err(fail)?;
     file.write_all(text.as_bytes()).map_err(fail)
 }
 

@@ -32,6 +32,45 @@ fn is_special(path: &Path) -> bool {
     std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
 
+/// Opens `path` with `options`, never waiting for the other end: a named pipe that nothing
+/// reads is an error at once ("a named pipe with no reader"), not a command that hangs past
+/// its `--timeout`. Once open, writes block as usual (they wait for a slow reader).
+pub fn open_without_waiting(
+    options: &mut std::fs::OpenOptions,
+    path: &Path,
+) -> io::Result<std::fs::File> {
+    #[cfg(unix)]
+    {
+        use std::os::fd::AsRawFd;
+        use std::os::unix::fs::OpenOptionsExt;
+        let file =
+            options
+                .custom_flags(libc::O_NONBLOCK)
+                .open(path)
+                .map_err(|error| match error.raw_os_error() {
+                    // Not BrokenPipe: that is a reader who left, which armsim meets quietly.
+                    Some(libc::ENXIO) => {
+                        io::Error::other("a named pipe with no reader (start what reads it first)")
+                    }
+                    _ => error,
+                })?;
+        // SAFETY: F_GETFL and F_SETFL on a descriptor this function owns, open for its
+        // lifetime; they touch only the descriptor's status flags.
+        unsafe {
+            let fd = file.as_raw_fd();
+            let flags = libc::fcntl(fd, libc::F_GETFL);
+            if flags >= 0 {
+                libc::fcntl(fd, libc::F_SETFL, flags & !libc::O_NONBLOCK);
+            }
+        }
+        Ok(file)
+    }
+    #[cfg(not(unix))]
+    {
+        options.open(path)
+    }
+}
+
 impl Sink {
     /// Opens `path`, or standard output for `-`.
     pub fn open(path: &Path) -> Result<Self, OutputError> {
@@ -39,9 +78,7 @@ impl Sink {
             return Ok(Sink::Stdout(BufWriter::new(io::stdout())));
         }
         if is_special(path) {
-            let file = std::fs::OpenOptions::new()
-                .write(true)
-                .open(path)
+            let file = open_without_waiting(std::fs::OpenOptions::new().write(true), path)
                 .map_err(|reason| OutputError {
                     path: path.to_path_buf(),
                     reason,
@@ -89,7 +126,41 @@ impl Sink {
 /// without [`commit`](Self::commit), it is removed.
 pub struct AtomicFile {
     path: PathBuf,
-    writer: BufWriter<NamedTempFile>,
+    writer: BufWriter<Temporary>,
+}
+
+/// A failure to create the temporary file, said of the destination: a missing folder by
+/// its name ("folder missing/ does not exist"), anything else as the system's own error
+/// without tempfile's "at path …" (the temporary name, which the user never gave).
+fn without_temporary_name(error: io::Error, folder: &Path) -> io::Error {
+    match std::fs::metadata(folder) {
+        Err(_) if std::fs::symlink_metadata(folder).is_err() => io::Error::new(
+            io::ErrorKind::NotFound,
+            format!("folder {}/ does not exist", folder.display()),
+        ),
+        Ok(metadata) if !metadata.is_dir() => io::Error::new(
+            io::ErrorKind::NotADirectory,
+            format!("{} is a file, not a folder", folder.display()),
+        ),
+        // tempfile keeps the system's error inside its own, without its code: the kind
+        // is what can be said of it ("permission denied").
+        _ => io::Error::from(error.kind()),
+    }
+}
+
+/// The temporary file, written through its `File`: tempfile's own `Write` adds the
+/// temporary name to every error ("… at path \".x.csv.09lK9i.part\""), a name the user
+/// never gave; the error names the destination instead.
+struct Temporary(NamedTempFile);
+
+impl Write for Temporary {
+    fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
+        self.0.as_file_mut().write(bytes)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.0.as_file_mut().flush()
+    }
 }
 
 impl AtomicFile {
@@ -163,10 +234,12 @@ impl AtomicFile {
             use std::os::unix::fs::PermissionsExt;
             builder.permissions(std::fs::Permissions::from_mode(0o666));
         }
-        let temp = builder.tempfile_in(folder).map_err(fail)?;
+        let temp = builder
+            .tempfile_in(folder)
+            .map_err(|error| fail(without_temporary_name(error, folder)))?;
         Ok(Self {
             path: path.to_path_buf(),
-            writer: BufWriter::with_capacity(1 << 16, temp),
+            writer: BufWriter::with_capacity(1 << 16, Temporary(temp)),
         })
     }
 
@@ -184,7 +257,7 @@ impl AtomicFile {
             path: path.clone(),
             reason,
         };
-        let temp = self.writer.into_inner().map_err(|e| fail(e.into_error()))?;
+        let Temporary(temp) = self.writer.into_inner().map_err(|e| fail(e.into_error()))?;
         temp.as_file().sync_all().map_err(fail)?;
         temp.persist(&path).map_err(|e| fail(e.error))?;
         Ok(())

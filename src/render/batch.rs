@@ -104,7 +104,12 @@ pub fn render_batch(
     }
     std::fs::create_dir_all(out).map_err(|reason| OutputError {
         path: out.to_path_buf(),
-        reason,
+        reason: match std::fs::metadata(out) {
+            Ok(m) if !m.is_dir() => std::io::Error::other(
+                "is a file, not a folder (--out names the folder the render goes in)",
+            ),
+            _ => reason,
+        },
     })?;
     progress(ProgressEvent::Total {
         units: scenarios.iter().map(work_units).sum(),

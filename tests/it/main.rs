@@ -15,6 +15,7 @@ mod details;
 mod drives;
 mod escape;
 mod explain;
+mod faults;
 mod figures;
 mod formulas;
 mod italic;
