@@ -305,14 +305,14 @@ pub fn mend<'a>(tokens: &[Token<'a>], mistakes: &[Mistake<'a>]) -> Vec<Token<'a>
     mended
 }
 
-/// The valid name closest to `word`: the same letters in another case, else one within an
-/// edit distance of 2 (and less than half its length).
+/// The valid name closest to `word`: the same letters in another case, else one within a
+/// Levenshtein distance of 2 (and less than half its length).
 fn nearest<'a>(word: &str, pool: &[&'a str]) -> Option<&'a str> {
     if let Some(same) = pool.iter().find(|p| p.eq_ignore_ascii_case(word)) {
         return Some(same);
     }
     pool.iter()
-        .map(|p| (crate::message::edit_distance(word, p), *p))
+        .map(|p| (strsim::levenshtein(word, p), *p))
         .filter(|(d, p)| *d <= 2 && *d * 2 < word.len().max(p.len()))
         .min_by_key(|(d, p)| (*d, *p))
         .map(|(_, p)| p)
@@ -332,6 +332,15 @@ mod tests {
             &NAMES,
             "t, theta1",
         )
+    }
+
+    #[test]
+    fn suggestions_count_a_swap_of_two_letters_as_two_edits() {
+        // Levenshtein, not optimal string alignment: `cso` is 2 edits from `cos`, too far
+        // for a 3-letter word, where a transposition-counting distance would make it 1.
+        assert_eq!(nearest("cso", &FUNCTIONS), None);
+        assert_eq!(strsim::levenshtein("cso", "cos"), 2);
+        assert_eq!(nearest("sinn", &FUNCTIONS), Some("sin"));
     }
 
     #[test]

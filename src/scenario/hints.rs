@@ -57,7 +57,7 @@ pub(super) fn with_suggestion(message: &str) -> String {
     let best = candidates
         .map(|candidate| {
             (
-                crate::message::edit_distance(&unknown.to_lowercase(), candidate),
+                strsim::levenshtein(&unknown.to_lowercase(), candidate),
                 candidate,
             )
         })

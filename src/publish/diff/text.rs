@@ -1,133 +1,70 @@
 //! A unified diff of two texts (`diff -u`'s format, 3 lines of context), for the
 //! `scenario.toml` copies two renders kept: what the input changed.
 //!
-//! Lines are matched by a longest common subsequence, after the common start and end are
-//! taken off; scenario files are small, and a middle larger than [`MAX_CELLS`] is shown
-//! as removed then added (a correct diff, only not the shortest). Written here rather than
-//! taken from a crate: forty lines, and no new dependency.
+//! Lines are matched by `similar`'s Myers diff (a shortest edit script, O((n+m)·d) time,
+//! no size cap); the hunks are written here so that the text reads as GNU `diff -u`'s.
 
-/// The most cells (lines of one middle × lines of the other) the LCS table may have.
-pub const MAX_CELLS: usize = 4_000_000;
+use similar::{Algorithm, ChangeTag, DiffOp};
 
 /// Lines of context around each change.
 const CONTEXT: usize = 3;
-
-/// One line of the edit script.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Edit {
-    Same,
-    Removed,
-    Added,
-}
 
 /// The unified diff of `old` to `new`, headed `--- {old_name}` / `+++ {new_name}`; `None`
 /// when the texts have the same lines.
 pub fn unified(old: &str, new: &str, old_name: &str, new_name: &str) -> Option<String> {
     let a: Vec<&str> = old.lines().collect();
     let b: Vec<&str> = new.lines().collect();
-    let script = edits(&a, &b);
-    if script.iter().all(|e| *e == Edit::Same) {
+    let operations = similar::capture_diff_slices(Algorithm::Myers, &a, &b);
+    if operations
+        .iter()
+        .all(|operation| matches!(operation, DiffOp::Equal { .. }))
+    {
         return None;
     }
     let mut out = format!("--- {old_name}\n+++ {new_name}\n");
-    // Positions in `a` and `b` before each step of the script.
-    let mut at = Vec::with_capacity(script.len() + 1);
-    let (mut i, mut j) = (0, 0);
-    for e in &script {
-        at.push((i, j));
-        match e {
-            Edit::Same => (i, j) = (i + 1, j + 1),
-            Edit::Removed => i += 1,
-            Edit::Added => j += 1,
-        }
-    }
-    at.push((i, j));
-    let changed: Vec<usize> = (0..script.len())
-        .filter(|&k| script[k] != Edit::Same)
-        .collect();
-    let mut k = 0;
-    while k < changed.len() {
-        // A hunk: changes no more than 2 × CONTEXT same lines apart, with context round.
-        let start = changed[k].saturating_sub(CONTEXT);
-        let mut last = changed[k];
-        while k + 1 < changed.len() && changed[k + 1] - last <= 2 * CONTEXT + 1 {
-            k += 1;
-            last = changed[k];
-        }
-        let end = (last + 1 + CONTEXT).min(script.len());
-        let (a0, b0) = at[start];
-        let (a1, b1) = at[end];
-        let range = |from: usize, to: usize| {
-            let n = to - from;
-            // As `diff -u` writes it: an empty range names the line before it.
-            let first = if n == 0 { from } else { from + 1 };
-            if n == 1 {
-                format!("{first}")
-            } else {
-                format!("{first},{n}")
-            }
+    // Changes no more than 2 × CONTEXT same lines apart share a hunk.
+    for hunk in similar::group_diff_ops(operations, CONTEXT) {
+        let (Some(first), Some(last)) = (hunk.first(), hunk.last()) else {
+            continue;
         };
-        out.push_str(&format!("@@ -{} +{} @@\n", range(a0, a1), range(b0, b1)));
-        for step in start..end {
-            let (i, j) = at[step];
-            match script[step] {
-                Edit::Same => out.push_str(&format!(" {}\n", a[i])),
-                Edit::Removed => out.push_str(&format!("-{}\n", a[i])),
-                Edit::Added => out.push_str(&format!("+{}\n", b[j])),
-            }
+        let old_lines = first.old_range().start..last.old_range().end;
+        let new_lines = first.new_range().start..last.new_range().end;
+        out.push_str(&format!(
+            "@@ -{} +{} @@\n",
+            range(old_lines),
+            range(new_lines)
+        ));
+        // Within a replacement, removals come before additions.
+        for change in hunk
+            .iter()
+            .flat_map(|operation| operation.iter_changes(&a, &b))
+        {
+            let sign = match change.tag() {
+                ChangeTag::Equal => ' ',
+                ChangeTag::Delete => '-',
+                ChangeTag::Insert => '+',
+            };
+            out.push_str(&format!("{sign}{}\n", change.value()));
         }
-        k += 1;
     }
     Some(out)
 }
 
-/// The edit script from `a` to `b`: removals before additions within a change.
-fn edits(a: &[&str], b: &[&str]) -> Vec<Edit> {
-    let prefix = a.iter().zip(b).take_while(|(x, y)| x == y).count();
-    let suffix = a[prefix..]
-        .iter()
-        .rev()
-        .zip(b[prefix..].iter().rev())
-        .take_while(|(x, y)| x == y)
-        .count();
-    let (ma, mb) = (&a[prefix..a.len() - suffix], &b[prefix..b.len() - suffix]);
-    let mut script = vec![Edit::Same; prefix];
-    if ma.len().saturating_mul(mb.len()) > MAX_CELLS {
-        script.extend(std::iter::repeat_n(Edit::Removed, ma.len()));
-        script.extend(std::iter::repeat_n(Edit::Added, mb.len()));
+/// A hunk header's range of 0-based `lines` as `diff -u` writes it: `first,count` with
+/// 1-based `first`, `first` alone for one line, and an empty range naming the line before.
+fn range(lines: std::ops::Range<usize>) -> String {
+    let count = lines.len();
+    let first = if count == 0 {
+        lines.start
     } else {
-        // lcs[i][j]: the longest common subsequence of ma[i..] and mb[j..].
-        let width = mb.len() + 1;
-        let mut lcs = vec![0u32; (ma.len() + 1) * width];
-        for i in (0..ma.len()).rev() {
-            for j in (0..mb.len()).rev() {
-                lcs[i * width + j] = if ma[i] == mb[j] {
-                    lcs[(i + 1) * width + j + 1] + 1
-                } else {
-                    lcs[(i + 1) * width + j].max(lcs[i * width + j + 1])
-                };
-            }
-        }
-        let (mut i, mut j) = (0, 0);
-        while i < ma.len() || j < mb.len() {
-            if i < ma.len() && j < mb.len() && ma[i] == mb[j] {
-                script.push(Edit::Same);
-                (i, j) = (i + 1, j + 1);
-            } else if i < ma.len()
-                && (j == mb.len() || lcs[(i + 1) * width + j] >= lcs[i * width + j + 1])
-            {
-                script.push(Edit::Removed);
-                i += 1;
-            } else {
-                script.push(Edit::Added);
-                j += 1;
-            }
-        }
+        lines.start + 1
+    };
+    if count == 1 {
+        format!("{first}")
+    } else {
+        format!("{first},{count}")
     }
-    script.extend(std::iter::repeat_n(Edit::Same, suffix));
-    script
 }
-
 #[cfg(test)]
 mod tests {
     use super::*;
