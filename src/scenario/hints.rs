@@ -7,35 +7,104 @@ pub(super) const TOP_LEVEL: [&str; 10] = [
     "variants",
 ];
 
+/// What serde's derived code said went wrong, read once from its message: toml's error
+/// carries only a message and a span, so the message is the one record of the failure's
+/// kind. Everything that reacts to a kind (hints, suggestions, the set-aside loop) matches
+/// on this, never on the text.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(super) enum Failure<'m> {
+    /// `missing field `name``.
+    MissingField(&'m str),
+    /// `unknown field `name`, expected one of `a`, `b``, or with no list.
+    UnknownField {
+        name: &'m str,
+        expected: Vec<&'m str>,
+    },
+    /// `unknown variant `name`, expected one of `a`, `b``.
+    UnknownVariant {
+        name: &'m str,
+        expected: Vec<&'m str>,
+    },
+    /// `invalid type: …, expected a sequence`: one value where a list was wanted.
+    NotASequence,
+    /// Anything else (a value out of its type's range, a custom message).
+    Other,
+}
+
+impl<'m> Failure<'m> {
+    /// The kind of failure serde's `message` reports (`serde::de::Error`'s default texts).
+    pub(super) fn read(message: &'m str) -> Self {
+        // serde writes "`{name}`, expected {list}", the list as "one of `a`, `b`" or "`a`".
+        let unknown = |rest: &'m str| -> (&'m str, Vec<&'m str>) {
+            match rest.split_once("`, expected ") {
+                Some((name, list)) => (name, list.split('`').skip(1).step_by(2).collect()),
+                None => (
+                    rest.split_once('`').map_or(rest, |(name, _)| name),
+                    Vec::new(),
+                ),
+            }
+        };
+        if let Some(name) = message
+            .strip_prefix("missing field `")
+            .and_then(|rest| rest.strip_suffix('`'))
+        {
+            return Failure::MissingField(name);
+        }
+        if let Some((name, expected)) = message.strip_prefix("unknown field `").map(unknown) {
+            return Failure::UnknownField { name, expected };
+        }
+        if let Some((name, expected)) = message.strip_prefix("unknown variant `").map(unknown) {
+            return Failure::UnknownVariant { name, expected };
+        }
+        if message.contains("expected a sequence") {
+            return Failure::NotASequence;
+        }
+        Failure::Other
+    }
+
+    /// The expected name closest to an unknown field's or variant's, when one is near
+    /// (Levenshtein distance at most 2, or a third of the name's length).
+    pub(super) fn suggestion(&self) -> Option<&'m str> {
+        let (Failure::UnknownField { name, expected } | Failure::UnknownVariant { name, expected }) =
+            self
+        else {
+            return None;
+        };
+        let unknown = name.to_lowercase();
+        let (distance, candidate) = expected
+            .iter()
+            .map(|candidate| (strsim::levenshtein(&unknown, candidate), *candidate))
+            .min_by_key(|(distance, _)| *distance)?;
+        (distance <= 2.max(name.len() / 3)).then_some(candidate)
+    }
+}
+
 /// A hint for the TOML layout slips people make: a top-level field written after a
 /// `[[joints]]` header (TOML reads it as part of that joint), or `[outputs]` with single
 /// brackets (one table where a list of tables is wanted).
-pub(super) fn layout_hint(field: &str, message: &str) -> String {
-    if let Some(name) = message
-        .strip_prefix("unknown field `")
-        .and_then(|rest| rest.split_once('`'))
-        .map(|(name, _)| name)
-    {
-        let table = field.split('.').next().unwrap_or_default();
-        let in_array = ["joints[", "outputs[", "variants["]
-            .iter()
-            .any(|prefix| table.starts_with(prefix));
-        if in_array
-            && TOP_LEVEL.contains(&name)
-            && !field.contains(".motor")
-            && !field.contains(".controller")
-        {
-            let header = table.split('[').next().unwrap_or_default();
-            return format!(
-                "; `{name}` belongs at the top of the file, before the first [[{header}]] \
-                 (after it, TOML reads it as part of {table})"
-            );
+pub(super) fn layout_hint(field: &str, failure: &Failure) -> String {
+    match failure {
+        Failure::UnknownField { name, .. } => {
+            let table = field.split('.').next().unwrap_or_default();
+            let in_array = ["joints[", "outputs[", "variants["]
+                .iter()
+                .any(|prefix| table.starts_with(prefix));
+            if in_array
+                && TOP_LEVEL.contains(name)
+                && !field.contains(".motor")
+                && !field.contains(".controller")
+            {
+                let header = table.split('[').next().unwrap_or_default();
+                return format!(
+                    "; `{name}` belongs at the top of the file, before the first [[{header}]] \
+                     (after it, TOML reads it as part of {table})"
+                );
+            }
         }
-    }
-    for list in ["joints", "outputs", "variants"] {
-        if field == list && message.contains("expected a sequence") {
-            return format!("; write [[{list}]] with double brackets, one table per entry");
+        Failure::NotASequence if ["joints", "outputs", "variants"].contains(&field) => {
+            return format!("; write [[{field}]] with double brackets, one table per entry");
         }
+        _ => {}
     }
     String::new()
 }
@@ -43,30 +112,9 @@ pub(super) fn layout_hint(field: &str, message: &str) -> String {
 /// serde's "unknown field `mas`, expected one of `length`, `mass`, …" (or "unknown
 /// variant"), with the closest expected name suggested when one is near.
 pub(super) fn with_suggestion(message: &str) -> String {
-    let Some((head, expected)) = message.split_once(", expected ") else {
-        return message.to_string();
-    };
-    let unknown = head
-        .strip_prefix("unknown field `")
-        .or_else(|| head.strip_prefix("unknown variant `"))
-        .and_then(|rest| rest.strip_suffix('`'));
-    let Some(unknown) = unknown else {
-        return message.to_string();
-    };
-    let candidates = expected.split('`').skip(1).step_by(2);
-    let best = candidates
-        .map(|candidate| {
-            (
-                strsim::levenshtein(&unknown.to_lowercase(), candidate),
-                candidate,
-            )
-        })
-        .min_by_key(|(distance, _)| *distance);
-    match best {
-        Some((distance, candidate)) if distance <= 2.max(unknown.len() / 3) => {
-            format!("{message}; did you mean `{candidate}`?")
-        }
-        _ => message.to_string(),
+    match Failure::read(message).suggestion() {
+        Some(candidate) => format!("{message}; did you mean `{candidate}`?"),
+        None => message.to_string(),
     }
 }
 
@@ -211,6 +259,40 @@ mod tests {
             .step_by(2)
             .collect();
         assert_eq!(expected, JOINT_FIELDS);
+    }
+
+    #[test]
+    fn serde_failures_are_read_into_their_kinds() {
+        // The texts serde::de::Error's default methods write.
+        use serde::de::Error;
+        let text = |error: toml::de::Error| error.message().to_string();
+        let missing = text(toml::de::Error::missing_field("mass"));
+        assert_eq!(Failure::read(&missing), Failure::MissingField("mass"));
+        let unknown = text(toml::de::Error::unknown_field("mas", &["length", "mass"]));
+        let failure = Failure::read(&unknown);
+        assert_eq!(
+            failure,
+            Failure::UnknownField {
+                name: "mas",
+                expected: vec!["length", "mass"]
+            }
+        );
+        assert_eq!(failure.suggestion(), Some("mass"));
+        let variant = text(toml::de::Error::unknown_variant("rk5", &["rk4"]));
+        assert_eq!(Failure::read(&variant).suggestion(), Some("rk4"));
+        let none = text(toml::de::Error::unknown_field("zzz", &[]));
+        assert_eq!(
+            Failure::read(&none),
+            Failure::UnknownField {
+                name: "zzz",
+                expected: vec![]
+            }
+        );
+        let sequence = text(toml::de::Error::invalid_type(
+            serde::de::Unexpected::Map,
+            &"a sequence",
+        ));
+        assert_eq!(Failure::read(&sequence), Failure::NotASequence);
     }
 
     #[test]

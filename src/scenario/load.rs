@@ -6,7 +6,8 @@ use std::path::Path;
 
 use super::fields::Checker;
 use super::hints::{
-    JOINT_FIELDS, degrees_hint, joint_fields_at_top, layout_hint, location, with_suggestion,
+    Failure, JOINT_FIELDS, degrees_hint, joint_fields_at_top, layout_hint, location,
+    with_suggestion,
 };
 use super::raw::RawScenario;
 use super::{MAX_FILE_BYTES, Scenario, ScenarioError};
@@ -49,35 +50,39 @@ impl Scenario {
             Err(error) => error,
         };
         // Only a file that reads as TOML can be taken apart.
-        let Some(mut value) = std::fs::read_to_string(path)
-            .ok()
-            .and_then(|text| text.parse::<toml::Table>().ok())
-        else {
+        let Some((mut value, text)) = std::fs::read_to_string(path).ok().and_then(|text| {
+            let value = text.parse::<toml::Table>().ok()?;
+            Some((value, text))
+        }) else {
             return Err(vec![first]);
+        };
+        // The first problem again, with its cause (`load` read the same text).
+        let mut problem = match Self::parse_problem(&text, path) {
+            Err(problem) if problem.error == first => problem,
+            _ => return Err(vec![first]),
         };
         let mut problems = vec![first];
         while problems.len() <= MAX_PROBLEMS {
-            let Some(problem) = problems.last() else {
-                break;
-            };
-            let last = problem.field.clone();
-            if last.is_empty() || !set_aside(&mut value, &last, &problem.message) {
+            let last = problem.error.field.clone();
+            if last.is_empty() || !set_aside(&mut value, &last, &problem.cause) {
                 break;
             }
             let Ok(text) = toml::to_string(&value) else {
                 break;
             };
-            match Self::parse(&text, path) {
+            match Self::parse_problem(&text, path) {
                 Ok(_) => break,
-                Err(error) => {
-                    let follows = error.field.is_empty()
-                        || error.field.starts_with("line ")
-                        || error.field == last
-                        || error.message == "is required but missing";
+                Err(next) => {
+                    // A check after reading that fails on the field just set aside (a
+                    // figure's `panels` taken out) names that field: it follows too.
+                    let follows = matches!(next.cause, Cause::Located | Cause::Missing)
+                        || next.error.field.is_empty()
+                        || next.error.field == last;
                     if follows {
                         break;
                     }
-                    problems.push(error);
+                    problems.push(next.error.clone());
+                    problem = next;
                 }
             }
         }
@@ -86,56 +91,96 @@ impl Scenario {
 
     /// Checks the TOML `text` of a scenario; `path` names it in errors.
     pub fn parse(text: &str, path: &Path) -> Result<Self, ScenarioError> {
+        Self::parse_problem(text, path).map_err(|problem| problem.error)
+    }
+
+    /// [`parse`](Self::parse), with what caused the error.
+    fn parse_problem(text: &str, path: &Path) -> Result<Self, Problem> {
         let error = |field: String, message: String| ScenarioError {
             file: path.to_path_buf(),
             field,
             message,
         };
+        let problem = |field: String, message: String, cause: Cause| Problem {
+            error: error(field, message),
+            cause,
+        };
         let deserializer = toml::Deserializer::parse(text).map_err(|e| {
             let hint = degrees_hint(text, e.span());
-            error(location(text, e.span()), e.message().to_string() + &hint)
+            let message = e.message().to_string() + &hint;
+            problem(location(text, e.span()), message, Cause::Located)
         })?;
         let raw: RawScenario = serde_path_to_error::deserialize(deserializer).map_err(|e| {
             let path = e.path().to_string();
+            let top = path == ".";
             let inner = e.into_inner();
             let message = inner.message();
-            if let Some(name) = message
-                .strip_prefix("missing field `")
-                .and_then(|rest| rest.strip_suffix('`'))
-            {
-                let field = if path == "." {
-                    name.to_string()
-                } else {
-                    format!("{path}.{name}")
-                };
-                return error(field, "is required but missing".into());
+            let failure = Failure::read(message);
+            match &failure {
+                Failure::MissingField(name) => {
+                    let field = if top {
+                        name.to_string()
+                    } else {
+                        format!("{path}.{name}")
+                    };
+                    return problem(field, "is required but missing".into(), Cause::Missing);
+                }
+                Failure::UnknownField { name, .. }
+                    if (top || path == *name) && JOINT_FIELDS.contains(name) =>
+                {
+                    if let Some((fields, message)) = joint_fields_at_top(text) {
+                        return problem(fields, message, Cause::Value);
+                    }
+                }
+                _ => {}
             }
-            let top_unknown = message
-                .strip_prefix("unknown field `")
-                .and_then(|rest| rest.split_once('`'))
-                .filter(|(name, _)| (path == "." || path == *name) && JOINT_FIELDS.contains(name));
-            if top_unknown.is_some()
-                && let Some((fields, message)) = joint_fields_at_top(text)
-            {
-                return error(fields, message);
-            }
-            let field = if path == "." {
-                location(text, inner.span())
+            let (field, cause) = if top {
+                (location(text, inner.span()), Cause::Located)
             } else {
-                path
+                let cause = match (&failure, failure.suggestion()) {
+                    (Failure::UnknownField { .. }, Some(name)) => Cause::Misspelt(name.into()),
+                    _ => Cause::Value,
+                };
+                (path, cause)
             };
-            let hint = layout_hint(&field, message);
-            error(field, with_suggestion(message) + &hint)
+            let hint = layout_hint(&field, &failure);
+            problem(field, with_suggestion(message) + &hint, cause)
         })?;
         let mut scenario = Checker {
             path,
             errors: error,
             notes: Default::default(),
         }
-        .scenario(raw)?;
+        .scenario(raw)
+        .map_err(|error| Problem {
+            error,
+            cause: Cause::Checked,
+        })?;
         scenario.text = text.to_string();
         Ok(scenario)
     }
+}
+
+/// A scenario error and what caused it, for the set-aside loop of `load_all`.
+struct Problem {
+    error: ScenarioError,
+    cause: Cause,
+}
+
+/// What caused a scenario error, as far as setting its field aside goes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum Cause {
+    /// Placed by line and column (a TOML syntax error, a problem of the whole file): no
+    /// field to take out.
+    Located,
+    /// A required field is missing.
+    Missing,
+    /// An unknown field whose name is near an expected one: renamed to it.
+    Misspelt(String),
+    /// A field's value (or an unknown field with no near name): replaced or removed.
+    Value,
+    /// A check after reading (`Checker`).
+    Checked,
 }
 
 /// The most problems of one file `load_all` reports.
@@ -144,18 +189,13 @@ pub const MAX_PROBLEMS: usize = 50;
 /// Takes the problem at `path` out of `table` so that the rest can be checked: a misspelt
 /// key with a suggestion is renamed to it, a bad number becomes 1, an output's bad `file`
 /// a valid name, anything else is removed. Whether anything changed.
-fn set_aside(table: &mut toml::Table, path: &str, message: &str) -> bool {
+fn set_aside(table: &mut toml::Table, path: &str, cause: &Cause) -> bool {
     let Some((parent, key)) = field_parent(table, path) else {
         return false;
     };
-    if let Some(suggested) = message
-        .strip_prefix("unknown field `")
-        .and_then(|rest| rest.split_once("did you mean `"))
-        .and_then(|(_, rest)| rest.split_once('`'))
-        .map(|(name, _)| name.to_string())
-    {
+    if let Cause::Misspelt(suggested) = cause {
         if let Some(value) = parent.remove(&key) {
-            parent.insert(suggested, value);
+            parent.insert(suggested.clone(), value);
             return true;
         }
         return false;
