@@ -4,7 +4,7 @@
 
 use super::axes::{self, AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
-use super::legend::{self, Entry, LegendPlace, Swatch};
+use super::legend::{self, Entry, Ink, Placed, Placer, Rule, Swatch};
 use super::phase::{angle_unit, draw_equilibrium, draw_separatrices, separatrix_entries, simplify};
 use super::scene::{Color, Path, Point, Stroke};
 use super::style::{self, Theme};
@@ -12,12 +12,13 @@ use super::{DrawError, dotted};
 use crate::analysis::basins::{Attractor, BasinMap, RefinedMap};
 use crate::analysis::phase::PhaseCurve;
 use crate::analysis::separatrix::Separatrix;
+use crate::scenario::Legend;
 
 /// How a basin map is drawn besides its data.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BasinLook<'a> {
     pub title: Option<&'a str>,
-    pub legend: LegendPlace,
+    pub legend: Legend,
     /// Angles in degrees on the axes.
     pub degrees: bool,
     /// θ ticks in radians at π fractions where they help (`angle_ticks = "pi"`).
@@ -120,14 +121,9 @@ fn attractor_name(attractor: Attractor, degrees: bool, star: Option<f64>) -> Str
 
 /// Where the parts of a basin map go on its canvas, and what its legend says.
 struct Layout {
-    frame: Frame,
-    /// The legend's top-left corner and columns, if drawn.
-    legend_at: Option<(Point, usize)>,
-    /// Whether the legend was left out for want of room.
-    left_out: bool,
+    /// The axes and the legend beside them.
+    placed: Placed,
     title_dropped: bool,
-    /// The legend's sizes.
-    lt: Theme,
     entries: Vec<Entry>,
     /// The commonest fate of the map's cells.
     common: Attractor,
@@ -143,7 +139,12 @@ pub fn plot_rect(
     separatrices: &[Separatrix],
     look: &BasinLook<'_>,
 ) -> Rect {
-    lay_out(canvas, map, curves, separatrices, look).frame.plot
+    let layout = lay_out(canvas, map, curves, separatrices, look);
+    layout
+        .placed
+        .frames
+        .first()
+        .map_or((0.0, 0.0, 0.0, 0.0), |frame| frame.plot)
 }
 
 fn lay_out(
@@ -169,6 +170,46 @@ fn lay_out(
         units: (factor, factor),
         angles: (look.pi_ticks && !look.degrees, false),
     };
+    let (entries, common) = legend_entries(map, curves, separatrices, look, &theme);
+    // The map fills the plot: the legend goes beside it where there is room, else below
+    // it in columns, else it is left out and said so.
+    let placer = Placer {
+        entries: &entries,
+        place: look.legend,
+        rule: Rule::BesideFirst,
+        theme,
+        width,
+    };
+    let frames = |outer: Rect| vec![Frame::layout(outer, &axes_spec, &theme, None)];
+    let no_ink = |_: usize, frame: &Frame| Ink::new(frame.plot, &theme);
+    let titled = axes::below_title(canvas, look.title);
+    let plan = |dropped: &[bool], sizes: &[Theme]| {
+        let top = if dropped[0] { theme.pad } else { titled };
+        let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
+        placer.place(room, 0.0, sizes, &frames, &no_ink)
+    };
+    // The title gives way first, then the legend's text gets smaller, as a matplotlib
+    // user would set its fontsize.
+    let (placed, dropped) = legend::give_way(&[look.title.is_some()], &legend::sizes(&theme), plan);
+    Layout {
+        placed,
+        title_dropped: dropped[0],
+        entries,
+        common,
+    }
+}
+
+/// The legend's entries: the fates by how many starts end there, most first (with their
+/// shares), the kinds of manifold in view, the trajectories; and the commonest fate.
+fn legend_entries(
+    map: &BasinMap,
+    curves: &[PhaseCurve],
+    separatrices: &[Separatrix],
+    look: &BasinLook<'_>,
+    theme: &Theme,
+) -> (Vec<Entry>, Attractor) {
+    let spec = &map.spec;
+    let theta_dot = dotted("θ");
     // Attractors by how many starts end there, most first.
     let mut counts: Vec<(Attractor, usize)> = Vec::new();
     for fate in &map.fates {
@@ -208,7 +249,7 @@ fn lay_out(
         .filter(|s| s.points.iter().any(in_view))
         .cloned()
         .collect();
-    entries.extend(separatrix_entries(&shown, &theme));
+    entries.extend(separatrix_entries(&shown, theme));
     let colors = trajectory_colors();
     for (i, curve) in curves.iter().enumerate() {
         let (color, dash) = trajectory_look(i, &colors, theme.line);
@@ -221,77 +262,9 @@ fn lay_out(
             ),
         });
     }
-    // The map fills the plot: the legend goes beside it where there is room, else below
-    // it in columns, else it is left out and said so.
-    let wanted = !entries.is_empty() && look.legend != LegendPlace::None;
-    // `lt`: the legend's sizes (its text smaller than the figure's as a last resort).
-    let plan = |top: f64, with_legend: bool, lt: &Theme| -> (Frame, Option<(Point, usize)>, bool) {
-        let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
-        let frame = Frame::layout(room, &axes_spec, &theme, None);
-        if !(wanted && with_legend) {
-            return (frame, None, wanted);
-        }
-        let size = legend::legend_size(&entries, lt);
-        if size.0 < 0.45 * (room.2 - room.0) {
-            let frame = Frame::layout(
-                (room.0, room.1, room.2 - size.0 - theme.gap, room.3),
-                &axes_spec,
-                &theme,
-                None,
-            );
-            if size.1 < frame.plot.3 - frame.plot.1 && legend::roomy(frame.plot, room) {
-                let at = (frame.outer.2 + theme.gap, frame.plot.1);
-                return (frame, Some((at, 1)), false);
-            }
-        }
-        if let Some(columns) = legend::columns_within(&entries, lt, room.2 - room.0) {
-            let size = legend::legend_size_in(&entries, lt, columns);
-            if size.1 + theme.gap < 0.4 * (room.3 - room.1) {
-                let frame = Frame::layout(
-                    (room.0, room.1, room.2, room.3 - size.1 - theme.gap),
-                    &axes_spec,
-                    &theme,
-                    None,
-                );
-                if legend::roomy(frame.plot, room) && frame.left_out.is_empty() {
-                    let at = legend::below(frame.plot, frame.outer.3, size, width, lt);
-                    return (frame, Some((at, columns)), false);
-                }
-            }
-        }
-        (frame, None, true)
-    };
-    let mut title_dropped = false;
-    let mut lt = theme;
-    let mut top = axes::below_title(canvas, look.title);
-    let mut layout = plan(top, true, &lt);
-    if (layout.0.cramped() || layout.2) && look.title.is_some() {
-        title_dropped = true;
-        top = theme.pad;
-        layout = plan(top, true, &lt);
-    }
-    // Then the legend's text gets smaller, as a matplotlib user would set its fontsize.
-    for smaller in legend::smaller(&theme) {
-        if !layout.2 {
-            break;
-        }
-        let tried = plan(top, true, &smaller);
-        if !tried.2 {
-            (layout, lt) = (tried, smaller);
-        }
-    }
-    let (frame, legend_at, left_out) = layout;
     // The commonest fate (counts are sorted, most first) fills the plot under the cells.
     let common = counts.first().map_or(Attractor::Unsettled, |(a, _)| *a);
-    Layout {
-        frame,
-        legend_at,
-        left_out,
-        title_dropped,
-        lt,
-        entries,
-        common,
-    }
+    (entries, common)
 }
 
 /// Draws `map` with `curves` and `separatrices` over it, filling the canvas: as the
@@ -308,25 +281,25 @@ pub fn draw_basins(
     let theme = canvas.theme();
     let spec = &map.spec;
     let Layout {
-        frame,
-        legend_at,
-        left_out,
+        placed,
         title_dropped,
-        lt,
         entries,
         common,
     } = lay_out(canvas, map, curves, separatrices, look);
+    let Some(frame) = placed.frames.first() else {
+        return Ok(());
+    };
     let colors = trajectory_colors();
     axes::begin_chart(canvas, look.title, title_dropped);
-    if left_out {
+    if placed.left_out {
         canvas.leave_out("legend");
     }
     frame.draw_under(canvas, &theme)?;
     let (l, t, r, b) = frame.plot;
     canvas.clip(Some((l, t, r, b)));
     match refined {
-        Some(refined) => draw_pixels(canvas, refined, &frame),
-        None => draw_cells(canvas, map, &frame, common),
+        Some(refined) => draw_pixels(canvas, refined, frame),
+        None => draw_cells(canvas, map, frame, common),
     }
     // Each trajectory on a white casing a point wider than itself (under all of them), so
     // that it stands off the fills; the separatrices go over the casings, so that a
@@ -349,7 +322,7 @@ pub fn draw_basins(
             },
         );
     }
-    draw_separatrices(canvas, separatrices, &frame, &theme);
+    draw_separatrices(canvas, separatrices, frame, &theme);
     for (i, path) in paths.into_iter().enumerate() {
         let (color, dash) = trajectory_look(i, &colors, theme.line);
         canvas.stroke(
@@ -375,8 +348,8 @@ pub fn draw_basins(
     }
     canvas.clip(None);
     frame.draw_spines(canvas, &theme);
-    if let Some((at, columns)) = legend_at {
-        legend::draw_legend_in(canvas, &entries, at, &lt, columns);
+    if let Some((at, columns)) = placed.at {
+        legend::draw_legend_in(canvas, &entries, at, &placed.theme, columns);
     }
     Ok(())
 }

@@ -5,19 +5,20 @@
 use super::axes::{self, AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
 use super::colourbar::{ColourBar, viridis};
-use super::legend::{self, Entry, Ink, Inside, LegendPlace, Swatch};
+use super::legend::{self, Entry, Ink, Placed, Placer, Rule, Swatch};
 use super::scene::{Cap, Color, Path, Point, Stroke};
 use super::style::{self, Theme};
 use super::ticks;
 use super::{DrawError, dotted};
 use crate::analysis::phase::PhasePortrait;
 use crate::analysis::separatrix::Separatrix;
+use crate::scenario::Legend;
 
 /// How a phase plane is drawn besides its data.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PhaseLook<'a> {
     pub title: Option<&'a str>,
-    pub legend: LegendPlace,
+    pub legend: Legend,
     /// Angles in degrees on the axes (the data stay in radians).
     pub degrees: bool,
     /// θ ticks in radians at π fractions where they help (`angle_ticks = "pi"`).
@@ -33,21 +34,11 @@ pub fn angle_unit(degrees: bool) -> (&'static str, f64) {
     }
 }
 
-/// Where a figure's legend is drawn.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) enum LegendAt {
-    /// Top-left corner, px, and columns.
-    At(Point, usize),
-    None,
-}
-
-/// A phase plane's layout: the axes, the colour bar and its left edge, the legend.
+/// A phase plane's layout: the axes and the legend beside them, and the colour bar and
+/// its left edge.
 struct PhaseLayout {
-    frame: Frame,
+    placed: Placed,
     bar: Option<(ColourBar, f64)>,
-    legend: LegendAt,
-    /// The legend did not fit anywhere.
-    legend_left_out: bool,
 }
 
 /// Draws `portrait` filling a canvas of `size` logical px.
@@ -56,134 +47,128 @@ pub fn draw_phase(
     portrait: &PhasePortrait,
     look: &PhaseLook<'_>,
 ) -> Result<(), DrawError> {
-    let (width, height) = canvas.size();
     let theme = canvas.theme();
-    let spec = &portrait.spec;
     let magnitudes: Vec<f64> = portrait
         .arrows
         .iter()
         .map(|a| a.d_theta.hypot(a.d_omega))
         .collect();
-    let (low, high) = finite_range(&magnitudes);
-    let theta = dotted("θ");
-    let (unit, factor) = angle_unit(look.degrees);
-    let y_title = format!("{theta} ({unit}/s)");
-    let x_title = format!("$θ$ ({unit})");
-    let axes_spec = AxesSpec {
-        x_range: spec.theta,
-        y_range: spec.omega,
-        x_title: Some(&x_title),
-        y_title: &y_title,
+    let range = finite_range(&magnitudes);
+    let (x_title, y_title) = axis_titles(look.degrees);
+    let axes_spec = axes_spec(portrait, look, &x_title, &y_title);
+    let entries = legend_entries(portrait, &theme, look.degrees);
+    let placer = Placer {
+        entries: &entries,
+        place: look.legend,
+        rule: Rule::Weighed,
+        theme,
+        width: canvas.size().0,
+    };
+    let layout = lay_out(
+        canvas,
+        portrait,
+        look,
+        &axes_spec,
+        &placer,
+        &magnitudes,
+        range,
+    );
+    let Some(frame) = layout.placed.frames.first() else {
+        return Ok(());
+    };
+    frame.draw_under(canvas, &theme)?;
+    draw_plot(canvas, portrait, frame, &magnitudes, range, &theme);
+    frame.draw_spines(canvas, &theme);
+    if let Some((bar, left)) = &layout.bar {
+        bar.draw(canvas, frame, *left, &theme);
+    }
+    if let Some((at, columns)) = layout.placed.at {
+        legend::draw_legend_in(canvas, &entries, at, &layout.placed.theme, columns);
+    }
+    Ok(())
+}
+
+/// The axis titles, x and y, in the angle unit shown.
+fn axis_titles(degrees: bool) -> (String, String) {
+    let (unit, _) = angle_unit(degrees);
+    (
+        format!("$θ$ ({unit})"),
+        format!("{} ({unit}/s)", dotted("θ")),
+    )
+}
+
+/// The axes of `portrait`'s plane titled `x_title` and `y_title`.
+fn axes_spec<'a>(
+    portrait: &PhasePortrait,
+    look: &PhaseLook<'_>,
+    x_title: &'a str,
+    y_title: &'a str,
+) -> AxesSpec<'a> {
+    let (_, factor) = angle_unit(look.degrees);
+    AxesSpec {
+        x_range: portrait.spec.theta,
+        y_range: portrait.spec.omega,
+        x_title: Some(x_title),
+        y_title,
         x_tick_labels: true,
         units: (factor, factor),
         angles: (look.pi_ticks && !look.degrees, false),
-    };
-    let entries = legend_entries(portrait, &theme, look.degrees);
-    let wanted = !entries.is_empty() && look.legend != LegendPlace::None;
+    }
+}
+
+/// Lays the plane out and begins the chart: when space is short the title goes first,
+/// then the slice note, then the legend's text size (the colour bar stays beside the
+/// axes unless it would take half the width); draws the title and the note kept and says
+/// what was left out.
+fn lay_out(
+    canvas: &Canvas,
+    portrait: &PhasePortrait,
+    look: &PhaseLook<'_>,
+    axes_spec: &AxesSpec<'_>,
+    placer: &Placer<'_>,
+    magnitudes: &[f64],
+    (low, high): (f64, f64),
+) -> PhaseLayout {
+    let (width, height) = canvas.size();
+    let theme = canvas.theme();
     // The plot's ink for "best": drawn once on a scratch canvas per plot rectangle tried.
-    let ink_of = |frame: &Frame| {
+    let ink_of = |_: usize, frame: &Frame| {
         let probe = Canvas::sized((width, height), theme);
-        let split = draw_plot(&probe, portrait, frame, &magnitudes, (low, high), &theme);
+        let split = draw_plot(&probe, portrait, frame, magnitudes, (low, high), &theme);
         let items = probe.take().items;
         let mut ink = Ink::new(frame.plot, &theme);
         ink.add(&items[..split], false);
         ink.add(&items[split..], true);
         ink
     };
-    // `lts`: the legend's sizes to try, largest first; gives the layout and the size taken.
-    let lay_out = |top: f64, with_legend: bool, lts: &[Theme]| -> (PhaseLayout, Theme) {
-        // The colour bar stays beside the axes; only where it would leave the plot less
-        // than half the width is it left out.
-        let bar = Some(ColourBar::new(low, high, &theme, height - top - theme.pad))
-            .filter(|bar| bar.width < 0.5 * (width - 2.0 * theme.pad));
-        let bar_width = bar.as_ref().map_or(0.0, |bar| bar.width);
-        let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
-        let outer: Rect = (room.0, room.1, room.2 - bar_width, room.3);
-        let frame = Frame::layout(outer, &axes_spec, &theme, None);
-        let with_bar = |frame: Frame, legend: LegendAt| PhaseLayout {
-            bar: bar
-                .as_ref()
-                .map(|b| (b.clone(), frame.outer.2 + 2.0 * theme.gap)),
-            frame,
-            legend,
-            legend_left_out: false,
-        };
-        let left_out = |frame: Frame| {
-            let mut layout = with_bar(frame, LegendAt::None);
-            layout.legend_left_out = wanted;
-            (layout, theme)
-        };
-        if !(wanted && with_legend) || lts.is_empty() {
-            return left_out(frame);
-        }
-        // A corner asked for: there at the first size that fits, even over data.
-        if legend::is_corner(look.legend) {
-            let empty = Ink::new(frame.plot, &theme);
-            for lt in lts {
-                let size = legend::legend_size(&entries, lt);
-                if let Inside::At(at) =
-                    legend::place_inside(frame.plot, size, look.legend, &empty, lt)
-                {
-                    return (with_bar(frame, LegendAt::At(at, 1)), *lt);
-                }
-            }
-            return left_out(frame);
-        }
-        if look.legend == LegendPlace::Best {
-            let lt = &lts[0];
-            let size = legend::legend_size(&entries, lt);
-            if let Inside::At(at) =
-                legend::place_inside(frame.plot, size, look.legend, &ink_of(&frame), lt)
-            {
-                return (with_bar(frame, LegendAt::At(at, 1)), *lt);
-            }
-        }
-        // Outside: of every plan at every size, the one leaving the plot most area.
-        let mut candidates = Vec::new();
-        for (rank, lt) in lts.iter().enumerate() {
-            for plan in legend::plan_outside(&entries, lt, room) {
-                // Right of the colour bar: the bar stays beside the arrows it explains.
-                let (frame, at, columns) =
-                    plan.lay_out(outer, &axes_spec, &theme, &entries, lt, bar_width, width);
-                if legend::roomy(frame.plot, room) && frame.left_out.is_empty() {
-                    let (l, t, r, b) = frame.plot;
-                    candidates.push((rank, (r - l) * (b - t), (frame, at, columns, *lt)));
-                }
-            }
-        }
-        match legend::choose(candidates) {
-            Some((frame, at, columns, lt)) => (with_bar(frame, LegendAt::At(at, columns)), lt),
-            None => left_out(frame),
-        }
+    let frames = |outer: Rect| vec![Frame::layout(outer, axes_spec, &theme, None)];
+    let bar_under = |top: f64| {
+        Some(ColourBar::new(low, high, &theme, height - top - theme.pad))
+            .filter(|bar| bar.width < 0.5 * (width - 2.0 * theme.pad))
     };
-    // When space is short the title goes first, then the slice note, then the legend
-    // (at the figure's text size); then every size of legend is weighed.
     let titled = axes::below_title(canvas, look.title);
     let top_with_note = |top: f64| match &portrait.slice {
         Some(note) => axes::heading_room(canvas, note, theme.font, top, &theme),
         None => top,
     };
-    let mut title_dropped = false;
-    let mut note_dropped = false;
-    let full = [theme];
-    let mut layout = lay_out(top_with_note(titled), true, &full).0;
-    let short = |layout: &PhaseLayout| layout.frame.cramped() || layout.legend_left_out;
-    if short(&layout) && look.title.is_some() {
-        title_dropped = true;
-        layout = lay_out(top_with_note(theme.pad), true, &full).0;
-    }
-    if short(&layout) && portrait.slice.is_some() {
-        note_dropped = true;
-    }
-    let top = match (title_dropped, note_dropped) {
-        (_, true) => theme.pad,
-        (true, false) => top_with_note(theme.pad),
-        (false, false) => top_with_note(titled),
+    // The headings in the order they give way: the title, then the slice note.
+    let top_of = |dropped: &[bool]| match dropped {
+        [_, true] => theme.pad,
+        [true, false] => top_with_note(theme.pad),
+        _ => top_with_note(titled),
     };
-    let (layout, lt) = lay_out(top, true, &legend::sizes(&theme));
-    let top = axes::begin_chart(canvas, look.title, title_dropped);
+    let plan = |dropped: &[bool], sizes: &[Theme]| {
+        let top = top_of(dropped);
+        let bar_width = bar_under(top).as_ref().map_or(0.0, |bar| bar.width);
+        let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
+        placer.place(room, bar_width, sizes, &frames, &ink_of)
+    };
+    let present = [look.title.is_some(), portrait.slice.is_some()];
+    let (placed, dropped) = legend::give_way(&present, &legend::sizes(&theme), plan);
+    let bar = bar_under(top_of(&dropped));
+    let top = axes::begin_chart(canvas, look.title, dropped[0]);
     if let Some(note) = &portrait.slice {
-        if note_dropped {
+        if dropped[1] {
             canvas.leave_out("slice note");
         } else {
             axes::heading_or(
@@ -197,23 +182,17 @@ pub fn draw_phase(
             );
         }
     }
-    if layout.bar.is_none() {
+    if bar.is_none() {
         canvas.leave_out("colour bar");
     }
-    if layout.legend_left_out {
+    if placed.left_out {
         canvas.leave_out("legend");
     }
-    let frame = &layout.frame;
-    frame.draw_under(canvas, &theme)?;
-    draw_plot(canvas, portrait, frame, &magnitudes, (low, high), &theme);
-    frame.draw_spines(canvas, &theme);
-    if let Some((bar, left)) = &layout.bar {
-        bar.draw(canvas, frame, *left, &theme);
-    }
-    if let LegendAt::At(at, columns) = layout.legend {
-        legend::draw_legend_in(canvas, &entries, at, &lt, columns);
-    }
-    Ok(())
+    let bar = bar.zip(placed.frames.first()).map(|(bar, frame)| {
+        let left = frame.outer.2 + 2.0 * theme.gap;
+        (bar, left)
+    });
+    PhaseLayout { placed, bar }
 }
 
 /// Everything inside the plot, clipped to it: the arrows, then manifolds and rotations,

@@ -4,12 +4,13 @@
 
 use super::axes::{self, AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
-use super::legend::{self, Entry, Ink, Inside, LegendPlace, Outside, Swatch};
+use super::legend::{self, Entry, Ink, Placer, Rule, Swatch};
 use super::phase::simplify;
 use super::scene::{Color, Path, Point, Stroke};
 use super::style::{self, Theme};
 use super::{DrawError, dotted};
 use crate::drive::Signals;
+use crate::scenario::Legend;
 use crate::scenario::Panel;
 
 /// Sampled values of one or more runs at common times.
@@ -127,7 +128,7 @@ impl TimeSeries {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SeriesLook<'a> {
     pub title: Option<&'a str>,
-    pub legend: LegendPlace,
+    pub legend: Legend,
     /// Angle and velocity panels in degrees (the data stay in radians).
     pub degrees: bool,
     /// Angle panels' ticks in radians at π fractions where they help
@@ -241,115 +242,40 @@ pub fn draw_series(
             .collect()
     };
     let entries = figure_entries(&data, &series.runs, &theme);
-    let wanted = !entries.is_empty() && look.legend != LegendPlace::None;
-    let ink_of = |frame: &Frame, k: usize| {
+    let placer = Placer {
+        entries: &entries,
+        place: look.legend,
+        rule: Rule::Weighed,
+        theme,
+        width,
+    };
+    let ink_of = |k: usize, frame: &Frame| {
         let probe = Canvas::sized((width, height), theme);
         draw_lines(&probe, series, &data[k], frame, &theme);
         let mut ink = Ink::new(frame.plot, &theme);
         ink.add(&probe.take().items, true);
         ink
     };
-    // The layout under a content top of `top`: the frames, the legend and its columns.
-    // `lts`: the legend's sizes to try, largest first; gives the layout and the size taken.
-    type Laid = (Vec<Frame>, Option<(Point, usize)>, bool);
-    let plan = |top: f64, with_legend: bool, lts: &[Theme]| -> (Laid, Theme) {
+    let titled = axes::below_title(canvas, look.title);
+    let plan = |dropped: &[bool], sizes: &[Theme]| {
+        let top = if dropped[0] { theme.pad } else { titled };
         let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
-        let frames = lay_out(room);
-        if !(wanted && with_legend) || lts.is_empty() {
-            return ((frames, None, wanted), theme);
-        }
-        if frames.is_empty() {
-            return ((frames, None, true), theme);
-        }
-        // A corner asked for: in the top panel at the first size that fits, even over
-        // data.
-        if legend::is_corner(look.legend) {
-            let frame = &frames[0];
-            let empty = Ink::new(frame.plot, &theme);
-            for lt in lts {
-                let size = legend::legend_size(&entries, lt);
-                if let Inside::At(at) =
-                    legend::place_inside(frame.plot, size, look.legend, &empty, lt)
-                {
-                    return ((frames, Some((at, 1)), false), *lt);
-                }
-            }
-            return ((frames, None, true), theme);
-        }
-        // "best": the first panel from the top with a spot that hides no line.
-        if look.legend == LegendPlace::Best {
-            let lt = &lts[0];
-            for (k, frame) in frames.iter().enumerate() {
-                let size = legend::legend_size(&entries, lt);
-                let ink = ink_of(frame, k);
-                if let Inside::At(at) =
-                    legend::place_inside(frame.plot, size, look.legend, &ink, lt)
-                {
-                    return ((frames, Some((at, 1)), false), *lt);
-                }
-            }
-        }
-        // Outside: of every plan at every size, the one leaving the panels most area.
-        let mut candidates = Vec::new();
-        for (rank, lt) in lts.iter().enumerate() {
-            for plan in legend::plan_outside(&entries, lt, room) {
-                let (frames, at, columns) = match plan {
-                    Outside::Below {
-                        columns,
-                        height: taken,
-                    } => {
-                        let frames = lay_out((room.0, room.1, room.2, room.3 - taken));
-                        let size = legend::legend_size_in(&entries, lt, columns);
-                        let last = frames.last().map_or(room, |f| f.outer);
-                        let plot = frames.last().map_or(room, |f| f.plot);
-                        let at = legend::below(plot, last.3, size, width, lt);
-                        (frames, at, columns)
-                    }
-                    Outside::Right { width: taken } => {
-                        let frames = lay_out((room.0, room.1, room.2 - taken, room.3));
-                        let at = (frames[0].outer.2 + theme.gap, frames[0].plot.1);
-                        (frames, at, 1)
-                    }
-                };
-                // The panels together keep their share of the room, each its labels.
-                let plots: f64 = frames.iter().map(|f| f.plot.3 - f.plot.1).sum();
-                let widest = frames
-                    .iter()
-                    .map(|f| f.plot.2 - f.plot.0)
-                    .fold(0.0, f64::max);
-                let stack = (room.0, room.1, room.0 + widest, room.1 + plots);
-                if legend::roomy(stack, room) && frames.iter().all(|f| f.left_out.is_empty()) {
-                    candidates.push((rank, widest * plots, (frames, at, columns, *lt)));
-                }
-            }
-        }
-        match legend::choose(candidates) {
-            Some((frames, at, columns, lt)) => ((frames, Some((at, columns)), false), lt),
-            None => ((frames, None, true), theme),
-        }
+        placer.place(room, 0.0, sizes, &lay_out, &ink_of)
     };
-    let cramped = |frames: &[Frame]| frames.iter().any(Frame::cramped);
-    let mut title_dropped = false;
-    let mut top = axes::below_title(canvas, look.title);
-    let layout = plan(top, true, &[theme]).0;
-    if (cramped(&layout.0) || layout.2) && look.title.is_some() {
-        title_dropped = true;
-        top = theme.pad;
-    }
-    // Then every size of legend is weighed (the smaller only where it gains clearly).
-    let (layout, lt) = plan(top, true, &legend::sizes(&theme));
-    let (frames, legend_at, legend_left_out) = layout;
-    axes::begin_chart(canvas, look.title, title_dropped);
-    if legend_left_out {
+    // The title gives way first, then the legend's size (the smaller only where it gains
+    // clearly).
+    let (placed, dropped) = legend::give_way(&[look.title.is_some()], &legend::sizes(&theme), plan);
+    axes::begin_chart(canvas, look.title, dropped[0]);
+    if placed.left_out {
         canvas.leave_out("legend");
     }
-    for (k, frame) in frames.iter().enumerate() {
+    for (k, frame) in placed.frames.iter().enumerate() {
         frame.draw_under(canvas, &theme)?;
         draw_lines(canvas, series, &data[k], frame, &theme);
         frame.draw_spines(canvas, &theme);
     }
-    if let Some((at, columns)) = legend_at {
-        legend::draw_legend_in(canvas, &entries, at, &lt, columns);
+    if let Some((at, columns)) = placed.at {
+        legend::draw_legend_in(canvas, &entries, at, &placed.theme, columns);
     }
     Ok(())
 }

@@ -4,17 +4,18 @@
 
 use super::axes::{self, AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
-use super::legend::{self, Entry, Ink, Inside, LegendPlace, Swatch};
+use super::legend::{self, Entry, Ink, Placer, Rule, Swatch};
 use super::scene::{Cap, Color, Path, Point, Stroke};
 use super::style::{self, Theme};
 use super::{DrawError, dotted};
 use crate::analysis::sweep::{Step, jumps};
+use crate::scenario::Legend;
 
 /// What a sweep figure shows besides its steps.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepLook<'a> {
     pub title: Option<&'a str>,
-    pub legend: LegendPlace,
+    pub legend: Legend,
     /// The x axis' title, e.g. "τ₁ (N·m)".
     pub parameter: String,
     /// The parameter's unit, e.g. "N·m": the legend brackets each jump in it.
@@ -100,79 +101,41 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
             label: "paper's estimate $τ$/($B$ $m$ $L$²)".into(),
         });
     }
-    let wanted = !entries.is_empty() && look.legend != LegendPlace::None;
-    let ink_of = |frame: &Frame| {
+    let placer = Placer {
+        entries: &entries,
+        place: look.legend,
+        rule: Rule::Weighed,
+        theme,
+        width,
+    };
+    let ink_of = |_: usize, frame: &Frame| {
         let probe = Canvas::sized((width, height), theme);
         draw_steps(&probe, steps, &found, frame, look, &theme);
         let mut ink = Ink::new(frame.plot, &theme);
         ink.add(&probe.take().items, true);
         ink
     };
-    // `lts`: the legend's sizes to try, largest first; gives the layout and the size taken.
-    type Laid = (Frame, Option<(Point, usize)>, bool);
-    let plan = |top: f64, with_legend: bool, lts: &[Theme]| -> (Laid, Theme) {
+    let frames = |outer: Rect| vec![Frame::layout(outer, &spec, &theme, None)];
+    let titled = axes::below_title(canvas, look.title);
+    let plan = |dropped: &[bool], sizes: &[Theme]| {
+        let top = if dropped[0] { theme.pad } else { titled };
         let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
-        let frame = Frame::layout(room, &spec, &theme, None);
-        if !(wanted && with_legend) || lts.is_empty() {
-            return ((frame, None, wanted), theme);
-        }
-        // A corner asked for: there at the first size that fits, even over data.
-        if legend::is_corner(look.legend) {
-            let empty = Ink::new(frame.plot, &theme);
-            for lt in lts {
-                let size = legend::legend_size(&entries, lt);
-                if let Inside::At(at) =
-                    legend::place_inside(frame.plot, size, look.legend, &empty, lt)
-                {
-                    return ((frame, Some((at, 1)), false), *lt);
-                }
-            }
-            return ((frame, None, true), theme);
-        }
-        if look.legend == LegendPlace::Best {
-            let ink = ink_of(&frame);
-            let lt = &lts[0];
-            let size = legend::legend_size(&entries, lt);
-            if let Inside::At(at) = legend::place_inside(frame.plot, size, look.legend, &ink, lt) {
-                return ((frame, Some((at, 1)), false), *lt);
-            }
-        }
-        // Outside: of every plan at every size, the one leaving the plot most area.
-        let mut candidates = Vec::new();
-        for (rank, lt) in lts.iter().enumerate() {
-            for plan in legend::plan_outside(&entries, lt, room) {
-                let (frame, at, columns) =
-                    plan.lay_out(room, &spec, &theme, &entries, lt, 0.0, width);
-                if legend::roomy(frame.plot, room) && frame.left_out.is_empty() {
-                    let (l, t, r, b) = frame.plot;
-                    candidates.push((rank, (r - l) * (b - t), (frame, at, columns, *lt)));
-                }
-            }
-        }
-        match legend::choose(candidates) {
-            Some((frame, at, columns, lt)) => ((frame, Some((at, columns)), false), lt),
-            None => ((frame, None, true), theme),
-        }
+        placer.place(room, 0.0, sizes, &frames, &ink_of)
     };
-    let mut title_dropped = false;
-    let mut top = axes::below_title(canvas, look.title);
-    let layout = plan(top, true, &[theme]).0;
-    if (layout.0.cramped() || layout.2) && look.title.is_some() {
-        title_dropped = true;
-        top = theme.pad;
-    }
-    // Then every size of legend is weighed (the smaller only where it gains clearly).
-    let (layout, lt) = plan(top, true, &legend::sizes(&theme));
-    let (frame, legend_at, left_out) = layout;
-    axes::begin_chart(canvas, look.title, title_dropped);
-    if left_out {
+    // The title gives way first, then the legend's size (the smaller only where it gains
+    // clearly).
+    let (placed, dropped) = legend::give_way(&[look.title.is_some()], &legend::sizes(&theme), plan);
+    axes::begin_chart(canvas, look.title, dropped[0]);
+    if placed.left_out {
         canvas.leave_out("legend");
     }
-    frame.draw_under(canvas, &theme)?;
-    draw_steps(canvas, steps, &found, &frame, look, &theme);
-    frame.draw_spines(canvas, &theme);
-    if let Some((at, columns)) = legend_at {
-        legend::draw_legend_in(canvas, &entries, at, &lt, columns);
+    for frame in &placed.frames {
+        frame.draw_under(canvas, &theme)?;
+        draw_steps(canvas, steps, &found, frame, look, &theme);
+        frame.draw_spines(canvas, &theme);
+    }
+    if let Some((at, columns)) = placed.at {
+        legend::draw_legend_in(canvas, &entries, at, &placed.theme, columns);
     }
     Ok(())
 }

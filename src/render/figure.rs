@@ -8,7 +8,6 @@ use crate::deadline::Deadline;
 use crate::draw::DrawError;
 use crate::draw::arm::{self, ArmLayout, ArmPose};
 use crate::draw::basins::{BasinLook, draw_basins};
-use crate::draw::legend::LegendPlace;
 use crate::draw::phase::{PhaseLook, draw_phase};
 use crate::draw::scene::Scene;
 use crate::draw::series::{SeriesLook, TimeSeries, draw_series};
@@ -16,7 +15,7 @@ use crate::draw::strobe::{StrobeLayout, StrobePicture, draw_strobe};
 use crate::draw::sweep::{SweepLook, draw_sweep};
 use crate::encode::{pdf, raster, still, svg};
 use crate::publish::output::{sha256, write_inside};
-use crate::scenario::{Format, Legend, Output, Panel};
+use crate::scenario::{Format, Output, Panel};
 
 use super::{Artifact, Context, RenderError};
 
@@ -60,24 +59,11 @@ pub struct Drawn {
     pub plots: Vec<(f64, f64, f64, f64)>,
 }
 
-/// The drawing's legend placement for a scenario's.
-pub fn legend_place(legend: Legend) -> LegendPlace {
-    match legend {
-        Legend::Best => LegendPlace::Best,
-        Legend::UpperLeft => LegendPlace::UpperLeft,
-        Legend::UpperRight => LegendPlace::UpperRight,
-        Legend::LowerLeft => LegendPlace::LowerLeft,
-        Legend::LowerRight => LegendPlace::LowerRight,
-        Legend::Outside => LegendPlace::Outside,
-        Legend::None => LegendPlace::None,
-    }
-}
-
 /// How `output` draws a basin map titled `title`.
 pub fn basin_look<'a>(output: &Output, title: Option<&'a str>) -> BasinLook<'a> {
     BasinLook {
         title,
-        legend: legend_place(output.legend),
+        legend: output.legend,
         degrees: output.degrees,
         pi_ticks: output.pi_ticks,
     }
@@ -112,7 +98,7 @@ impl Figure<'_> {
     /// and angle fields.
     pub fn drawn_on(&self, output: &Output, sheet: &super::Sheet) -> Result<Drawn, DrawError> {
         let canvas = sheet.canvas();
-        let legend = legend_place(output.legend);
+        let legend = output.legend;
         match self {
             Figure::Arm {
                 layout,

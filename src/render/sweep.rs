@@ -4,8 +4,8 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::analysis::sweep::{Step, sweep_counting};
-use crate::draw::legend::LegendPlace;
 use crate::draw::sweep::SweepLook;
+use crate::scenario::Legend;
 use crate::scenario::{Output, Parameter, Scenario, Sweep};
 
 use super::figure::Figure;
@@ -26,7 +26,7 @@ impl Prepared {
             &self.steps,
             SweepLook {
                 title: self.title.as_deref(),
-                legend: LegendPlace::Best,
+                legend: Legend::Best,
                 parameter: self.parameter.clone(),
                 unit: self.unit.clone(),
                 estimate_slope: self.estimate_slope,
