@@ -53,6 +53,77 @@ fn bar_titles() -> Vec<String> {
     vec!["time $t$ (s)".into(), "$t$ (s)".into(), "s".into()]
 }
 
+/// Every finite point of `picture`, m: the poses, the tip path, the other runs'.
+fn points<'a>(picture: &'a StrobePicture<'_>) -> impl Iterator<Item = (f64, f64)> + 'a {
+    picture
+        .poses
+        .iter()
+        .flatten()
+        .chain(picture.path)
+        .chain(
+            picture
+                .ghosts
+                .iter()
+                .flat_map(|(poses, path)| poses.iter().flatten().chain(path)),
+        )
+        .copied()
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+}
+
+/// The view holding every point of `picture` with a margin of 6 % of its larger span,
+/// ((x low, x high), (y low, y high)), m.
+fn view_bounds(picture: &StrobePicture<'_>) -> ((f64, f64), (f64, f64)) {
+    let mut bounds = ((0.0f64, 0.0f64), (0.0f64, 0.0f64));
+    for (x, y) in points(picture) {
+        bounds.0 = (bounds.0.0.min(x), bounds.0.1.max(x));
+        bounds.1 = (bounds.1.0.min(y), bounds.1.1.max(y));
+    }
+    let span = (bounds.0.1 - bounds.0.0)
+        .max(bounds.1.1 - bounds.1.0)
+        .max(f64::MIN_POSITIVE);
+    let margin = 0.06 * span;
+    (
+        (bounds.0.0 - margin, bounds.0.1 + margin),
+        (bounds.1.0 - margin, bounds.1.1 + margin),
+    )
+}
+
+/// Where ink lies, m: the paths, and each link at tenths of its length.
+fn ink_points(picture: &StrobePicture<'_>) -> Vec<(f64, f64)> {
+    picture
+        .poses
+        .iter()
+        .chain(picture.ghosts.iter().flat_map(|(poses, _)| poses))
+        .flat_map(|pose| {
+            pose.windows(2).flat_map(|link| {
+                (0..10).map(move |k| {
+                    let f = f64::from(k) / 10.0;
+                    (
+                        link[0].0 + f * (link[1].0 - link[0].0),
+                        link[0].1 + f * (link[1].1 - link[0].1),
+                    )
+                })
+            })
+        })
+        .chain(points(picture))
+        .collect()
+}
+
+/// Metres per pixel of `layout`'s plot, the larger of its two axes'.
+fn metres_per_px(layout: &ArmLayout) -> f64 {
+    let (l, t, r, b) = layout.frame.plot;
+    ((layout.frame.x.range.1 - layout.frame.x.range.0) / (r - l).max(1.0))
+        .max((layout.frame.y.range.1 - layout.frame.y.range.0) / (b - t).max(1.0))
+}
+
+/// Whether any of `ink` (m) lies strictly inside `(l, t, r, b)` px of `layout`.
+fn inked(ink: &[(f64, f64)], layout: &ArmLayout, (l, t, r, b): (f64, f64, f64, f64)) -> bool {
+    ink.iter().any(|&p| {
+        let (x, y) = layout.to_px(p);
+        x > l && x < r && y > t && y < b
+    })
+}
+
 impl StrobeLayout {
     /// Axes of `size` logical px holding every pose and path of `picture` with a margin,
     /// one scale on both axes; the caption's corner kept clear of ink, and a bottom corner
@@ -66,34 +137,7 @@ impl StrobeLayout {
         ghosts: &[String],
     ) -> Self {
         let (width, height) = size;
-        let points = || {
-            picture
-                .poses
-                .iter()
-                .flatten()
-                .chain(picture.path)
-                .chain(
-                    picture
-                        .ghosts
-                        .iter()
-                        .flat_map(|(poses, path)| poses.iter().flatten().chain(path)),
-                )
-                .copied()
-                .filter(|(x, y)| x.is_finite() && y.is_finite())
-        };
-        let mut bounds = ((0.0f64, 0.0f64), (0.0f64, 0.0f64));
-        for (x, y) in points() {
-            bounds.0 = (bounds.0.0.min(x), bounds.0.1.max(x));
-            bounds.1 = (bounds.1.0.min(y), bounds.1.1.max(y));
-        }
-        let span = (bounds.0.1 - bounds.0.0)
-            .max(bounds.1.1 - bounds.1.0)
-            .max(f64::MIN_POSITIVE);
-        let margin = 0.06 * span;
-        let bounds = (
-            (bounds.0.0 - margin, bounds.0.1 + margin),
-            (bounds.1.0 - margin, bounds.1.1 + margin),
-        );
+        let bounds = view_bounds(picture);
         let wanted = picture.shading == Shading::Time;
         let bar = wanted
             .then(|| {
@@ -107,37 +151,10 @@ impl StrobeLayout {
             })
             .filter(|bar| bar.width < 0.5 * (width - 2.0 * theme.pad));
         let right = bar.as_ref().map_or(0.0, |bar| bar.width);
-        let mut layout = ArmLayout::fitting(size, theme, scale, bounds, title, right);
-        // Where ink lies: the paths, and each link at tenths of its length.
-        let ink: Vec<(f64, f64)> = picture
-            .poses
-            .iter()
-            .chain(picture.ghosts.iter().flat_map(|(poses, _)| poses))
-            .flat_map(|pose| {
-                pose.windows(2).flat_map(|link| {
-                    (0..10).map(move |k| {
-                        let f = f64::from(k) / 10.0;
-                        (
-                            link[0].0 + f * (link[1].0 - link[0].0),
-                            link[0].1 + f * (link[1].1 - link[0].1),
-                        )
-                    })
-                })
-            })
-            .chain(points())
-            .collect();
+        let fit = |bounds| ArmLayout::fitting(size, theme, scale, bounds, title, right);
+        let mut layout = fit(bounds);
+        let ink = ink_points(picture);
         let clear = theme.dot + theme.gap;
-        let metres_per_px = |layout: &ArmLayout| {
-            let (l, t, r, b) = layout.frame.plot;
-            ((layout.frame.x.range.1 - layout.frame.x.range.0) / (r - l).max(1.0))
-                .max((layout.frame.y.range.1 - layout.frame.y.range.0) / (b - t).max(1.0))
-        };
-        let inked = |layout: &ArmLayout, (l, t, r, b): (f64, f64, f64, f64)| {
-            ink.iter().any(|&p| {
-                let (x, y) = layout.to_px(p);
-                x > l && x < r && y > t && y < b
-            })
-        };
         let mut grown = bounds;
         // The caption's box at the top left: where ink would run under it, the view grows
         // upward by the box's height, twice (the scale changes a little as it does).
@@ -145,14 +162,12 @@ impl StrobeLayout {
             let (w, h) = text::measure(picture.caption, font);
             for _ in 0..2 {
                 let (x, y) = arm::caption_origin(&layout);
-                if !inked(
-                    &layout,
-                    (x - clear, y - clear, x + w + clear, y + h + clear),
-                ) {
+                let under = (x - clear, y - clear, x + w + clear, y + h + clear);
+                if !inked(&ink, &layout, under) {
                     break;
                 }
                 grown.1.1 += (h + clear + theme.gap) * metres_per_px(&layout);
-                layout = ArmLayout::fitting(size, theme, scale, grown, title, right);
+                layout = fit(grown);
             }
         }
         // The note naming the other runs goes in a bottom corner: where both have ink
@@ -166,11 +181,11 @@ impl StrobeLayout {
                     (r - theme.gap - w - clear, b - theme.gap - h - clear, r, b),
                     (l, b - theme.gap - h - clear, l + theme.gap + w + clear, b),
                 ];
-                if corners.iter().any(|&c| !inked(&layout, c)) {
+                if corners.iter().any(|&c| !inked(&ink, &layout, c)) {
                     break;
                 }
                 grown.1.0 -= (h + clear + theme.gap) * metres_per_px(&layout);
-                layout = ArmLayout::fitting(size, theme, scale, grown, title, right);
+                layout = fit(grown);
             }
         }
         let left = layout.frame.outer.2 + 2.0 * theme.gap;
@@ -199,6 +214,49 @@ const THIN: (f64, f64) = (0.4, 0.4);
 /// plot, and a frame's dots would cover their neighbours.
 const LAST_DOT: f64 = 0.75;
 
+/// Line weights of a strobe, px.
+struct Weights {
+    /// A trail's hairline at the output's scale.
+    hairline: f64,
+    /// Tip paths: thin lines of their own weight (0.6 pt at matplotlib's sizes), at least
+    /// a hairline, the same for every run, so that no path outweighs another.
+    path: f64,
+    /// Earlier poses' links: thin, but at least a device pixel, so that they stay solid.
+    thin: f64,
+}
+
+impl Weights {
+    fn of(layout: &ArmLayout) -> Self {
+        let theme = layout.theme;
+        let hairline = arm::TRAIL_WIDTH / layout.scale;
+        Self {
+            hairline,
+            path: (0.4 * theme.line).max(hairline),
+            thin: (THIN.0 * theme.link).max(1.0 / layout.scale),
+        }
+    }
+}
+
+/// How strong pose `i` of `picture` is drawn when fading: by its age, oldest [`OLDEST`],
+/// newest 1.
+fn strength(picture: &StrobePicture<'_>, i: usize) -> f64 {
+    let (first, last) = (
+        picture.times.first().copied().unwrap_or(0.0),
+        picture.times.last().copied().unwrap_or(0.0),
+    );
+    let t = picture.times.get(i).copied().unwrap_or(last);
+    if last > first {
+        OLDEST + (1.0 - OLDEST) * (t - first) / (last - first)
+    } else {
+        1.0
+    }
+}
+
+/// `pose` (m) in px of `layout`.
+fn px(layout: &ArmLayout, pose: &[(f64, f64)]) -> Vec<Point> {
+    pose.iter().map(|&p| layout.to_px(p)).collect()
+}
+
 /// Draws `picture` on `layout`; `title` and the other runs' names (`ghosts`) are user text.
 pub fn draw_strobe(
     canvas: &Canvas,
@@ -209,7 +267,49 @@ pub fn draw_strobe(
 ) -> Result<(), DrawError> {
     let arm_layout = &layout.arm;
     let theme = arm_layout.theme;
-    // The note naming the other runs goes where the poses put least ink.
+    draw_background(canvas, arm_layout, title, ghosts, picture)?;
+    let weights = Weights::of(arm_layout);
+    draw_ghost_runs(canvas, arm_layout, picture, &weights);
+    // The tip's path: a thin line under the poses.
+    if picture.path.len() > 1 {
+        let color: Color = match picture.shading {
+            Shading::Time => style::MANIFOLD.into(),
+            _ => style::TRAIL.into(),
+        };
+        canvas.stroke(
+            Path::polyline(super::phase::simplify(
+                &px(arm_layout, picture.path),
+                0.1 / arm_layout.scale,
+            )),
+            color,
+            Stroke::round(weights.path),
+        );
+    }
+    draw_poses(canvas, arm_layout, picture, &weights);
+    // The base, at full weight, on top.
+    canvas.fill(
+        Path::circle(arm_layout.to_px((0.0, 0.0)), theme.dot),
+        style::BASE.into(),
+    );
+    arm::draw_caption(canvas, arm_layout, picture.caption);
+    if layout.bar_left_out {
+        canvas.leave_out("colour bar");
+    }
+    if let Some((bar, left)) = &layout.bar {
+        bar.draw(canvas, &arm_layout.frame, *left, &theme);
+    }
+    Ok(())
+}
+
+/// The axes and the background a frame would draw under the poses of `picture`: the
+/// note naming the other runs goes where the poses put least ink.
+fn draw_background(
+    canvas: &Canvas,
+    arm_layout: &ArmLayout,
+    title: Option<&str>,
+    ghosts: &[String],
+    picture: &StrobePicture<'_>,
+) -> Result<(), DrawError> {
     let empty: Vec<Pose> = Vec::new();
     let ghosts_at: Vec<Vec<Pose>> = (0..picture.poses.len())
         .map(|i| {
@@ -233,35 +333,23 @@ pub fn draw_strobe(
             ..ArmPose::default()
         })
         .collect();
-    arm::draw_background(canvas, arm_layout, title, ghosts, false, &probes)?;
+    arm::draw_background(canvas, arm_layout, title, ghosts, false, &probes)
+}
+
+/// The other runs, behind: their tip paths, then their poses, grey and dashed.
+fn draw_ghost_runs(
+    canvas: &Canvas,
+    arm_layout: &ArmLayout,
+    picture: &StrobePicture<'_>,
+    weights: &Weights,
+) {
+    let theme = arm_layout.theme;
     let count = picture.poses.len();
-    let (first, last) = (
-        picture.times.first().copied().unwrap_or(0.0),
-        picture.times.last().copied().unwrap_or(0.0),
-    );
-    // How strong pose i is drawn when fading: by its age, oldest OLDEST, newest 1.
-    let strength = |i: usize| {
-        let t = picture.times.get(i).copied().unwrap_or(last);
-        if last > first {
-            OLDEST + (1.0 - OLDEST) * (t - first) / (last - first)
-        } else {
-            1.0
-        }
-    };
-    let px =
-        |pose: &[(f64, f64)]| -> Vec<Point> { pose.iter().map(|&p| arm_layout.to_px(p)).collect() };
-    let hairline = arm::TRAIL_WIDTH / arm_layout.scale;
-    // Tip paths: thin lines of their own weight (0.6 pt at matplotlib's sizes), at least
-    // a hairline, the same for every run, so that no path outweighs another.
-    let path_width = (0.4 * theme.line).max(hairline);
-    // Earlier poses' links: thin, but at least a device pixel, so that they stay solid.
-    let thin = (THIN.0 * theme.link).max(1.0 / arm_layout.scale);
-    // Other runs first, behind: their tip paths, then their poses, grey and dashed.
     for (k, (poses, path)) in picture.ghosts.iter().enumerate() {
         if path.len() > 1 {
-            let width = path_width;
+            let width = weights.path;
             canvas.stroke(
-                Path::polyline(px(path)),
+                Path::polyline(px(arm_layout, path)),
                 lighten(style::GHOST.into(), 0.8),
                 Stroke {
                     dash: style::line_dash(k + 1, width),
@@ -274,19 +362,19 @@ pub fn draw_strobe(
             // Grey is light already: the oldest ghost keeps half its strength.
             let shade = match picture.shading {
                 Shading::Plain => 1.0,
-                _ => 0.5 + 0.5 * strength(i),
+                _ => 0.5 + 0.5 * strength(picture, i),
             };
             let color = lighten(style::GHOST.into(), shade);
             let stroke = if newest {
                 arm::ghost_stroke(k, &theme)
             } else {
-                let width = thin;
+                let width = weights.thin;
                 Stroke {
                     dash: style::line_dash(k + 1, width),
                     ..Stroke::round(width)
                 }
             };
-            let pixels = px(pose);
+            let pixels = px(arm_layout, pose);
             canvas.stroke(Path::polyline(pixels.iter().copied()), color, stroke);
             let radius = if newest {
                 0.67 * LAST_DOT
@@ -298,21 +386,19 @@ pub fn draw_strobe(
             }
         }
     }
-    // The tip's path: a thin line under the poses.
-    if picture.path.len() > 1 {
-        let color: Color = match picture.shading {
-            Shading::Time => style::MANIFOLD.into(),
-            _ => style::TRAIL.into(),
-        };
-        canvas.stroke(
-            Path::polyline(super::phase::simplify(
-                &px(picture.path),
-                0.1 / arm_layout.scale,
-            )),
-            color,
-            Stroke::round(path_width),
-        );
-    }
+}
+
+/// The scenario's poses, oldest first: thin and faded (or coloured by time), the last at
+/// a frame's weight.
+fn draw_poses(
+    canvas: &Canvas,
+    arm_layout: &ArmLayout,
+    picture: &StrobePicture<'_>,
+    weights: &Weights,
+) {
+    let theme = arm_layout.theme;
+    let count = picture.poses.len();
+    let last = picture.times.last().copied().unwrap_or(0.0);
     for (i, pose) in picture.poses.iter().enumerate() {
         let newest = i + 1 == count;
         let t = picture.times.get(i).copied().unwrap_or(last);
@@ -323,21 +409,21 @@ pub fn draw_strobe(
                 (c, c)
             }
             Shading::Fade if !newest => (
-                lighten(style::ARM.into(), strength(i)),
-                lighten(style::MASS.into(), strength(i)),
+                lighten(style::ARM.into(), strength(picture, i)),
+                lighten(style::MASS.into(), strength(picture, i)),
             ),
             _ => (style::ARM.into(), style::MASS.into()),
         };
-        let pixels = px(pose);
+        let pixels = px(arm_layout, pose);
         let (width, radius) = if newest {
             (theme.link, LAST_DOT * theme.dot)
         } else {
-            (thin, THIN.1 * theme.dot)
+            (weights.thin, THIN.1 * theme.dot)
         };
         // Coloured by time, the last pose is outlined in ink so that a light colour still
         // reads as the strongest.
         if newest && picture.shading == Shading::Time {
-            let edge = theme.edge.max(0.5 * hairline);
+            let edge = theme.edge.max(0.5 * weights.hairline);
             canvas.stroke(
                 Path::polyline(pixels.iter().copied()),
                 style::INK.into(),
@@ -356,19 +442,6 @@ pub fn draw_strobe(
             canvas.fill(Path::circle(pixel, radius), mass);
         }
     }
-    // The base, at full weight, on top.
-    canvas.fill(
-        Path::circle(arm_layout.to_px((0.0, 0.0)), theme.dot),
-        style::BASE.into(),
-    );
-    arm::draw_caption(canvas, arm_layout, picture.caption);
-    if layout.bar_left_out {
-        canvas.leave_out("colour bar");
-    }
-    if let Some((bar, left)) = &layout.bar {
-        bar.draw(canvas, &arm_layout.frame, *left, &theme);
-    }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -58,49 +58,8 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
         units: (1.0, 1.0),
         angles: (false, false),
     };
-    let up: Color = style::series_color(0).into();
-    let down: Color = style::series_color(1).into();
-    let mut entries = Vec::new();
-    // Each swatch as its line is drawn: width, dash, step dots and arrowheads.
-    for (is_up, color, label) in [(true, up, "going up"), (false, down, "going down")] {
-        if steps.iter().any(|s| s.up == is_up) {
-            let width = branch_width(is_up, &theme);
-            entries.push(Entry {
-                swatch: Swatch::Marked {
-                    color,
-                    width,
-                    dash: None,
-                    dot: Some(step_dot(width, &theme)),
-                    arrow: Some(ARROW * theme.line),
-                },
-                label: label.into(),
-            });
-        }
-    }
     let found = jumps(steps);
-    let jump_swatch = Swatch::Marked {
-        color: style::INK.into(),
-        width: 0.75 * theme.line,
-        dash: jump_dash(&theme),
-        dot: None,
-        arrow: Some(ARROW * theme.line),
-    };
-    for label in jump_labels(&found, &look.unit) {
-        entries.push(Entry {
-            swatch: jump_swatch.clone(),
-            label,
-        });
-    }
-    if look.estimate_slope.is_some() {
-        entries.push(Entry {
-            swatch: Swatch::Line(
-                style::MANIFOLD.into(),
-                estimate_stroke(&theme).width,
-                estimate_stroke(&theme).dash,
-            ),
-            label: "paper's estimate $τ$/($B$ $m$ $L$²)".into(),
-        });
-    }
+    let entries = legend_entries(steps, &found, look, &theme);
     let placer = Placer {
         entries: &entries,
         place: look.legend,
@@ -138,6 +97,59 @@ pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Resu
         legend::draw_legend_in(canvas, &entries, at, &placed.theme, columns);
     }
     Ok(())
+}
+
+/// The legend: each pass drawn (its swatch as its line is drawn: width, dash, step dots
+/// and arrowheads), the jumps `found`, the paper's estimate where drawn.
+fn legend_entries(
+    steps: &[Step],
+    found: &[(Step, Step)],
+    look: &SweepLook<'_>,
+    theme: &Theme,
+) -> Vec<Entry> {
+    let up: Color = style::series_color(0).into();
+    let down: Color = style::series_color(1).into();
+    let mut entries = Vec::new();
+    // Each swatch as its line is drawn: width, dash, step dots and arrowheads.
+    for (is_up, color, label) in [(true, up, "going up"), (false, down, "going down")] {
+        if steps.iter().any(|s| s.up == is_up) {
+            let width = branch_width(is_up, theme);
+            entries.push(Entry {
+                swatch: Swatch::Marked {
+                    color,
+                    width,
+                    dash: None,
+                    dot: Some(step_dot(width, theme)),
+                    arrow: Some(ARROW * theme.line),
+                },
+                label: label.into(),
+            });
+        }
+    }
+    let jump_swatch = Swatch::Marked {
+        color: style::INK.into(),
+        width: 0.75 * theme.line,
+        dash: jump_dash(theme),
+        dot: None,
+        arrow: Some(ARROW * theme.line),
+    };
+    for label in jump_labels(found, &look.unit) {
+        entries.push(Entry {
+            swatch: jump_swatch.clone(),
+            label,
+        });
+    }
+    if look.estimate_slope.is_some() {
+        entries.push(Entry {
+            swatch: Swatch::Line(
+                style::MANIFOLD.into(),
+                estimate_stroke(theme).width,
+                estimate_stroke(theme).dash,
+            ),
+            label: "paper's estimate $τ$/($B$ $m$ $L$²)".into(),
+        });
+    }
+    entries
 }
 
 /// Most jumps the legend names one by one; beyond, the first few and how many more.

@@ -2,16 +2,21 @@
 //! E(t) by default, and what the joints' drives do (torque, friction, motor current and
 //! voltage) when asked.
 
+use super::DrawError;
 use super::axes::{self, AxesSpec, Frame, Rect};
 use super::canvas::Canvas;
 use super::legend::{self, Entry, Ink, Placer, Rule, Swatch};
 use super::phase::simplify;
-use super::scene::{Color, Path, Point, Stroke};
+use super::scene::{Path, Point, Stroke};
 use super::style::{self, Theme};
-use super::{DrawError, dotted};
 use crate::drive::Signals;
 use crate::scenario::Legend;
 use crate::scenario::Panel;
+
+mod panel;
+
+pub(crate) use panel::subscript;
+use panel::{Line, LineKey, PanelData, panel_data};
 
 /// Sampled values of one or more runs at common times.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -136,36 +141,6 @@ pub struct SeriesLook<'a> {
     pub pi_ticks: bool,
 }
 
-/// One line of a panel.
-struct Line<'a> {
-    name: String,
-    values: &'a [f64],
-    color: Color,
-    /// A target, not a measured quantity.
-    dashed: bool,
-    /// The run it belongs to (0: the scenario's own): its line style.
-    run: usize,
-    /// Its place in the figure's legend.
-    key: LineKey,
-    /// Its name where it stands for its joint on several panels ("joint 1 (rigid)").
-    joint_name: String,
-    /// Its name says more than its axis title (an energy note).
-    noted: bool,
-}
-
-/// One panel's axis title and lines.
-struct PanelData<'a> {
-    title: String,
-    lines: Vec<Line<'a>>,
-    range: (f64, f64),
-    /// Axis units per data unit (degrees per radian on angle panels in degrees).
-    factor: f64,
-}
-
-/// A line's place in the figure's one legend: its joint (none for energy), run, and
-/// whether it is a target.
-type LineKey = (Option<usize>, usize, bool);
-
 /// Draws `panels` stacked on one time axis, filling the canvas, with one legend for the
 /// figure: an entry per (run, joint, target) line, none when every panel has one line
 /// that its axis title names.
@@ -203,44 +178,8 @@ pub fn draw_series(
             look.pi_ticks && !look.degrees && panels[k] == Panel::Angle,
         ),
     };
-    // The panels fill (left, top, right, bottom) px, one slot each; the last slot also
-    // holds the x tick labels and title, so that every plot is as tall as the others (as
-    // matplotlib's shared-x subplots are).
-    let lay_out = |(left, top, right, bottom): Rect| -> Vec<Frame> {
-        let count = data.len().max(1);
-        let outer_with = |extra: f64| {
-            let slot = (bottom - top - extra) / count as f64;
-            // On whole logical px, so that every scale snaps the frames alike.
-            move |k: usize| -> Rect {
-                let low = (top + slot * k as f64).round();
-                if k + 1 < count {
-                    (left, low, right, (low + slot - theme.gap).round())
-                } else {
-                    (left, low, right, bottom)
-                }
-            }
-        };
-        let even: Vec<Frame> = (0..data.len())
-            .map(|k| Frame::layout(outer_with(0.0)(k), &spec_of(k), &theme, None))
-            .collect();
-        // What the last panel needs below its plot beyond what the others need.
-        let below = |f: &Frame| f.outer.3 - f.plot.3;
-        let extra = match (even.first(), even.last()) {
-            (Some(first), Some(last)) if count > 1 => {
-                (below(last) - below(first) - theme.gap).clamp(0.0, 0.5 * (bottom - top))
-            }
-            _ => 0.0,
-        };
-        let outer_of = outer_with(extra);
-        let first: Vec<Frame> = (0..data.len())
-            .map(|k| Frame::layout(outer_of(k), &spec_of(k), &theme, None))
-            .collect();
-        // One left edge for all, so that the panels line up.
-        let aligned = first.iter().map(|f| f.plot.0).fold(0.0, f64::max);
-        (0..data.len())
-            .map(|k| Frame::layout(outer_of(k), &spec_of(k), &theme, Some(aligned)))
-            .collect()
-    };
+    let count = data.len();
+    let lay_out = |room: Rect| stack(room, count, &spec_of, &theme);
     let entries = figure_entries(&data, &series.runs, &theme);
     let placer = Placer {
         entries: &entries,
@@ -278,6 +217,50 @@ pub fn draw_series(
         legend::draw_legend_in(canvas, &entries, at, &placed.theme, columns);
     }
     Ok(())
+}
+
+/// `panels` panels stacked in (left, top, right, bottom) px, one slot each; the last slot
+/// also holds the x tick labels and title, so that every plot is as tall as the others (as
+/// matplotlib's shared-x subplots are).
+fn stack<'a>(
+    (left, top, right, bottom): Rect,
+    panels: usize,
+    spec_of: &dyn Fn(usize) -> AxesSpec<'a>,
+    theme: &Theme,
+) -> Vec<Frame> {
+    let count = panels.max(1);
+    let outer_with = |extra: f64| {
+        let slot = (bottom - top - extra) / count as f64;
+        // On whole logical px, so that every scale snaps the frames alike.
+        move |k: usize| -> Rect {
+            let low = (top + slot * k as f64).round();
+            if k + 1 < count {
+                (left, low, right, (low + slot - theme.gap).round())
+            } else {
+                (left, low, right, bottom)
+            }
+        }
+    };
+    let even: Vec<Frame> = (0..panels)
+        .map(|k| Frame::layout(outer_with(0.0)(k), &spec_of(k), theme, None))
+        .collect();
+    // What the last panel needs below its plot beyond what the others need.
+    let below = |f: &Frame| f.outer.3 - f.plot.3;
+    let extra = match (even.first(), even.last()) {
+        (Some(first), Some(last)) if count > 1 => {
+            (below(last) - below(first) - theme.gap).clamp(0.0, 0.5 * (bottom - top))
+        }
+        _ => 0.0,
+    };
+    let outer_of = outer_with(extra);
+    let first: Vec<Frame> = (0..panels)
+        .map(|k| Frame::layout(outer_of(k), &spec_of(k), theme, None))
+        .collect();
+    // One left edge for all, so that the panels line up.
+    let aligned = first.iter().map(|f| f.plot.0).fold(0.0, f64::max);
+    (0..panels)
+        .map(|k| Frame::layout(outer_of(k), &spec_of(k), theme, Some(aligned)))
+        .collect()
 }
 
 /// A panel's lines, clipped to its plot: the runs beside the scenario's own first, so
@@ -405,173 +388,4 @@ fn dash(line: &Line<'_>, theme: &Theme) -> Option<(f64, f64)> {
     } else {
         style::line_dash(line.run, theme.line)
     }
-}
-
-/// Subscript digits of `n`.
-pub(crate) fn subscript(n: usize) -> String {
-    const DIGITS: [char; 10] = ['₀', '₁', '₂', '₃', '₄', '₅', '₆', '₇', '₈', '₉'];
-    n.to_string()
-        .chars()
-        .map(|c| DIGITS[c as usize - '0' as usize])
-        .collect()
-}
-
-/// The legend's name of joint `i`'s (0-based) target line on the angle panel, which shows
-/// absolute angles: "r₁ (target of θ₁)" where the controller targets θᵢ itself, and
-/// "θ₁ + r₂ (θ₂ when q₂ = θ₂ − θ₁ is r₂)" where it targets the joint's own angle (the rigid
-/// model's): the line is then its parent's angle plus the target, and says so, so that a
-/// 45° joint target drawn from −45° to 135° is read for what it is.
-fn target_name(i: usize, relative: bool) -> String {
-    let (this, parent) = (subscript(i + 1), subscript(i));
-    if relative && i > 0 {
-        format!(
-            "$θ${parent} + $r${this} ($θ${this} when $q${this} = $θ${this} − $θ${parent} is $r${this})"
-        )
-    } else {
-        format!("$r${this} (target of $θ${this})")
-    }
-}
-
-/// The lines and axis of one panel.
-fn panel_data(series: &TimeSeries, panel: Panel, degrees: bool) -> PanelData<'_> {
-    let theta_dot = dotted("θ");
-    let (unit, angle_factor) = super::phase::angle_unit(degrees);
-    let factor = if matches!(panel, Panel::Angle | Panel::Velocity) {
-        angle_factor
-    } else {
-        1.0
-    };
-    let (title, symbol): (String, Box<dyn Fn(usize) -> String>) = match panel {
-        Panel::Angle => (
-            format!("$θ$ ({unit})"),
-            Box::new(|i| format!("$θ${}", subscript(i))),
-        ),
-        Panel::Velocity => (
-            format!("{theta_dot} ({unit}/s)"),
-            Box::new(move |i| format!("{theta_dot}{}", subscript(i))),
-        ),
-        Panel::Energy => ("energy (J)".into(), Box::new(|_| "$E$".into())),
-        Panel::Torque => (
-            "torque (N·m)".into(),
-            Box::new(|i| format!("$τ${}", subscript(i))),
-        ),
-        Panel::Friction => (
-            "friction (N·m)".into(),
-            Box::new(|i| format!("$τ$f{}", subscript(i))),
-        ),
-        Panel::Current => (
-            "current (A)".into(),
-            Box::new(|i| format!("$i${}", subscript(i))),
-        ),
-        Panel::Voltage => (
-            "voltage (V)".into(),
-            Box::new(|i| format!("$V${}", subscript(i))),
-        ),
-    };
-    let several = series.runs.len() > 1;
-    let name = |symbol: String, run: &SeriesRun| {
-        if several {
-            format!("{symbol} ({})", super::text::literal(&run.label))
-        } else {
-            symbol
-        }
-    };
-    let mut lines = Vec::new();
-    for (r, run) in series.runs.iter().enumerate() {
-        if panel == Panel::Energy {
-            let symbol = match &run.energy_note {
-                Some(note) => format!("{}, {note}", symbol(0)),
-                None => symbol(0),
-            };
-            // In ink, not a joint's colour: in the figure's legend it is no joint's line.
-            lines.push(Line {
-                name: name(symbol.clone(), run),
-                values: &run.energy,
-                color: style::INK.into(),
-                dashed: false,
-                run: r,
-                key: (None, r, false),
-                joint_name: name(symbol, run),
-                noted: run.energy_note.is_some(),
-            });
-            continue;
-        }
-        let values = match panel {
-            Panel::Angle => &run.angles,
-            Panel::Velocity => &run.velocities,
-            Panel::Torque => &run.torque,
-            Panel::Friction => &run.friction,
-            Panel::Current => &run.current,
-            Panel::Voltage | Panel::Energy => &run.voltage,
-        };
-        let motors_only = matches!(panel, Panel::Current | Panel::Voltage);
-        for (i, values) in values.iter().enumerate() {
-            if motors_only && !series.motors.get(i).copied().unwrap_or(false) {
-                continue;
-            }
-            if !series.shows(i) {
-                continue;
-            }
-            lines.push(Line {
-                name: name(symbol(i + 1), run),
-                values,
-                color: style::run_color(i, r).into(),
-                dashed: false,
-                run: r,
-                key: (Some(i), r, false),
-                joint_name: name(format!("joint {}", i + 1), run),
-                noted: false,
-            });
-            if panel == Panel::Angle && r == 0 && !series.targets[i].is_empty() {
-                let name = target_name(i, series.relative_targets.get(i) == Some(&true));
-                lines.push(Line {
-                    name: name.clone(),
-                    values: &series.targets[i],
-                    color: style::series_color(i).into(),
-                    dashed: true,
-                    run: 0,
-                    key: (Some(i), 0, true),
-                    joint_name: name,
-                    noted: false,
-                });
-            }
-        }
-    }
-    let (from, to) = series.span.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
-    let range = padded_range(lines.iter().flat_map(|line| {
-        series
-            .t
-            .iter()
-            .zip(line.values.iter())
-            .filter(move |(t, _)| **t >= from && **t <= to)
-            .map(|(_, v)| *v)
-    }));
-    PanelData {
-        title,
-        lines,
-        range,
-        factor,
-    }
-}
-
-/// The range of finite `values` with 5 % padding (matplotlib's margins); a unit range
-/// around a constant.
-fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (low, high) = values
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-            (lo.min(v), hi.max(v))
-        });
-    if !low.is_finite() {
-        return (-1.0, 1.0);
-    }
-    let span = high - low;
-    // Below what f64 can tell apart at this size, the values are one constant.
-    if span <= 1e-13 * low.abs().max(high.abs()).max(1e-300) {
-        return (
-            low - 0.5 * low.abs().max(1.0),
-            high + 0.5 * high.abs().max(1.0),
-        );
-    }
-    (low - 0.05 * span, high + 0.05 * span)
 }
