@@ -34,7 +34,9 @@ fn scenario(name: &str) -> Scenario {
 fn background(layout: &ArmLayout) -> Vec<u8> {
     let canvas = Canvas::new(SIZE);
     arm::draw_background(&canvas, layout, Some("1-joint problem"), &[], false, &[]).unwrap();
-    raster::render(&canvas.take(), 1.0).take()
+    raster::render(&canvas.take(), 1.0, armsim::deadline::Cancel::never())
+        .unwrap()
+        .take()
 }
 
 fn frame(background: &[u8], layout: &ArmLayout, angle: f64) -> Vec<u8> {
@@ -71,6 +73,7 @@ fn drawing_and_encoding(c: &mut Criterion) {
                 &second,
                 (600, 600),
                 None,
+                armsim::deadline::Cancel::never(),
             ))
         })
     });
@@ -82,6 +85,7 @@ fn drawing_and_encoding(c: &mut Criterion) {
                 &second,
                 (600, 600),
                 None,
+                armsim::deadline::Cancel::never(),
             ))
         })
     });
@@ -98,7 +102,7 @@ fn phase_plane(c: &mut Criterion) {
         })
         .unwrap();
     c.bench_function("figure2_phase_portrait_compute", |b| {
-        b.iter(|| black_box(portrait(&scenario, &spec).unwrap()))
+        b.iter(|| black_box(portrait(&scenario, &spec, armsim::deadline::Cancel::never()).unwrap()))
     });
     let folder = tempfile::tempdir().unwrap();
     let mut only_phase = scenario.clone();
@@ -106,7 +110,18 @@ fn phase_plane(c: &mut Criterion) {
         .outputs
         .retain(|o| matches!(o.kind, OutputKind::Phase(_)));
     c.bench_function("figure2_phase_plane_png", |b| {
-        b.iter(|| black_box(render_scenario(&only_phase, folder.path(), "x", &|_| {}).unwrap()))
+        b.iter(|| {
+            black_box(
+                render_scenario(
+                    &only_phase,
+                    folder.path(),
+                    "x",
+                    armsim::deadline::Cancel::never(),
+                    &|_| {},
+                )
+                .unwrap(),
+            )
+        })
     });
 }
 
@@ -122,20 +137,42 @@ fn basin_maps(c: &mut Criterion) {
     let mut group = c.benchmark_group("basins");
     group.sample_size(10);
     group.bench_function("underpowered_grid_200x150", |b| {
-        b.iter(|| black_box(basin_map(&scenario, spec).unwrap()))
+        b.iter(|| black_box(basin_map(&scenario, spec, armsim::deadline::Cancel::never()).unwrap()))
     });
-    let map = basin_map(&scenario, spec).unwrap();
+    let map = basin_map(&scenario, spec, armsim::deadline::Cancel::never()).unwrap();
     let look = armsim::render::figure::basin_look(&output, scenario.title.as_deref());
     let canvas = armsim::render::canvas(&output);
     // The plot without the trajectories' legend entries is a little larger: a fair bound.
     let plot = armsim::draw::basins::plot_rect(&canvas, &map, &[], &[], &look);
     let grid = PixelGrid::covering(plot, spec.theta, spec.omega).unwrap();
     group.bench_function("underpowered_refined_600x450_plot", |b| {
-        b.iter(|| black_box(refine_counting(&scenario, spec, &grid, &AtomicU64::new(0)).unwrap()))
+        b.iter(|| {
+            black_box(
+                refine_counting(
+                    &scenario,
+                    spec,
+                    &grid,
+                    armsim::deadline::Cancel::never(),
+                    &AtomicU64::new(0),
+                )
+                .unwrap(),
+            )
+        })
     });
     let folder = tempfile::tempdir().unwrap();
     group.bench_function("underpowered_600x450_png", |b| {
-        b.iter(|| black_box(render_scenario(&scenario, folder.path(), "x", &|_| {}).unwrap()))
+        b.iter(|| {
+            black_box(
+                render_scenario(
+                    &scenario,
+                    folder.path(),
+                    "x",
+                    armsim::deadline::Cancel::never(),
+                    &|_| {},
+                )
+                .unwrap(),
+            )
+        })
     });
     group.finish();
 }
@@ -149,7 +186,18 @@ fn whole_animation(c: &mut Criterion) {
     let mut group = c.benchmark_group("animation");
     group.sample_size(10);
     group.bench_function("one_joint_601_frames_600x600", |b| {
-        b.iter(|| black_box(render_scenario(&scenario, folder.path(), "x", &|_| {}).unwrap()))
+        b.iter(|| {
+            black_box(
+                render_scenario(
+                    &scenario,
+                    folder.path(),
+                    "x",
+                    armsim::deadline::Cancel::never(),
+                    &|_| {},
+                )
+                .unwrap(),
+            )
+        })
     });
     group.finish();
 }

@@ -65,10 +65,15 @@ fn whole_run(c: &mut Criterion) {
     c.bench_function("four_joint_20s_dop853_601_frames", |b| {
         b.iter(|| {
             let mut checksum = 0.0;
-            simulate(&scenario, 10.0, |frame| {
-                checksum += frame.state[0];
-                Ok::<(), RunError>(())
-            })
+            simulate(
+                &scenario,
+                10.0,
+                armsim::deadline::Cancel::never(),
+                |frame| {
+                    checksum += frame.state[0];
+                    Ok::<(), RunError>(())
+                },
+            )
             .unwrap();
             black_box(checksum)
         })
@@ -134,10 +139,15 @@ fn drive_runs(c: &mut Criterion) {
         c.bench_function(&format!("run/{name}"), |b| {
             b.iter(|| {
                 let mut checksum = 0.0;
-                simulate(&scenario, 10.0, |frame| {
-                    checksum += frame.state[0];
-                    Ok::<(), RunError>(())
-                })
+                simulate(
+                    &scenario,
+                    10.0,
+                    armsim::deadline::Cancel::never(),
+                    |frame| {
+                        checksum += frame.state[0];
+                        Ok::<(), RunError>(())
+                    },
+                )
                 .unwrap();
                 black_box(checksum)
             })

@@ -71,10 +71,12 @@ pub struct EnergySummary {
 }
 
 /// Runs `scenario`, handing each frame to `on_frame` in order; `window` (s) is the averaging
-/// window of the terminal velocity. Nothing is stored per frame.
+/// window of the terminal velocity. Nothing is stored per frame. Stops with
+/// `SolverError::TimedOut` once `cancel` says so.
 pub fn simulate<E: From<RunError>>(
     scenario: &Scenario,
     window: f64,
+    cancel: crate::deadline::Cancel,
     mut on_frame: impl FnMut(Frame<'_>) -> Result<(), E>,
 ) -> Result<Summary, E> {
     let model = scenario.build_model();
@@ -82,7 +84,7 @@ pub fn simulate<E: From<RunError>>(
     let clock = scenario.frame_clock();
     let y0 = scenario.initial_state();
     let averaging = AveragingWindow::last(window, 0.0, clock.end());
-    let mut trajectory = Trajectory::new(system, &scenario.solver, 0.0, &y0, clock.end());
+    let mut trajectory = Trajectory::new(system, &scenario.solver, cancel, 0.0, &y0, clock.end());
     let fail = |reason| RunError {
         file: scenario.path.clone(),
         reason,

@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use crate::deadline::Cancel;
 use crate::ode::{self, Settings, SolverError, Stats, Stepper, System};
 
 /// Integration of a scenario file failed part way: what every run of it (a simulation, a
@@ -50,7 +51,7 @@ pub struct Trajectory<'s, S: System + ?Sized> {
     t_end: f64,
     last_sample: f64,
     buffer: Vec<f64>,
-    deadline: Option<crate::deadline::Deadline>,
+    cancel: Cancel,
     /// Steps between readings of the clock: every step for large systems, whose steps are
     /// slow, else every [`CLOCK_EVERY`].
     clock_every: u32,
@@ -61,8 +62,16 @@ pub struct Trajectory<'s, S: System + ?Sized> {
 pub const CLOCK_EVERY: u32 = 16;
 
 impl<'s, S: System + ?Sized> Trajectory<'s, S> {
-    /// Starts `system` from `y0` at `t_start`; samples may be asked for up to `t_end`.
-    pub fn new(system: &'s S, settings: &Settings, t_start: f64, y0: &[f64], t_end: f64) -> Self {
+    /// Starts `system` from `y0` at `t_start`; samples may be asked for up to `t_end`. A
+    /// sample stops with `Err(TimedOut)` between steps once `cancel` says so.
+    pub fn new(
+        system: &'s S,
+        settings: &Settings,
+        cancel: Cancel,
+        t_start: f64,
+        y0: &[f64],
+        t_end: f64,
+    ) -> Self {
         Self {
             system,
             stepper: ode::stepper(system, settings, t_start, y0, t_end),
@@ -70,7 +79,7 @@ impl<'s, S: System + ?Sized> Trajectory<'s, S> {
             t_end,
             last_sample: t_start,
             buffer: vec![0.0; y0.len()],
-            deadline: settings.deadline,
+            cancel,
             clock_every: if y0.len() > 16 { 1 } else { CLOCK_EVERY },
         }
     }
@@ -84,13 +93,11 @@ impl<'s, S: System + ?Sized> Trajectory<'s, S> {
             self.stepper.step(self.system)?;
             steps = steps.wrapping_add(1);
             // The clock is read on the first step of each sample and every `clock_every`.
-            if let Some(deadline) = self.deadline
-                && (steps % self.clock_every == 1 || self.clock_every == 1)
-                && deadline.passed()
-            {
-                return Err(SolverError::TimedOut {
-                    t: self.stepper.t(),
-                });
+            if steps % self.clock_every == 1 || self.clock_every == 1 {
+                let t = self.stepper.t();
+                self.cancel
+                    .check()
+                    .map_err(|_| SolverError::TimedOut { t })?;
             }
         }
         self.stepper.interpolate(self.system, t, &mut self.buffer);
@@ -135,19 +142,26 @@ mod tests {
     #[test]
     fn a_passed_deadline_stops_the_run() {
         let settings = Settings {
-            deadline: Some(crate::deadline::Deadline::after(std::time::Duration::ZERO)),
             first_step: Some(1e-3),
             max_step: 1e-3,
             ..Settings::default()
         };
-        let mut trajectory = Trajectory::new(&Uniform, &settings, 0.0, &[0.0], 10.0);
+        let mut trajectory = Trajectory::new(
+            &Uniform,
+            &settings,
+            Cancel::after(std::time::Duration::ZERO),
+            0.0,
+            &[0.0],
+            10.0,
+        );
         assert!(matches!(trajectory.state_at(5.0), Err(SolverError::TimedOut { t }) if t < 1.0));
     }
 
     #[test]
     fn samples_between_and_on_steps() {
         let settings = Settings::default();
-        let mut trajectory = Trajectory::new(&Uniform, &settings, 0.0, &[2.0], 3.0);
+        let mut trajectory =
+            Trajectory::new(&Uniform, &settings, Cancel::never(), 0.0, &[2.0], 3.0);
         for t in [0.0, 0.001, 0.5, 0.5, 1.75, 3.0] {
             let y = trajectory.state_at(t).unwrap()[0];
             assert!((y - (2.0 + t)).abs() < 1e-12, "y({t}) = {y}");

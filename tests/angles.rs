@@ -20,7 +20,14 @@ fn figure_2_reads_pi_multiples_on_its_theta_axis_and_none_on_its_velocity_axis()
     scenario.outputs.retain(|o| o.format == Format::Pdf);
     assert_eq!(scenario.outputs.len(), 1, "Figure 2 as PDF");
     let folder = tempfile::tempdir().unwrap();
-    render_scenario(&scenario, folder.path(), "x", &|_| {}).unwrap();
+    render_scenario(
+        &scenario,
+        folder.path(),
+        "x",
+        armsim::deadline::Cancel::never(),
+        &|_| {},
+    )
+    .unwrap();
     let ((width, height), words) = words(&folder.path().join(&scenario.outputs[0].file));
     // The θ axis title "θ (rad)": its tick labels are the words just above it.
     let title = words

@@ -36,7 +36,7 @@ fn the_shipped_map_has_the_shares_an_independent_integration_finds() {
     let OutputKind::Basins(spec) = &scenario.outputs[0].kind else {
         panic!("the first output is the basin map");
     };
-    let map = basin_map(&scenario, spec).unwrap();
+    let map = basin_map(&scenario, spec, armsim::deadline::Cancel::never()).unwrap();
     let share = |a: Attractor| {
         map.fates.iter().filter(|f| f.attractor == a).count() as f64 / map.fates.len() as f64
     };
@@ -48,7 +48,7 @@ fn the_shipped_map_has_the_shares_an_independent_integration_finds() {
     // θ* = −arccos(τ / m g L).
     assert!((map.equilibrium.unwrap() + (4.0f64 / 9.81).acos()).abs() < 1e-12);
     // The paper's (0, 3.5) and (0, −5) lie outside the well's basin.
-    let classifier = Classifier::new(&scenario, 0);
+    let classifier = Classifier::new(&scenario, 0, armsim::deadline::Cancel::never());
     for start in [(0.0, 3.5), (0.0, -5.0)] {
         let fate = classifier.fate(start, 80.0).unwrap();
         assert_eq!(fate.attractor, Attractor::Rotating(1), "{start:?}");
@@ -75,7 +75,7 @@ fn reference((theta, omega): (f64, f64), torque: f64, horizon: f64) -> (f64, f64
 #[test]
 fn labels_are_what_a_reference_run_to_the_horizon_gives() {
     let scenario = common::scenario(UNDERPOWERED);
-    let classifier = Classifier::new(&scenario, 0);
+    let classifier = Classifier::new(&scenario, 0, armsim::deadline::Cancel::never());
     assert!(classifier.is_exact());
     let rest = -(4.0f64 / 9.81).acos();
     let mut state = 11u64;
@@ -112,7 +112,12 @@ fn a_free_damped_pendulum_rests_where_its_energy_says() {
     let scenario = common::scenario(
         "duration = 80.0\n[[joints]]\nlength = 1.0\nmass = 1.0\nfriction = 0.2\ntorque = 0.0\n",
     );
-    let map = basin_map(&scenario, &spec((70, 50), 80.0)).unwrap();
+    let map = basin_map(
+        &scenario,
+        &spec((70, 50), 80.0),
+        armsim::deadline::Cancel::never(),
+    )
+    .unwrap();
     let mut inside = 0;
     for j in 0..50 {
         for i in 0..70 {
@@ -136,7 +141,7 @@ fn a_free_damped_pendulum_rests_where_its_energy_says() {
 #[test]
 fn starts_either_side_of_a_stable_manifold_end_in_different_basins() {
     let scenario = common::scenario(UNDERPOWERED);
-    let classifier = Classifier::new(&scenario, 0);
+    let classifier = Classifier::new(&scenario, 0, armsim::deadline::Cancel::never());
     let model = scenario.build_model();
     let saddle = (4.0f64 / 9.81).acos();
     let manifolds = separatrices(
@@ -144,7 +149,9 @@ fn starts_either_side_of_a_stable_manifold_end_in_different_basins() {
         &[saddle],
         ((-4.0, 3.0), (-10.0, 10.0)),
         80.0,
-    );
+        armsim::deadline::Cancel::never(),
+    )
+    .unwrap();
     assert_eq!(manifolds.len(), 4);
     let mut checked = 0;
     for manifold in manifolds.iter().filter(|m| m.stable) {
@@ -174,7 +181,12 @@ fn starts_either_side_of_a_stable_manifold_end_in_different_basins() {
 #[test]
 fn the_csv_has_a_row_per_start_at_cell_centres() {
     let scenario = common::scenario(UNDERPOWERED);
-    let map = basin_map(&scenario, &spec((8, 5), 40.0)).unwrap();
+    let map = basin_map(
+        &scenario,
+        &spec((8, 5), 40.0),
+        armsim::deadline::Cancel::never(),
+    )
+    .unwrap();
     let text = csv(&map);
     let mut lines = text.lines();
     assert_eq!(
@@ -207,7 +219,7 @@ fn an_arm_the_proofs_do_not_cover_is_judged_at_the_horizon() {
         "duration = 10.0\n[[joints]]\nlength = 1.0\nmass = 1.0\nfriction = 0.2\ntorque = 4.0\n\
          coulomb = 2.0\nbreakaway = 3.0\n",
     );
-    let classifier = Classifier::new(&scenario, 0);
+    let classifier = Classifier::new(&scenario, 0, armsim::deadline::Cancel::never());
     assert!(!classifier.is_exact());
     // From rest inside the held interval it stays put: at rest in the well.
     let fate = classifier.fate((-1.2, 0.0), 10.0).unwrap();
@@ -222,7 +234,7 @@ fn a_negative_torque_mirrors_the_map() {
     let scenario = common::scenario(
         "duration = 80.0\n[[joints]]\nlength = 1.0\nmass = 1.0\nfriction = 0.2\ntorque = -4.0\n",
     );
-    let classifier = Classifier::new(&scenario, 0);
+    let classifier = Classifier::new(&scenario, 0, armsim::deadline::Cancel::never());
     let rest = -PI + (4.0f64 / 9.81).acos();
     assert!((classifier.equilibrium().unwrap() - rest).abs() < 1e-12);
     let mut compared = 0;

@@ -175,7 +175,7 @@ fn every_pixel_of_a_refined_map_is_where_an_independent_integration_says_its_cen
     let OutputKind::Basins(spec) = &output.kind else {
         panic!("a basin map");
     };
-    let map = basin_map(&scenario, spec).unwrap();
+    let map = basin_map(&scenario, spec, armsim::deadline::Cancel::never()).unwrap();
     let look = armsim::render::figure::basin_look(output, None);
     let canvas = armsim::render::canvas(output);
     let plot = armsim::draw::basins::plot_rect(&canvas, &map, &[], &[], &look);
@@ -274,10 +274,17 @@ fn the_refinement_finds_what_classifying_every_pixel_finds() {
     };
     // A grid whose sides are not multiples of the coarse lattice's spacing.
     let grid = PixelGrid::covering((0.3, 0.0, 173.3, 131.0), spec.theta, spec.omega).unwrap();
-    let refined = refine_counting(&scenario, spec, &grid, &AtomicU64::new(0)).unwrap();
+    let refined = refine_counting(
+        &scenario,
+        spec,
+        &grid,
+        armsim::deadline::Cancel::never(),
+        &AtomicU64::new(0),
+    )
+    .unwrap();
     let (columns, rows) = grid.size;
     assert_eq!((columns, rows), (174, 131));
-    let classifier = Classifier::new(&scenario, 0);
+    let classifier = Classifier::new(&scenario, 0, armsim::deadline::Cancel::never());
     let mut differ = Vec::new();
     for j in 0..rows {
         for i in 0..columns {

@@ -21,7 +21,7 @@ struct Run {
 fn run(scenario: &Scenario) -> Run {
     let model = scenario.build_model();
     let (mut t, mut states, mut signals) = (Vec::new(), Vec::new(), Vec::new());
-    let summary = simulate(scenario, 1.0, |frame| {
+    let summary = simulate(scenario, 1.0, armsim::deadline::Cancel::never(), |frame| {
         t.push(frame.t);
         states.push(frame.full.to_vec());
         signals.push(model.signals(frame.t, frame.full));
@@ -445,7 +445,8 @@ fn the_phase_plane_marks_where_static_friction_holds() {
             _ => None,
         })
         .unwrap();
-    let portrait = armsim::analysis::phase::portrait(&s, &spec).unwrap();
+    let portrait =
+        armsim::analysis::phase::portrait(&s, &spec, armsim::deadline::Cancel::never()).unwrap();
     assert!(portrait.equilibria.is_empty());
     assert_eq!(portrait.held.len(), 1, "{:?}", portrait.held);
     let (low, high) = portrait.held[0];

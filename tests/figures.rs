@@ -136,7 +136,7 @@ fn pose_image(size: (u32, u32), points: &[(f64, f64)]) -> (Image, ArmLayout) {
             ..ArmPose::default()
         },
     );
-    let pixmap = raster::render(&canvas.take(), 1.0);
+    let pixmap = raster::render(&canvas.take(), 1.0, armsim::deadline::Cancel::never()).unwrap();
     (
         Image::from_rgba(pixmap.width(), pixmap.height(), pixmap.data()),
         layout,
@@ -278,7 +278,14 @@ fn nothing_is_drawn_near_the_edge_at_any_size() {
         }
     }
     let scenario = with_outputs(scenario, outputs.clone());
-    render_scenario(&scenario, folder.path(), "x", &|_| {}).unwrap();
+    render_scenario(
+        &scenario,
+        folder.path(),
+        "x",
+        armsim::deadline::Cancel::never(),
+        &|_| {},
+    )
+    .unwrap();
     for output in &outputs {
         let image = Image::open(&folder.path().join(&output.file));
         assert_eq!(image.ink_at_border(2), None, "{}", output.file.display());
@@ -295,7 +302,14 @@ fn the_svg_rasterized_by_resvg_is_the_png() {
         outputs.push(output_like(base, &format!("{name}.svg"), (500, 400), 1.0));
     }
     let scenario = with_outputs(scenario, outputs);
-    render_scenario(&scenario, folder.path(), "x", &|_| {}).unwrap();
+    render_scenario(
+        &scenario,
+        folder.path(),
+        "x",
+        armsim::deadline::Cancel::never(),
+        &|_| {},
+    )
+    .unwrap();
     for (name, _) in &stills {
         let png = Image::open(&folder.path().join(format!("{name}.png")));
         let text = std::fs::read_to_string(folder.path().join(format!("{name}.svg"))).unwrap();
@@ -341,7 +355,14 @@ fn the_pdf_rasterized_by_pdftoppm_is_the_png() {
         outputs.push(output_like(base, &format!("{name}.pdf"), (500, 400), 1.0));
     }
     let scenario = with_outputs(scenario, outputs);
-    render_scenario(&scenario, folder.path(), "x", &|_| {}).unwrap();
+    render_scenario(
+        &scenario,
+        folder.path(),
+        "x",
+        armsim::deadline::Cancel::never(),
+        &|_| {},
+    )
+    .unwrap();
     for (name, _) in &stills {
         let pdf = folder.path().join(format!("{name}.pdf"));
         let bytes = std::fs::read(&pdf).unwrap();
@@ -381,7 +402,14 @@ fn a_scale_2_render_box_filtered_is_the_scale_1_render() {
         outputs.push(output_like(base, &format!("{name}_2.png"), (400, 300), 2.0));
     }
     let scenario = with_outputs(scenario, outputs);
-    render_scenario(&scenario, folder.path(), "x", &|_| {}).unwrap();
+    render_scenario(
+        &scenario,
+        folder.path(),
+        "x",
+        armsim::deadline::Cancel::never(),
+        &|_| {},
+    )
+    .unwrap();
     for (name, _) in &stills {
         let one = Image::open(&folder.path().join(format!("{name}_1.png")));
         let two = Image::open(&folder.path().join(format!("{name}_2.png")));
@@ -434,7 +462,13 @@ fn phase_trajectories_stay_within_half_a_pixel_of_their_chords() {
             separatrices: false,
         };
         let pixels = (800.0, 600.0);
-        let portrait = armsim::analysis::phase::portrait_at(&scenario, &spec, pixels).unwrap();
+        let portrait = armsim::analysis::phase::portrait_at(
+            &scenario,
+            &spec,
+            pixels,
+            armsim::deadline::Cancel::never(),
+        )
+        .unwrap();
         let curve = &portrait.curves[0];
         let to_px = |(th, om): (f64, f64)| {
             (
@@ -448,6 +482,7 @@ fn phase_trajectories_stay_within_half_a_pixel_of_their_chords() {
         let mut reference = armsim::trajectory::Trajectory::new(
             model.as_ref(),
             &scenario.solver,
+            armsim::deadline::Cancel::never(),
             0.0,
             &scenario.initial_state(),
             end,
@@ -487,7 +522,14 @@ fn degrees_on_the_axes_draw_the_same_figure_with_other_labels() {
         ..output_like(base, "deg.png", (500, 400), 1.0)
     };
     let scenario = with_outputs(scenario, vec![rad, deg]);
-    render_scenario(&scenario, folder.path(), "x", &|_| {}).unwrap();
+    render_scenario(
+        &scenario,
+        folder.path(),
+        "x",
+        armsim::deadline::Cancel::never(),
+        &|_| {},
+    )
+    .unwrap();
     let (a, b) = (
         Image::open(&folder.path().join("rad.png")),
         Image::open(&folder.path().join("deg.png")),

@@ -118,7 +118,14 @@ fn figure_2s_pdf_embeds_the_upright_and_the_oblique_face() {
         .retain(|o| o.format == armsim::scenario::Format::Pdf);
     assert_eq!(scenario.outputs.len(), 1, "Figure 2 as PDF");
     let folder = tempfile::tempdir().unwrap();
-    armsim::render::render_scenario(&scenario, folder.path(), "x", &|_| {}).unwrap();
+    armsim::render::render_scenario(
+        &scenario,
+        folder.path(),
+        "x",
+        armsim::deadline::Cancel::never(),
+        &|_| {},
+    )
+    .unwrap();
     let pdf = folder.path().join(&scenario.outputs[0].file);
     let output = Command::new("pdffonts").arg(&pdf).output().unwrap();
     let listing = String::from_utf8(output.stdout).unwrap();

@@ -186,7 +186,14 @@ fn figure_2_pdf_is_no_larger_than_matplotlibs_and_the_same_bytes_every_time() {
     let mut renders = Vec::new();
     for _ in 0..2 {
         let folder = tempfile::tempdir().unwrap();
-        render_scenario(&scenario, folder.path(), "x", &|_| {}).unwrap();
+        render_scenario(
+            &scenario,
+            folder.path(),
+            "x",
+            armsim::deadline::Cancel::never(),
+            &|_| {},
+        )
+        .unwrap();
         renders.push(std::fs::read(folder.path().join(&file)).unwrap());
     }
     let size = renders[0].len();

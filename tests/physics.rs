@@ -43,7 +43,10 @@ fn reference_one_joint(
 #[test]
 fn damped_driven_terminal_velocity_matches_a_reference_integration() {
     let scenario = load("damped_driven.toml");
-    let summary = simulate(&scenario, 10.0, |_| Ok::<(), RunError>(())).unwrap();
+    let summary = simulate(&scenario, 10.0, armsim::deadline::Cancel::never(), |_| {
+        Ok::<(), RunError>(())
+    })
+    .unwrap();
     // θ at t = 0, 10, 20 s with dt = 1e-4 s.
     let theta = reference_one_joint(
         (5.0, 1.0, 0.5, 50.0, 9.81),
@@ -78,10 +81,15 @@ fn every_frame_of_the_driven_arm_matches_the_reference() {
         1000,
     );
     let mut worst: f64 = 0.0;
-    simulate(&scenario, 10.0, |frame| {
-        worst = worst.max((frame.state[0] - theta[frame.index as usize]).abs());
-        Ok::<(), RunError>(())
-    })
+    simulate(
+        &scenario,
+        10.0,
+        armsim::deadline::Cancel::never(),
+        |frame| {
+            worst = worst.max((frame.state[0] - theta[frame.index as usize]).abs());
+            Ok::<(), RunError>(())
+        },
+    )
     .unwrap();
     assert!(worst < 1e-6, "largest frame error {worst:e} rad");
 }
@@ -92,7 +100,10 @@ fn under_powered_arm_settles_where_torque_balances_gravity() {
     let scenario = scenario(
         "duration = 150\nfps = 1\n[[joints]]\nlength = 1\nmass = 1\nfriction = 0.2\ntorque = 4\nangle = -1.3\n",
     );
-    let summary = simulate(&scenario, 10.0, |_| Ok::<(), RunError>(())).unwrap();
+    let summary = simulate(&scenario, 10.0, armsim::deadline::Cancel::never(), |_| {
+        Ok::<(), RunError>(())
+    })
+    .unwrap();
     let expected = -(4.0f64 / 9.81).acos();
     let joint = &summary.joints[0];
     assert!(
@@ -112,11 +123,16 @@ fn frictionless_free_pendulum_conserves_energy() {
     let model = scenario.build_model();
     let initial = 0.5 * 4.0 + 9.81 * 0.3f64.sin();
     let mut worst: f64 = 0.0;
-    let summary = simulate(&scenario, 10.0, |frame| {
-        let energy = model.arm().energy(frame.state).total();
-        worst = worst.max(((energy - initial) / initial).abs());
-        Ok::<(), RunError>(())
-    })
+    let summary = simulate(
+        &scenario,
+        10.0,
+        armsim::deadline::Cancel::never(),
+        |frame| {
+            let energy = model.arm().energy(frame.state).total();
+            worst = worst.max(((energy - initial) / initial).abs());
+            Ok::<(), RunError>(())
+        },
+    )
     .unwrap();
     assert!(worst < 1e-9, "relative energy drift {worst:e}");
     assert!((summary.energy.initial - initial).abs() < 1e-12);
@@ -127,16 +143,21 @@ fn friction_only_takes_energy_away() {
     let scenario = load("free_pendulum.toml");
     let model = scenario.build_model();
     let mut previous = f64::INFINITY;
-    simulate(&scenario, 10.0, |frame| {
-        let energy = model.arm().energy(frame.state).total();
-        assert!(
-            energy <= previous + 1e-9,
-            "energy rose to {energy} at t = {}",
-            frame.t
-        );
-        previous = energy;
-        Ok::<(), RunError>(())
-    })
+    simulate(
+        &scenario,
+        10.0,
+        armsim::deadline::Cancel::never(),
+        |frame| {
+            let energy = model.arm().energy(frame.state).total();
+            assert!(
+                energy <= previous + 1e-9,
+                "energy rose to {energy} at t = {}",
+                frame.t
+            );
+            previous = energy;
+            Ok::<(), RunError>(())
+        },
+    )
     .unwrap();
 }
 
@@ -148,7 +169,10 @@ fn all_methods_agree_on_the_four_joint_arm() {
     .unwrap();
     let final_angles = |solver: &str| {
         let scenario = scenario(&format!("{base}\n[solver]\n{solver}\n"));
-        let summary = simulate(&scenario, 10.0, |_| Ok::<(), RunError>(())).unwrap();
+        let summary = simulate(&scenario, 10.0, armsim::deadline::Cancel::never(), |_| {
+            Ok::<(), RunError>(())
+        })
+        .unwrap();
         summary
             .joints
             .iter()
@@ -173,11 +197,16 @@ fn frames_are_at_exactly_k_over_fps() {
     let scenario =
         scenario("duration = 7\nfps = 29.97\n[[joints]]\nlength = 1\nmass = 1\ntorque = 3\n");
     let mut count = 0;
-    simulate(&scenario, 10.0, |frame| {
-        assert_eq!(frame.t, frame.index as f64 / 29.97);
-        count += 1;
-        Ok::<(), RunError>(())
-    })
+    simulate(
+        &scenario,
+        10.0,
+        armsim::deadline::Cancel::never(),
+        |frame| {
+            assert_eq!(frame.t, frame.index as f64 / 29.97);
+            count += 1;
+            Ok::<(), RunError>(())
+        },
+    )
     .unwrap();
     assert_eq!(count, (7.0f64 * 29.97).round() as u64 + 1);
 }
@@ -186,7 +215,10 @@ fn frames_are_at_exactly_k_over_fps() {
 fn blow_up_is_reported_with_the_time_reached() {
     let scenario =
         scenario("duration = 5\n[[joints]]\nlength = 1\nmass = 1\ntorque = \"1/(1 - t)\"\n");
-    let error = simulate(&scenario, 10.0, |_| Ok::<(), RunError>(())).unwrap_err();
+    let error = simulate(&scenario, 10.0, armsim::deadline::Cancel::never(), |_| {
+        Ok::<(), RunError>(())
+    })
+    .unwrap_err();
     let message = error.to_string();
     assert!(
         message.starts_with("test.toml: integration failed: "),
@@ -256,7 +288,10 @@ fn the_steady_rotation_matches_a_reference_integration() {
     );
 
     let scenario = load("damped_driven.toml");
-    let summary = simulate(&scenario, 10.0, |_| Ok::<(), RunError>(())).unwrap();
+    let summary = simulate(&scenario, 10.0, armsim::deadline::Cancel::never(), |_| {
+        Ok::<(), RunError>(())
+    })
+    .unwrap();
     let rotation = summary.joints[0]
         .rotation
         .expect("Figure 2's arm ends rotating");
@@ -283,7 +318,10 @@ fn runs_that_do_not_end_rotating_have_no_rotation() {
         "double_pendulum.toml",
     ] {
         let scenario = load(name);
-        let summary = simulate(&scenario, 10.0, |_| Ok::<(), RunError>(())).unwrap();
+        let summary = simulate(&scenario, 10.0, armsim::deadline::Cancel::never(), |_| {
+            Ok::<(), RunError>(())
+        })
+        .unwrap();
         assert!(
             summary.joints.iter().all(|j| j.rotation.is_none()),
             "{name}"

@@ -141,7 +141,7 @@ proptest! {
     #[test]
     fn valid_scenarios_give_finite_states_or_an_error(text in scenario_text()) {
         let scenario = Scenario::parse(&text, Path::new("random.toml")).map_err(|e| TestCaseError::fail(e.to_string()))?;
-        let result = simulate(&scenario, 10.0, |frame| {
+        let result = simulate(&scenario, 10.0, armsim::deadline::Cancel::never(), |frame| {
             assert!(frame.full.iter().all(|v| v.is_finite()), "non-finite state at t = {}", frame.t);
             Ok::<(), RunError>(())
         });
@@ -175,7 +175,7 @@ proptest! {
         }
         let scenario = Scenario::parse(&text, Path::new("sizes.toml")).map_err(|e| TestCaseError::fail(e.to_string()))?;
         let folder = tempfile::tempdir().unwrap();
-        let artifacts = render_scenario(&scenario, folder.path(), "sizes", &|_| {}).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let artifacts = render_scenario(&scenario, folder.path(), "sizes", armsim::deadline::Cancel::never(), &|_| {}).map_err(|e| TestCaseError::fail(e.to_string()))?;
         prop_assert_eq!(artifacts.len(), 6);
     }
 }
@@ -190,7 +190,14 @@ fn renders_at_the_size_limits() {
         );
         let scenario = Scenario::parse(&text, Path::new("limits.toml")).unwrap();
         let folder = tempfile::tempdir().unwrap();
-        let artifacts = render_scenario(&scenario, folder.path(), "limits", &|_| {}).unwrap();
+        let artifacts = render_scenario(
+            &scenario,
+            folder.path(),
+            "limits",
+            armsim::deadline::Cancel::never(),
+            &|_| {},
+        )
+        .unwrap();
         assert_eq!(artifacts.len(), 2, "{width}×{height}");
     }
 }

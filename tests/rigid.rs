@@ -13,7 +13,7 @@ fn scenario(text: &str) -> Scenario {
 /// Every frame's state.
 fn frames(scenario: &Scenario) -> Vec<Vec<f64>> {
     let mut states = Vec::new();
-    simulate(scenario, 10.0, |frame| {
+    simulate(scenario, 10.0, armsim::deadline::Cancel::never(), |frame| {
         states.push(frame.state.to_vec());
         Ok::<(), RunError>(())
     })

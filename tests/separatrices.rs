@@ -319,7 +319,7 @@ fn the_basin_map_has_every_branch_of_every_saddle_in_view() {
         &[],
         (spec.theta, spec.omega),
         spec.horizon,
-        None,
+        armsim::deadline::Cancel::never(),
     )
     .unwrap();
     compare(
@@ -343,7 +343,7 @@ fn the_last_turning_branch_in_a_basin_map_runs_out_of_the_view() {
         &[],
         (spec.theta, spec.omega),
         spec.horizon,
-        None,
+        armsim::deadline::Cancel::never(),
     )
     .unwrap();
     // The unstable branch from the saddle one turn left of the view climbs over the well
@@ -381,7 +381,8 @@ fn the_phase_planes_have_every_branch_of_every_saddle_in_view() {
             })
             .unwrap_or_else(|| panic!("{name} has {file}"));
         let pixels = (f64::from(output.size.0), f64::from(output.size.1));
-        let portrait = portrait_at(&scenario, spec, pixels).unwrap();
+        let portrait =
+            portrait_at(&scenario, spec, pixels, armsim::deadline::Cancel::never()).unwrap();
         let horizon = scenario.frame_clock().end();
         compare(
             name,

@@ -160,7 +160,7 @@ fn start_rest_begins_each_pass_at_the_bottom_of_its_well() {
         let OutputKind::Sweep(spec) = &scenario.outputs[0].kind else {
             panic!("a sweep");
         };
-        sweep(&scenario, spec).unwrap()[0]
+        sweep(&scenario, spec, armsim::deadline::Cancel::never()).unwrap()[0]
     };
     let thrown = first_step("");
     assert_eq!(thrown.value, 9.0);
@@ -178,7 +178,7 @@ fn start_rest_begins_each_pass_at_the_bottom_of_its_well() {
     let OutputKind::Sweep(spec) = &up.outputs[0].kind else {
         panic!("a sweep");
     };
-    let first = sweep(&up, spec).unwrap()[0];
+    let first = sweep(&up, spec, armsim::deadline::Cancel::never()).unwrap()[0];
     assert!(
         (first.final_angle + (0.3f64 / 9.81).acos()).abs() < 1e-6,
         "{first:?}"
@@ -191,7 +191,7 @@ fn the_hysteresis_loop_jumps_at_the_saddle_node_and_the_homoclinic_torque() {
     let OutputKind::Sweep(spec) = &scenario.outputs[0].kind else {
         panic!("the first output is the sweep");
     };
-    let steps = sweep(&scenario, spec).unwrap();
+    let steps = sweep(&scenario, spec, armsim::deadline::Cancel::never()).unwrap();
     // Both passes run every value: `to` twice, in the middle.
     assert_eq!(steps.len(), 2 * spec.steps as usize);
     assert_eq!(steps[spec.steps as usize - 1].value, spec.values.1);

@@ -21,7 +21,7 @@ fuzz_target!(|data: &[u8]| {
             scenario.fps = scenario.fps.min(100.0);
             scenario.solver.max_steps = scenario.solver.max_steps.min(2_000);
             if scenario.arm.joint_count() <= 50 {
-                let _ = simulate(&scenario, 10.0, |_| Ok::<(), RunError>(()));
+                let _ = simulate(&scenario, 10.0, armsim::deadline::Cancel::never(), |_| Ok::<(), RunError>(()));
             }
         }
     }

@@ -9,7 +9,7 @@
 
 use crate::analysis::rotation::{Rotation, orbit, steady_rotation};
 use crate::analysis::separatrix::{Separatrix, in_view};
-use crate::deadline::Deadline;
+use crate::deadline::Cancel;
 use crate::model::ArmModel;
 use crate::ode::SolverError;
 use crate::scenario::{Phase, Scenario};
@@ -89,6 +89,7 @@ fn sample_curve(
     j: usize,
     end: f64,
     per_unit: (f64, f64),
+    cancel: Cancel,
 ) -> Result<Samples, RunError> {
     let fail = |reason| RunError {
         file: scenario.path.clone(),
@@ -97,7 +98,7 @@ fn sample_curve(
     // Over 5000 s the sample cap wins over the rate (and clamping stays well-formed).
     let shortest = end / MAX_CURVE_SAMPLES;
     let longest = (1.0 / CURVE_SAMPLES_PER_SECOND).max(shortest);
-    let mut trajectory = Trajectory::new(model, &scenario.solver, 0.0, y0, end);
+    let mut trajectory = Trajectory::new(model, &scenario.solver, cancel, 0.0, y0, end);
     let mut derivative = vec![0.0; y0.len()];
     // Velocity on screen, px/s.
     let mut velocity = |t: f64, state: &[f64]| {
@@ -114,8 +115,10 @@ fn sample_curve(
     let (mut t, mut h) = (0.0, shortest.max(1e-4 * longest));
     while t < end {
         // Samples that need no step do not read the clock in the trajectory.
-        if points.len().is_multiple_of(256) && Deadline::has_passed(scenario.solver.deadline) {
-            return Err(fail(SolverError::TimedOut { t }));
+        if points.len().is_multiple_of(256) {
+            cancel
+                .check()
+                .map_err(|_| fail(SolverError::TimedOut { t }))?;
         }
         let next = (t + h).min(end);
         let state = trajectory.state_at(next).map_err(fail)?;
@@ -138,9 +141,14 @@ fn sample_curve(
 /// Points on θ' = 0 scanned for sign changes of θ''.
 const EQUILIBRIUM_SCAN: usize = 4000;
 
-/// Computes the portrait `spec` asks for, at t = 0 of `scenario`.
-pub fn portrait(scenario: &Scenario, spec: &Phase) -> Result<PhasePortrait, RunError> {
-    portrait_at(scenario, spec, (4096.0, 4096.0))
+/// Computes the portrait `spec` asks for, at t = 0 of `scenario`; `Err(TimedOut)` once
+/// `cancel` says so.
+pub fn portrait(
+    scenario: &Scenario,
+    spec: &Phase,
+    cancel: Cancel,
+) -> Result<PhasePortrait, RunError> {
+    portrait_at(scenario, spec, (4096.0, 4096.0), cancel)
 }
 
 /// The portrait for a plane drawn at most `pixels` (device px across θ and θ̇) large: its
@@ -149,6 +157,7 @@ pub fn portrait_at(
     scenario: &Scenario,
     spec: &Phase,
     pixels: (f64, f64),
+    cancel: Cancel,
 ) -> Result<PhasePortrait, RunError> {
     let model = scenario.build_model();
     let model: &dyn ArmModel = model.as_ref();
@@ -162,7 +171,50 @@ pub fn portrait_at(
         model.rhs(0.0, &state, &mut derivative);
         (derivative[2 * j], derivative[2 * j + 1])
     };
+    let arrows = field_arrows(spec, &mut acceleration);
+    let (equilibria, held) = if scenario.joints[j].drive.friction.sticks() {
+        (Vec::new(), held_intervals(scenario, model, &base, spec))
+    } else {
+        let equilibria = equilibria_on_axis(spec.theta, |theta| acceleration(theta, 0.0).1);
+        (equilibria, Vec::new())
+    };
+    let end = scenario.frame_clock().end();
+    let per_unit = (
+        pixels.0 / (spec.theta.1 - spec.theta.0),
+        pixels.1 / (spec.omega.1 - spec.omega.0),
+    );
+    let (curves, rotations) = trace_curves(scenario, model, &base, spec, per_unit, cancel)?;
+    let time_varying = scenario.joints.iter().any(|joint| joint.drive.reads_time());
+    let manifolds = if spec.separatrices && scenario.joints.len() == 1 && !time_varying {
+        let saddles: Vec<f64> = equilibria
+            .iter()
+            .filter(|e| !e.stable)
+            .map(|e| e.theta)
+            .collect();
+        in_view(model, &saddles, (spec.theta, spec.omega), end, cancel).map_err(|reason| {
+            RunError {
+                file: scenario.path.clone(),
+                reason,
+            }
+        })?
+    } else {
+        Vec::new()
+    };
+    Ok(PhasePortrait {
+        spec: spec.clone(),
+        arrows,
+        curves,
+        equilibria,
+        held,
+        slice: slice_note(scenario, j),
+        rotations,
+        separatrices: manifolds,
+    })
+}
 
+/// The field's arrows at the centres of `spec.arrows` cells, row by row from the lowest
+/// θ̇; `acceleration(θ, θ̇)` gives (θ', θ'').
+fn field_arrows(spec: &Phase, acceleration: &mut impl FnMut(f64, f64) -> (f64, f64)) -> Vec<Arrow> {
     let (columns, rows) = spec.arrows;
     let mut arrows = Vec::with_capacity((columns * rows) as usize);
     for row in 0..rows {
@@ -178,44 +230,59 @@ pub fn portrait_at(
             });
         }
     }
+    arrows
+}
 
-    let sticks = scenario.joints[j].drive.friction.sticks();
-    let (equilibria, held) = if sticks {
-        let breakaway = scenario.joints[j].drive.friction.breakaway;
-        let mut at_rest = base.clone();
-        let held = intervals_on_axis(spec.theta, |theta| {
-            at_rest[2 * j] = theta;
-            at_rest[2 * j + 1] = 0.0;
-            let holding = model.signals(0.0, &at_rest)[j].friction;
-            holding.abs() < breakaway * (1.0 - 1e-9)
-        });
-        (Vec::new(), held)
-    } else {
-        let equilibria = equilibria_on_axis(spec.theta, |theta| acceleration(theta, 0.0).1);
-        (equilibria, Vec::new())
-    };
+/// The stretches of θ' = 0 where static friction at the plane's joint holds the arm at
+/// rest: the holding torque stays below the breakaway torque.
+fn held_intervals(
+    scenario: &Scenario,
+    model: &dyn ArmModel,
+    base: &[f64],
+    spec: &Phase,
+) -> Vec<(f64, f64)> {
+    let j = spec.joint;
+    let breakaway = scenario.joints[j].drive.friction.breakaway;
+    let mut at_rest = base.to_vec();
+    intervals_on_axis(spec.theta, |theta| {
+        at_rest[2 * j] = theta;
+        at_rest[2 * j + 1] = 0.0;
+        let holding = model.signals(0.0, &at_rest)[j].friction;
+        holding.abs() < breakaway * (1.0 - 1e-9)
+    })
+}
 
+/// Steady rotations found at the trajectories' ends, one per direction, each with one
+/// turn of its orbit.
+type Rotations = Vec<(Rotation, Vec<(f64, f64)>)>;
+
+/// Each trajectory of `spec` from `base` with the plane's joint started at its start,
+/// sampled for `per_unit` px per rad and per rad/s, and the steady rotations they end in.
+fn trace_curves(
+    scenario: &Scenario,
+    model: &dyn ArmModel,
+    base: &[f64],
+    spec: &Phase,
+    per_unit: (f64, f64),
+    cancel: Cancel,
+) -> Result<(Vec<PhaseCurve>, Rotations), RunError> {
+    let j = spec.joint;
     let end = scenario.frame_clock().end();
-    let time_varying = scenario.joints.iter().any(|joint| joint.drive.reads_time());
     let mut curves = Vec::with_capacity(spec.trajectories.len());
-    let mut rotations = Vec::new();
-    let per_unit = (
-        pixels.0 / (spec.theta.1 - spec.theta.0),
-        pixels.1 / (spec.omega.1 - spec.omega.0),
-    );
+    let mut rotations: Rotations = Vec::new();
     for &start in &spec.trajectories {
-        let mut y0 = base.clone();
+        let mut y0 = base.to_vec();
         y0[2 * j] = start.0;
         y0[2 * j + 1] = start.1;
-        let (times, points) = sample_curve(scenario, model, &y0, j, end, per_unit)?;
+        let (times, points) = sample_curve(scenario, model, &y0, j, end, per_unit, cancel)?;
         let mut last = y0.clone();
         if let Some(&(theta, omega)) = points.last() {
             (last[2 * j], last[2 * j + 1]) = (theta, omega);
         }
         if let Some(rotation) = steady_rotation(model, &last, end)
-            && !rotations.iter().any(|(r, _): &(Rotation, _)| {
-                r.mean_velocity.signum() == rotation.mean_velocity.signum()
-            })
+            && !rotations
+                .iter()
+                .any(|(r, _)| r.mean_velocity.signum() == rotation.mean_velocity.signum())
         {
             rotations.push((rotation, orbit(model, &rotation, ORBIT_SAMPLES)));
         }
@@ -225,36 +292,7 @@ pub fn portrait_at(
             times,
         });
     }
-    let manifolds = if spec.separatrices && scenario.joints.len() == 1 && !time_varying {
-        let saddles: Vec<f64> = equilibria
-            .iter()
-            .filter(|e| !e.stable)
-            .map(|e| e.theta)
-            .collect();
-        in_view(
-            model,
-            &saddles,
-            (spec.theta, spec.omega),
-            end,
-            scenario.solver.deadline,
-        )
-        .map_err(|reason| RunError {
-            file: scenario.path.clone(),
-            reason,
-        })?
-    } else {
-        Vec::new()
-    };
-    Ok(PhasePortrait {
-        spec: spec.clone(),
-        arrows,
-        curves,
-        equilibria,
-        held,
-        slice: slice_note(scenario, j),
-        rotations,
-        separatrices: manifolds,
-    })
+    Ok((curves, rotations))
 }
 
 /// Says what the plane of joint `j` holds fixed, or `None` when the field is the whole
@@ -392,7 +430,7 @@ mod tests {
     fn equilibria_are_where_torque_balances_gravity_in_every_period() {
         // τ = m g L cos θ: θ = ±arccos(τ / (m g L)) + 2πk; stable below the horizontal.
         let scenario = one_joint(4.0);
-        let portrait = portrait(&scenario, &spec((-7.0, 7.0))).unwrap();
+        let portrait = portrait(&scenario, &spec((-7.0, 7.0)), Cancel::never()).unwrap();
         let root = (4.0f64 / 9.81).acos();
         let mut expected: Vec<(f64, bool)> = (-2..=2)
             .flat_map(|k| {
@@ -419,12 +457,12 @@ mod tests {
     }
 
     fn portrait_of(scenario: Scenario) -> PhasePortrait {
-        portrait(&scenario, &spec((-7.0, 7.0))).unwrap()
+        portrait(&scenario, &spec((-7.0, 7.0)), Cancel::never()).unwrap()
     }
 
     #[test]
     fn arrows_are_the_right_hand_side_on_a_centred_grid() {
-        let portrait = portrait(&one_joint(0.0), &spec((-2.0, 2.0))).unwrap();
+        let portrait = portrait(&one_joint(0.0), &spec((-2.0, 2.0)), Cancel::never()).unwrap();
         assert_eq!(portrait.arrows.len(), 12);
         let first = portrait.arrows[0];
         assert_eq!((first.theta, first.omega), (-1.5, -2.0));
@@ -435,7 +473,7 @@ mod tests {
 
     #[test]
     fn curves_start_where_asked_and_follow_the_run() {
-        let portrait = portrait(&one_joint(0.0), &spec((-2.0, 2.0))).unwrap();
+        let portrait = portrait(&one_joint(0.0), &spec((-2.0, 2.0)), Cancel::never()).unwrap();
         let curve = &portrait.curves[0];
         assert_eq!(curve.points[0], (0.0, 1.0));
         // At least 200 samples a second, in time order, to the end of the run.

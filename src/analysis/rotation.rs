@@ -80,7 +80,14 @@ pub fn orbit(model: &dyn ArmModel, rotation: &Rotation, count: usize) -> Vec<(f6
     };
     let (t0, t1) = (rotation.time, rotation.time + rotation.period);
     let start = [rotation.point.0, rotation.point.1];
-    let mut run = crate::trajectory::Trajectory::new(model, &settings, t0, &start, t1);
+    let mut run = crate::trajectory::Trajectory::new(
+        model,
+        &settings,
+        crate::deadline::Cancel::never(),
+        t0,
+        &start,
+        t1,
+    );
     (0..=count)
         .filter_map(|k| {
             let t = t0 + (t1 - t0) * k as f64 / count as f64;

@@ -5,7 +5,7 @@
 use std::f64::consts::TAU;
 
 use crate::analysis::basins::Pendulum;
-use crate::deadline::Deadline;
+use crate::deadline::Cancel;
 use crate::model::ArmModel;
 use crate::ode::{Settings, SolverError, System};
 use crate::trajectory::Trajectory;
@@ -46,24 +46,14 @@ const MOST: usize = 100_000;
 
 /// The four branches of each saddle in `saddles` (θ on θ̇ = 0, rad) of a one-joint arm
 /// with no drive state, followed for at most `horizon` s and until they leave `view`
-/// (θ and θ̇ ranges) by a quarter of its size.
+/// (θ and θ̇ ranges) by a quarter of its size. `Err(TimedOut)` once `cancel` says so
+/// (never a branch cut short silently).
 pub fn separatrices(
     model: &dyn ArmModel,
     saddles: &[f64],
     view: ((f64, f64), (f64, f64)),
     horizon: f64,
-) -> Vec<Separatrix> {
-    separatrices_until(model, saddles, view, horizon, None).unwrap_or_default()
-}
-
-/// [`separatrices`] within a wall-clock limit: `Err(TimedOut)` when it runs out (never a
-/// branch cut short silently).
-pub fn separatrices_until(
-    model: &dyn ArmModel,
-    saddles: &[f64],
-    view: ((f64, f64), (f64, f64)),
-    horizon: f64,
-    deadline: Option<Deadline>,
+    cancel: Cancel,
 ) -> Result<Vec<Separatrix>, SolverError> {
     if model.dimension() != 2 {
         return Ok(Vec::new());
@@ -71,7 +61,6 @@ pub fn separatrices_until(
     let settings = Settings {
         rtol: 1e-11,
         atol: 1e-11,
-        deadline,
         ..Settings::default()
     };
     let ((t0, t1), (w0, w1)) = view;
@@ -86,7 +75,7 @@ pub fn separatrices_until(
             saddle,
             horizon,
             &settings,
-            deadline,
+            cancel,
             &|_| Box::new(move |point, _| !inside(point)),
         )?);
     }
@@ -104,7 +93,7 @@ fn branches<'a>(
     saddle: f64,
     horizon: f64,
     settings: &Settings,
-    deadline: Option<Deadline>,
+    cancel: Cancel,
     ends: &dyn Fn(bool) -> Stop<'a>,
 ) -> Result<Vec<Separatrix>, SolverError> {
     let mut found = Vec::new();
@@ -130,11 +119,11 @@ fn branches<'a>(
             let mut points = vec![(saddle, 0.0)];
             let mut stop = ends(stable);
             let mut follow = |system: &dyn System, points: &mut Vec<(f64, f64)>| {
-                let mut run = Trajectory::new(system, settings, 0.0, &start, horizon);
+                let mut run = Trajectory::new(system, settings, cancel, 0.0, &start, horizon);
                 let mut t = 0.0;
                 while t < horizon && points.len() < MOST {
-                    if points.len().is_multiple_of(256) && Deadline::has_passed(deadline) {
-                        return Err(SolverError::TimedOut { t });
+                    if points.len().is_multiple_of(256) {
+                        cancel.check().map_err(|_| SolverError::TimedOut { t })?;
                     }
                     t = (t + STEP).min(horizon);
                     let state = match run.state_at(t) {
@@ -183,19 +172,19 @@ fn branches<'a>(
 /// turn after, on to that edge, so that no branch stops in mid-air at the view's end; both for at most `horizon` s and never less
 /// than [`LEAST_HORIZON`] (a branch falling into a well spirals in for that long). Other
 /// two-state arms get the branches of `saddles`, followed until they
-/// leave the view by a quarter of its size. `Err(TimedOut)` when `deadline` passes.
+/// leave the view by a quarter of its size. `Err(TimedOut)` once `cancel` says so.
 pub fn in_view(
     model: &dyn ArmModel,
     saddles: &[f64],
     view: ((f64, f64), (f64, f64)),
     horizon: f64,
-    deadline: Option<Deadline>,
+    cancel: Cancel,
 ) -> Result<Vec<Separatrix>, SolverError> {
     if model.dimension() != 2 {
         return Ok(Vec::new());
     }
     let Some(pendulum) = Pendulum::of(model) else {
-        let raw = separatrices_until(model, saddles, view, horizon, deadline)?;
+        let raw = separatrices(model, saddles, view, horizon, cancel)?;
         return Ok(raw.iter().flat_map(|s| clip(s, 0.0, view)).collect());
     };
     let Some((_, saddle)) = pendulum.equilibria() else {
@@ -204,7 +193,6 @@ pub fn in_view(
     let settings = Settings {
         rtol: 1e-11,
         atol: 1e-11,
-        deadline,
         ..Settings::default()
     };
     let horizon = horizon.max(LEAST_HORIZON);
@@ -226,7 +214,7 @@ pub fn in_view(
         // whole horizon.
         Box::new(move |(theta, _), _| (theta - saddle).abs() >= 2.0 * TAU)
     };
-    let raw = branches(model, saddle, horizon, &settings, deadline, &ends)?;
+    let raw = branches(model, saddle, horizon, &settings, cancel, &ends)?;
     let ((t0, t1), _) = view;
     let mut pieces = Vec::new();
     for branch in &raw {

@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use serde::Serialize;
 
-use crate::deadline::Deadline;
+use crate::deadline::Cancel;
 use crate::ode::SolverError;
 use crate::scenario::{Direction, Scenario, Start, Sweep};
 use crate::trajectory::RunError;
@@ -30,9 +30,9 @@ pub struct Step {
 
 /// Every step of `spec` in run order: up (from the scenario's initial state, or at rest in
 /// the stable equilibrium of the first value for `start = "rest"`), down (the same, or from
-/// where up ended for `both`).
-pub fn sweep(scenario: &Scenario, spec: &Sweep) -> Result<Vec<Step>, RunError> {
-    sweep_counting(scenario, spec, &AtomicU64::new(0))
+/// where up ended for `both`). `Err(TimedOut)` once `cancel` says so.
+pub fn sweep(scenario: &Scenario, spec: &Sweep, cancel: Cancel) -> Result<Vec<Step>, RunError> {
+    sweep_counting(scenario, spec, cancel, &AtomicU64::new(0))
 }
 
 /// The number of steps (runs) of `spec`.
@@ -50,6 +50,7 @@ pub fn step_count(spec: &Sweep) -> u64 {
 pub fn sweep_counting(
     scenario: &Scenario,
     spec: &Sweep,
+    cancel: Cancel,
     done: &AtomicU64,
 ) -> Result<Vec<Step>, RunError> {
     let count = spec.steps as usize;
@@ -71,15 +72,20 @@ pub fn sweep_counting(
             state = pass_start(scenario, spec, values[0]);
         }
         for value in values {
-            if Deadline::has_passed(scenario.solver.deadline) {
-                return Err(RunError {
-                    file: scenario.path.clone(),
-                    reason: SolverError::TimedOut { t: 0.0 },
-                });
-            }
+            cancel.check().map_err(|_| RunError {
+                file: scenario.path.clone(),
+                reason: SolverError::TimedOut { t: 0.0 },
+            })?;
             let stepped = scenario.with_parameter(spec.parameter, value);
             let model = stepped.build_model();
-            let mut run = Trajectory::new(model.as_ref(), &stepped.solver, 0.0, &state, duration);
+            let mut run = Trajectory::new(
+                model.as_ref(),
+                &stepped.solver,
+                cancel,
+                0.0,
+                &state,
+                duration,
+            );
             let fail = |reason| RunError {
                 file: scenario.path.clone(),
                 reason,

@@ -37,15 +37,14 @@ pub(super) fn simulate_command(
     timeout: Option<f64>,
     signals: bool,
 ) -> Result<(), Failure> {
-    let mut scenario = Scenario::load(scenario_path)?;
+    let scenario = Scenario::load(scenario_path)?;
     for warning in &scenario.warnings {
         eprintln!("armsim: warning: {warning}");
     }
     let model = signals.then(|| scenario.build_model());
-    let deadline = timeout.map(|seconds| {
-        crate::deadline::Deadline::after(std::time::Duration::from_secs_f64(seconds))
+    let cancel = timeout.map_or(crate::deadline::Cancel::never(), |seconds| {
+        crate::deadline::Cancel::after(std::time::Duration::from_secs_f64(seconds))
     });
-    scenario.solver.deadline = deadline;
     let summary_path = match (csv_path, summary_path) {
         (None, None) => Some(Path::new("-")),
         (_, path) => path,
@@ -61,17 +60,17 @@ pub(super) fn simulate_command(
         sink.write_all(header.as_bytes())?;
     }
     let end = scenario.frame_clock().end();
-    let timed_out = |error: RunError| match (error.reason.clone(), deadline) {
-        (crate::ode::SolverError::TimedOut { t }, Some(deadline)) => {
+    let timed_out = |error: RunError| match (error.reason.clone(), timeout) {
+        (crate::ode::SolverError::TimedOut { t }, Some(_)) => {
             Failure::Runtime(anyhow::Error::new(crate::deadline::TimedOut {
                 file: scenario_path.display().to_string(),
-                limit: deadline.limit,
+                limit: cancel.limit(),
                 doing: format!("simulating (at t = {t:.3} s of {end} s)"),
             }))
         }
         _ => Failure::Runtime(error.into()),
     };
-    let summary = simulate::simulate(&scenario, window, |frame| -> Result<(), Stop> {
+    let summary = simulate::simulate(&scenario, window, cancel, |frame| -> Result<(), Stop> {
         if let Some(sink) = csv_sink.as_mut() {
             row.clear();
             csv::push_row(&mut row, frame.t, frame.state);

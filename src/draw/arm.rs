@@ -624,13 +624,14 @@ mod tests {
 
     #[test]
     fn pose_extent_holds_every_pixel_the_pose_draws() {
+        use crate::deadline::Cancel;
         use crate::encode::raster;
         for scale in [1.0, 1.5] {
             let size = (320u32, 240u32);
             let layout = ArmLayout::new(size, scale, 2.5, Some("title"));
             let canvas = Canvas::new(size);
             draw_background(&canvas, &layout, Some("title"), &[], false, &[]).unwrap();
-            let background = raster::render(&canvas.take(), scale);
+            let background = raster::render(&canvas.take(), scale, Cancel::never()).unwrap();
             let mut state = 3u64;
             let mut random = || {
                 state = state
@@ -664,7 +665,13 @@ mod tests {
                 let mut pixmap = background.clone();
                 let canvas = Canvas::new(size);
                 draw_pose(&canvas, &layout, &pose);
-                raster::draw(&canvas.take().items, &mut pixmap.as_mut(), scale);
+                raster::draw(
+                    &canvas.take().items,
+                    &mut pixmap.as_mut(),
+                    scale,
+                    Cancel::never(),
+                )
+                .unwrap();
                 let (left, top, right, bottom) = pose_extent(&layout, &pose);
                 let (w, h) = (pixmap.width() as usize, pixmap.height() as usize);
                 for y in 0..h {

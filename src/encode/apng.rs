@@ -4,7 +4,7 @@
 //! and kept (`APNG_DISPOSE_OP_NONE`). Every frame lasts the same exact fraction of a second
 //! (`delay_num / delay_den`), and the animation loops forever.
 //!
-//! Frames are filtered and compressed independently by the `png` crate ([`encode_frame_until`],
+//! Frames are filtered and compressed independently by the `png` crate ([`encode_frame`],
 //! safe to run in parallel: its own `Writer` compresses on the writing thread), and written in
 //! order by [`ApngWriter`], which streams: nothing is kept per frame.
 
@@ -12,6 +12,7 @@ use std::io::Write;
 
 use super::EncodeError;
 use super::changes::{BYTES, Changes};
+use crate::deadline::{Cancel, Cancelled};
 
 /// One frame compressed: where its rectangle is, px, and its zlib stream (the `IDAT` or
 /// `fdAT` data).
@@ -33,24 +34,24 @@ pub struct ApngFrame {
 const COMPRESSION: png::Compression = png::Compression::Balanced;
 
 /// The rectangle of `current` (RGBA, `width`×`height`) that differs from `previous` (all
-/// of it for the first frame), unchanged pixels transparent, compressed; `None` once
-/// `deadline` passes (read every 64 rows and before compressing). `window` (left, top,
+/// of it for the first frame), unchanged pixels transparent, compressed; `Err(Cancelled)`
+/// once `cancel` says so (read every 64 rows and before compressing). `window` (left, top,
 /// right, bottom), when given, holds every pixel that can differ.
-pub fn encode_frame_until(
+pub fn encode_frame(
     previous: Option<&[u8]>,
     current: &[u8],
     (width, height): (u32, u32),
     window: Option<(usize, usize, usize, usize)>,
-    deadline: Option<crate::deadline::Deadline>,
-) -> Option<ApngFrame> {
+    cancel: Cancel,
+) -> Result<ApngFrame, Cancelled> {
     let (w, h) = (width as usize, height as usize);
     let changes = Changes::find(previous, current, (w, h), window);
     let (left, top, right, bottom) = changes.rect;
     let row_bytes = BYTES * (right - left);
     let mut rgba = vec![0u8; row_bytes * (bottom - top)];
     for (y, out) in (top..bottom).zip(rgba.chunks_exact_mut(row_bytes)) {
-        if y % 64 == 0 && crate::deadline::Deadline::has_passed(deadline) {
-            return None;
+        if y % 64 == 0 {
+            cancel.check()?;
         }
         let Some((first, last)) = changes.rows[y] else {
             continue;
@@ -76,27 +77,28 @@ pub fn encode_frame_until(
             }
         }
     }
-    if crate::deadline::Deadline::has_passed(deadline) {
-        return None;
-    }
+    cancel.check()?;
     let (fw, fh) = ((right - left) as u32, (bottom - top) as u32);
-    Some(ApngFrame {
+    // The png crate fails only on a zero-sized image, which `Changes` never gives; such a
+    // failure stops the animation as the limit does, as it always has.
+    let data = compress(
+        &rgba,
+        fw,
+        fh,
+        if previous.is_none() {
+            png::Filter::Adaptive
+        } else {
+            png::Filter::NoFilter
+        },
+    )
+    .map_err(|_| Cancelled)?;
+    Ok(ApngFrame {
         left: left as u32,
         top: top as u32,
         width: fw,
         height: fh,
         source: previous.is_none(),
-        data: compress(
-            &rgba,
-            fw,
-            fh,
-            if previous.is_none() {
-                png::Filter::Adaptive
-            } else {
-                png::Filter::NoFilter
-            },
-        )
-        .ok()?,
+        data,
     })
 }
 
@@ -305,8 +307,8 @@ mod tests {
         for (x, y) in [(2, 1), (5, 3)] {
             after[BYTES * (y * w + x)..BYTES * (y * w + x) + 3].copy_from_slice(&[0, 10, 20]);
         }
-        let first = encode_frame_until(None, &before, (8, 6), None, None).unwrap();
-        let second = encode_frame_until(Some(&before), &after, (8, 6), None, None).unwrap();
+        let first = encode_frame(None, &before, (8, 6), None, Cancel::never()).unwrap();
+        let second = encode_frame(Some(&before), &after, (8, 6), None, Cancel::never()).unwrap();
         assert_eq!(
             (second.left, second.top, second.width, second.height),
             (2, 1, 4, 3)

@@ -13,6 +13,7 @@ use super::changes::Changes;
 #[cfg(test)]
 use super::changes::changed_columns;
 use super::palette::{Palette, TRANSPARENT};
+use crate::deadline::{Cancel, Cancelled};
 
 /// Frame delays in GIF's centiseconds, spread so that `count` frames last `total_cs` in
 /// all: frame i lasts round(T(i+1)/N) − round(Ti/N), so 30 fps gives 3, 3, 4, 3, 3, 4, …
@@ -46,26 +47,16 @@ pub const BYTES: usize = super::changes::BYTES;
 /// whole image for the first frame, else the smallest rectangle holding every pixel that
 /// differs from `previous`, unchanged pixels in it transparent. `window` (left, top, right,
 /// bottom), when given, holds every pixel that can differ; nothing outside it is compared.
+/// `Err(Cancelled)` once `cancel` says so (read every 64 rows and while compressing): a
+/// frame of the largest size takes about a second.
 pub fn encode_frame(
-    palette: &Palette,
-    previous: Option<&[u8]>,
-    current: &[u8],
-    size: (u16, u16),
-    window: Option<(usize, usize, usize, usize)>,
-) -> Frame<'static> {
-    encode_frame_until(palette, previous, current, size, window, None).unwrap_or_default()
-}
-
-/// [`encode_frame`], or `None` once `deadline` passes (read every 64 rows and while
-/// compressing): a frame of the largest size takes about a second.
-pub fn encode_frame_until(
     palette: &Palette,
     previous: Option<&[u8]>,
     current: &[u8],
     (width, height): (u16, u16),
     window: Option<(usize, usize, usize, usize)>,
-    deadline: Option<crate::deadline::Deadline>,
-) -> Option<Frame<'static>> {
+    cancel: Cancel,
+) -> Result<Frame<'static>, Cancelled> {
     let (w, h) = (usize::from(width), usize::from(height));
     let Changes {
         rows: changes,
@@ -82,8 +73,8 @@ pub fn encode_frame_until(
         cache.1
     };
     for (y, out) in (top..bottom).zip(indices.chunks_exact_mut(width_in_rect)) {
-        if y % 64 == 0 && crate::deadline::Deadline::has_passed(deadline) {
-            return None;
+        if y % 64 == 0 {
+            cancel.check()?;
         }
         let Some((first, last)) = changes[y] else {
             continue;
@@ -109,8 +100,8 @@ pub fn encode_frame_until(
             }
         }
     }
-    let buffer = super::lzw::encode_until(&indices, TRANSPARENT, deadline)?;
-    Some(Frame {
+    let buffer = super::lzw::encode(&indices, TRANSPARENT, cancel)?;
+    Ok(Frame {
         left: left as u16,
         top: top as u16,
         width: width_in_rect as u16,
@@ -168,6 +159,7 @@ impl<W: Write> GifWriter<W> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::deadline::Cancel;
 
     #[test]
     fn delays_spread_the_rounding_and_sum_to_the_duration() {
@@ -218,22 +210,48 @@ mod tests {
                 );
             }
         }
-        let unchanged = encode_frame(&palette, Some(&before), &before, (w as u16, h as u16), None);
+        let unchanged = encode_frame(
+            &palette,
+            Some(&before),
+            &before,
+            (w as u16, h as u16),
+            None,
+            Cancel::never(),
+        )
+        .unwrap();
         assert_eq!((unchanged.width, unchanged.height), (1, 1));
-        let frame = encode_frame(&palette, Some(&before), &after, (w as u16, h as u16), None);
+        let frame = encode_frame(
+            &palette,
+            Some(&before),
+            &after,
+            (w as u16, h as u16),
+            None,
+            Cancel::never(),
+        )
+        .unwrap();
         assert_eq!(
             (frame.left, frame.top, frame.width, frame.height),
             (2, 1, 4, 3)
         );
         assert_eq!(frame.transparent, Some(TRANSPARENT));
-        let first = encode_frame(&palette, None, &before, (w as u16, h as u16), None);
+        let first = encode_frame(
+            &palette,
+            None,
+            &before,
+            (w as u16, h as u16),
+            None,
+            Cancel::never(),
+        )
+        .unwrap();
         let windowed = encode_frame(
             &palette,
             Some(&before),
             &after,
             (w as u16, h as u16),
             Some((0, 0, 4, 6)),
-        );
+            Cancel::never(),
+        )
+        .unwrap();
         assert_eq!(
             (windowed.left, windowed.top, windowed.width, windowed.height),
             (2, 1, 1, 1)

@@ -9,6 +9,8 @@
 //! an open-addressing hash of (prefix, byte). (weezl's output differs slightly: its tree
 //! sometimes emits a shorter string than the longest known; both decode the same.)
 
+use crate::deadline::{Cancel, Cancelled};
+
 /// Bits of the literal alphabet: 8, so codes start at 9 bits.
 const MIN_CODE_SIZE: u8 = 8;
 const CLEAR: u16 = 1 << MIN_CODE_SIZE;
@@ -21,19 +23,12 @@ const HASH_SLOTS: usize = 1 << 13;
 const EMPTY: u32 = u32::MAX;
 
 /// Compresses `data` (bytes < 256) into a GIF image data block body: the minimum code size
-/// byte, then the LZW codes packed least significant bit first.
-pub fn encode(data: &[u8], run_byte: u8) -> Vec<u8> {
-    encode_until(data, run_byte, None).unwrap_or_default()
-}
-
-/// [`encode`], or `None` once `deadline` passes (read every 2¹⁸ steps of the encoder).
-pub fn encode_until(
-    data: &[u8],
-    run_byte: u8,
-    deadline: Option<crate::deadline::Deadline>,
-) -> Option<Vec<u8>> {
+/// byte, then the LZW codes packed least significant bit first. `Err(Cancelled)` once
+/// `cancel` says so (read every 2¹⁸ steps of the encoder).
+pub fn encode(data: &[u8], run_byte: u8, cancel: Cancel) -> Result<Vec<u8>, Cancelled> {
     let mut encoder = Encoder::new(run_byte);
-    encoder.encode(data, deadline).then_some(encoder.out)
+    encoder.encode(data, cancel)?;
+    Ok(encoder.out)
 }
 
 struct Encoder {
@@ -120,13 +115,13 @@ impl Encoder {
         self.next_code += 1;
     }
 
-    /// Whether it encoded all of `data` before `deadline`.
-    fn encode(&mut self, data: &[u8], deadline: Option<crate::deadline::Deadline>) -> bool {
+    /// Encodes all of `data`, unless `cancel` says stop first.
+    fn encode(&mut self, data: &[u8], cancel: Cancel) -> Result<(), Cancelled> {
         self.emit(CLEAR);
         let Some((&first, mut rest)) = data.split_first() else {
             self.emit(END);
             self.flush();
-            return true;
+            return Ok(());
         };
         let mut steps = 0u32;
         let mut prefix = u16::from(first);
@@ -134,8 +129,8 @@ impl Encoder {
         let mut run: Option<usize> = (first == self.run_byte).then_some(0);
         while let Some((&byte, tail)) = rest.split_first() {
             steps = steps.wrapping_add(1);
-            if steps & 0x3_FFFF == 0 && crate::deadline::Deadline::has_passed(deadline) {
-                return false;
+            if steps & 0x3_FFFF == 0 {
+                cancel.check()?;
             }
             if let Some(length) = run.filter(|_| byte == self.run_byte) {
                 // Jump over as much of the run as the table already has codes for.
@@ -182,7 +177,7 @@ impl Encoder {
         }
         self.emit(END);
         self.flush();
-        true
+        Ok(())
     }
 
     fn flush(&mut self) {
@@ -251,7 +246,7 @@ mod tests {
     }
 
     fn check(data: &[u8]) {
-        let ours = encode(data, 0);
+        let ours = encode(data, 0, Cancel::never()).unwrap();
         let expected = reference(data);
         let first_difference = ours.iter().zip(&expected).position(|(a, b)| a != b);
         assert!(

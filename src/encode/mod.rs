@@ -21,3 +21,13 @@ pub struct EncodeError {
     pub what: &'static str,
     pub reason: String,
 }
+
+/// Why no bytes came out: the encoder failed, or the [`crate::deadline::Cancel`] token
+/// stopped it.
+#[derive(Debug, thiserror::Error)]
+pub enum Stop {
+    #[error(transparent)]
+    Failed(#[from] EncodeError),
+    #[error(transparent)]
+    Cancelled(#[from] crate::deadline::Cancelled),
+}

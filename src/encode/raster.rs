@@ -10,7 +10,8 @@ use tiny_skia::{
     PathBuilder, Pattern, Pixmap, PixmapMut, PixmapPaint, SpreadMode, StrokeDash, Transform,
 };
 
-use crate::draw::scene::{Cap, Color, Font, Item, Path, Point, Scene, Segment, Stroke};
+use crate::deadline::{Cancel, Cancelled};
+use crate::draw::scene::{Cap, Color, Font, Item, Path, Point, Scene, Segment, Stroke, TextRun};
 use crate::draw::text;
 
 /// Pixel size of `scene` drawn at `scale`.
@@ -21,159 +22,50 @@ pub fn pixel_size(scene: &Scene, scale: f64) -> (u32, u32) {
     )
 }
 
-/// `scene` drawn at `scale` device pixels per logical pixel, as straight RGBA.
-pub fn render(scene: &Scene, scale: f64) -> Pixmap {
+/// `scene` drawn at `scale` device pixels per logical pixel, as straight RGBA;
+/// `Err(Cancelled)` once `cancel` says so (read between items, each at most one fill of
+/// the picture).
+pub fn render(scene: &Scene, scale: f64, cancel: Cancel) -> Result<Pixmap, Cancelled> {
     let (width, height) = pixel_size(scene, scale);
     // Sides are at most 16384 px, checked when the scenario is loaded.
     let mut pixmap = Pixmap::new(width, height).expect("image sides are checked to be > 0");
-    draw(&scene.items, &mut pixmap.as_mut(), scale);
-    pixmap
+    draw(&scene.items, &mut pixmap.as_mut(), scale, cancel)?;
+    Ok(pixmap)
 }
 
-/// [`render`], unless `deadline` passes first (`None` then: the clock is read between
-/// items, each at most one fill of the picture).
-pub fn render_until(
-    scene: &Scene,
-    scale: f64,
-    deadline: Option<crate::deadline::Deadline>,
-) -> Option<Pixmap> {
-    let (width, height) = pixel_size(scene, scale);
-    let mut pixmap = Pixmap::new(width, height).expect("image sides are checked to be > 0");
-    draw_until(&scene.items, &mut pixmap.as_mut(), scale, deadline).then_some(pixmap)
-}
-
-/// Draws `items` onto `target` at `scale`.
-pub fn draw(items: &[Item], target: &mut PixmapMut<'_>, scale: f64) {
-    draw_until(items, target, scale, None);
-}
-
-/// [`draw`], stopping between items once `deadline` has passed; whether it drew them all.
-pub fn draw_until(
+/// Draws `items` onto `target` at `scale`, stopping between items with `Err(Cancelled)`
+/// once `cancel` says so.
+pub fn draw(
     items: &[Item],
     target: &mut PixmapMut<'_>,
     scale: f64,
-    deadline: Option<crate::deadline::Deadline>,
-) -> bool {
+    cancel: Cancel,
+) -> Result<(), Cancelled> {
     let base = Transform::from_scale(scale as f32, scale as f32);
     let mut clip: Option<Mask> = None;
     for item in items {
-        if crate::deadline::Deadline::has_passed(deadline) {
-            return false;
-        }
+        cancel.check()?;
+        let clip_now = clip.as_ref();
         match item {
             Item::Fill { path, color } => {
                 if let Some(path) = skia_path(path) {
-                    target.fill_path(
-                        &path,
-                        &paint(*color),
-                        FillRule::Winding,
-                        base,
-                        clip.as_ref(),
-                    );
+                    target.fill_path(&path, &paint(*color), FillRule::Winding, base, clip_now);
                 }
             }
-            Item::Gradient { rect, stops } => {
-                let (l, t, r, b) = *rect;
-                let stops: Vec<GradientStop> = stops
-                    .iter()
-                    .map(|&(at, c)| GradientStop::new(at as f32, skia_color(c)))
-                    .collect();
-                let shader = LinearGradient::new(
-                    tiny_skia::Point::from_xy(l as f32, b as f32),
-                    tiny_skia::Point::from_xy(l as f32, t as f32),
-                    stops,
-                    SpreadMode::Pad,
-                    Transform::identity(),
-                );
-                if let (Some(shader), Some(path)) = (shader, skia_path(&Path::rect(l, t, r, b))) {
-                    let paint = Paint {
-                        shader,
-                        anti_alias: true,
-                        ..Paint::default()
-                    };
-                    target.fill_path(&path, &paint, FillRule::Winding, base, clip.as_ref());
-                }
-            }
+            Item::Gradient { rect, stops } => gradient(target, *rect, stops, base, clip_now),
             Item::Stroke {
                 path,
                 color,
                 stroke,
                 snap,
-            } => {
-                let snapped = if *snap {
-                    snapped_area(path, stroke, scale)
-                } else {
-                    None
-                };
-                if let Some(area) = snapped {
-                    // Already in device px, on whole pixels: filled as the union of one
-                    // rectangle per segment (tiny-skia draws strokes of ≤ 1 px as
-                    // anti-aliased hairlines, which smear a pixel-centred line).
-                    if let Some(path) = skia_path(&area) {
-                        target.fill_path(
-                            &path,
-                            &paint(*color),
-                            FillRule::Winding,
-                            Transform::identity(),
-                            clip.as_ref(),
-                        );
-                    }
-                } else if stroke.width * scale < 1.0 && stroke.dash.is_none() && clip.is_none() {
-                    hairline(target, path, *color, stroke.width * scale, scale);
-                } else if let Some(path) = skia_path(path) {
-                    let skia = tiny_skia::Stroke {
-                        width: stroke.width as f32,
-                        line_cap: skia_cap(stroke.cap),
-                        line_join: LineJoin::Round,
-                        dash: stroke.dash.and_then(|(on, off)| {
-                            StrokeDash::new(vec![on as f32, off as f32], 0.0)
-                        }),
-                        ..tiny_skia::Stroke::default()
-                    };
-                    target.stroke_path(&path, &paint(*color), &skia, base, clip.as_ref());
-                }
-            }
-            Item::Text(run) => {
-                let units = text::units_per_em();
-                for glyph in &run.glyphs {
-                    let m = run.glyph_transform(glyph, units);
-                    let (x, y) = (m[4] * scale, m[5] * scale);
-                    // Quarter-pixel bins: a glyph is rasterized once per bin and copied.
-                    let (ix, iy) = (x.floor(), y.floor());
-                    let (fx, fy) = (
-                        ((x - ix) * 4.0).round() as i32,
-                        ((y - iy) * 4.0).round() as i32,
-                    );
-                    let key = GlyphKey {
-                        id: glyph.id,
-                        font: glyph.font,
-                        matrix: [m[0], m[1], m[2], m[3]].map(|v| (v * scale).to_bits()),
-                        fraction: (fx as u8, fy as u8),
-                        color: [run.color.r, run.color.g, run.color.b, alpha_byte(run.color)],
-                    };
-                    let Some(image) = glyph_image(&key, run.color) else {
-                        continue;
-                    };
-                    let (left, top) = (ix as i32 + image.left, iy as i32 + image.top);
-                    match &clip {
-                        None => blit(target, &image.pixels, left, top),
-                        Some(mask) => target.draw_pixmap(
-                            left,
-                            top,
-                            image.pixels.as_ref(),
-                            &PixmapPaint::default(),
-                            Transform::identity(),
-                            Some(mask),
-                        ),
-                    }
-                }
-            }
+            } => stroke_path(target, path, *color, stroke, *snap, scale, clip_now),
+            Item::Text(run) => draw_text(target, run, scale, clip_now),
             Item::Image {
                 rect,
                 width,
                 height,
                 rgb,
-            } => image(target, *rect, (*width, *height), rgb, scale, clip.as_ref()),
+            } => image(target, *rect, (*width, *height), rgb, scale, clip_now),
             Item::Clip(rect) => {
                 clip = rect.and_then(|(l, t, r, b)| {
                     let mut mask = Mask::new(target.width(), target.height())?;
@@ -184,7 +76,120 @@ pub fn draw_until(
             }
         }
     }
-    true
+    Ok(())
+}
+
+/// Fills `rect` (left, top, right, bottom, logical px) with a vertical gradient through
+/// `stops` (at 0 the bottom, at 1 the top).
+fn gradient(
+    target: &mut PixmapMut<'_>,
+    (l, t, r, b): (f64, f64, f64, f64),
+    stops: &[(f64, Color)],
+    base: Transform,
+    clip: Option<&Mask>,
+) {
+    let stops: Vec<GradientStop> = stops
+        .iter()
+        .map(|&(at, c)| GradientStop::new(at as f32, skia_color(c)))
+        .collect();
+    let shader = LinearGradient::new(
+        tiny_skia::Point::from_xy(l as f32, b as f32),
+        tiny_skia::Point::from_xy(l as f32, t as f32),
+        stops,
+        SpreadMode::Pad,
+        Transform::identity(),
+    );
+    if let (Some(shader), Some(path)) = (shader, skia_path(&Path::rect(l, t, r, b))) {
+        let paint = Paint {
+            shader,
+            anti_alias: true,
+            ..Paint::default()
+        };
+        target.fill_path(&path, &paint, FillRule::Winding, base, clip);
+    }
+}
+
+/// Strokes `path`: on whole device pixels when `snap` allows it, as a hairline when
+/// thinner than a device pixel, else by tiny-skia with round joins.
+fn stroke_path(
+    target: &mut PixmapMut<'_>,
+    path: &Path,
+    color: Color,
+    stroke: &Stroke,
+    snap: bool,
+    scale: f64,
+    clip: Option<&Mask>,
+) {
+    let snapped = if snap {
+        snapped_area(path, stroke, scale)
+    } else {
+        None
+    };
+    if let Some(area) = snapped {
+        // Already in device px, on whole pixels: filled as the union of one rectangle per
+        // segment (tiny-skia draws strokes of ≤ 1 px as anti-aliased hairlines, which
+        // smear a pixel-centred line).
+        if let Some(path) = skia_path(&area) {
+            target.fill_path(
+                &path,
+                &paint(color),
+                FillRule::Winding,
+                Transform::identity(),
+                clip,
+            );
+        }
+    } else if stroke.width * scale < 1.0 && stroke.dash.is_none() && clip.is_none() {
+        hairline(target, path, color, stroke.width * scale, scale);
+    } else if let Some(path) = skia_path(path) {
+        let skia = tiny_skia::Stroke {
+            width: stroke.width as f32,
+            line_cap: skia_cap(stroke.cap),
+            line_join: LineJoin::Round,
+            dash: stroke
+                .dash
+                .and_then(|(on, off)| StrokeDash::new(vec![on as f32, off as f32], 0.0)),
+            ..tiny_skia::Stroke::default()
+        };
+        let base = Transform::from_scale(scale as f32, scale as f32);
+        target.stroke_path(&path, &paint(color), &skia, base, clip);
+    }
+}
+
+/// Draws each glyph of `run` as its cached image, copied at its whole-pixel position.
+fn draw_text(target: &mut PixmapMut<'_>, run: &TextRun, scale: f64, clip: Option<&Mask>) {
+    let units = text::units_per_em();
+    for glyph in &run.glyphs {
+        let m = run.glyph_transform(glyph, units);
+        let (x, y) = (m[4] * scale, m[5] * scale);
+        // Quarter-pixel bins: a glyph is rasterized once per bin and copied.
+        let (ix, iy) = (x.floor(), y.floor());
+        let (fx, fy) = (
+            ((x - ix) * 4.0).round() as i32,
+            ((y - iy) * 4.0).round() as i32,
+        );
+        let key = GlyphKey {
+            id: glyph.id,
+            font: glyph.font,
+            matrix: [m[0], m[1], m[2], m[3]].map(|v| (v * scale).to_bits()),
+            fraction: (fx as u8, fy as u8),
+            color: [run.color.r, run.color.g, run.color.b, alpha_byte(run.color)],
+        };
+        let Some(image) = glyph_image(&key, run.color) else {
+            continue;
+        };
+        let (left, top) = (ix as i32 + image.left, iy as i32 + image.top);
+        match clip {
+            None => blit(target, &image.pixels, left, top),
+            Some(mask) => target.draw_pixmap(
+                left,
+                top,
+                image.pixels.as_ref(),
+                &PixmapPaint::default(),
+                Transform::identity(),
+                Some(mask),
+            ),
+        }
+    }
 }
 
 /// Draws the RGB picture `rgb` of `size` over `rect` (logical px) at `scale`, under
@@ -656,7 +661,7 @@ mod tests {
             height: 2,
             rgb,
         });
-        render(&scene, scale)
+        render(&scene, scale, Cancel::never()).unwrap()
     }
 
     fn at(pixmap: &Pixmap, x: u32, y: u32) -> [u8; 4] {
@@ -694,7 +699,7 @@ mod tests {
             height: 4,
             rgb: vec![200; 48],
         });
-        let pixmap = render(&scene, 1.0);
+        let pixmap = render(&scene, 1.0, Cancel::never()).unwrap();
         assert_eq!(at(&pixmap, 1, 1), [200, 200, 200, 255]);
         assert_eq!(at(&pixmap, 2, 1)[3], 0);
     }

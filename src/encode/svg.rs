@@ -203,7 +203,12 @@ fn sized(scene: &Scene, scale: f64, (width, height): (String, String)) -> String
             } => {
                 // Its own pixels as a PNG, each a flat square where viewers scale it.
                 let dpi = 100.0 * f64::from(*width) / (r - l).max(f64::MIN_POSITIVE);
-                if let Ok(png) = crate::encode::still::png(rgb, (*width, *height), dpi) {
+                if let Ok(png) = crate::encode::still::png(
+                    rgb,
+                    (*width, *height),
+                    dpi,
+                    crate::deadline::Cancel::never(),
+                ) {
                     let _ = writeln!(
                         out,
                         r#"<image x="{}" y="{}" width="{}" height="{}" preserveAspectRatio="none" image-rendering="optimizeSpeed" style="image-rendering:pixelated" xlink:href="data:image/png;base64,{}"/>"#,

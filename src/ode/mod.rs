@@ -67,11 +67,6 @@ pub struct Settings {
     pub dt: f64,
     /// Most step attempts (accepted plus rejected) before giving up.
     pub max_steps: u64,
-    /// Wall-clock limit after which a run stops (the command line's `--timeout`; not a
-    /// scenario field; `deadline.at` is the instant). Checked by
-    /// [`crate::trajectory::Trajectory`] between steps, and by every other long loop of a
-    /// render (basin-map cells, sweeps, separatrices, frames) that runs under these settings.
-    pub deadline: Option<crate::deadline::Deadline>,
 }
 
 impl Default for Settings {
@@ -84,7 +79,6 @@ impl Default for Settings {
             first_step: None,
             dt: 1e-3,
             max_steps: 10_000_000,
-            deadline: None,
         }
     }
 }

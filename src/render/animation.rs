@@ -9,11 +9,12 @@ use std::io::Write;
 use rayon::prelude::*;
 use tiny_skia::PixmapMut;
 
+use crate::deadline::{Cancel, Cancelled};
 use crate::draw::arm::{self, ArmLayout, ArmPose, Extent};
 use crate::draw::canvas::Canvas;
 use crate::encode::EncodeError;
 use crate::encode::apng::{self, ApngFrame, ApngWriter};
-use crate::encode::gif::{BYTES, DelaySchedule, GifWriter, encode_frame_until};
+use crate::encode::gif::{BYTES, DelaySchedule, GifWriter, encode_frame};
 use crate::encode::mp4::{Mp4Encoder, Timing};
 use crate::encode::palette::Palette;
 use crate::encode::raster;
@@ -117,7 +118,8 @@ pub fn draw_pose_pixels(rgba: &mut [u8], size: (u32, u32), layout: &ArmLayout, p
     arm::draw_pose(&canvas, layout, pose);
     let scene = canvas.take();
     if let Some(mut pixmap) = PixmapMut::from_bytes(rgba, size.0, size.1) {
-        raster::draw(&scene.items, &mut pixmap, layout.scale);
+        // A pose is a few strokes; the frame loop around it reads the limit.
+        let _ = raster::draw(&scene.items, &mut pixmap, layout.scale, Cancel::never());
     }
 }
 
@@ -309,10 +311,9 @@ impl<'a> AnimationJob<'a> {
         )
         .map_err(|e| context.failure(output, e))?;
         let doing = || format!("drawing the background of {}", output.file.display());
-        let background =
-            raster::render_until(&canvas.take(), output.scale, scenario.solver.deadline)
-                .ok_or_else(|| context.timed_out(doing()))?
-                .take();
+        let background = raster::render(&canvas.take(), output.scale, context.cancel)
+            .map_err(|_| context.timed_out(doing()))?
+            .take();
         let size = plan.size;
         let count = (scenario.frame_clock().count - 1) / spec.every + 1;
         let delays = DelaySchedule::new(count, scenario.frame_clock().end() / spec.speed);
@@ -487,7 +488,7 @@ impl<'a> AnimationJob<'a> {
                 draw_pose_pixels(rgba, size, layout, &pose.as_pose());
             });
         if let Writer::Mp4(encoder, _) = &mut self.writer {
-            let deadline = context.scenario.solver.deadline;
+            let cancel = context.cancel;
             // Converted in parallel, coded in order; only where the pose was drawn does a
             // frame differ from the background.
             let base = self
@@ -499,7 +500,7 @@ impl<'a> AnimationJob<'a> {
                 .map(|((rgba, _), &extent)| encoder.picture_from(base, rgba, extent))
                 .collect();
             for (i, picture) in pictures.iter().enumerate() {
-                if crate::deadline::Deadline::has_passed(deadline) {
+                if cancel.is_cancelled() {
                     return Err(context.timed_out(format!(
                         "rendering {} (encoding frame {} of {})",
                         self.plan.output.file.display(),
@@ -516,9 +517,9 @@ impl<'a> AnimationJob<'a> {
         }
         let previous = self.previous.as_ref();
         let dimensions = (size.0 as u16, size.1 as u16);
-        let deadline = context.scenario.solver.deadline;
+        let cancel = context.cancel;
         let apng = matches!(self.writer, Writer::Apng(_));
-        let frames: Vec<Option<Encoded>> = (0..images.len())
+        let frames: Vec<Result<Encoded, Cancelled>> = (0..images.len())
             .into_par_iter()
             .map(|i| {
                 let before = if i == 0 {
@@ -532,23 +533,23 @@ impl<'a> AnimationJob<'a> {
                     .map(|old| union(old, extents[i]));
                 let previous = before.map(|(rgba, _)| rgba.as_slice());
                 if apng {
-                    apng::encode_frame_until(previous, &images[i].0, size, window, deadline)
+                    apng::encode_frame(previous, &images[i].0, size, window, cancel)
                         .map(Encoded::Apng)
                 } else {
-                    encode_frame_until(
+                    encode_frame(
                         Palette::arm(),
                         previous,
                         &images[i].0,
                         dimensions,
                         window,
-                        deadline,
+                        cancel,
                     )
                     .map(Encoded::Gif)
                 }
             })
             .collect();
         for (i, frame) in frames.into_iter().enumerate() {
-            let Some(frame) = frame else {
+            let Ok(frame) = frame else {
                 return Err(context.timed_out(format!(
                     "rendering {} (encoding frame {} of {})",
                     self.plan.output.file.display(),

@@ -82,7 +82,7 @@ pub fn prepare(
     let scenario = context.scenario;
     let done = AtomicU64::new(0);
     let cells = u64::from(spec.resolution.0) * u64::from(spec.resolution.1);
-    let map = basin_map_counting(scenario, spec, &done).map_err(|e| {
+    let map = basin_map_counting(scenario, spec, context.cancel, &done).map_err(|e| {
         context.stopped(e, || {
             let done = done.load(Ordering::Relaxed);
             format!(
@@ -108,8 +108,13 @@ pub fn prepare(
         separatrices: false,
     };
     let (width, height) = sheet.pixels();
-    let mut portrait = portrait_at(scenario, &plane, (f64::from(width), f64::from(height)))
-        .map_err(|e| context.stopped(e, plane_doing))?;
+    let mut portrait = portrait_at(
+        scenario,
+        &plane,
+        (f64::from(width), f64::from(height)),
+        context.cancel,
+    )
+    .map_err(|e| context.stopped(e, plane_doing))?;
     if spec.separatrices {
         let model = scenario.build_model();
         portrait.separatrices = in_view(
@@ -117,7 +122,7 @@ pub fn prepare(
             &map.nearby_saddles,
             (spec.theta, spec.omega),
             spec.horizon,
-            scenario.solver.deadline,
+            context.cancel,
         )
         .map_err(|_| {
             // Only the time limit stops them early.
@@ -158,7 +163,7 @@ fn refined(
         return Ok(None);
     }
     let done = AtomicU64::new(0);
-    basins::refine_counting(context.scenario, spec, &grid, &done)
+    basins::refine_counting(context.scenario, spec, &grid, context.cancel, &done)
         .map(Some)
         .map_err(|e| {
             context.stopped(e, || {

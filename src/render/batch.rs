@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use super::{Artifact, RenderError, render_scenario_warned, scenario_folder, work_units};
+use crate::deadline::Cancel;
 use crate::publish::confined;
 use crate::publish::lock::{self, Deadline};
 use crate::publish::manifest::{manifest_files, read_manifest, scenario_name, write_manifest};
@@ -116,10 +117,8 @@ pub fn render_batch(
         .map(|scenario| {
             // Each scenario's time limit starts when its own rendering does, and covers
             // waiting for another render's locks.
-            let mut scenario = scenario.clone();
-            let deadline = timeout.map(Deadline::after);
-            scenario.solver.deadline = deadline;
-            let result = render_locked(&scenario, out, &own_manifest, deadline, progress);
+            let cancel = Cancel::at(timeout.map(Deadline::after));
+            let result = render_locked(scenario, out, &own_manifest, cancel, progress);
             progress(ProgressEvent::ScenarioFinished);
             result
         })
@@ -160,12 +159,13 @@ fn write_gallery_locked(
 /// outputs and `summary.json` written, the manifests updated, and only then files the
 /// previous render of this folder wrote and this one did not deleted, so a manifest never
 /// lists a file that is gone. After a failure the folder keeps the previous entries whose
-/// files are still on disk as listed. Waits for other renders' locks end at `deadline`.
+/// files are still on disk as listed. Waits for other renders' locks end when `cancel`
+/// says so, as the rendering does.
 fn render_locked(
     scenario: &Scenario,
     out: &Path,
     own_manifest: &Path,
-    deadline: Option<Deadline>,
+    cancel: Cancel,
     progress: &(dyn Fn(ProgressEvent<'_>) + Sync),
 ) -> Result<Rendered, RenderError> {
     let folder = scenario_folder(out, &scenario.path);
@@ -177,6 +177,7 @@ fn render_locked(
         path: folder.clone(),
         reason,
     })?;
+    let deadline = cancel.deadline();
     let _lock = lock::scenario(out, &relative, deadline, |folder| {
         progress(ProgressEvent::Waiting(folder))
     })?;
@@ -184,11 +185,11 @@ fn render_locked(
         let _lock = lock::folder(out, deadline)?;
         folder_entries(out, &relative)?
     };
-    let result = render_scenario_warned(scenario, &folder, &relative, &|done| {
+    let result = render_scenario_warned(scenario, &folder, &relative, cancel, &|done| {
         progress(ProgressEvent::Done(done))
     })
     .and_then(|(mut artifacts, warnings)| {
-        artifacts.push(write_summary(scenario, out, &folder, &relative)?);
+        artifacts.push(write_summary(scenario, cancel, out, &folder, &relative)?);
         artifacts.push(write_input(scenario, out, &folder, &relative)?);
         Ok((artifacts, warnings))
     });
@@ -225,19 +226,17 @@ fn still_on_disk(out: &Path, previous: &[Artifact]) -> Vec<Artifact> {
 /// the scenario named as manifests name it.
 fn write_summary(
     scenario: &Scenario,
+    cancel: Cancel,
     out: &Path,
     folder: &Path,
     relative: &str,
 ) -> Result<Artifact, RenderError> {
-    let mut summary = simulate(scenario, SUMMARY_WINDOW, |_| Ok::<(), RunError>(())).map_err(
-        |error| match error.reason {
+    let mut summary = simulate(scenario, SUMMARY_WINDOW, cancel, |_| Ok::<(), RunError>(()))
+        .map_err(|error| match error.reason {
             crate::ode::SolverError::TimedOut { t } => {
                 RenderError::TimedOut(crate::deadline::TimedOut {
                     file: scenario.path.display().to_string(),
-                    limit: scenario
-                        .solver
-                        .deadline
-                        .map_or_else(Default::default, |d| d.limit),
+                    limit: cancel.limit(),
                     doing: format!(
                         "simulating {SUMMARY_FILE} (at t = {t:.3} s of {} s)",
                         scenario.frame_clock().end()
@@ -245,8 +244,7 @@ fn write_summary(
                 })
             }
             _ => RenderError::Run(error),
-        },
-    )?;
+        })?;
     summary.scenario = scenario_name(&scenario.path);
     let mut json = serde_json::to_string_pretty(&summary).map_err(|e| RenderError::Artifact {
         file: scenario.path.display().to_string(),

@@ -4,7 +4,7 @@
 use crate::analysis::basins::{BasinMap, RefinedMap};
 use crate::analysis::phase::PhasePortrait;
 use crate::analysis::sweep::Step;
-use crate::deadline::Deadline;
+use crate::deadline::Cancel;
 use crate::draw::DrawError;
 use crate::draw::arm::{self, ArmLayout, ArmPose};
 use crate::draw::basins::{BasinLook, draw_basins};
@@ -14,7 +14,7 @@ use crate::draw::scene::Scene;
 use crate::draw::series::{SeriesLook, TimeSeries, draw_series};
 use crate::draw::strobe::{StrobeLayout, StrobePicture, draw_strobe};
 use crate::draw::sweep::{SweepLook, draw_sweep};
-use crate::encode::{pdf, raster, still, svg};
+use crate::encode::{Stop, pdf, raster, still, svg};
 use crate::publish::output::{sha256, write_inside};
 use crate::scenario::{Format, Legend, Output, Panel};
 
@@ -183,33 +183,18 @@ impl Figure<'_> {
     }
 }
 
-/// The bytes of `scene` in `format` at `scale`.
-pub fn encode(scene: &Scene, format: Format, scale: f64) -> Result<Vec<u8>, String> {
-    encode_until(scene, format, scale, None).map(Option::unwrap_or_default)
-}
-
-/// [`encode`], or `Ok(None)` when `deadline` passes first: rasters read the clock between
-/// drawn items and give up waiting for the PNG encoder at the deadline.
-pub fn encode_until(
-    scene: &Scene,
-    format: Format,
-    scale: f64,
-    deadline: Option<Deadline>,
-) -> Result<Option<Vec<u8>>, String> {
+/// The bytes of `scene` in `format` at `scale`; `Err(Stop::Cancelled)` once `cancel` says
+/// so (rasters read it between drawn items and before compressing).
+pub fn encode(scene: &Scene, format: Format, scale: f64, cancel: Cancel) -> Result<Vec<u8>, Stop> {
     match format {
-        Format::Svg => Ok(Some(svg::svg(scene, scale).into_bytes())),
-        Format::Pdf => Ok(Some(pdf::pdf(scene))),
+        Format::Svg => Ok(svg::svg(scene, scale).into_bytes()),
+        Format::Pdf => Ok(pdf::pdf(scene)),
         Format::Png | Format::Gif | Format::Mp4 => {
-            let Some(pixmap) = raster::render_until(scene, scale, deadline) else {
-                return Ok(None);
-            };
-            if Deadline::has_passed(deadline) {
-                return Ok(None);
-            }
+            let pixmap = raster::render(scene, scale, cancel)?;
             let size = (pixmap.width(), pixmap.height());
             let rgb = raster::rgb(&pixmap);
             drop(pixmap);
-            still::png_until(rgb, size, 100.0 * scale, deadline).map_err(|e| e.to_string())
+            still::png(&rgb, size, 100.0 * scale, cancel)
         }
     }
 }
@@ -247,14 +232,10 @@ impl Context<'_> {
             // Placed at the size asked for, not at the PNG's pixels read as 96 to the inch.
             svg::svg_in_points(&scene, output.scale).into_bytes()
         } else {
-            encode_until(
-                &scene,
-                output.format,
-                output.scale,
-                self.scenario.solver.deadline,
-            )
-            .map_err(|e| self.failure(output, e))?
-            .ok_or_else(|| self.timed_out(encoding()))?
+            encode(&scene, output.format, output.scale, self.cancel).map_err(|stop| match stop {
+                Stop::Failed(e) => self.failure(output, e),
+                Stop::Cancelled(_) => self.timed_out(encoding()),
+            })?
         };
         self.check_time(encoding)?;
         write_inside(self.folder, &self.folder.join(&output.file), &bytes)?;

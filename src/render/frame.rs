@@ -83,16 +83,22 @@ pub fn prepare(
     let layout = sheet.arm_layout(scenario.arm.reach(), title.as_deref());
     let model = scenario.build_model();
     let frame_doing = || format!("simulating the frame {}", output.file.display());
-    let state =
-        state_at(scenario, model.as_ref(), &scenario.initial_state(), t).map_err(|reason| {
-            context.stopped(
-                RunError {
-                    file: scenario.path.clone(),
-                    reason,
-                },
-                frame_doing,
-            )
-        })?;
+    let state = state_at(
+        scenario,
+        model.as_ref(),
+        &scenario.initial_state(),
+        t,
+        context.cancel,
+    )
+    .map_err(|reason| {
+        context.stopped(
+            RunError {
+                file: scenario.path.clone(),
+                reason,
+            },
+            frame_doing,
+        )
+    })?;
     let mut ghosts = Vec::new();
     for (model, variant) in variant_models(scenario).iter().zip(&scenario.variants) {
         let ghost = state_at(
@@ -100,6 +106,7 @@ pub fn prepare(
             model.as_ref(),
             &scenario.initial_state_of(variant),
             t,
+            context.cancel,
         )
         .map_err(|reason| match reason {
             SolverError::TimedOut { .. } => context.timed_out(frame_doing()),

@@ -178,6 +178,8 @@ pub struct Context<'a> {
     /// Warnings of the outputs rendered so far, with their output's index: what a figure
     /// left out for want of room ([`Context::warn_left_out`]).
     pub warnings: std::sync::Mutex<Vec<(usize, String)>>,
+    /// Stops the scenario's long work when its time limit (`--timeout`) runs out.
+    pub cancel: crate::deadline::Cancel,
 }
 
 impl Context<'_> {
@@ -312,22 +314,14 @@ impl Context<'_> {
     pub fn timed_out(&self, doing: impl Into<String>) -> RenderError {
         RenderError::TimedOut(crate::deadline::TimedOut {
             file: self.scenario.path.display().to_string(),
-            limit: self
-                .scenario
-                .solver
-                .deadline
-                .map_or(std::time::Duration::ZERO, |d| d.limit),
+            limit: self.cancel.limit(),
             doing: doing.into(),
         })
     }
 
     /// `Err(timed_out(doing))` if the time limit has run out.
     pub fn check_time(&self, doing: impl FnOnce() -> String) -> Result<(), RenderError> {
-        if crate::deadline::Deadline::has_passed(self.scenario.solver.deadline) {
-            Err(self.timed_out(doing()))
-        } else {
-            Ok(())
-        }
+        self.cancel.check().map_err(|_| self.timed_out(doing()))
     }
 
     /// `error`, or the time limit's message naming `doing` when the limit is why a run

@@ -128,7 +128,8 @@ fn run(
     let end = clock.end();
     let model = scenario.build_model();
     let y0 = scenario.initial_state();
-    let mut own = Trajectory::new(model.as_ref(), &scenario.solver, 0.0, &y0, end);
+    let cancel = context.cancel;
+    let mut own = Trajectory::new(model.as_ref(), &scenario.solver, cancel, 0.0, &y0, end);
     let models = variant_models(scenario);
     let mut variant_runs: Vec<_> = models
         .iter()
@@ -137,7 +138,7 @@ fn run(
             let y0 = scenario.initial_state_of(variant);
             (
                 variant,
-                Trajectory::new(model.as_ref(), &scenario.solver, 0.0, &y0, end),
+                Trajectory::new(model.as_ref(), &scenario.solver, cancel, 0.0, &y0, end),
             )
         })
         .collect();

@@ -33,6 +33,7 @@ pub fn prepare(
         context.scenario,
         spec,
         (f64::from(width), f64::from(height)),
+        context.cancel,
     )
     .map_err(|e| {
         context.stopped(e, || {

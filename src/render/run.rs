@@ -51,16 +51,19 @@ pub(super) fn variant_failure(
     }
 }
 
-/// The state at `t` (s) of `model` started from `y0`, by its own run.
+/// The state at `t` (s) of `model` started from `y0`, by its own run, stopped once
+/// `cancel` says so.
 pub(super) fn state_at(
     scenario: &Scenario,
     model: &dyn ArmModel,
     y0: &[f64],
     t: f64,
+    cancel: crate::deadline::Cancel,
 ) -> Result<Vec<f64>, SolverError> {
     let mut trajectory = Trajectory::new(
         model,
         &scenario.solver,
+        cancel,
         0.0,
         y0,
         scenario.frame_clock().end(),

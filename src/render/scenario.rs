@@ -1,20 +1,24 @@
 //! One scenario's outputs: the animations and time series from shared runs of the
 //! simulation ([`super::pass`]), then each still by its kind's own room.
 
+use crate::deadline::Cancel;
 use crate::publish::output::{OutputError, remove_stale_parts};
 use crate::scenario::{OutputKind, Scenario};
 
 use super::{Artifact, Context, RenderError};
 
 /// Renders every output of `scenario` into `folder`; `progress` is told of each frame or
-/// still done. `relative` is the folder's name in the manifest's paths.
+/// still done. `relative` is the folder's name in the manifest's paths. Every long loop
+/// stops with `RenderError::TimedOut` once `cancel` says so.
 pub fn render_scenario(
     scenario: &Scenario,
     folder: &std::path::Path,
     relative: &str,
+    cancel: Cancel,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Vec<Artifact>, RenderError> {
-    render_scenario_warned(scenario, folder, relative, progress).map(|(artifacts, _)| artifacts)
+    render_scenario_warned(scenario, folder, relative, cancel, progress)
+        .map(|(artifacts, _)| artifacts)
 }
 
 /// [`render_scenario`], and one warning line per output whose figure left something out
@@ -24,6 +28,7 @@ pub fn render_scenario_warned(
     scenario: &Scenario,
     folder: &std::path::Path,
     relative: &str,
+    cancel: Cancel,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<(Vec<Artifact>, Vec<String>), RenderError> {
     let mut artifacts: Vec<Option<Artifact>> = vec![None; scenario.outputs.len()];
@@ -35,6 +40,7 @@ pub fn render_scenario_warned(
         relative,
         name: crate::publish::manifest::scenario_name(&scenario.path),
         warnings: Default::default(),
+        cancel,
     };
     for output in &scenario.outputs {
         let path = folder.join(&output.file);
@@ -95,7 +101,7 @@ mod tests {
 
     fn render_text(text: &str, folder: &std::path::Path) -> Vec<Artifact> {
         let scenario = Scenario::parse(text, std::path::Path::new("test.toml")).unwrap();
-        render_scenario(&scenario, folder, "test", &|_| {}).unwrap()
+        render_scenario(&scenario, folder, "test", Cancel::never(), &|_| {}).unwrap()
     }
 
     fn animations(count: usize, side: u32, duration: f64) -> String {

@@ -21,6 +21,7 @@ fn sample(
     model: &dyn ArmModel,
     y0: &[f64],
     spec: &Strobe,
+    cancel: crate::deadline::Cancel,
 ) -> Result<Exposure, SolverError> {
     let (from, to) = spec.window;
     let path_times =
@@ -36,6 +37,7 @@ fn sample(
     let mut trajectory = Trajectory::new(
         model,
         &scenario.solver,
+        cancel,
         0.0,
         y0,
         scenario.frame_clock().end(),
@@ -154,16 +156,22 @@ pub fn prepare(
     let scenario = context.scenario;
     let doing = || format!("simulating the strobe {}", output.file.display());
     let model = scenario.build_model();
-    let own =
-        sample(scenario, model.as_ref(), &scenario.initial_state(), spec).map_err(|reason| {
-            context.stopped(
-                RunError {
-                    file: scenario.path.clone(),
-                    reason,
-                },
-                doing,
-            )
-        })?;
+    let own = sample(
+        scenario,
+        model.as_ref(),
+        &scenario.initial_state(),
+        spec,
+        context.cancel,
+    )
+    .map_err(|reason| {
+        context.stopped(
+            RunError {
+                file: scenario.path.clone(),
+                reason,
+            },
+            doing,
+        )
+    })?;
     let mut ghosts = Vec::new();
     for (model, variant) in variant_models(scenario).iter().zip(&scenario.variants) {
         let ghost = sample(
@@ -171,6 +179,7 @@ pub fn prepare(
             model.as_ref(),
             &scenario.initial_state_of(variant),
             spec,
+            context.cancel,
         )
         .map_err(|reason| match reason {
             SolverError::TimedOut { .. } => context.timed_out(doing()),

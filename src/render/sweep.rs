@@ -65,7 +65,7 @@ pub fn prepare(
 ) -> Result<Prepared, RenderError> {
     let scenario = context.scenario;
     let done = AtomicU64::new(0);
-    let steps = sweep_counting(scenario, spec, &done).map_err(|e| {
+    let steps = sweep_counting(scenario, spec, context.cancel, &done).map_err(|e| {
         context.stopped(e, || {
             format!(
                 "computing the sweep {} ({} of {} steps done)",

@@ -263,7 +263,6 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
                 .transpose()?,
             dt,
             max_steps,
-            deadline: None,
         })
     }
 }

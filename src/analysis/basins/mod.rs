@@ -22,7 +22,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use rayon::prelude::*;
 
-use crate::deadline::Deadline;
+use crate::deadline::Cancel;
 
 use crate::model::ArmModel;
 use crate::ode::{self, SolverError};
@@ -95,9 +95,10 @@ pub fn start((low, high): (f64, f64), i: u32, count: u32) -> f64 {
     low + (f64::from(i) + 0.5) * (high - low) / f64::from(count)
 }
 
-/// Where every start of `spec`'s grid ends; starts run in parallel.
-pub fn basin_map(scenario: &Scenario, spec: &Basins) -> Result<BasinMap, RunError> {
-    basin_map_counting(scenario, spec, &AtomicU64::new(0))
+/// Where every start of `spec`'s grid ends; starts run in parallel. `Err(TimedOut)` once
+/// `cancel` says so.
+pub fn basin_map(scenario: &Scenario, spec: &Basins, cancel: Cancel) -> Result<BasinMap, RunError> {
+    basin_map_counting(scenario, spec, cancel, &AtomicU64::new(0))
 }
 
 /// [`basin_map`], counting the cells done in `done` (for a message when the time limit
@@ -105,17 +106,17 @@ pub fn basin_map(scenario: &Scenario, spec: &Basins) -> Result<BasinMap, RunErro
 pub fn basin_map_counting(
     scenario: &Scenario,
     spec: &Basins,
+    cancel: Cancel,
     done: &AtomicU64,
 ) -> Result<BasinMap, RunError> {
-    let classifier = Classifier::new(scenario, spec.joint);
+    let classifier = Classifier::new(scenario, spec.joint, cancel);
     let (columns, rows) = spec.resolution;
-    let deadline = scenario.solver.deadline;
     let fates: Result<Vec<Fate>, SolverError> = (0..rows * columns)
         .into_par_iter()
         .map(|cell| {
-            if Deadline::has_passed(deadline) {
-                return Err(SolverError::TimedOut { t: 0.0 });
-            }
+            cancel
+                .check()
+                .map_err(|_| SolverError::TimedOut { t: 0.0 })?;
             let (i, j) = (cell % columns, cell / columns);
             let fate = classifier.fate(
                 (start(spec.theta, i, columns), start(spec.omega, j, rows)),
@@ -146,20 +147,25 @@ pub struct Classifier<'a> {
     model: Box<dyn ArmModel>,
     joint: usize,
     exact: Option<Exact>,
+    /// Stops a start's run (`Err(TimedOut)`).
+    cancel: Cancel,
 }
 
 impl<'a> Classifier<'a> {
-    pub fn new(scenario: &'a Scenario, joint: usize) -> Self {
+    /// Classifies starts of `joint`; each run stops with `Err(TimedOut)` once `cancel`
+    /// says so.
+    pub fn new(scenario: &'a Scenario, joint: usize, cancel: Cancel) -> Self {
         let model = scenario.build_model();
         let exact = (scenario.joints.len() == 1)
             .then(|| Pendulum::of(model.as_ref()))
             .flatten()
-            .map(|p| Exact::new(model.as_ref(), p, &scenario.solver));
+            .map(|p| Exact::new(model.as_ref(), p, &scenario.solver, cancel));
         Self {
             scenario,
             model,
             joint,
             exact,
+            cancel,
         }
     }
 
@@ -213,17 +219,17 @@ impl<'a> Classifier<'a> {
         let mut stepper = ode::stepper(model, &self.scenario.solver, 0.0, y0, horizon);
         let mut buffer = [0.0; 2];
         let saddle = exact.equilibria.map(|(_, s)| s);
-        let deadline = self.scenario.solver.deadline;
         let mut steps = 0u32;
         while stepper.t() < horizon {
             let before = stepper.t();
             let theta_before = exact.mirror(stepper.state()[0]);
             stepper.step(model)?;
             steps = steps.wrapping_add(1);
-            if steps.is_multiple_of(crate::trajectory::CLOCK_EVERY)
-                && Deadline::has_passed(deadline)
-            {
-                return Err(SolverError::TimedOut { t: stepper.t() });
+            if steps.is_multiple_of(crate::trajectory::CLOCK_EVERY) {
+                let t = stepper.t();
+                self.cancel
+                    .check()
+                    .map_err(|_| SolverError::TimedOut { t })?;
             }
             let state = stepper.state();
             if let Some(attractor) = exact.proven(state[0], state[1]) {
@@ -258,7 +264,7 @@ impl<'a> Classifier<'a> {
     /// 1e-3 rad/s, rotating if the joint turned at least once one way without stopping.
     fn judged_fate(&self, y0: &[f64], horizon: f64) -> Result<Fate, SolverError> {
         let model = self.model.as_ref();
-        let mut run = Trajectory::new(model, &self.scenario.solver, 0.0, y0, horizon);
+        let mut run = Trajectory::new(model, &self.scenario.solver, self.cancel, 0.0, y0, horizon);
         let stretch = (0.1 * horizon).max(1.0).min(horizon);
         let samples = 200;
         let j = self.joint;

@@ -3,6 +3,7 @@
 //! (at rest in a well below its saddles' energy, or past the return velocity of a saddle's
 //! unstable manifold: turning forever). See the parent module for the argument.
 
+use crate::deadline::Cancel;
 use std::f64::consts::{PI, TAU};
 
 use crate::model::ArmModel;
@@ -83,7 +84,14 @@ pub(super) struct Exact {
 }
 
 impl Exact {
-    pub(super) fn new(model: &dyn ArmModel, pendulum: Pendulum, settings: &ode::Settings) -> Self {
+    /// The proof's numbers for `pendulum`; the saddle's return is integrated under
+    /// `settings` until `cancel` says stop (no rotation proven then).
+    pub(super) fn new(
+        model: &dyn ArmModel,
+        pendulum: Pendulum,
+        settings: &ode::Settings,
+        cancel: Cancel,
+    ) -> Self {
         // A drive within rounding of zero is zero.
         let sign = if pendulum.c < -1e-12 * pendulum.k {
             -1.0
@@ -95,8 +103,9 @@ impl Exact {
             ..pendulum
         };
         let equilibria = mirrored.equilibria();
-        let return_velocity = equilibria
-            .and_then(|(_, saddle)| unstable_return(model, &mirrored, sign, saddle, settings));
+        let return_velocity = equilibria.and_then(|(_, saddle)| {
+            unstable_return(model, &mirrored, sign, saddle, settings, cancel)
+        });
         Self {
             pendulum: mirrored,
             sign,
@@ -161,6 +170,7 @@ fn unstable_return(
     sign: f64,
     saddle: f64,
     settings: &ode::Settings,
+    cancel: Cancel,
 ) -> Option<f64> {
     // Linearized at the saddle: θ'' ≈ k sin θs (θ − θs) − β θ̇, eigenvalue λ > 0.
     let slope = p.k * saddle.sin();
@@ -178,10 +188,8 @@ fn unstable_return(
         steps = steps.wrapping_add(1);
         // Out of time: no return velocity, and no cell is classified either (each reads
         // the clock before it starts).
-        if steps.is_multiple_of(crate::trajectory::CLOCK_EVERY)
-            && crate::deadline::Deadline::has_passed(settings.deadline)
-        {
-            return None;
+        if steps.is_multiple_of(crate::trajectory::CLOCK_EVERY) {
+            cancel.check().ok()?;
         }
         let state = stepper.state();
         let (theta_m, omega_m) = (back(state[0]), sign * state[1]);

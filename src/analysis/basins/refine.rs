@@ -24,7 +24,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use rayon::prelude::*;
 
-use crate::deadline::Deadline;
+use crate::deadline::Cancel;
 use crate::ode::SolverError;
 use crate::scenario::{Basins, Scenario};
 use crate::trajectory::RunError;
@@ -128,15 +128,15 @@ pub struct Edge {
 const UNKNOWN: u16 = u16::MAX;
 
 /// Where the pixels of `grid` end for the arm of `spec` (its joint and horizon), counting
-/// the starts classified in `done` (the time limit is read before each, as for a map).
+/// the starts classified in `done`; `cancel` is read before each start, as for a map.
 pub fn refine_counting(
     scenario: &Scenario,
     spec: &Basins,
     grid: &PixelGrid,
+    cancel: Cancel,
     done: &AtomicU64,
 ) -> Result<RefinedMap, RunError> {
-    let classifier = Classifier::new(scenario, spec.joint);
-    let deadline = scenario.solver.deadline;
+    let classifier = Classifier::new(scenario, spec.joint, cancel);
     let mut work = Work {
         grid: *grid,
         fate: vec![UNKNOWN; grid.pixels()],
@@ -148,9 +148,9 @@ pub fn refine_counting(
         points
             .par_iter()
             .map(|&start| {
-                if Deadline::has_passed(deadline) {
-                    return Err(SolverError::TimedOut { t: 0.0 });
-                }
+                cancel
+                    .check()
+                    .map_err(|_| SolverError::TimedOut { t: 0.0 })?;
                 let fate = classifier.fate(start, spec.horizon)?;
                 done.fetch_add(1, Ordering::Relaxed);
                 Ok(fate.attractor)
