@@ -9,6 +9,7 @@ pub mod lzw;
 pub mod mp4;
 pub mod palette;
 pub mod pdf;
+mod pdf_fonts;
 pub mod raster;
 pub mod still;
 pub mod svg;

@@ -13,17 +13,13 @@
 //! parse and re-layout in between would add a dependency tree and a second reading of the
 //! same picture without changing a stroke of it.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeMap;
 
-use pdf_writer::types::{
-    CidFontType, FontFlags, FunctionShadingType, LineCapStyle, LineJoinStyle, SystemInfo,
-    UnicodeCmap,
-};
-use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref, Str};
-use sha2::{Digest, Sha256};
+use pdf_writer::types::{FunctionShadingType, LineCapStyle, LineJoinStyle};
+use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref};
 
-use crate::draw::scene::{Cap, Color, Font, Item, Path, Point, Scene, Segment, TextRun};
-use crate::draw::text;
+use super::pdf_fonts::{Fonts, deflate, round, show_run};
+use crate::draw::scene::{Cap, Color, Item, Path, Point, Scene, Segment, Stroke};
 
 /// Points per logical pixel: 72 pt per inch at 100 px per inch.
 pub const POINTS_PER_PIXEL: f64 = 0.72;
@@ -34,201 +30,292 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
         (scene.width * POINTS_PER_PIXEL) as f32,
         (scene.height * POINTS_PER_PIXEL) as f32,
     );
-    // One graphics state per opacity used, named G0, G1, …
-    let mut alphas: BTreeMap<u32, usize> = BTreeMap::new();
-    let mut alpha_name = |color: Color| -> Option<String> {
+    let fonts = Fonts::of(scene);
+    let page = PageContent::of(scene, &fonts, height);
+    let numbers = Numbers::new(&page, &fonts);
+    let mut pdf = Pdf::new();
+    let (catalog, pages, page_id, contents) = (Ref::new(1), Ref::new(2), Ref::new(3), Ref::new(4));
+    pdf.catalog(catalog).pages(pages);
+    pdf.pages(pages).kids([page_id]).count(1);
+    let mut page_writer = pdf.page(page_id);
+    page_writer.media_box(Rect::new(0.0, 0.0, width, height));
+    page_writer.parent(pages);
+    page_writer.contents(contents);
+    write_resources(page_writer.resources(), &page, &fonts, &numbers);
+    page_writer.finish();
+    pdf.stream(contents, &deflate(&page.stream))
+        .filter(Filter::FlateDecode);
+    write_objects(&mut pdf, &page, &fonts, &numbers);
+    pdf.finish()
+}
+
+/// The page's content stream and what it names: one graphics state per opacity used
+/// (G0, G1, …), one axial shading per gradient (S0, S1, …), one image XObject per picture
+/// (I0, I1, …).
+struct PageContent<'a> {
+    stream: Vec<u8>,
+    /// Opacity in thousandths → its graphics state's index.
+    alphas: BTreeMap<u32, usize>,
+    /// Each shading's rectangle and stops.
+    shadings: Vec<(Rect4, &'a [(f64, Color)])>,
+    /// Each image's size and RGB pixels.
+    images: Vec<((u32, u32), &'a [u8])>,
+}
+
+impl<'a> PageContent<'a> {
+    /// The content of `scene` on a page `height` pt high, in logical px with y down.
+    fn of(scene: &'a Scene, fonts: &Fonts, height: f32) -> Self {
+        let mut page = Self {
+            stream: Vec::new(),
+            alphas: BTreeMap::new(),
+            shadings: Vec::new(),
+            images: Vec::new(),
+        };
+        let mut content = Content::new();
+        content.transform([
+            POINTS_PER_PIXEL as f32,
+            0.0,
+            0.0,
+            -POINTS_PER_PIXEL as f32,
+            0.0,
+            height,
+        ]);
+        let mut clipped = false;
+        for item in &scene.items {
+            match item {
+                Item::Fill { path, color } => {
+                    content.save_state();
+                    set_alpha(&mut content, page.alpha_name(*color));
+                    content.set_fill_rgb(channel(color.r), channel(color.g), channel(color.b));
+                    trace(&mut content, path);
+                    content.fill_nonzero();
+                    content.restore_state();
+                }
+                Item::Gradient { rect, stops } => page.gradient(&mut content, *rect, stops),
+                Item::Stroke {
+                    path,
+                    color,
+                    stroke,
+                    ..
+                } => {
+                    let alpha = page.alpha_name(*color);
+                    stroke_path(&mut content, path, *color, stroke, alpha);
+                }
+                Item::Text(run) => {
+                    if run.glyphs.is_empty() {
+                        continue;
+                    }
+                    content.save_state();
+                    set_alpha(&mut content, page.alpha_name(run.color));
+                    let c = run.color;
+                    content.set_fill_rgb(channel(c.r), channel(c.g), channel(c.b));
+                    show_run(&mut content, run, fonts);
+                    content.restore_state();
+                }
+                Item::Image {
+                    rect,
+                    width,
+                    height,
+                    rgb,
+                } => page.image(&mut content, *rect, (*width, *height), rgb),
+                Item::Clip(rect) => {
+                    if clipped {
+                        content.restore_state();
+                        clipped = false;
+                    }
+                    if let Some((l, t, r, b)) = rect {
+                        content.save_state();
+                        content.rect(*l as f32, *t as f32, (r - l) as f32, (b - t) as f32);
+                        content.clip_nonzero();
+                        content.end_path();
+                        clipped = true;
+                    }
+                }
+            }
+        }
+        if clipped {
+            content.restore_state();
+        }
+        page.stream = content.finish().into_vec();
+        page
+    }
+
+    /// The graphics state of `color`'s opacity (named on first use), or `None` if opaque.
+    fn alpha_name(&mut self, color: Color) -> Option<String> {
         if color.a >= 1.0 {
             return None;
         }
         let key = (color.a * 1000.0).round() as u32;
-        let next = alphas.len();
-        Some(format!("G{}", *alphas.entry(key).or_insert(next)))
-    };
-    let mut content = Content::new();
-    // Logical px with y down.
-    content.transform([
-        POINTS_PER_PIXEL as f32,
-        0.0,
-        0.0,
-        -POINTS_PER_PIXEL as f32,
-        0.0,
-        height,
-    ]);
-    let fonts = Fonts::of(scene);
-    let mut clipped = false;
-    // One axial shading per gradient, named S0, S1, …: its rectangle and stops.
-    let mut shadings: Vec<(Rect4, &[(f64, Color)])> = Vec::new();
-    // One image XObject per picture, named I0, I1, …: its size and RGB pixels.
-    let mut images: Vec<((u32, u32), &[u8])> = Vec::new();
-    for item in &scene.items {
-        match item {
-            Item::Fill { path, color } => {
-                content.save_state();
-                set_alpha(&mut content, alpha_name(*color));
-                content.set_fill_rgb(channel(color.r), channel(color.g), channel(color.b));
-                trace(&mut content, path);
-                content.fill_nonzero();
-                content.restore_state();
-            }
-            Item::Gradient { rect, stops } => {
-                let (l, t, r, b) = *rect;
-                content.save_state();
-                content.rect(l as f32, t as f32, (r - l) as f32, (b - t) as f32);
-                content.clip_nonzero();
-                content.end_path();
-                let name = format!("S{}", shadings.len());
-                content.shading(Name(name.as_bytes()));
-                content.restore_state();
-                shadings.push((*rect, stops));
-            }
-            Item::Stroke {
-                path,
-                color,
-                stroke,
-                ..
-            } => {
-                content.save_state();
-                set_alpha(&mut content, alpha_name(*color));
-                content.set_stroke_rgb(channel(color.r), channel(color.g), channel(color.b));
-                content.set_line_width(stroke.width as f32);
-                content.set_line_cap(match stroke.cap {
-                    Cap::Butt => LineCapStyle::ButtCap,
-                    Cap::Round => LineCapStyle::RoundCap,
-                    Cap::Square => LineCapStyle::ProjectingSquareCap,
-                });
-                content.set_line_join(LineJoinStyle::RoundJoin);
-                if let Some((on, off)) = stroke.dash {
-                    content.set_dash_pattern([on as f32, off as f32], 0.0);
-                }
-                trace(&mut content, path);
-                content.stroke();
-                content.restore_state();
-            }
-            Item::Text(run) => {
-                if run.glyphs.is_empty() {
-                    continue;
-                }
-                content.save_state();
-                set_alpha(&mut content, alpha_name(run.color));
-                let c = run.color;
-                content.set_fill_rgb(channel(c.r), channel(c.g), channel(c.b));
-                show_run(&mut content, run, &fonts);
-                content.restore_state();
-            }
-            Item::Image {
-                rect: (l, t, r, b),
-                width,
-                height,
-                rgb,
-            } => {
-                // The unit square, its top row first, onto the rectangle (y down).
-                let name = format!("I{}", images.len());
-                content.save_state();
-                content.transform([
-                    (r - l) as f32,
-                    0.0,
-                    0.0,
-                    -(b - t) as f32,
-                    *l as f32,
-                    *b as f32,
-                ]);
-                content.x_object(Name(name.as_bytes()));
-                content.restore_state();
-                images.push(((*width, *height), rgb.as_slice()));
-            }
-            Item::Clip(rect) => {
-                if clipped {
-                    content.restore_state();
-                    clipped = false;
-                }
-                if let Some((l, t, r, b)) = rect {
-                    content.save_state();
-                    content.rect(*l as f32, *t as f32, (r - l) as f32, (b - t) as f32);
-                    content.clip_nonzero();
-                    content.end_path();
-                    clipped = true;
-                }
-            }
-        }
+        let next = self.alphas.len();
+        Some(format!("G{}", *self.alphas.entry(key).or_insert(next)))
     }
-    if clipped {
-        content.restore_state();
-    }
-    let stream = content.finish();
 
-    let mut pdf = Pdf::new();
-    let (catalog, pages, page, contents) = (Ref::new(1), Ref::new(2), Ref::new(3), Ref::new(4));
-    let first_state = 5;
-    let first_font = first_state + alphas.len() as i32;
-    // Five objects for each font; the font used `k`-th is F`k`.
-    let font_ref = |k: usize| Ref::new(first_font + 5 * k as i32);
-    // After the fonts' objects, each image, then each shading and then its functions.
-    let first_image = first_font + 5 * fonts.used.len() as i32;
-    let image_ref = |k: usize| Ref::new(first_image + k as i32);
-    let first_shading = first_image + images.len() as i32;
-    let shading_ref = |k: usize| Ref::new(first_shading + k as i32);
-    pdf.catalog(catalog).pages(pages);
-    pdf.pages(pages).kids([page]).count(1);
-    let mut page_writer = pdf.page(page);
-    page_writer.media_box(Rect::new(0.0, 0.0, width, height));
-    page_writer.parent(pages);
-    page_writer.contents(contents);
-    {
-        let mut resources = page_writer.resources();
-        let mut states = resources.ext_g_states();
-        for &index in alphas.values() {
-            let name = format!("G{index}");
-            states.pair(Name(name.as_bytes()), Ref::new(first_state + index as i32));
-        }
-        states.finish();
-        if !fonts.used.is_empty() {
-            let mut names = resources.fonts();
-            for (k, subset) in fonts.used.iter().enumerate() {
-                names.pair(Name(subset.resource.as_bytes()), font_ref(k));
-            }
-        }
-        if !images.is_empty() {
-            let mut names = resources.x_objects();
-            for k in 0..images.len() {
-                let name = format!("I{k}");
-                names.pair(Name(name.as_bytes()), image_ref(k));
-            }
-        }
-        if !shadings.is_empty() {
-            let mut names = resources.shadings();
-            for k in 0..shadings.len() {
-                let name = format!("S{k}");
-                names.pair(Name(name.as_bytes()), shading_ref(k));
-            }
+    /// Paints the next shading, clipped to `rect`.
+    fn gradient(&mut self, content: &mut Content, rect: Rect4, stops: &'a [(f64, Color)]) {
+        let (l, t, r, b) = rect;
+        content.save_state();
+        content.rect(l as f32, t as f32, (r - l) as f32, (b - t) as f32);
+        content.clip_nonzero();
+        content.end_path();
+        let name = format!("S{}", self.shadings.len());
+        content.shading(Name(name.as_bytes()));
+        content.restore_state();
+        self.shadings.push((rect, stops));
+    }
+
+    /// Paints the next image XObject: the unit square, its top row first, onto `rect`
+    /// (y down).
+    fn image(&mut self, content: &mut Content, rect: Rect4, size: (u32, u32), rgb: &'a [u8]) {
+        let (l, t, r, b) = rect;
+        let name = format!("I{}", self.images.len());
+        content.save_state();
+        content.transform([
+            (r - l) as f32,
+            0.0,
+            0.0,
+            -(b - t) as f32,
+            l as f32,
+            b as f32,
+        ]);
+        content.x_object(Name(name.as_bytes()));
+        content.restore_state();
+        self.images.push((size, rgb));
+    }
+}
+
+/// Strokes `path` in `color` (its opacity's graphics state `alpha`, if any) with round
+/// joins.
+fn stroke_path(
+    content: &mut Content,
+    path: &Path,
+    color: Color,
+    stroke: &Stroke,
+    alpha: Option<String>,
+) {
+    content.save_state();
+    set_alpha(content, alpha);
+    content.set_stroke_rgb(channel(color.r), channel(color.g), channel(color.b));
+    content.set_line_width(stroke.width as f32);
+    content.set_line_cap(match stroke.cap {
+        Cap::Butt => LineCapStyle::ButtCap,
+        Cap::Round => LineCapStyle::RoundCap,
+        Cap::Square => LineCapStyle::ProjectingSquareCap,
+    });
+    content.set_line_join(LineJoinStyle::RoundJoin);
+    if let Some((on, off)) = stroke.dash {
+        content.set_dash_pattern([on as f32, off as f32], 0.0);
+    }
+    trace(content, path);
+    content.stroke();
+    content.restore_state();
+}
+
+/// Object numbers: 1 to 4 the catalog, page tree, page and content stream, then the
+/// graphics states, five objects for each font (the font used `k`-th is F`k`), each image,
+/// then each shading and, after the shadings, their functions.
+struct Numbers {
+    first_state: i32,
+    first_font: i32,
+    first_image: i32,
+    first_shading: i32,
+    /// The first number after the shadings (their functions start here).
+    after_shadings: i32,
+}
+
+impl Numbers {
+    fn new(page: &PageContent<'_>, fonts: &Fonts) -> Self {
+        let first_state = 5;
+        let first_font = first_state + page.alphas.len() as i32;
+        let first_image = first_font + 5 * fonts.used.len() as i32;
+        let first_shading = first_image + page.images.len() as i32;
+        Self {
+            first_state,
+            first_font,
+            first_image,
+            first_shading,
+            after_shadings: first_shading + page.shadings.len() as i32,
         }
     }
-    page_writer.finish();
-    pdf.stream(contents, &deflate(&stream))
-        .filter(Filter::FlateDecode);
-    for (&key, &index) in &alphas {
+
+    fn state(&self, index: usize) -> Ref {
+        Ref::new(self.first_state + index as i32)
+    }
+
+    fn font(&self, k: usize) -> Ref {
+        Ref::new(self.first_font + 5 * k as i32)
+    }
+
+    fn image(&self, k: usize) -> Ref {
+        Ref::new(self.first_image + k as i32)
+    }
+
+    fn shading(&self, k: usize) -> Ref {
+        Ref::new(self.first_shading + k as i32)
+    }
+}
+
+/// The page's resource dictionary: every name its content uses.
+fn write_resources(
+    mut resources: pdf_writer::writers::Resources<'_>,
+    page: &PageContent<'_>,
+    fonts: &Fonts,
+    numbers: &Numbers,
+) {
+    let mut states = resources.ext_g_states();
+    for &index in page.alphas.values() {
+        let name = format!("G{index}");
+        states.pair(Name(name.as_bytes()), numbers.state(index));
+    }
+    states.finish();
+    if !fonts.used.is_empty() {
+        let mut names = resources.fonts();
+        for (k, subset) in fonts.used.iter().enumerate() {
+            names.pair(Name(subset.resource.as_bytes()), numbers.font(k));
+        }
+    }
+    if !page.images.is_empty() {
+        let mut names = resources.x_objects();
+        for k in 0..page.images.len() {
+            let name = format!("I{k}");
+            names.pair(Name(name.as_bytes()), numbers.image(k));
+        }
+    }
+    if !page.shadings.is_empty() {
+        let mut names = resources.shadings();
+        for k in 0..page.shadings.len() {
+            let name = format!("S{k}");
+            names.pair(Name(name.as_bytes()), numbers.shading(k));
+        }
+    }
+}
+
+/// The objects the resources name, in number order: graphics states, fonts, images,
+/// shadings and their functions.
+fn write_objects(pdf: &mut Pdf, page: &PageContent<'_>, fonts: &Fonts, numbers: &Numbers) {
+    for (&key, &index) in &page.alphas {
         let alpha = key as f32 / 1000.0;
-        pdf.ext_graphics(Ref::new(first_state + index as i32))
+        pdf.ext_graphics(numbers.state(index))
             .non_stroking_alpha(alpha)
             .stroking_alpha(alpha);
     }
     for (k, subset) in fonts.used.iter().enumerate() {
-        subset.write(&mut pdf, font_ref(k));
+        subset.write(pdf, numbers.font(k));
     }
-    for (k, &((w, h), rgb)) in images.iter().enumerate() {
+    for (k, &((w, h), rgb)) in page.images.iter().enumerate() {
         // Flat pixels: no smoothing when a reader scales them.
         let data = deflate(rgb);
-        let mut image = pdf.image_xobject(image_ref(k), &data);
+        let mut image = pdf.image_xobject(numbers.image(k), &data);
         image.filter(Filter::FlateDecode);
         image.width(w as i32).height(h as i32);
         image.color_space().device_rgb();
         image.bits_per_component(8).interpolate(false);
     }
-    let mut next = first_shading + shadings.len() as i32;
-    for (k, ((l, t, _, b), stops)) in shadings.iter().enumerate() {
+    let mut next = numbers.after_shadings;
+    for (k, ((l, t, _, b), stops)) in page.shadings.iter().enumerate() {
         let function = Ref::new(next);
         next += 1;
-        write_stops(&mut pdf, function, stops, &mut next);
-        let mut shading = pdf.function_shading(shading_ref(k));
+        write_stops(pdf, function, stops, &mut next);
+        let mut shading = pdf.function_shading(numbers.shading(k));
         shading.shading_type(FunctionShadingType::Axial);
         shading.color_space().device_rgb();
         // From the bottom edge (fraction 0) to the top, in the content's logical px.
@@ -237,7 +324,6 @@ pub fn pdf(scene: &Scene) -> Vec<u8> {
             .function(function)
             .extend([true, true]);
     }
-    pdf.finish()
 }
 
 /// A rectangle: left, top, right, bottom.
@@ -274,300 +360,6 @@ fn write_stops(pdf: &mut Pdf, id: Ref, stops: &[(f64, Color)], next: &mut i32) {
         .functions(parts.iter().copied())
         .bounds(stops[1..stops.len() - 1].iter().map(|&(at, _)| at as f32))
         .encode(parts.iter().flat_map(|_| [0.0, 1.0]));
-}
-
-/// The embedded subsets of the faces a scene's text uses, upright first.
-struct Fonts {
-    used: Vec<Subset>,
-}
-
-impl Fonts {
-    fn of(scene: &Scene) -> Self {
-        let used: Vec<Subset> = [Font::Upright, Font::Oblique]
-            .into_iter()
-            .filter_map(|font| Subset::of(scene, font))
-            .enumerate()
-            .map(|(k, mut subset)| {
-                subset.resource = format!("F{k}");
-                subset
-            })
-            .collect();
-        Self { used }
-    }
-
-    /// The subset of `font`; every glyph shown is in its font's subset.
-    fn get(&self, font: Font) -> Option<&Subset> {
-        self.used.iter().find(|s| s.font == font)
-    }
-}
-
-/// The glyphs of one face a scene uses, renumbered for the embedded subset, with their text.
-struct Subset {
-    /// The face.
-    font: Font,
-    /// Its resource name in the page (F0, F1).
-    resource: String,
-    /// Old (font) glyph ids to new ones (the CIDs written in the content stream).
-    remapper: subsetter::GlyphRemapper,
-    /// Advance of each new glyph id, in thousandths of an em (the PDF's W array).
-    widths: Vec<f32>,
-    /// The text each old glyph id stands for.
-    unicode: BTreeMap<u16, String>,
-}
-
-impl Subset {
-    /// The subset of `font` for the text of `scene`, or `None` if none of it is in `font`.
-    fn of(scene: &Scene, font: Font) -> Option<Self> {
-        let runs: Vec<&TextRun> = scene
-            .items
-            .iter()
-            .filter_map(|item| match item {
-                Item::Text(run) => Some(run),
-                _ => None,
-            })
-            .collect();
-        let glyphs: BTreeSet<u16> = runs
-            .iter()
-            .flat_map(|r| r.glyphs.iter().filter(|g| g.font == font).map(|g| g.id))
-            .collect();
-        if glyphs.is_empty() {
-            return None;
-        }
-        let remapper = subsetter::GlyphRemapper::new_from_glyphs_sorted(
-            &glyphs.iter().copied().collect::<Vec<_>>(),
-        );
-        let face = text::face_of(font);
-        let scale = 1000.0 / text::units_per_em();
-        let widths = remapper
-            .remapped_gids()
-            .map(|old| {
-                let advance = face.glyph_hor_advance(rustybuzz::ttf_parser::GlyphId(old));
-                round(f64::from(advance.unwrap_or(0)) * scale, 2) as f32
-            })
-            .collect();
-        let mut unicode = BTreeMap::new();
-        for run in runs {
-            for ((glyph_font, glyph), text) in glyph_texts(run) {
-                if glyph_font == font {
-                    unicode.entry(glyph).or_insert(text);
-                }
-            }
-        }
-        Some(Self {
-            font,
-            resource: String::new(),
-            remapper,
-            widths,
-            unicode,
-        })
-    }
-
-    /// The CID of font glyph `id`.
-    fn cid(&self, id: u16) -> u16 {
-        self.remapper.get(id).unwrap_or(0)
-    }
-
-    /// Six capital letters from a hash of the glyph set, as PDF subset tags are: the same
-    /// glyphs give the same tag, so the same scene gives the same bytes.
-    fn tag(&self) -> String {
-        let mut hash = Sha256::new();
-        hash.update(text::postscript_name(self.font));
-        for id in self.remapper.remapped_gids() {
-            hash.update(id.to_be_bytes());
-        }
-        hash.finalize()[..6]
-            .iter()
-            .map(|b| char::from(b'A' + b % 26))
-            .collect()
-    }
-
-    /// Writes the Type 0 font as `id` and its descendant CID font, descriptor, font file
-    /// and ToUnicode map as the next four objects.
-    fn write(&self, pdf: &mut Pdf, id: Ref) {
-        let (cid_ref, descriptor_ref, file_ref, cmap_ref) = (
-            Ref::new(id.get() + 1),
-            Ref::new(id.get() + 2),
-            Ref::new(id.get() + 3),
-            Ref::new(id.get() + 4),
-        );
-        let face = text::face_of(self.font);
-        let name = format!("{}+{}", self.tag(), text::postscript_name(self.font));
-        let base = Name(name.as_bytes());
-        let system = SystemInfo {
-            registry: Str(b"Adobe"),
-            ordering: Str(b"Identity"),
-            supplement: 0,
-        };
-        pdf.type0_font(id)
-            .base_font(base)
-            .encoding_predefined(Name(b"Identity-H"))
-            .descendant_font(cid_ref)
-            .to_unicode(cmap_ref);
-        let mut cid = pdf.cid_font(cid_ref);
-        cid.subtype(CidFontType::Type2)
-            .base_font(base)
-            .system_info(system)
-            .font_descriptor(descriptor_ref)
-            .cid_to_gid_map_predefined(Name(b"Identity"));
-        cid.widths().consecutive(0, self.widths.iter().copied());
-        cid.finish();
-        let scale = 1000.0 / text::units_per_em();
-        let unit = |v: i16| (f64::from(v) * scale).round() as f32;
-        let bbox = face.global_bounding_box();
-        let weight = face.weight().to_number();
-        pdf.font_descriptor(descriptor_ref)
-            .name(base)
-            .flags(match self.font {
-                Font::Upright => FontFlags::SYMBOLIC,
-                Font::Oblique => FontFlags::SYMBOLIC | FontFlags::ITALIC,
-            })
-            .bbox(Rect::new(
-                unit(bbox.x_min),
-                unit(bbox.y_min),
-                unit(bbox.x_max),
-                unit(bbox.y_max),
-            ))
-            .italic_angle(face.italic_angle())
-            .ascent(unit(face.ascender()))
-            .descent(unit(face.descender()))
-            .cap_height(unit(face.capital_height().unwrap_or(face.ascender())))
-            .stem_v((10.0 + 0.244 * (f32::from(weight) - 50.0)).round())
-            .font_file2(file_ref);
-        // The font is compiled in, and a test subsets it to every glyph it has.
-        let file = subsetter::subset(text::font_data(self.font), 0, &self.remapper)
-            .expect("the shipped font subsets");
-        pdf.stream(file_ref, &deflate(&file))
-            .filter(Filter::FlateDecode)
-            .pair(Name(b"Length1"), file.len() as i32);
-        let mut cmap = UnicodeCmap::new(Name(b"Custom"), system);
-        for (&glyph, text) in &self.unicode {
-            if !text.is_empty() {
-                cmap.pair_with_multiple(self.cid(glyph), text.chars());
-            }
-        }
-        pdf.cmap(cmap_ref, &deflate(&cmap.finish()))
-            .filter(Filter::FlateDecode);
-    }
-}
-
-/// The text each glyph of `run` stands for: the character of its cluster that the font
-/// maps to it, or else (the first such glyph of a cluster) the cluster's characters that
-/// no glyph took; a glyph for which nothing is left stands for no text.
-fn glyph_texts(run: &TextRun) -> Vec<((Font, u16), String)> {
-    let starts: BTreeSet<usize> = run.glyphs.iter().map(|g| g.cluster as usize).collect();
-    let mut out = Vec::new();
-    for &start in &starts {
-        let end = starts
-            .range(start + 1..)
-            .next()
-            .copied()
-            .unwrap_or(run.text.len());
-        let Some(cluster) = run.text.get(start..end) else {
-            continue;
-        };
-        let mut left: Vec<char> = cluster.chars().collect();
-        let members: Vec<(Font, u16)> = run
-            .glyphs
-            .iter()
-            .filter(|g| g.cluster as usize == start)
-            .map(|g| (g.font, g.id))
-            .collect();
-        let mut texts: Vec<Option<String>> = members
-            .iter()
-            .map(|&(font, id)| {
-                let face = text::face_of(font);
-                let i = left
-                    .iter()
-                    .position(|&c| face.glyph_index(c).map(|g| g.0) == Some(id))?;
-                Some(left.remove(i).to_string())
-            })
-            .collect();
-        if let Some(first) = texts.iter_mut().find(|t| t.is_none()) {
-            *first = Some(left.drain(..).collect());
-        }
-        out.extend(
-            members
-                .into_iter()
-                .zip(texts)
-                .map(|(id, text)| (id, text.unwrap_or_default())),
-        );
-    }
-    out
-}
-
-/// Shows `run` with the text operators at the shaper's positions: one text matrix per
-/// stretch of glyphs on a common baseline in one face (a raised mark or a change of face
-/// starts a new one), and within it each glyph moved from where the font's advance leaves
-/// it to where the shaper put it.
-fn show_run(content: &mut Content, run: &TextRun, fonts: &Fonts) {
-    content.begin_text();
-    let mut current: Option<Font> = None;
-    let mut i = 0;
-    while i < run.glyphs.len() {
-        let first = run.glyphs[i];
-        // Every glyph's face has a subset: `Fonts::of` took them from the same scene.
-        let Some(font) = fonts.get(first.font) else {
-            i += 1;
-            continue;
-        };
-        if current != Some(first.font) {
-            content.set_font(Name(font.resource.as_bytes()), 1.0);
-            current = Some(first.font);
-        }
-        let m = run.glyph_transform(&first, 1.0);
-        content.set_text_matrix([
-            round(m[0], 5) as f32,
-            round(m[1], 5) as f32,
-            round(m[2], 5) as f32,
-            round(m[3], 5) as f32,
-            round(m[4], 3) as f32,
-            round(m[5], 3) as f32,
-        ]);
-        let mut shown = content.show_positioned();
-        let mut items = shown.items();
-        // Pen along the baseline from `first`, em.
-        let mut pen = 0.0;
-        let mut codes: Vec<u8> = Vec::new();
-        while i < run.glyphs.len()
-            && run.glyphs[i].offset.1 == first.offset.1
-            && run.glyphs[i].font == first.font
-        {
-            let glyph = run.glyphs[i];
-            let target = (glyph.offset.0 - first.offset.0) / run.size;
-            let adjust = round((pen - target) * 1000.0, 2);
-            // Moves under a twentieth of a thousandth of an em (under 0.001 px at 20 px)
-            // wait until they add up to more.
-            if adjust.abs() >= 0.05 {
-                if !codes.is_empty() {
-                    items.show(Str(&codes));
-                    codes.clear();
-                }
-                items.adjust(adjust as f32);
-                pen -= f64::from(adjust as f32) / 1000.0;
-            }
-            let cid = font.cid(glyph.id);
-            codes.extend(cid.to_be_bytes());
-            pen += f64::from(font.widths[usize::from(cid)]) / 1000.0;
-            i += 1;
-        }
-        if !codes.is_empty() {
-            items.show(Str(&codes));
-        }
-        items.finish();
-        shown.finish();
-    }
-    content.end_text();
-}
-
-/// `v` to `digits` decimals.
-fn round(v: f64, digits: i32) -> f64 {
-    let scale = 10f64.powi(digits);
-    (v * scale).round() / scale
-}
-
-/// zlib-wrapped deflate, as PDF's FlateDecode reads.
-fn deflate(data: &[u8]) -> Vec<u8> {
-    miniz_oxide::deflate::compress_to_vec_zlib(data, 9)
 }
 
 /// A colour channel, 0 to 1, to four decimals (enough to tell all 256 levels apart).
@@ -621,7 +413,10 @@ fn trace(content: &mut Content, path: &Path) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::draw::scene::Font;
+    use crate::draw::text;
     use crate::draw::text::{Align, Baseline};
+    use crate::encode::pdf_fonts::{Subset, glyph_texts};
 
     #[test]
     fn the_shipped_font_subsets_to_every_glyph_it_has() {

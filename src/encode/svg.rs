@@ -9,7 +9,8 @@
 use std::collections::BTreeSet;
 use std::fmt::Write;
 
-use crate::draw::scene::{Cap, Color, Font, Item, Path, Scene, Segment};
+use crate::deadline::Cancel;
+use crate::draw::scene::{Cap, Color, Font, Item, Path, Scene, Segment, Stroke, TextRun};
 use crate::draw::text;
 
 /// SVG text of `scene` at `scale` device pixels per logical pixel.
@@ -41,7 +42,60 @@ fn sized(scene: &Scene, scale: f64, (width, height): (String, String)) -> String
             crate::publish::html::escape(title)
         );
     }
-    // Glyph outlines and clip rectangles, defined once.
+    write_defs(&mut out, scene);
+    let mut clip = 0usize;
+    let mut clipped = false;
+    let mut gradients = 0usize;
+    for item in &scene.items {
+        match item {
+            Item::Fill { path, color } => write_fill(&mut out, path, *color),
+            Item::Gradient { rect, stops } => {
+                write_gradient(&mut out, gradients, *rect, stops);
+                gradients += 1;
+            }
+            Item::Stroke {
+                path,
+                color,
+                stroke,
+                snap,
+            } => match snap
+                .then(|| crate::encode::raster::snapped_area(path, stroke, scale))
+                .flatten()
+            {
+                // The PNG's pixels at the SVG's own pixel size: the area the rasterizer
+                // fills, back in logical px.
+                Some(area) => write_fill(&mut out, &logical(area, scale), *color),
+                None => write_stroke(&mut out, path, *color, stroke),
+            },
+            Item::Text(run) => write_text(&mut out, run),
+            Item::Image {
+                rect,
+                width,
+                height,
+                rgb,
+            } => write_image(&mut out, *rect, (*width, *height), rgb),
+            Item::Clip(rect) => {
+                if clipped {
+                    out.push_str("</g>\n");
+                    clipped = false;
+                }
+                if rect.is_some() {
+                    let _ = writeln!(out, r#"<g clip-path="url(#c{clip})">"#);
+                    clip += 1;
+                    clipped = true;
+                }
+            }
+        }
+    }
+    if clipped {
+        out.push_str("</g>\n");
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+/// The `<defs>`: every glyph outline the scene uses and every clip rectangle, once each.
+fn write_defs(out: &mut String, scene: &Scene) {
     let glyphs: BTreeSet<(Font, u16)> = scene
         .items
         .iter()
@@ -77,167 +131,131 @@ fn sized(scene: &Scene, scale: f64, (width, height): (String, String)) -> String
         }
     }
     out.push_str("</defs>\n");
-    let mut clip = 0usize;
-    let mut clipped = false;
-    let mut gradients = 0usize;
-    let units = text::units_per_em();
-    for item in &scene.items {
-        match item {
-            Item::Fill { path, color } => {
-                let _ = writeln!(
-                    out,
-                    r#"<path d="{}" fill="{}"{}/>"#,
-                    path_data(path),
-                    color.hex(),
-                    opacity("fill-opacity", *color)
-                );
-            }
-            Item::Gradient { rect, stops } => {
-                // Bottom (fraction 0) to top, in the rectangle's own box.
-                let _ = writeln!(
-                    out,
-                    r#"<linearGradient id="v{gradients}" x1="0" y1="1" x2="0" y2="0">"#
-                );
-                for &(at, color) in stops {
-                    let _ = writeln!(
-                        out,
-                        r#"<stop offset="{}" stop-color="{}"{}/>"#,
-                        number(at),
-                        color.hex(),
-                        opacity("stop-opacity", color)
-                    );
-                }
-                out.push_str("</linearGradient>\n");
-                let (l, t, r, b) = *rect;
-                let _ = writeln!(
-                    out,
-                    r#"<rect x="{}" y="{}" width="{}" height="{}" fill="url(#v{gradients})"/>"#,
-                    number(l),
-                    number(t),
-                    number(r - l),
-                    number(b - t)
-                );
-                gradients += 1;
-            }
-            Item::Stroke {
-                path,
-                color,
-                stroke,
-                snap: true,
-            } if crate::encode::raster::snapped_area(path, stroke, scale).is_some() => {
-                // The PNG's pixels at the SVG's own pixel size: the area the rasterizer
-                // fills, back in logical px.
-                let mut area = crate::encode::raster::snapped_area(path, stroke, scale)
-                    .expect("checked by the guard");
-                for segment in &mut area.segments {
-                    if let Segment::Move(p) | Segment::Line(p) = segment {
-                        *p = (p.0 / scale, p.1 / scale);
-                    }
-                }
-                let _ = writeln!(
-                    out,
-                    r#"<path d="{}" fill="{}"{}/>"#,
-                    path_data(&area),
-                    color.hex(),
-                    opacity("fill-opacity", *color)
-                );
-            }
-            Item::Stroke {
-                path,
-                color,
-                stroke,
-                ..
-            } => {
-                let cap = match stroke.cap {
-                    Cap::Butt => "butt",
-                    Cap::Round => "round",
-                    Cap::Square => "square",
-                };
-                let dash = stroke
-                    .dash
-                    .map(|(on, off)| {
-                        format!(r#" stroke-dasharray="{} {}""#, number(on), number(off))
-                    })
-                    .unwrap_or_default();
-                let _ = writeln!(
-                    out,
-                    r#"<path d="{}" fill="none" stroke="{}" stroke-width="{}" stroke-linecap="{cap}" stroke-linejoin="round"{dash}{}/>"#,
-                    path_data(path),
-                    color.hex(),
-                    number(stroke.width),
-                    opacity("stroke-opacity", *color)
-                );
-            }
-            Item::Text(run) => {
-                let _ = writeln!(
-                    out,
-                    r#"<g role="img" aria-label="{}" fill="{}"{}>"#,
-                    crate::publish::html::escape(&run.text),
-                    run.color.hex(),
-                    opacity("fill-opacity", run.color)
-                );
-                for glyph in &run.glyphs {
-                    if text::outline(glyph.font, glyph.id).is_none() {
-                        continue;
-                    }
-                    let m = run.glyph_transform(glyph, units);
-                    let _ = writeln!(
-                        out,
-                        r##"<use xlink:href="#{}" transform="matrix({} {} {} {} {} {})"/>"##,
-                        glyph_name(glyph.font, glyph.id),
-                        fine(m[0]),
-                        fine(m[1]),
-                        fine(m[2]),
-                        fine(m[3]),
-                        number(m[4]),
-                        number(m[5])
-                    );
-                }
-                out.push_str("</g>\n");
-            }
-            Item::Image {
-                rect: (l, t, r, b),
-                width,
-                height,
-                rgb,
-            } => {
-                // Its own pixels as a PNG, each a flat square where viewers scale it.
-                let dpi = 100.0 * f64::from(*width) / (r - l).max(f64::MIN_POSITIVE);
-                if let Ok(png) = crate::encode::still::png(
-                    rgb,
-                    (*width, *height),
-                    dpi,
-                    crate::deadline::Cancel::never(),
-                ) {
-                    let _ = writeln!(
-                        out,
-                        r#"<image x="{}" y="{}" width="{}" height="{}" preserveAspectRatio="none" image-rendering="optimizeSpeed" style="image-rendering:pixelated" xlink:href="data:image/png;base64,{}"/>"#,
-                        number(*l),
-                        number(*t),
-                        number(r - l),
-                        number(b - t),
-                        base64(&png)
-                    );
-                }
-            }
-            Item::Clip(rect) => {
-                if clipped {
-                    out.push_str("</g>\n");
-                    clipped = false;
-                }
-                if rect.is_some() {
-                    let _ = writeln!(out, r#"<g clip-path="url(#c{clip})">"#);
-                    clip += 1;
-                    clipped = true;
-                }
-            }
+}
+
+/// `area` (device px, on whole pixels) back in logical px at `scale`.
+fn logical(mut area: Path, scale: f64) -> Path {
+    for segment in &mut area.segments {
+        if let Segment::Move(p) | Segment::Line(p) = segment {
+            *p = (p.0 / scale, p.1 / scale);
         }
     }
-    if clipped {
-        out.push_str("</g>\n");
+    area
+}
+
+fn write_fill(out: &mut String, path: &Path, color: Color) {
+    let _ = writeln!(
+        out,
+        r#"<path d="{}" fill="{}"{}/>"#,
+        path_data(path),
+        color.hex(),
+        opacity("fill-opacity", color)
+    );
+}
+
+/// The `index`th gradient: its `linearGradient`, bottom (fraction 0) to top in the
+/// rectangle's own box, and the rectangle filled with it.
+fn write_gradient(
+    out: &mut String,
+    index: usize,
+    (l, t, r, b): (f64, f64, f64, f64),
+    stops: &[(f64, Color)],
+) {
+    let _ = writeln!(
+        out,
+        r#"<linearGradient id="v{index}" x1="0" y1="1" x2="0" y2="0">"#
+    );
+    for &(at, color) in stops {
+        let _ = writeln!(
+            out,
+            r#"<stop offset="{}" stop-color="{}"{}/>"#,
+            number(at),
+            color.hex(),
+            opacity("stop-opacity", color)
+        );
     }
-    out.push_str("</svg>\n");
-    out
+    out.push_str("</linearGradient>\n");
+    let _ = writeln!(
+        out,
+        r#"<rect x="{}" y="{}" width="{}" height="{}" fill="url(#v{index})"/>"#,
+        number(l),
+        number(t),
+        number(r - l),
+        number(b - t)
+    );
+}
+
+fn write_stroke(out: &mut String, path: &Path, color: Color, stroke: &Stroke) {
+    let cap = match stroke.cap {
+        Cap::Butt => "butt",
+        Cap::Round => "round",
+        Cap::Square => "square",
+    };
+    let dash = stroke
+        .dash
+        .map(|(on, off)| format!(r#" stroke-dasharray="{} {}""#, number(on), number(off)))
+        .unwrap_or_default();
+    let _ = writeln!(
+        out,
+        r#"<path d="{}" fill="none" stroke="{}" stroke-width="{}" stroke-linecap="{cap}" stroke-linejoin="round"{dash}{}/>"#,
+        path_data(path),
+        color.hex(),
+        number(stroke.width),
+        opacity("stroke-opacity", color)
+    );
+}
+
+/// A run of glyphs as a group labelled with its text, each glyph a `<use>` of its outline.
+fn write_text(out: &mut String, run: &TextRun) {
+    let units = text::units_per_em();
+    let _ = writeln!(
+        out,
+        r#"<g role="img" aria-label="{}" fill="{}"{}>"#,
+        crate::publish::html::escape(&run.text),
+        run.color.hex(),
+        opacity("fill-opacity", run.color)
+    );
+    for glyph in &run.glyphs {
+        if text::outline(glyph.font, glyph.id).is_none() {
+            continue;
+        }
+        let m = run.glyph_transform(glyph, units);
+        let _ = writeln!(
+            out,
+            r##"<use xlink:href="#{}" transform="matrix({} {} {} {} {} {})"/>"##,
+            glyph_name(glyph.font, glyph.id),
+            fine(m[0]),
+            fine(m[1]),
+            fine(m[2]),
+            fine(m[3]),
+            number(m[4]),
+            number(m[5])
+        );
+    }
+    out.push_str("</g>\n");
+}
+
+/// A picture as its own pixels in a PNG, each a flat square where viewers scale it.
+fn write_image(
+    out: &mut String,
+    (l, t, r, b): (f64, f64, f64, f64),
+    (width, height): (u32, u32),
+    rgb: &[u8],
+) {
+    let dpi = 100.0 * f64::from(width) / (r - l).max(f64::MIN_POSITIVE);
+    // Without a limit the encoder stops only on failing, and then the picture is left out.
+    let png = crate::encode::still::png(rgb, (width, height), dpi, Cancel::never());
+    if let Ok(png) = png {
+        let _ = writeln!(
+            out,
+            r#"<image x="{}" y="{}" width="{}" height="{}" preserveAspectRatio="none" image-rendering="optimizeSpeed" style="image-rendering:pixelated" xlink:href="data:image/png;base64,{}"/>"#,
+            number(l),
+            number(t),
+            number(r - l),
+            number(b - t),
+            base64(&png)
+        );
+    }
 }
 
 /// `bytes` in base64 (RFC 4648, padded), as a data: URL holds them.
