@@ -9,6 +9,7 @@ pub mod lzw;
 pub mod mp4;
 pub mod palette;
 pub mod pdf;
+mod pdf_fonts;
 pub mod raster;
 pub mod still;
 pub mod svg;
@@ -20,4 +21,14 @@ pub mod yuv;
 pub struct EncodeError {
     pub what: &'static str,
     pub reason: String,
+}
+
+/// Why no bytes came out: the encoder failed, or the [`crate::deadline::Cancel`] token
+/// stopped it.
+#[derive(Debug, thiserror::Error)]
+pub enum Stop {
+    #[error(transparent)]
+    Failed(#[from] EncodeError),
+    #[error(transparent)]
+    Cancelled(#[from] crate::deadline::Cancelled),
 }
