@@ -25,6 +25,22 @@
 //! `expr`, `arm`, `drive`, `ode`, `trajectory`,
 //! `model`, `scenario` (it builds the models it names), `analysis`, `simulate`, `publish`,
 //! `draw`, `encode`, `render`, `cli`.
+//!
+//! As a library, armsim draws without an output folder: [`draw_frame`] gives the arm at a
+//! time as an [`Rgba`] image, [`animation_frames`] an animation's frames in order, and
+//! [`draw_still`] any still output as a [`Figure`] that gives its PNG, SVG or PDF bytes and
+//! its warnings. [`render::render_scenario`] draws through them and writes the files, the
+//! manifest entries and the data files into a folder.
+//!
+//! ```
+//! use std::path::Path;
+//! let text = "duration = 1\n[[joints]]\nlength = 1\nmass = 1\nangle = 1\n\
+//!     [[outputs]]\nkind = \"phase\"\nfile = \"phase.svg\"\n";
+//! let scenario = armsim::scenario::Scenario::parse(text, Path::new("x.toml")).unwrap();
+//! let figure = armsim::draw_still(&scenario, &scenario.outputs[0]).unwrap();
+//! let svg = figure.bytes().unwrap();
+//! assert!(svg.starts_with(b"<svg"));
+//! ```
 
 pub mod analysis;
 pub mod arm;
@@ -45,3 +61,7 @@ pub mod render;
 pub mod scenario;
 pub mod simulate;
 pub mod trajectory;
+
+pub use render::api::{animation_frames, draw_frame, draw_still};
+pub use render::figure::Figure;
+pub use render::{RenderError, Rgba};

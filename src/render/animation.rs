@@ -24,7 +24,7 @@ use crate::scenario::{Animation, Format, Output};
 
 use super::run::{RunSample, arm_points, ghost_labels};
 use super::target::TargetPose;
-use super::{Artifact, Context, RenderError, pixel_size};
+use super::{Artifact, Context, Drawing, RenderError, Rgba, Sheet, pixel_size};
 
 /// Most frames drawn and compressed together; enough to keep every core busy.
 pub const BATCH: usize = 16;
@@ -164,12 +164,12 @@ pub struct AnimationPlan<'a> {
 
 impl<'a> AnimationPlan<'a> {
     pub fn new(
-        context: &Context<'_>,
+        drawing: &Drawing<'_>,
         index: usize,
         output: &'a Output,
         spec: &'a Animation,
     ) -> Self {
-        let scenario = context.scenario;
+        let scenario = drawing.scenario;
         let layout = super::arm_layout(
             output,
             scenario.arm.reach(),
@@ -185,6 +185,29 @@ impl<'a> AnimationPlan<'a> {
             batch: batch_len(size),
             target: spec.show_target.then(|| TargetPose::new(scenario)),
         }
+    }
+
+    /// The background every frame is drawn on, RGBA of its device pixels: the axes, the
+    /// title and the names of the faint arms, rasterized once.
+    pub fn background(&self, drawing: &Drawing<'_>) -> Result<Vec<u8>, RenderError> {
+        let scenario = drawing.scenario;
+        let output = self.output;
+        let canvas = super::canvas(output);
+        arm::draw_background(
+            &canvas,
+            &self.layout,
+            output.title.as_deref().or(scenario.title.as_deref()),
+            &ghost_labels(scenario, output.degrees),
+            self.spec.show_target,
+            &[],
+        )
+        .map_err(|e| drawing.failure(output, e))?;
+        let doing = || format!("drawing the background of {}", output.file.display());
+        Ok(
+            raster::render_until(&canvas.take(), output.scale, scenario.solver.deadline)
+                .ok_or_else(|| drawing.timed_out(doing()))?
+                .take(),
+        )
     }
 
     /// The most bytes of frame buffers its job holds: the background, the last frame
@@ -215,6 +238,26 @@ impl<'a> AnimationPlan<'a> {
     }
 }
 
+/// The frame of animation `output` at `t` (s) without its trail (which needs the samples
+/// before): the pose on the background, drawn as the animation draws its frames.
+pub fn frame_at(drawing: &Drawing<'_>, output: &Output, t: f64) -> Result<Rgba, RenderError> {
+    let crate::scenario::OutputKind::Animation(spec) = &output.kind else {
+        return Err(drawing.failure(output, "not an animation"));
+    };
+    let plan = AnimationPlan::new(drawing, 0, output, spec);
+    let mut data = plan.background(drawing)?;
+    let scenario = drawing.scenario;
+    let title = output.title.as_ref().or(scenario.title.as_ref()).cloned();
+    let sheet = Sheet::of(output);
+    let pose = super::frame::prepare(drawing, output, (t, spec.show_target), &sheet, title)?;
+    draw_pose_pixels(&mut data, plan.size, &plan.layout, &pose.pose());
+    Ok(Rgba {
+        width: plan.size.0,
+        height: plan.size.1,
+        data,
+    })
+}
+
 /// Most bytes of frame buffers that the animations rendered together hold: a scenario's
 /// animations are split into groups within it (each group one run of the simulation, which
 /// is deterministic, so every group sees the same samples), so memory does not grow with
@@ -239,13 +282,23 @@ pub fn groups(plans: &[AnimationPlan<'_>], budget: usize) -> Vec<std::ops::Range
     ranges
 }
 
+/// Where an animation's frames go: to its file, or to a callback, in order.
+pub enum Sink<'a> {
+    /// The file its output names, and its path (for messages).
+    File(AtomicFile, std::path::PathBuf),
+    /// Each frame as RGBA, as it would be encoded.
+    Frames(&'a mut (dyn FnMut(&Rgba) + 'a)),
+}
+
 /// The file an animation is written to, by its format.
-enum Writer {
+enum Writer<'a> {
     Gif(GifWriter<Hashing<AtomicFile>>),
     /// A `.png` file: an APNG.
     Apng(ApngWriter<Hashing<AtomicFile>>),
     /// A `.mp4` file: the coder, and the file its bytes go to at the end.
     Mp4(Box<Mp4Encoder>, AtomicFile),
+    /// Frames handed to a callback, not encoded.
+    Frames(&'a mut (dyn FnMut(&Rgba) + 'a)),
 }
 
 /// A frame compressed for its [`Writer`].
@@ -278,7 +331,9 @@ pub fn playback_seconds(output: &Output, spec: &Animation, fps: f64, end: f64, f
 pub struct AnimationJob<'a> {
     plan: AnimationPlan<'a>,
     background: Vec<u8>,
-    writer: Writer,
+    writer: Writer<'a>,
+    /// Where its file goes (its output's file for frames drawn in memory), for messages.
+    path: std::path::PathBuf,
     /// An MP4's background as the coder's picture, converted once.
     background_picture: Option<Yuv420>,
     batch: Vec<PoseData>,
@@ -295,35 +350,50 @@ pub struct AnimationJob<'a> {
 }
 
 impl<'a> AnimationJob<'a> {
-    pub fn start(context: &Context<'_>, plan: AnimationPlan<'a>) -> Result<Self, RenderError> {
-        let scenario = context.scenario;
-        let (output, spec, layout) = (plan.output, plan.spec, &plan.layout);
-        let canvas = super::canvas(output);
-        arm::draw_background(
-            &canvas,
-            layout,
-            output.title.as_deref().or(scenario.title.as_deref()),
-            &ghost_labels(scenario, output.degrees),
-            spec.show_target,
-            &[],
-        )
-        .map_err(|e| context.failure(output, e))?;
-        let doing = || format!("drawing the background of {}", output.file.display());
-        let background =
-            raster::render_until(&canvas.take(), output.scale, scenario.solver.deadline)
-                .ok_or_else(|| context.timed_out(doing()))?
-                .take();
-        let size = plan.size;
+    /// Starts the job: the background drawn, and the writer of `sink` ready.
+    pub fn start(
+        drawing: &Drawing<'_>,
+        plan: AnimationPlan<'a>,
+        sink: Sink<'a>,
+    ) -> Result<Self, RenderError> {
+        let background = plan.background(drawing)?;
+        let (writer, path) = match sink {
+            Sink::File(file, path) => (Self::writer(drawing, &plan, file)?, path),
+            Sink::Frames(on_frame) => (Writer::Frames(on_frame), plan.output.file.clone()),
+        };
+        let count = (drawing.scenario.frame_clock().count - 1) / plan.spec.every + 1;
+        Ok(Self {
+            batch: Vec::with_capacity(plan.batch),
+            background_picture: None,
+            plan,
+            background,
+            writer,
+            path,
+            previous: None,
+            spare: Vec::new(),
+            trail: VecDeque::new(),
+            frames: 0,
+            count,
+        })
+    }
+
+    /// The encoder of `plan`'s format writing to `file`.
+    fn writer(
+        drawing: &Drawing<'_>,
+        plan: &AnimationPlan<'a>,
+        file: AtomicFile,
+    ) -> Result<Writer<'a>, RenderError> {
+        let scenario = drawing.scenario;
+        let (output, spec, size) = (plan.output, plan.spec, plan.size);
         let count = (scenario.frame_clock().count - 1) / spec.every + 1;
         let delays = DelaySchedule::new(count, scenario.frame_clock().end() / spec.speed);
-        let file = AtomicFile::create_inside(context.folder, &context.folder.join(&output.file))?;
-        let writer = match output.format {
+        Ok(match output.format {
             Format::Mp4 => {
                 // Each frame lasts `every` frames of the run, played at `speed`.
                 let timing = Timing::new(scenario.fps * spec.speed / spec.every as f64);
                 let quality = spec.quality.unwrap_or(crate::scenario::DEFAULT_MP4_QUALITY);
                 let encoder = Mp4Encoder::new(size, timing, quality)
-                    .map_err(|e| context.failure(output, e))?;
+                    .map_err(|e| drawing.failure(output, e))?;
                 Writer::Mp4(Box::new(encoder), file)
             }
             Format::Png => Writer::Apng(
@@ -334,7 +404,7 @@ impl<'a> AnimationJob<'a> {
                     apng_delay(scenario.fps, spec),
                     100.0 * output.scale,
                 )
-                .map_err(|e| context.failure(output, e))?,
+                .map_err(|e| drawing.failure(output, e))?,
             ),
             _ => Writer::Gif(
                 GifWriter::new(
@@ -344,20 +414,8 @@ impl<'a> AnimationJob<'a> {
                     Palette::arm(),
                     delays,
                 )
-                .map_err(|e| context.failure(output, e))?,
+                .map_err(|e| drawing.failure(output, e))?,
             ),
-        };
-        Ok(Self {
-            batch: Vec::with_capacity(plan.batch),
-            background_picture: None,
-            plan,
-            background,
-            writer,
-            previous: None,
-            spare: Vec::new(),
-            trail: VecDeque::new(),
-            frames: 0,
-            count,
         })
     }
 
@@ -384,7 +442,7 @@ impl<'a> AnimationJob<'a> {
 
     pub fn push(
         &mut self,
-        context: &Context<'_>,
+        drawing: &Drawing<'_>,
         arm: &Arm,
         sample: &RunSample<'_>,
         progress: &(dyn Fn(u64) + Sync),
@@ -423,7 +481,7 @@ impl<'a> AnimationJob<'a> {
         };
         let trail = timed.into_iter().map(|(_, p)| p).collect();
         let target = self.plan.target.as_ref().map_or_else(Vec::new, |aim| {
-            aim.points(context.scenario, sample.t, sample.state)
+            aim.points(drawing.scenario, sample.t, sample.state)
         });
         self.batch.push(PoseData {
             points,
@@ -446,7 +504,7 @@ impl<'a> AnimationJob<'a> {
             target,
         });
         if self.batch.len() == self.plan.batch {
-            self.flush(context, progress)?;
+            self.flush(drawing, progress)?;
         }
         Ok(())
     }
@@ -454,7 +512,7 @@ impl<'a> AnimationJob<'a> {
     /// Draws and compresses the batch in parallel, then writes it in order.
     fn flush(
         &mut self,
-        context: &Context<'_>,
+        drawing: &Drawing<'_>,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<(), RenderError> {
         if self.batch.is_empty() {
@@ -486,8 +544,21 @@ impl<'a> AnimationJob<'a> {
                 }
                 draw_pose_pixels(rgba, size, layout, &pose.as_pose());
             });
+        if let Writer::Frames(on_frame) = &mut self.writer {
+            for (rgba, _) in images.iter_mut() {
+                let frame = Rgba {
+                    width: size.0,
+                    height: size.1,
+                    data: std::mem::take(rgba),
+                };
+                on_frame(&frame);
+                *rgba = frame.data;
+            }
+            self.batch_written(images, progress);
+            return Ok(());
+        }
         if let Writer::Mp4(encoder, _) = &mut self.writer {
-            let deadline = context.scenario.solver.deadline;
+            let deadline = drawing.scenario.solver.deadline;
             // Converted in parallel, coded in order; only where the pose was drawn does a
             // frame differ from the background.
             let base = self
@@ -500,7 +571,7 @@ impl<'a> AnimationJob<'a> {
                 .collect();
             for (i, picture) in pictures.iter().enumerate() {
                 if crate::deadline::Deadline::has_passed(deadline) {
-                    return Err(context.timed_out(format!(
+                    return Err(drawing.timed_out(format!(
                         "rendering {} (encoding frame {} of {})",
                         self.plan.output.file.display(),
                         self.frames + i as u64 + 1,
@@ -509,14 +580,14 @@ impl<'a> AnimationJob<'a> {
                 }
                 encoder
                     .write(picture)
-                    .map_err(|e| context.failure(self.plan.output, e))?;
+                    .map_err(|e| drawing.failure(self.plan.output, e))?;
             }
             self.batch_written(images, progress);
             return Ok(());
         }
         let previous = self.previous.as_ref();
         let dimensions = (size.0 as u16, size.1 as u16);
-        let deadline = context.scenario.solver.deadline;
+        let deadline = drawing.scenario.solver.deadline;
         let apng = matches!(self.writer, Writer::Apng(_));
         let frames: Vec<Option<Encoded>> = (0..images.len())
             .into_par_iter()
@@ -549,7 +620,7 @@ impl<'a> AnimationJob<'a> {
             .collect();
         for (i, frame) in frames.into_iter().enumerate() {
             let Some(frame) = frame else {
-                return Err(context.timed_out(format!(
+                return Err(drawing.timed_out(format!(
                     "rendering {} (encoding frame {} of {})",
                     self.plan.output.file.display(),
                     self.frames + i as u64 + 1,
@@ -565,7 +636,7 @@ impl<'a> AnimationJob<'a> {
                     "a frame of another format",
                 ))),
             };
-            written.map_err(|e| self.write_failure(context, e))?;
+            written.map_err(|e| self.write_failure(drawing, e))?;
         }
         self.batch_written(images, progress);
         Ok(())
@@ -585,13 +656,13 @@ impl<'a> AnimationJob<'a> {
         self.batch.clear();
     }
 
-    fn write_failure(&self, context: &Context<'_>, error: gif::EncodingError) -> RenderError {
+    fn write_failure(&self, drawing: &Drawing<'_>, error: gif::EncodingError) -> RenderError {
         match error {
             gif::EncodingError::Io(reason) => RenderError::Output(OutputError {
-                path: context.folder.join(&self.plan.output.file),
+                path: self.path.clone(),
                 reason,
             }),
-            other => context.failure(
+            other => drawing.failure(
                 self.plan.output,
                 EncodeError {
                     what: if matches!(self.writer, Writer::Apng(_)) {
@@ -605,13 +676,25 @@ impl<'a> AnimationJob<'a> {
         }
     }
 
+    /// Draws what is left of frames handed to a callback; gives how many there were.
+    pub fn finish_frames(
+        mut self,
+        drawing: &Drawing<'_>,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<u64, RenderError> {
+        self.flush(drawing, progress)?;
+        Ok(self.frames)
+    }
+
+    /// Writes what is left of the file, commits it, and gives its manifest entry.
     pub fn finish(
         mut self,
-        context: &Context<'_>,
+        publishing: &Context<'_>,
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Artifact, RenderError> {
-        self.flush(context, progress)?;
-        let path = context.folder.join(&self.plan.output.file);
+        let drawing = &publishing.drawing;
+        self.flush(drawing, progress)?;
+        let path = self.path.clone();
         let io_failure = |reason| {
             RenderError::Output(OutputError {
                 path: path.clone(),
@@ -624,20 +707,23 @@ impl<'a> AnimationJob<'a> {
             Writer::Mp4(encoder, file) => {
                 let video = encoder
                     .finish()
-                    .map_err(|e| context.failure(self.plan.output, e))?;
+                    .map_err(|e| drawing.failure(self.plan.output, e))?;
                 let mut hashing = Hashing::new(file);
                 hashing.write_all(&video).map_err(io_failure)?;
                 Ok(hashing)
+            }
+            Writer::Frames(_) => {
+                return Err(drawing.failure(self.plan.output, "its frames went to a callback"));
             }
         };
         let hashing = match finished {
             Ok(hashing) => hashing,
             Err(gif::EncodingError::Io(reason)) => return Err(io_failure(reason)),
-            Err(other) => return Err(context.failure(self.plan.output, other)),
+            Err(other) => return Err(drawing.failure(self.plan.output, other)),
         };
         let (mut file, bytes, digest) = hashing.finish();
         file.flush().map_err(io_failure)?;
         file.commit()?;
-        Ok(context.artifact(self.plan.output, bytes, digest, Some(self.frames)))
+        Ok(publishing.artifact(self.plan.output, bytes, digest, Some(self.frames)))
     }
 }

@@ -10,8 +10,8 @@ use crate::analysis::separatrix::in_view;
 use crate::deadline::percent;
 use crate::scenario::{Basins, Output, Phase};
 
-use super::figure::{Figure, basin_look};
-use super::{Context, RenderError, Rendered, Sheet};
+use super::figure::{Figure, Picture, basin_look};
+use super::{Drawing, RenderError, Sheet};
 
 /// A basin map and its trajectories computed for one sheet, ready to draw; refined to the
 /// device pixels of its plot on a sheet by [`Prepared::refine`].
@@ -23,8 +23,8 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    pub fn figure(&self) -> Figure<'_> {
-        Figure::Basins(
+    pub fn figure(&self) -> Picture<'_> {
+        Picture::Basins(
             &self.map,
             &self.portrait,
             self.title.as_deref(),
@@ -36,12 +36,12 @@ impl Prepared {
     /// figure will be drawn there with `output`'s fields), unless its cells are as fine.
     pub fn refine(
         &mut self,
-        context: &Context<'_>,
+        drawing: &Drawing<'_>,
         output: &Output,
         sheet: &Sheet,
     ) -> Result<(), RenderError> {
         self.refined = refined(
-            context,
+            drawing,
             output,
             sheet,
             &self.map,
@@ -52,38 +52,36 @@ impl Prepared {
     }
 }
 
-/// Computes and draws the basin map `spec` of `context`'s scenario.
-pub fn render(
-    context: &Context<'_>,
-    output: &Output,
-    spec: &Basins,
-) -> Result<Rendered, RenderError> {
-    let title = output.title.as_ref().or(context.scenario.title.as_ref());
+/// Computes and draws the basin map `spec` of `drawing`'s scenario, with its grid as a
+/// CSV beside it when it names a `data` file.
+pub fn draw(drawing: &Drawing<'_>, output: &Output, spec: &Basins) -> Result<Figure, RenderError> {
+    let title = output.title.as_ref().or(drawing.scenario.title.as_ref());
     let sheet = Sheet::of(output);
-    let mut prepared = prepare(context, output, spec, &sheet, title.cloned())?;
-    prepared.refine(context, output, &sheet)?;
-    let artifact = context.still(output, &prepared.figure())?;
-    let data = match &spec.data {
-        Some(data) => vec![context.data(data, basins::csv(&prepared.map).as_bytes())?],
-        None => Vec::new(),
-    };
-    Ok(Rendered { artifact, data })
+    let mut prepared = prepare(drawing, output, spec, &sheet, title.cloned())?;
+    prepared.refine(drawing, output, &sheet)?;
+    let mut figure = drawing.figure(output, &prepared.figure())?;
+    if let Some(data) = &spec.data {
+        figure
+            .data
+            .push((data.clone(), basins::csv(&prepared.map).into_bytes()));
+    }
+    Ok(figure)
 }
 
-/// Computes the basin map `spec` of `context`'s scenario, with its trajectories and
+/// Computes the basin map `spec` of `drawing`'s scenario, with its trajectories and
 /// separatrices, for `sheet` (at its device pixels), titled `title`.
 pub fn prepare(
-    context: &Context<'_>,
+    drawing: &Drawing<'_>,
     output: &Output,
     spec: &Basins,
     sheet: &Sheet,
     title: Option<String>,
 ) -> Result<Prepared, RenderError> {
-    let scenario = context.scenario;
+    let scenario = drawing.scenario;
     let done = AtomicU64::new(0);
     let cells = u64::from(spec.resolution.0) * u64::from(spec.resolution.1);
     let map = basin_map_counting(scenario, spec, &done).map_err(|e| {
-        context.stopped(e, || {
+        drawing.stopped(e, || {
             let done = done.load(Ordering::Relaxed);
             format!(
                 "computing the basin map {} ({} of {cells} cells done)",
@@ -109,7 +107,7 @@ pub fn prepare(
     };
     let (width, height) = sheet.pixels();
     let mut portrait = portrait_at(scenario, &plane, (f64::from(width), f64::from(height)))
-        .map_err(|e| context.stopped(e, plane_doing))?;
+        .map_err(|e| drawing.stopped(e, plane_doing))?;
     if spec.separatrices {
         let model = scenario.build_model();
         portrait.separatrices = in_view(
@@ -121,7 +119,7 @@ pub fn prepare(
         )
         .map_err(|_| {
             // Only the time limit stops them early.
-            context.timed_out(format!(
+            drawing.timed_out(format!(
                 "computing the separatrices of the basin map {}",
                 output.file.display()
             ))
@@ -138,7 +136,7 @@ pub fn prepare(
 /// The map at the device pixels its plot covers (laid out as the figure will be), unless
 /// its cells are already as fine.
 fn refined(
-    context: &Context<'_>,
+    drawing: &Drawing<'_>,
     output: &Output,
     sheet: &Sheet,
     map: &BasinMap,
@@ -158,10 +156,10 @@ fn refined(
         return Ok(None);
     }
     let done = AtomicU64::new(0);
-    basins::refine_counting(context.scenario, spec, &grid, &done)
+    basins::refine_counting(drawing.scenario, spec, &grid, &done)
         .map(Some)
         .map_err(|e| {
-            context.stopped(e, || {
+            drawing.stopped(e, || {
                 format!(
                     "refining the basin map {} to its {}×{} pixels ({} starts done)",
                     output.file.display(),

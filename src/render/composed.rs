@@ -13,8 +13,8 @@ use crate::draw::style;
 use crate::draw::text::{self, Align, Baseline};
 use crate::scenario::{Composed, Output, OutputKind};
 
-use super::figure::{Drawn, Figure};
-use super::{Context, RenderError, Rendered, Sheet};
+use super::figure::{Drawn, Figure, Picture};
+use super::{Drawing, RenderError, Sheet};
 
 /// One panel's figure data, prepared by its kind's room.
 enum Prepared {
@@ -27,7 +27,7 @@ enum Prepared {
 }
 
 impl Prepared {
-    fn figure(&self) -> Figure<'_> {
+    fn figure(&self) -> Picture<'_> {
         match self {
             Prepared::Phase(p) => p.figure(),
             Prepared::Basins(p) => p.figure(),
@@ -52,20 +52,89 @@ pub fn letter(k: usize) -> String {
     format!("({})", char::from(b'a' + (k % 26) as u8))
 }
 
-/// Composes the panels of `spec` into `output`.
-pub fn render(
-    context: &Context<'_>,
+/// The grid of a composed figure's cells, on whole device pixels.
+struct Grid {
+    /// Each panel's cell below its letter: left, top, right, bottom, px.
+    cells: Vec<(f64, f64, f64, f64)>,
+    /// The height of the letters' band above each cell, px (0 without letters).
+    band: f64,
+    rows: usize,
+    columns: usize,
+    scale: f64,
+    theme: style::Theme,
+}
+
+impl Grid {
+    /// The cells of `spec`'s panels on `sheet` below `top` px.
+    fn new(sheet: &Sheet, top: f64, spec: &Composed) -> Self {
+        let (width, height) = sheet.extent;
+        let (rows, columns) = (spec.layout.0 as usize, spec.layout.1 as usize);
+        let mut grid = Grid {
+            cells: Vec::new(),
+            band: 0.0,
+            rows,
+            columns,
+            scale: sheet.scale,
+            theme: sheet.theme,
+        };
+        let edges = |from: f64, to: f64, count: usize| -> Vec<f64> {
+            (0..=count)
+                .map(|i| {
+                    if i == count {
+                        to
+                    } else {
+                        grid.snap(from + (to - from) * i as f64 / count as f64)
+                    }
+                })
+                .collect()
+        };
+        let xs = edges(0.0, width, columns);
+        let ys = edges(top, height, rows);
+        // Room for the letters above the plots: a line and a gap.
+        let band = if spec.letters {
+            grid.snap(text::line_height(grid.theme.font) + grid.theme.gap)
+        } else {
+            0.0
+        };
+        grid.cells = (0..spec.panels.len())
+            .map(|k| {
+                let (r, c) = (k / columns, k % columns);
+                (xs[c], ys[r] + band, xs[c + 1], ys[r + 1])
+            })
+            .collect();
+        grid.band = band;
+        grid
+    }
+
+    /// `v` px on whole device pixels, so that every panel's pixels fall as they would alone.
+    fn snap(&self, v: f64) -> f64 {
+        (v * self.scale).round() / self.scale
+    }
+
+    /// The sheet of panel `k` standing `insets` in from its cell.
+    fn sheet(&self, k: usize, insets: &Insets) -> Sheet {
+        let (l, t, r, b) = self.cells[k];
+        Sheet {
+            extent: (
+                (r - l - insets[0] - insets[2]).max(1.0),
+                (b - t - insets[1] - insets[3]).max(1.0),
+            ),
+            scale: self.scale,
+            theme: self.theme,
+        }
+    }
+}
+
+/// Composes the panels of `spec` into `output`'s figure.
+pub fn draw(
+    drawing: &Drawing<'_>,
     output: &Output,
     spec: &Composed,
-) -> Result<Rendered, RenderError> {
+) -> Result<Figure, RenderError> {
     let sheet = Sheet::of(output);
     let theme = sheet.theme;
-    let scale = output.scale;
-    // On whole device pixels, so that every panel's pixels fall as they would alone.
-    let snap = |v: f64| (v * scale).round() / scale;
     let canvas = sheet.canvas();
     canvas.clear(style::BACKGROUND.into());
-    let (width, height) = sheet.extent;
     let top = match &output.title {
         Some(title) => {
             let below = crate::draw::axes::heading_or(
@@ -77,91 +146,79 @@ pub fn render(
                 &theme,
                 "title",
             );
-            // The cells' own padding stands below the title.
-            snap((below - theme.pad).max(0.0))
+            // The cells' own padding stands below the title, on a whole device pixel.
+            let scale = sheet.scale;
+            ((below - theme.pad).max(0.0) * scale).round() / scale
         }
         None => 0.0,
     };
     let mut left_out: Vec<String> = canvas.left_out().iter().map(|s| s.to_string()).collect();
-    let (rows, columns) = (spec.layout.0 as usize, spec.layout.1 as usize);
-    let edges = |from: f64, to: f64, count: usize| -> Vec<f64> {
-        (0..=count)
-            .map(|i| {
-                if i == count {
-                    to
-                } else {
-                    snap(from + (to - from) * i as f64 / count as f64)
-                }
-            })
-            .collect()
-    };
-    let xs = edges(0.0, width, columns);
-    let ys = edges(top, height, rows);
-    // Room for the letters above the plots: a line and a gap.
-    let band = if spec.letters {
-        snap(text::line_height(theme.font) + theme.gap)
-    } else {
-        0.0
-    };
-    let cells: Vec<(f64, f64, f64, f64)> = (0..spec.panels.len())
-        .map(|k| {
-            let (r, c) = (k / columns, k % columns);
-            (xs[c], ys[r] + band, xs[c + 1], ys[r + 1])
-        })
-        .collect();
+    let grid = Grid::new(&sheet, top, spec);
+    let (insets, drawn) = lay_out(drawing, output, spec, &grid)?;
+    let mut scene = canvas.take();
+    for (k, panel) in drawn.into_iter().enumerate() {
+        let file = drawing.scenario.outputs[spec.panels[k]].file.display();
+        left_out.extend(
+            panel
+                .left_out
+                .iter()
+                .map(|what| format!("{what} of {file}")),
+        );
+        let (l, t, _, _) = grid.cells[k];
+        scene.place(panel.scene, (l + insets[k][0], t + insets[k][1]));
+    }
+    if spec.letters {
+        for (k, &(l, t, _, _)) in grid.cells.iter().enumerate() {
+            let shaped = text::shape(&letter(k), theme.font);
+            scene
+                .items
+                .push(crate::draw::scene::Item::Text(shaped.place(
+                    (l + theme.pad, t - grid.band + theme.pad),
+                    Align::Start,
+                    Baseline::Top,
+                    0,
+                    style::INK.into(),
+                )));
+        }
+    }
+    drawing.warn_left_out(output, &left_out);
+    Ok(Figure::new(drawing, output, scene, output.title.as_deref()))
+}
+
+/// Each panel prepared for its cell and drawn where it finally stands: the insets that
+/// line the plots up, and the drawn panels.
+fn lay_out(
+    drawing: &Drawing<'_>,
+    output: &Output,
+    spec: &Composed,
+    grid: &Grid,
+) -> Result<(Vec<Insets>, Vec<Drawn>), RenderError> {
+    let unset: Insets = [0.0; 4];
     let mut prepared = Vec::with_capacity(spec.panels.len());
     for (k, &index) in spec.panels.iter().enumerate() {
-        let panel = &context.scenario.outputs[index];
-        let (l, t, r, b) = cells[k];
-        let cell = Sheet {
-            extent: ((r - l).max(1.0), (b - t).max(1.0)),
-            scale,
-            theme,
-        };
-        prepared.push(prepare(context, panel, &cell)?);
+        let panel = &drawing.scenario.outputs[index];
+        prepared.push(prepare(drawing, panel, &grid.sheet(k, &unset))?);
     }
-    let panel_sheet = |k: usize, insets: &Insets| -> Sheet {
-        let (l, t, r, b) = cells[k];
-        Sheet {
-            extent: (
-                (r - l - insets[0] - insets[2]).max(1.0),
-                (b - t - insets[1] - insets[3]).max(1.0),
-            ),
-            scale,
-            theme,
-        }
+    let draw = |prepared: &[Prepared], k: usize, insets: &Insets| {
+        draw_panel(drawing, output, spec, grid, &prepared[k], k, insets)
     };
-    let draw = |prepared: &[Prepared], k: usize, insets: &Insets| -> Result<Drawn, RenderError> {
-        let panel = &context.scenario.outputs[spec.panels[k]];
-        let panel_sheet = panel_sheet(k, insets);
-        // An arm's layout is its sheet's: laid out again on the panel's.
-        let relaid;
-        let ready = match &prepared[k] {
-            Prepared::Frame(arm) => {
-                relaid = Prepared::Frame(arm.on(&panel_sheet));
-                &relaid
-            }
-            Prepared::Strobe(strobe) => {
-                relaid = Prepared::Strobe(strobe.on(&panel_sheet));
-                &relaid
-            }
-            other => other,
-        };
-        ready
-            .figure()
-            .drawn_on(panel, &panel_sheet)
-            .map_err(|e| context.failure(output, format!("panel {}: {e}", panel.file.display())))
-    };
-    let mut insets: Vec<Insets> = vec![[0.0; 4]; cells.len()];
-    let mut drawn: Vec<Drawn> = (0..cells.len())
+    let count = grid.cells.len();
+    let mut insets: Vec<Insets> = vec![unset; count];
+    let mut drawn: Vec<Drawn> = (0..count)
         .map(|k| draw(&prepared, k, &insets[k]))
         .collect::<Result<_, _>>()?;
     for _ in 0..ROUNDS {
-        let wanted = lined_up(&cells, &insets, &drawn, (rows, columns), snap);
+        let wanted = lined_up(
+            &grid.cells,
+            &insets,
+            &drawn,
+            (grid.rows, grid.columns),
+            |v| grid.snap(v),
+        );
         if wanted == insets {
             break;
         }
-        for k in 0..cells.len() {
+        for k in 0..count {
             if wanted[k] != insets[k] {
                 insets[k] = wanted[k];
                 drawn[k] = draw(&prepared, k, &insets[k])?;
@@ -170,72 +227,75 @@ pub fn render(
     }
     // Basin maps refined at the device pixels of their plots where they finally stand
     // (the layout does not depend on the refinement, so lining up could use the cells).
-    for k in 0..cells.len() {
+    for k in 0..count {
         if let Prepared::Basins(map) = &mut prepared[k] {
-            let panel = &context.scenario.outputs[spec.panels[k]];
-            map.refine(context, panel, &panel_sheet(k, &insets[k]))?;
+            let panel = &drawing.scenario.outputs[spec.panels[k]];
+            map.refine(drawing, panel, &grid.sheet(k, &insets[k]))?;
             drawn[k] = draw(&prepared, k, &insets[k])?;
         }
     }
-    let mut scene = canvas.take();
-    for (k, panel) in drawn.into_iter().enumerate() {
-        let file = context.scenario.outputs[spec.panels[k]].file.display();
-        left_out.extend(
-            panel
-                .left_out
-                .iter()
-                .map(|what| format!("{what} of {file}")),
-        );
-        let (l, t, _, _) = cells[k];
-        scene.place(panel.scene, (l + insets[k][0], t + insets[k][1]));
-    }
-    if spec.letters {
-        for (k, &(l, t, _, _)) in cells.iter().enumerate() {
-            let shaped = text::shape(&letter(k), theme.font);
-            scene
-                .items
-                .push(crate::draw::scene::Item::Text(shaped.place(
-                    (l + theme.pad, t - band + theme.pad),
-                    Align::Start,
-                    Baseline::Top,
-                    0,
-                    style::INK.into(),
-                )));
+    Ok((insets, drawn))
+}
+
+/// Panel `k` of `output` drawn on its cell's sheet standing `insets` in.
+fn draw_panel(
+    drawing: &Drawing<'_>,
+    output: &Output,
+    spec: &Composed,
+    grid: &Grid,
+    prepared: &Prepared,
+    k: usize,
+    insets: &Insets,
+) -> Result<Drawn, RenderError> {
+    let panel = &drawing.scenario.outputs[spec.panels[k]];
+    let panel_sheet = grid.sheet(k, insets);
+    // An arm's layout is its sheet's: laid out again on the panel's.
+    let relaid;
+    let ready = match prepared {
+        Prepared::Frame(arm) => {
+            relaid = Prepared::Frame(arm.on(&panel_sheet));
+            &relaid
         }
-    }
-    context.warn_left_out(output, &left_out);
-    let artifact = context.write_still(output, scene, output.title.as_deref())?;
-    Ok(Rendered::alone(artifact))
+        Prepared::Strobe(strobe) => {
+            relaid = Prepared::Strobe(strobe.on(&panel_sheet));
+            &relaid
+        }
+        other => other,
+    };
+    ready
+        .figure()
+        .drawn_on(panel, &panel_sheet)
+        .map_err(|e| drawing.failure(output, format!("panel {}: {e}", panel.file.display())))
 }
 
 /// The data of `panel`'s figure for `sheet`, untitled (its letter names it).
-fn prepare(context: &Context<'_>, panel: &Output, sheet: &Sheet) -> Result<Prepared, RenderError> {
+fn prepare(drawing: &Drawing<'_>, panel: &Output, sheet: &Sheet) -> Result<Prepared, RenderError> {
     Ok(match &panel.kind {
         OutputKind::Phase(spec) => {
-            Prepared::Phase(super::phase::prepare(context, panel, spec, sheet, None)?)
+            Prepared::Phase(super::phase::prepare(drawing, panel, spec, sheet, None)?)
         }
         OutputKind::Basins(spec) => {
-            Prepared::Basins(super::basins::prepare(context, panel, spec, sheet, None)?)
+            Prepared::Basins(super::basins::prepare(drawing, panel, spec, sheet, None)?)
         }
         OutputKind::Sweep(spec) => {
-            Prepared::Sweep(super::sweep::prepare(context, panel, spec, None)?)
+            Prepared::Sweep(super::sweep::prepare(drawing, panel, spec, None)?)
         }
         OutputKind::Frame { t, show_target } => Prepared::Frame(super::frame::prepare(
-            context,
+            drawing,
             panel,
             (*t, *show_target),
             sheet,
             None,
         )?),
         OutputKind::Strobe(spec) => {
-            Prepared::Strobe(super::strobe::prepare(context, panel, spec, sheet, None)?)
+            Prepared::Strobe(super::strobe::prepare(drawing, panel, spec, sheet, None)?)
         }
         OutputKind::TimeSeries {
             panels,
             joints,
             span,
         } => Prepared::Series(super::pass::prepare_series(
-            context,
+            drawing,
             panel,
             (panels, joints, *span),
             sheet,
@@ -243,7 +303,7 @@ fn prepare(context: &Context<'_>, panel: &Output, sheet: &Sheet) -> Result<Prepa
         )?),
         // The scenario's check lets only stills be panels.
         OutputKind::Animation(_) | OutputKind::Figure(_) => {
-            return Err(context.failure(panel, "a panel must be a still"));
+            return Err(drawing.failure(panel, "a panel must be a still"));
         }
     })
 }

@@ -18,10 +18,12 @@ use crate::encode::{pdf, raster, still, svg};
 use crate::publish::output::{sha256, write_inside};
 use crate::scenario::{Format, Legend, Output, Panel};
 
-use super::{Artifact, Context, RenderError};
+use std::path::PathBuf;
+
+use super::{Context, Drawing, RenderError, Rendered};
 
 /// A still figure.
-pub enum Figure<'a> {
+pub enum Picture<'a> {
     Arm {
         layout: &'a ArmLayout,
         title: Option<&'a str>,
@@ -83,16 +85,16 @@ pub fn basin_look<'a>(output: &Output, title: Option<&'a str>) -> BasinLook<'a> 
     }
 }
 
-impl Figure<'_> {
+impl Picture<'_> {
     /// The title the figure is drawn with, if any (user text).
     pub fn title(&self) -> Option<&str> {
         match self {
-            Figure::Arm { title, .. }
-            | Figure::Strobe { title, .. }
-            | Figure::Phase(_, title)
-            | Figure::Basins(_, _, title, _)
-            | Figure::Series(_, _, title) => *title,
-            Figure::Sweep(_, look) => look.title,
+            Picture::Arm { title, .. }
+            | Picture::Strobe { title, .. }
+            | Picture::Phase(_, title)
+            | Picture::Basins(_, _, title, _)
+            | Picture::Series(_, _, title) => *title,
+            Picture::Sweep(_, look) => look.title,
         }
     }
 
@@ -114,7 +116,7 @@ impl Figure<'_> {
         let canvas = sheet.canvas();
         let legend = legend_place(output.legend);
         match self {
-            Figure::Arm {
+            Picture::Arm {
                 layout,
                 title,
                 ghosts,
@@ -131,13 +133,13 @@ impl Figure<'_> {
                 )?;
                 arm::draw_pose(&canvas, layout, pose);
             }
-            Figure::Strobe {
+            Picture::Strobe {
                 layout,
                 title,
                 ghosts,
                 picture,
             } => draw_strobe(&canvas, layout, *title, ghosts, picture)?,
-            Figure::Phase(portrait, title) => draw_phase(
+            Picture::Phase(portrait, title) => draw_phase(
                 &canvas,
                 portrait,
                 &PhaseLook {
@@ -147,7 +149,7 @@ impl Figure<'_> {
                     pi_ticks: output.pi_ticks,
                 },
             )?,
-            Figure::Basins(map, portrait, title, refined) => draw_basins(
+            Picture::Basins(map, portrait, title, refined) => draw_basins(
                 &canvas,
                 map,
                 *refined,
@@ -155,7 +157,7 @@ impl Figure<'_> {
                 &portrait.separatrices,
                 &basin_look(output, *title),
             )?,
-            Figure::Sweep(steps, look) => draw_sweep(
+            Picture::Sweep(steps, look) => draw_sweep(
                 &canvas,
                 steps,
                 &SweepLook {
@@ -163,7 +165,7 @@ impl Figure<'_> {
                     ..look.clone()
                 },
             )?,
-            Figure::Series(series, panels, title) => draw_series(
+            Picture::Series(series, panels, title) => draw_series(
                 &canvas,
                 series,
                 panels,
@@ -214,52 +216,164 @@ pub fn encode_until(
     }
 }
 
-impl Context<'_> {
-    /// Draws `figure` as the PNG, SVG or PDF `output` names and writes it.
-    /// The clock is read before drawing, before encoding and before writing.
-    pub fn still(&self, output: &Output, figure: &Figure<'_>) -> Result<Artifact, RenderError> {
-        let doing = || format!("drawing {}", output.file.display());
-        self.check_time(doing)?;
-        let (scene, left_out) = figure.drawn(output).map_err(|e| self.failure(output, e))?;
-        self.warn_left_out(output, &left_out);
-        self.write_still(output, scene, figure.title())
-    }
+/// A still drawn in memory ([`crate::draw_still`]): its scene, which gives the PNG, SVG or
+/// PDF bytes without an output folder, what the drawing left out for want of room, and
+/// the data files its kind writes beside it (a basin map's or a sweep's CSV).
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// Titled for the document: the figure's title, else its file's stem.
+    scene: Scene,
+    /// The legend's entries, as the manifest lists them.
+    legend: Vec<String>,
+    /// The format its output names, and how it is encoded.
+    format: Format,
+    scale: f64,
+    /// Whether its size was given in physical units (an SVG is then placed in points).
+    physical: bool,
+    file: PathBuf,
+    scenario_file: String,
+    deadline: Option<Deadline>,
+    /// Warnings noted while drawing it, with the index of the output each is about.
+    pub(crate) noted: Vec<(usize, String)>,
+    /// Files written beside it: path below the output folder, and bytes.
+    pub(crate) data: Vec<(PathBuf, Vec<u8>)>,
+}
 
-    /// Writes `scene` as the PNG, SVG or PDF `output` names, titled `title` (else by the
-    /// file's stem) for the document. The clock is read before encoding and writing.
-    pub fn write_still(
-        &self,
+impl Figure {
+    /// `scene` as `output`'s figure, titled `title` (else by the file's stem).
+    pub(crate) fn new(
+        drawing: &Drawing<'_>,
         output: &Output,
         mut scene: Scene,
         title: Option<&str>,
-    ) -> Result<Artifact, RenderError> {
-        let doing = || format!("drawing {}", output.file.display());
+    ) -> Self {
         scene.title = title.map(str::to_string).or_else(|| {
             output
                 .file
                 .file_stem()
                 .map(|stem| stem.to_string_lossy().into_owned())
         });
-        self.check_time(doing)?;
         let legend = std::mem::take(&mut scene.legend);
-        let encoding = || format!("drawing and encoding {}", output.file.display());
-        let bytes = if output.format == Format::Svg && output.physical.is_some() {
-            // Placed at the size asked for, not at the PNG's pixels read as 96 to the inch.
-            svg::svg_in_points(&scene, output.scale).into_bytes()
-        } else {
-            encode_until(
-                &scene,
-                output.format,
-                output.scale,
-                self.scenario.solver.deadline,
-            )
-            .map_err(|e| self.failure(output, e))?
-            .ok_or_else(|| self.timed_out(encoding()))?
+        Self {
+            scene,
+            legend,
+            format: output.format,
+            scale: output.scale,
+            physical: output.physical.is_some(),
+            file: output.file.clone(),
+            scenario_file: drawing.scenario.path.display().to_string(),
+            deadline: drawing.scenario.solver.deadline,
+            noted: Vec::new(),
+            data: Vec::new(),
+        }
+    }
+
+    /// The drawn scene, logical px.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The format its output's file names.
+    pub fn format(&self) -> Format {
+        self.format
+    }
+
+    /// The entries of its legend, in order (empty without one).
+    pub fn legend(&self) -> &[String] {
+        &self.legend
+    }
+
+    /// What the drawing left out for want of room and other notes about it, one line each
+    /// as `render` prints them (`x.toml: outputs[1]: legend left out: no room at 350×260`),
+    /// in output order.
+    pub fn warnings(&self) -> Vec<String> {
+        super::warning_lines(self.noted.clone())
+    }
+
+    /// The data files its kind writes beside it: path below the output folder, and bytes.
+    pub fn data(&self) -> &[(PathBuf, Vec<u8>)] {
+        &self.data
+    }
+
+    /// The bytes of the file its output names, as `render` writes them.
+    pub fn bytes(&self) -> Result<Vec<u8>, RenderError> {
+        self.encode(self.format)
+    }
+
+    /// The figure as a PNG (its device pixels, the output's dpi).
+    pub fn png(&self) -> Result<Vec<u8>, RenderError> {
+        self.encode(Format::Png)
+    }
+
+    /// The figure as an SVG.
+    pub fn svg(&self) -> Result<Vec<u8>, RenderError> {
+        self.encode(Format::Svg)
+    }
+
+    /// The figure as a PDF.
+    pub fn pdf(&self) -> Result<Vec<u8>, RenderError> {
+        self.encode(Format::Pdf)
+    }
+
+    /// The figure's bytes in `format` (a GIF or MP4 asked of a still is a PNG). The time
+    /// limit of its scenario is read before encoding and after.
+    pub fn encode(&self, format: Format) -> Result<Vec<u8>, RenderError> {
+        let limit = |doing: String| {
+            RenderError::TimedOut(crate::deadline::TimedOut {
+                file: self.scenario_file.clone(),
+                limit: self.deadline.map_or(std::time::Duration::ZERO, |d| d.limit),
+                doing,
+            })
         };
-        self.check_time(encoding)?;
+        let file = self.file.display();
+        if Deadline::has_passed(self.deadline) {
+            return Err(limit(format!("drawing {file}")));
+        }
+        let encoding = || format!("drawing and encoding {file}");
+        let bytes = if format == Format::Svg && self.physical {
+            // Placed at the size asked for, not at the PNG's pixels read as 96 to the inch.
+            svg::svg_in_points(&self.scene, self.scale).into_bytes()
+        } else {
+            encode_until(&self.scene, format, self.scale, self.deadline)
+                .map_err(|reason| RenderError::Artifact {
+                    file: self.scenario_file.clone(),
+                    output: file.to_string(),
+                    reason,
+                })?
+                .ok_or_else(|| limit(encoding()))?
+        };
+        if Deadline::has_passed(self.deadline) {
+            return Err(limit(encoding()));
+        }
+        Ok(bytes)
+    }
+}
+
+impl Drawing<'_> {
+    /// Draws `picture` as `output`'s figure, noting what it left out. The clock is read
+    /// before drawing.
+    pub fn figure(&self, output: &Output, picture: &Picture<'_>) -> Result<Figure, RenderError> {
+        let doing = || format!("drawing {}", output.file.display());
+        self.check_time(doing)?;
+        let (scene, left_out) = picture.drawn(output).map_err(|e| self.failure(output, e))?;
+        self.warn_left_out(output, &left_out);
+        Ok(Figure::new(self, output, scene, picture.title()))
+    }
+}
+
+impl Context<'_> {
+    /// Writes `figure` as the file `output` names, and its data files beside it, and gives
+    /// their manifest entries.
+    pub fn write_figure(&self, output: &Output, figure: Figure) -> Result<Rendered, RenderError> {
+        let bytes = figure.bytes()?;
         write_inside(self.folder, &self.folder.join(&output.file), &bytes)?;
         let mut artifact = self.artifact(output, bytes.len() as u64, sha256(&bytes), None);
-        artifact.legend = Some(legend);
-        Ok(artifact)
+        artifact.legend = Some(figure.legend);
+        let data = figure
+            .data
+            .iter()
+            .map(|(file, bytes)| self.data(file, bytes))
+            .collect::<Result<_, _>>()?;
+        Ok(Rendered { artifact, data })
     }
 }

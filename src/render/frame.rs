@@ -5,10 +5,10 @@ use crate::ode::SolverError;
 use crate::scenario::Output;
 use crate::trajectory::RunError;
 
-use super::figure::Figure;
+use super::figure::{Figure, Picture};
 use super::run::{arm_points, ghost_labels, state_at, variant_failure, variant_models};
 use super::target::TargetPose;
-use super::{Context, RenderError, Rendered, Sheet};
+use super::{Drawing, RenderError, Sheet};
 
 /// The arm at one time laid out on one sheet, ready to draw.
 #[derive(Clone)]
@@ -34,58 +34,63 @@ impl Prepared {
         }
     }
 
-    pub fn figure(&self) -> Figure<'_> {
-        Figure::Arm {
+    /// The arm's pose as an animation frame draws it (no trail).
+    pub fn pose(&self) -> ArmPose<'_> {
+        ArmPose {
+            points: &self.points,
+            trail: &[],
+            caption: &self.caption,
+            ghosts: &self.ghosts,
+            target: &self.target,
+            ..ArmPose::default()
+        }
+    }
+
+    pub fn figure(&self) -> Picture<'_> {
+        Picture::Arm {
             layout: &self.layout,
             title: self.title.as_deref(),
             ghosts: &self.labels,
-            pose: ArmPose {
-                points: &self.points,
-                trail: &[],
-                caption: &self.caption,
-                ghosts: &self.ghosts,
-                target: &self.target,
-                ..ArmPose::default()
-            },
+            pose: self.pose(),
         }
     }
 }
 
-/// Draws the arm of `context`'s scenario at `t` (s) as `output` asks, with the target pose
+/// Draws the arm of `drawing`'s scenario at `t` (s) as `output` asks, with the target pose
 /// when `show_target`.
-pub fn render(
-    context: &Context<'_>,
+pub fn draw(
+    drawing: &Drawing<'_>,
     output: &Output,
     t: f64,
     show_target: bool,
-) -> Result<Rendered, RenderError> {
-    let title = output.title.as_ref().or(context.scenario.title.as_ref());
+) -> Result<Figure, RenderError> {
+    let title = output.title.as_ref().or(drawing.scenario.title.as_ref());
     let prepared = prepare(
-        context,
+        drawing,
         output,
         (t, show_target),
         &Sheet::of(output),
         title.cloned(),
     )?;
-    Ok(Rendered::alone(context.still(output, &prepared.figure())?))
+    drawing.figure(output, &prepared.figure())
 }
 
-/// Simulates the arm of `context`'s scenario to `t` (s) and lays it out on `sheet`, titled
+/// Simulates the arm of `drawing`'s scenario to `t` (s) and lays it out on `sheet`, titled
 /// `title`, with the controllers' target pose when `show_target`.
 pub fn prepare(
-    context: &Context<'_>,
+    drawing: &Drawing<'_>,
     output: &Output,
     (t, show_target): (f64, bool),
     sheet: &Sheet,
     title: Option<String>,
 ) -> Result<Prepared, RenderError> {
-    let scenario = context.scenario;
+    let scenario = drawing.scenario;
     let layout = sheet.arm_layout(scenario.arm.reach(), title.as_deref());
     let model = scenario.build_model();
     let frame_doing = || format!("simulating the frame {}", output.file.display());
     let state =
         state_at(scenario, model.as_ref(), &scenario.initial_state(), t).map_err(|reason| {
-            context.stopped(
+            drawing.stopped(
                 RunError {
                     file: scenario.path.clone(),
                     reason,
@@ -102,7 +107,7 @@ pub fn prepare(
             t,
         )
         .map_err(|reason| match reason {
-            SolverError::TimedOut { .. } => context.timed_out(frame_doing()),
+            SolverError::TimedOut { .. } => drawing.timed_out(frame_doing()),
             reason => variant_failure(scenario, variant, reason),
         })?;
         ghosts.push(arm_points(&scenario.arm, &ghost));

@@ -1,13 +1,16 @@
 //! Render: takes a checked [`Scenario`] and an output folder, gives the scenario's
 //! `[[outputs]]` as files there and their manifest entries ([`Artifact`]). It runs the
 //! physics and the analyses, draws with [`crate::draw`], encodes with [`crate::encode`]
-//! and writes through [`crate::publish`]. [`scenario`] is a short dispatcher over the output
+//! and writes through [`crate::publish`]. Drawing needs no folder: [`api`] draws frames
+//! and stills in memory ([`Drawing`] is what that shares), and [`Context`] adds the folder
+//! and the manifest's names to write them. [`scenario`] is a short dispatcher over the output
 //! kinds: the animations ([`animation`]) and time series ([`series`]) share runs of the
 //! simulation ([`pass`], samples as [`run`] has them); each still kind has its own room
 //! ([`frame`], [`strobe`], [`phase`], [`basins`], [`sweep`]), drawn and encoded by [`figure`]. [`batch`]
 //! renders folders of scenarios in parallel, with shards, the manifest and the gallery.
 
 pub mod animation;
+pub mod api;
 pub mod basins;
 pub mod batch;
 pub mod composed;
@@ -151,6 +154,19 @@ pub fn arm_layout(output: &Output, reach: f64, title: Option<&str>) -> crate::dr
     crate::draw::arm::ArmLayout::sized(output.extent(), theme(output), output.scale, reach, title)
 }
 
+/// An image in memory: rows of 8-bit RGBA pixels, top row first, `4 × width` bytes a row.
+/// The pixels are tiny-skia's, premultiplied by alpha; an arm's frames are opaque
+/// everywhere, so they equal straight RGBA.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Rgba {
+    /// Width, device px.
+    pub width: u32,
+    /// Height, device px.
+    pub height: u32,
+    /// `width × height × 4` bytes: R, G, B, A of each pixel.
+    pub data: Vec<u8>,
+}
+
 /// What rendering one still output wrote: its own file and the data files beside it (a
 /// CSV, a sweep's jumps), if any.
 pub struct Rendered {
@@ -158,29 +174,23 @@ pub struct Rendered {
     pub data: Vec<Artifact>,
 }
 
-impl Rendered {
-    /// An output with no data file beside it.
-    pub fn alone(artifact: Artifact) -> Self {
+/// What drawing one scenario's figures shares, with no output folder: the scenario (and
+/// so its time limit) and the warnings its outputs note as they are drawn.
+pub struct Drawing<'a> {
+    pub scenario: &'a Scenario,
+    /// Warnings of the outputs drawn so far, with their output's index: what a figure
+    /// left out for want of room ([`Drawing::warn_left_out`]).
+    warnings: std::sync::Mutex<Vec<(usize, String)>>,
+}
+
+impl<'a> Drawing<'a> {
+    pub fn new(scenario: &'a Scenario) -> Self {
         Self {
-            artifact,
-            data: Vec::new(),
+            scenario,
+            warnings: Default::default(),
         }
     }
-}
 
-/// What every artifact of one scenario shares.
-pub struct Context<'a> {
-    pub scenario: &'a Scenario,
-    pub folder: &'a Path,
-    pub relative: &'a str,
-    /// The scenario file as manifests name it ([`crate::publish::manifest::scenario_name`]).
-    pub name: String,
-    /// Warnings of the outputs rendered so far, with their output's index: what a figure
-    /// left out for want of room ([`Context::warn_left_out`]).
-    pub warnings: std::sync::Mutex<Vec<(usize, String)>>,
-}
-
-impl Context<'_> {
     /// Where `output` stands in its scenario's outputs.
     fn index_of(&self, output: &Output) -> usize {
         self.scenario
@@ -190,13 +200,17 @@ impl Context<'_> {
             .unwrap_or(0)
     }
 
+    fn note(&self, index: usize, line: String) {
+        if let Ok(mut warnings) = self.warnings.lock() {
+            warnings.push((index, line));
+        }
+    }
+
     /// Notes a warning about `output` as one line: `scenarios/x.toml: outputs[1]: what`.
     pub fn warn(&self, output: &Output, what: &str) {
         let index = self.index_of(output);
         let line = format!("{}: outputs[{index}]: {what}", self.scenario.path.display());
-        if let Ok(mut warnings) = self.warnings.lock() {
-            warnings.push((index, line));
-        }
+        self.note(index, line);
     }
 
     /// Notes that `output`'s figure left out `left_out` (nothing if empty), as one line:
@@ -223,89 +237,16 @@ impl Context<'_> {
                 .collect::<Vec<_>>()
                 .join(", ")
         );
-        if let Ok(mut warnings) = self.warnings.lock() {
-            warnings.push((index, line));
-        }
+        self.note(index, line);
     }
 
-    /// The warnings noted so far, in output order.
-    pub fn take_warnings(&self) -> Vec<String> {
-        let mut warnings = self
-            .warnings
+    /// The warnings noted since the last call, each with its output's index, in the order
+    /// they were noted.
+    pub fn take_noted(&self) -> Vec<(usize, String)> {
+        self.warnings
             .lock()
             .map(|mut w| std::mem::take(&mut *w))
-            .unwrap_or_default();
-        warnings.sort_by_key(|(index, _)| *index);
-        // A panel drawn alone and in a figure may warn the same twice.
-        let mut seen = std::collections::HashSet::new();
-        warnings
-            .into_iter()
-            .map(|(_, line)| line)
-            .filter(|line| seen.insert(line.clone()))
-            .collect()
-    }
-
-    pub fn artifact(
-        &self,
-        output: &Output,
-        bytes: u64,
-        sha256: String,
-        frames: Option<u64>,
-    ) -> Artifact {
-        let file: Vec<String> = output
-            .file
-            .components()
-            .map(|c| c.as_os_str().to_string_lossy().into_owned())
-            .collect();
-        let (width, height) = pixel_size(output);
-        let duration = match (&output.kind, frames) {
-            (crate::scenario::OutputKind::Animation(spec), Some(frames)) => {
-                let clock = self.scenario.frame_clock();
-                Some(animation::playback_seconds(
-                    output,
-                    spec,
-                    clock.fps,
-                    clock.end(),
-                    frames,
-                ))
-            }
-            _ => None,
-        };
-        let quality = match &output.kind {
-            crate::scenario::OutputKind::Animation(spec) => spec.quality,
-            _ => None,
-        };
-        Artifact {
-            scenario: self.name.clone(),
-            kind: output.kind.name().to_string(),
-            path: format!("{}/{}", self.relative, file.join("/")),
-            bytes,
-            width,
-            height,
-            frames,
-            duration,
-            quality,
-            legend: None,
-            sha256,
-        }
-    }
-
-    /// The manifest entry of a data file written beside an output (`kind = "data"`, no
-    /// pixel size).
-    pub fn data_artifact(&self, file: &Path, bytes: &[u8]) -> Artifact {
-        let file: Vec<String> = file
-            .components()
-            .map(|c| c.as_os_str().to_string_lossy().into_owned())
-            .collect();
-        let path = format!("{}/{}", self.relative, file.join("/"));
-        Artifact::file(self.name.clone(), "data", path, bytes)
-    }
-
-    /// Writes a data file beside an output (making its folder, no link followed) and gives
-    /// its manifest entry.
-    pub fn data(&self, file: &Path, bytes: &[u8]) -> Result<Artifact, RenderError> {
-        crate::publish::output::write_inside(self.folder, &self.folder.join(file), bytes)?;
-        Ok(self.data_artifact(file, bytes))
+            .unwrap_or_default()
     }
 
     /// The time limit ran out while `doing` ("computing the basin map b.png (41 % of …)").
@@ -352,5 +293,92 @@ impl Context<'_> {
             output: output.file.display().to_string(),
             reason: reason.to_string(),
         }
+    }
+}
+
+/// Warning lines in output order, each once (a panel drawn alone and in a figure may warn
+/// the same twice), from `(output index, line)` pairs in the order they were noted.
+pub fn warning_lines(mut noted: Vec<(usize, String)>) -> Vec<String> {
+    noted.sort_by_key(|(index, _)| *index);
+    let mut seen = std::collections::HashSet::new();
+    noted
+        .into_iter()
+        .map(|(_, line)| line)
+        .filter(|line| seen.insert(line.clone()))
+        .collect()
+}
+
+/// What publishing one scenario's artifacts shares: the drawing, and the output folder and
+/// the names its manifest entries take.
+pub struct Context<'a> {
+    pub drawing: Drawing<'a>,
+    pub folder: &'a Path,
+    pub relative: &'a str,
+    /// The scenario file as manifests name it ([`crate::publish::manifest::scenario_name`]).
+    pub name: String,
+}
+
+impl Context<'_> {
+    pub fn artifact(
+        &self,
+        output: &Output,
+        bytes: u64,
+        sha256: String,
+        frames: Option<u64>,
+    ) -> Artifact {
+        let file: Vec<String> = output
+            .file
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect();
+        let (width, height) = pixel_size(output);
+        let duration = match (&output.kind, frames) {
+            (crate::scenario::OutputKind::Animation(spec), Some(frames)) => {
+                let clock = self.drawing.scenario.frame_clock();
+                Some(animation::playback_seconds(
+                    output,
+                    spec,
+                    clock.fps,
+                    clock.end(),
+                    frames,
+                ))
+            }
+            _ => None,
+        };
+        let quality = match &output.kind {
+            crate::scenario::OutputKind::Animation(spec) => spec.quality,
+            _ => None,
+        };
+        Artifact {
+            scenario: self.name.clone(),
+            kind: output.kind.name().to_string(),
+            path: format!("{}/{}", self.relative, file.join("/")),
+            bytes,
+            width,
+            height,
+            frames,
+            duration,
+            quality,
+            legend: None,
+            sha256,
+        }
+    }
+
+    /// The manifest entry of a data file written beside an output (`kind = "data"`, no
+    /// pixel size).
+    pub fn data_artifact(&self, file: &Path, bytes: &[u8]) -> Artifact {
+        let file: Vec<String> = file
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect();
+        let path = format!("{}/{}", self.relative, file.join("/"));
+        Artifact::file(self.name.clone(), "data", path, bytes)
+    }
+
+    /// Writes a data file beside an output (making its folder, no link followed) and gives
+    /// its manifest entry.
+    pub fn data(&self, file: &Path, bytes: &[u8]) -> Result<Artifact, RenderError> {
+        crate::publish::output::write_inside(self.folder, &self.folder.join(file), bytes)?;
+        Ok(self.data_artifact(file, bytes))
     }
 }

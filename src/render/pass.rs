@@ -4,28 +4,24 @@
 //! time series ride along with the first.
 
 use crate::ode::SolverError;
-use crate::scenario::{OutputKind, Scenario};
+use crate::publish::output::AtomicFile;
+use crate::scenario::{Output, OutputKind};
 use crate::trajectory::{RunError, Trajectory};
 
-use super::animation::{AnimationJob, AnimationPlan, budgets, groups};
-use super::figure::Figure;
+use super::animation::{AnimationJob, AnimationPlan, Sink, budgets, groups};
+use super::figure::{Figure, Picture};
 use super::run::{RunSample, variant_failure, variant_models};
 use super::series::SeriesJob;
-use super::{Artifact, Context, RenderError};
+use super::{Artifact, Context, Drawing, RenderError, Rgba};
 
-/// Renders every animation and time series of `context`'s scenario into its place in
-/// `artifacts` (indexed like the scenario's outputs).
-pub fn render_moving(
-    context: &Context<'_>,
-    artifacts: &mut [Option<Artifact>],
-    progress: &(dyn Fn(u64) + Sync),
-) -> Result<(), RenderError> {
-    let scenario = context.scenario;
+/// The plans of every animation of `drawing`'s scenario and the jobs of every time series.
+fn moving<'a>(drawing: &Drawing<'a>) -> (Vec<AnimationPlan<'a>>, Vec<SeriesJob<'a>>) {
+    let scenario = drawing.scenario;
     let mut plans = Vec::new();
     let mut series = Vec::new();
     for (i, output) in scenario.outputs.iter().enumerate() {
         match &output.kind {
-            OutputKind::Animation(spec) => plans.push(AnimationPlan::new(context, i, output, spec)),
+            OutputKind::Animation(spec) => plans.push(AnimationPlan::new(drawing, i, output, spec)),
             OutputKind::TimeSeries {
                 panels,
                 joints,
@@ -34,49 +30,116 @@ pub fn render_moving(
             _ => {}
         }
     }
-    // Animations in groups whose frame buffers fit in GROUP_BYTES, one run of the
-    // simulation per group (the time series ride along with the first).
-    let mut passes = groups(&plans, budgets().1);
+    (plans, series)
+}
+
+/// Animations in groups whose frame buffers fit in GROUP_BYTES, one run of the simulation
+/// per group (the time series ride along with the first).
+fn passes(plans: &[AnimationPlan<'_>], series: &[SeriesJob<'_>]) -> Vec<std::ops::Range<usize>> {
+    let mut passes = groups(plans, budgets().1);
     if passes.is_empty() && !series.is_empty() {
         passes.push(0..0);
     }
-    for (pass, range) in passes.into_iter().enumerate() {
-        let mut animations = plans[range]
-            .iter()
-            .map(|plan| AnimationJob::start(context, plan.clone()))
-            .collect::<Result<Vec<_>, _>>()?;
+    passes
+}
+
+/// Renders every animation and time series of `context`'s scenario into its place in
+/// `artifacts` (indexed like the scenario's outputs).
+pub fn render_moving(
+    context: &Context<'_>,
+    artifacts: &mut [Option<Artifact>],
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<(), RenderError> {
+    let drawing = &context.drawing;
+    let scenario = drawing.scenario;
+    let (plans, mut series) = moving(drawing);
+    for (pass, range) in passes(&plans, &series).into_iter().enumerate() {
+        let mut animations = Vec::with_capacity(range.len());
+        for plan in &plans[range] {
+            let path = context.folder.join(&plan.output.file);
+            let file = AtomicFile::create_inside(context.folder, &path)?;
+            animations.push(AnimationJob::start(
+                drawing,
+                plan.clone(),
+                Sink::File(file, path),
+            )?);
+        }
         let riding: &mut [SeriesJob<'_>] = if pass == 0 { &mut series } else { &mut [] };
-        run(scenario, context, &plans, &mut animations, riding, progress)?;
+        run(drawing, &plans, &mut animations, riding, progress)?;
         for job in animations {
             let index = job.index();
             let file = job.output().file.display().to_string();
             artifacts[index] = Some(
                 job.finish(context, progress)
-                    .map_err(|e| context.stopped(e, || format!("encoding {file}")))?,
+                    .map_err(|e| drawing.stopped(e, || format!("encoding {file}")))?,
             );
         }
     }
     for job in series {
         let title = job.output.title.as_deref().or(scenario.title.as_deref());
-        let figure = Figure::Series(&job.data, job.panels, title);
-        artifacts[job.index] = Some(context.still(job.output, &figure)?);
+        let figure = drawing.figure(job.output, &Picture::Series(&job.data, job.panels, title))?;
+        artifacts[job.index] = Some(context.write_figure(job.output, figure)?.artifact);
         progress(1);
     }
     Ok(())
 }
 
-/// A time series of `context`'s scenario collected for `sheet` (a panel of a composed
+/// The time series `output` of `drawing`'s scenario drawn alone, sampled as
+/// [`render_moving`] samples it (every animation and time series asking), so that its
+/// bytes are those of the file `render_moving` writes.
+pub fn series_figure(drawing: &Drawing<'_>, output: &Output) -> Result<Figure, RenderError> {
+    let (plans, mut series) = moving(drawing);
+    run(drawing, &plans, &mut [], &mut series, &|_| {})?;
+    let job = series
+        .into_iter()
+        .find(|job| std::ptr::eq(job.output, output))
+        .ok_or_else(|| drawing.failure(output, "not a time series of its scenario"))?;
+    let title = output
+        .title
+        .as_deref()
+        .or(drawing.scenario.title.as_deref());
+    drawing.figure(output, &Picture::Series(&job.data, job.panels, title))
+}
+
+/// Hands each frame of animation `output` of `drawing`'s scenario to `on_frame` in order,
+/// as RGBA, sampled as [`render_moving`] samples it (so each equals the frame encoded in
+/// its file); gives how many frames there were.
+pub fn frames(
+    drawing: &Drawing<'_>,
+    output: &Output,
+    on_frame: &mut dyn FnMut(&Rgba),
+) -> Result<u64, RenderError> {
+    let (plans, mut series) = moving(drawing);
+    let Some(at) = plans
+        .iter()
+        .position(|plan| std::ptr::eq(plan.output, output))
+    else {
+        return Err(drawing.failure(output, "not an animation of its scenario"));
+    };
+    // The time series ride along with the first group, and ask for samples there.
+    let first = passes(&plans, &series)
+        .first()
+        .is_some_and(|range| range.contains(&at));
+    let riding: &mut [SeriesJob<'_>] = if first { &mut series } else { &mut [] };
+    let job = AnimationJob::start(drawing, plans[at].clone(), Sink::Frames(on_frame))?;
+    let mut animations = [job];
+    run(drawing, &plans, &mut animations, riding, &|_| {})?;
+    let [job] = animations;
+    job.finish_frames(drawing, &|_| {})
+}
+
+/// A time series of `drawing`'s scenario collected for `sheet` (a panel of a composed
 /// figure) by a run of its own, titled `title`: the shared runs of [`render_moving`] are
 /// over by the time composed figures are drawn, and one more run of the simulation costs
 /// far less than keeping every time series' samples at every panel's size.
 pub fn prepare_series(
-    context: &Context<'_>,
+    drawing: &Drawing<'_>,
     output: &crate::scenario::Output,
     (panels, joints, span): (&[crate::scenario::Panel], &[usize], Option<(f64, f64)>),
     sheet: &super::Sheet,
     title: Option<String>,
 ) -> Result<super::series::Prepared, RenderError> {
-    let scenario = context.scenario;
+    let scenario = drawing.scenario;
     let index = scenario
         .outputs
         .iter()
@@ -85,7 +148,7 @@ pub fn prepare_series(
     let job =
         SeriesJob::new(index, output, panels, joints, span, scenario).for_columns(sheet.pixels().0);
     let mut jobs = [job];
-    run(scenario, context, &[], &mut [], &mut jobs, &|_| {})?;
+    run(drawing, &[], &mut [], &mut jobs, &|_| {})?;
     let [job] = jobs;
     Ok(super::series::Prepared {
         data: job.data,
@@ -100,13 +163,13 @@ pub fn prepare_series(
 /// Every animation's plan is asked how to sample, those with a job or not, so that each
 /// group of jobs sees the very same samples. The clock is read on every frame.
 fn run(
-    scenario: &Scenario,
-    context: &Context<'_>,
+    drawing: &Drawing<'_>,
     plans: &[AnimationPlan<'_>],
     animations: &mut [AnimationJob<'_>],
     series: &mut [SeriesJob<'_>],
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<(), RenderError> {
+    let scenario = drawing.scenario;
     let names: Vec<String> = animations
         .iter()
         .map(|job| job.output().file.display().to_string())
@@ -145,7 +208,7 @@ fn run(
     let arm_length = 2 * scenario.joints.len();
     let mut previous = y0.clone();
     for k in 0..clock.count {
-        context.check_time(|| doing(k))?;
+        drawing.check_time(|| doing(k))?;
         let t_k = clock.time(k);
         let between = if k == 0 {
             1
@@ -171,14 +234,14 @@ fn run(
             };
             for ((variant, run), state) in variant_runs.iter_mut().zip(&mut variant_states) {
                 let sampled = run.state_at(t).map_err(|reason| match reason {
-                    SolverError::TimedOut { .. } => context.timed_out(doing(k)),
+                    SolverError::TimedOut { .. } => drawing.timed_out(doing(k)),
                     reason => variant_failure(scenario, variant, reason),
                 })?;
                 state.clear();
                 state.extend_from_slice(sampled);
             }
             let full = own.state_at(t).map_err(|reason| {
-                context.stopped(
+                drawing.stopped(
                     RunError {
                         file: scenario.path.clone(),
                         reason,
@@ -194,8 +257,8 @@ fn run(
                 frame,
             };
             for job in animations.iter_mut() {
-                job.push(context, arm, &sample, progress)
-                    .map_err(|e| context.stopped(e, || doing(k)))?;
+                job.push(drawing, arm, &sample, progress)
+                    .map_err(|e| drawing.stopped(e, || doing(k)))?;
             }
             // What the jobs hold after a batch is what they held while drawing it.
             #[cfg(test)]

@@ -4,8 +4,8 @@
 use crate::analysis::phase::{PhasePortrait, portrait_at};
 use crate::scenario::{Output, Phase};
 
-use super::figure::Figure;
-use super::{Context, RenderError, Rendered, Sheet};
+use super::figure::{Figure, Picture};
+use super::{Drawing, RenderError, Sheet};
 
 /// A phase portrait computed for one sheet, ready to draw.
 pub struct Prepared {
@@ -14,15 +14,15 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    pub fn figure(&self) -> Figure<'_> {
-        Figure::Phase(&self.portrait, self.title.as_deref())
+    pub fn figure(&self) -> Picture<'_> {
+        Picture::Phase(&self.portrait, self.title.as_deref())
     }
 }
 
-/// Computes the phase portrait `spec` of `context`'s scenario for `sheet` (its field and
+/// Computes the phase portrait `spec` of `drawing`'s scenario for `sheet` (its field and
 /// curves at the sheet's device pixels), titled `title`.
 pub fn prepare(
-    context: &Context<'_>,
+    drawing: &Drawing<'_>,
     output: &Output,
     spec: &Phase,
     sheet: &Sheet,
@@ -30,22 +30,22 @@ pub fn prepare(
 ) -> Result<Prepared, RenderError> {
     let (width, height) = sheet.pixels();
     let portrait = portrait_at(
-        context.scenario,
+        drawing.scenario,
         spec,
         (f64::from(width), f64::from(height)),
     )
     .map_err(|e| {
-        context.stopped(e, || {
+        drawing.stopped(e, || {
             format!("computing the phase plane {}", output.file.display())
         })
     })?;
-    warn_rotations_out_of_view(context, output, &portrait);
+    warn_rotations_out_of_view(drawing, output, &portrait);
     Ok(Prepared { portrait, title })
 }
 
 /// A steady rotation the trajectories end in but that runs above or below the view is
 /// named, with its speeds, in a warning: the figure cannot show it or its legend entry.
-fn warn_rotations_out_of_view(context: &Context<'_>, output: &Output, portrait: &PhasePortrait) {
+fn warn_rotations_out_of_view(drawing: &Drawing<'_>, output: &Output, portrait: &PhasePortrait) {
     let (low, high) = portrait.spec.omega;
     let (low, high) = (low.min(high), low.max(high));
     for (rotation, turn) in &portrait.rotations {
@@ -57,7 +57,7 @@ fn warn_rotations_out_of_view(context: &Context<'_>, output: &Output, portrait: 
             continue;
         }
         let n = crate::numbers::significant;
-        context.warn(
+        drawing.warn(
             output,
             &format!(
                 "steady rotation (T = {} s, θ̇ {} to {} rad/s) is outside omega = [{}, {}]: \
@@ -72,13 +72,9 @@ fn warn_rotations_out_of_view(context: &Context<'_>, output: &Output, portrait: 
     }
 }
 
-/// Computes and draws the phase portrait `spec` of `context`'s scenario.
-pub fn render(
-    context: &Context<'_>,
-    output: &Output,
-    spec: &Phase,
-) -> Result<Rendered, RenderError> {
-    let title = output.title.as_ref().or(context.scenario.title.as_ref());
-    let prepared = prepare(context, output, spec, &Sheet::of(output), title.cloned())?;
-    Ok(Rendered::alone(context.still(output, &prepared.figure())?))
+/// Computes and draws the phase portrait `spec` of `drawing`'s scenario.
+pub fn draw(drawing: &Drawing<'_>, output: &Output, spec: &Phase) -> Result<Figure, RenderError> {
+    let title = output.title.as_ref().or(drawing.scenario.title.as_ref());
+    let prepared = prepare(drawing, output, spec, &Sheet::of(output), title.cloned())?;
+    drawing.figure(output, &prepared.figure())
 }

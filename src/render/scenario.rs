@@ -1,10 +1,11 @@
-//! One scenario's outputs: the animations and time series from shared runs of the
-//! simulation ([`super::pass`]), then each still by its kind's own room.
+//! One scenario's outputs written to its folder: the animations and time series from
+//! shared runs of the simulation ([`super::pass`]), then each still drawn in memory by its
+//! kind's own room ([`super::api::still`]) and written with its data files.
 
 use crate::publish::output::{OutputError, remove_stale_parts};
 use crate::scenario::{OutputKind, Scenario};
 
-use super::{Artifact, Context, RenderError};
+use super::{Artifact, Context, Drawing, RenderError};
 
 /// Renders every output of `scenario` into `folder`; `progress` is told of each frame or
 /// still done. `relative` is the folder's name in the manifest's paths.
@@ -30,11 +31,10 @@ pub fn render_scenario_warned(
     // CSV files written beside figures (basin maps' `data`).
     let mut data_artifacts = Vec::new();
     let context = Context {
-        scenario,
+        drawing: Drawing::new(scenario),
         folder,
         relative,
         name: crate::publish::manifest::scenario_name(&scenario.path),
-        warnings: Default::default(),
     };
     for output in &scenario.outputs {
         let path = folder.join(&output.file);
@@ -50,18 +50,17 @@ pub fn render_scenario_warned(
         remove_stale_parts(&path);
     }
     super::pass::render_moving(&context, &mut artifacts, progress)?;
+    let mut warnings = context.drawing.take_noted();
     for (i, output) in scenario.outputs.iter().enumerate() {
-        let rendered = match &output.kind {
-            OutputKind::Animation(_) | OutputKind::TimeSeries { .. } => continue,
-            OutputKind::Frame { t, show_target } => {
-                super::frame::render(&context, output, *t, *show_target)?
-            }
-            OutputKind::Basins(spec) => super::basins::render(&context, output, spec)?,
-            OutputKind::Sweep(spec) => super::sweep::render(&context, output, spec)?,
-            OutputKind::Strobe(spec) => super::strobe::render(&context, output, spec)?,
-            OutputKind::Phase(spec) => super::phase::render(&context, output, spec)?,
-            OutputKind::Figure(spec) => super::composed::render(&context, output, spec)?,
-        };
+        if matches!(
+            output.kind,
+            OutputKind::Animation(_) | OutputKind::TimeSeries { .. }
+        ) {
+            continue;
+        }
+        let figure = super::api::still(&context.drawing, output)?;
+        warnings.extend(figure.noted.iter().cloned());
+        let rendered = context.write_figure(output, figure)?;
         artifacts[i] = Some(rendered.artifact);
         data_artifacts.extend(rendered.data);
         progress(1);
@@ -71,7 +70,7 @@ pub fn render_scenario_warned(
         .flatten()
         .chain(data_artifacts)
         .collect();
-    Ok((artifacts, context.take_warnings()))
+    Ok((artifacts, super::warning_lines(warnings)))
 }
 
 /// How much progress `render_scenario` reports for `scenario`.

@@ -17,8 +17,8 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    pub fn figure(&self) -> super::figure::Figure<'_> {
-        super::figure::Figure::Series(&self.data, &self.panels, self.title.as_deref())
+    pub fn figure(&self) -> super::figure::Picture<'_> {
+        super::figure::Picture::Series(&self.data, &self.panels, self.title.as_deref())
     }
 }
 

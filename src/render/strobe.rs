@@ -8,9 +8,9 @@ use crate::ode::SolverError;
 use crate::scenario::{Output, Scenario, Strobe};
 use crate::trajectory::{RunError, Trajectory};
 
-use super::figure::Figure;
+use super::figure::{Figure, Picture};
 use super::run::{arm_points, ghost_labels, variant_failure, variant_models};
-use super::{Context, RenderError, Rendered, Sheet};
+use super::{Drawing, RenderError, Sheet};
 
 /// Points of the tip's path over the window.
 const PATH_SAMPLES: usize = 2000;
@@ -121,8 +121,8 @@ impl Prepared {
         }
     }
 
-    pub fn figure(&self) -> Figure<'_> {
-        Figure::Strobe {
+    pub fn figure(&self) -> Picture<'_> {
+        Picture::Strobe {
             layout: &self.layout,
             title: self.title.as_deref(),
             ghosts: &self.labels,
@@ -131,32 +131,28 @@ impl Prepared {
     }
 }
 
-/// Draws `spec`'s poses of `context`'s scenario as `output` asks.
-pub fn render(
-    context: &Context<'_>,
-    output: &Output,
-    spec: &Strobe,
-) -> Result<Rendered, RenderError> {
-    let title = output.title.as_ref().or(context.scenario.title.as_ref());
-    let prepared = prepare(context, output, spec, &Sheet::of(output), title.cloned())?;
-    Ok(Rendered::alone(context.still(output, &prepared.figure())?))
+/// Draws `spec`'s poses of `drawing`'s scenario as `output` asks.
+pub fn draw(drawing: &Drawing<'_>, output: &Output, spec: &Strobe) -> Result<Figure, RenderError> {
+    let title = output.title.as_ref().or(drawing.scenario.title.as_ref());
+    let prepared = prepare(drawing, output, spec, &Sheet::of(output), title.cloned())?;
+    drawing.figure(output, &prepared.figure())
 }
 
-/// Samples `spec`'s poses of `context`'s scenario and lays them out on `sheet`, titled
+/// Samples `spec`'s poses of `drawing`'s scenario and lays them out on `sheet`, titled
 /// `title`.
 pub fn prepare(
-    context: &Context<'_>,
+    drawing: &Drawing<'_>,
     output: &Output,
     spec: &Strobe,
     sheet: &Sheet,
     title: Option<String>,
 ) -> Result<Prepared, RenderError> {
-    let scenario = context.scenario;
+    let scenario = drawing.scenario;
     let doing = || format!("simulating the strobe {}", output.file.display());
     let model = scenario.build_model();
     let own =
         sample(scenario, model.as_ref(), &scenario.initial_state(), spec).map_err(|reason| {
-            context.stopped(
+            drawing.stopped(
                 RunError {
                     file: scenario.path.clone(),
                     reason,
@@ -173,7 +169,7 @@ pub fn prepare(
             spec,
         )
         .map_err(|reason| match reason {
-            SolverError::TimedOut { .. } => context.timed_out(doing()),
+            SolverError::TimedOut { .. } => drawing.timed_out(doing()),
             reason => variant_failure(scenario, variant, reason),
         })?;
         ghosts.push(ghost);

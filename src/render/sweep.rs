@@ -8,8 +8,8 @@ use crate::draw::legend::LegendPlace;
 use crate::draw::sweep::SweepLook;
 use crate::scenario::{Output, Parameter, Scenario, Sweep};
 
-use super::figure::Figure;
-use super::{Context, RenderError, Rendered};
+use super::figure::{Figure, Picture};
+use super::{Drawing, RenderError};
 
 /// A sweep's steps and labels, ready to draw.
 pub struct Prepared {
@@ -21,8 +21,8 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    pub fn figure(&self) -> Figure<'_> {
-        Figure::Sweep(
+    pub fn figure(&self) -> Picture<'_> {
+        Picture::Sweep(
             &self.steps,
             SweepLook {
                 title: self.title.as_deref(),
@@ -35,38 +35,34 @@ impl Prepared {
     }
 }
 
-/// Runs and draws the sweep `spec` of `context`'s scenario.
-pub fn render(
-    context: &Context<'_>,
-    output: &Output,
-    spec: &Sweep,
-) -> Result<Rendered, RenderError> {
-    let title = output.title.as_ref().or(context.scenario.title.as_ref());
-    let prepared = prepare(context, output, spec, title.cloned())?;
-    let artifact = context.still(output, &prepared.figure())?;
+/// Runs and draws the sweep `spec` of `drawing`'s scenario, with its CSV and the jumps
+/// beside it when it names a `data` file.
+pub fn draw(drawing: &Drawing<'_>, output: &Output, spec: &Sweep) -> Result<Figure, RenderError> {
+    let title = output.title.as_ref().or(drawing.scenario.title.as_ref());
+    let prepared = prepare(drawing, output, spec, title.cloned())?;
+    let mut figure = drawing.figure(output, &prepared.figure())?;
     // The CSV, and the jumps beside it (`sweep.csv` → `sweep.jumps.json`).
-    let mut data = Vec::new();
     if let (Some(csv), Some(jumps)) = (&spec.data, spec.jumps_file()) {
         let rows = crate::analysis::sweep::csv(&prepared.steps);
-        data.push(context.data(csv, rows.as_bytes())?);
+        figure.data.push((csv.clone(), rows.into_bytes()));
         let json = crate::analysis::sweep::jumps_json(spec, &prepared.steps);
-        data.push(context.data(&jumps, json.as_bytes())?);
+        figure.data.push((jumps, json.into_bytes()));
     }
-    Ok(Rendered { artifact, data })
+    Ok(figure)
 }
 
-/// Runs the sweep `spec` of `context`'s scenario (nothing of it depends on a size), titled
+/// Runs the sweep `spec` of `drawing`'s scenario (nothing of it depends on a size), titled
 /// `title`.
 pub fn prepare(
-    context: &Context<'_>,
+    drawing: &Drawing<'_>,
     output: &Output,
     spec: &Sweep,
     title: Option<String>,
 ) -> Result<Prepared, RenderError> {
-    let scenario = context.scenario;
+    let scenario = drawing.scenario;
     let done = AtomicU64::new(0);
     let steps = sweep_counting(scenario, spec, &done).map_err(|e| {
-        context.stopped(e, || {
+        drawing.stopped(e, || {
             format!(
                 "computing the sweep {} ({} of {} steps done)",
                 output.file.display(),

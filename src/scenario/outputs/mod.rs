@@ -140,6 +140,32 @@ pub enum AngleTicks {
 }
 
 impl Output {
+    /// The animation a scenario without `[[outputs]]` renders: `arm.gif`, 600 × 600 px.
+    pub fn default_animation() -> Self {
+        Output {
+            file: PathBuf::from("arm.gif"),
+            format: Format::Gif,
+            size: (600, 600),
+            scale: 1.0,
+            physical: None,
+            font_size: None,
+            legend: Legend::Best,
+            caption: true,
+            title: None,
+            degrees: false,
+            pi_ticks: true,
+            kind: OutputKind::Animation(Animation {
+                trail: false,
+                trail_seconds: 2.0,
+                trail_fade: false,
+                show_target: false,
+                speed: 1.0,
+                every: 1,
+                quality: None,
+            }),
+        }
+    }
+
     /// Width and height, logical px: exact for a physical size, else `size`.
     pub fn extent(&self) -> (f64, f64) {
         self.physical
@@ -283,28 +309,7 @@ pub(super) fn check_outputs(
     context: &Context,
 ) -> Result<Vec<Output>, FieldError> {
     let Some(raw) = raw else {
-        return Ok(vec![Output {
-            file: PathBuf::from("arm.gif"),
-            format: Format::Gif,
-            size: (600, 600),
-            scale: 1.0,
-            physical: None,
-            font_size: None,
-            legend: Legend::Best,
-            caption: true,
-            title: None,
-            degrees: false,
-            pi_ticks: true,
-            kind: OutputKind::Animation(Animation {
-                trail: false,
-                trail_seconds: 2.0,
-                trail_fade: false,
-                show_target: false,
-                speed: 1.0,
-                every: 1,
-                quality: None,
-            }),
-        }]);
+        return Ok(vec![Output::default_animation()]);
     };
     let mut outputs: Vec<Output> = Vec::with_capacity(raw.len());
     for (i, output) in raw.into_iter().enumerate() {
