@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use crate::message::count;
 use crate::names::GALLERY_FILE;
 use crate::publish::html::{escape, href, number, size};
-use crate::publish::manifest::{Artifact, ManifestError, read_folder};
+use crate::publish::manifest::{Artifact, ArtifactKind, ManifestError, read_folder};
 use crate::publish::output::{OutputError, write_inside};
 
 /// One scenario as the gallery and the Markdown summary show it.
@@ -133,8 +133,8 @@ pub fn collect(out: &Path) -> Result<Vec<Card>, ManifestError> {
             .ok()?;
             serde_json::from_slice(&bytes).ok()
         };
-        card.summary = json(&|a| a.kind == "summary").map(|json| key_numbers(&json));
-        card.jumps = json(&|a| a.kind == "data" && a.path.ends_with(".jumps.json"))
+        card.summary = json(&|a| a.kind == ArtifactKind::Summary).map(|json| key_numbers(&json));
+        card.jumps = json(&|a| a.kind == ArtifactKind::Data && a.path.ends_with(".jumps.json"))
             .and_then(|json| sweep_jumps(&json));
     }
     cards.sort_by(|a, b| a.scenario.cmp(&b.scenario).then(a.folder.cmp(&b.folder)));
@@ -289,7 +289,7 @@ fn section(html: &mut String, card: &Card) {
         html.push_str("<div class=\"images\">\n");
         for image in images {
             let name = image.file_name();
-            let mut caption = vec![escape(name), escape(&image.kind)];
+            let mut caption = vec![escape(name), escape(image.kind.name())];
             caption.push(format!("{}×{}", image.width, image.height));
             if let Some(frames) = image.frames {
                 caption.push(format!("{frames} frames"));
@@ -337,7 +337,7 @@ fn section(html: &mut String, card: &Card) {
                 "<li><a href=\"{}\">{}</a> · {} · {}</li>\n",
                 href(&other.path),
                 escape(other.file_name()),
-                escape(&other.kind),
+                escape(other.kind.name()),
                 size(other.bytes)
             ));
         }
@@ -455,7 +455,7 @@ mod tests {
     fn artifact(path: &str, kind: &str) -> Artifact {
         Artifact {
             scenario: "scenarios/<a & b>.toml".into(),
-            kind: kind.into(),
+            kind: kind.to_string().into(),
             path: path.into(),
             bytes: 1234,
             width: 60,

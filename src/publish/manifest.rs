@@ -17,10 +17,8 @@ use crate::publish::output::{OutputError, write_inside};
 pub struct Artifact {
     /// The scenario file, relative to the current directory, `/`-separated.
     pub scenario: String,
-    /// `animation`, `phase`, `timeseries`, `frame`, `basins`, `sweep`, `data` for a CSV
-    /// written beside a figure, `summary` for the scenario's `summary.json`, or `scenario`
-    /// for `scenario.toml`, the copy of the scenario file it was rendered from.
-    pub kind: String,
+    /// What the file is: an output's kind, a data file, the summary or the scenario's copy.
+    pub kind: ArtifactKind,
     /// Relative to the output folder, with `/` separators.
     pub path: String,
     pub bytes: u64,
@@ -46,12 +44,77 @@ pub struct Artifact {
     pub sha256: String,
 }
 
+/// What a manifest entry's file is, written in `manifest.json` as its name (`"phase"` …).
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub enum ArtifactKind {
+    /// An output of the scenario, by its kind's name in scenario files (`animation`,
+    /// `phase`, `timeseries`, `frame`, `basins`, `sweep`, `strobe`, `figure`).
+    Output(&'static str),
+    /// A CSV or JSON file written beside a figure (`data`).
+    Data,
+    /// The scenario's `summary.json` (`summary`).
+    Summary,
+    /// `scenario.toml`, the copy of the scenario file it was rendered from (`scenario`).
+    Scenario,
+    /// A kind this build does not write, read from another version's manifest: kept as
+    /// written, so that its entries read, compare and write back unchanged.
+    Other(String),
+}
+
+impl ArtifactKind {
+    /// The name the manifest writes.
+    pub fn name(&self) -> &str {
+        match self {
+            ArtifactKind::Output(name) => name,
+            ArtifactKind::Data => "data",
+            ArtifactKind::Summary => "summary",
+            ArtifactKind::Scenario => crate::names::INPUT_KIND,
+            ArtifactKind::Other(name) => name,
+        }
+    }
+}
+
+impl From<String> for ArtifactKind {
+    fn from(name: String) -> Self {
+        match name.as_str() {
+            "data" => ArtifactKind::Data,
+            "summary" => ArtifactKind::Summary,
+            crate::names::INPUT_KIND => ArtifactKind::Scenario,
+            _ => match crate::scenario::OUTPUT_KINDS
+                .iter()
+                .find(|&&kind| kind == name)
+            {
+                Some(kind) => ArtifactKind::Output(kind),
+                None => ArtifactKind::Other(name),
+            },
+        }
+    }
+}
+
+impl Serialize for ArtifactKind {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}
+
+impl<'de> Deserialize<'de> for ArtifactKind {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        String::deserialize(deserializer).map(ArtifactKind::from)
+    }
+}
+
+impl std::fmt::Display for ArtifactKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl Artifact {
     /// The entry of a file without pixels (a CSV, a JSON summary): no size, no frames.
-    pub fn file(scenario: String, kind: &str, path: String, bytes: &[u8]) -> Self {
+    pub fn file(scenario: String, kind: ArtifactKind, path: String, bytes: &[u8]) -> Self {
         Artifact {
             scenario,
-            kind: kind.to_string(),
+            kind,
             path,
             bytes: bytes.len() as u64,
             width: 0,
@@ -275,6 +338,26 @@ fn relative_to(path: &Path, base: &Path) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn kinds_are_written_as_the_names_they_are_read_from() {
+        let names = crate::scenario::OUTPUT_KINDS.iter().copied().chain([
+            "data",
+            "summary",
+            "scenario",
+            "a-kind-of-tomorrow",
+        ]);
+        for name in names {
+            let json = format!("\"{name}\"");
+            let kind: ArtifactKind = serde_json::from_str(&json).unwrap();
+            assert_eq!(serde_json::to_string(&kind).unwrap(), json);
+        }
+        let read = |name: &str| ArtifactKind::from(name.to_string());
+        assert_eq!(read("phase"), ArtifactKind::Output("phase"));
+        assert_eq!(read("summary"), ArtifactKind::Summary);
+        assert_eq!(read("scenario"), ArtifactKind::Scenario);
+        assert_eq!(read("gif"), ArtifactKind::Other("gif".into()));
+    }
 
     #[test]
     fn manifest_names_are_recognised() {

@@ -108,7 +108,7 @@ pub fn render_summary(out: &Path, cards: &[Card], problems: &[String]) -> String
         let files: Vec<String> = card
             .artifacts
             .iter()
-            .filter(|a| a.kind != "summary")
+            .filter(|a| a.kind != crate::publish::manifest::ArtifactKind::Summary)
             .map(|a| {
                 let mut what = if is_shown(&a.path) {
                     format!("{}×{}, ", a.width, a.height)

@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-use super::{Artifact, RenderError, render_scenario_warned, scenario_folder, work_units};
+use super::{
+    Artifact, ArtifactKind, RenderError, render_scenario_warned, scenario_folder, work_units,
+};
 use crate::publish::confined;
 use crate::publish::lock::{self, Deadline};
 use crate::publish::manifest::{manifest_files, read_manifest, scenario_name, write_manifest};
@@ -258,7 +260,7 @@ fn write_summary(
     let path = format!("{relative}/{SUMMARY_FILE}");
     Ok(Artifact::file(
         summary.scenario,
-        "summary",
+        ArtifactKind::Summary,
         path,
         json.as_bytes(),
     ))
@@ -279,7 +281,7 @@ fn write_input(
     write_inside(out, &folder.join(name), bytes)?;
     Ok(Artifact::file(
         scenario_name(&scenario.path),
-        crate::names::INPUT_KIND,
+        ArtifactKind::Scenario,
         format!("{relative}/{name}"),
         bytes,
     ))

@@ -27,7 +27,7 @@ pub mod target;
 
 use std::path::{Path, PathBuf};
 
-pub use crate::publish::manifest::Artifact;
+pub use crate::publish::manifest::{Artifact, ArtifactKind};
 pub use batch::{BatchReport, ProgressEvent, Shard, manifest_name, render_batch};
 pub use scenario::{render_scenario, render_scenario_warned, work_units};
 
@@ -351,7 +351,7 @@ impl Context<'_> {
         };
         Artifact {
             scenario: self.name.clone(),
-            kind: output.kind.name().to_string(),
+            kind: ArtifactKind::Output(output.kind.name()),
             path: format!("{}/{}", self.relative, file.join("/")),
             bytes,
             width,
@@ -372,7 +372,7 @@ impl Context<'_> {
             .map(|c| c.as_os_str().to_string_lossy().into_owned())
             .collect();
         let path = format!("{}/{}", self.relative, file.join("/"));
-        Artifact::file(self.name.clone(), "data", path, bytes)
+        Artifact::file(self.name.clone(), ArtifactKind::Data, path, bytes)
     }
 
     /// Writes a data file beside an output (making its folder, no link followed) and gives

@@ -35,7 +35,8 @@ pub use warning::{MAX_PLAIN_ANGLE, MAX_PLAIN_RATE, MAX_PLAIN_VIEW_ANGLE, Scenari
 
 pub use outputs::{
     Animation, Basins, Composed, DEFAULT_MP4_QUALITY, Direction, Format, Legend, MAX_PIXEL_SIDE,
-    Output, OutputKind, Panel, Parameter, Phase, Shading, Start, Strobe, Sweep, mp4_quantizer,
+    OUTPUT_KINDS, Output, OutputKind, Panel, Parameter, Phase, Shading, Start, Strobe, Sweep,
+    mp4_quantizer,
 };
 
 /// The most frames one run may have.

@@ -45,7 +45,12 @@ mod tests {
     use super::*;
 
     fn figure(legend: Option<&[&str]>) -> Artifact {
-        let mut artifact = Artifact::file("s.toml".into(), "phase", "s/phase.png".into(), b"x");
+        let mut artifact = Artifact::file(
+            "s.toml".into(),
+            "phase".to_string().into(),
+            "s/phase.png".into(),
+            b"x",
+        );
         artifact.legend = legend.map(|l| l.iter().map(|s| s.to_string()).collect());
         artifact
     }

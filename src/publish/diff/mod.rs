@@ -214,7 +214,7 @@ fn compare_one(
     b: Option<&Artifact>,
     tolerance: Tolerances,
 ) -> Result<Difference, InputError> {
-    let kind = a.or(b).map(|e| e.kind.clone()).unwrap_or_default();
+    let kind = a.or(b).map(|e| e.kind.to_string()).unwrap_or_default();
     let mut difference = Difference {
         path: path.to_string(),
         status: Status::Identical,
@@ -346,7 +346,7 @@ fn is_scenario(a: Option<&Artifact>, b: Option<&Artifact>) -> bool {
     [a, b]
         .into_iter()
         .flatten()
-        .all(|e| e.kind == crate::names::INPUT_KIND)
+        .all(|e| e.kind == crate::publish::manifest::ArtifactKind::Scenario)
 }
 
 /// Counts of each status, in the order [`Status`] lists them.

@@ -173,8 +173,20 @@ impl Output {
     }
 }
 
+/// The names of the output kinds, as scenario files and manifests write them.
+pub const OUTPUT_KINDS: [&str; 8] = [
+    "animation",
+    "phase",
+    "timeseries",
+    "frame",
+    "basins",
+    "sweep",
+    "strobe",
+    "figure",
+];
+
 impl OutputKind {
-    /// The name used in scenario files and the manifest.
+    /// The name used in scenario files and the manifest (one of [`OUTPUT_KINDS`]).
     pub fn name(&self) -> &'static str {
         match self {
             OutputKind::Animation(_) => "animation",
