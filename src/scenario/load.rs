@@ -73,11 +73,12 @@ impl Scenario {
             match Self::parse_problem(&text, path) {
                 Ok(_) => break,
                 Err(next) => {
-                    // A check after reading that fails on the field just set aside (a
-                    // figure's `panels` taken out) names that field: it follows too.
+                    // A check after reading that fails on the field just set aside, or on
+                    // the list or table holding it (a figure's `panels` when one panel was
+                    // taken out), follows from it too.
                     let follows = matches!(next.cause, Cause::Located | Cause::Missing)
                         || next.error.field.is_empty()
-                        || next.error.field == last;
+                        || holds(&next.error.field, &last);
                     if follows {
                         break;
                     }
@@ -181,6 +182,14 @@ enum Cause {
     Value,
     /// A check after reading (`Checker`).
     Checked,
+}
+
+/// Whether the field at `outer` is the one at `inner` or holds it (`outputs[2].panels`
+/// holds `outputs[2].panels[1]`).
+fn holds(outer: &str, inner: &str) -> bool {
+    inner
+        .strip_prefix(outer)
+        .is_some_and(|rest| rest.is_empty() || rest.starts_with(['[', '.']))
 }
 
 /// The most problems of one file `load_all` reports.
