@@ -12,10 +12,7 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
 fn chain(n: usize) -> Arm {
     let links = (0..n)
-        .map(|i| Link {
-            length: 0.5 + 0.1 * (i % 5) as f64,
-            mass: 1.0 + (i % 3) as f64,
-        })
+        .map(|i| Link::point_mass(0.5 + 0.1 * (i % 5) as f64, 1.0 + (i % 3) as f64))
         .collect();
     Arm {
         links,

@@ -62,7 +62,7 @@ pub struct JointSummary {
     pub rotation: Option<Rotation>,
 }
 
-/// Kinetic plus potential energy of the point masses, J.
+/// Kinetic plus potential energy of the links (point masses and rods), J.
 #[derive(Debug, Clone, Serialize)]
 pub struct EnergySummary {
     pub initial: f64,

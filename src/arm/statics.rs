@@ -1,13 +1,14 @@
 //! Where a one-joint arm rests under a constant applied torque: the angles θ* at which the
 //! torque balances gravity's,
 //!
-//!   τ = m g L cos θ*   (θ from the horizontal, gravity along −y),
+//!   τ = g h cos θ*   (θ from the horizontal, gravity along −y),
 //!
-//! and whether each is stable. Linearised about θ*, the equation of motion of either model
-//! (m L² θ'' = τ − m g L cos θ − friction) gives m L² δ'' = m g L sin θ* δ − friction, so
-//! θ* is stable where sin θ* < 0 (the root below the horizontal, −arccos(τ / (m g L))) and
-//! a saddle where sin θ* > 0. At |τ| = m g L the two meet in one root (the saddle-node,
-//! not stable); beyond it there is none. Friction vanishes at rest, so Coulomb and static
+//! with h = m L + μ c the link's first moment about the joint (m L for a point mass), and
+//! whether each is stable. Linearised about θ*, the equation of motion of either model
+//! (J θ'' = τ − g h cos θ − friction, J the link's inertia about the joint) gives
+//! J δ'' = g h sin θ* δ − friction, so θ* is stable where sin θ* < 0 (the root below the
+//! horizontal, −arccos(τ / (g h))) and a saddle where sin θ* > 0. At |τ| = g h the two meet
+//! in one root (the saddle-node, not stable); beyond it there is none. Friction vanishes at rest, so Coulomb and static
 //! friction leave these equilibria where they are (they add neighbouring rest states).
 
 use serde::Serialize;
@@ -24,11 +25,13 @@ pub struct Equilibrium {
 }
 
 /// The equilibria of one link `link` under gravity `gravity` (m/s²) and the constant torque
-/// `torque` (N·m), lowest angle first: two for |τ| < m g L, the saddle-node for
-/// |τ| = m g L, none beyond. `None` where there is no weight (g m L = 0) to balance: then
-/// every angle or none is an equilibrium.
+/// `torque` (N·m), lowest angle first: two for |τ| < g h, the saddle-node for |τ| = g h,
+/// none beyond. `None` where there is no weight (g h = 0) to balance: then every angle or
+/// none is an equilibrium.
 pub fn one_joint_equilibria(link: Link, gravity: f64, torque: f64) -> Option<Vec<Equilibrium>> {
-    let weight_moment = link.mass * gravity * link.length;
+    // m g L + μ g c, the point mass's product first so that a point-mass link's is as before.
+    let weight_moment =
+        link.mass * gravity * link.length + link.link_mass * gravity * link.center_of_mass;
     if !(weight_moment.is_finite() && weight_moment > 0.0 && torque.is_finite()) {
         return None;
     }
@@ -67,10 +70,7 @@ pub fn one_joint_rest(link: Link, gravity: f64, torque: f64) -> Option<f64> {
 mod tests {
     use super::*;
 
-    const LINK: Link = Link {
-        length: 1.0,
-        mass: 1.0,
-    };
+    const LINK: Link = Link::point_mass(1.0, 1.0);
 
     #[test]
     fn roots_balance_the_torque_and_the_hanging_one_is_stable() {
@@ -88,5 +88,20 @@ mod tests {
         assert_eq!(one_joint_equilibria(LINK, 9.81, 9.81).unwrap().len(), 1);
         assert_eq!(one_joint_rest(LINK, 9.81, 9.81), None);
         assert_eq!(one_joint_equilibria(LINK, 0.0, 1.0), None);
+    }
+
+    #[test]
+    fn a_uniform_rod_balances_at_its_centre() {
+        // 2 kg rod of 1.5 m, no payload: its weight acts at 0.75 m, g h = 2·9.81·0.75.
+        let rod = Link::uniform_rod(1.5, 0.0, 2.0);
+        let found = one_joint_equilibria(rod, 9.81, 5.0).unwrap();
+        for e in &found {
+            assert!((2.0 * 9.81 * 0.75 * e.angle.cos() - 5.0).abs() < 1e-12);
+        }
+        assert!(
+            one_joint_equilibria(rod, 9.81, 2.0 * 9.81 * 0.75 + 1e-9)
+                .unwrap()
+                .is_empty()
+        );
     }
 }

@@ -224,10 +224,7 @@ mod tests {
             let n = 1 + trial % 75;
             let arm = Arm {
                 links: (0..n)
-                    .map(|_| Link {
-                        length: random.between(0.1, 3.0),
-                        mass: random.between(0.1, 10.0),
-                    })
+                    .map(|_| Link::point_mass(random.between(0.1, 3.0), random.between(0.1, 10.0)))
                     .collect(),
                 gravity: random.between(0.0, 20.0),
             };
@@ -257,7 +254,7 @@ mod tests {
         let (length, mass, friction, torque, gravity) = (5.0, 1.0, 0.5, 50.0, 9.81);
         let model = PaperModel::new(
             Arm {
-                links: vec![Link { length, mass }],
+                links: vec![Link::point_mass(length, mass)],
                 gravity,
             },
             vec![friction],
@@ -276,10 +273,7 @@ mod tests {
     fn torque_expressions_are_evaluated_at_t() {
         let model = PaperModel::new(
             Arm {
-                links: vec![Link {
-                    length: 1.0,
-                    mass: 2.0,
-                }],
+                links: vec![Link::point_mass(1.0, 2.0)],
                 gravity: 0.0,
             },
             vec![0.0],

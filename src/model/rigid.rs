@@ -1,4 +1,4 @@
-//! The exact dynamics of the planar chain: the Lagrangian of the point masses, with the
+//! The exact dynamics of the planar chain: the Lagrangian of its rigid links, with the
 //! motors and joint damping acting at the joints,
 //!
 //!   M(q) q̈ + C(q, q̇) q̇ + G(q) = τ − b∘q̇,   q₁ = θ₁, qᵢ = θᵢ − θᵢ₋₁,
@@ -43,6 +43,34 @@
 //! which is the recursion above when every J is zero. Still O(n). Each joint costs one sin/cos
 //! and a few dozen flops; no matrix is formed or factored. The state is kept in absolute
 //! angles θ, like the paper model's, so CSV, energy and drawing are shared.
+//!
+//! # Links with mass and inertia (rods)
+//!
+//! A link whose rod has mass μᵢ, centre cᵢ along it and inertia Iᵢ about that centre, with
+//! the point mass mᵢ at its end, is one rigid body with, about its joint oᵢ, mass
+//! Mᵢ = mᵢ + μᵢ, first moment hᵢ = mᵢ Lᵢ + μᵢ cᵢ (centre of mass at oᵢ + (hᵢ/Mᵢ) eᵢ) and
+//! rotational inertia Jᵢᵒ = mᵢ Lᵢ² + μᵢ cᵢ² + Iᵢ ([`Link`](super::Link)). Its moments no
+//! longer vanish about pᵢ, so they are taken about the joint oᵢ instead:
+//!
+//! * Newton: Mᵢ a(oᵢ) + hᵢ (θ̈ᵢ nᵢ − θ̇ᵢ² eᵢ) = Fᵢ − Fᵢ₊₁ + Mᵢ g;
+//! * moments about oᵢ (the pin force has none; the child's acts at Lᵢ eᵢ, gravity at the
+//!   centre of mass): Jᵢᵒ θ̈ᵢ + hᵢ nᵢ·a(oᵢ) = Tᵢ − Tᵢ₊₁ − Lᵢ nᵢ·Fᵢ₊₁ + hᵢ nᵢ·g,
+//!
+//! with Tᵢ = τᵢ − Jᵢ (θ̈ᵢ − θ̈ᵢ₋₁) the net torque of joint i (τᵢ motor minus damping, Jᵢ the
+//! rotor's), Tᵢ₊₁ = α·a(oᵢ₊₁) + β θ̈ᵢ + γ and Fᵢ₊₁ = A a(oᵢ₊₁) + α θ̈ᵢ + B (A, B, α, β, γ of
+//! joint i+1) and a(oᵢ₊₁) = a(oᵢ) + Lᵢ θ̈ᵢ nᵢ − Lᵢ θ̇ᵢ² eᵢ. Putting these in, with w = A nᵢ:
+//!
+//!   u = α + Lᵢ w + hᵢ nᵢ,   Dᵢ = Jᵢᵒ + Jᵢ + β + 2 Lᵢ nᵢ·α + Lᵢ² nᵢ·w,
+//!   cᵢ = τᵢ − γ − Lᵢ nᵢ·B + hᵢ nᵢ·g + Lᵢ θ̇ᵢ² (eᵢ·α + Lᵢ eᵢ·w),
+//!   θ̈ᵢ = (cᵢ − u·a(oᵢ) + Jᵢ θ̈ᵢ₋₁) / Dᵢ,
+//!   Aᵢ = Mᵢ I + A − u uᵀ/Dᵢ,   Bᵢ = B − Mᵢ g − θ̇ᵢ² (hᵢ eᵢ + Lᵢ A eᵢ) + u cᵢ/Dᵢ,
+//!   αᵢ = Jᵢ u/Dᵢ,   βᵢ = Jᵢ − Jᵢ²/Dᵢ,   γᵢ = τᵢ − Jᵢ cᵢ/Dᵢ.
+//!
+//! For a point mass (μ = I = 0: hᵢ = mᵢ Lᵢ, Jᵢᵒ = hᵢ Lᵢ) u, Dᵢ and cᵢ are Lᵢ times the
+//! point-mass recursion's, which is that recursion exactly. Arms without rods keep the
+//! point-mass form: it is a few flops cheaper, and its rounding is what every stored result
+//! of the project was computed with. The same outward pass serves both. Dᵢ ≥ Jᵢᵒ > 0 only
+//! if every link has inertia about its joint, which the scenario checks.
 
 use std::cell::RefCell;
 
@@ -51,12 +79,15 @@ use crate::drive::{Coordinates, Drive, Dynamics};
 use crate::expr::Expression;
 use crate::ode::System;
 
-/// The exact point-mass chain with joint damping, driven by [`Drive`]s.
+/// The exact rigid-link chain with joint damping, driven by [`Drive`]s.
 #[derive(Debug, Clone)]
 pub struct RigidModel {
     arm: Arm,
     /// 1/Lᵢ, 1/m, so that the right-hand side divides once per joint.
     inverse_lengths: Vec<f64>,
+    /// Each link's mass properties about its joint, when any link has a rod of its own
+    /// (empty otherwise: the point-mass recursion needs none).
+    bodies: Vec<Body>,
     /// bᵢ in −bᵢ q̇ᵢ, N·m·s/rad.
     damping: Vec<f64>,
     /// The motors' N² J_m at each joint, kg·m².
@@ -66,16 +97,57 @@ pub struct RigidModel {
     drive: Drive,
 }
 
+/// A link as one rigid body about its joint (see the module documentation).
+#[derive(Debug, Clone, Copy)]
+struct Body {
+    /// Mᵢ = mᵢ + μᵢ, kg.
+    mass: f64,
+    /// hᵢ = mᵢ Lᵢ + μᵢ cᵢ, kg·m.
+    first_moment: f64,
+    /// Jᵢᵒ = mᵢ Lᵢ² + μᵢ cᵢ² + Iᵢ, kg·m².
+    pivot_inertia: f64,
+}
+
 /// What the inward pass leaves for the outward one, per joint.
 #[derive(Debug, Clone, Copy, Default)]
 struct Joint {
-    /// k = K n.
+    /// k = K n (u with rotors or rods).
     kx: f64,
     ky: f64,
     /// cᵢ.
     c: f64,
-    /// 1/(Lᵢ nᵢ·k) (1/Dᵢ with rotors).
+    /// 1/(Lᵢ nᵢ·k) (1/Dᵢ with rotors or rods).
     inverse_denominator: f64,
+}
+
+/// What the sub-chain beyond a joint hands the link before it, carried by the inward pass.
+#[derive(Debug, Clone, Copy, Default)]
+struct Carry {
+    /// A_{i+1} (symmetric: xx, xy, yy), kg.
+    axx: f64,
+    axy: f64,
+    ayy: f64,
+    /// B_{i+1}, N.
+    bx: f64,
+    by: f64,
+    /// Joint i+1's net torque as the link before it feels it, α·a(oᵢ₊₁) + β θ̈ᵢ + γ: just
+    /// γ (motor minus damping) without rotor inertia.
+    alpha_x: f64,
+    alpha_y: f64,
+    beta: f64,
+    gamma: f64,
+}
+
+/// One joint of the inward pass: which link, its angle's sine and cosine, θ̇ᵢ (rad/s), the
+/// net joint torque τᵢ (motor minus damping, N·m) and gravity (m/s²).
+#[derive(Debug, Clone, Copy)]
+struct Step {
+    index: usize,
+    sin: f64,
+    cos: f64,
+    omega: f64,
+    torque: f64,
+    gravity: f64,
 }
 
 /// Scratch of the passes, reused across calls (the right-hand side takes `&self`).
@@ -85,7 +157,8 @@ struct Scratch {
     sines: Vec<f64>,
     cosines: Vec<f64>,
     joints: Vec<Joint>,
-    /// Jᵢ/Lᵢ: how θ̈ᵢ₋₁ enters θ̈ᵢ through the rotor (with rotors only).
+    /// How θ̈ᵢ₋₁ enters θ̈ᵢ through the rotor, times the joint's inverse denominator
+    /// (Jᵢ/Lᵢ for point masses, Jᵢ with rods; with rotors only).
     couplings: Vec<f64>,
     /// Unit torque and state derivative of a response.
     unit: Vec<f64>,
@@ -107,8 +180,21 @@ impl RigidModel {
         assert_eq!(arm.links.len(), damping.len());
         assert_eq!(arm.links.len(), drive.joints().len());
         let armature = drive.reflected_inertia();
+        let bodies = if arm.has_rods() {
+            arm.links
+                .iter()
+                .map(|link| Body {
+                    mass: link.total_mass(),
+                    first_moment: link.first_moment(),
+                    pivot_inertia: link.pivot_inertia(),
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         Self {
             inverse_lengths: arm.links.iter().map(|l| 1.0 / l.length).collect(),
+            bodies,
             arm,
             damping,
             rotors: armature.iter().any(|&j| j > 0.0),
@@ -135,11 +221,7 @@ impl RigidModel {
         unit[j] = 1.0;
         let mut dy = std::mem::take(&mut scratch.response);
         dy.resize(2 * n, 0.0);
-        if !self.rotors {
-            self.recursion::<false, false>(y, &unit, 0.0, &mut dy, scratch);
-        } else {
-            self.recursion::<false, true>(y, &unit, 0.0, &mut dy, scratch);
-        }
+        self.passes::<false>(y, &unit, 0.0, &mut dy, scratch);
         for (value, acceleration) in out.iter_mut().zip(dy.iter().skip(1).step_by(2)) {
             *value = *acceleration;
         }
@@ -147,11 +229,35 @@ impl RigidModel {
         scratch.response = dy;
     }
 
+    /// [`Self::recursion`] for this arm: with or without rotors and rods.
+    fn passes<const MOVING: bool>(
+        &self,
+        y: &[f64],
+        torques: &[f64],
+        gravity: f64,
+        dy: &mut [f64],
+        scratch: &mut Scratch,
+    ) {
+        match (self.rotors, !self.bodies.is_empty()) {
+            (false, false) => {
+                self.recursion::<MOVING, false, false>(y, torques, gravity, dy, scratch)
+            }
+            (true, false) => {
+                self.recursion::<MOVING, true, false>(y, torques, gravity, dy, scratch)
+            }
+            (false, true) => {
+                self.recursion::<MOVING, false, true>(y, torques, gravity, dy, scratch)
+            }
+            (true, true) => self.recursion::<MOVING, true, true>(y, torques, gravity, dy, scratch),
+        }
+    }
+
     /// The inward and outward passes for net joint torques `torques` (before damping) and
     /// gravity `gravity` (m/s²), writing dy = [θ', θ'']; at rest (`MOVING` false) every
-    /// velocity is taken as zero. With `ARMATURE` the motors' rotor inertias are included
-    /// (see the module documentation); without, they are taken as zero.
-    fn recursion<const MOVING: bool, const ARMATURE: bool>(
+    /// velocity is taken as zero. With `ARMATURE` the motors' rotor inertias are included,
+    /// with `RODS` the links' own mass and inertia (see the module documentation); without,
+    /// they are taken as zero.
+    fn recursion<const MOVING: bool, const ARMATURE: bool, const RODS: bool>(
         &self,
         y: &[f64],
         torques: &[f64],
@@ -182,67 +288,27 @@ impl RigidModel {
             scratch.couplings.resize(n, 0.0);
         }
         let velocity = |i: usize| if MOVING { y[2 * i + 1] } else { 0.0 };
-        // Joint i+1's net torque as the link before it feels it, α·a(oᵢ₊₁) + β θ̈ᵢ + γ: just
-        // γ (motor minus damping) without rotor inertia.
-        let (mut alpha_x, mut alpha_y, mut beta, mut gamma) = (0.0, 0.0, 0.0, 0.0);
-        // A_{i+1} (symmetric: xx, xy, yy) and B_{i+1}.
-        let (mut axx, mut axy, mut ayy) = (0.0, 0.0, 0.0);
-        let (mut bx, mut by) = (0.0, 0.0);
+        let mut carry = Carry::default();
         for i in (0..n).rev() {
-            let link = self.arm.links[i];
-            let inverse_length = self.inverse_lengths[i];
-            let (sin, cos) = (scratch.sines[i], scratch.cosines[i]);
             let omega = velocity(i);
             let relative_velocity = omega - if i > 0 { velocity(i - 1) } else { 0.0 };
-            let torque = torques[i] - self.damping[i] * relative_velocity;
-            let s = (torque - gamma) * inverse_length;
-            // K = m I + A, d = B − m g with g = (0, −gravity).
-            let (kxx, kxy, kyy) = (axx + link.mass, axy, ayy + link.mass);
-            let (dx, dy_) = (bx, by + link.mass * gravity);
-            // n = (−sin, cos), e = (cos, sin); k = K n, and u = k + α/L with rotors.
-            let (kx, ky) = (-kxx * sin + kxy * cos, -kxy * sin + kyy * cos);
-            let (ux, uy) = if ARMATURE {
-                (kx + alpha_x * inverse_length, ky + alpha_y * inverse_length)
-            } else {
-                (kx, ky)
+            let step = Step {
+                index: i,
+                sin: scratch.sines[i],
+                cos: scratch.cosines[i],
+                omega,
+                torque: torques[i] - self.damping[i] * relative_velocity,
+                gravity,
             };
-            // 1/Dᵢ, and Lᵢ/Dᵢ for the updates (one division either way).
-            let n_u = -sin * ux + cos * uy;
-            let (inverse_denominator, scale) = if ARMATURE {
-                let denominator = link.length * n_u
-                    + (-sin * alpha_x + cos * alpha_y)
-                    + (self.armature[i] + beta) * inverse_length;
-                let inverse = 1.0 / denominator;
-                (inverse, link.length * inverse)
+            let (joint, coupling) = if RODS {
+                self.body_step::<ARMATURE>(step, &mut carry)
             } else {
-                let inverse_n_u = 1.0 / n_u;
-                (inverse_length * inverse_n_u, inverse_n_u)
+                self.point_step::<ARMATURE>(step, &mut carry)
             };
-            let centripetal = link.length * omega * omega;
-            let c = s - (-sin * dx + cos * dy_) + centripetal * (ux * cos + uy * sin);
-            let (kex, key) = (kxx * cos + kxy * sin, kxy * cos + kyy * sin);
-            let (ux_scaled, uy_scaled) = (ux * scale, uy * scale);
-            axx = kxx - ux * ux_scaled;
-            axy = kxy - ux * uy_scaled;
-            ayy = kyy - uy * uy_scaled;
-            bx = dx - centripetal * kex + ux_scaled * c;
-            by = dy_ - centripetal * key + uy_scaled * c;
+            scratch.joints[i] = joint;
             if ARMATURE {
-                let rotor = self.armature[i];
-                alpha_x = rotor * ux * inverse_denominator;
-                alpha_y = rotor * uy * inverse_denominator;
-                beta = rotor - rotor * rotor * inverse_denominator * inverse_length;
-                gamma = torque - rotor * c * inverse_denominator;
-                scratch.couplings[i] = rotor * inverse_length;
-            } else {
-                gamma = torque;
+                scratch.couplings[i] = coupling;
             }
-            scratch.joints[i] = Joint {
-                kx: ux,
-                ky: uy,
-                c,
-                inverse_denominator,
-            };
         }
         let (mut ax, mut ay) = (0.0, 0.0);
         let mut previous = 0.0;
@@ -262,6 +328,156 @@ impl RigidModel {
             dy[2 * i] = omega;
             dy[2 * i + 1] = theta_dd;
         }
+    }
+
+    /// One joint of the inward pass for a point mass on a massless rod: the first two
+    /// sections of the module documentation. Returns what the outward pass needs and the
+    /// rotor's coupling Jᵢ/Lᵢ (0 without `ARMATURE`).
+    #[inline(always)]
+    fn point_step<const ARMATURE: bool>(&self, step: Step, carry: &mut Carry) -> (Joint, f64) {
+        let Step {
+            index: i,
+            sin,
+            cos,
+            omega,
+            torque,
+            gravity,
+        } = step;
+        let link = self.arm.links[i];
+        let inverse_length = self.inverse_lengths[i];
+        let Carry {
+            axx,
+            axy,
+            ayy,
+            bx,
+            by,
+            alpha_x,
+            alpha_y,
+            beta,
+            gamma,
+        } = *carry;
+        let s = (torque - gamma) * inverse_length;
+        // K = m I + A, d = B − m g with g = (0, −gravity).
+        let (kxx, kxy, kyy) = (axx + link.mass, axy, ayy + link.mass);
+        let (dx, dy_) = (bx, by + link.mass * gravity);
+        // n = (−sin, cos), e = (cos, sin); k = K n, and u = k + α/L with rotors.
+        let (kx, ky) = (-kxx * sin + kxy * cos, -kxy * sin + kyy * cos);
+        let (ux, uy) = if ARMATURE {
+            (kx + alpha_x * inverse_length, ky + alpha_y * inverse_length)
+        } else {
+            (kx, ky)
+        };
+        // 1/Dᵢ, and Lᵢ/Dᵢ for the updates (one division either way).
+        let n_u = -sin * ux + cos * uy;
+        let (inverse_denominator, scale) = if ARMATURE {
+            let denominator = link.length * n_u
+                + (-sin * alpha_x + cos * alpha_y)
+                + (self.armature[i] + beta) * inverse_length;
+            let inverse = 1.0 / denominator;
+            (inverse, link.length * inverse)
+        } else {
+            let inverse_n_u = 1.0 / n_u;
+            (inverse_length * inverse_n_u, inverse_n_u)
+        };
+        let centripetal = link.length * omega * omega;
+        let c = s - (-sin * dx + cos * dy_) + centripetal * (ux * cos + uy * sin);
+        let (kex, key) = (kxx * cos + kxy * sin, kxy * cos + kyy * sin);
+        let (ux_scaled, uy_scaled) = (ux * scale, uy * scale);
+        carry.axx = kxx - ux * ux_scaled;
+        carry.axy = kxy - ux * uy_scaled;
+        carry.ayy = kyy - uy * uy_scaled;
+        carry.bx = dx - centripetal * kex + ux_scaled * c;
+        carry.by = dy_ - centripetal * key + uy_scaled * c;
+        let mut coupling = 0.0;
+        if ARMATURE {
+            let rotor = self.armature[i];
+            carry.alpha_x = rotor * ux * inverse_denominator;
+            carry.alpha_y = rotor * uy * inverse_denominator;
+            carry.beta = rotor - rotor * rotor * inverse_denominator * inverse_length;
+            carry.gamma = torque - rotor * c * inverse_denominator;
+            coupling = rotor * inverse_length;
+        } else {
+            carry.gamma = torque;
+        }
+        let joint = Joint {
+            kx: ux,
+            ky: uy,
+            c,
+            inverse_denominator,
+        };
+        (joint, coupling)
+    }
+
+    /// One joint of the inward pass for a link that is a rigid body (the module
+    /// documentation's last section). Returns what the outward pass needs and the rotor's
+    /// coupling Jᵢ (0 without `ARMATURE`).
+    #[inline(always)]
+    fn body_step<const ARMATURE: bool>(&self, step: Step, carry: &mut Carry) -> (Joint, f64) {
+        let Step {
+            index: i,
+            sin,
+            cos,
+            omega,
+            torque,
+            gravity,
+        } = step;
+        let length = self.arm.links[i].length;
+        let body = self.bodies[i];
+        let Carry {
+            axx,
+            axy,
+            ayy,
+            bx,
+            by,
+            alpha_x,
+            alpha_y,
+            beta,
+            gamma,
+        } = *carry;
+        // n = (−sin, cos), e = (cos, sin); w = A n and A e.
+        let (wx, wy) = (-axx * sin + axy * cos, -axy * sin + ayy * cos);
+        let (vx, vy) = (axx * cos + axy * sin, axy * cos + ayy * sin);
+        let h = body.first_moment;
+        let (ux, uy) = (
+            alpha_x + length * wx - h * sin,
+            alpha_y + length * wy + h * cos,
+        );
+        let n_w = -sin * wx + cos * wy;
+        let e_w = cos * wx + sin * wy;
+        let mut denominator = body.pivot_inertia + length * length * n_w;
+        if ARMATURE {
+            denominator +=
+                self.armature[i] + beta + 2.0 * length * (-sin * alpha_x + cos * alpha_y);
+        }
+        let inverse_denominator = 1.0 / denominator;
+        let centripetal = omega * omega;
+        // hᵢ nᵢ·g = −hᵢ g cos θᵢ with g = (0, −gravity).
+        let c = torque - gamma - length * (-sin * bx + cos * by) - h * gravity * cos
+            + length * centripetal * (cos * alpha_x + sin * alpha_y + length * e_w);
+        let (ux_scaled, uy_scaled) = (ux * inverse_denominator, uy * inverse_denominator);
+        carry.axx = axx + body.mass - ux * ux_scaled;
+        carry.axy = axy - ux * uy_scaled;
+        carry.ayy = ayy + body.mass - uy * uy_scaled;
+        carry.bx = bx - centripetal * (h * cos + length * vx) + ux_scaled * c;
+        carry.by = by + body.mass * gravity - centripetal * (h * sin + length * vy) + uy_scaled * c;
+        let mut coupling = 0.0;
+        if ARMATURE {
+            let rotor = self.armature[i];
+            carry.alpha_x = rotor * ux_scaled;
+            carry.alpha_y = rotor * uy_scaled;
+            carry.beta = rotor - rotor * rotor * inverse_denominator;
+            carry.gamma = torque - rotor * c * inverse_denominator;
+            coupling = rotor;
+        } else {
+            carry.gamma = torque;
+        }
+        let joint = Joint {
+            kx: ux,
+            ky: uy,
+            c,
+            inverse_denominator,
+        };
+        (joint, coupling)
     }
 }
 
@@ -286,13 +502,7 @@ impl Dynamics for RigidModel {
 
     fn accelerations(&self, y: &[f64], torques: &[f64], dy: &mut [f64]) {
         let gravity = self.arm.gravity;
-        self.with_scratch(|scratch| {
-            if !self.rotors {
-                self.recursion::<true, false>(y, torques, gravity, dy, scratch);
-            } else {
-                self.recursion::<true, true>(y, torques, gravity, dy, scratch);
-            }
-        });
+        self.with_scratch(|scratch| self.passes::<true>(y, torques, gravity, dy, scratch));
     }
 
     fn response(&self, y: &[f64], j: usize, out: &mut [f64]) {
@@ -330,13 +540,30 @@ mod tests {
     fn random_chain(random: &mut Random, n: usize, gravity: f64) -> Arm {
         Arm {
             links: (0..n)
-                .map(|_| Link {
-                    length: random.between(0.2, 2.0),
-                    mass: random.between(0.2, 5.0),
-                })
+                .map(|_| Link::point_mass(random.between(0.2, 2.0), random.between(0.2, 5.0)))
                 .collect(),
             gravity,
         }
+    }
+
+    /// Like [`random_chain`], every link also a rod of its own: centre anywhere on it, any
+    /// inertia from none to twice a uniform rod's, and every third payload 0.
+    fn random_rod_chain(random: &mut Random, n: usize, gravity: f64) -> Arm {
+        let mut arm = random_chain(random, n, gravity);
+        for (i, link) in arm.links.iter_mut().enumerate() {
+            if i % 3 == 2 {
+                link.mass = 0.0;
+            }
+            link.link_mass = random.between(0.1, 4.0);
+            link.center_of_mass = random.between(0.0, link.length);
+            link.inertia = random.between(0.0, link.link_mass * link.length * link.length / 6.0);
+        }
+        arm
+    }
+
+    /// Both kinds of chain, point masses first.
+    fn chains() -> [fn(&mut Random, usize, f64) -> Arm; 2] {
+        [random_chain, random_rod_chain]
     }
 
     fn model(arm: Arm, torques: &[f64], damping: &[f64]) -> RigidModel {
@@ -432,8 +659,8 @@ mod tests {
     fn rotor_inertia_adds_its_armature_to_the_mass_matrix_and_nothing_else() {
         use crate::drive::{JointDrive, Motor};
         let mut random = Random(9);
-        for n in 1..=7 {
-            let arm = random_chain(&mut random, n, 9.81);
+        for (n, chain) in (1..=7).flat_map(|n| chains().map(|chain| (n, chain))) {
+            let arm = chain(&mut random, n, 9.81);
             let rotors: Vec<f64> = (0..n)
                 .map(|i| {
                     if i % 3 == 1 {
@@ -497,8 +724,8 @@ mod tests {
     #[test]
     fn mass_matrix_is_spd_and_the_hessian_of_kinetic_energy() {
         let mut random = Random(5);
-        for n in 1..=8 {
-            let arm = random_chain(&mut random, n, 0.0);
+        for (n, chain) in (1..=8).flat_map(|n| chains().map(|chain| (n, chain))) {
+            let arm = chain(&mut random, n, 0.0);
             let q: Vec<f64> = (0..n).map(|_| random.between(-3.0, 3.0)).collect();
             // M⁻¹ column by column: q̈ for a unit torque at one joint, at rest, no gravity.
             let mut inverse = DMatrix::zeros(n, n);
@@ -546,13 +773,31 @@ mod tests {
     }
 
     #[test]
+    fn gravity_torques_hold_a_chain_of_rods_at_rest() {
+        // At rest the only forces are gravity's, so applying G(q) at the joints leaves q̈ = 0:
+        // the geometry's gravity torques (used by gravity compensation and statics) against
+        // the recursion's.
+        let mut random = Random(13);
+        for n in 1..=6 {
+            let arm = random_rod_chain(&mut random, n, 9.81);
+            let q: Vec<f64> = (0..n).map(|_| random.between(-3.0, 3.0)).collect();
+            let state = absolute(&q, &vec![0.0; n]);
+            let mut gravity = Vec::new();
+            arm.gravity_torques(&state, &mut gravity);
+            let scale = gravity.iter().fold(1.0f64, |m, g| m.max(g.abs()));
+            let mut dy = vec![0.0; 2 * n];
+            model(arm, &gravity, &vec![0.0; n]).rhs(0.0, &state, &mut dy);
+            for value in relative_accelerations(&dy) {
+                assert!(value.abs() < 1e-10 * scale, "n = {n}: q̈ = {value}");
+            }
+        }
+    }
+
+    #[test]
     fn damping_and_torque_enter_as_joint_torques() {
         // One joint: θ'' = (τ − b θ' − m g L cos θ)/(m L²).
         let arm = Arm {
-            links: vec![Link {
-                length: 1.3,
-                mass: 2.0,
-            }],
+            links: vec![Link::point_mass(1.3, 2.0)],
             gravity: 9.81,
         };
         let mut dy = [0.0; 2];

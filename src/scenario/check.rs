@@ -2,7 +2,7 @@
 //! joints by `joints.rs`, the outputs by `outputs/`, the solver and variants
 //! here, on the field checks of `fields.rs`.
 
-use crate::model::{Arm, Link};
+use crate::model::Arm;
 use crate::ode::{Method, Settings};
 use crate::trajectory::FrameClock;
 
@@ -46,6 +46,7 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
         let models: Vec<ModelKind> = std::iter::once(raw.model)
             .chain(variants.iter().map(|v| v.model))
             .collect();
+        let paper_runs = joints::PaperRuns::of(raw.model, &models);
         let mut initial = Vec::with_capacity(raw.joints.len());
         for (i, joint) in raw.joints.iter().enumerate() {
             let field = |name: &str| format!("joints[{i}].{name}");
@@ -89,10 +90,7 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
                     );
                 }
             }
-            links.push(Link {
-                length: self.positive(&field("length"), joint.length)?,
-                mass: self.positive(&field("mass"), joint.mass)?,
-            });
+            links.push(self.link(i, joints::RawLink::of(&joint), paper_runs)?);
             joints.push(Joint {
                 friction: self.non_negative(&field("friction"), joint.friction.unwrap_or(0.0))?,
                 damping: self.non_negative(&field("damping"), joint.damping.unwrap_or(0.0))?,

@@ -82,9 +82,12 @@ pub(super) fn location(text: &str, span: Option<std::ops::Range<usize>>) -> Stri
 }
 
 /// The fields of a `[[joints]]` table (`raw::RawJoint`'s, in its order).
-pub(super) const JOINT_FIELDS: [&str; 14] = [
+pub(super) const JOINT_FIELDS: [&str; 17] = [
     "length",
     "mass",
+    "link_mass",
+    "com",
+    "inertia",
     "friction",
     "damping",
     "torque",

@@ -1,5 +1,7 @@
-//! A joint's drive in a scenario file: its applied torque formula, `[joints.motor]`,
-//! `[joints.controller]` and the friction fields beyond the models' viscous terms.
+//! A joint in a scenario file: its link (`length`, the payload `mass` and the rod's own
+//! `link_mass`, `com`, `inertia`), and its drive: the applied torque formula,
+//! `[joints.motor]`, `[joints.controller]` and the friction fields beyond the models'
+//! viscous terms.
 
 use serde::Deserialize;
 
@@ -10,6 +12,52 @@ use crate::drive::{
     Controller, DEFAULT_STICK_VELOCITY, DEFAULT_STRIBECK_VELOCITY, Friction, JointDrive, Motor,
 };
 use crate::expr::{ExprError, Expression};
+use crate::model::Link;
+
+/// The link fields of a `[[joints]]` table.
+pub(super) struct RawLink {
+    pub length: f64,
+    pub mass: f64,
+    pub link_mass: Option<f64>,
+    pub com: Option<f64>,
+    pub inertia: Option<f64>,
+}
+
+impl RawLink {
+    /// The link fields of `joint`.
+    pub fn of(joint: &super::raw::RawJoint) -> Self {
+        Self {
+            length: joint.length,
+            mass: joint.mass,
+            link_mass: joint.link_mass,
+            com: joint.com,
+            inertia: joint.inertia,
+        }
+    }
+}
+
+/// Which runs of the scenario use the paper model, whose links are point masses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum PaperRuns {
+    None,
+    /// `model = "paper"` (the default).
+    Own,
+    /// Only a `compare` or `[[variants]]` entry.
+    Variant,
+}
+
+impl PaperRuns {
+    /// For a scenario of model `own` whose runs use `models` (its own first).
+    pub fn of(own: super::ModelKind, models: &[super::ModelKind]) -> Self {
+        if own == super::ModelKind::Paper {
+            Self::Own
+        } else if models.contains(&super::ModelKind::Paper) {
+            Self::Variant
+        } else {
+            Self::None
+        }
+    }
+}
 
 /// The friction fields of a `[[joints]]` table.
 #[derive(Default)]
@@ -84,6 +132,87 @@ impl FormulaContext {
 }
 
 impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
+    /// Joint `index`'s link. The payload `mass` may be 0 beside a `link_mass`, but a link
+    /// needs some mass; `com` (default L/2) lies on the rod, in [0, L]; `inertia` about the
+    /// centre of mass defaults to a uniform rod's μ L²/12. `com` and `inertia` describe the
+    /// rod's mass, so they need `link_mass`; the paper model takes none of the three.
+    pub(super) fn link(
+        &self,
+        index: usize,
+        raw: RawLink,
+        paper: PaperRuns,
+    ) -> Result<Link, ScenarioError> {
+        let field = |name: &str| format!("joints[{index}].{name}");
+        let length = self.positive(&field("length"), raw.length)?;
+        let rod = [
+            ("link_mass", raw.link_mass),
+            ("com", raw.com),
+            ("inertia", raw.inertia),
+        ];
+        if let Some((name, _)) = rod.iter().find(|(_, value)| value.is_some()) {
+            let runs = match paper {
+                PaperRuns::None => None,
+                PaperRuns::Own => Some("set model = \"rigid\""),
+                PaperRuns::Variant => {
+                    Some("use model = \"rigid\" and leave \"paper\" out of compare and variants")
+                }
+            };
+            if let Some(remedy) = runs {
+                return self.fail(
+                    field(name),
+                    format!("the paper model's links are massless rods with a point mass at the end; {remedy}"),
+                );
+            }
+        }
+        let Some(link_mass) = raw.link_mass else {
+            if let Some((name, _)) = rod.iter().find(|(_, value)| value.is_some()) {
+                return self.fail(
+                    field(name),
+                    "describes the rod's own mass; give it as link_mass (kg) beside it",
+                );
+            }
+            let mass = self.positive(&field("mass"), raw.mass)?;
+            return Ok(Link::point_mass(length, mass));
+        };
+        let link_mass = self.positive(&field("link_mass"), link_mass)?;
+        let mass = self.non_negative(&field("mass"), raw.mass)?;
+        let center_of_mass = match raw.com {
+            None => 0.5 * length,
+            Some(com) => {
+                let com = self.finite(&field("com"), com)?;
+                if !(0.0..=length).contains(&com) {
+                    return self.fail(
+                        field("com"),
+                        format!(
+                            "must lie on the link, from 0 to its length {length} m (got {com})"
+                        ),
+                    );
+                }
+                com
+            }
+        };
+        let inertia = match raw.inertia {
+            None => link_mass * length * length / 12.0,
+            Some(inertia) => self.non_negative(&field("inertia"), inertia)?,
+        };
+        let link = Link {
+            length,
+            mass,
+            link_mass,
+            center_of_mass,
+            inertia,
+        };
+        // A link with no inertia about its joint has no angular acceleration to answer a
+        // torque with (M(q) would be singular): all its mass at the joint itself.
+        if link.pivot_inertia() <= 0.0 {
+            return self.fail(
+                field("com"),
+                "puts all the link's mass on its joint (mass, com and inertia all 0): it would turn without inertia",
+            );
+        }
+        Ok(link)
+    }
+
     /// A number, or a formula of `t` and the state in quotes; `unit` names what it is.
     pub(super) fn formula(
         &self,

@@ -352,7 +352,7 @@ mod tests {
             ),
             (
                 format!("{ONE_JOINT}lenght = 3\n"),
-                "x.toml: joints[0].lenght: unknown field `lenght`, expected one of `length`, `mass`, `friction`, `damping`, `torque`, `angle`, `velocity`, `coulomb`, `breakaway`, `stribeck_velocity`, `drag`, `stick_velocity`, `motor`, `controller`; did you mean `length`?",
+                "x.toml: joints[0].lenght: unknown field `lenght`, expected one of `length`, `mass`, `link_mass`, `com`, `inertia`, `friction`, `damping`, `torque`, `angle`, `velocity`, `coulomb`, `breakaway`, `stribeck_velocity`, `drag`, `stick_velocity`, `motor`, `controller`; did you mean `length`?",
             ),
             (
                 format!("{ONE_JOINT}[solver]\nmethod = \"dop85\"\n"),

@@ -56,6 +56,9 @@ pub(super) struct RawSolver {
 pub(super) struct RawJoint {
     pub(super) length: f64,
     pub(super) mass: f64,
+    pub(super) link_mass: Option<f64>,
+    pub(super) com: Option<f64>,
+    pub(super) inertia: Option<f64>,
     pub(super) friction: Option<f64>,
     pub(super) damping: Option<f64>,
     pub(super) torque: Option<toml::Value>,
