@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Reference forward dynamics of planar chains with distributed links, from Pinocchio.
 
-Writes tests/data/pinocchio_links.txt, which tests/links.rs reads (no Python needed there).
+Writes tests/data/pinocchio_links.txt, which tests/it/links.rs reads (no Python needed there).
 Run from the repository root with Pinocchio installed (PyPI package `pin`):
 
     python3 -m venv /tmp/pin && /tmp/pin/bin/pip install pin

@@ -22,6 +22,7 @@ mod italic;
 mod layout;
 mod legends;
 mod limits;
+mod links;
 mod mp4;
 mod panels;
 mod pdf_text;

@@ -2,7 +2,7 @@
 //! against Pinocchio's, a uniform rod pendulum's period against its closed form, energy
 //! conserved, and the scenario checks that refuse what the models cannot take.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 use std::path::Path;
@@ -23,7 +23,7 @@ fn problem(text: &str) -> String {
 /// Every frame's time and state [θ₁, θ₁', …].
 fn frames(scenario: &Scenario) -> Vec<(f64, Vec<f64>)> {
     let mut states = Vec::new();
-    simulate(scenario, 1.0, |frame| {
+    simulate(scenario, 1.0, armsim::deadline::Cancel::never(), |frame| {
         states.push((frame.t, frame.state.to_vec()));
         Ok::<(), RunError>(())
     })
