@@ -56,6 +56,24 @@ fn rigid_rhs(c: &mut Criterion) {
     group.finish();
 }
 
+/// The same chains with every link also a uniform rod of its own (the rigid-body step).
+fn rigid_rods_rhs(c: &mut Criterion) {
+    let mut group = c.benchmark_group("rigid_rods_rhs");
+    for n in [1, 4, 7, 10, 100, 1000] {
+        let mut arm = chain(n);
+        for link in &mut arm.links {
+            *link = Link::uniform_rod(link.length, link.mass, 0.5 * link.mass);
+        }
+        let model = RigidModel::new(arm, vec![0.3; n], torques(n));
+        let y: Vec<f64> = (0..2 * n).map(|i| 0.1 * i as f64).collect();
+        let mut dy = vec![0.0; 2 * n];
+        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| model.rhs(black_box(1.0), black_box(&y), &mut dy))
+        });
+    }
+    group.finish();
+}
+
 fn whole_run(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/four_joint.toml");
     let scenario = Scenario::load(&path).unwrap();
@@ -179,6 +197,7 @@ criterion_group!(
     benches,
     rhs,
     rigid_rhs,
+    rigid_rods_rhs,
     whole_run,
     driven_rhs,
     drive_runs,
