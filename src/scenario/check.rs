@@ -90,7 +90,7 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
                     );
                 }
             }
-            links.push(self.link(i, joints::RawLink::of(&joint), paper_runs)?);
+            links.push(self.link(i, joint.link(), paper_runs)?);
             joints.push(Joint {
                 friction: self.non_negative(&field("friction"), joint.friction.unwrap_or(0.0))?,
                 damping: self.non_negative(&field("damping"), joint.damping.unwrap_or(0.0))?,

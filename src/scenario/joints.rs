@@ -23,19 +23,6 @@ pub(super) struct RawLink {
     pub inertia: Option<f64>,
 }
 
-impl RawLink {
-    /// The link fields of `joint`.
-    pub fn of(joint: &super::raw::RawJoint) -> Self {
-        Self {
-            length: joint.length,
-            mass: joint.mass,
-            link_mass: joint.link_mass,
-            com: joint.com,
-            inertia: joint.inertia,
-        }
-    }
-}
-
 /// Which runs of the scenario use the paper model, whose links are point masses.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) enum PaperRuns {

@@ -72,3 +72,16 @@ pub(super) struct RawJoint {
     pub(super) motor: Option<super::joints::RawMotor>,
     pub(super) controller: Option<super::joints::RawController>,
 }
+
+impl RawJoint {
+    /// Its link fields.
+    pub(super) fn link(&self) -> super::joints::RawLink {
+        super::joints::RawLink {
+            length: self.length,
+            mass: self.mass,
+            link_mass: self.link_mass,
+            com: self.com,
+            inertia: self.inertia,
+        }
+    }
+}
