@@ -10,16 +10,16 @@
 
 use image::RgbaImage;
 
-/// A rectangle, device px: left, top, right, bottom (inclusive).
-pub type Rect = (u32, u32, u32, u32);
+use crate::geometry::Rect;
 
 /// The boxes found in one picture.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Boxes {
-    /// Plot frames (spines), largest first.
-    pub plots: Vec<Rect>,
-    /// Legend boxes, largest first.
-    pub legends: Vec<Rect>,
+    /// Plot frames (spines), device px, every side inclusive (the spines' own pixels),
+    /// largest first.
+    pub plots: Vec<Rect<u32>>,
+    /// Legend boxes, device px, every side inclusive, largest first.
+    pub legends: Vec<Rect<u32>>,
 }
 
 /// The shortest edge of a box, px.
@@ -69,7 +69,7 @@ pub fn find(image: &RgbaImage) -> Boxes {
 /// they meet ([`trim_ticks`]: frames have ticks, legend boxes none, and a grid's lines,
 /// the legend edge's grey too, cut back to its outermost lines would make boxes of its
 /// cells).
-fn rectangles(image: &RgbaImage, ink: fn(&[u8]) -> bool, ticks: bool) -> Vec<Rect> {
+fn rectangles(image: &RgbaImage, ink: fn(&[u8]) -> bool, ticks: bool) -> Vec<Rect<u32>> {
     let (w, h) = image.dimensions();
     let rows = bands(h, w, |y, x| ink(&image.get_pixel(x, y).0));
     let columns = bands(w, h, |x, y| ink(&image.get_pixel(x, y).0));
@@ -94,7 +94,7 @@ fn rectangles(image: &RgbaImage, ink: fn(&[u8]) -> bool, ticks: bool) -> Vec<Rec
         trim_ticks(&mut rows, &columns);
     }
     rows.sort_by_key(|b| (b.along, b.across));
-    let mut found: Vec<Rect> = Vec::new();
+    let mut found: Vec<Rect<u32>> = Vec::new();
     for (i, one) in rows.iter().enumerate() {
         let (l, r) = one.along;
         for other in rows[i + 1..].iter().take_while(|b| b.along.0 <= l + SLACK) {
@@ -108,9 +108,12 @@ fn rectangles(image: &RgbaImage, ink: fn(&[u8]) -> bool, ticks: bool) -> Vec<Rec
             if side(l.min(l2), top, bottom) && side(r.max(r2), top, bottom)
                 || side(l.max(l2), top, bottom) && side(r.min(r2), top, bottom)
             {
-                let rect = (l.min(l2), top, r.max(r2), bottom);
-                let same = |o: &Rect| {
-                    near(o.0, rect.0) && near(o.1, rect.1) && near(o.2, rect.2) && near(o.3, rect.3)
+                let rect = Rect::new(l.min(l2), top, r.max(r2), bottom);
+                let same = |o: &Rect<u32>| {
+                    near(o.left, rect.left)
+                        && near(o.top, rect.top)
+                        && near(o.right, rect.right)
+                        && near(o.bottom, rect.bottom)
                 };
                 if !found.iter().any(same) {
                     found.push(rect);
@@ -222,53 +225,57 @@ fn bands(lines: u32, length: u32, ink: impl Fn(u32, u32) -> bool) -> Vec<Band> {
     done
 }
 
-fn area(r: &Rect) -> u64 {
-    u64::from(r.2 - r.0 + 1) * u64::from(r.3 - r.1 + 1)
+/// Pixels of `r`, its sides included.
+fn area(r: &Rect<u32>) -> u64 {
+    u64::from(r.width() + 1) * u64::from(r.height() + 1)
 }
 
-fn same_rect(a: &Rect, b: &Rect) -> bool {
+fn same_rect(a: &Rect<u32>, b: &Rect<u32>) -> bool {
     [
-        a.0.abs_diff(b.0),
-        a.1.abs_diff(b.1),
-        a.2.abs_diff(b.2),
-        a.3.abs_diff(b.3),
+        a.left.abs_diff(b.left),
+        a.top.abs_diff(b.top),
+        a.right.abs_diff(b.right),
+        a.bottom.abs_diff(b.bottom),
     ]
     .iter()
     .all(|d| *d <= SLACK)
 }
 
-fn same_set(a: &[Rect], b: &[Rect]) -> bool {
+fn same_set(a: &[Rect<u32>], b: &[Rect<u32>]) -> bool {
     a.len() == b.len() && a.iter().all(|r| b.iter().any(|s| same_rect(r, s)))
 }
 
-fn inside(r: &Rect, x: u32, y: u32) -> bool {
-    (r.0..=r.2).contains(&x) && (r.1..=r.3).contains(&y)
+fn inside(r: &Rect<u32>, x: u32, y: u32) -> bool {
+    (r.left..=r.right).contains(&x) && (r.top..=r.bottom).contains(&y)
 }
 
-fn size(r: &Rect) -> String {
+fn size(r: &Rect<u32>) -> String {
     format!(
         "{}×{} px at ({}, {})",
-        r.2 - r.0 + 1,
-        r.3 - r.1 + 1,
-        r.0,
-        r.1
+        r.width() + 1,
+        r.height() + 1,
+        r.left,
+        r.top
     )
 }
 
 /// Where `legend` is with respect to `plots`: inside one, or beside them.
-fn place(legend: &Rect, plots: &[Rect]) -> &'static str {
-    let centre = ((legend.0 + legend.2) / 2, (legend.1 + legend.3) / 2);
-    if plots.iter().any(|p| inside(p, centre.0, centre.1)) {
+fn place(legend: &Rect<u32>, plots: &[Rect<u32>]) -> &'static str {
+    let (centre_x, centre_y) = (
+        (legend.left + legend.right) / 2,
+        (legend.top + legend.bottom) / 2,
+    );
+    if plots.iter().any(|p| inside(p, centre_x, centre_y)) {
         return "inside the plot";
     }
     let Some(p) = plots.first() else {
         return "";
     };
-    if legend.1 > p.3 {
+    if legend.top > p.bottom {
         "below the plot"
-    } else if legend.3 < p.1 {
+    } else if legend.bottom < p.top {
         "above the plot"
-    } else if legend.0 > p.2 {
+    } else if legend.left > p.right {
         "right of the plot"
     } else {
         "left of the plot"
@@ -284,90 +291,118 @@ pub fn explain(baseline: &RgbaImage, new: &RgbaImage, tolerance: f64) -> Option<
         return None;
     }
     let legends_moved = !same_set(&a.legends, &b.legends);
-    let legend_words = || {
-        let one = |boxes: &Boxes| {
-            boxes.legends.first().map_or_else(
-                || "none".to_string(),
-                |l| format!("{} {}", size(l), place(l, &boxes.plots)),
-            )
-        };
-        format!("legend {} → {}", one(&a), one(&b))
-    };
     if !same_set(&a.plots, &b.plots) {
-        let mut words = vec![];
-        for (p, q) in a.plots.iter().zip(&b.plots) {
-            if !same_rect(p, q) {
-                words.push(format!("plot {} → {}", size(p), size(q)));
-            }
-        }
-        if a.plots.len() != b.plots.len() {
-            words.push(format!("{} plots → {}", a.plots.len(), b.plots.len()));
-        }
-        if legends_moved {
-            words.push(legend_words());
-        }
-        let cause = if legends_moved { " (legend moved)" } else { "" };
-        return Some(format!(
-            "layout changed{cause}: {}; the data cannot be compared pixel by pixel (the \
-             difference picture outlines the baseline's boxes in blue, the new in orange)",
-            words.join("; ")
-        ));
+        return Some(layout_changed(&a, &b, legends_moved));
     }
-    // The same plots: changed pixels inside them (and outside any legend box) are data.
-    let legends: Vec<Rect> = a.legends.iter().chain(&b.legends).copied().collect();
-    let mut changed = [0u64; 3]; // data, legend, outside the plots
-    let mut outside_legends = super::compare::Sums::default();
-    let mut pixels_outside_legends = 0u64;
-    for (x, y, p) in baseline.enumerate_pixels() {
-        let q = new.get_pixel(x, y);
-        let in_legend = legends.iter().any(|l| inside(l, x, y));
-        if !in_legend {
-            outside_legends.account(&p.0, &q.0, 1);
-            pixels_outside_legends += 1;
-        }
-        if p == q {
-            continue;
-        }
-        let k = if in_legend {
-            1
-        } else if a.plots.iter().any(|r| inside(r, x, y)) {
-            0
-        } else {
-            2
-        };
-        changed[k] += 1;
-    }
-    let total: u64 = changed.iter().sum();
+    let changed = ChangedPixels::count(baseline, new, &a, &b);
+    let total = changed.data + changed.legend + changed.outside;
     if total == 0 {
         return None;
     }
     let share = |n: u64| 100.0 * n as f64 / total as f64;
     if legends_moved {
-        let rest = outside_legends.rms(pixels_outside_legends);
-        let verdict = if rest <= tolerance {
+        let verdict = if changed.rms_outside_legends <= tolerance {
             "only the legend moved"
         } else {
             "the legend moved and the data changed"
         };
         return Some(format!(
             "{verdict}: {}; outside the legend boxes RMS {}",
-            legend_words(),
-            crate::publish::html::number(rest)
+            legend_move(&a, &b),
+            crate::publish::html::number(changed.rms_outside_legends)
         ));
     }
-    if share(changed[1]) >= 80.0 {
+    if share(changed.legend) >= 80.0 {
         return Some(format!(
             "the difference is in the legend box ({:.0} % of changed pixels)",
-            share(changed[1])
+            share(changed.legend)
         ));
     }
     Some(format!(
         "same layout: {:.0} % of changed pixels in the plot (data), {:.0} % in legends, {:.0} % \
          outside the plot (labels, ticks)",
-        share(changed[0]),
-        share(changed[1]),
-        share(changed[2])
+        share(changed.data),
+        share(changed.legend),
+        share(changed.outside)
     ))
+}
+
+/// `legend 71×31 px at (200, 30) inside the plot → none`: the first legend box of each.
+fn legend_move(a: &Boxes, b: &Boxes) -> String {
+    let one = |boxes: &Boxes| {
+        boxes.legends.first().map_or_else(
+            || "none".to_string(),
+            |l| format!("{} {}", size(l), place(l, &boxes.plots)),
+        )
+    };
+    format!("legend {} → {}", one(a), one(b))
+}
+
+/// The sentence for plot frames that moved, resized, came or went.
+fn layout_changed(a: &Boxes, b: &Boxes, legends_moved: bool) -> String {
+    let mut words = vec![];
+    for (p, q) in a.plots.iter().zip(&b.plots) {
+        if !same_rect(p, q) {
+            words.push(format!("plot {} → {}", size(p), size(q)));
+        }
+    }
+    if a.plots.len() != b.plots.len() {
+        words.push(format!("{} plots → {}", a.plots.len(), b.plots.len()));
+    }
+    if legends_moved {
+        words.push(legend_move(a, b));
+    }
+    let cause = if legends_moved { " (legend moved)" } else { "" };
+    format!(
+        "layout changed{cause}: {}; the data cannot be compared pixel by pixel (the \
+         difference picture outlines the baseline's boxes in blue, the new in orange)",
+        words.join("; ")
+    )
+}
+
+/// Where the changed pixels of two pictures with the same plot frames are.
+struct ChangedPixels {
+    /// Inside a plot frame, outside every legend box.
+    data: u64,
+    /// Inside a legend box (of either picture).
+    legend: u64,
+    /// Outside the plots and the legend boxes (labels, ticks).
+    outside: u64,
+    /// RMS on 0–255 over the pixels outside every legend box.
+    rms_outside_legends: f64,
+}
+
+impl ChangedPixels {
+    fn count(baseline: &RgbaImage, new: &RgbaImage, a: &Boxes, b: &Boxes) -> Self {
+        let legends: Vec<Rect<u32>> = a.legends.iter().chain(&b.legends).copied().collect();
+        let (mut data, mut legend, mut outside) = (0u64, 0u64, 0u64);
+        let mut outside_legends = super::compare::Sums::default();
+        let mut pixels_outside_legends = 0u64;
+        for (x, y, p) in baseline.enumerate_pixels() {
+            let q = new.get_pixel(x, y);
+            let in_legend = legends.iter().any(|l| inside(l, x, y));
+            if !in_legend {
+                outside_legends.account(&p.0, &q.0, 1);
+                pixels_outside_legends += 1;
+            }
+            if p == q {
+                continue;
+            }
+            if in_legend {
+                legend += 1;
+            } else if a.plots.iter().any(|r| inside(r, x, y)) {
+                data += 1;
+            } else {
+                outside += 1;
+            }
+        }
+        Self {
+            data,
+            legend,
+            outside,
+            rms_outside_legends: outside_legends.rms(pixels_outside_legends),
+        }
+    }
 }
 
 /// Where two same-sized pictures differ, layout apart from data:
@@ -388,7 +423,7 @@ pub fn difference_image(baseline: &RgbaImage, new: &RgbaImage) -> RgbaImage {
     } else {
         super::raster::difference_image(baseline, new)
     };
-    let legends: Vec<Rect> = a.legends.iter().chain(&b.legends).copied().collect();
+    let legends: Vec<Rect<u32>> = a.legends.iter().chain(&b.legends).copied().collect();
     if !a.plots.is_empty() && !moved {
         for (x, y, o) in out.enumerate_pixels_mut() {
             let (p, q) = (baseline.get_pixel(x, y), new.get_pixel(x, y));
@@ -403,14 +438,14 @@ pub fn difference_image(baseline: &RgbaImage, new: &RgbaImage) -> RgbaImage {
             }
         }
     }
-    let mut outline = |r: &Rect, colour: [u8; 4]| {
-        for x in r.0..=r.2 {
-            for y in [r.1, r.3] {
+    let mut outline = |r: &Rect<u32>, colour: [u8; 4]| {
+        for x in r.left..=r.right {
+            for y in [r.top, r.bottom] {
                 out.put_pixel(x, y, image::Rgba(colour));
             }
         }
-        for y in r.1..=r.3 {
-            for x in [r.0, r.2] {
+        for y in r.top..=r.bottom {
+            for x in [r.left, r.right] {
                 out.put_pixel(x, y, image::Rgba(colour));
             }
         }
@@ -431,46 +466,46 @@ mod tests {
     use super::*;
 
     /// A white picture with a plot frame and a legend box drawn as armsim draws them.
-    fn picture(legend: Rect, plot: Rect) -> RgbaImage {
+    fn picture(legend: Rect<u32>, plot: Rect<u32>) -> RgbaImage {
         let mut image = RgbaImage::from_pixel(300, 200, image::Rgba([255, 255, 255, 255]));
-        let mut rect = |r: Rect, c: [u8; 4]| {
-            for x in r.0..=r.2 {
-                image.put_pixel(x, r.1, image::Rgba(c));
-                image.put_pixel(x, r.3, image::Rgba(c));
+        let mut rect = |r: Rect<u32>, c: [u8; 4]| {
+            for x in r.left..=r.right {
+                image.put_pixel(x, r.top, image::Rgba(c));
+                image.put_pixel(x, r.bottom, image::Rgba(c));
             }
-            for y in r.1..=r.3 {
-                image.put_pixel(r.0, y, image::Rgba(c));
-                image.put_pixel(r.2, y, image::Rgba(c));
+            for y in r.top..=r.bottom {
+                image.put_pixel(r.left, y, image::Rgba(c));
+                image.put_pixel(r.right, y, image::Rgba(c));
             }
         };
         rect(plot, [34, 34, 34, 255]);
         rect(legend, [204, 204, 204, 255]);
         // A grid line through the plot, the legend's colour: not a box.
-        for x in plot.0 + 1..plot.2 {
+        for x in plot.left + 1..plot.right {
             image.put_pixel(x, 100, image::Rgba([230, 230, 230, 255]));
         }
         // Some "data": a diagonal, and legend text.
         for k in 0..60 {
             image.put_pixel(
-                plot.0 + 20 + k,
-                plot.1 + 20 + k,
+                plot.left + 20 + k,
+                plot.top + 20 + k,
                 image::Rgba([0, 114, 178, 255]),
             );
         }
-        for x in legend.0 + 5..legend.0 + 25 {
-            image.put_pixel(x, legend.1 + 8, image::Rgba([34, 34, 34, 255]));
+        for x in legend.left + 5..legend.left + 25 {
+            image.put_pixel(x, legend.top + 8, image::Rgba([34, 34, 34, 255]));
         }
         image
     }
 
     #[test]
     fn frames_and_legend_boxes_are_found_and_a_moved_legend_is_told() {
-        let plot = (40, 20, 280, 170);
-        let a = picture((200, 30, 270, 60), plot);
+        let plot = Rect::new(40, 20, 280, 170);
+        let a = picture(Rect::new(200, 30, 270, 60), plot);
         let boxes = find(&a);
         assert_eq!(boxes.plots, vec![plot]);
-        assert_eq!(boxes.legends, vec![(200, 30, 270, 60)]);
-        let b = picture((50, 130, 120, 160), plot);
+        assert_eq!(boxes.legends, vec![Rect::new(200, 30, 270, 60)]);
+        let b = picture(Rect::new(50, 130, 120, 160), plot);
         let said = explain(&a, &b, 0.0).unwrap();
         assert!(said.starts_with("only the legend moved"), "{said}");
         assert!(
@@ -478,7 +513,7 @@ mod tests {
             "{said}"
         );
         // The plot itself resized (its legend now outside): the layout changed.
-        let c = picture((40, 170, 200, 198), (40, 20, 280, 165));
+        let c = picture(Rect::new(40, 170, 200, 198), Rect::new(40, 20, 280, 165));
         let said = explain(&a, &c, 0.0).unwrap();
         assert!(said.starts_with("layout changed (legend moved)"), "{said}");
         assert!(said.contains("below the plot"), "{said}");
@@ -493,8 +528,8 @@ mod tests {
         // Ticks outside the frame at its corners (the y axis ticked at both ends, the x
         // axis at its left end), 2 px thick as armsim draws them at 300 dpi, and one at
         // a single corner of a second frame.
-        let plot = (60, 20, 280, 170);
-        let mut image = picture((200, 30, 270, 60), plot);
+        let plot = Rect::new(60, 20, 280, 170);
+        let mut image = picture(Rect::new(200, 30, 270, 60), plot);
         let ink = image::Rgba([34, 34, 34, 255]);
         for (x, y) in [(60 - 12, 20), (60 - 12, 169), (60, 170)] {
             for k in 0..12 {
@@ -509,39 +544,39 @@ mod tests {
         }
         // A grid in the legend edge's grey across the plot: its cells are no legend boxes.
         let grid = image::Rgba([230, 230, 230, 255]);
-        for x in plot.0 + 1..plot.2 {
+        for x in plot.left + 1..plot.right {
             for y in [50, 140] {
                 image.put_pixel(x, y, grid);
             }
         }
-        for y in plot.1 + 1..plot.3 {
+        for y in plot.top + 1..plot.bottom {
             for x in [80, 170, 260] {
                 image.put_pixel(x, y, grid);
             }
         }
         let boxes = find(&image);
         assert_eq!(boxes.plots, vec![plot]);
-        assert_eq!(boxes.legends, vec![(200, 30, 270, 60)]);
+        assert_eq!(boxes.legends, vec![Rect::new(200, 30, 270, 60)]);
         let mut small = RgbaImage::from_pixel(200, 120, image::Rgba([255, 255, 255, 255]));
-        let frame = (40, 10, 180, 100);
-        for x in frame.0..=frame.2 {
-            small.put_pixel(x, frame.1, ink);
-            small.put_pixel(x, frame.3, ink);
+        let frame = Rect::new(40, 10, 180, 100);
+        for x in frame.left..=frame.right {
+            small.put_pixel(x, frame.top, ink);
+            small.put_pixel(x, frame.bottom, ink);
         }
-        for y in frame.1..=frame.3 {
-            small.put_pixel(frame.0, y, ink);
-            small.put_pixel(frame.2, y, ink);
+        for y in frame.top..=frame.bottom {
+            small.put_pixel(frame.left, y, ink);
+            small.put_pixel(frame.right, y, ink);
         }
         for k in 1..10 {
-            small.put_pixel(frame.0 - k, frame.1, ink);
+            small.put_pixel(frame.left - k, frame.top, ink);
         }
         assert_eq!(find(&small).plots, vec![frame]);
     }
 
     #[test]
     fn changed_data_in_the_same_layout_is_counted_as_data() {
-        let plot = (40, 20, 280, 170);
-        let a = picture((200, 30, 270, 60), plot);
+        let plot = Rect::new(40, 20, 280, 170);
+        let a = picture(Rect::new(200, 30, 270, 60), plot);
         let mut b = a.clone();
         for k in 0..40 {
             b.put_pixel(100 + k, 120, image::Rgba([213, 94, 0, 255]));
