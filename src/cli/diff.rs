@@ -37,7 +37,7 @@ pub(super) fn diff_command(
         .iter()
         .filter(|d| d.status != crate::publish::diff::Status::Identical)
     {
-        let rms = d.rms.map(|r| format!(" rms {r:.3}")).unwrap_or_default();
+        let rms = d.rms().map(|r| format!(" rms {r:.3}")).unwrap_or_default();
         let note = crate::publish::diff::report::note(d);
         let note = if note.is_empty() {
             note
@@ -51,13 +51,13 @@ pub(super) fn diff_command(
         );
         // What changed inside: the scenario's unified diff, as `diff -u` prints it, and
         // each value of a JSON file that moved, indented under its line.
-        if let Some(text) = &d.text_diff {
+        if let Some(text) = d.text_diff() {
             print!("{text}");
         }
-        for change in d.values.iter().flatten() {
+        for change in d.values().into_iter().flatten() {
             println!("    {}", change.line());
         }
-        if let Some(layout) = &d.layout {
+        if let Some(layout) = d.layout() {
             println!("    {layout}");
         }
         if let Some(legend) = &d.legend {

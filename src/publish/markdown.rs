@@ -150,7 +150,7 @@ pub fn diff_summary(differences: &[Difference], tolerance: Tolerances) -> String
         .collect();
     let images_failed = differences
         .iter()
-        .any(|d| d.status.fails() && (d.rms.is_some() || d.images.is_some()));
+        .any(|d| d.status.fails() && (d.rms().is_some() || d.images.is_some()));
     let mut md = format!(
         "### armsim diff: {}\n\n{} (tolerance: RMS {} on 0–255; summary: {} relative)\n\n",
         if images_failed {
@@ -182,8 +182,8 @@ pub fn diff_summary(differences: &[Difference], tolerance: Tolerances) -> String
                     d.status.name().to_string()
                 },
                 code(&d.path),
-                cell(&d.kind),
-                d.rms.map(number).unwrap_or_default(),
+                cell(d.kind.name()),
+                d.rms().map(number).unwrap_or_default(),
                 cell(&note(d))
             ));
         }
@@ -199,12 +199,11 @@ pub fn diff_summary(differences: &[Difference], tolerance: Tolerances) -> String
 /// What changed inside one artifact: the layout and legend notes, the scenario's unified diff (a
 /// `diff` code block) and each value that moved, old → new.
 fn explained(md: &mut String, d: &Difference) {
-    let notes: Vec<&str> = [&d.layout, &d.legend]
+    let notes: Vec<&str> = [d.layout(), d.legend.as_deref()]
         .into_iter()
         .flatten()
-        .map(String::as_str)
         .collect();
-    if notes.is_empty() && d.text_diff.is_none() && d.values.is_none() {
+    if notes.is_empty() && d.text_diff().is_none() && d.values().is_none() {
         return;
     }
     md.push_str(&format!("**{}**", code(&d.path)));
@@ -212,11 +211,11 @@ fn explained(md: &mut String, d: &Difference) {
         md.push_str(&format!(": {}", cell(&notes.join("; "))));
     }
     md.push_str("\n\n");
-    if let Some(text) = &d.text_diff {
+    if let Some(text) = d.text_diff() {
         let fence = fence(text);
         md.push_str(&format!("{fence}diff\n{text}{fence}\n\n"));
     }
-    if let Some(values) = &d.values {
+    if let Some(values) = d.values() {
         for change in values {
             md.push_str(&format!("- {}\n", cell(&change.line()).replace('`', "'")));
         }

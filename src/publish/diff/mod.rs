@@ -1,13 +1,15 @@
 //! `armsim diff`: takes two output folders and gives, artifact by artifact, whether each is
 //! identical, within tolerance, changed, missing or added, compared through their manifests
-//! ([`compare_folders`]), pixel by pixel where they are rasters ([`raster`] for a PNG,
-//! [`animation`] frame by frame for a GIF, on the arithmetic of [`compare`]), by value
-//! where they are JSON ([`values`]: each number that moved), line by line where they are
-//! the scenario text a render kept ([`text`]: a unified diff), and the report of what
-//! changed ([`report`]).
+//! ([`compare_folders`]). What the files at a path are is decided once ([`Content`]), and
+//! that chooses the comparison, whose findings are one [`Detail`]: pixel by pixel for a
+//! PNG ([`raster`]), frame by frame for a GIF or an APNG ([`animation`]) or an MP4
+//! ([`video`]), on the arithmetic of [`compare`]; by value for JSON ([`values`]: each
+//! number that moved); line by line for the scenario text a render kept ([`text`]: a
+//! unified diff); by bytes for the rest. [`report`] writes what changed.
 
 pub mod animation;
 pub mod compare;
+pub mod content;
 pub mod layout;
 pub mod legend;
 pub mod raster;
@@ -22,9 +24,10 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::publish::manifest::{Artifact, read_folder};
+use crate::publish::manifest::{Artifact, ArtifactKind, read_folder};
 use crate::publish::output::sha256;
 use compare::{Comparison, Side};
+pub use content::Content;
 
 /// pytest-mpl's default tolerance: RMS on 0–255.
 pub const DEFAULT_TOLERANCE: f64 = 2.0;
@@ -77,43 +80,176 @@ impl Status {
 }
 
 /// One artifact compared: the entries of `report.json`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone)]
 pub struct Difference {
     /// Relative to both folders, `/`-separated.
     pub path: String,
     pub status: Status,
-    pub kind: String,
-    /// RMS over channels on 0–255 of the frame that differs most (rasters of one size and
-    /// frame count; 0 for identical files).
-    pub rms: Option<f64>,
-    /// That frame, from 0 (GIFs).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub frame: Option<u64>,
-    /// Why a raster could not be compared pixel by pixel, or that a file is not a raster.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub reason: Option<String>,
+    /// The manifest's kind of the artifact (`frame`, `animation`, `scenario`, …).
+    pub kind: ArtifactKind,
+    /// What its files are, which decided how they were compared.
+    pub content: Content,
     pub baseline_sha256: Option<String>,
     pub new_sha256: Option<String>,
-    /// The pictures in the report folder (changed rasters only), relative to it.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    /// The pictures in the report folder (changed rasters and SVGs only), relative to it.
     pub images: Option<Images>,
-    /// The unified diff of a changed `scenario.toml`: what the input changed.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub text_diff: Option<String>,
-    /// The values of a JSON file (`summary.json`) that differ beyond the summary tolerance.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub values: Option<Vec<values::ValueChange>>,
-    /// What the two pictures' layouts say about the difference (a plot or a legend that
-    /// moved), when their boxes can be found.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub layout: Option<String>,
     /// The legend entries a figure gained or lost (`legend: − "…"; + "…"`), from the
     /// manifests.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub legend: Option<String>,
-    /// The differing frames, kept for the report's pictures.
-    #[serde(skip)]
-    pub frames: Option<(image::RgbaImage, image::RgbaImage)>,
+    /// What comparing the two files found, by their content.
+    pub detail: Detail,
+}
+
+/// What comparing one artifact's two files found.
+#[derive(Debug, Clone)]
+pub enum Detail {
+    /// One of the two files is missing.
+    Absent,
+    /// The two files are byte-equal (RMS 0, whatever their content).
+    Identical,
+    /// Rasters of one size and frame count compared pixel by pixel.
+    Pixels {
+        /// RMS over channels on 0–255 of the frame that differs most.
+        rms: f64,
+        /// That frame, from 0 (animations and videos).
+        frame: Option<u64>,
+        /// How a video's frames were judged (the codings' allowance).
+        note: Option<String>,
+        /// What the two pictures' layouts say about the difference (a plot or a legend
+        /// that moved), when their boxes can be found.
+        layout: Option<String>,
+        /// The differing frames, kept for the report's pictures.
+        frames: Option<Box<(image::RgbaImage, image::RgbaImage)>>,
+    },
+    /// Rasters that cannot be compared pixel by pixel: why (sizes or frame counts differ).
+    Incomparable { reason: String },
+    /// JSON files compared value by value.
+    Values {
+        /// How many values differ, or why none counts.
+        reason: String,
+        /// The values that differ beyond the summary tolerance; `None` when none does.
+        changes: Option<Vec<values::ValueChange>>,
+    },
+    /// The scenario copies compared line by line.
+    Text {
+        /// That the scenario changed, or only its bytes.
+        reason: String,
+        /// The unified diff: what the input changed (`None` when only the bytes did).
+        unified: Option<String>,
+    },
+    /// Files compared only by their bytes: why no more.
+    Bytes { reason: String },
+}
+
+impl Difference {
+    /// RMS over channels on 0–255 of the frame that differs most: 0 for byte-equal files,
+    /// none when the files were not compared pixel by pixel.
+    pub fn rms(&self) -> Option<f64> {
+        match &self.detail {
+            Detail::Identical => Some(0.0),
+            Detail::Pixels { rms, .. } => Some(*rms),
+            _ => None,
+        }
+    }
+
+    /// The frame that differs most, from 0 (animations and videos).
+    pub fn frame(&self) -> Option<u64> {
+        match &self.detail {
+            Detail::Pixels { frame, .. } => *frame,
+            _ => None,
+        }
+    }
+
+    /// Why the files were compared as they were, or could not be.
+    pub fn reason(&self) -> Option<&str> {
+        match &self.detail {
+            Detail::Pixels { note, .. } => note.as_deref(),
+            Detail::Incomparable { reason }
+            | Detail::Values { reason, .. }
+            | Detail::Text { reason, .. }
+            | Detail::Bytes { reason } => Some(reason),
+            Detail::Absent | Detail::Identical => None,
+        }
+    }
+
+    /// The unified diff of a changed `scenario.toml`.
+    pub fn text_diff(&self) -> Option<&str> {
+        match &self.detail {
+            Detail::Text { unified, .. } => unified.as_deref(),
+            _ => None,
+        }
+    }
+
+    /// The values of a JSON file that differ beyond the summary tolerance.
+    pub fn values(&self) -> Option<&[values::ValueChange]> {
+        match &self.detail {
+            Detail::Values { changes, .. } => changes.as_deref(),
+            _ => None,
+        }
+    }
+
+    /// What the pictures' layouts say about the difference.
+    pub fn layout(&self) -> Option<&str> {
+        match &self.detail {
+            Detail::Pixels { layout, .. } => layout.as_deref(),
+            _ => None,
+        }
+    }
+
+    /// The differing frames (baseline, new), taken out for the report's pictures.
+    pub fn take_frames(&mut self) -> Option<(image::RgbaImage, image::RgbaImage)> {
+        match &mut self.detail {
+            Detail::Pixels { frames, .. } => frames.take().map(|frames| *frames),
+            _ => None,
+        }
+    }
+}
+
+/// An entry of `report.json` as it is written: the fields every kind shares, then those
+/// of its comparison, absent when it has none.
+#[derive(Serialize)]
+struct Entry<'a> {
+    path: &'a str,
+    status: Status,
+    kind: &'a ArtifactKind,
+    rms: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    frame: Option<u64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reason: Option<&'a str>,
+    baseline_sha256: Option<&'a str>,
+    new_sha256: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    images: Option<&'a Images>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    text_diff: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    values: Option<&'a [values::ValueChange]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    layout: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    legend: Option<&'a str>,
+}
+
+impl Serialize for Difference {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        Entry {
+            path: &self.path,
+            status: self.status,
+            kind: &self.kind,
+            rms: self.rms(),
+            frame: self.frame(),
+            reason: self.reason(),
+            baseline_sha256: self.baseline_sha256.as_deref(),
+            new_sha256: self.new_sha256.as_deref(),
+            images: self.images.as_ref(),
+            text_diff: self.text_diff(),
+            values: self.values(),
+            layout: self.layout(),
+            legend: self.legend.as_deref(),
+        }
+        .serialize(serializer)
+    }
 }
 
 /// Where the report put an artifact's pictures, relative to the report folder.
@@ -206,6 +342,7 @@ pub fn read(folder: &Path, path: &str) -> Result<Vec<u8>, InputError> {
     )
 }
 
+/// Compares the files at `path` of the two folders (`a`, `b`: their manifest entries).
 fn compare_one(
     path: &str,
     baseline: &Path,
@@ -214,27 +351,25 @@ fn compare_one(
     b: Option<&Artifact>,
     tolerance: Tolerances,
 ) -> Result<Difference, InputError> {
-    let kind = a.or(b).map(|e| e.kind.to_string()).unwrap_or_default();
+    let bytes_a = a.map(|_| read(baseline, path)).transpose()?;
+    let bytes_b = b.map(|_| read(new, path)).transpose()?;
     let mut difference = Difference {
         path: path.to_string(),
         status: Status::Identical,
-        kind,
-        rms: None,
-        frame: None,
-        reason: None,
-        baseline_sha256: None,
-        new_sha256: None,
+        kind: a
+            .or(b)
+            .map_or_else(|| ArtifactKind::Other(String::new()), |e| e.kind.clone()),
+        content: Content::of(
+            path,
+            [a.map(|e| &e.kind), b.map(|e| &e.kind)],
+            [bytes_a.as_deref(), bytes_b.as_deref()],
+        ),
+        baseline_sha256: bytes_a.as_deref().map(sha256),
+        new_sha256: bytes_b.as_deref().map(sha256),
         images: None,
-        text_diff: None,
-        values: None,
-        layout: None,
         legend: None,
-        frames: None,
+        detail: Detail::Absent,
     };
-    let bytes_a = a.map(|_| read(baseline, path)).transpose()?;
-    let bytes_b = b.map(|_| read(new, path)).transpose()?;
-    difference.baseline_sha256 = bytes_a.as_deref().map(sha256);
-    difference.new_sha256 = bytes_b.as_deref().map(sha256);
     let (bytes_a, bytes_b) = match (bytes_a, bytes_b) {
         (Some(x), Some(y)) => (x, y),
         (Some(_), None) => {
@@ -247,106 +382,143 @@ fn compare_one(
         }
     };
     if difference.baseline_sha256 == difference.new_sha256 {
-        difference.rms = Some(0.0);
+        difference.detail = Detail::Identical;
         return Ok(difference);
     }
-    difference.status = Status::Changed;
     difference.legend = legend::change(a, b);
-    if is_json(path)
-        && let (Ok(x), Ok(y)) = (
-            serde_json::from_slice::<serde_json::Value>(&bytes_a),
-            serde_json::from_slice::<serde_json::Value>(&bytes_b),
-        )
-    {
-        let changes = values::compare(&x, &y, tolerance.summary);
-        if changes.is_empty() {
-            difference.status = Status::WithinTolerance;
-            difference.reason = Some(if tolerance.summary == 0.0 {
-                "the same values, written differently".into()
-            } else {
-                "every number within the summary tolerance".into()
-            });
-        } else {
-            difference.reason = Some(format!(
-                "{} {}",
-                crate::message::count(changes.len(), "value"),
-                if changes.len() == 1 {
-                    "differs"
-                } else {
-                    "differ"
-                }
-            ));
-            difference.values = Some(changes);
+    let bytes = [bytes_a.as_slice(), bytes_b.as_slice()];
+    let (status, detail) = match difference.content {
+        Content::Json => compare_values(bytes, tolerance.summary).unwrap_or_else(by_bytes),
+        Content::ScenarioText => (Status::Changed, compare_text(path, bytes)),
+        Content::Still | Content::Animation(_) | Content::Video => {
+            let folders = [baseline, new];
+            compare_pixels(path, difference.content, folders, [a, b], bytes, tolerance)?
         }
-        return Ok(difference);
-    }
-    if is_scenario(a, b) {
-        let text = |bytes: &[u8]| String::from_utf8_lossy(bytes).into_owned();
-        let name = |side: &str| format!("{side}/{path}");
-        difference.text_diff = text::unified(
-            &text(&bytes_a),
-            &text(&bytes_b),
-            &name("baseline"),
-            &name("new"),
-        );
-        difference.reason = Some(if difference.text_diff.is_some() {
-            "the scenario changed".into()
+        Content::Vector(_) | Content::Table | Content::Other => by_bytes(),
+    };
+    difference.status = status;
+    difference.detail = detail;
+    Ok(difference)
+}
+
+/// Files that differ and are compared no further.
+fn by_bytes() -> (Status, Detail) {
+    let reason = "not a raster: only byte-equal files match".into();
+    (Status::Changed, Detail::Bytes { reason })
+}
+
+/// Two JSON files, value by value; `None` when either does not read as JSON.
+fn compare_values(bytes: [&[u8]; 2], tolerance: f64) -> Option<(Status, Detail)> {
+    let read = |bytes: &[u8]| serde_json::from_slice::<serde_json::Value>(bytes).ok();
+    let changes = values::compare(&read(bytes[0])?, &read(bytes[1])?, tolerance);
+    if changes.is_empty() {
+        let reason = if tolerance == 0.0 {
+            "the same values, written differently".into()
         } else {
-            "the scenario's lines are the same, its bytes not (line endings?)".into()
-        });
-        return Ok(difference);
+            "every number within the summary tolerance".into()
+        };
+        return Some((
+            Status::WithinTolerance,
+            Detail::Values {
+                reason,
+                changes: None,
+            },
+        ));
     }
+    let verb = if changes.len() == 1 {
+        "differs"
+    } else {
+        "differ"
+    };
+    let reason = format!("{} {verb}", crate::message::count(changes.len(), "value"));
+    Some((
+        Status::Changed,
+        Detail::Values {
+            reason,
+            changes: Some(changes),
+        },
+    ))
+}
+
+/// The two scenario copies at `path`, line by line.
+fn compare_text(path: &str, bytes: [&[u8]; 2]) -> Detail {
+    let text = |bytes: &[u8]| String::from_utf8_lossy(bytes).into_owned();
+    let name = |side: &str| format!("{side}/{path}");
+    let unified = text::unified(
+        &text(bytes[0]),
+        &text(bytes[1]),
+        &name("baseline"),
+        &name("new"),
+    );
+    let reason = if unified.is_some() {
+        "the scenario changed".into()
+    } else {
+        "the scenario's lines are the same, its bytes not (line endings?)".into()
+    };
+    Detail::Text { reason, unified }
+}
+
+/// Two rasters of `content` at `path`, pixel by pixel (frame by frame for an animation or
+/// a video); a file that does not decode is a problem with the input of its folder.
+fn compare_pixels(
+    path: &str,
+    content: Content,
+    folders: [&Path; 2],
+    entries: [Option<&Artifact>; 2],
+    bytes: [&[u8]; 2],
+    tolerance: Tolerances,
+) -> Result<(Status, Detail), InputError> {
+    let [baseline, new] = bytes;
+    let compared = match content {
+        Content::Video => video::compare(baseline, new),
+        Content::Animation(kind) => animation::compare_animation(baseline, new, kind),
+        _ => raster::compare_still(baseline, new),
+    };
     // An MP4's frames differ by more than its pictures do: each coding adds its error.
-    let mut tolerance = tolerance;
-    if raster::is_video(path) {
-        let allowance = video::allowance(a.and_then(|e| e.quality), b.and_then(|e| e.quality));
-        difference.reason = Some(format!(
+    let (rms_tolerance, note) = if content == Content::Video {
+        let quality = |side: usize| entries[side].and_then(|entry| entry.quality);
+        let allowance = video::allowance(quality(0), quality(1));
+        let note = format!(
             "decoded H.264 frames: tolerance {} + {allowance:.1} for the two codings' error",
             crate::publish::html::number(tolerance.rms)
-        ));
-        tolerance.rms += allowance;
-    } else if !raster::is_raster(path) {
-        difference.reason = Some("not a raster: only byte-equal files match".into());
-        return Ok(difference);
-    }
+        );
+        (tolerance.rms + allowance, Some(note))
+    } else {
+        (tolerance.rms, None)
+    };
     let unreadable = |folder: &Path, e: compare::DecodeError| {
         InputError(format!("{}: {e}", folder.join(path).display()))
     };
-    match raster::compare(path, &bytes_a, &bytes_b) {
-        Err(Side::Baseline(e)) => return Err(unreadable(baseline, e)),
-        Err(Side::New(e)) => return Err(unreadable(new, e)),
-        Ok(Comparison::Incomparable(reason)) => difference.reason = Some(reason),
+    let (rms, frame, baseline, new) = match compared {
+        Err(Side::Baseline(e)) => return Err(unreadable(folders[0], e)),
+        Err(Side::New(e)) => return Err(unreadable(folders[1], e)),
+        Ok(Comparison::Incomparable(reason)) => {
+            return Ok((Status::Changed, Detail::Incomparable { reason }));
+        }
         Ok(Comparison::Compared {
             rms,
             frame,
             baseline,
             new,
             ..
-        }) => {
-            difference.rms = Some(rms);
-            difference.frame = raster::is_animation(path, &bytes_a, &bytes_b).then_some(frame);
-            if rms <= tolerance.rms {
-                difference.status = Status::WithinTolerance;
-            } else {
-                difference.layout = layout::explain(&baseline, &new, tolerance.rms);
-                difference.frames = Some((baseline, new));
-            }
-        }
+        }) => (rms, frame, baseline, new),
+    };
+    let frame = matches!(content, Content::Animation(_) | Content::Video).then_some(frame);
+    let detail = |layout, frames| Detail::Pixels {
+        rms,
+        frame,
+        note: note.clone(),
+        layout,
+        frames,
+    };
+    if rms <= rms_tolerance {
+        return Ok((Status::WithinTolerance, detail(None, None)));
     }
-    Ok(difference)
-}
-
-/// Whether `path` names a JSON file, compared by value.
-pub fn is_json(path: &str) -> bool {
-    path.to_ascii_lowercase().ends_with(".json")
-}
-
-/// Whether the entries are the copy of the scenario a render kept, compared line by line.
-fn is_scenario(a: Option<&Artifact>, b: Option<&Artifact>) -> bool {
-    [a, b]
-        .into_iter()
-        .flatten()
-        .all(|e| e.kind == crate::publish::manifest::ArtifactKind::Scenario)
+    let layout = layout::explain(&baseline, &new, rms_tolerance);
+    Ok((
+        Status::Changed,
+        detail(layout, Some(Box::new((baseline, new)))),
+    ))
 }
 
 /// Counts of each status, in the order [`Status`] lists them.
@@ -361,14 +533,4 @@ pub fn counts(differences: &[Difference]) -> Vec<(Status, usize)> {
     .into_iter()
     .map(|s| (s, differences.iter().filter(|d| d.status == s).count()))
     .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn videos_are_decoded_not_compared_by_bytes() {
-        assert!(raster::is_video("s/ARM.mp4") && !raster::is_raster("s/arm.mp4"));
-    }
 }

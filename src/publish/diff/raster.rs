@@ -8,16 +8,6 @@ use super::compare::{
     Comparison, DecodeError, MAX_DECODE_BYTES, Side, check_declared, rms, size_change,
 };
 
-/// The raster formats compared pixel by pixel, by file name.
-pub fn is_raster(path: &str) -> bool {
-    is_gif(path) || path.to_ascii_lowercase().ends_with(".png")
-}
-
-/// Whether `path` names a GIF, compared frame by frame.
-pub fn is_gif(path: &str) -> bool {
-    path.to_ascii_lowercase().ends_with(".gif")
-}
-
 /// Whether `bytes` are an APNG: a PNG with an `acTL` chunk before its image data.
 pub fn is_apng(bytes: &[u8]) -> bool {
     if !bytes.starts_with(b"\x89PNG\r\n\x1a\n") {
@@ -36,32 +26,11 @@ pub fn is_apng(bytes: &[u8]) -> bool {
     false
 }
 
-/// Whether two files at `path` are compared frame by frame (GIFs, APNGs, MP4s).
-pub fn is_animation(path: &str, baseline: &[u8], new: &[u8]) -> bool {
-    is_gif(path) || is_video(path) || is_apng(baseline) || is_apng(new)
-}
-
-/// Whether `path` names a video (an MP4), decoded frame by frame ([`super::video`]).
-pub fn is_video(path: &str) -> bool {
-    path.to_ascii_lowercase().ends_with(".mp4")
-}
-
-/// Compares two files of the raster format `path` names, `baseline` and `new` being their
-/// bytes. GIF frames are compared one pair at a time ([`super::animation`]), so a long GIF
-/// is never held whole.
-pub fn compare(path: &str, baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
-    if is_video(path) {
-        super::video::compare(baseline, new)
-    } else if is_gif(path) {
-        super::animation::compare_gif(baseline, new)
-    } else if is_apng(baseline) || is_apng(new) {
-        // Frame by frame; a still PNG on the other side is one frame.
-        super::animation::compare_animation(baseline, new, super::animation::Kind::Png)
-    } else {
-        let a = decode_png(baseline).map_err(Side::Baseline)?;
-        let b = decode_png(new).map_err(Side::New)?;
-        Ok(compare_still(a, b))
-    }
+/// Compares two still PNGs, `baseline` and `new` being their bytes.
+pub fn compare_still(baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
+    let a = decode_png(baseline).map_err(Side::Baseline)?;
+    let b = decode_png(new).map_err(Side::New)?;
+    Ok(compare_images(a, b))
 }
 
 fn decode_png(bytes: &[u8]) -> Result<RgbaImage, DecodeError> {
@@ -78,7 +47,7 @@ fn decode_png(bytes: &[u8]) -> Result<RgbaImage, DecodeError> {
         .map_err(unreadable)
 }
 
-fn compare_still(a: RgbaImage, b: RgbaImage) -> Comparison {
+fn compare_images(a: RgbaImage, b: RgbaImage) -> Comparison {
     if let Some(reason) = size_change(a.dimensions(), b.dimensions()) {
         return Comparison::Incomparable(reason);
     }

@@ -7,6 +7,7 @@
 
 use std::path::Path;
 
+use super::content::{Content, Vector};
 use super::{Difference, Images, Status, Tolerances, counts};
 use crate::publish::html::{escape, href, number};
 use crate::publish::output::OutputError;
@@ -33,7 +34,7 @@ pub fn write_report(
             continue;
         }
         let stem = format!("images/{}", difference.path);
-        if let Some((a, b)) = difference.frames.take() {
+        if let Some((a, b)) = difference.take_frames() {
             let picture = |suffix: &str, image: &image::RgbaImage| -> Result<String, OutputError> {
                 let relative = format!("{stem}.{suffix}.png");
                 write_inside(folder, &relative, &png(image))?;
@@ -45,7 +46,7 @@ pub fn write_report(
                 new: picture("new", &b)?,
                 diff: Some(picture("diff", &diff)?),
             });
-        } else if difference.path.to_ascii_lowercase().ends_with(".svg") {
+        } else if difference.content == Content::Vector(Vector::Svg) {
             // Vector files are changed unless byte-equal; both are shown as they are.
             let copy = |suffix: &str, from: &Path| -> Result<String, OutputError> {
                 let relative = format!("{stem}.{suffix}.svg");
@@ -155,12 +156,12 @@ fn page(differences: &[Difference], baseline: &Path, new: &Path, tolerance: Tole
     // What each changed scenario's input changed, by folder, for its artifacts' rows.
     let inputs: Vec<(&str, String)> = shown
         .iter()
-        .filter_map(|d| Some((folder(&d.path), input_change(d.text_diff.as_deref()?)?)))
+        .filter_map(|d| Some((folder(&d.path), input_change(d.text_diff()?)?)))
         .collect();
     let input_of = |d: &Difference| {
         inputs
             .iter()
-            .find(|(f, _)| d.text_diff.is_none() && *f == folder(&d.path))
+            .find(|(f, _)| d.text_diff().is_none() && *f == folder(&d.path))
             .map(|(_, change)| change.as_str())
     };
     if !shown.is_empty() {
@@ -185,7 +186,7 @@ fn page(differences: &[Difference], baseline: &Path, new: &Path, tolerance: Tole
     let (scenarios, others): (Vec<&&Difference>, Vec<&&Difference>) = shown
         .iter()
         .filter(|d| has_section(d))
-        .partition(|d| d.text_diff.is_some());
+        .partition(|d| d.text_diff().is_some());
     for d in scenarios.into_iter().chain(others) {
         section(&mut html, d);
     }
@@ -196,9 +197,9 @@ fn page(differences: &[Difference], baseline: &Path, new: &Path, tolerance: Tole
 /// Whether an artifact gets a section of its own: pictures, a scenario's diff, values.
 fn has_section(d: &Difference) -> bool {
     d.images.is_some()
-        || d.text_diff.is_some()
-        || d.values.is_some()
-        || d.layout.is_some()
+        || d.text_diff().is_some()
+        || d.values().is_some()
+        || d.layout().is_some()
         || d.legend.is_some()
 }
 
@@ -273,8 +274,8 @@ fn row(html: &mut String, d: &Difference, input: Option<&str>) {
         "<tr><td class=\"{0}\">{0}</td><td><code>{1}</code></td><td>{2}</td><td class=\"num\">{3}</td><td>{4}</td></tr>\n",
         d.status.name(),
         target,
-        escape(&d.kind),
-        d.rms.map(number).unwrap_or_default(),
+        escape(d.kind.name()),
+        d.rms().map(number).unwrap_or_default(),
         escape(
             &[note(d), input.unwrap_or_default().to_string()]
                 .into_iter()
@@ -285,9 +286,8 @@ fn row(html: &mut String, d: &Difference, input: Option<&str>) {
     ));
 }
 
-/// One artifact's section: its note and layout, the pictures (one at a time at full size,
-/// baseline / new / difference swapped by radio buttons, no script; or side by side),
-/// the scenario's unified diff, and the values that moved.
+/// One artifact's section: its note and layout, the pictures, the scenario's unified
+/// diff, and the values that moved.
 fn section(html: &mut String, d: &Difference) {
     let id = anchor(&d.path);
     html.push_str(&format!(
@@ -298,82 +298,98 @@ fn section(html: &mut String, d: &Difference) {
         escape(&d.path),
         escape(&note(d))
     ));
-    for note in [&d.layout, &d.legend].into_iter().flatten() {
+    for note in [d.layout(), d.legend.as_deref()].into_iter().flatten() {
         html.push_str(&format!("<p class=\"layout\">{}</p>\n", escape(note)));
     }
     if let Some(images) = &d.images {
-        let mut pictures = vec![("baseline", &images.baseline), ("new", &images.new)];
-        if let Some(diff) = &images.diff {
-            pictures.push(("difference", diff));
-        }
-        html.push_str("<div class=\"swap\">\n");
-        let mut choices: Vec<&str> = pictures.iter().map(|(label, _)| *label).collect();
-        choices.push("side by side");
-        for (k, label) in choices.iter().enumerate() {
-            let key = label.replace(' ', "-");
-            html.push_str(&format!(
-                "<input type=\"radio\" name=\"{0}\" id=\"{0}-{1}\" class=\"show-{1}\"{2}><label for=\"{0}-{1}\">{3}</label>\n",
-                escape(&id),
-                key,
-                // The new picture first, full size; the buttons swap it in place.
-                if k == 1 { " checked" } else { "" },
-                label
-            ));
-        }
-        // The pictures in a row of their own under the buttons: side by side, baseline
-        // and new share it half and half, the difference under them at full width.
-        html.push_str("<div class=\"pictures\">\n");
-        for (label, path) in pictures {
-            html.push_str(&format!(
-                "<figure class=\"{1}\"><a href=\"{0}\" title=\"full size\"><img src=\"{0}\" alt=\"{1} of {2}\"></a><figcaption>{1}</figcaption></figure>\n",
-                href(path),
-                label,
-                escape(&d.path)
-            ));
-        }
-        html.push_str("</div>\n</div>\n");
+        pictures(html, &id, &d.path, images);
     }
-    if let Some(text) = &d.text_diff {
-        html.push_str("<pre class=\"unified\">");
-        for line in text.lines() {
-            let class = if line.starts_with("+++") || line.starts_with("---") {
-                "file"
-            } else if line.starts_with("@@") {
-                "hunk"
-            } else if line.starts_with('+') {
-                "add"
-            } else if line.starts_with('-') {
-                "del"
-            } else {
-                "same"
-            };
-            html.push_str(&format!(
-                "<span class=\"{class}\">{}</span>\n",
-                escape(line)
-            ));
-        }
-        html.push_str("</pre>\n");
+    if let Some(text) = d.text_diff() {
+        unified(html, text);
     }
-    if let Some(values) = &d.values {
-        html.push_str(
-            "<table class=\"values\">\n<tr><th>value</th><th>baseline</th><th>new</th><th>change</th></tr>\n",
-        );
-        let show = |v: &Option<serde_json::Value>| {
-            v.as_ref()
-                .map_or_else(|| "—".to_string(), |v| escape(&v.to_string()))
-        };
-        for change in values {
-            html.push_str(&format!(
-                "<tr><td><code>{}</code></td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
-                escape(&change.path),
-                show(&change.old),
-                show(&change.new),
-                escape(&change.change().unwrap_or_default())
-            ));
-        }
-        html.push_str("</table>\n");
+    if let Some(values) = d.values() {
+        value_table(html, values);
     }
     html.push_str("</section>\n");
+}
+
+/// The pictures of artifact `path` (section `id`): one at a time at full size, baseline /
+/// new / difference swapped by radio buttons, no script; or side by side.
+fn pictures(html: &mut String, id: &str, path: &str, images: &Images) {
+    let mut pictures = vec![("baseline", &images.baseline), ("new", &images.new)];
+    if let Some(diff) = &images.diff {
+        pictures.push(("difference", diff));
+    }
+    html.push_str("<div class=\"swap\">\n");
+    let mut choices: Vec<&str> = pictures.iter().map(|(label, _)| *label).collect();
+    choices.push("side by side");
+    for (k, label) in choices.iter().enumerate() {
+        let key = label.replace(' ', "-");
+        html.push_str(&format!(
+            "<input type=\"radio\" name=\"{0}\" id=\"{0}-{1}\" class=\"show-{1}\"{2}><label for=\"{0}-{1}\">{3}</label>\n",
+            escape(id),
+            key,
+            // The new picture first, full size; the buttons swap it in place.
+            if k == 1 { " checked" } else { "" },
+            label
+        ));
+    }
+    // The pictures in a row of their own under the buttons: side by side, baseline and
+    // new share it half and half, the difference under them at full width.
+    html.push_str("<div class=\"pictures\">\n");
+    for (label, picture) in pictures {
+        html.push_str(&format!(
+            "<figure class=\"{1}\"><a href=\"{0}\" title=\"full size\"><img src=\"{0}\" alt=\"{1} of {2}\"></a><figcaption>{1}</figcaption></figure>\n",
+            href(picture),
+            label,
+            escape(path)
+        ));
+    }
+    html.push_str("</div>\n</div>\n");
+}
+
+/// A scenario's unified diff, each line coloured by what it is.
+fn unified(html: &mut String, text: &str) {
+    html.push_str("<pre class=\"unified\">");
+    for line in text.lines() {
+        let class = if line.starts_with("+++") || line.starts_with("---") {
+            "file"
+        } else if line.starts_with("@@") {
+            "hunk"
+        } else if line.starts_with('+') {
+            "add"
+        } else if line.starts_with('-') {
+            "del"
+        } else {
+            "same"
+        };
+        html.push_str(&format!(
+            "<span class=\"{class}\">{}</span>\n",
+            escape(line)
+        ));
+    }
+    html.push_str("</pre>\n");
+}
+
+/// The values of a JSON file that moved: baseline, new and the change.
+fn value_table(html: &mut String, values: &[super::values::ValueChange]) {
+    html.push_str(
+        "<table class=\"values\">\n<tr><th>value</th><th>baseline</th><th>new</th><th>change</th></tr>\n",
+    );
+    let show = |v: &Option<serde_json::Value>| {
+        v.as_ref()
+            .map_or_else(|| "—".to_string(), |v| escape(&v.to_string()))
+    };
+    for change in values {
+        html.push_str(&format!(
+            "<tr><td><code>{}</code></td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
+            escape(&change.path),
+            show(&change.old),
+            show(&change.new),
+            escape(&change.change().unwrap_or_default())
+        ));
+    }
+    html.push_str("</table>\n");
 }
 
 fn anchor(path: &str) -> String {
@@ -383,13 +399,13 @@ fn anchor(path: &str) -> String {
 /// What a reader is told beside the status: the frame, or why it was not compared.
 pub fn note(d: &Difference) -> String {
     let mut parts = Vec::new();
-    if let Some(frame) = d.frame
+    if let Some(frame) = d.frame()
         && d.status != Status::Identical
     {
         parts.push(format!("frame {frame} differs most"));
     }
-    if let Some(reason) = &d.reason {
-        parts.push(reason.clone());
+    if let Some(reason) = d.reason() {
+        parts.push(reason.to_string());
     }
     parts.join("; ")
 }
