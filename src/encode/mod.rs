@@ -5,12 +5,14 @@
 pub mod apng;
 pub mod changes;
 pub mod gif;
+mod glyphs;
 pub mod lzw;
 pub mod mp4;
 pub mod palette;
 pub mod pdf;
 mod pdf_fonts;
 pub mod raster;
+mod skia;
 pub mod still;
 pub mod svg;
 pub mod yuv;

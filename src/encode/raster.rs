@@ -2,17 +2,15 @@
 //! positions, round joins, glyph outlines filled by the same rasterizer (once per glyph,
 //! size and quarter-pixel offset, then copied). The one place where geometry leaves f64.
 
-use std::collections::HashMap;
-use std::sync::{Arc, Mutex, OnceLock};
-
 use tiny_skia::{
-    FillRule, FilterQuality, GradientStop, LineCap, LineJoin, LinearGradient, Mask, Paint,
-    PathBuilder, Pattern, Pixmap, PixmapMut, PixmapPaint, SpreadMode, StrokeDash, Transform,
+    FillRule, FilterQuality, GradientStop, LineJoin, LinearGradient, Mask, Paint, Pattern, Pixmap,
+    PixmapMut, SpreadMode, StrokeDash, Transform,
 };
 
+use super::glyphs::draw_text;
+use super::skia::{paint, skia_cap, skia_color, skia_path};
 use crate::deadline::{Cancel, Cancelled};
-use crate::draw::scene::{Cap, Color, Font, Item, Path, Point, Scene, Segment, Stroke, TextRun};
-use crate::draw::text;
+use crate::draw::scene::{Cap, Color, Item, Path, Point, Scene, Segment, Stroke};
 
 /// Pixel size of `scene` drawn at `scale`.
 pub fn pixel_size(scene: &Scene, scale: f64) -> (u32, u32) {
@@ -155,43 +153,6 @@ fn stroke_path(
     }
 }
 
-/// Draws each glyph of `run` as its cached image, copied at its whole-pixel position.
-fn draw_text(target: &mut PixmapMut<'_>, run: &TextRun, scale: f64, clip: Option<&Mask>) {
-    let units = text::units_per_em();
-    for glyph in &run.glyphs {
-        let m = run.glyph_transform(glyph, units);
-        let (x, y) = (m[4] * scale, m[5] * scale);
-        // Quarter-pixel bins: a glyph is rasterized once per bin and copied.
-        let (ix, iy) = (x.floor(), y.floor());
-        let (fx, fy) = (
-            ((x - ix) * 4.0).round() as i32,
-            ((y - iy) * 4.0).round() as i32,
-        );
-        let key = GlyphKey {
-            id: glyph.id,
-            font: glyph.font,
-            matrix: [m[0], m[1], m[2], m[3]].map(|v| (v * scale).to_bits()),
-            fraction: (fx as u8, fy as u8),
-            color: [run.color.r, run.color.g, run.color.b, alpha_byte(run.color)],
-        };
-        let Some(image) = glyph_image(&key, run.color) else {
-            continue;
-        };
-        let (left, top) = (ix as i32 + image.left, iy as i32 + image.top);
-        match clip {
-            None => blit(target, &image.pixels, left, top),
-            Some(mask) => target.draw_pixmap(
-                left,
-                top,
-                image.pixels.as_ref(),
-                &PixmapPaint::default(),
-                Transform::identity(),
-                Some(mask),
-            ),
-        }
-    }
-}
-
 /// Draws the RGB picture `rgb` of `size` over `rect` (logical px) at `scale`, under
 /// `clip`: pixel for pixel where its pixels are the device pixels there (within rounding),
 /// else stretched, each pixel a flat square (nearest-neighbour sampling).
@@ -266,30 +227,6 @@ fn image(
     };
     let base = Transform::from_scale(scale as f32, scale as f32);
     target.fill_rect(area, &paint, base, clip);
-}
-
-/// Draws premultiplied `image` over `target` with its top-left corner at (`left`, `top`):
-/// source-over, what tiny-skia's `draw_pixmap` does at whole-pixel offsets, without its
-/// float pipeline (glyphs are copied thousands of times a render).
-fn blit(target: &mut PixmapMut<'_>, image: &Pixmap, left: i32, top: i32) {
-    let (w, h) = (target.width() as i32, target.height() as i32);
-    let (iw, ih) = (image.width() as i32, image.height() as i32);
-    let source = image.data();
-    let pixels = target.data_mut();
-    for y in top.max(0)..(top + ih).min(h) {
-        for x in left.max(0)..(left + iw).min(w) {
-            let s = 4 * ((y - top) * iw + (x - left)) as usize;
-            let alpha = u32::from(source[s + 3]);
-            if alpha == 0 {
-                continue;
-            }
-            let d = 4 * (y * w + x) as usize;
-            for c in 0..4 {
-                let below = u32::from(pixels[d + c]) * (255 - alpha);
-                pixels[d + c] = (u32::from(source[s + c]) + (below + 127) / 255) as u8;
-            }
-        }
-    }
 }
 
 /// Strokes `path` thinner than a device pixel as anti-aliased lines (Wu's: each step
@@ -511,121 +448,6 @@ fn outline(path: &Path, width: f64, cap: Cap) -> Path {
     }
     flush(&mut points, false);
     out
-}
-
-fn skia_cap(cap: Cap) -> LineCap {
-    match cap {
-        Cap::Butt => LineCap::Butt,
-        Cap::Round => LineCap::Round,
-        Cap::Square => LineCap::Square,
-    }
-}
-
-fn skia_color(color: Color) -> tiny_skia::Color {
-    tiny_skia::Color::from_rgba8(color.r, color.g, color.b, alpha_byte(color))
-}
-
-fn alpha_byte(color: Color) -> u8 {
-    (color.a * 255.0).round() as u8
-}
-
-fn paint(color: Color) -> Paint<'static> {
-    let mut paint = Paint::default();
-    paint.set_color_rgba8(color.r, color.g, color.b, alpha_byte(color));
-    paint.anti_alias = true;
-    paint
-}
-
-/// Our path as tiny-skia's (f32), or `None` for an empty one.
-fn skia_path(path: &Path) -> Option<tiny_skia::Path> {
-    let mut builder = PathBuilder::with_capacity(path.segments.len(), path.segments.len());
-    let f = |v: f64| v as f32;
-    for segment in &path.segments {
-        match *segment {
-            Segment::Move((x, y)) => builder.move_to(f(x), f(y)),
-            Segment::Line((x, y)) => builder.line_to(f(x), f(y)),
-            Segment::Quad((cx, cy), (x, y)) => builder.quad_to(f(cx), f(cy), f(x), f(y)),
-            Segment::Cubic((ax, ay), (bx, by), (x, y)) => {
-                builder.cubic_to(f(ax), f(ay), f(bx), f(by), f(x), f(y))
-            }
-            Segment::Close => builder.close(),
-        }
-    }
-    builder.finish()
-}
-
-/// A glyph drawn at one size, turn, colour and quarter-pixel offset.
-#[derive(Debug, Clone, PartialEq, Eq, Hash)]
-struct GlyphKey {
-    id: u16,
-    font: Font,
-    /// The linear part of font units → device px, as f64 bits.
-    matrix: [u64; 4],
-    /// Offset of the origin inside its pixel, quarters.
-    fraction: (u8, u8),
-    color: [u8; 4],
-}
-
-/// A rasterized glyph and where its image sits from the origin's pixel.
-struct GlyphImage {
-    pixels: Pixmap,
-    left: i32,
-    top: i32,
-}
-
-/// The glyph of `key`, rasterized once (text repeats: a caption per frame, tick labels).
-fn glyph_image(key: &GlyphKey, color: Color) -> Option<Arc<GlyphImage>> {
-    type Cache = Mutex<HashMap<GlyphKey, Option<Arc<GlyphImage>>>>;
-    static CACHE: OnceLock<Cache> = OnceLock::new();
-    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
-    if let Some(found) = cache.lock().ok()?.get(key) {
-        return found.clone();
-    }
-    let image = rasterize_glyph(key, color).map(Arc::new);
-    cache.lock().ok()?.insert(key.clone(), image.clone());
-    image
-}
-
-fn rasterize_glyph(key: &GlyphKey, color: Color) -> Option<GlyphImage> {
-    let outline = glyph_path(key.font, key.id)?;
-    let [a, b, c, d] = key.matrix.map(f64::from_bits);
-    let (fx, fy) = (
-        f64::from(key.fraction.0) / 4.0,
-        f64::from(key.fraction.1) / 4.0,
-    );
-    let at_origin = Transform::from_row(a as f32, b as f32, c as f32, d as f32, 0.0, 0.0);
-    let bounds = outline.clone().transform(at_origin)?.bounds();
-    // One pixel of room for anti-aliasing on every side.
-    let left = (f64::from(bounds.left()) + fx).floor() as i32 - 1;
-    let top = (f64::from(bounds.top()) + fy).floor() as i32 - 1;
-    let right = (f64::from(bounds.right()) + fx).ceil() as i32 + 1;
-    let bottom = (f64::from(bounds.bottom()) + fy).ceil() as i32 + 1;
-    let mut pixels = Pixmap::new((right - left).max(1) as u32, (bottom - top).max(1) as u32)?;
-    let transform = Transform::from_row(
-        a as f32,
-        b as f32,
-        c as f32,
-        d as f32,
-        (fx - f64::from(left)) as f32,
-        (fy - f64::from(top)) as f32,
-    );
-    pixels.fill_path(outline, &paint(color), FillRule::Winding, transform, None);
-    Some(GlyphImage { pixels, left, top })
-}
-
-/// A glyph's outline as a tiny-skia path in font units, built once.
-fn glyph_path(font: Font, id: u16) -> Option<&'static tiny_skia::Path> {
-    type Table = OnceLock<Vec<OnceLock<Option<tiny_skia::Path>>>>;
-    static PATHS: [Table; 2] = [OnceLock::new(), OnceLock::new()];
-    let table = PATHS[font as usize].get_or_init(|| {
-        (0..text::face_of(font).number_of_glyphs())
-            .map(|_| OnceLock::new())
-            .collect()
-    });
-    table
-        .get(usize::from(id))?
-        .get_or_init(|| text::outline(font, id).and_then(skia_path))
-        .as_ref()
 }
 
 /// The RGB bytes of an opaque pixmap (its alpha dropped).
