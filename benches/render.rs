@@ -246,21 +246,24 @@ fn whole_process(c: &mut Criterion) {
         println!("spin_8s GIF: {} bytes", metadata.len());
     }
     // The same frames as an H.264 MP4 (issue 21: compare with the GIF, A/B in one sitting).
-    std::fs::write(
-        folder.path().join("spin_mp4.toml"),
-        SPIN.replace("arm.gif", "arm.mp4"),
-    )
-    .unwrap();
-    group.bench_function("spin_8s_241_frames_trail_600x600_mp4", |b| {
-        b.iter(|| {
-            armsim(
-                &["render", "spin_mp4.toml", "--out", "out", "--quiet"],
-                folder.path(),
-            )
-        })
-    });
-    if let Ok(metadata) = std::fs::metadata(folder.path().join("out/spin_mp4/arm.mp4")) {
-        println!("spin_8s MP4: {} bytes", metadata.len());
+    #[cfg(feature = "mp4")]
+    {
+        std::fs::write(
+            folder.path().join("spin_mp4.toml"),
+            SPIN.replace("arm.gif", "arm.mp4"),
+        )
+        .unwrap();
+        group.bench_function("spin_8s_241_frames_trail_600x600_mp4", |b| {
+            b.iter(|| {
+                armsim(
+                    &["render", "spin_mp4.toml", "--out", "out", "--quiet"],
+                    folder.path(),
+                )
+            })
+        });
+        if let Ok(metadata) = std::fs::metadata(folder.path().join("out/spin_mp4/arm.mp4")) {
+            println!("spin_8s MP4: {} bytes", metadata.len());
+        }
     }
     // Figures 3–5's arm: 200 × 150 starts followed up to 80 s (target ≤ 1 s).
     let basins = root().join("scenarios/underpowered_basins.toml");

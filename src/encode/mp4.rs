@@ -8,13 +8,17 @@
 //! memory ([`Mp4Encoder::finish`] hands the bytes over); the memory is the compressed
 //! video's, a few kB a frame, not the frames'.
 
+#[cfg(feature = "mp4")]
 use std::io::Cursor;
 
+#[cfg(feature = "mp4")]
 use openh264::OpenH264API;
+#[cfg(feature = "mp4")]
 use openh264::encoder::{
     BitRate, Complexity, Encoder, EncoderConfig, FrameRate, IntraFramePeriod, QpRange,
     RateControlMode, UsageType, VuiConfig,
 };
+#[cfg(feature = "mp4")]
 use openh264::formats::YUVSlices;
 
 use super::EncodeError;
@@ -22,8 +26,10 @@ use super::yuv;
 
 /// The bit rate given to OpenH264's rate control, bits/s: far above what a constant
 /// quantizer spends, so it never drops a frame.
+#[cfg(feature = "mp4")]
 const MAX_BITRATE: u32 = 100_000_000;
 /// A key frame at least every this many seconds of playback, so players can seek.
+#[cfg(feature = "mp4")]
 const KEY_EVERY: f64 = 5.0;
 
 pub use crate::scenario::mp4_quantizer as quantizer;
@@ -79,6 +85,7 @@ impl Timing {
 }
 
 /// An MP4 being written, one frame at a time.
+#[cfg(feature = "mp4")]
 pub struct Mp4Encoder {
     encoder: Encoder,
     muxer: Option<::mp4::Mp4Writer<Cursor<Vec<u8>>>>,
@@ -90,6 +97,7 @@ pub struct Mp4Encoder {
     pending: Option<(Vec<u8>, bool)>,
 }
 
+#[cfg(feature = "mp4")]
 fn failure(reason: impl std::fmt::Display) -> EncodeError {
     EncodeError {
         what: "MP4",
@@ -97,6 +105,7 @@ fn failure(reason: impl std::fmt::Display) -> EncodeError {
     }
 }
 
+#[cfg(feature = "mp4")]
 impl Mp4Encoder {
     /// A video of frames of `size` px, `timing.rate` a second, at `quality` (0–100).
     pub fn new(size: (u32, u32), timing: Timing, quality: u8) -> Result<Self, EncodeError> {
@@ -279,6 +288,7 @@ impl Mp4Encoder {
 }
 
 /// A NAL unit without its Annex B start code (00 00 01 or 00 00 00 01).
+#[cfg(feature = "mp4")]
 fn without_start_code(nal: &[u8]) -> &[u8] {
     if nal.starts_with(&[0, 0, 0, 1]) {
         &nal[4..]
@@ -286,6 +296,48 @@ fn without_start_code(nal: &[u8]) -> &[u8] {
         &nal[3..]
     } else {
         nal
+    }
+}
+
+/// Without the `mp4` feature there is no coder: [`Mp4Encoder::new`] fails (the scenario
+/// check refuses `.mp4` outputs before that), so the other methods are never reached.
+#[cfg(not(feature = "mp4"))]
+pub struct Mp4Encoder {
+    never: std::convert::Infallible,
+}
+
+#[cfg(not(feature = "mp4"))]
+impl Mp4Encoder {
+    pub fn new(_size: (u32, u32), _timing: Timing, _quality: u8) -> Result<Self, EncodeError> {
+        Err(EncodeError {
+            what: "MP4",
+            reason: crate::names::WITHOUT_MP4.into(),
+        })
+    }
+
+    pub fn picture(&self, _rgba: &[u8]) -> yuv::Yuv420 {
+        match self.never {}
+    }
+
+    pub fn picture_from(
+        &self,
+        _base: &yuv::Yuv420,
+        _rgba: &[u8],
+        _window: (usize, usize, usize, usize),
+    ) -> yuv::Yuv420 {
+        match self.never {}
+    }
+
+    pub fn write(&mut self, _picture: &yuv::Yuv420) -> Result<(), EncodeError> {
+        match self.never {}
+    }
+
+    pub fn frames(&self) -> u64 {
+        match self.never {}
+    }
+
+    pub fn finish(self) -> Result<Vec<u8>, EncodeError> {
+        match self.never {}
     }
 }
 

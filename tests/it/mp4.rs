@@ -4,7 +4,9 @@
 //! in a `<video>` element and draws a frame into a canvas.
 //!
 //! `.ci/run` installs `ffmpeg` (and Chromium). Elsewhere a machine without them skips
-//! these tests, saying so; under `CI=true` a missing tool fails them.
+//! these tests, saying so; under `CI=true` a missing tool fails them. A build without the
+//! `mp4` feature writes no MP4, and has no tests here.
+#![cfg(feature = "mp4")]
 
 use crate::common;
 

@@ -9,17 +9,23 @@
 //! tolerance is the one asked for plus [`allowance`], the coding error of both files'
 //! quantizers (see there), and the row says so.
 
+#[cfg(feature = "mp4")]
 use std::io::Cursor;
 
 use image::RgbaImage;
+#[cfg(feature = "mp4")]
 use openh264::OpenH264API;
+#[cfg(feature = "mp4")]
 use openh264::decoder::{Decoder, DecoderConfig};
 
 use crate::scenario::{DEFAULT_MP4_QUALITY, mp4_quantizer as quantizer};
 
-use super::compare::{Comparison, DecodeError, Side, Sums, check_declared, size_change};
+#[cfg(feature = "mp4")]
+use super::compare::check_declared;
+use super::compare::{Comparison, DecodeError, Side, Sums, size_change};
 
 /// The most frames `diff` decodes from one MP4 (a 120 fps animation of about 40 minutes).
+#[cfg(feature = "mp4")]
 const MAX_FRAMES: u32 = 300_000;
 
 /// The colour an MP4 loses by keeping one chroma sample per 2 × 2 pixels (4:2:0), as RMS
@@ -46,6 +52,7 @@ pub fn allowance(baseline: Option<u8>, new: Option<u8>) -> f64 {
 }
 
 /// An MP4's video track, read picture by picture.
+#[cfg(feature = "mp4")]
 struct Video<'a> {
     reader: mp4::Mp4Reader<Cursor<&'a [u8]>>,
     track: u32,
@@ -58,16 +65,19 @@ struct Video<'a> {
     height: u32,
 }
 
+#[cfg(feature = "mp4")]
 fn unreadable(e: impl std::fmt::Display) -> DecodeError {
     DecodeError::new(format!("not a readable MP4: {e}"))
 }
 
 /// Appends a NAL unit to an Annex B stream.
+#[cfg(feature = "mp4")]
 fn annex_b(stream: &mut Vec<u8>, nal: &[u8]) {
     stream.extend_from_slice(&[0, 0, 0, 1]);
     stream.extend_from_slice(nal);
 }
 
+#[cfg(feature = "mp4")]
 impl<'a> Video<'a> {
     fn new(bytes: &'a [u8]) -> Result<Self, DecodeError> {
         let reader = mp4::Mp4Reader::read_header(Cursor::new(bytes), bytes.len() as u64)
@@ -147,6 +157,7 @@ impl<'a> Video<'a> {
 
 /// A decoded I420 picture as opaque RGBA, BT.709 limited range, each chroma sample
 /// spread over its 2 × 2 pixels (as armsim's coder averaged them).
+#[cfg(feature = "mp4")]
 fn to_rgba(
     picture: &openh264::decoder::DecodedYUV<'_>,
     (w, h): (u32, u32),
@@ -179,6 +190,26 @@ fn to_rgba(
         }
     }
     Ok(image)
+}
+
+/// Without the `mp4` feature no MP4 can be read: `diff` says so for each MP4 it meets.
+#[cfg(not(feature = "mp4"))]
+struct Video {
+    width: u32,
+    height: u32,
+    samples: u32,
+    never: std::convert::Infallible,
+}
+
+#[cfg(not(feature = "mp4"))]
+impl Video {
+    fn new(_bytes: &[u8]) -> Result<Self, DecodeError> {
+        Err(DecodeError::new(crate::names::WITHOUT_MP4.into()))
+    }
+
+    fn next(&mut self) -> Result<Option<RgbaImage>, DecodeError> {
+        match self.never {}
+    }
 }
 
 /// Compares two MP4s frame by frame: the RMS of the frame that differs most, and that
