@@ -66,146 +66,199 @@ pub fn mistakes<'a>(
             edits: Vec::new(),
         }];
     }
-    let called = |k: usize| tokens.get(k + 1).is_some_and(|n| n.kind == Kind::Open);
-    // Whether the token at k ends a value, or starts one.
-    let ends_value = |k: usize| {
-        tokens.get(k).is_some_and(|t| {
-            matches!(t.kind, Kind::Number | Kind::Close) || (t.kind == Kind::Word && !called(k))
+    let reading = Reading { tokens };
+    let mut found = reading.stray_characters();
+    found.extend(reading.unbalanced());
+    found.extend(reading.word_mistakes(functions, names, available));
+    found
+}
+
+/// A formula's tokens, read for mistakes.
+struct Reading<'t, 'a> {
+    tokens: &'t [Token<'a>],
+}
+
+impl<'a> Reading<'_, 'a> {
+    /// Whether the token at `k` is followed by `(`.
+    fn called(&self, k: usize) -> bool {
+        self.tokens.get(k + 1).is_some_and(|n| n.kind == Kind::Open)
+    }
+
+    /// Whether the token at `k` ends a value.
+    fn ends_value(&self, k: usize) -> bool {
+        self.tokens.get(k).is_some_and(|t| {
+            matches!(t.kind, Kind::Number | Kind::Close)
+                || (t.kind == Kind::Word && !self.called(k))
         })
-    };
-    let starts_value = |k: usize| {
-        tokens
+    }
+
+    /// Whether the token at `k` starts a value.
+    fn starts_value(&self, k: usize) -> bool {
+        self.tokens
             .get(k)
             .is_some_and(|t| matches!(t.kind, Kind::Number | Kind::Word | Kind::Open))
-    };
-    let mut found = Vec::new();
-    for (k, token) in tokens.iter().enumerate() {
-        if token.kind != Kind::Unknown {
-            continue;
-        }
-        let previous = k.checked_sub(1).and_then(|p| tokens.get(p));
-        let hint = match (token.text, previous) {
-            ("°", Some(number)) if number.kind == Kind::Number => {
-                format!("; write degrees as {}*deg", number.text)
+    }
+
+    /// Characters that are not part of a formula (`°`, `=`, …): between two values each
+    /// stands for an operator, anywhere else it is dropped.
+    fn stray_characters(&self) -> Vec<Mistake<'a>> {
+        let tokens = self.tokens;
+        let mut found = Vec::new();
+        for (k, token) in tokens.iter().enumerate() {
+            if token.kind != Kind::Unknown {
+                continue;
             }
-            ("°", _) => "; write degrees as 90*deg".into(),
-            ("=", _) => "; compare with ==".into(),
-            _ => " (a formula has + - * / ^, comparisons, parentheses and commas)".into(),
-        };
-        // Between two values it stands for an operator; anywhere else it is dropped.
-        let between = k > 0 && ends_value(k - 1) && starts_value(k + 1);
-        let edit = if between {
-            Edit::Replace(k, Kind::Operator("*"), token.text)
-        } else {
-            Edit::Remove(k)
-        };
-        found.push(Mistake {
-            reason: format!(
-                "`{}` at column {} is not part of a formula{hint}",
-                token.text, token.column
-            ),
-            edits: vec![edit],
-        });
-    }
-    // Parentheses.
-    let mut open: Vec<usize> = Vec::new();
-    for (k, token) in tokens.iter().enumerate() {
-        match token.kind {
-            Kind::Open => open.push(k),
-            Kind::Close if open.pop().is_none() => found.push(Mistake {
-                reason: format!("the ')' at column {} closes nothing", token.column),
-                edits: vec![Edit::Remove(k)],
-            }),
-            _ => {}
-        }
-    }
-    for &k in &open {
-        found.push(Mistake {
-            reason: format!("the '(' at column {} is never closed", tokens[k].column),
-            edits: vec![Edit::Insert(tokens.len(), Kind::Close, ")")],
-        });
-    }
-    let commas = commas_within(tokens);
-    let mut skip = None;
-    for (k, token) in tokens.iter().enumerate() {
-        if skip == Some(k) {
-            continue;
-        }
-        let next = tokens.get(k + 1);
-        // `90 deg`, `90degrees`: one mistake, not an unknown name and a missing operator.
-        if token.kind == Kind::Number
-            && let Some(word) = next
-            && word.kind == Kind::Word
-            && DEGREE_WORDS.contains(&word.text)
-            && !called(k + 1)
-        {
-            let mut edits = vec![Edit::Insert(k + 1, Kind::Operator("*"), "*")];
-            if word.text != "deg" {
-                edits.push(Edit::Replace(k + 1, Kind::Word, "deg"));
-            }
-            let space = if word.column == token.column + token.text.chars().count() {
-                ""
+            let previous = k.checked_sub(1).and_then(|p| tokens.get(p));
+            let hint = match (token.text, previous) {
+                ("°", Some(number)) if number.kind == Kind::Number => {
+                    format!("; write degrees as {}*deg", number.text)
+                }
+                ("°", _) => "; write degrees as 90*deg".into(),
+                ("=", _) => "; compare with ==".into(),
+                _ => " (a formula has + - * / ^, comparisons, parentheses and commas)".into(),
+            };
+            let between = k > 0 && self.ends_value(k - 1) && self.starts_value(k + 1);
+            let edit = if between {
+                Edit::Replace(k, Kind::Operator("*"), token.text)
             } else {
-                " "
+                Edit::Remove(k)
             };
             found.push(Mistake {
                 reason: format!(
-                    "`{}{space}{}` at column {}: write degrees as {}*deg",
-                    token.text, word.text, token.column, token.text
+                    "`{}` at column {} is not part of a formula{hint}",
+                    token.text, token.column
                 ),
-                edits,
-            });
-            skip = Some(k + 1);
-            continue;
-        }
-        match &token.kind {
-            Kind::Operator("**") => found.push(Mistake {
-                reason: format!("use ^ for powers, not ** (column {})", token.column),
-                edits: vec![Edit::Replace(k, Kind::Operator("^"), token.text)],
-            }),
-            Kind::Word => {
-                let word = token.text;
-                let is_called = called(k);
-                let known = if is_called {
-                    functions.contains(&word)
-                } else {
-                    names.contains(&word) || functions.contains(&word)
-                };
-                if !known {
-                    found.push(Mistake {
-                        reason: unknown_word(
-                            word,
-                            token.column,
-                            is_called,
-                            functions,
-                            names,
-                            available,
-                        ),
-                        edits: vec![if is_called {
-                            Edit::Replace(k, Kind::Word, stand_in_function(commas[k + 1]))
-                        } else {
-                            Edit::Replace(k, Kind::Number, "1")
-                        }],
-                    });
-                }
-            }
-            _ => {}
-        }
-        // Two values side by side: `10 sin(t)`, `2t`, `(t)(t)`.
-        if let Some(next) = next
-            && ends_value(k)
-            && starts_value(k + 1)
-        {
-            found.push(Mistake {
-                reason: format!(
-                    "missing an operator between `{}` and `{}` (column {})",
-                    token.text, next.text, next.column
-                ),
-                edits: vec![Edit::Insert(k + 1, Kind::Operator("*"), "*")],
+                edits: vec![edit],
             });
         }
+        found
     }
-    found
+
+    /// Parentheses that close nothing or are never closed.
+    fn unbalanced(&self) -> Vec<Mistake<'a>> {
+        let tokens = self.tokens;
+        let mut found = Vec::new();
+        let mut open: Vec<usize> = Vec::new();
+        for (k, token) in tokens.iter().enumerate() {
+            match token.kind {
+                Kind::Open => open.push(k),
+                Kind::Close if open.pop().is_none() => found.push(Mistake {
+                    reason: format!("the ')' at column {} closes nothing", token.column),
+                    edits: vec![Edit::Remove(k)],
+                }),
+                _ => {}
+            }
+        }
+        for &k in &open {
+            found.push(Mistake {
+                reason: format!("the '(' at column {} is never closed", tokens[k].column),
+                edits: vec![Edit::Insert(tokens.len(), Kind::Close, ")")],
+            });
+        }
+        found
+    }
+
+    /// Degrees written as a word (`90 deg`), `**`, unknown names and functions, and two
+    /// values side by side with no operator, in the order they stand.
+    fn word_mistakes(
+        &self,
+        functions: &[&str],
+        names: &[&str],
+        available: &str,
+    ) -> Vec<Mistake<'a>> {
+        let tokens = self.tokens;
+        let commas = commas_within(tokens);
+        let mut found = Vec::new();
+        let mut skip = None;
+        for (k, token) in tokens.iter().enumerate() {
+            if skip == Some(k) {
+                continue;
+            }
+            let next = tokens.get(k + 1);
+            // `90 deg`, `90degrees`: one mistake, not an unknown name and a missing operator.
+            if let Some(mistake) = self.degrees_as_word(k) {
+                found.push(mistake);
+                skip = Some(k + 1);
+                continue;
+            }
+            match &token.kind {
+                Kind::Operator("**") => found.push(Mistake {
+                    reason: format!("use ^ for powers, not ** (column {})", token.column),
+                    edits: vec![Edit::Replace(k, Kind::Operator("^"), token.text)],
+                }),
+                Kind::Word => {
+                    let word = token.text;
+                    let is_called = self.called(k);
+                    let known = if is_called {
+                        functions.contains(&word)
+                    } else {
+                        names.contains(&word) || functions.contains(&word)
+                    };
+                    if !known {
+                        found.push(Mistake {
+                            reason: unknown_word(
+                                word,
+                                token.column,
+                                is_called,
+                                functions,
+                                names,
+                                available,
+                            ),
+                            edits: vec![if is_called {
+                                Edit::Replace(k, Kind::Word, stand_in_function(commas[k + 1]))
+                            } else {
+                                Edit::Replace(k, Kind::Number, "1")
+                            }],
+                        });
+                    }
+                }
+                _ => {}
+            }
+            // Two values side by side: `10 sin(t)`, `2t`, `(t)(t)`.
+            if let Some(next) = next
+                && self.ends_value(k)
+                && self.starts_value(k + 1)
+            {
+                found.push(Mistake {
+                    reason: format!(
+                        "missing an operator between `{}` and `{}` (column {})",
+                        token.text, next.text, next.column
+                    ),
+                    edits: vec![Edit::Insert(k + 1, Kind::Operator("*"), "*")],
+                });
+            }
+        }
+        found
+    }
+
+    /// `90 deg`, `90degrees` at `k`: a number followed by a degree word not called.
+    fn degrees_as_word(&self, k: usize) -> Option<Mistake<'a>> {
+        let token = self.tokens.get(k)?;
+        let word = self.tokens.get(k + 1)?;
+        if token.kind != Kind::Number
+            || word.kind != Kind::Word
+            || !DEGREE_WORDS.contains(&word.text)
+            || self.called(k + 1)
+        {
+            return None;
+        }
+        let mut edits = vec![Edit::Insert(k + 1, Kind::Operator("*"), "*")];
+        if word.text != "deg" {
+            edits.push(Edit::Replace(k + 1, Kind::Word, "deg"));
+        }
+        let space = if word.column == token.column + token.text.chars().count() {
+            ""
+        } else {
+            " "
+        };
+        Some(Mistake {
+            reason: format!(
+                "`{}{space}{}` at column {}: write degrees as {}*deg",
+                token.text, word.text, token.column, token.text
+            ),
+            edits,
+        })
+    }
 }
 
 /// "unknown function `sinn` at column 4; did you mean `sin`?", or of a name.
