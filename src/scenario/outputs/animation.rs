@@ -1,5 +1,6 @@
 //! `kind = "animation"`: the arm moving, as a GIF, an APNG (a `.png` file) or an MP4.
 
+use super::kind::Kind;
 use super::{Context, FieldError, Format, OutputKind, RawOutput};
 
 /// GIF delays are whole centiseconds and viewers slow down frames shorter than 2 cs.
@@ -37,6 +38,29 @@ pub fn quantizer(quality: u8) -> u8 {
 }
 /// Most frames a second an MP4 plays (`fps × speed / every`).
 pub const MAX_MP4_RATE: f64 = 120.0;
+
+/// `kind = "animation"`.
+pub(super) const KIND: Kind = Kind {
+    name: "animation",
+    fields: &[
+        "trail",
+        "trail_seconds",
+        "trail_fade",
+        "show_target",
+        "speed",
+        "every",
+        "angle_unit",
+        "caption",
+        "quality",
+    ],
+    formats: &[
+        ("gif", Format::Gif),
+        // A `.png` animation is an APNG.
+        ("png", Format::Png),
+        ("mp4", Format::Mp4),
+    ],
+    check,
+};
 
 /// Checks the fields of an animation.
 pub(super) fn check(

@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use super::kind::{Kind, STILL_FORMATS};
 use super::phase::check_plane;
 use super::{Context, FieldError, OutputKind, RawOutput, check_data};
 
@@ -29,6 +30,26 @@ pub struct Basins {
     /// Draw the stable and unstable manifolds of the saddles in view.
     pub separatrices: bool,
 }
+
+/// `kind = "basins"`.
+pub(super) const KIND: Kind = Kind {
+    name: "basins",
+    fields: &[
+        "joint",
+        "theta",
+        "omega",
+        "trajectories",
+        "angle_unit",
+        "angle_ticks",
+        "legend",
+        "resolution",
+        "horizon",
+        "data",
+        "separatrices",
+    ],
+    formats: STILL_FORMATS,
+    check: |raw, context, field, _| check(raw, context, field),
+};
 
 /// Checks the fields of a basin map: a phase plane's, then its own.
 pub(super) fn check(

@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use super::kind::{Kind, STILL_FORMATS};
 use super::{FieldError, Output, OutputKind, RawOutput, check_file};
 
 /// A composed figure: panels in a grid of `layout`, lettered (a), (b) … unless not.
@@ -21,6 +22,14 @@ pub struct Composed {
 
 /// The most panels one figure composes.
 pub const MAX_PANELS: usize = 26;
+
+/// `kind = "figure"`.
+pub(super) const KIND: Kind = Kind {
+    name: "figure",
+    fields: &["panels", "layout", "letters"],
+    formats: STILL_FORMATS,
+    check: |raw, _, field, _| check(raw, field),
+};
 
 /// Checks the fields of a composed figure; its panels are resolved later (`resolve`).
 pub(super) fn check(

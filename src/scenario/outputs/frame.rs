@@ -1,6 +1,15 @@
 //! `kind = "frame"`: one still of the arm at time `t`.
 
+use super::kind::{Kind, STILL_FORMATS};
 use super::{Context, FieldError, OutputKind, RawOutput, number};
+
+/// `kind = "frame"`.
+pub(super) const KIND: Kind = Kind {
+    name: "frame",
+    fields: &["show_target", "t", "angle_unit", "caption"],
+    formats: STILL_FORMATS,
+    check: |raw, context, field, _| check(raw, context, field),
+};
 
 /// Checks the fields of a frame.
 pub(super) fn check(

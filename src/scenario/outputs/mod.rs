@@ -1,7 +1,7 @@
 //! `[[outputs]]` tables: what a scenario renders. Each has a `kind` and a `file` (its
 //! extension picks the format); the other fields belong to one kind each.
 
-use std::path::{Component, Path, PathBuf};
+use std::path::PathBuf;
 
 use serde::Deserialize;
 
@@ -11,7 +11,11 @@ use super::constant::Constant;
 mod animation;
 mod basins;
 mod figure;
+mod files;
+use files::{check_data, check_file};
 mod frame;
+mod kind;
+use kind::Kind;
 mod phase;
 mod sizes;
 mod strobe;
@@ -173,58 +177,42 @@ impl Output {
     }
 }
 
-/// The names of the output kinds, as scenario files and manifests write them.
-pub const OUTPUT_KINDS: [&str; 8] = [
-    "animation",
-    "phase",
-    "timeseries",
-    "frame",
-    "basins",
-    "sweep",
-    "strobe",
-    "figure",
+/// Every output kind, each described once in its own module, in the order
+/// [`OUTPUT_KINDS`] (and serde's "unknown variant" message) lists them.
+const KINDS: [&Kind; 8] = [
+    &animation::KIND,
+    &phase::KIND,
+    &timeseries::KIND,
+    &frame::KIND,
+    &basins::KIND,
+    &sweep::KIND,
+    &strobe::KIND,
+    &figure::KIND,
 ];
+
+/// The names of the output kinds, as scenario files and manifests write them.
+pub const OUTPUT_KINDS: [&str; KINDS.len()] = {
+    let mut names = [""; KINDS.len()];
+    let mut i = 0;
+    while i < KINDS.len() {
+        names[i] = KINDS[i].name;
+        i += 1;
+    }
+    names
+};
 
 impl OutputKind {
     /// The name used in scenario files and the manifest (one of [`OUTPUT_KINDS`]).
     pub fn name(&self) -> &'static str {
         match self {
-            OutputKind::Animation(_) => "animation",
-            OutputKind::Phase(_) => "phase",
-            OutputKind::TimeSeries { .. } => "timeseries",
-            OutputKind::Frame { .. } => "frame",
-            OutputKind::Basins(_) => "basins",
-            OutputKind::Sweep(_) => "sweep",
-            OutputKind::Strobe(_) => "strobe",
-            OutputKind::Figure(_) => "figure",
-        }
-    }
-}
-
-#[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
-#[serde(rename_all = "lowercase")]
-enum RawKind {
-    Animation,
-    Phase,
-    Timeseries,
-    Frame,
-    Basins,
-    Sweep,
-    Strobe,
-    Figure,
-}
-
-impl RawKind {
-    fn name(self) -> &'static str {
-        match self {
-            RawKind::Animation => "animation",
-            RawKind::Phase => "phase",
-            RawKind::Timeseries => "timeseries",
-            RawKind::Frame => "frame",
-            RawKind::Basins => "basins",
-            RawKind::Sweep => "sweep",
-            RawKind::Strobe => "strobe",
-            RawKind::Figure => "figure",
+            OutputKind::Animation(_) => animation::KIND.name,
+            OutputKind::Phase(_) => phase::KIND.name,
+            OutputKind::TimeSeries { .. } => timeseries::KIND.name,
+            OutputKind::Frame { .. } => frame::KIND.name,
+            OutputKind::Basins(_) => basins::KIND.name,
+            OutputKind::Sweep(_) => sweep::KIND.name,
+            OutputKind::Strobe(_) => strobe::KIND.name,
+            OutputKind::Figure(_) => figure::KIND.name,
         }
     }
 }
@@ -232,7 +220,8 @@ impl RawKind {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawOutput {
-    kind: RawKind,
+    #[serde(deserialize_with = "kind::deserialize")]
+    kind: &'static Kind,
     file: String,
     size: Option<[u32; 2]>,
     width: Option<toml::Value>,
@@ -350,105 +339,10 @@ fn check_output(
     context: &Context,
     field: &dyn Fn(&str) -> String,
 ) -> Result<Output, FieldError> {
-    let fail = |name: &str, message: String| Err((field(name), message));
-    let kind_name = raw.kind.name();
-    // Fields of the other kinds are mistakes, not silently ignored.
-    use RawKind::{
-        Animation as A, Basins as B, Figure as C, Frame as F, Phase as P, Strobe as St, Sweep as S,
-        Timeseries as T,
-    };
-    let owners: [(&str, bool, &[RawKind]); 34] = [
-        ("trail", raw.trail.is_some(), &[A]),
-        ("trail_seconds", raw.trail_seconds.is_some(), &[A]),
-        ("trail_fade", raw.trail_fade.is_some(), &[A]),
-        ("show_target", raw.show_target.is_some(), &[A, F]),
-        ("speed", raw.speed.is_some(), &[A]),
-        ("every", raw.every.is_some(), &[A, St]),
-        ("times", raw.times.is_some(), &[St]),
-        ("fade", raw.fade.is_some(), &[St]),
-        ("color", raw.color.is_some(), &[St]),
-        ("joint", raw.joint.is_some(), &[P, B, S]),
-        ("theta", raw.theta.is_some(), &[P, B]),
-        ("omega", raw.omega.is_some(), &[P, B]),
-        ("arrows", raw.arrows.is_some(), &[P]),
-        ("trajectories", raw.trajectories.is_some(), &[P, B]),
-        ("t", raw.t.is_some(), &[F, T, St]),
-        ("joints", raw.joints.is_some(), &[T]),
-        ("angle_unit", raw.angle_unit.is_some(), &[P, B, T, A, F]),
-        ("angle_ticks", raw.angle_ticks.is_some(), &[P, B, T]),
-        ("panels", raw.panels.is_some(), &[T, C]),
-        ("layout", raw.layout.is_some(), &[C]),
-        ("letters", raw.letters.is_some(), &[C]),
-        ("legend", raw.legend.is_some(), &[P, T, B, S]),
-        ("caption", raw.caption.is_some(), &[A, F, St]),
-        ("resolution", raw.resolution.is_some(), &[B]),
-        ("horizon", raw.horizon.is_some(), &[B]),
-        ("data", raw.data.is_some(), &[B, S]),
-        ("parameter", raw.parameter.is_some(), &[S]),
-        ("values", raw.values.is_some(), &[S]),
-        ("steps", raw.steps.is_some(), &[S]),
-        ("direction", raw.direction.is_some(), &[S]),
-        ("window", raw.window.is_some(), &[S]),
-        ("start", raw.start.is_some(), &[S]),
-        ("quality", raw.quality.is_some(), &[A]),
-        ("separatrices", raw.separatrices.is_some(), &[P, B]),
-    ];
-    for (name, set, kinds) in owners {
-        if set && !kinds.contains(&raw.kind) {
-            let names: Vec<String> = kinds.iter().map(|k| format!("\"{}\"", k.name())).collect();
-            return fail(
-                name,
-                format!(
-                    "belongs to kind = {}, not \"{kind_name}\"",
-                    names.join(" or ")
-                ),
-            );
-        }
-    }
-    let file = check_file(&raw.file).map_err(|message| (field("file"), message))?;
-    let extension = file
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .unwrap_or_default();
-    let format = match (raw.kind, extension.as_str()) {
-        (RawKind::Animation, "gif") => Format::Gif,
-        // A `.png` animation is an APNG.
-        (RawKind::Animation, "png") => Format::Png,
-        (RawKind::Animation, "mp4") => Format::Mp4,
-        (RawKind::Animation, _) => {
-            return fail(
-                "file",
-                format!(
-                    "an animation is a .gif, .png or .mp4 (got \"{}\")",
-                    raw.file
-                ),
-            );
-        }
-        (_, "png") => Format::Png,
-        (_, "svg") => Format::Svg,
-        (_, "pdf") => Format::Pdf,
-        (_, _) => {
-            return fail(
-                "file",
-                format!(
-                    "a {kind_name} is a .png, .svg or .pdf (got \"{}\")",
-                    raw.file
-                ),
-            );
-        }
-    };
+    kind::check_owners(&raw, field)?;
+    let (file, format) = files::check_format(&raw, field)?;
     let sizes = sizes::check(&raw, field)?;
-    let kind = match raw.kind {
-        RawKind::Animation => animation::check(&raw, context, field, format)?,
-        RawKind::Phase => phase::check(&raw, context, field)?,
-        RawKind::Basins => basins::check(&raw, context, field)?,
-        RawKind::Sweep => sweep::check(&raw, context, field)?,
-        RawKind::Timeseries => timeseries::check(&raw, context, field)?,
-        RawKind::Frame => frame::check(&raw, context, field)?,
-        RawKind::Strobe => strobe::check(&raw, context, field)?,
-        RawKind::Figure => figure::check(&raw, field)?,
-    };
+    let kind = (raw.kind.check)(&raw, context, field, format)?;
     let output = Output {
         file,
         format,
@@ -464,21 +358,7 @@ fn check_output(
         kind,
     };
     if output.format == Format::Mp4 {
-        // OpenH264 codes up to level 5.2: 3840 × 2160 px either way round (sides even).
-        let (width, height) = output.extent();
-        let side = |v: f64| {
-            let px = (v * output.scale).round().max(1.0);
-            px + px % 2.0
-        };
-        let (w, h) = (side(width), side(height));
-        if w.max(h) > 3840.0 || w.min(h) > 2160.0 {
-            return fail(
-                "size",
-                format!(
-                    "an MP4 is at most 3840 × 2160 device px (or 2160 × 3840); this one is {w} × {h}"
-                ),
-            );
-        }
+        files::check_mp4_size(&output).map_err(|message| (field("size"), message))?;
     }
     Ok(output)
 }
@@ -500,51 +380,4 @@ pub(super) fn number(value: &toml::Value) -> Option<f64> {
         toml::Value::Float(x) => Some(*x),
         _ => None,
     }
-}
-
-/// A `data` file: a `.csv` path inside the output folder, if given.
-pub(super) fn check_data(file: Option<&str>) -> Result<Option<PathBuf>, String> {
-    let Some(text) = file else {
-        return Ok(None);
-    };
-    let path = check_file(text)?;
-    if path.extension().and_then(|e| e.to_str()) != Some("csv") {
-        return Err(format!("must name a .csv file (got \"{text}\")"));
-    }
-    Ok(Some(path))
-}
-
-/// A relative path that stays inside the output folder, and that the manifest will accept.
-fn check_file(file: &str) -> Result<PathBuf, String> {
-    let path = Path::new(file);
-    if file.is_empty() || path.file_name().is_none() {
-        return Err(format!("must name a file (got \"{file}\")"));
-    }
-    for component in path.components() {
-        match component {
-            Component::Normal(_) => {}
-            Component::CurDir => {}
-            _ => {
-                return Err(format!(
-                    "must be a relative path inside the output folder (got \"{file}\")"
-                ));
-            }
-        }
-    }
-    let path: PathBuf = path
-        .components()
-        .filter(|c| *c != Component::CurDir)
-        .collect();
-    // As the manifest will list it, checked as the manifest checks it.
-    let listed: Vec<String> = path
-        .components()
-        .map(|c| c.as_os_str().to_string_lossy().into_owned())
-        .collect();
-    crate::names::check_relative(&listed.join("/")).map_err(|reason| {
-        format!(
-            "must be a relative path inside the output folder: it {reason} (got \"{}\")",
-            file.escape_debug()
-        )
-    })?;
-    Ok(path)
 }

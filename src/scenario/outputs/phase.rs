@@ -2,6 +2,7 @@
 //! fields a phase plane shares with a basin map ([`check_plane`]).
 
 use super::constant::Constant;
+use super::kind::{Kind, STILL_FORMATS};
 use super::{Context, FieldError, OutputKind, RawOutput, check_joint};
 use crate::scenario::warning::Quantity;
 
@@ -36,6 +37,24 @@ pub(super) struct Plane {
     pub trajectories: Vec<(f64, f64)>,
     pub separatrices: bool,
 }
+
+/// `kind = "phase"`.
+pub(super) const KIND: Kind = Kind {
+    name: "phase",
+    fields: &[
+        "joint",
+        "theta",
+        "omega",
+        "arrows",
+        "trajectories",
+        "angle_unit",
+        "angle_ticks",
+        "legend",
+        "separatrices",
+    ],
+    formats: STILL_FORMATS,
+    check: |raw, context, field, _| check(raw, context, field),
+};
 
 /// Checks the fields of a phase plane.
 pub(super) fn check(

@@ -1,5 +1,6 @@
 //! `kind = "strobe"`: one still of the arm at many instants, a multiple exposure.
 
+use super::kind::{Kind, STILL_FORMATS};
 use super::{Context, FieldError, OutputKind, RawOutput, number};
 
 /// Most poses one strobe draws.
@@ -24,6 +25,14 @@ pub struct Strobe {
     pub window: (f64, f64),
     pub shading: Shading,
 }
+
+/// `kind = "strobe"`.
+pub(super) const KIND: Kind = Kind {
+    name: "strobe",
+    fields: &["every", "times", "fade", "color", "t", "caption"],
+    formats: STILL_FORMATS,
+    check: |raw, context, field, _| check(raw, context, field),
+};
 
 /// Checks the fields of a strobe.
 pub(super) fn check(

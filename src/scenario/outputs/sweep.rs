@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use serde::Deserialize;
 
+use super::kind::{Kind, STILL_FORMATS};
 use super::{Context, FieldError, OutputKind, RawOutput, check_data, check_joint};
 
 /// A scenario field a sweep varies.
@@ -182,6 +183,24 @@ impl Sweep {
         }
     }
 }
+
+/// `kind = "sweep"`.
+pub(super) const KIND: Kind = Kind {
+    name: "sweep",
+    fields: &[
+        "joint",
+        "legend",
+        "data",
+        "parameter",
+        "values",
+        "steps",
+        "direction",
+        "window",
+        "start",
+    ],
+    formats: STILL_FORMATS,
+    check: |raw, context, field, _| check(raw, context, field),
+};
 
 /// Checks the fields of a sweep.
 pub(super) fn check(

@@ -2,6 +2,7 @@
 
 use serde::Deserialize;
 
+use super::kind::{Kind, STILL_FORMATS};
 use super::{Context, FieldError, OutputKind, RawOutput, check_joint, number};
 
 /// One panel of a time series: a quantity per joint (or of the whole arm) against t.
@@ -61,6 +62,21 @@ fn quantities(
 
 /// The most panels one time series draws.
 pub const MAX_PANELS: usize = 7;
+
+/// `kind = "timeseries"`.
+pub(super) const KIND: Kind = Kind {
+    name: "timeseries",
+    fields: &[
+        "t",
+        "joints",
+        "angle_unit",
+        "angle_ticks",
+        "panels",
+        "legend",
+    ],
+    formats: STILL_FORMATS,
+    check: |raw, context, field, _| check(raw, context, field),
+};
 
 /// Checks the fields of a time series.
 pub(super) fn check(
