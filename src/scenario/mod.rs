@@ -531,4 +531,20 @@ mod tests {
             assert!(!message.contains('\n'), "one line: {message:?}");
         }
     }
+
+    #[test]
+    fn an_mp4_needs_the_mp4_feature() {
+        let text = format!("{ONE_JOINT}[[outputs]]\nkind = \"animation\"\nfile = \"a.mp4\"\n");
+        let checked = Scenario::parse(&text, Path::new("x.toml")).map_err(|e| e.to_string());
+        if cfg!(feature = "mp4") {
+            assert!(checked.is_ok(), "{checked:?}");
+        } else {
+            assert_eq!(
+                checked.err().as_deref(),
+                Some(
+                    "x.toml: outputs[0].file: this armsim was built without MP4 (the `mp4` feature)"
+                )
+            );
+        }
+    }
 }

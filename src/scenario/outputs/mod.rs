@@ -341,6 +341,7 @@ fn check_output(
 ) -> Result<Output, FieldError> {
     kind::check_owners(&raw, field)?;
     let (file, format) = files::check_format(&raw, field)?;
+    crate::names::mp4_built(format == Format::Mp4).map_err(|message| (field("file"), message))?;
     let sizes = sizes::check(&raw, field)?;
     let kind = (raw.kind.check)(&raw, context, field, format)?;
     let output = Output {
