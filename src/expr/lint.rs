@@ -66,18 +66,34 @@ pub fn mistakes<'a>(
             edits: Vec::new(),
         }];
     }
-    let called = |k: usize| tokens.get(k + 1).is_some_and(|n| n.kind == Kind::Open);
-    // Whether the token at k ends a value, or starts one.
-    let ends_value = |k: usize| {
-        tokens.get(k).is_some_and(|t| {
-            matches!(t.kind, Kind::Number | Kind::Close) || (t.kind == Kind::Word && !called(k))
-        })
-    };
-    let starts_value = |k: usize| {
-        tokens
-            .get(k)
-            .is_some_and(|t| matches!(t.kind, Kind::Number | Kind::Word | Kind::Open))
-    };
+    let mut found = stray_characters(tokens);
+    found.extend(parentheses(tokens));
+    found.extend(words_and_operators(tokens, functions, names, available));
+    found
+}
+
+/// Whether the token at `k` is a function's name: a `(` follows it.
+fn called(tokens: &[Token<'_>], k: usize) -> bool {
+    tokens.get(k + 1).is_some_and(|n| n.kind == Kind::Open)
+}
+
+/// Whether the token at `k` ends a value: a number, a `)` or a name not called.
+fn ends_value(tokens: &[Token<'_>], k: usize) -> bool {
+    tokens.get(k).is_some_and(|t| {
+        matches!(t.kind, Kind::Number | Kind::Close) || (t.kind == Kind::Word && !called(tokens, k))
+    })
+}
+
+/// Whether the token at `k` starts a value: a number, a word or a `(`.
+fn starts_value(tokens: &[Token<'_>], k: usize) -> bool {
+    tokens
+        .get(k)
+        .is_some_and(|t| matches!(t.kind, Kind::Number | Kind::Word | Kind::Open))
+}
+
+/// Characters no formula holds (`°`, `=`, anything unknown), each read as `*` between two
+/// values and dropped anywhere else.
+fn stray_characters<'a>(tokens: &[Token<'a>]) -> Vec<Mistake<'a>> {
     let mut found = Vec::new();
     for (k, token) in tokens.iter().enumerate() {
         if token.kind != Kind::Unknown {
@@ -93,7 +109,7 @@ pub fn mistakes<'a>(
             _ => " (a formula has + - * / ^, comparisons, parentheses and commas)".into(),
         };
         // Between two values it stands for an operator; anywhere else it is dropped.
-        let between = k > 0 && ends_value(k - 1) && starts_value(k + 1);
+        let between = k > 0 && ends_value(tokens, k - 1) && starts_value(tokens, k + 1);
         let edit = if between {
             Edit::Replace(k, Kind::Operator("*"), token.text)
         } else {
@@ -107,7 +123,12 @@ pub fn mistakes<'a>(
             edits: vec![edit],
         });
     }
-    // Parentheses.
+    found
+}
+
+/// A `)` that closes nothing (dropped), then each `(` never closed (closed at the end).
+fn parentheses<'a>(tokens: &[Token<'a>]) -> Vec<Mistake<'a>> {
+    let mut found = Vec::new();
     let mut open: Vec<usize> = Vec::new();
     for (k, token) in tokens.iter().enumerate() {
         match token.kind {
@@ -125,6 +146,18 @@ pub fn mistakes<'a>(
             edits: vec![Edit::Insert(tokens.len(), Kind::Close, ")")],
         });
     }
+    found
+}
+
+/// Left to right: degrees after a number (`90 deg`), `**` for a power, unknown functions
+/// and names, and a missing operator between two values.
+fn words_and_operators<'a>(
+    tokens: &[Token<'a>],
+    functions: &[&str],
+    names: &[&str],
+    available: &str,
+) -> Vec<Mistake<'a>> {
+    let mut found = Vec::new();
     let commas = commas_within(tokens);
     let mut skip = None;
     for (k, token) in tokens.iter().enumerate() {
@@ -137,7 +170,7 @@ pub fn mistakes<'a>(
             && let Some(word) = next
             && word.kind == Kind::Word
             && DEGREE_WORDS.contains(&word.text)
-            && !called(k + 1)
+            && !called(tokens, k + 1)
         {
             let mut edits = vec![Edit::Insert(k + 1, Kind::Operator("*"), "*")];
             if word.text != "deg" {
@@ -165,7 +198,7 @@ pub fn mistakes<'a>(
             }),
             Kind::Word => {
                 let word = token.text;
-                let is_called = called(k);
+                let is_called = called(tokens, k);
                 let known = if is_called {
                     functions.contains(&word)
                 } else {
@@ -193,8 +226,8 @@ pub fn mistakes<'a>(
         }
         // Two values side by side: `10 sin(t)`, `2t`, `(t)(t)`.
         if let Some(next) = next
-            && ends_value(k)
-            && starts_value(k + 1)
+            && ends_value(tokens, k)
+            && starts_value(tokens, k + 1)
         {
             found.push(Mistake {
                 reason: format!(
