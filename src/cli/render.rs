@@ -2,15 +2,19 @@
 //! progress, shards, the time limit and the Markdown summary.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use anyhow::Context;
 
 use crate::message::count;
-use crate::render::{self, ProgressEvent, Shard};
+use crate::render::{self, BatchReport, ProgressEvent, Shard};
 
 use super::inputs::collect_scenario_files;
 use super::{Failure, capped_jobs};
 
+/// Renders the scenario files and folders `paths` into `out` on `jobs` threads (capped at
+/// the cores), with a progress bar unless `quiet`, then says what came of it and appends
+/// the Markdown summary to `markdown`. Exit 2 when a scenario was invalid, 1 when one failed.
 pub(super) fn render_command(
     paths: &[PathBuf],
     out: &Path,
@@ -20,7 +24,6 @@ pub(super) fn render_command(
     quiet: bool,
     markdown: Option<&Path>,
 ) -> Result<(), Failure> {
-    use std::io::IsTerminal;
     if let Some(file) = markdown {
         crate::publish::markdown::check_target(file, &[out])
             .map_err(|e| Failure::Invalid(anyhow::anyhow!(e)))?;
@@ -37,50 +40,96 @@ pub(super) fn render_command(
         .build()
         .context("cannot start worker threads")
         .map_err(Failure::Runtime)?;
-    let bar = if quiet || !std::io::stderr().is_terminal() {
-        indicatif::ProgressBar::hidden()
+    let progress = Progress::new(quiet);
+    let report = pool
+        .install(|| render::render_batch(&files, out, shard, timeout, &|event| progress.on(event)))
+        .map_err(|e| Failure::Runtime(e.into()))?;
+    progress.bar.finish_and_clear();
+    invalid.extend(report.invalid.iter().cloned());
+    say_outcome(out, &invalid, &report, quiet, markdown)?;
+    if !invalid.is_empty() {
+        Err(Failure::Quiet(2))
+    } else if !report.failed.is_empty() {
+        Err(Failure::Quiet(1))
     } else {
-        let bar = indicatif::ProgressBar::new(0);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{prefix} [{bar:30}] {pos}/{len} frames {elapsed}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
-        bar
-    };
-    let scenarios_done = std::sync::atomic::AtomicUsize::new(0);
-    let waited = std::sync::atomic::AtomicBool::new(false);
-    let scenarios_total = std::sync::atomic::AtomicUsize::new(0);
-    let on_progress = |event: ProgressEvent| match event {
-        ProgressEvent::Total { units, scenarios } => {
-            bar.set_length(units);
-            scenarios_total.store(scenarios, std::sync::atomic::Ordering::Relaxed);
-            bar.set_prefix(format!("0/{scenarios} scenarios"));
+        Ok(())
+    }
+}
+
+/// The progress bar of a render (hidden when quiet or stderr is no terminal) and the
+/// scenario counts its prefix shows.
+struct Progress {
+    bar: indicatif::ProgressBar,
+    scenarios_done: AtomicUsize,
+    scenarios_total: AtomicUsize,
+    /// Whether the wait for another render's lock has been said already.
+    waited: AtomicBool,
+}
+
+impl Progress {
+    /// A bar of frames done, prefixed by scenarios done; hidden when `quiet`.
+    fn new(quiet: bool) -> Self {
+        use std::io::IsTerminal;
+        let bar = if quiet || !std::io::stderr().is_terminal() {
+            indicatif::ProgressBar::hidden()
+        } else {
+            let bar = indicatif::ProgressBar::new(0);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{prefix} [{bar:30}] {pos}/{len} frames {elapsed}",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+                .progress_chars("=> "),
+            );
+            bar
+        };
+        Self {
+            bar,
+            scenarios_done: AtomicUsize::new(0),
+            scenarios_total: AtomicUsize::new(0),
+            waited: AtomicBool::new(false),
         }
-        ProgressEvent::Done(done) => bar.inc(done),
-        ProgressEvent::Waiting(folder) => {
-            if !waited.swap(true, std::sync::atomic::Ordering::Relaxed) {
-                bar.suspend(|| {
-                    eprintln!(
-                        "armsim: another render is writing {}; waiting for it to finish",
-                        folder.display()
-                    )
-                });
+    }
+
+    /// Moves the bar on by one event of the batch; says once that another render holds
+    /// the folder.
+    fn on(&self, event: ProgressEvent<'_>) {
+        match event {
+            ProgressEvent::Total { units, scenarios } => {
+                self.bar.set_length(units);
+                self.scenarios_total.store(scenarios, Ordering::Relaxed);
+                self.bar.set_prefix(format!("0/{scenarios} scenarios"));
+            }
+            ProgressEvent::Done(done) => self.bar.inc(done),
+            ProgressEvent::Waiting(folder) => {
+                if !self.waited.swap(true, Ordering::Relaxed) {
+                    self.bar.suspend(|| {
+                        eprintln!(
+                            "armsim: another render is writing {}; waiting for it to finish",
+                            folder.display()
+                        )
+                    });
+                }
+            }
+            ProgressEvent::ScenarioFinished => {
+                let done = self.scenarios_done.fetch_add(1, Ordering::Relaxed) + 1;
+                let total = self.scenarios_total.load(Ordering::Relaxed);
+                self.bar.set_prefix(format!("{done}/{total} scenarios"));
             }
         }
-        ProgressEvent::ScenarioFinished => {
-            let done = scenarios_done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            let total = scenarios_total.load(std::sync::atomic::Ordering::Relaxed);
-            bar.set_prefix(format!("{done}/{total} scenarios"));
-        }
-    };
-    let report = pool
-        .install(|| render::render_batch(&files, out, shard, timeout, &on_progress))
-        .map_err(|e| Failure::Runtime(e.into()))?;
-    bar.finish_and_clear();
-    invalid.extend(report.invalid);
+    }
+}
+
+/// Says the invalid and failed scenarios and the warnings on stderr, appends them with the
+/// gallery's cards to the Markdown summary `markdown`, and, unless `quiet`, counts what was
+/// rendered into `out`.
+fn say_outcome(
+    out: &Path,
+    invalid: &[String],
+    report: &BatchReport,
+    quiet: bool,
+    markdown: Option<&Path>,
+) -> Result<(), Failure> {
     for line in invalid.iter().chain(&report.failed) {
         eprintln!("armsim: {}", crate::message::one_line(line));
     }
@@ -115,11 +164,5 @@ pub(super) fn render_command(
             eprintln!("armsim: open {} to see them", gallery.display());
         }
     }
-    if !invalid.is_empty() {
-        Err(Failure::Quiet(2))
-    } else if !report.failed.is_empty() {
-        Err(Failure::Quiet(1))
-    } else {
-        Ok(())
-    }
+    Ok(())
 }
