@@ -96,9 +96,7 @@ pub fn scenario_folder(out: &Path, scenario_file: &Path) -> PathBuf {
 
 /// The pixel size of an output: `extent × scale` (`size × scale`, or inches × dpi), rounded.
 pub fn pixel_size(output: &Output) -> (u32, u32) {
-    let side = |v: f64| (v * output.scale).round().max(1.0) as u32;
-    let (width, height) = output.extent();
-    (side(width), side(height))
+    crate::geometry::pixel_size(output.extent(), output.scale)
 }
 
 /// The sizes `output`'s figure is drawn with (of its size, or in pt for a physical size).
@@ -129,8 +127,7 @@ impl Sheet {
 
     /// Its size in device pixels, rounded (as [`pixel_size`]).
     pub fn pixels(&self) -> (u32, u32) {
-        let side = |v: f64| (v * self.scale).round().max(1.0) as u32;
-        (side(self.extent.0), side(self.extent.1))
+        crate::geometry::pixel_size(self.extent, self.scale)
     }
 
     /// An empty canvas of it.
