@@ -20,6 +20,7 @@ use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref};
 
 use super::pdf_fonts::{Fonts, deflate, round, show_run};
 use crate::draw::scene::{Cap, Color, Item, Path, Point, Scene, Segment, Stroke};
+use crate::geometry::Rect as Sides;
 
 /// Points per logical pixel: 72 pt per inch at 100 px per inch.
 pub const POINTS_PER_PIXEL: f64 = 0.72;
@@ -57,7 +58,7 @@ struct PageContent<'a> {
     /// Opacity in thousandths → its graphics state's index.
     alphas: BTreeMap<u32, usize>,
     /// Each shading's rectangle and stops.
-    shadings: Vec<(Rect4, &'a [(f64, Color)])>,
+    shadings: Vec<(Sides, &'a [(f64, Color)])>,
     /// Each image's size and RGB pixels.
     images: Vec<((u32, u32), &'a [u8])>,
 }
@@ -91,7 +92,9 @@ impl<'a> PageContent<'a> {
                     content.fill_nonzero();
                     content.restore_state();
                 }
-                Item::Gradient { rect, stops } => page.gradient(&mut content, *rect, stops),
+                Item::Gradient { rect, stops } => {
+                    page.gradient(&mut content, Sides::from_sides(*rect), stops)
+                }
                 Item::Stroke {
                     path,
                     color,
@@ -117,15 +120,20 @@ impl<'a> PageContent<'a> {
                     width,
                     height,
                     rgb,
-                } => page.image(&mut content, *rect, (*width, *height), rgb),
+                } => page.image(
+                    &mut content,
+                    Sides::from_sides(*rect),
+                    (*width, *height),
+                    rgb,
+                ),
                 Item::Clip(rect) => {
                     if clipped {
                         content.restore_state();
                         clipped = false;
                     }
-                    if let Some((l, t, r, b)) = rect {
+                    if let Some(rect) = rect {
                         content.save_state();
-                        content.rect(*l as f32, *t as f32, (r - l) as f32, (b - t) as f32);
+                        trace_rect(&mut content, Sides::from_sides(*rect));
                         content.clip_nonzero();
                         content.end_path();
                         clipped = true;
@@ -151,10 +159,9 @@ impl<'a> PageContent<'a> {
     }
 
     /// Paints the next shading, clipped to `rect`.
-    fn gradient(&mut self, content: &mut Content, rect: Rect4, stops: &'a [(f64, Color)]) {
-        let (l, t, r, b) = rect;
+    fn gradient(&mut self, content: &mut Content, rect: Sides, stops: &'a [(f64, Color)]) {
         content.save_state();
-        content.rect(l as f32, t as f32, (r - l) as f32, (b - t) as f32);
+        trace_rect(content, rect);
         content.clip_nonzero();
         content.end_path();
         let name = format!("S{}", self.shadings.len());
@@ -165,17 +172,16 @@ impl<'a> PageContent<'a> {
 
     /// Paints the next image XObject: the unit square, its top row first, onto `rect`
     /// (y down).
-    fn image(&mut self, content: &mut Content, rect: Rect4, size: (u32, u32), rgb: &'a [u8]) {
-        let (l, t, r, b) = rect;
+    fn image(&mut self, content: &mut Content, rect: Sides, size: (u32, u32), rgb: &'a [u8]) {
         let name = format!("I{}", self.images.len());
         content.save_state();
         content.transform([
-            (r - l) as f32,
+            rect.width() as f32,
             0.0,
             0.0,
-            -(b - t) as f32,
-            l as f32,
-            b as f32,
+            -rect.height() as f32,
+            rect.left as f32,
+            rect.bottom as f32,
         ]);
         content.x_object(Name(name.as_bytes()));
         content.restore_state();
@@ -311,7 +317,7 @@ fn write_objects(pdf: &mut Pdf, page: &PageContent<'_>, fonts: &Fonts, numbers: 
         image.bits_per_component(8).interpolate(false);
     }
     let mut next = numbers.after_shadings;
-    for (k, ((l, t, _, b), stops)) in page.shadings.iter().enumerate() {
+    for (k, (rect, stops)) in page.shadings.iter().enumerate() {
         let function = Ref::new(next);
         next += 1;
         write_stops(pdf, function, stops, &mut next);
@@ -320,14 +326,26 @@ fn write_objects(pdf: &mut Pdf, page: &PageContent<'_>, fonts: &Fonts, numbers: 
         shading.color_space().device_rgb();
         // From the bottom edge (fraction 0) to the top, in the content's logical px.
         shading
-            .coords([*l as f32, *b as f32, *l as f32, *t as f32])
+            .coords([
+                rect.left as f32,
+                rect.bottom as f32,
+                rect.left as f32,
+                rect.top as f32,
+            ])
             .function(function)
             .extend([true, true]);
     }
 }
 
-/// A rectangle: left, top, right, bottom.
-type Rect4 = (f64, f64, f64, f64);
+/// Appends `rect` as a rectangle subpath (y down, as the scene's).
+fn trace_rect(content: &mut Content, rect: Sides) {
+    content.rect(
+        rect.left as f32,
+        rect.top as f32,
+        rect.width() as f32,
+        rect.height() as f32,
+    );
+}
 
 /// Writes `stops` as the function `id` from [0, 1] to RGB: one linear (exponential, N = 1)
 /// function between each two neighbouring stops, stitched, so the PDF's colours are the
