@@ -5,6 +5,8 @@
 //! Logical pixels are the figure's `size`; an output's `scale` multiplies them only when
 //! the scene is turned into pixels or page units, so every length scales together.
 
+use crate::geometry::Rect as Sides;
+
 /// A colour with straight (not premultiplied) alpha.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Color {
@@ -344,13 +346,29 @@ impl Path {
 
 /// The rectangle both hold; an empty one well off the page when they do not meet (a
 /// zero-area clip would clip nothing in some encoders).
-fn intersect(a: Rect, b: Rect) -> Rect {
-    let (l, t, r, b) = (a.0.max(b.0), a.1.max(b.1), a.2.min(b.2), a.3.min(b.3));
-    if r > l && b > t {
-        (l, t, r, b)
+fn intersect(a: Sides, b: Sides) -> Sides {
+    let both = Sides::new(
+        a.left.max(b.left),
+        a.top.max(b.top),
+        a.right.min(b.right),
+        a.bottom.min(b.bottom),
+    );
+    if both.right > both.left && both.bottom > both.top {
+        both
     } else {
-        (-2.0, -2.0, -1.0, -1.0)
+        Sides::new(-2.0, -2.0, -1.0, -1.0)
     }
+}
+
+/// The item rectangle `rect` moved by `(dx, dy)` px.
+fn moved(rect: Rect, (dx, dy): Point) -> Sides {
+    let rect = Sides::from_sides(rect);
+    Sides::new(
+        rect.left + dx,
+        rect.top + dy,
+        rect.right + dx,
+        rect.bottom + dy,
+    )
 }
 
 impl Scene {
@@ -372,10 +390,14 @@ impl Scene {
     pub fn place(&mut self, other: Scene, offset: Point) {
         let (dx, dy) = offset;
         let outer = self.clip();
-        let own = (dx, dy, dx + other.width, dy + other.height);
-        let within = |rect: Rect| match outer {
-            Some(outer) => intersect(intersect(rect, own), outer),
-            None => intersect(rect, own),
+        let own = Sides::new(dx, dy, dx + other.width, dy + other.height);
+        let within = |rect: Sides| {
+            let inside = intersect(rect, own);
+            match outer {
+                Some(outer) => intersect(inside, Sides::from_sides(outer)),
+                None => inside,
+            }
+            .sides()
         };
         self.items.push(Item::Clip(Some(within(own))));
         self.legend.extend(other.legend);
@@ -397,7 +419,7 @@ impl Scene {
                     snap,
                 },
                 Item::Gradient { rect, stops } => Item::Gradient {
-                    rect: (rect.0 + dx, rect.1 + dy, rect.2 + dx, rect.3 + dy),
+                    rect: moved(rect, offset).sides(),
                     stops,
                 },
                 Item::Image {
@@ -406,7 +428,7 @@ impl Scene {
                     height,
                     rgb,
                 } => Item::Image {
-                    rect: (rect.0 + dx, rect.1 + dy, rect.2 + dx, rect.3 + dy),
+                    rect: moved(rect, offset).sides(),
                     width,
                     height,
                     rgb,
@@ -415,9 +437,9 @@ impl Scene {
                     run.origin = (run.origin.0 + dx, run.origin.1 + dy);
                     Item::Text(run)
                 }
-                Item::Clip(rect) => Item::Clip(Some(within(
-                    rect.map_or(own, |r| (r.0 + dx, r.1 + dy, r.2 + dx, r.3 + dy)),
-                ))),
+                Item::Clip(rect) => {
+                    Item::Clip(Some(within(rect.map_or(own, |r| moved(r, offset)))))
+                }
             });
         }
         self.items.push(Item::Clip(outer));
