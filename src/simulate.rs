@@ -58,8 +58,11 @@ pub struct JointSummary {
     /// (θ(T) − θ(T − window)) / window, rad/s.
     pub terminal_velocity: f64,
     /// The steady rotation the run ends in, exactly (one-joint arms whose drive does not
-    /// depend on time); `null` otherwise.
+    /// depend on time, without stops); `null` otherwise.
     pub rotation: Option<Rotation>,
+    /// How many times the joint hit its stops (either one); only for a joint with `limits`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub impacts: Option<u64>,
 }
 
 /// Kinetic plus potential energy of the links (point masses and rods), J.
@@ -112,6 +115,7 @@ pub fn simulate<E: From<RunError>>(
     let start_angles = window_start_angles
         .unwrap_or_else(|| y0[..arm_length].iter().step_by(2).copied().collect());
     let stats = trajectory.stats();
+    let stops = scenario.joints.iter().any(|j| j.stop.is_some());
     let arm = model.arm();
     Ok(Summary {
         scenario: scenario.path.display().to_string(),
@@ -136,7 +140,15 @@ pub fn simulate<E: From<RunError>>(
                 },
                 final_velocity: last_state[2 * i + 1],
                 terminal_velocity: averaging.average_velocity(start, last_state[2 * i]),
-                rotation: steady_rotation(system, &last_state, clock.end()),
+                rotation: if stops {
+                    None
+                } else {
+                    steady_rotation(system, &last_state, clock.end())
+                },
+                impacts: scenario.joints[i].stop.map(|_| {
+                    let counts = trajectory.impact_counts();
+                    counts.get(2 * i..2 * i + 2).map_or(0, |c| c.iter().sum())
+                }),
             })
             .collect(),
         energy: EnergySummary {

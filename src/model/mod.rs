@@ -8,11 +8,13 @@
 
 mod paper;
 mod rigid;
+mod stops;
 
 pub use crate::arm::trig;
 pub use crate::arm::{Arm, Energy, Link};
 pub use paper::PaperModel;
 pub use rigid::RigidModel;
+pub use stops::{DEFAULT_CAPTURE_SPEED, DEFAULT_RESTITUTION, JointStop, Side, impact};
 pub use trig::sin_cos;
 
 use crate::drive::{Drive, Dynamics, Signals};

@@ -74,10 +74,11 @@
 
 use std::cell::RefCell;
 
+use super::stops::JointStop;
 use super::{Arm, ArmModel};
 use crate::drive::{Coordinates, Drive, Dynamics};
 use crate::expr::Expression;
-use crate::ode::System;
+use crate::ode::{Events, System};
 
 /// The exact rigid-link chain with joint damping, driven by [`Drive`]s.
 #[derive(Debug, Clone)]
@@ -95,6 +96,8 @@ pub struct RigidModel {
     /// Whether any joint has a rotor inertia.
     rotors: bool,
     drive: Drive,
+    /// Each joint's stops, if any ([`super::stops`]); empty for an arm without any.
+    stops: Vec<Option<JointStop>>,
 }
 
 /// A link as one rigid body about its joint (see the module documentation).
@@ -200,7 +203,24 @@ impl RigidModel {
             rotors: armature.iter().any(|&j| j > 0.0),
             armature,
             drive,
+            stops: Vec::new(),
         }
+    }
+
+    /// With joint stops, one entry per link (`None` for a joint without).
+    pub fn with_stops(mut self, stops: Vec<Option<JointStop>>) -> Self {
+        assert_eq!(stops.len(), self.arm.links.len());
+        self.stops = if stops.iter().any(Option::is_some) {
+            stops
+        } else {
+            Vec::new()
+        };
+        self
+    }
+
+    /// Each joint's stops (empty when no joint has any).
+    pub fn stops(&self) -> &[Option<JointStop>] {
+        &self.stops
     }
 
     /// With scratch space of this thread.
@@ -488,6 +508,10 @@ impl System for RigidModel {
 
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
         self.drive.rhs(self, t, y, dy);
+    }
+
+    fn events(&self) -> Option<&dyn Events> {
+        (!self.stops.is_empty()).then_some(self as &dyn Events)
     }
 }
 

@@ -10,12 +10,14 @@
 
 mod controller;
 mod dop853;
+mod events;
 mod rk4;
 mod rk45;
 mod tableau;
 
 pub use controller::{Controller, Decision};
 pub use dop853::Dop853;
+pub use events::{Events, Impact, locate};
 pub use rk4::Rk4;
 pub use rk45::Rk45;
 
@@ -25,6 +27,12 @@ pub trait System {
     fn dimension(&self) -> usize;
     /// Writes f(t, y) into `dy` (same length as `y`).
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]);
+    /// Where the state jumps or the equations switch, if anywhere ([`Events`]): a
+    /// [`crate::trajectory::Trajectory`] locates and handles them; a bare [`Stepper`] steps
+    /// through them.
+    fn events(&self) -> Option<&dyn Events> {
+        None
+    }
 }
 
 /// Which integrator runs a simulation.

@@ -11,7 +11,7 @@ use super::raw::{RawMethod, RawScenario, RawSolver, RawVariant};
 use super::warning::Quantity;
 use super::{
     Joint, MAX_FRAMES, MAX_JOINTS, MAX_VARIANTS, ModelKind, Scenario, ScenarioError, Variant,
-    joints, outputs,
+    joints, joints_stops, outputs,
 };
 
 impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
@@ -91,6 +91,8 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
                 }
             }
             links.push(self.link(i, joints::RawLink::of(&joint), paper_runs)?);
+            let start = initial[i].0 - if i > 0 { initial[i - 1].0 } else { 0.0 };
+            let stop = self.stop(i, joints_stops::RawStop::of(&joint), start, paper_runs)?;
             joints.push(Joint {
                 friction: self.non_negative(&field("friction"), joint.friction.unwrap_or(0.0))?,
                 damping: self.non_negative(&field("damping"), joint.damping.unwrap_or(0.0))?,
@@ -110,6 +112,7 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
                 )?,
                 angle: initial[i].0,
                 velocity: initial[i].1,
+                stop,
             });
         }
         let solver = self.solver(raw.solver.unwrap_or_default(), duration)?;

@@ -130,7 +130,7 @@ pub(super) fn location(text: &str, span: Option<std::ops::Range<usize>>) -> Stri
 }
 
 /// The fields of a `[[joints]]` table (`raw::RawJoint`'s, in its order).
-pub(super) const JOINT_FIELDS: [&str; 17] = [
+pub(super) const JOINT_FIELDS: [&str; 20] = [
     "length",
     "mass",
     "link_mass",
@@ -141,6 +141,9 @@ pub(super) const JOINT_FIELDS: [&str; 17] = [
     "torque",
     "angle",
     "velocity",
+    "limits",
+    "restitution",
+    "capture_speed",
     "coulomb",
     "breakaway",
     "stribeck_velocity",

@@ -25,6 +25,7 @@ mod constant;
 mod fields;
 mod hints;
 mod joints;
+mod joints_stops;
 mod load;
 mod outputs;
 mod raw;
@@ -133,6 +134,8 @@ pub struct Joint {
     pub angle: f64,
     /// Initial angular velocity, rad/s.
     pub velocity: f64,
+    /// The joint's stops (`limits`, rigid model), if any.
+    pub stop: Option<crate::model::JointStop>,
 }
 
 /// A checked scenario.
@@ -205,11 +208,14 @@ impl Scenario {
                 self.joints.iter().map(|j| j.friction).collect(),
                 drive,
             )),
-            ModelKind::Rigid => Box::new(RigidModel::driven(
-                self.arm.clone(),
-                self.joints.iter().map(|j| j.damping).collect(),
-                drive,
-            )),
+            ModelKind::Rigid => Box::new(
+                RigidModel::driven(
+                    self.arm.clone(),
+                    self.joints.iter().map(|j| j.damping).collect(),
+                    drive,
+                )
+                .with_stops(self.joints.iter().map(|j| j.stop).collect()),
+            ),
         }
     }
 
@@ -353,7 +359,7 @@ mod tests {
             ),
             (
                 format!("{ONE_JOINT}lenght = 3\n"),
-                "x.toml: joints[0].lenght: unknown field `lenght`, expected one of `length`, `mass`, `link_mass`, `com`, `inertia`, `friction`, `damping`, `torque`, `angle`, `velocity`, `coulomb`, `breakaway`, `stribeck_velocity`, `drag`, `stick_velocity`, `motor`, `controller`; did you mean `length`?",
+                "x.toml: joints[0].lenght: unknown field `lenght`, expected one of `length`, `mass`, `link_mass`, `com`, `inertia`, `friction`, `damping`, `torque`, `angle`, `velocity`, `limits`, `restitution`, `capture_speed`, `coulomb`, `breakaway`, `stribeck_velocity`, `drag`, `stick_velocity`, `motor`, `controller`; did you mean `length`?",
             ),
             (
                 format!("{ONE_JOINT}[solver]\nmethod = \"dop85\"\n"),
