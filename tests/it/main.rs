@@ -35,6 +35,7 @@ mod separatrices;
 mod shipped;
 mod sizes;
 mod snapping;
+mod stops;
 mod strobe;
 mod sweep;
 mod words;
