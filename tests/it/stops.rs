@@ -483,3 +483,48 @@ fn a_two_link_arm_against_its_stop_matches_an_independent_event_driven_integrati
     assert_eq!(run.impact_counts().iter().sum::<u64>(), total as u64);
     assert!(worst < 1e-6, "worst difference {worst:e}");
 }
+
+#[test]
+fn the_impulse_agrees_with_pinocchios_impulse_dynamics() {
+    // tests/data/pinocchio_stops.txt from tools/pinocchio_stops.py: chains of distributed
+    // links, q, q̇ (relative), the stopped joint i, e and Pinocchio's q̇ after the impact,
+    // pin.impulseDynamics with the constraint Jacobian eᵢᵀ.
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/pinocchio_stops.txt");
+    let text = std::fs::read_to_string(path).unwrap();
+    let (mut cases, mut worst): (usize, f64) = (0, 0.0);
+    for line in text.lines().filter(|l| !l.starts_with('#')) {
+        let numbers: Vec<f64> = line
+            .split_whitespace()
+            .map(|x| x.parse().unwrap())
+            .collect();
+        let n = numbers[0] as usize;
+        assert_eq!(numbers.len(), 3 + 8 * n);
+        let group = |k: usize| &numbers[1 + k * n..1 + (k + 1) * n];
+        let arm = Arm {
+            links: (0..n)
+                .map(|i| Link {
+                    length: group(0)[i],
+                    mass: group(1)[i],
+                    link_mass: group(2)[i],
+                    center_of_mass: group(3)[i],
+                    inertia: group(4)[i],
+                })
+                .collect(),
+            gravity: 9.81,
+        };
+        let (q, q_dot) = (group(5), group(6));
+        let joint = numbers[1 + 7 * n] as usize;
+        let e = numbers[2 + 7 * n];
+        let expected = &numbers[3 + 7 * n..];
+        let mut y = absolute(q, q_dot);
+        impact(&free_model(arm), &mut y, joint, e, &[]);
+        for (got, want) in relative_rates(&y).iter().zip(expected) {
+            worst = worst.max((got - want).abs());
+        }
+        cases += 1;
+    }
+    eprintln!("impulse against pin.impulseDynamics: {cases} impacts, worst {worst:e} rad/s");
+    assert!(cases >= 50);
+    assert!(worst < 1e-9, "worst difference {worst:e} rad/s");
+}
