@@ -528,3 +528,41 @@ fn the_impulse_agrees_with_pinocchios_impulse_dynamics() {
     assert!(cases >= 50);
     assert!(worst < 1e-9, "worst difference {worst:e} rad/s");
 }
+
+#[test]
+fn a_held_joint_is_let_go_when_its_stop_would_have_to_pull() {
+    // A 1 m, 1 kg pendulum starting at rest on its lower stop at −0.3 rad, gravity pressing
+    // it in, under τ = 10 t N·m: the stop holds it while it pushes, until
+    // τ = m g L cos(−0.3) at t_r = g cos(0.3)/10; from there θ̈ starts at 0 and grows as
+    // (10/(m L²)) (t − t_r), so θ − lo = (10/6)(t − t_r)³ to leading order.
+    let scenario = common::scenario(
+        "model = \"rigid\"\nduration = 2.0\nfps = 10\n[solver]\nrtol = 1e-12\natol = 1e-12\n\
+         [[joints]]\nlength = 1.0\nmass = 1.0\nangle = -0.3\ntorque = \"10*t\"\nlimits = [-0.3, 1.0]\n",
+    );
+    let lower = -0.3f64;
+    let release = 9.81 * lower.cos() / 10.0;
+    let model = scenario.build_model();
+    let y0 = scenario.initial_state();
+    let mut run = Trajectory::new(
+        model.as_ref(),
+        &scenario.solver,
+        Cancel::never(),
+        0.0,
+        &y0,
+        2.0,
+    );
+    let before = run.state_at(release - 1e-3).unwrap().to_vec();
+    assert!(
+        (before[0] - lower).abs() < 1e-12 && before[1].abs() < 1e-12,
+        "{before:?}"
+    );
+    let delta = 0.01;
+    let after = run.state_at(release + delta).unwrap()[0] - lower;
+    let expected = 10.0 / 6.0 * delta.powi(3);
+    eprintln!("release: θ − lo = {after:e} rad after {delta} s, leading order {expected:e}");
+    assert!(
+        (after / expected - 1.0).abs() < 1e-3,
+        "{after} vs {expected}"
+    );
+    assert_eq!(run.impact_counts(), &[0, 0]);
+}
