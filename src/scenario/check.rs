@@ -135,6 +135,7 @@ impl<E: Fn(String, String) -> ScenarioError> Checker<'_, E> {
                 .collect(),
             duration,
             notes: &self.notes,
+            stops: joints.iter().any(|j| j.stop.is_some()),
         };
         let outputs = outputs::check_outputs(raw.outputs, &context)
             .or_else(|(field, message)| self.fail(field, message))?;

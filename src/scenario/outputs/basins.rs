@@ -58,6 +58,12 @@ pub(super) fn check(
     field: &dyn Fn(&str) -> String,
 ) -> Result<OutputKind, FieldError> {
     let fail = |name: &str, message: String| Err((field(name), message));
+    if context.stops {
+        return fail(
+            "kind",
+            "a basin map's starts are integrated without the joints' stops (limits), so an arm with stops has none yet".into(),
+        );
+    }
     let plane = check_plane(raw, context, field)?;
     let resolution = match raw.resolution {
         None => (200, 150),

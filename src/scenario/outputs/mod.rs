@@ -299,6 +299,9 @@ pub(super) struct Context<'a> {
     pub gravity: f64,
     /// Each joint's applied torque where it is a number, N·m.
     pub torques: Vec<Option<f64>>,
+    /// Whether some joint has stops (`limits`): basin maps and separatrices are
+    /// integrated without them, so they are refused.
+    pub stops: bool,
 }
 
 /// A field error: field path and message.

@@ -173,7 +173,15 @@ pub(super) fn check_plane(
             checked
         }
     };
-    let separatrices = raw.separatrices.unwrap_or(true);
+    // Separatrices are traced without the joints' stops: none for an arm with stops.
+    if context.stops && raw.separatrices == Some(true) {
+        return fail(
+            "separatrices",
+            "are traced without the joints' stops (limits); leave them out for an arm with stops"
+                .into(),
+        );
+    }
+    let separatrices = raw.separatrices.unwrap_or(!context.stops);
     Ok(Plane {
         joint,
         theta,
