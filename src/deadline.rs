@@ -85,7 +85,7 @@ impl Cancel {
     }
 
     /// Whether the work should stop.
-    pub fn is_cancelled(&self) -> bool {
+    pub(crate) fn is_cancelled(&self) -> bool {
         self.deadline.is_some_and(|deadline| deadline.passed())
     }
 

@@ -45,7 +45,7 @@ impl<T: Copy> Rect<T> {
     }
 
     /// The rectangle of `(left, top, right, bottom)`.
-    pub fn from_sides((left, top, right, bottom): (T, T, T, T)) -> Self {
+    pub(crate) fn from_sides((left, top, right, bottom): (T, T, T, T)) -> Self {
         Self::new(left, top, right, bottom)
     }
 }
@@ -59,16 +59,6 @@ impl<T: Copy + std::ops::Sub<Output = T>> Rect<T> {
     /// `bottom − top`.
     pub fn height(&self) -> T {
         self.bottom - self.top
-    }
-}
-
-impl<T: Copy + PartialOrd> Rect<T> {
-    /// Whether the two share some area (touching sides do not count).
-    pub fn overlaps(&self, other: &Self) -> bool {
-        self.left < other.right
-            && other.left < self.right
-            && self.top < other.bottom
-            && other.top < self.bottom
     }
 }
 
@@ -137,11 +127,6 @@ impl Size {
     pub const fn new(width: f64, height: f64) -> Self {
         Self { width, height }
     }
-
-    /// From `(width, height)`.
-    pub fn from_pair((width, height): (f64, f64)) -> Self {
-        Self { width, height }
-    }
 }
 
 /// A side of `logical` px at `scale` device px per logical px, in whole device pixels:
@@ -166,8 +151,6 @@ mod tests {
         assert_eq!(r.centre(), Point::new(60.0, 45.0));
         assert!(r.contains(Point::new(10.0, 70.0)));
         assert!(!r.contains(Point::new(9.9, 30.0)));
-        assert!(r.overlaps(&Rect::new(100.0, 60.0, 200.0, 200.0)));
-        assert!(!r.overlaps(&Rect::new(110.0, 20.0, 200.0, 70.0)));
         assert_eq!(r.inset(5.0), Rect::new(15.0, 25.0, 105.0, 65.0));
         assert_eq!(Rect::from_sides(r.sides()), r);
         assert_eq!(Rect::<u32>::new(1, 2, 5, 9).height(), 7);

@@ -8,21 +8,21 @@
 use std::ffi::OsStr;
 
 /// The gallery's file name in the output folder.
-pub const GALLERY_FILE: &str = "index.html";
+pub(crate) const GALLERY_FILE: &str = "index.html";
 
 /// The copy of the scenario file a render keeps in each scenario folder.
 pub const INPUT_FILE: &str = "scenario.toml";
 
 /// The manifest kind of [`INPUT_FILE`].
-pub const INPUT_KIND: &str = "scenario";
+pub(crate) const INPUT_KIND: &str = "scenario";
 
 /// What an `.mp4` output or an MP4 in `diff` meets in an armsim built without the `mp4`
 /// cargo feature (no OpenH264).
-pub const WITHOUT_MP4: &str = "this armsim was built without MP4 (the `mp4` feature)";
+pub(crate) const WITHOUT_MP4: &str = "this armsim was built without MP4 (the `mp4` feature)";
 
 /// `Ok` unless an MP4 is `wanted` and this armsim was built without the `mp4` feature:
 /// the scenario check's one line for an `.mp4` output's `file`.
-pub fn mp4_built(wanted: bool) -> Result<(), String> {
+pub(crate) fn mp4_built(wanted: bool) -> Result<(), String> {
     if wanted && !cfg!(feature = "mp4") {
         Err(WITHOUT_MP4.to_string())
     } else {
@@ -31,7 +31,7 @@ pub fn mp4_built(wanted: bool) -> Result<(), String> {
 }
 
 /// Whether `name` is a manifest's file name: `manifest.json` or `manifest-K-of-N.json`.
-pub fn is_manifest_name(name: &str) -> bool {
+pub(crate) fn is_manifest_name(name: &str) -> bool {
     if name == "manifest.json" {
         return true;
     }

@@ -30,7 +30,7 @@ pub struct Summary {
     pub model: &'static str,
     pub method: &'static str,
     /// Time of the last frame, where the run ends, s.
-    pub end_time: f64,
+    pub(crate) end_time: f64,
     pub frames: u64,
     pub rhs_evaluations: u64,
     pub steps_accepted: u64,

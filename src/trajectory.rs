@@ -76,7 +76,7 @@ pub struct Trajectory<'s, S: System + ?Sized> {
 pub const CLOCK_EVERY: u32 = 16;
 
 /// Events are located to within this, s.
-pub const EVENT_TOLERANCE: f64 = 1e-12;
+pub(crate) const EVENT_TOLERANCE: f64 = 1e-12;
 
 /// The impacts a trajectory keeps the record of ([`Trajectory::impacts`]); it counts all.
 pub const IMPACT_LOG: usize = 10_000;

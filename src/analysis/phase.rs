@@ -24,9 +24,9 @@ pub struct Arrow {
     /// θ', rad/s.
     pub omega: f64,
     /// dθ/dt, rad/s.
-    pub d_theta: f64,
+    pub(crate) d_theta: f64,
     /// dθ'/dt, rad/s².
-    pub d_omega: f64,
+    pub(crate) d_omega: f64,
 }
 
 /// A point on θ' = 0 where θ'' = 0.

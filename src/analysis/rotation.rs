@@ -30,7 +30,7 @@ const ITERATIONS: usize = 60;
 /// The rotation the run of a one-joint arm ends in, from its last state `y` (at time
 /// `t`), or `None` when it does not end rotating, when the arm has several joints or a
 /// drive with state of its own, or when the drive depends on time (no periodic orbit).
-pub fn steady_rotation(model: &dyn ArmModel, y: &[f64], t: f64) -> Option<Rotation> {
+pub(crate) fn steady_rotation(model: &dyn ArmModel, y: &[f64], t: f64) -> Option<Rotation> {
     if model.dimension() != 2 || model.arm().joint_count() != 1 {
         return None;
     }

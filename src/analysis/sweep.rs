@@ -36,7 +36,7 @@ pub fn sweep(scenario: &Scenario, spec: &Sweep, cancel: Cancel) -> Result<Vec<St
 }
 
 /// The number of steps (runs) of `spec`.
-pub fn step_count(spec: &Sweep) -> u64 {
+pub(crate) fn step_count(spec: &Sweep) -> u64 {
     let passes = if spec.direction == Direction::Both {
         2
     } else {
@@ -47,7 +47,7 @@ pub fn step_count(spec: &Sweep) -> u64 {
 
 /// [`sweep`], counting the steps done in `done` (for a message when the time limit runs
 /// out: the clock is read before each step, and by each step's run every few steps).
-pub fn sweep_counting(
+pub(crate) fn sweep_counting(
     scenario: &Scenario,
     spec: &Sweep,
     cancel: Cancel,
@@ -193,7 +193,7 @@ pub struct Jump {
 }
 
 /// The jumps of `steps` (see [`jumps`]) in run order.
-pub fn jump_list(steps: &[Step]) -> Vec<Jump> {
+pub(crate) fn jump_list(steps: &[Step]) -> Vec<Jump> {
     jumps(steps)
         .into_iter()
         .map(|(a, b)| Jump {
@@ -207,7 +207,7 @@ pub fn jump_list(steps: &[Step]) -> Vec<Jump> {
 
 /// The JSON of a sweep's jumps: what was swept (`parameter`, `unit`, `step`, the spacing
 /// of its values) and `jumps`, each `{direction, bracket, from, to}` (see [`Jump`]).
-pub fn jumps_json(spec: &Sweep, steps: &[Step]) -> String {
+pub(crate) fn jumps_json(spec: &Sweep, steps: &[Step]) -> String {
     #[derive(Serialize)]
     struct Jumps<'a> {
         parameter: String,

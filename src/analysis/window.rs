@@ -26,7 +26,7 @@ impl AveragingWindow {
     }
 
     /// The average angular velocity, rad/s, from the angles at the window's ends.
-    pub fn average_velocity(&self, angle_at_start: f64, angle_at_end: f64) -> f64 {
+    pub(crate) fn average_velocity(&self, angle_at_start: f64, angle_at_end: f64) -> f64 {
         if self.length() > 0.0 {
             (angle_at_end - angle_at_start) / self.length()
         } else {

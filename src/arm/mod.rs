@@ -54,22 +54,22 @@ impl Link {
     }
 
     /// Whether the rod carries mass or inertia of its own (the rigid model only).
-    pub fn has_rod(&self) -> bool {
+    pub(crate) fn has_rod(&self) -> bool {
         self.link_mass != 0.0 || self.inertia != 0.0
     }
 
     /// M = m + μ, kg.
-    pub fn total_mass(&self) -> f64 {
+    pub(crate) fn total_mass(&self) -> f64 {
         self.mass + self.link_mass
     }
 
     /// h = m L + μ c, kg·m: the body's first moment about its joint, along the rod.
-    pub fn first_moment(&self) -> f64 {
+    pub(crate) fn first_moment(&self) -> f64 {
         self.mass * self.length + self.link_mass * self.center_of_mass
     }
 
     /// J = m L² + μ c² + I, kg·m²: the body's rotational inertia about its joint.
-    pub fn pivot_inertia(&self) -> f64 {
+    pub(crate) fn pivot_inertia(&self) -> f64 {
         self.mass * self.length * self.length
             + self.link_mass * self.center_of_mass * self.center_of_mass
             + self.inertia
@@ -112,7 +112,10 @@ impl Arm {
     }
 
     /// Positions (x, y) of the masses, m, for the state y = [θ₁, θ₁', …].
-    pub fn mass_positions<'a>(&'a self, state: &'a [f64]) -> impl Iterator<Item = (f64, f64)> + 'a {
+    pub(crate) fn mass_positions<'a>(
+        &'a self,
+        state: &'a [f64],
+    ) -> impl Iterator<Item = (f64, f64)> + 'a {
         let mut position = (0.0, 0.0);
         self.links.iter().enumerate().map(move |(i, link)| {
             let (sin, cos) = state[2 * i].sin_cos();
@@ -132,7 +135,7 @@ impl Arm {
     /// with o_a the joint's position and x_ck = x(o_k) + c_k cos θ_k rod k's centre. This is
     /// the paper model's τ_grav,a and the rigid model's ∂V/∂q_a alike. `out` is resized to
     /// one entry per joint.
-    pub fn gravity_torques(&self, state: &[f64], out: &mut Vec<f64>) {
+    pub(crate) fn gravity_torques(&self, state: &[f64], out: &mut Vec<f64>) {
         let n = self.links.len();
         out.clear();
         out.resize(n, 0.0);

@@ -59,7 +59,7 @@ pub fn one_joint_equilibria(link: Link, gravity: f64, torque: f64) -> Option<Vec
 }
 
 /// The stable equilibrium of [`one_joint_equilibria`], rad, if there is one.
-pub fn one_joint_rest(link: Link, gravity: f64, torque: f64) -> Option<f64> {
+pub(crate) fn one_joint_rest(link: Link, gravity: f64, torque: f64) -> Option<f64> {
     one_joint_equilibria(link, gravity, torque)?
         .into_iter()
         .find(|e| e.stable)

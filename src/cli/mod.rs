@@ -211,7 +211,7 @@ pub const JOBS_PER_CORE: usize = 4;
 
 /// `--jobs` as used: `asked` capped at [`JOBS_PER_CORE`] × `cores`, and the warning to
 /// print when it was capped.
-pub fn capped_jobs(asked: Option<u16>, cores: usize) -> (usize, Option<String>) {
+pub(crate) fn capped_jobs(asked: Option<u16>, cores: usize) -> (usize, Option<String>) {
     let cores = cores.max(1);
     let Some(asked) = asked else {
         return (cores, None);

@@ -121,7 +121,7 @@ impl Canvas {
     }
 
     /// Notes the labels of a legend's entries as drawn (markup), kept in plain text.
-    pub fn note_legend<'a>(&self, labels: impl IntoIterator<Item = &'a str>) {
+    pub(crate) fn note_legend<'a>(&self, labels: impl IntoIterator<Item = &'a str>) {
         let mut scene = self.scene.borrow_mut();
         scene
             .legend
@@ -154,7 +154,7 @@ impl Canvas {
 
     /// [`Self::stroke`] for a frame, tick or grid line: put on the device-pixel grid when
     /// rasterized (data lines never are).
-    pub fn stroke_snapped(&self, path: Path, color: Color, stroke: Stroke) {
+    pub(crate) fn stroke_snapped(&self, path: Path, color: Color, stroke: Stroke) {
         self.stroke_as(path, color, stroke, true);
     }
 

@@ -22,7 +22,7 @@ pub mod viridis;
 
 /// The family name plotters' text styles carry; every text is set in the shipped font
 /// ([`text`]) whatever the name.
-pub const FONT_FAMILY: &str = "DejaVu Sans";
+pub(crate) const FONT_FAMILY: &str = "DejaVu Sans";
 
 /// Drawing failed (a backend error: nothing a scenario can cause).
 #[derive(Debug, thiserror::Error)]

@@ -69,7 +69,7 @@ pub enum Segment {
 /// A path of lines and Bézier curves.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Path {
-    pub segments: Vec<Segment>,
+    pub(crate) segments: Vec<Segment>,
 }
 
 /// Cubic Bézier handle length of a quarter circle, as a fraction of the radius.
@@ -124,19 +124,19 @@ impl Path {
         Self::polygon([(left, top), (right, top), (right, bottom), (left, bottom)])
     }
 
-    pub fn move_to(&mut self, p: Point) {
+    pub(crate) fn move_to(&mut self, p: Point) {
         self.segments.push(Segment::Move(p));
     }
 
-    pub fn line_to(&mut self, p: Point) {
+    pub(crate) fn line_to(&mut self, p: Point) {
         self.segments.push(Segment::Line(p));
     }
 
-    pub fn quad_to(&mut self, c: Point, p: Point) {
+    pub(crate) fn quad_to(&mut self, c: Point, p: Point) {
         self.segments.push(Segment::Quad(c, p));
     }
 
-    pub fn cubic_to(&mut self, c1: Point, c2: Point, p: Point) {
+    pub(crate) fn cubic_to(&mut self, c1: Point, c2: Point, p: Point) {
         self.segments.push(Segment::Cubic(c1, c2, p));
     }
 
@@ -237,7 +237,7 @@ pub struct TextRun {
 impl TextRun {
     /// The affine map (a, b, c, d, e, f) from a glyph's font units (y up) to logical px:
     /// x' = a x + c y + e, y' = b x + d y + f.
-    pub fn glyph_transform(&self, glyph: &PlacedGlyph, units_per_em: f64) -> [f64; 6] {
+    pub(crate) fn glyph_transform(&self, glyph: &PlacedGlyph, units_per_em: f64) -> [f64; 6] {
         let s = self.size / units_per_em;
         let (ox, oy) = self.origin;
         let (gx, gy) = glyph.offset;

@@ -24,10 +24,10 @@ pub struct Glyph {
     /// The byte offset in the run of the character it comes from.
     pub cluster: u32,
     /// How far the pen moves after it.
-    pub x_advance: i32,
+    pub(crate) x_advance: i32,
     /// Its offset from the pen.
-    pub x_offset: i32,
-    pub y_offset: i32,
+    pub(crate) x_offset: i32,
+    pub(crate) y_offset: i32,
 }
 
 /// How many shaped runs each thread keeps (a frame's caption, a figure's tick labels).
@@ -49,7 +49,7 @@ thread_local! {
 
 /// `text` shaped in `font`, whose face is `face`, with no features, as `rustybuzz::shape`
 /// shapes it (what is kept is kept under `font`: pass each font its one face).
-pub fn shape_run(font: Font, face: &Face<'_>, text: &str) -> Rc<[Glyph]> {
+pub(crate) fn shape_run(font: Font, face: &Face<'_>, text: &str) -> Rc<[Glyph]> {
     KEPT.with(|kept| {
         let mut kept = kept.borrow_mut();
         if let Some(k) = kept

@@ -16,10 +16,10 @@ use super::text;
 use crate::scenario::Shading;
 
 /// Base and masses of one arm at one instant, m.
-pub type Pose = Vec<(f64, f64)>;
+pub(crate) type Pose = Vec<(f64, f64)>;
 
 /// One run's poses at the instants and its last mass's path over the window, m.
-pub type Exposure = (Vec<Pose>, Vec<(f64, f64)>);
+pub(crate) type Exposure = (Vec<Pose>, Vec<(f64, f64)>);
 
 /// What a strobe shows, sampled.
 pub struct StrobePicture<'a> {
@@ -258,7 +258,7 @@ fn px(layout: &ArmLayout, pose: &[(f64, f64)]) -> Vec<Point> {
 }
 
 /// Draws `picture` on `layout`; `title` and the other runs' names (`ghosts`) are user text.
-pub fn draw_strobe(
+pub(crate) fn draw_strobe(
     canvas: &Canvas,
     layout: &StrobeLayout,
     title: Option<&str>,

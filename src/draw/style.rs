@@ -9,7 +9,7 @@ pub const POINTS_PER_PIXEL: f64 = 0.72;
 
 pub const BACKGROUND: RGBColor = RGBColor(255, 255, 255);
 /// Fine grid lines.
-pub const GRID: RGBColor = RGBColor(230, 230, 230);
+pub(crate) const GRID: RGBColor = RGBColor(230, 230, 230);
 /// Axes, ticks and all text.
 pub const INK: RGBColor = RGBColor(34, 34, 34);
 /// The arm's links and joints: the first colour of the figures' cycle ([`SERIES`]).
@@ -24,7 +24,7 @@ pub const TRAIL: RGBColor = RGBColor(0, 158, 115);
 /// Other runs drawn behind the arm (another model, another start).
 pub const GHOST: RGBColor = RGBColor(170, 182, 200);
 /// The note naming the faint arms (readable on white).
-pub const GHOST_TEXT: RGBColor = RGBColor(88, 99, 116);
+pub(crate) const GHOST_TEXT: RGBColor = RGBColor(88, 99, 116);
 /// The fixed base.
 pub const BASE: RGBColor = RGBColor(34, 34, 34);
 /// Steady rotation orbits on phase planes (apart from the trajectories' colours).
@@ -32,7 +32,7 @@ pub const ORBIT: RGBColor = RGBColor(170, 0, 120);
 /// Unstable manifolds of saddles.
 pub const MANIFOLD: RGBColor = RGBColor(110, 110, 110);
 /// Markers of equilibria on phase planes.
-pub const EQUILIBRIUM: RGBColor = RGBColor(0, 0, 0);
+pub(crate) const EQUILIBRIUM: RGBColor = RGBColor(0, 0, 0);
 
 /// One colour per trajectory or joint: Okabe & Ito's colour-blind-safe cycle (2008),
 /// without its yellow (1.1:1 against white), ordered so that neighbouring joints differ in
@@ -99,7 +99,7 @@ pub const RUN_SHADE: f64 = 0.7;
 /// long-dashed (a second cue besides colour between runs, and between trajectories that
 /// share a colour). A dotted dash is short because round caps lengthen every dash by
 /// the line's width.
-pub fn line_dash(k: usize, width: f64) -> Option<(f64, f64)> {
+pub(crate) fn line_dash(k: usize, width: f64) -> Option<(f64, f64)> {
     match k % 4 {
         0 => None,
         1 => Some((3.7 * width, 1.6 * width)),
@@ -159,7 +159,7 @@ pub struct Theme {
     /// Room between neighbouring texts and between text and frame.
     pub gap: f64,
     /// Clear border around the figure: no ink within it.
-    pub pad: f64,
+    pub(crate) pad: f64,
     /// Radius of markers (equilibria, legend discs) over their edge: matplotlib's default
     /// `markersize`, 6 pt across.
     pub marker: f64,
@@ -173,7 +173,7 @@ pub struct Theme {
 
 impl Theme {
     /// The sizes for a figure of `size` logical px.
-    pub fn for_size((width, height): (u32, u32)) -> Self {
+    pub(crate) fn for_size((width, height): (u32, u32)) -> Self {
         let fit = (f64::from(width.min(height)) / 600.0)
             .sqrt()
             .clamp(0.7, 2.0);
@@ -183,7 +183,7 @@ impl Theme {
     /// The sizes of an output: of its logical `size` (px), or matplotlib's in pt when
     /// `physical`; text of `font_size` pt (titles 1.2 times larger, as matplotlib's
     /// "large") when given.
-    pub fn for_output(size: (u32, u32), physical: bool, font_size: Option<f64>) -> Self {
+    pub(crate) fn for_output(size: (u32, u32), physical: bool, font_size: Option<f64>) -> Self {
         let mut theme = if physical {
             Self {
                 font: 10.0 / POINTS_PER_PIXEL,

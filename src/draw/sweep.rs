@@ -22,11 +22,15 @@ pub struct SweepLook<'a> {
     pub unit: String,
     /// The paper's estimate as terminal velocity per unit of the parameter (τ/(B m L²) is
     /// 1/(B m L²) times τ), drawn dashed.
-    pub estimate_slope: Option<f64>,
+    pub(crate) estimate_slope: Option<f64>,
 }
 
 /// Draws `steps` filling the canvas.
-pub fn draw_sweep(canvas: &Canvas, steps: &[Step], look: &SweepLook<'_>) -> Result<(), DrawError> {
+pub(crate) fn draw_sweep(
+    canvas: &Canvas,
+    steps: &[Step],
+    look: &SweepLook<'_>,
+) -> Result<(), DrawError> {
     let (width, height) = canvas.size();
     let theme = canvas.theme();
     let (x_low, x_high) = steps

@@ -26,7 +26,7 @@ pub fn face() -> &'static rustybuzz::Face<'static> {
 }
 
 /// A shipped font, parsed once.
-pub fn face_of(font: Font) -> &'static rustybuzz::Face<'static> {
+pub(crate) fn face_of(font: Font) -> &'static rustybuzz::Face<'static> {
     static FACES: [OnceLock<rustybuzz::Face<'static>>; 2] = [OnceLock::new(), OnceLock::new()];
     // The fonts are compiled in and parse (every test draws text with them).
     FACES[font as usize].get_or_init(|| {
@@ -35,7 +35,7 @@ pub fn face_of(font: Font) -> &'static rustybuzz::Face<'static> {
 }
 
 /// A shipped font file (TrueType), for embedding.
-pub fn font_data(font: Font) -> &'static [u8] {
+pub(crate) fn font_data(font: Font) -> &'static [u8] {
     match font {
         Font::Upright => UPRIGHT,
         Font::Oblique => OBLIQUE,
@@ -43,7 +43,7 @@ pub fn font_data(font: Font) -> &'static [u8] {
 }
 
 /// The PostScript name of a shipped font, as a PDF names it.
-pub fn postscript_name(font: Font) -> &'static str {
+pub(crate) fn postscript_name(font: Font) -> &'static str {
     match font {
         Font::Upright => "DejaVuSans",
         Font::Oblique => "DejaVuSans-Oblique",
@@ -51,7 +51,7 @@ pub fn postscript_name(font: Font) -> &'static str {
 }
 
 /// Font units per em of the shipped fonts (both 2048).
-pub fn units_per_em() -> f64 {
+pub(crate) fn units_per_em() -> f64 {
     f64::from(face().units_per_em())
 }
 
@@ -177,7 +177,7 @@ pub struct Shaped {
 }
 
 /// Ascender above and descender below the baseline of text at em `size`, px (both ≥ 0).
-pub fn line_metrics(size: f64) -> (f64, f64) {
+pub(crate) fn line_metrics(size: f64) -> (f64, f64) {
     let face = face();
     let scale = size / units_per_em();
     (
@@ -187,7 +187,7 @@ pub fn line_metrics(size: f64) -> (f64, f64) {
 }
 
 /// The height of a line box at em `size`: ascender plus descender, px.
-pub fn line_height(size: f64) -> f64 {
+pub(crate) fn line_height(size: f64) -> f64 {
     let (ascent, descent) = line_metrics(size);
     ascent + descent
 }
@@ -319,7 +319,7 @@ impl OutlineBuilder for Outline {
 
 /// The em size at which `text` (markup) fits in `width` px: `size`, or smaller down to 60 % of it;
 /// `None` when it does not fit even then.
-pub fn fitting_size(text: &str, size: f64, width: f64) -> Option<f64> {
+pub(crate) fn fitting_size(text: &str, size: f64, width: f64) -> Option<f64> {
     let natural = shape(text, size).width;
     if natural <= width {
         return Some(size);

@@ -91,7 +91,7 @@ pub fn locate_pi(low: f64, high: f64, bins: usize) -> Option<Vec<f64>> {
 }
 
 /// Labels of ticks at multiples of π/4: `0`, `π/4`, `−π/2`, `3π/4`, `2π` (a Unicode minus).
-pub fn format_pi(ticks: &[f64]) -> Labels {
+pub(crate) fn format_pi(ticks: &[f64]) -> Labels {
     Labels {
         labels: ticks.iter().map(|&t| radians(t)).collect(),
         offset: String::new(),

@@ -42,7 +42,7 @@ pub struct ControllerOutput {
     /// Output after saturation: torque at the joint (N·m), or the motor voltage (V).
     pub torque: f64,
     /// d/dt of the error integral, rad.
-    pub integral_rate: f64,
+    pub(crate) integral_rate: f64,
 }
 
 impl Controller {

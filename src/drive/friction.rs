@@ -37,7 +37,7 @@ pub struct Friction {
     /// Quadratic drag c in −c |q̇| q̇, N·m·s²/rad².
     pub drag: f64,
     /// Half-width of the stick band, rad/s.
-    pub stick_velocity: f64,
+    pub(crate) stick_velocity: f64,
 }
 
 impl Default for Friction {
@@ -54,18 +54,18 @@ impl Default for Friction {
 
 impl Friction {
     /// Whether the joint can stick (it has Coulomb or static friction).
-    pub fn sticks(&self) -> bool {
+    pub(crate) fn sticks(&self) -> bool {
         self.breakaway > 0.0
     }
 
     /// Whether there is nothing beyond the model's viscous friction.
-    pub fn is_viscous_only(&self) -> bool {
+    pub(crate) fn is_viscous_only(&self) -> bool {
         !self.sticks() && self.drag == 0.0
     }
 
     /// Quadratic drag at joint rate `rate`, N·m (+0, not −0, at rest).
     #[inline]
-    pub fn drag_torque(&self, rate: f64) -> f64 {
+    pub(crate) fn drag_torque(&self, rate: f64) -> f64 {
         -self.drag * rate.abs() * rate + 0.0
     }
 

@@ -110,7 +110,7 @@ impl JointDrive {
 impl JointDrive {
     /// Whether what the drive does depends on time itself (a formula of `t`), not only on
     /// the state.
-    pub fn reads_time(&self) -> bool {
+    pub(crate) fn reads_time(&self) -> bool {
         self.torque.reads_time()
             || self.motor.as_ref().is_some_and(|m| m.voltage.reads_time())
             || self.controller.as_ref().is_some_and(|c| {
@@ -120,7 +120,7 @@ impl JointDrive {
 
     /// Whether the drive has state of its own beside the arm's (an inductive motor's
     /// current, a controller's error integral).
-    pub fn has_state(&self) -> bool {
+    pub(crate) fn has_state(&self) -> bool {
         self.motor.as_ref().is_some_and(|m| m.inductance.is_some())
             || self.controller.as_ref().is_some_and(|c| c.integrates())
     }
@@ -298,7 +298,7 @@ impl Drive {
     }
 
     /// Applied torques only.
-    pub fn from_torques(torques: Vec<Expression>) -> Self {
+    pub(crate) fn from_torques(torques: Vec<Expression>) -> Self {
         Self::new(torques.into_iter().map(JointDrive::torque).collect())
     }
 
@@ -307,12 +307,12 @@ impl Drive {
     }
 
     /// The length of the state: 2n plus the drive's own entries.
-    pub fn dimension(&self) -> usize {
+    pub(crate) fn dimension(&self) -> usize {
         self.dimension
     }
 
     /// N² J_m of each joint's motor, kg·m² (zero without one).
-    pub fn reflected_inertia(&self) -> Vec<f64> {
+    pub(crate) fn reflected_inertia(&self) -> Vec<f64> {
         self.joints
             .iter()
             .map(|j| j.motor.as_ref().map_or(0.0, Motor::reflected_inertia))

@@ -21,13 +21,13 @@ pub struct Motor {
     /// Armature resistance R, Ω.
     pub resistance: f64,
     /// Torque constant k_t, N·m/A.
-    pub torque_constant: f64,
+    pub(crate) torque_constant: f64,
     /// Back-EMF constant k_e, V·s/rad.
     pub back_emf: f64,
     /// Gear ratio N (motor turns per joint turn).
     pub gear_ratio: f64,
     /// Rotor inertia J_m, kg·m² (reflected as N² J_m at the joint).
-    pub rotor_inertia: f64,
+    pub(crate) rotor_inertia: f64,
     /// Armature inductance L_a, H; `None` makes the current algebraic.
     pub inductance: Option<f64>,
     /// Largest armature current magnitude, A.
@@ -46,7 +46,7 @@ pub struct MotorOutput {
     /// Terminal voltage after the limit, V.
     pub voltage: f64,
     /// di/dt, A/s (zero without inductance).
-    pub current_rate: f64,
+    pub(crate) current_rate: f64,
 }
 
 fn limited(value: f64, limit: Option<f64>) -> f64 {
@@ -58,12 +58,12 @@ fn limited(value: f64, limit: Option<f64>) -> f64 {
 
 impl Motor {
     /// N² J_m, kg·m².
-    pub fn reflected_inertia(&self) -> f64 {
+    pub(crate) fn reflected_inertia(&self) -> f64 {
         self.gear_ratio * self.gear_ratio * self.rotor_inertia
     }
 
     /// N k_t / R: the torque per volt at rest, N·m/V.
-    pub fn torque_per_volt(&self) -> f64 {
+    pub(crate) fn torque_per_volt(&self) -> f64 {
         self.gear_ratio * self.torque_constant / self.resistance
     }
 

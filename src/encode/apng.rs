@@ -139,7 +139,7 @@ fn compress(
 
 /// The fraction `delay_num / delay_den` of a second closest to `seconds`, both at most
 /// 65 535 (exact when it has such a form: 1/30, 2/30 = 1/15, 100/2997).
-pub fn delay_fraction(seconds: f64) -> (u16, u16) {
+pub(crate) fn delay_fraction(seconds: f64) -> (u16, u16) {
     const MAX: u64 = u16::MAX as u64;
     if !(seconds.is_finite() && seconds > 0.0) {
         return (0, 1);

@@ -55,7 +55,7 @@ impl Changes {
 }
 
 /// The first changed pixel and one past the last of an RGBA row, or `None` if none changed.
-pub fn changed_columns(before: &[u8], after: &[u8]) -> Option<(usize, usize)> {
+pub(crate) fn changed_columns(before: &[u8], after: &[u8]) -> Option<(usize, usize)> {
     const CHUNK: usize = 32;
     if before == after {
         return None;

@@ -6,7 +6,7 @@ pub mod apng;
 pub mod changes;
 pub mod gif;
 mod glyphs;
-pub mod lzw;
+pub(crate) mod lzw;
 pub mod mp4;
 pub mod palette;
 pub mod pdf;

@@ -151,7 +151,7 @@ impl Mp4Encoder {
 
     /// The picture of an RGBA frame that differs from the frame `base` is the picture of
     /// only inside `window` (left, top, right, bottom px).
-    pub fn picture_from(
+    pub(crate) fn picture_from(
         &self,
         base: &yuv::Yuv420,
         rgba: &[u8],
@@ -319,7 +319,7 @@ impl Mp4Encoder {
         match self.never {}
     }
 
-    pub fn picture_from(
+    pub(crate) fn picture_from(
         &self,
         _base: &yuv::Yuv420,
         _rgba: &[u8],

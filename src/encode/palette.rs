@@ -12,7 +12,7 @@ use plotters::style::RGBColor;
 use crate::draw::style;
 
 /// Index 0 is never drawn: it marks pixels unchanged from the previous frame.
-pub const TRANSPARENT: u8 = 0;
+pub(crate) const TRANSPARENT: u8 = 0;
 
 /// Up to 256 colours and their lookup tables.
 pub struct Palette {

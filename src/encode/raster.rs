@@ -392,7 +392,7 @@ fn snapped(path: &Path, stroke: &Stroke, scale: f64) -> Option<(Path, f64, Cap)>
 
 /// The area (device px) a snapped stroke of `path` covers at `scale`, to be filled: `None`
 /// where the path is not snapped (see [`snapped`]).
-pub fn snapped_area(path: &Path, stroke: &Stroke, scale: f64) -> Option<Path> {
+pub(crate) fn snapped_area(path: &Path, stroke: &Stroke, scale: f64) -> Option<Path> {
     let (path, width, cap) = snapped(path, stroke, scale)?;
     Some(outline(&path, width, cap))
 }

@@ -21,7 +21,7 @@ pub fn svg(scene: &Scene, scale: f64) -> String {
 
 /// SVG text of `scene` whose width and height are its physical size, pt (as the PDF page);
 /// frames and ticks are snapped for `scale` device pixels per logical pixel (its `dpi`).
-pub fn svg_in_points(scene: &Scene, scale: f64) -> String {
+pub(crate) fn svg_in_points(scene: &Scene, scale: f64) -> String {
     let points = |px: f64| format!("{}pt", number(px * crate::encode::pdf::POINTS_PER_PIXEL));
     sized(scene, scale, (points(scene.width), points(scene.height)))
 }

@@ -87,7 +87,7 @@ pub fn from_rgba(rgba: &[u8], size: (u32, u32)) -> Yuv420 {
 /// may have changed inside `(left, top, right, bottom)` px: widened to even bounds, and to
 /// the padding when it reaches the last column or row. Outside, `picture` is kept, so a
 /// frame that differs from a background only there is the background's picture updated.
-pub fn update(
+pub(crate) fn update(
     picture: &mut Yuv420,
     rgba: &[u8],
     size: (u32, u32),

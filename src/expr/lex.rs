@@ -34,7 +34,7 @@ pub const OPERATORS: [&str; 12] = [
 ];
 
 /// The tokens of `text`, in order. Whitespace separates tokens and is dropped.
-pub fn tokenize(text: &str) -> Vec<Token<'_>> {
+pub(crate) fn tokenize(text: &str) -> Vec<Token<'_>> {
     // Byte offsets of the characters; the index in this list is the column less one.
     let chars: Vec<(usize, char)> = text.char_indices().collect();
     let byte = |i: usize| chars.get(i).map_or(text.len(), |&(at, _)| at);

@@ -70,7 +70,7 @@ impl Expression {
     }
 
     /// [`parse`](Self::parse), with `available` describing the variables in errors.
-    pub fn parse_described(
+    pub(crate) fn parse_described(
         text: &str,
         variables: &[&str],
         available: &str,
@@ -133,7 +133,7 @@ impl Expression {
     }
 
     /// Whether the formula reads a variable after the first (for torques: anything but `t`).
-    pub fn reads_beyond_time(&self) -> bool {
+    pub(crate) fn reads_beyond_time(&self) -> bool {
         match &self.kind {
             Kind::Constant(_) => false,
             Kind::Formula(program) => program.variables().any(|index| index > 0),
@@ -141,7 +141,7 @@ impl Expression {
     }
 
     /// Whether the formula reads `t` (the first variable).
-    pub fn reads_time(&self) -> bool {
+    pub(crate) fn reads_time(&self) -> bool {
         match &self.kind {
             Kind::Constant(_) => false,
             Kind::Formula(program) => program.variables().any(|index| index == 0),

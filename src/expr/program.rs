@@ -15,7 +15,7 @@ pub enum Comparison {
 
 impl Comparison {
     /// The comparison an operator names.
-    pub fn from_operator(op: &str) -> Option<Self> {
+    pub(crate) fn from_operator(op: &str) -> Option<Self> {
         Some(match op {
             "<" => Self::Less,
             "<=" => Self::LessEqual,

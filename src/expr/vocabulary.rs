@@ -14,7 +14,7 @@ pub enum Function {
 }
 
 /// Functions by name. `log` is the natural logarithm, as in Python's `math.log` and numpy.
-pub const FUNCTIONS: [(&str, Function); 30] = [
+pub(crate) const FUNCTIONS: [(&str, Function); 30] = [
     ("abs", Function::Unary(f64::abs)),
     ("signum", Function::Unary(f64::signum)),
     ("sin", Function::Unary(f64::sin)),
@@ -48,7 +48,7 @@ pub const FUNCTIONS: [(&str, Function); 30] = [
 ];
 
 /// Constants by name; `deg` is one degree in radians, so `45*deg` is π/4.
-pub const CONSTANTS: [(&str, f64); 7] = [
+pub(crate) const CONSTANTS: [(&str, f64); 7] = [
     ("pi", PI),
     ("PI", PI),
     ("tau", TAU),
@@ -69,11 +69,11 @@ pub fn constant(name: &str) -> Option<f64> {
 }
 
 /// The functions' names.
-pub fn function_names() -> Vec<&'static str> {
+pub(crate) fn function_names() -> Vec<&'static str> {
     FUNCTIONS.iter().map(|(n, _)| *n).collect()
 }
 
 /// The constants' names.
-pub fn constant_names() -> Vec<&'static str> {
+pub(crate) fn constant_names() -> Vec<&'static str> {
     CONSTANTS.iter().map(|(n, _)| *n).collect()
 }

@@ -208,7 +208,7 @@ impl RigidModel {
     }
 
     /// With joint stops, one entry per link (`None` for a joint without).
-    pub fn with_stops(mut self, stops: Vec<Option<JointStop>>) -> Self {
+    pub(crate) fn with_stops(mut self, stops: Vec<Option<JointStop>>) -> Self {
         assert_eq!(stops.len(), self.arm.links.len());
         self.stops = if stops.iter().any(Option::is_some) {
             stops

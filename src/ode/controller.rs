@@ -54,7 +54,7 @@ impl Controller {
 
     /// Decides on a step of size `h` whose scaled error norm is `error` (NaN counts as
     /// infinitely large).
-    pub fn decide(&mut self, error: f64, h: f64) -> Decision {
+    pub(crate) fn decide(&mut self, error: f64, h: f64) -> Decision {
         let error = if error.is_nan() { f64::INFINITY } else { error };
         let fac11 = error.powf(self.exponent);
         if error <= 1.0 {

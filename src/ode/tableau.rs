@@ -4,7 +4,7 @@
 // Dormand–Prince 8(5,3), Hairer's DOP853 ---------------------------------------------
 
 /// Nodes c_i of the 12 main stages and the 3 dense-output stages (16 in all).
-pub const DOP853_C: [f64; 16] = [
+pub(crate) const DOP853_C: [f64; 16] = [
     0.0,
     0.05260015195876773,
     0.0789002279381516,
@@ -24,7 +24,7 @@ pub const DOP853_C: [f64; 16] = [
 ];
 
 /// Coupling coefficients a_ij; row 12 is the 8th-order weights b (FSAL), rows 13–15 the dense-output stages.
-pub const DOP853_A: [[f64; 16]; 16] = [
+pub(crate) const DOP853_A: [[f64; 16]; 16] = [
     [
         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     ],
@@ -301,7 +301,7 @@ pub const DOP853_A: [[f64; 16]; 16] = [
 ];
 
 /// 8th-order weights b_i of the 12 main stages.
-pub const DOP853_B: [f64; 12] = [
+pub(crate) const DOP853_B: [f64; 12] = [
     0.054293734116568765,
     0.0,
     0.0,
@@ -317,7 +317,7 @@ pub const DOP853_B: [f64; 12] = [
 ];
 
 /// b − b̂₃: the 3rd-order error estimator over the 12 stages and f(t+h).
-pub const DOP853_E3: [f64; 13] = [
+pub(crate) const DOP853_E3: [f64; 13] = [
     -0.18980075407240762,
     0.0,
     0.0,
@@ -334,7 +334,7 @@ pub const DOP853_E3: [f64; 13] = [
 ];
 
 /// b − b̂₅: the 5th-order error estimator over the 12 stages and f(t+h).
-pub const DOP853_E5: [f64; 13] = [
+pub(crate) const DOP853_E5: [f64; 13] = [
     0.01312004499419488,
     0.0,
     0.0,
@@ -351,7 +351,7 @@ pub const DOP853_E5: [f64; 13] = [
 ];
 
 /// Dense-output coefficients (Hairer's contd8) for interpolant terms 4–7.
-pub const DOP853_D: [[f64; 16]; 4] = [
+pub(crate) const DOP853_D: [[f64; 16]; 4] = [
     [
         -8.428938276109013,
         0.0,
@@ -429,10 +429,10 @@ pub const DOP853_D: [[f64; 16]; 4] = [
 // Dormand–Prince 5(4), Hairer's DOPRI5 ----------------------------------------------
 
 /// Nodes c_i of the 6 stages.
-pub const DOPRI5_C: [f64; 6] = [0.0, 0.2, 0.3, 0.8, 0.8888888888888888, 1.0];
+pub(crate) const DOPRI5_C: [f64; 6] = [0.0, 0.2, 0.3, 0.8, 0.8888888888888888, 1.0];
 
 /// Coupling coefficients a_ij.
-pub const DOPRI5_A: [[f64; 5]; 6] = [
+pub(crate) const DOPRI5_A: [[f64; 5]; 6] = [
     [0.0, 0.0, 0.0, 0.0, 0.0],
     [0.2, 0.0, 0.0, 0.0, 0.0],
     [0.075, 0.225, 0.0, 0.0, 0.0],
@@ -460,7 +460,7 @@ pub const DOPRI5_A: [[f64; 5]; 6] = [
 ];
 
 /// 5th-order weights b_i (FSAL: f(t+h) is the next step's first stage).
-pub const DOPRI5_B: [f64; 6] = [
+pub(crate) const DOPRI5_B: [f64; 6] = [
     0.09114583333333333,
     0.0,
     0.44923629829290207,
@@ -470,7 +470,7 @@ pub const DOPRI5_B: [f64; 6] = [
 ];
 
 /// b − b̂: the embedded 4th-order error estimator over the 6 stages and f(t+h).
-pub const DOPRI5_E: [f64; 7] = [
+pub(crate) const DOPRI5_E: [f64; 7] = [
     -0.0012326388888888888,
     0.0,
     0.0042527702905061394,
@@ -481,7 +481,7 @@ pub const DOPRI5_E: [f64; 7] = [
 ];
 
 /// Shampine's 4th-order dense output: y(t+θh) = y + h Σ_i k_i Σ_j P_ij θ^(j+1).
-pub const DOPRI5_P: [[f64; 4]; 7] = [
+pub(crate) const DOPRI5_P: [[f64; 4]; 7] = [
     [
         1.0,
         -2.8535800653862835,

@@ -73,7 +73,7 @@ pub fn check(root: &Path, path: &Path) -> io::Result<()> {
 }
 
 /// Makes folder `dir` below `root` and the folders between, refusing any that is a link.
-pub fn create_dirs(root: &Path, dir: &Path) -> io::Result<()> {
+pub(crate) fn create_dirs(root: &Path, dir: &Path) -> io::Result<()> {
     let parts = below(root, dir)?;
     let mut at = root.to_path_buf();
     for part in parts {
@@ -154,7 +154,7 @@ pub fn read(root: &Path, path: &Path, cap: u64) -> io::Result<Vec<u8>> {
 }
 
 /// Whether `path` is `root` or below it, compared as written (both made absolute).
-pub fn is_within(root: &Path, path: &Path) -> bool {
+pub(crate) fn is_within(root: &Path, path: &Path) -> bool {
     let absolute = |p: &Path| -> PathBuf {
         let p = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
         std::fs::canonicalize(&p).unwrap_or(p)

@@ -18,7 +18,7 @@ pub fn header(joints: usize) -> String {
 }
 
 /// The signal columns after the state's, starting with a comma, with the newline.
-pub fn signals_header(joints: usize) -> String {
+pub(crate) fn signals_header(joints: usize) -> String {
     let mut line = String::new();
     for j in 1..=joints {
         let _ = write!(line, ",torque{j},friction{j},current{j},voltage{j}");
@@ -28,7 +28,7 @@ pub fn signals_header(joints: usize) -> String {
 }
 
 /// Appends `,torque,friction,current,voltage` of each joint to `out`, with the newline.
-pub fn push_signals(out: &mut String, signals: &[Signals]) {
+pub(crate) fn push_signals(out: &mut String, signals: &[Signals]) {
     for s in signals {
         for value in [s.torque, s.friction, s.current, s.voltage] {
             out.push(',');
@@ -39,7 +39,7 @@ pub fn push_signals(out: &mut String, signals: &[Signals]) {
 }
 
 /// Appends the row of time `t` (s) and `state` to `out`, with its newline.
-pub fn push_row(out: &mut String, t: f64, state: &[f64]) {
+pub(crate) fn push_row(out: &mut String, t: f64, state: &[f64]) {
     push_number(out, t);
     for value in state {
         out.push(',');
@@ -50,7 +50,7 @@ pub fn push_row(out: &mut String, t: f64, state: &[f64]) {
 
 /// The shortest text that reads back as exactly `value`: plain digits for ordinary
 /// magnitudes, scientific notation for very large or small ones.
-pub fn push_number(out: &mut String, value: f64) {
+pub(crate) fn push_number(out: &mut String, value: f64) {
     let magnitude = value.abs();
     if magnitude == 0.0 || (1e-5..1e16).contains(&magnitude) || !value.is_finite() {
         let _ = write!(out, "{value}");

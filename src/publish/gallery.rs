@@ -52,7 +52,7 @@ pub struct KeyNumbers {
     pub model: String,
     pub frames: u64,
     /// s.
-    pub end_time: f64,
+    pub(crate) end_time: f64,
     /// Per joint: terminal velocity (rad/s) and the steady rotation's mean velocity (rad/s)
     /// and period (s) when the run ends in one.
     pub joints: Vec<JointNumbers>,
@@ -87,21 +87,21 @@ pub struct GalleryReport {
 
 /// Pictures wider than this, px (as the manifest gives them), span the whole row of the
 /// grid: a column is at least 640 px, so two columns would shrink them below half.
-pub const WIDE_PX: u32 = 1000;
+pub(crate) const WIDE_PX: u32 = 1000;
 
 /// Whether an artifact is shown as an image (GIF, PNG or APNG, SVG) rather than linked.
-pub fn is_image(path: &str) -> bool {
+pub(crate) fn is_image(path: &str) -> bool {
     let lower = path.to_ascii_lowercase();
     [".png", ".gif", ".svg"].iter().any(|e| lower.ends_with(e))
 }
 
 /// Whether an artifact is shown as a video (MP4), in a `<video>` element.
-pub fn is_video(path: &str) -> bool {
+pub(crate) fn is_video(path: &str) -> bool {
     path.to_ascii_lowercase().ends_with(".mp4")
 }
 
 /// Whether an artifact is shown (an image or a video) rather than linked.
-pub fn is_shown(path: &str) -> bool {
+pub(crate) fn is_shown(path: &str) -> bool {
     is_image(path) || is_video(path)
 }
 
@@ -199,7 +199,7 @@ fn sweep_jumps(json: &serde_json::Value) -> Option<SweepJumps> {
 
 /// Rebuilds `out/index.html` from every manifest in `out`, atomically. A folder without a
 /// manifest gets no gallery.
-pub fn write_gallery(out: &Path) -> Result<GalleryReport, GalleryError> {
+pub(crate) fn write_gallery(out: &Path) -> Result<GalleryReport, GalleryError> {
     let cards = match collect(out) {
         Ok(cards) => cards,
         Err(ManifestError::None { .. }) => return Ok(GalleryReport::default()),
@@ -209,7 +209,7 @@ pub fn write_gallery(out: &Path) -> Result<GalleryReport, GalleryError> {
 }
 
 /// Writes `out/index.html` showing `cards`, atomically.
-pub fn write_page(out: &Path, cards: Vec<Card>) -> Result<GalleryReport, OutputError> {
+pub(crate) fn write_page(out: &Path, cards: Vec<Card>) -> Result<GalleryReport, OutputError> {
     let path = out.join(GALLERY_FILE);
     write_inside(out, &path, page(&cards).as_bytes())?;
     Ok(GalleryReport {

@@ -85,10 +85,10 @@ pub fn head(title: &str) -> String {
 }
 
 /// A page's end.
-pub const FOOT: &str = "</body>\n</html>\n";
+pub(crate) const FOOT: &str = "</body>\n</html>\n";
 
 /// The style sheet of every page, inline.
-pub const STYLE: &str = "
+pub(crate) const STYLE: &str = "
 body{font-family:system-ui,-apple-system,'Segoe UI',sans-serif;margin:0 auto;max-width:2400px;
 padding:1rem 1.5rem;color:#1a1a1a;background:#fff;line-height:1.4}
 h1{font-size:1.5rem;margin:.5rem 0}

@@ -16,7 +16,7 @@ use std::time::{Duration, Instant};
 use crate::publish::output::OutputError;
 
 /// The folder of an output folder's lock files, so scenario folders hold only outputs.
-pub const LOCKS: &str = ".armsim-locks";
+pub(crate) const LOCKS: &str = ".armsim-locks";
 
 /// How often a waiting render tries the lock again.
 pub const POLL: Duration = Duration::from_millis(50);
@@ -85,7 +85,7 @@ pub fn folder(out: &Path, deadline: Option<Deadline>) -> Result<Lock, LockError>
 /// Takes output folder `out`'s lock shared, to read its manifests and files while no render
 /// rewrites them. A folder without a manifest is not locked (and gets no lock folder), nor
 /// one that cannot hold a lock file (read-only: no render can write there either): `None`.
-pub fn folder_shared(out: &Path) -> Result<Option<Lock>, LockError> {
+pub(crate) fn folder_shared(out: &Path) -> Result<Option<Lock>, LockError> {
     if crate::publish::manifest::manifest_files(out).map_or(true, |files| files.is_empty()) {
         return Ok(None);
     }

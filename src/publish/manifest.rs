@@ -177,7 +177,7 @@ pub enum ManifestError {
 }
 
 /// The manifest files of `folder`, sorted by name; none is an empty list.
-pub fn manifest_files(folder: &Path) -> Result<Vec<PathBuf>, ManifestError> {
+pub(crate) fn manifest_files(folder: &Path) -> Result<Vec<PathBuf>, ManifestError> {
     let entries = match std::fs::read_dir(folder) {
         Ok(entries) => entries,
         Err(reason) if reason.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
@@ -203,7 +203,7 @@ pub fn manifest_files(folder: &Path) -> Result<Vec<PathBuf>, ManifestError> {
 /// entry's path is checked as [`crate::names::check_relative`] checks scenario outputs.
 ///
 /// [`MAX_READ_BYTES`]: crate::publish::confined::MAX_READ_BYTES
-pub fn read_manifest(path: &Path) -> Result<Vec<Artifact>, ManifestError> {
+pub(crate) fn read_manifest(path: &Path) -> Result<Vec<Artifact>, ManifestError> {
     let folder = path.parent().unwrap_or(Path::new("."));
     let bytes = match crate::publish::confined::read(
         folder,
@@ -252,7 +252,7 @@ pub fn read_manifest(path: &Path) -> Result<Vec<Artifact>, ManifestError> {
 
 /// Every entry of every manifest in `folder`, in manifest then entry order, with duplicate
 /// paths dropped (the first kept). A folder without a manifest is an error.
-pub fn read_folder(folder: &Path) -> Result<Vec<Artifact>, ManifestError> {
+pub(crate) fn read_folder(folder: &Path) -> Result<Vec<Artifact>, ManifestError> {
     if let Err(reason) = std::fs::read_dir(folder) {
         return Err(ManifestError::Read {
             path: folder.to_path_buf(),
@@ -279,7 +279,7 @@ pub fn read_folder(folder: &Path) -> Result<Vec<Artifact>, ManifestError> {
 
 /// Writes `entries` as the manifest `path`, atomically; grouped by scenario folder in name
 /// order, each folder's entries in the order they were written.
-pub fn write_manifest(path: &Path, entries: &[Artifact]) -> Result<(), OutputError> {
+pub(crate) fn write_manifest(path: &Path, entries: &[Artifact]) -> Result<(), OutputError> {
     let mut entries = entries.to_vec();
     entries.sort_by(|a, b| a.folder().cmp(b.folder()));
     let mut json = serde_json::to_string_pretty(&entries).map_err(|e| OutputError {

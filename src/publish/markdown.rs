@@ -38,7 +38,7 @@ fn code(text: &str) -> String {
 /// Why `--markdown FILE` must not be appended to, if it must not: it is the manifest or
 /// the gallery (`index.html`) of an output folder: of one of `folders` (the command's own,
 /// which may not have a manifest yet) or of any folder holding a manifest.
-pub fn check_target(file: &Path, folders: &[&Path]) -> Result<(), String> {
+pub(crate) fn check_target(file: &Path, folders: &[&Path]) -> Result<(), String> {
     if file == Path::new("-") {
         return Ok(());
     }
@@ -71,7 +71,7 @@ pub fn check_target(file: &Path, folders: &[&Path]) -> Result<(), String> {
 
 /// The summary of a render into `out`: one row per scenario of the folder's manifests, then
 /// the problems, if any.
-pub fn render_summary(out: &Path, cards: &[Card], problems: &[String]) -> String {
+pub(crate) fn render_summary(out: &Path, cards: &[Card], problems: &[String]) -> String {
     let files: usize = cards.iter().map(|c| c.artifacts.len()).sum();
     let mut md = format!(
         "### armsim render: {}, {} in `{}`\n\n",
@@ -141,7 +141,7 @@ pub fn render_summary(out: &Path, cards: &[Card], problems: &[String]) -> String
 }
 
 /// The summary of a diff: the counts, then a row for every artifact that is not identical.
-pub fn diff_summary(differences: &[Difference], tolerance: Tolerances) -> String {
+pub(crate) fn diff_summary(differences: &[Difference], tolerance: Tolerances) -> String {
     let counts = counts(differences);
     let failed = differences.iter().any(|d| d.status.fails());
     let line: Vec<String> = counts
@@ -260,7 +260,7 @@ fn problems_list(md: &mut String, problems: &[String]) {
 
 /// Appends `text` to `path` (created if missing), as `>> "$GITHUB_STEP_SUMMARY"` would;
 /// `-` is standard output.
-pub fn append(path: &Path, text: &str) -> Result<(), OutputError> {
+pub(crate) fn append(path: &Path, text: &str) -> Result<(), OutputError> {
     let fail = |reason| OutputError {
         path: path.to_path_buf(),
         reason,

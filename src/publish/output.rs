@@ -15,7 +15,7 @@ pub struct OutputError {
 }
 
 /// A destination given on the command line: a file, or `-` for standard output.
-pub enum Sink {
+pub(crate) enum Sink {
     Stdout(BufWriter<io::Stdout>),
     File(AtomicFile),
     /// An existing device, FIFO or socket (`/dev/null`, a named pipe): written in place,
@@ -35,7 +35,7 @@ fn is_special(path: &Path) -> bool {
 /// Opens `path` with `options`, never waiting for the other end: a named pipe that nothing
 /// reads is an error at once ("a named pipe with no reader"), not a command that hangs past
 /// its `--timeout`. Once open, writes block as usual (they wait for a slow reader).
-pub fn open_without_waiting(
+pub(crate) fn open_without_waiting(
     options: &mut std::fs::OpenOptions,
     path: &Path,
 ) -> io::Result<std::fs::File> {
@@ -91,7 +91,7 @@ impl Sink {
         AtomicFile::create(path).map(Sink::File)
     }
 
-    pub fn write_all(&mut self, bytes: &[u8]) -> Result<(), OutputError> {
+    pub(crate) fn write_all(&mut self, bytes: &[u8]) -> Result<(), OutputError> {
         match self {
             Sink::Stdout(out) => out.write_all(bytes).map_err(|reason| OutputError {
                 path: PathBuf::from("<stdout>"),
@@ -243,7 +243,7 @@ impl AtomicFile {
         })
     }
 
-    pub fn write_all(&mut self, bytes: &[u8]) -> Result<(), OutputError> {
+    pub(crate) fn write_all(&mut self, bytes: &[u8]) -> Result<(), OutputError> {
         self.writer.write_all(bytes).map_err(|reason| OutputError {
             path: self.path.clone(),
             reason,
@@ -275,7 +275,7 @@ impl Write for AtomicFile {
 }
 
 /// Counts and hashes (SHA-256) what passes through to `inner`.
-pub struct Hashing<W> {
+pub(crate) struct Hashing<W> {
     pub inner: W,
     hasher: sha2::Sha256,
     bytes: u64,
@@ -325,7 +325,7 @@ pub fn sha256(bytes: &[u8]) -> String {
 
 /// Removes temporary files that a killed earlier write of `path` left beside it
 /// (`.<name>.*.part`); missing folders and files are fine.
-pub fn remove_stale_parts(path: &Path) {
+pub(crate) fn remove_stale_parts(path: &Path) {
     let (Some(folder), Some(name)) = (path.parent(), path.file_name()) else {
         return;
     };
@@ -347,13 +347,6 @@ pub fn remove_stale_parts(path: &Path) {
     }
 }
 
-/// Writes `bytes` to `path` atomically.
-pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
-    let mut file = AtomicFile::create(path)?;
-    file.write_all(bytes)?;
-    file.commit()
-}
-
 /// Writes `bytes` to `path`, below output folder `root`, atomically and without following a
 /// symbolic link ([`AtomicFile::create_inside`]).
 pub fn write_inside(root: &Path, path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
@@ -365,6 +358,13 @@ pub fn write_inside(root: &Path, path: &Path, bytes: &[u8]) -> Result<(), Output
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Writes `bytes` to `path` atomically.
+    fn write_file(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+        let mut file = AtomicFile::create(path)?;
+        file.write_all(bytes)?;
+        file.commit()
+    }
 
     #[test]
     fn nothing_appears_until_commit_and_a_dropped_file_leaves_nothing() {

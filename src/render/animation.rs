@@ -35,7 +35,7 @@ pub const BATCH_BYTES: usize = 64 << 20;
 
 /// Frames of `size` device px drawn together: as many as fit in [`BATCH_BYTES`], from 1
 /// to [`BATCH`].
-pub fn batch_len(size: (u32, u32)) -> usize {
+pub(crate) fn batch_len(size: (u32, u32)) -> usize {
     (budgets().0 / frame_bytes(size)).clamp(1, BATCH)
 }
 

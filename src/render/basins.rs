@@ -70,7 +70,7 @@ pub fn draw(drawing: &Drawing<'_>, output: &Output, spec: &Basins) -> Result<Fig
 
 /// Computes the basin map `spec` of `drawing`'s scenario, with its trajectories and
 /// separatrices, for `sheet` (at its device pixels), titled `title`.
-pub fn prepare(
+pub(crate) fn prepare(
     drawing: &Drawing<'_>,
     output: &Output,
     spec: &Basins,

@@ -291,10 +291,10 @@ fn write_input(
 }
 
 /// The file every render writes beside a scenario's outputs.
-pub const SUMMARY_FILE: &str = "summary.json";
+pub(crate) const SUMMARY_FILE: &str = "summary.json";
 
 /// The averaging window of `summary.json`'s terminal velocities, s (`simulate`'s default).
-pub const SUMMARY_WINDOW: f64 = 10.0;
+pub(crate) const SUMMARY_WINDOW: f64 = 10.0;
 
 /// The entries of scenario folder `relative` in every manifest of `out`.
 fn folder_entries(out: &Path, relative: &str) -> Result<Vec<Artifact>, RenderError> {

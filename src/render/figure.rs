@@ -98,7 +98,11 @@ impl Picture<'_> {
 
     /// [`Self::drawn`] on `sheet` (a panel of a composed figure), with `output`'s legend
     /// and angle fields.
-    pub fn drawn_on(&self, output: &Output, sheet: &super::Sheet) -> Result<Drawn, DrawError> {
+    pub(crate) fn drawn_on(
+        &self,
+        output: &Output,
+        sheet: &super::Sheet,
+    ) -> Result<Drawn, DrawError> {
         let canvas = sheet.canvas();
         let legend = output.legend;
         match self {
@@ -336,7 +340,11 @@ impl Drawing<'_> {
 impl Context<'_> {
     /// Writes `figure` as the file `output` names, and its data files beside it, and gives
     /// their manifest entries.
-    pub fn write_figure(&self, output: &Output, figure: Figure) -> Result<Rendered, RenderError> {
+    pub(crate) fn write_figure(
+        &self,
+        output: &Output,
+        figure: Figure,
+    ) -> Result<Rendered, RenderError> {
         let bytes = figure.bytes()?;
         write_inside(self.folder, &self.folder.join(&output.file), &bytes)?;
         let mut artifact = self.artifact(output, bytes.len() as u64, sha256(&bytes), None);

@@ -77,7 +77,7 @@ pub fn draw(
 
 /// Simulates the arm of `drawing`'s scenario to `t` (s) and lays it out on `sheet`, titled
 /// `title`, with the controllers' target pose when `show_target`.
-pub fn prepare(
+pub(crate) fn prepare(
     drawing: &Drawing<'_>,
     output: &Output,
     (t, show_target): (f64, bool),

@@ -86,7 +86,7 @@ pub fn load_for_render(file: &Path) -> Result<Scenario, Vec<crate::scenario::Sce
 }
 
 /// Where a scenario's artifacts go: `out/<file stem>/` (a stem [`load_for_render`] checked).
-pub fn scenario_folder(out: &Path, scenario_file: &Path) -> PathBuf {
+pub(crate) fn scenario_folder(out: &Path, scenario_file: &Path) -> PathBuf {
     let stem = scenario_file
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -136,7 +136,11 @@ impl Sheet {
     }
 
     /// The arm's layout on it of an arm of `reach` m, with `title` above it.
-    pub fn arm_layout(&self, reach: f64, title: Option<&str>) -> crate::draw::arm::ArmLayout {
+    pub(crate) fn arm_layout(
+        &self,
+        reach: f64,
+        title: Option<&str>,
+    ) -> crate::draw::arm::ArmLayout {
         crate::draw::arm::ArmLayout::sized(self.extent, self.theme, self.scale, reach, title)
     }
 }
@@ -147,7 +151,11 @@ pub fn canvas(output: &Output) -> crate::draw::canvas::Canvas {
 }
 
 /// The arm's layout on `output` of an arm of `reach` m, with `title` above it.
-pub fn arm_layout(output: &Output, reach: f64, title: Option<&str>) -> crate::draw::arm::ArmLayout {
+pub(crate) fn arm_layout(
+    output: &Output,
+    reach: f64,
+    title: Option<&str>,
+) -> crate::draw::arm::ArmLayout {
     crate::draw::arm::ArmLayout::sized(output.extent(), theme(output), output.scale, reach, title)
 }
 
@@ -166,7 +174,7 @@ pub struct Rgba {
 
 /// What rendering one still output wrote: its own file and the data files beside it (a
 /// CSV, a sweep's jumps), if any.
-pub struct Rendered {
+pub(crate) struct Rendered {
     pub artifact: Artifact,
     pub data: Vec<Artifact>,
 }
@@ -243,7 +251,7 @@ impl<'a> Drawing<'a> {
 
     /// The warnings noted since the last call, each with its output's index, in the order
     /// they were noted.
-    pub fn take_noted(&self) -> Vec<(usize, String)> {
+    pub(crate) fn take_noted(&self) -> Vec<(usize, String)> {
         self.warnings
             .lock()
             .map(|mut w| std::mem::take(&mut *w))
@@ -260,7 +268,7 @@ impl<'a> Drawing<'a> {
     }
 
     /// `Err(timed_out(doing))` if the time limit has run out.
-    pub fn check_time(&self, doing: impl FnOnce() -> String) -> Result<(), RenderError> {
+    pub(crate) fn check_time(&self, doing: impl FnOnce() -> String) -> Result<(), RenderError> {
         self.cancel.check().map_err(|_| self.timed_out(doing()))
     }
 
@@ -291,7 +299,7 @@ impl<'a> Drawing<'a> {
 
 /// Warning lines in output order, each once (a panel drawn alone and in a figure may warn
 /// the same twice), from `(output index, line)` pairs in the order they were noted.
-pub fn warning_lines(mut noted: Vec<(usize, String)>) -> Vec<String> {
+pub(crate) fn warning_lines(mut noted: Vec<(usize, String)>) -> Vec<String> {
     noted.sort_by_key(|(index, _)| *index);
     let mut seen = std::collections::HashSet::new();
     noted
@@ -359,7 +367,7 @@ impl Context<'_> {
 
     /// The manifest entry of a data file written beside an output (`kind = "data"`, no
     /// pixel size).
-    pub fn data_artifact(&self, file: &Path, bytes: &[u8]) -> Artifact {
+    pub(crate) fn data_artifact(&self, file: &Path, bytes: &[u8]) -> Artifact {
         let file: Vec<String> = file
             .components()
             .map(|c| c.as_os_str().to_string_lossy().into_owned())

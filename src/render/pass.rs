@@ -87,7 +87,7 @@ pub fn render_moving(
 /// The time series `output` of `drawing`'s scenario drawn alone, sampled as
 /// [`render_moving`] samples it (every animation and time series asking), so that its
 /// bytes are those of the file `render_moving` writes.
-pub fn series_figure(drawing: &Drawing<'_>, output: &Output) -> Result<Figure, RenderError> {
+pub(crate) fn series_figure(drawing: &Drawing<'_>, output: &Output) -> Result<Figure, RenderError> {
     let (plans, mut series) = moving(drawing);
     run(drawing, &plans, &mut [], &mut series, &|_| {})?;
     let job = series
@@ -132,7 +132,7 @@ pub fn frames(
 /// figure) by a run of its own, titled `title`: the shared runs of [`render_moving`] are
 /// over by the time composed figures are drawn, and one more run of the simulation costs
 /// far less than keeping every time series' samples at every panel's size.
-pub fn prepare_series(
+pub(crate) fn prepare_series(
     drawing: &Drawing<'_>,
     output: &crate::scenario::Output,
     (panels, joints, span): (&[crate::scenario::Panel], &[usize], Option<(f64, f64)>),

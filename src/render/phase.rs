@@ -21,7 +21,7 @@ impl Prepared {
 
 /// Computes the phase portrait `spec` of `drawing`'s scenario for `sheet` (its field and
 /// curves at the sheet's device pixels), titled `title`.
-pub fn prepare(
+pub(crate) fn prepare(
     drawing: &Drawing<'_>,
     output: &Output,
     spec: &Phase,

@@ -23,14 +23,14 @@ pub struct RunSample<'a> {
 }
 
 /// Base and mass positions, m.
-pub fn arm_points(arm: &Arm, state: &[f64]) -> Vec<(f64, f64)> {
+pub(crate) fn arm_points(arm: &Arm, state: &[f64]) -> Vec<(f64, f64)> {
     std::iter::once((0.0, 0.0))
         .chain(arm.mass_positions(state))
         .collect()
 }
 
 /// The equations of motion of each of the scenario's variants.
-pub fn variant_models(scenario: &Scenario) -> Vec<Box<dyn ArmModel>> {
+pub(crate) fn variant_models(scenario: &Scenario) -> Vec<Box<dyn ArmModel>> {
     scenario
         .variants
         .iter()
@@ -73,7 +73,7 @@ pub(super) fn state_at(
 
 /// Names of the variants, drawn faint; a name the scenario did not give names the start
 /// offset in degrees when `degrees`.
-pub fn ghost_labels(scenario: &Scenario, degrees: bool) -> Vec<String> {
+pub(crate) fn ghost_labels(scenario: &Scenario, degrees: bool) -> Vec<String> {
     let named = |v: &crate::scenario::Variant, degrees| {
         crate::scenario::variant_label(scenario.model, v.model, v.angle_offset, degrees)
     };
@@ -91,7 +91,7 @@ pub fn ghost_labels(scenario: &Scenario, degrees: bool) -> Vec<String> {
 }
 
 /// Legend names of the scenario's own run and its variants.
-pub fn run_labels(scenario: &Scenario) -> Vec<String> {
+pub(crate) fn run_labels(scenario: &Scenario) -> Vec<String> {
     let own = if scenario.variants.iter().all(|v| v.model == scenario.model) {
         "as given".to_string()
     } else {

@@ -26,7 +26,7 @@ impl Prepared {
 const MAX_SERIES_POINTS: f64 = 20_000.0;
 
 /// A time series being collected.
-pub struct SeriesJob<'a> {
+pub(crate) struct SeriesJob<'a> {
     pub index: usize,
     pub output: &'a Output,
     pub panels: &'a [Panel],
@@ -103,13 +103,13 @@ impl<'a> SeriesJob<'a> {
 
     /// The job sampling for a figure `columns` device pixels wide (a panel's, not its
     /// output's own).
-    pub fn for_columns(mut self, columns: u32) -> Self {
+    pub(crate) fn for_columns(mut self, columns: u32) -> Self {
         self.wanted = f64::from(columns).min(MAX_SERIES_POINTS);
         self
     }
 
     /// Samples it wants between two frames when the run has `frames` frames.
-    pub fn samples_between(&self, frames: u64) -> u32 {
+    pub(crate) fn samples_between(&self, frames: u64) -> u32 {
         let intervals = (frames.max(2) - 1) as f64;
         ((self.wanted / intervals).ceil() as u32).clamp(1, 512)
     }

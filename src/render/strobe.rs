@@ -142,7 +142,7 @@ pub fn draw(drawing: &Drawing<'_>, output: &Output, spec: &Strobe) -> Result<Fig
 
 /// Samples `spec`'s poses of `drawing`'s scenario and lays them out on `sheet`, titled
 /// `title`.
-pub fn prepare(
+pub(crate) fn prepare(
     drawing: &Drawing<'_>,
     output: &Output,
     spec: &Strobe,

@@ -53,7 +53,7 @@ pub fn draw(drawing: &Drawing<'_>, output: &Output, spec: &Sweep) -> Result<Figu
 
 /// Runs the sweep `spec` of `drawing`'s scenario (nothing of it depends on a size), titled
 /// `title`.
-pub fn prepare(
+pub(crate) fn prepare(
     drawing: &Drawing<'_>,
     output: &Output,
     spec: &Sweep,

@@ -11,7 +11,7 @@ use super::run::arm_points;
 
 /// What the target pose needs of a scenario, read once.
 #[derive(Clone)]
-pub struct TargetPose {
+pub(crate) struct TargetPose {
     coordinates: Coordinates,
     /// Each joint's controller target, rad (`None`: no controller).
     targets: Vec<Option<Expression>>,

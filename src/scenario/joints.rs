@@ -53,7 +53,7 @@ pub(super) struct RawFriction {
     pub breakaway: Option<f64>,
     pub stribeck_velocity: Option<f64>,
     pub drag: Option<f64>,
-    pub stick_velocity: Option<f64>,
+    pub(crate) stick_velocity: Option<f64>,
 }
 
 #[derive(Deserialize)]

@@ -41,11 +41,11 @@ pub use outputs::{
 };
 
 /// The most frames one run may have.
-pub const MAX_FRAMES: u64 = 10_000_000;
+pub(crate) const MAX_FRAMES: u64 = 10_000_000;
 /// The most joints one arm may have.
-pub const MAX_JOINTS: usize = 10_000;
+pub(crate) const MAX_JOINTS: usize = 10_000;
 /// The largest scenario file read, bytes.
-pub const MAX_FILE_BYTES: u64 = 10 * 1024 * 1024;
+pub(crate) const MAX_FILE_BYTES: u64 = 10 * 1024 * 1024;
 
 /// A scenario that cannot be used, with the file and the field at fault.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -103,7 +103,12 @@ pub struct Variant {
 /// The name a variant of model `kind`, its start offset by `angle_offset` (rad), gets when
 /// its scenario of model `own` gives it none, as a paper prints it: "start + 10⁻⁶ rad",
 /// "rigid model, start − π/4 rad", or in degrees ("start − 45°").
-pub fn variant_label(own: ModelKind, kind: ModelKind, angle_offset: f64, degrees: bool) -> String {
+pub(crate) fn variant_label(
+    own: ModelKind,
+    kind: ModelKind,
+    angle_offset: f64,
+    degrees: bool,
+) -> String {
     let start = |offset: f64| {
         let sign = if offset < 0.0 { '\u{2212}' } else { '+' };
         if degrees {
@@ -165,7 +170,7 @@ pub struct Scenario {
     pub warnings: Vec<ScenarioWarning>,
 }
 /// The most variants one scenario may draw.
-pub const MAX_VARIANTS: usize = 8;
+pub(crate) const MAX_VARIANTS: usize = 8;
 
 impl Scenario {
     /// The frames of a run: t_k = k / fps up to round(duration·fps).
@@ -200,7 +205,7 @@ impl Scenario {
     }
 
     /// The arm of this scenario under the equations of motion `kind`.
-    pub fn build_model_of(&self, kind: ModelKind) -> Box<dyn ArmModel> {
+    pub(crate) fn build_model_of(&self, kind: ModelKind) -> Box<dyn ArmModel> {
         let drive = self.drive();
         match kind {
             ModelKind::Paper => Box::new(PaperModel::driven(
@@ -220,7 +225,7 @@ impl Scenario {
     }
 
     /// This scenario with `parameter` set to `value` (a torque becomes that constant).
-    pub fn with_parameter(&self, parameter: Parameter, value: f64) -> Scenario {
+    pub(crate) fn with_parameter(&self, parameter: Parameter, value: f64) -> Scenario {
         let mut scenario = self.clone();
         match parameter {
             Parameter::Gravity => scenario.arm.gravity = value,
@@ -251,7 +256,7 @@ impl Scenario {
     }
 
     /// The initial state of `variant`: the scenario's, every angle offset.
-    pub fn initial_state_of(&self, variant: &Variant) -> Vec<f64> {
+    pub(crate) fn initial_state_of(&self, variant: &Variant) -> Vec<f64> {
         self.initial_state_with_offset(variant.angle_offset)
     }
 }

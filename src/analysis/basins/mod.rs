@@ -87,7 +87,7 @@ pub struct BasinMap {
     /// Saddles in view and one turn either side. (The manifolds drawn come from
     /// `separatrix::in_view`, which takes every copy 2πk of the saddle whose branches
     /// cross the view, however far away.)
-    pub nearby_saddles: Vec<f64>,
+    pub(crate) nearby_saddles: Vec<f64>,
 }
 
 /// The start of cell (i, j): θ₀ = lo + (i + ½)(hi − lo)/cols, rows from the low θ̇.
@@ -103,7 +103,7 @@ pub fn basin_map(scenario: &Scenario, spec: &Basins, cancel: Cancel) -> Result<B
 
 /// [`basin_map`], counting the cells done in `done` (for a message when the time limit
 /// runs out: every cell reads the clock before it starts, and its run every few steps).
-pub fn basin_map_counting(
+pub(crate) fn basin_map_counting(
     scenario: &Scenario,
     spec: &Basins,
     cancel: Cancel,
@@ -180,7 +180,7 @@ impl<'a> Classifier<'a> {
     }
 
     /// The saddles (θ on θ̇ = 0) within `view`, rad.
-    pub fn saddles_in(&self, (low, high): (f64, f64)) -> Vec<f64> {
+    pub(crate) fn saddles_in(&self, (low, high): (f64, f64)) -> Vec<f64> {
         let Some(exact) = &self.exact else {
             return Vec::new();
         };

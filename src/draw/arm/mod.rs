@@ -57,7 +57,7 @@ impl ArmLayout {
     /// A view of `extent` logical px showing at least `bounds` (x and y ranges, m, each
     /// of positive length) with one scale on both axes, centred on the middle of `bounds`;
     /// `right` logical px are kept free right of the axes (for a colour bar).
-    pub fn fitting(
+    pub(crate) fn fitting(
         size: (f64, f64),
         theme: Theme,
         scale: f64,
@@ -269,7 +269,7 @@ pub fn draw_background(
 }
 
 /// A pixel rectangle in device pixels: left, top, right, bottom (exclusive).
-pub type Extent = (usize, usize, usize, usize);
+pub(crate) type Extent = (usize, usize, usize, usize);
 
 /// Where the caption's top-left corner is, logical px.
 pub(super) fn caption_origin(layout: &ArmLayout) -> Point {
@@ -294,7 +294,7 @@ pub(super) fn caption_size(layout: &ArmLayout, caption: &str) -> Option<f64> {
 /// A rectangle (device px) holding every pixel [`draw_pose`] can touch, clipped to the
 /// image: the points and trail with room for the dots, line widths and anti-aliasing, and
 /// the caption's box. Frames of an animation restore and compare only this much.
-pub fn pose_extent(layout: &ArmLayout, pose: &ArmPose<'_>) -> Extent {
+pub(crate) fn pose_extent(layout: &ArmLayout, pose: &ArmPose<'_>) -> Extent {
     let theme = &layout.theme;
     let margin = theme.dot.max(0.5 * theme.link) + 2.0;
     let (mut left, mut top, mut right, mut bottom) = (
@@ -418,7 +418,7 @@ pub(super) fn caption_box(layout: &ArmLayout, caption: &str, size: f64) -> Rect 
 
 /// How opaque the caption's box is (matplotlib's `bbox=dict(facecolor="white",
 /// alpha=0.85, edgecolor="none")`): what passes under it shows only as a faint tint.
-pub const CAPTION_BOX_ALPHA: f64 = 0.85;
+pub(crate) const CAPTION_BOX_ALPHA: f64 = 0.85;
 
 /// The caption at the plot's top-left corner on its light box (drawn over everything
 /// before it, so the arm never covers it), or its name left out when it does not fit.

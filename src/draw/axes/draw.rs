@@ -26,7 +26,7 @@ impl Frame {
 
     /// The frame's lines (spines) round the plot: drawn after the data, they lie over it,
     /// as matplotlib's do.
-    pub fn draw_spines(&self, canvas: &Canvas, theme: &Theme) {
+    pub(crate) fn draw_spines(&self, canvas: &Canvas, theme: &Theme) {
         let (l, t, r, b) = self.plot;
         canvas.note_plot(self.plot);
         canvas.stroke_snapped(
@@ -42,7 +42,7 @@ impl Frame {
 
     /// [`Self::draw`] without the spines: grid, ticks, labels, titles and offset notes;
     /// what it could not fit is noted on `canvas`.
-    pub fn draw_under(&self, canvas: &Canvas, theme: &Theme) -> Result<(), DrawError> {
+    pub(crate) fn draw_under(&self, canvas: &Canvas, theme: &Theme) -> Result<(), DrawError> {
         for what in &self.left_out {
             canvas.leave_out(what);
         }

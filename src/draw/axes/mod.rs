@@ -28,12 +28,12 @@ pub struct Axis {
 /// What a frame's layout is asked to show.
 #[derive(Debug, Clone, Copy)]
 pub struct AxesSpec<'a> {
-    pub x_range: (f64, f64),
+    pub(crate) x_range: (f64, f64),
     pub y_range: (f64, f64),
     pub x_title: Option<&'a str>,
     pub y_title: &'a str,
     /// Tick labels under the x axis (panels stacked on one time axis show them once).
-    pub x_tick_labels: bool,
+    pub(crate) x_tick_labels: bool,
     /// Axis units per data unit along x and y (180/π to show radians as degrees); the
     /// ranges above are in data units.
     pub units: (f64, f64),
@@ -55,7 +55,7 @@ pub struct Frame {
     /// Axis units per data unit, x and y.
     pub units: (f64, f64),
     /// Whether tick labels are drawn (dropped on images too small for them).
-    pub tick_labels: (bool, bool),
+    pub(crate) tick_labels: (bool, bool),
     /// What the layout could not fit ("axis titles", "tick labels"): named in the
     /// render's warning by the figure's drawer.
     pub left_out: Vec<&'static str>,
@@ -302,7 +302,7 @@ impl Frame {
 /// Starts a chart: the background, then `title` unless it is `dropped` to make room (a
 /// paper's caption replaces it; noted on the canvas as left out). Returns where the
 /// content starts, px.
-pub fn begin_chart(canvas: &Canvas, title: Option<&str>, dropped: bool) -> f64 {
+pub(crate) fn begin_chart(canvas: &Canvas, title: Option<&str>, dropped: bool) -> f64 {
     let theme = canvas.theme();
     canvas.clear(style::BACKGROUND.into());
     match title {
@@ -339,7 +339,7 @@ pub fn below_title(canvas: &Canvas, title: Option<&str>) -> f64 {
 }
 
 /// Where the line after a heading of `line` at `top` would start (px), nothing drawn.
-pub fn heading_room(canvas: &Canvas, line: &str, size: f64, top: f64, theme: &Theme) -> f64 {
+pub(crate) fn heading_room(canvas: &Canvas, line: &str, size: f64, top: f64, theme: &Theme) -> f64 {
     let width = canvas.size().0;
     match text::fitting_size(line, size, width - 2.0 * theme.pad) {
         Some(size) => top + text::line_height(size) + theme.gap,
@@ -349,7 +349,7 @@ pub fn heading_room(canvas: &Canvas, line: &str, size: f64, top: f64, theme: &Th
 
 /// A centred line across the top of the figure at `top` (px), shrunk to fit its width or
 /// left out (noted on the canvas as `what`); returns where the next one goes.
-pub fn heading_or(
+pub(crate) fn heading_or(
     canvas: &Canvas,
     line: &str,
     size: f64,

@@ -53,7 +53,7 @@ pub struct Entry {
 }
 
 /// A legend's size in one column, px.
-pub fn legend_size(entries: &[Entry], theme: &Theme) -> (f64, f64) {
+pub(crate) fn legend_size(entries: &[Entry], theme: &Theme) -> (f64, f64) {
     legend_size_in(entries, theme, 1)
 }
 
@@ -85,7 +85,7 @@ const SPACE: f64 = 0.4;
 const COLUMN_GAP: f64 = 1.2;
 
 /// A legend's size in `columns` columns, px.
-pub fn legend_size_in(entries: &[Entry], theme: &Theme, columns: usize) -> (f64, f64) {
+pub(crate) fn legend_size_in(entries: &[Entry], theme: &Theme, columns: usize) -> (f64, f64) {
     let f = theme.font;
     let line = text::line_height(f);
     let widths = column_widths(entries, theme, columns);
@@ -101,7 +101,7 @@ pub fn legend_size_in(entries: &[Entry], theme: &Theme, columns: usize) -> (f64,
 
 /// The most columns (up to one per entry) in which a legend is at most `width` px wide,
 /// or `None` if even one column is wider.
-pub fn columns_within(entries: &[Entry], theme: &Theme, width: f64) -> Option<usize> {
+pub(crate) fn columns_within(entries: &[Entry], theme: &Theme, width: f64) -> Option<usize> {
     (1..=entries.len().max(1))
         .rev()
         .find(|&n| legend_size_in(entries, theme, n).0 <= width)
@@ -111,7 +111,7 @@ pub fn columns_within(entries: &[Entry], theme: &Theme, width: f64) -> Option<us
 
 /// Draws a legend in `columns` columns with its top-left corner at `at`, px. The box is
 /// opaque: no line runs through its text.
-pub fn draw_legend_in(
+pub(crate) fn draw_legend_in(
     canvas: &Canvas,
     entries: &[Entry],
     at: Point,

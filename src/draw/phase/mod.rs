@@ -20,7 +20,7 @@ use arrows::draw_arrows;
 
 /// How a phase plane is drawn besides its data.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PhaseLook<'a> {
+pub(crate) struct PhaseLook<'a> {
     pub title: Option<&'a str>,
     pub legend: Legend,
     /// Angles in degrees on the axes (the data stay in radians).
@@ -46,7 +46,7 @@ struct PhaseLayout {
 }
 
 /// Draws `portrait` filling a canvas of `size` logical px.
-pub fn draw_phase(
+pub(crate) fn draw_phase(
     canvas: &Canvas,
     portrait: &PhasePortrait,
     look: &PhaseLook<'_>,
@@ -367,7 +367,7 @@ fn legend_entries(portrait: &PhasePortrait, theme: &Theme, degrees: bool) -> Vec
 /// over its edge, with a 1 pt edge (matplotlib centres the edge on the 6 pt circle, 7 pt
 /// across in all; here the edge lies inside it, so that the marks cover less of the
 /// trajectories around them): filled where stable, a ring where not.
-pub fn draw_equilibrium(canvas: &Canvas, at: Point, stable: bool, theme: &Theme) {
+pub(crate) fn draw_equilibrium(canvas: &Canvas, at: Point, stable: bool, theme: &Theme) {
     if stable {
         canvas.fill(Path::circle(at, theme.marker), style::EQUILIBRIUM.into());
     } else {
@@ -398,7 +398,7 @@ fn manifold_style(stable: bool, theme: &Theme) -> (Color, Stroke) {
 }
 
 /// Draws stable and unstable manifolds, dashed.
-pub fn draw_separatrices(
+pub(crate) fn draw_separatrices(
     canvas: &Canvas,
     separatrices: &[Separatrix],
     frame: &Frame,
@@ -412,7 +412,7 @@ pub fn draw_separatrices(
 }
 
 /// Legend entries for the kinds of manifold drawn.
-pub fn separatrix_entries(separatrices: &[Separatrix], theme: &Theme) -> Vec<Entry> {
+pub(crate) fn separatrix_entries(separatrices: &[Separatrix], theme: &Theme) -> Vec<Entry> {
     let mut entries = Vec::new();
     for (stable, label) in [
         (true, "stable manifold (basin boundary)"),
@@ -468,7 +468,7 @@ fn finite_range(values: &[f64]) -> (f64, f64) {
 
 /// `points` with those dropped that lie within `tolerance` px of the line through their
 /// kept neighbours (Douglas–Peucker): dense samples keep their shape and lose their bulk.
-pub fn simplify(points: &[Point], tolerance: f64) -> Vec<Point> {
+pub(crate) fn simplify(points: &[Point], tolerance: f64) -> Vec<Point> {
     if points.len() < 3 {
         return points.to_vec();
     }

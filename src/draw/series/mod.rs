@@ -37,7 +37,7 @@ pub struct TimeSeries {
     /// Whether joint i's controller targets its own angle qᵢ = θᵢ − θᵢ₋₁ (the rigid
     /// model's joint coordinate), so that its line is θᵢ₋₁ + rᵢ on the absolute angle
     /// panel, and its legend says so; else the target is of θᵢ itself.
-    pub relative_targets: Vec<bool>,
+    pub(crate) relative_targets: Vec<bool>,
 }
 
 /// One run's samples: `angles[i][k]` is θ of joint i at t[k], and so on.
@@ -61,7 +61,7 @@ pub struct SeriesRun {
     pub voltage: Vec<Vec<f64>>,
     /// Said beside the run's energy: the paper's model of two or more joints leaves out
     /// the coupling forces and does not conserve energy.
-    pub energy_note: Option<String>,
+    pub(crate) energy_note: Option<String>,
 }
 
 /// One run's values at one time: the state [θ₁, θ₁', …], its energy (J) and, if sampled,
@@ -131,7 +131,7 @@ impl TimeSeries {
 
 /// How a time series is drawn besides its data.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SeriesLook<'a> {
+pub(crate) struct SeriesLook<'a> {
     pub title: Option<&'a str>,
     pub legend: Legend,
     /// Angle and velocity panels in degrees (the data stay in radians).
@@ -144,7 +144,7 @@ pub struct SeriesLook<'a> {
 /// Draws `panels` stacked on one time axis, filling the canvas, with one legend for the
 /// figure: an entry per (run, joint, target) line, none when every panel has one line
 /// that its axis title names.
-pub fn draw_series(
+pub(crate) fn draw_series(
     canvas: &Canvas,
     series: &TimeSeries,
     panels: &[Panel],

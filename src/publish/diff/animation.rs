@@ -400,13 +400,12 @@ fn apply(players: &mut [Player<'_>; 2], mine: usize, change: &Change, sums: &mut
     }
 }
 
-/// Compares two GIFs frame by frame; see the module's comment.
-pub fn compare_gif(baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
-    compare_animation(baseline, new, Kind::Gif)
-}
-
 /// Compares two animations of `kind` frame by frame; see the module's comment.
-pub fn compare_animation(baseline: &[u8], new: &[u8], kind: Kind) -> Result<Comparison, Side> {
+pub(crate) fn compare_animation(
+    baseline: &[u8],
+    new: &[u8],
+    kind: Kind,
+) -> Result<Comparison, Side> {
     let per_frame = match frame_rms(baseline, new, kind)? {
         Ok(per_frame) => per_frame,
         Err(reason) => return Ok(Comparison::Incomparable(reason)),
@@ -481,7 +480,7 @@ fn frame_rms(baseline: &[u8], new: &[u8], kind: Kind) -> Result<Result<Vec<f64>,
 }
 
 /// Frame `index` (from 0) of an animation as shown.
-pub fn frame_image(bytes: &[u8], index: u64, kind: Kind) -> Result<RgbaImage, DecodeError> {
+pub(crate) fn frame_image(bytes: &[u8], index: u64, kind: Kind) -> Result<RgbaImage, DecodeError> {
     let mut player = Player::new(bytes, kind)?;
     for _ in 0..=index {
         for change in player.next()?.unwrap_or_default() {
@@ -565,7 +564,8 @@ mod tests {
     #[test]
     fn a_huge_declared_canvas_is_refused_before_it_is_allocated() {
         let huge = declared_gif(65535, 65535);
-        let Err(Side::Baseline(error)) = compare_gif(&huge, &declared_gif(1, 1)) else {
+        let Err(Side::Baseline(error)) = compare_animation(&huge, &declared_gif(1, 1), Kind::Gif)
+        else {
             panic!("a 65535² canvas was accepted");
         };
         assert!(
@@ -574,7 +574,7 @@ mod tests {
                 .contains("declares 65535×65535 px, more than the 16384 px"),
             "{error}"
         );
-        assert!(compare_gif(&declared_gif(1, 1), &declared_gif(1, 1)).is_ok());
+        assert!(compare_animation(&declared_gif(1, 1), &declared_gif(1, 1), Kind::Gif).is_ok());
     }
 
     #[test]
@@ -598,7 +598,7 @@ mod tests {
             frames: count,
             baseline,
             new,
-        }) = compare_gif(&a, &b)
+        }) = compare_animation(&a, &b, Kind::Gif)
         else {
             panic!("not compared");
         };

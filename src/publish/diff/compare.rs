@@ -44,11 +44,11 @@ pub const MAX_SIDE: u32 = crate::scenario::MAX_PIXEL_SIDE as u32;
 
 /// The most memory one decoded PNG may take, bytes: a 16 384² picture at 16 bits per
 /// channel RGBA (2 GiB); armsim's own PNGs, 8 bits per channel, take half of that.
-pub const MAX_DECODE_BYTES: u64 = MAX_SIDE as u64 * MAX_SIDE as u64 * 8;
+pub(crate) const MAX_DECODE_BYTES: u64 = MAX_SIDE as u64 * MAX_SIDE as u64 * 8;
 
 /// Refuses a picture whose header declares more than [`MAX_SIDE`] px a side, before
 /// anything that size is allocated.
-pub fn check_declared(format: &str, width: u32, height: u32) -> Result<(), DecodeError> {
+pub(crate) fn check_declared(format: &str, width: u32, height: u32) -> Result<(), DecodeError> {
     if width > MAX_SIDE || height > MAX_SIDE {
         return Err(DecodeError::new(format!(
             "the {format} declares {width}×{height} px, more than the {MAX_SIDE} px a side \
@@ -59,7 +59,7 @@ pub fn check_declared(format: &str, width: u32, height: u32) -> Result<(), Decod
 }
 
 /// Why two images of these sizes (px) cannot be compared pixel by pixel, if they cannot.
-pub fn size_change((wa, ha): (u32, u32), (wb, hb): (u32, u32)) -> Option<String> {
+pub(crate) fn size_change((wa, ha): (u32, u32), (wb, hb): (u32, u32)) -> Option<String> {
     ((wa, ha) != (wb, hb)).then(|| format!("{wa}×{ha} px → {wb}×{hb} px"))
 }
 
@@ -97,7 +97,7 @@ impl Sums {
 
     /// Adds (`sign` = 1) or takes out (−1) one pixel pair's part.
     #[inline]
-    pub fn account(&mut self, p: &[u8], q: &[u8], sign: i64) {
+    pub(crate) fn account(&mut self, p: &[u8], q: &[u8], sign: i64) {
         let d = |c: usize| {
             let d = i64::from(p[c]) - i64::from(q[c]);
             d * d

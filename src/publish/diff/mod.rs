@@ -30,7 +30,7 @@ use compare::{Comparison, Side};
 pub use content::Content;
 
 /// pytest-mpl's default tolerance: RMS on 0–255.
-pub const DEFAULT_TOLERANCE: f64 = 2.0;
+pub(crate) const DEFAULT_TOLERANCE: f64 = 2.0;
 
 /// How far two artifacts may differ and still match.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -89,15 +89,15 @@ pub struct Difference {
     pub kind: ArtifactKind,
     /// What its files are, which decided how they were compared.
     pub content: Content,
-    pub baseline_sha256: Option<String>,
-    pub new_sha256: Option<String>,
+    pub(crate) baseline_sha256: Option<String>,
+    pub(crate) new_sha256: Option<String>,
     /// The pictures in the report folder (changed rasters and SVGs only), relative to it.
     pub images: Option<Images>,
     /// The legend entries a figure gained or lost (`legend: − "…"; + "…"`), from the
     /// manifests.
     pub legend: Option<String>,
     /// What comparing the two files found, by their content.
-    pub detail: Detail,
+    pub(crate) detail: Detail,
 }
 
 /// What comparing one artifact's two files found.
@@ -197,7 +197,7 @@ impl Difference {
     }
 
     /// The differing frames (baseline, new), taken out for the report's pictures.
-    pub fn take_frames(&mut self) -> Option<(image::RgbaImage, image::RgbaImage)> {
+    pub(crate) fn take_frames(&mut self) -> Option<(image::RgbaImage, image::RgbaImage)> {
         match &mut self.detail {
             Detail::Pixels { frames, .. } => frames.take().map(|frames| *frames),
             _ => None,

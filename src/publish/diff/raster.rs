@@ -9,7 +9,7 @@ use super::compare::{
 };
 
 /// Whether `bytes` are an APNG: a PNG with an `acTL` chunk before its image data.
-pub fn is_apng(bytes: &[u8]) -> bool {
+pub(crate) fn is_apng(bytes: &[u8]) -> bool {
     if !bytes.starts_with(b"\x89PNG\r\n\x1a\n") {
         return false;
     }
@@ -27,7 +27,7 @@ pub fn is_apng(bytes: &[u8]) -> bool {
 }
 
 /// Compares two still PNGs, `baseline` and `new` being their bytes.
-pub fn compare_still(baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
+pub(crate) fn compare_still(baseline: &[u8], new: &[u8]) -> Result<Comparison, Side> {
     let a = decode_png(baseline).map_err(Side::Baseline)?;
     let b = decode_png(new).map_err(Side::New)?;
     Ok(compare_images(a, b))

@@ -13,11 +13,11 @@ use crate::publish::html::{escape, href, number};
 use crate::publish::output::OutputError;
 
 /// The report's list of differences.
-pub const REPORT_FILE: &str = "report.json";
+pub(crate) const REPORT_FILE: &str = "report.json";
 
 /// Writes the report of `differences` (baseline `baseline`, new `new`, tolerance
 /// `tolerance`) into `folder`. Pictures a previous report there listed are removed first.
-pub fn write_report(
+pub(crate) fn write_report(
     folder: &Path,
     differences: &mut [Difference],
     baseline: &Path,
@@ -82,7 +82,7 @@ fn write_inside(folder: &Path, relative: &str, bytes: &[u8]) -> Result<(), Outpu
 
 /// Why `folder` cannot take a report, if it cannot: it is an output folder (it has a
 /// manifest), whose `index.html` is its gallery.
-pub fn check_folder(folder: &Path) -> Result<(), String> {
+pub(crate) fn check_folder(folder: &Path) -> Result<(), String> {
     match crate::publish::manifest::manifest_files(folder) {
         Ok(files) if !files.is_empty() => Err(format!(
             "{}: is an output folder (it has {}); a report there would replace its gallery \
@@ -211,7 +211,7 @@ fn folder(path: &str) -> &str {
 /// The changed lines of a scenario's unified diff in one short line: "input changed:
 /// torque = 4.0 → 4.5" (a line whose key stayed shows old → new of its value), at most
 /// three changes, each cut to 60 characters. None when no line changed.
-pub fn input_change(text_diff: &str) -> Option<String> {
+pub(crate) fn input_change(text_diff: &str) -> Option<String> {
     let lines = |sign: char, file: &str| -> Vec<&str> {
         text_diff
             .lines()

@@ -4,10 +4,10 @@ use super::kind::Kind;
 use super::{Context, FieldError, Format, OutputKind, RawOutput};
 
 /// GIF delays are whole centiseconds and viewers slow down frames shorter than 2 cs.
-pub const MIN_FRAME_DELAY: f64 = 0.02;
+pub(crate) const MIN_FRAME_DELAY: f64 = 0.02;
 /// Browsers show an APNG frame of 10 ms or less for 100 ms, as they do GIF frames: an APNG
 /// frame lasts more (120 fps is 8.3 ms, so `every = 2` there; 60 fps plays).
-pub const MIN_APNG_FRAME_DELAY: f64 = 0.0105;
+pub(crate) const MIN_APNG_FRAME_DELAY: f64 = 0.0105;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Animation {
@@ -37,7 +37,7 @@ pub fn quantizer(quality: u8) -> u8 {
     ((51 * u32::from(100 - quality.min(100)) + 50) / 100) as u8
 }
 /// Most frames a second an MP4 plays (`fps × speed / every`).
-pub const MAX_MP4_RATE: f64 = 120.0;
+pub(crate) const MAX_MP4_RATE: f64 = 120.0;
 
 /// `kind = "animation"`.
 pub(super) const KIND: Kind = Kind {

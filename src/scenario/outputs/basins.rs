@@ -8,7 +8,7 @@ use super::phase::check_plane;
 use super::{Context, FieldError, OutputKind, RawOutput, check_data};
 
 /// Most cells along one side of a basin map.
-pub const MAX_RESOLUTION: u32 = 2000;
+pub(crate) const MAX_RESOLUTION: u32 = 2000;
 
 /// A basin map: for a grid of starts of one joint, where each run ends.
 #[derive(Debug, Clone, PartialEq)]

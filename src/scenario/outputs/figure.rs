@@ -21,7 +21,7 @@ pub struct Composed {
 }
 
 /// The most panels one figure composes.
-pub const MAX_PANELS: usize = 26;
+pub(crate) const MAX_PANELS: usize = 26;
 
 /// `kind = "figure"`.
 pub(super) const KIND: Kind = Kind {

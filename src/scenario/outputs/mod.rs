@@ -33,7 +33,7 @@ pub use sweep::{Direction, Parameter, Start, Sweep};
 pub use timeseries::Panel;
 
 /// Smallest and largest image side, px.
-pub const IMAGE_SIDE: (u32, u32) = (64, 4096);
+pub(crate) const IMAGE_SIDE: (u32, u32) = (64, 4096);
 /// Image formats, picked by the file's extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
@@ -46,7 +46,7 @@ pub enum Format {
 }
 
 /// Smallest and largest `scale`.
-pub const SCALE: (f64, f64) = (0.5, 8.0);
+pub(crate) const SCALE: (f64, f64) = (0.5, 8.0);
 /// Largest side of an image in device pixels (`size × scale`).
 pub const MAX_PIXEL_SIDE: f64 = 16384.0;
 
@@ -128,7 +128,7 @@ pub enum OutputKind {
 /// The unit figures label angles in.
 #[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
-pub enum AngleUnit {
+pub(crate) enum AngleUnit {
     Rad,
     Deg,
 }
@@ -136,7 +136,7 @@ pub enum AngleUnit {
 /// How angle axes in radians are ticked.
 #[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
-pub enum AngleTicks {
+pub(crate) enum AngleTicks {
     /// Multiples of π/4, π/2, π, 2π …, written as π fractions, where they help.
     Pi,
     /// matplotlib's round numbers.
@@ -145,7 +145,7 @@ pub enum AngleTicks {
 
 impl Output {
     /// The animation a scenario without `[[outputs]]` renders: `arm.gif`, 600 × 600 px.
-    pub fn default_animation() -> Self {
+    pub(crate) fn default_animation() -> Self {
         Output {
             file: PathBuf::from("arm.gif"),
             format: Format::Gif,
@@ -281,7 +281,7 @@ struct RawInitial {
 pub(super) struct Context<'a> {
     pub joints: usize,
     pub fps: f64,
-    pub end_time: f64,
+    pub(crate) end_time: f64,
     /// Initial (θ, θ') of each joint.
     pub initial: &'a [(f64, f64)],
     /// Whether some joint has a motor.
@@ -289,7 +289,7 @@ pub(super) struct Context<'a> {
     /// Whether some joint has a controller (and so a target).
     pub controllers: bool,
     /// Whether each joint's applied torque is a formula (a sweep cannot vary it).
-    pub formula_torques: Vec<bool>,
+    pub(crate) formula_torques: Vec<bool>,
     /// Simulated time, s.
     pub duration: f64,
     /// Where plain numbers that read like a slip of units are noted.

@@ -7,9 +7,9 @@ use super::{Context, FieldError, OutputKind, RawOutput, check_joint};
 use crate::scenario::warning::Quantity;
 
 /// Most arrows along one side of a phase-plane grid.
-pub const MAX_ARROWS: u32 = 200;
+pub(crate) const MAX_ARROWS: u32 = 200;
 /// Most trajectories on one phase plane.
-pub const MAX_TRAJECTORIES: usize = 20;
+pub(crate) const MAX_TRAJECTORIES: usize = 20;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Phase {

@@ -4,7 +4,7 @@ use super::kind::{Kind, STILL_FORMATS};
 use super::{Context, FieldError, OutputKind, RawOutput, number};
 
 /// Most poses one strobe draws.
-pub const MAX_POSES: usize = 200;
+pub(crate) const MAX_POSES: usize = 200;
 
 /// How the poses show their time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

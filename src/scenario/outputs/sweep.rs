@@ -145,7 +145,7 @@ impl Start {
 }
 
 /// Most steps of a sweep.
-pub const MAX_STEPS: u64 = 10_000;
+pub(crate) const MAX_STEPS: u64 = 10_000;
 
 /// A bifurcation diagram: terminal velocity of `joint` against `parameter`.
 #[derive(Debug, Clone, PartialEq)]
@@ -176,7 +176,7 @@ impl Sweep {
 
     /// The parameter's value at which each pass starts, in run order: `from` going up,
     /// `to` going down (only up's for `both`, whose down pass goes on from where up ended).
-    pub fn pass_starts(&self) -> Vec<(bool, f64)> {
+    pub(crate) fn pass_starts(&self) -> Vec<(bool, f64)> {
         match self.direction {
             Direction::Up | Direction::Both => vec![(true, self.values.0)],
             Direction::Down => vec![(false, self.values.1)],

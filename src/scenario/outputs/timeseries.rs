@@ -27,10 +27,10 @@ pub enum Panel {
 
 impl Panel {
     /// The panels of a time series that does not say.
-    pub const DEFAULT: [Panel; 3] = [Panel::Angle, Panel::Velocity, Panel::Energy];
+    pub(crate) const DEFAULT: [Panel; 3] = [Panel::Angle, Panel::Velocity, Panel::Energy];
 
     /// Whether the panel shows what a joint's drive does (not the state).
-    pub fn is_signal(self) -> bool {
+    pub(crate) fn is_signal(self) -> bool {
         !matches!(self, Panel::Angle | Panel::Velocity | Panel::Energy)
     }
 }
@@ -61,7 +61,7 @@ fn quantities(
 }
 
 /// The most panels one time series draws.
-pub const MAX_PANELS: usize = 7;
+pub(crate) const MAX_PANELS: usize = 7;
 
 /// `kind = "timeseries"`.
 pub(super) const KIND: Kind = Kind {
