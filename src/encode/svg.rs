@@ -36,11 +36,7 @@ fn sized(scene: &Scene, scale: f64, (width, height): (String, String)) -> String
         number(scene.height)
     );
     if let Some(title) = &scene.title {
-        let _ = writeln!(
-            out,
-            "<title>{}</title>",
-            crate::publish::html::escape(title)
-        );
+        let _ = writeln!(out, "<title>{}</title>", xml(title));
     }
     write_defs(&mut out, scene);
     let mut clip = 0usize;
@@ -211,7 +207,7 @@ fn write_text(out: &mut String, run: &TextRun) {
     let _ = writeln!(
         out,
         r#"<g role="img" aria-label="{}" fill="{}"{}>"#,
-        crate::publish::html::escape(&run.text),
+        xml(&run.text),
         run.color.hex(),
         opacity("fill-opacity", run.color)
     );
@@ -330,6 +326,22 @@ fn trim(text: String) -> String {
     if text == "-0" { "0".into() } else { text }
 }
 
+/// `text` as XML character data or an attribute value: escaped as HTML is, and each
+/// character XML 1.0 cannot hold at all (the control characters but tab, line feed and
+/// carriage return; U+FFFE, U+FFFF) as U+FFFD, so that a stray control character in a
+/// title or label cannot make the file unreadable.
+fn xml(text: &str) -> String {
+    let allowed = |c: char| !matches!(c, '\u{0}'..='\u{8}' | '\u{b}' | '\u{c}' | '\u{e}'..='\u{1f}' | '\u{fffe}' | '\u{ffff}');
+    if text.chars().all(allowed) {
+        return crate::publish::html::escape(text);
+    }
+    let kept: String = text
+        .chars()
+        .map(|c| if allowed(c) { c } else { '\u{fffd}' })
+        .collect();
+    crate::publish::html::escape(&kept)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -349,5 +361,15 @@ mod tests {
             assert_eq!(base64(bytes.as_bytes()), text);
         }
         assert_eq!(base64(&[0xfb, 0xff]), "+/8=");
+    }
+
+    #[test]
+    fn characters_xml_cannot_hold_become_replacement_characters() {
+        assert_eq!(
+            xml("a\u{1}b\u{1f}\tc\n<&>"),
+            "a\u{fffd}b\u{fffd}\tc\n&lt;&amp;&gt;"
+        );
+        assert_eq!(xml("θ\u{ffff}"), "θ\u{fffd}");
+        roxmltree::Document::parse(&format!("<t a=\"{0}\">{0}</t>", xml("a\u{1}\u{7f}b"))).unwrap();
     }
 }

@@ -1,7 +1,8 @@
 //! Nothing outside the output folder is written, deleted or read, and the manifest always
 //! tells the truth about the folder: scenario stems that are not plain names, symbolic
 //! links planted inside output and report folders, files `diff` must not read (links,
-//! FIFOs, devices, pictures declaring huge sizes), and renders that fail part way.
+//! FIFOs, devices, pictures declaring huge sizes), and renders that fail part way; text
+//! is escaped for the format it goes into.
 #![cfg(unix)]
 
 use crate::common;
@@ -554,3 +555,25 @@ fn diff_waits_while_a_render_rewrites_the_folder() {
     };
     assert!(status.success());
 }
+
+#[test]
+fn a_control_character_in_a_title_leaves_the_svg_well_formed() {
+    let root = tempfile::tempdir().unwrap();
+    let scenario = root.path().join("x.toml");
+    // A TOML basic string may hold any control character as an escape.
+    let text = tiny(0.0, "a.svg").replacen(
+        "duration",
+        "title = \"a\\u0001b \\u001F <c>\"\nduration",
+        1,
+    );
+    write(&scenario, text.as_bytes());
+    render(&scenario, &root.path().join("out")).assert().success();
+    let svg = std::fs::read_to_string(root.path().join("out/x/a.svg")).unwrap();
+    let document = roxmltree::Document::parse(&svg).expect("the SVG is well-formed XML");
+    let title = document
+        .descendants()
+        .find(|n| n.has_tag_name("title"))
+        .and_then(|n| n.text());
+    assert_eq!(title, Some("a\u{fffd}b \u{fffd} <c>"));
+}
+
