@@ -26,6 +26,7 @@ mod fields;
 mod hints;
 mod joints;
 mod joints_stops;
+mod lists;
 mod load;
 mod outputs;
 mod raw;

@@ -64,6 +64,7 @@ pub(super) struct RawJoint {
     pub(super) torque: Option<toml::Value>,
     pub(super) angle: Option<super::constant::Constant>,
     pub(super) velocity: Option<super::constant::Constant>,
+    #[serde(default, deserialize_with = "super::lists::exactly")]
     pub(super) limits: Option<[super::constant::Constant; 2]>,
     pub(super) restitution: Option<f64>,
     pub(super) capture_speed: Option<f64>,

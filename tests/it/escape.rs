@@ -561,13 +561,12 @@ fn a_control_character_in_a_title_leaves_the_svg_well_formed() {
     let root = tempfile::tempdir().unwrap();
     let scenario = root.path().join("x.toml");
     // A TOML basic string may hold any control character as an escape.
-    let text = tiny(0.0, "a.svg").replacen(
-        "duration",
-        "title = \"a\\u0001b \\u001F <c>\"\nduration",
-        1,
-    );
+    let text =
+        tiny(0.0, "a.svg").replacen("duration", "title = \"a\\u0001b \\u001F <c>\"\nduration", 1);
     write(&scenario, text.as_bytes());
-    render(&scenario, &root.path().join("out")).assert().success();
+    render(&scenario, &root.path().join("out"))
+        .assert()
+        .success();
     let svg = std::fs::read_to_string(root.path().join("out/x/a.svg")).unwrap();
     let document = roxmltree::Document::parse(&svg).expect("the SVG is well-formed XML");
     let title = document
@@ -576,4 +575,3 @@ fn a_control_character_in_a_title_leaves_the_svg_well_formed() {
         .and_then(|n| n.text());
     assert_eq!(title, Some("a\u{fffd}b \u{fffd} <c>"));
 }
-

@@ -223,6 +223,7 @@ pub(super) struct RawOutput {
     #[serde(deserialize_with = "kind::deserialize")]
     kind: &'static Kind,
     file: String,
+    #[serde(default, deserialize_with = "crate::scenario::lists::exactly")]
     size: Option<[u32; 2]>,
     width: Option<toml::Value>,
     height: Option<toml::Value>,
@@ -239,13 +240,17 @@ pub(super) struct RawOutput {
     fade: Option<bool>,
     color: Option<String>,
     joint: Option<u64>,
+    #[serde(default, deserialize_with = "crate::scenario::lists::exactly")]
     theta: Option<[Constant; 2]>,
+    #[serde(default, deserialize_with = "crate::scenario::lists::exactly")]
     omega: Option<[Constant; 2]>,
+    #[serde(default, deserialize_with = "crate::scenario::lists::exactly")]
     arrows: Option<[u32; 2]>,
     trajectories: Option<Vec<RawInitial>>,
     t: Option<toml::Value>,
     /// A time series' quantities (`Panel` names), or a figure's panels (files).
     panels: Option<toml::Value>,
+    #[serde(default, deserialize_with = "crate::scenario::lists::exactly")]
     layout: Option<[u32; 2]>,
     letters: Option<bool>,
     joints: Option<Vec<u64>>,
@@ -255,11 +260,13 @@ pub(super) struct RawOutput {
     scale: Option<f64>,
     legend: Option<Legend>,
     caption: Option<bool>,
+    #[serde(default, deserialize_with = "crate::scenario::lists::exactly")]
     resolution: Option<[u32; 2]>,
     horizon: Option<f64>,
     data: Option<String>,
     separatrices: Option<bool>,
     parameter: Option<String>,
+    #[serde(default, deserialize_with = "crate::scenario::lists::exactly")]
     values: Option<[f64; 2]>,
     steps: Option<u64>,
     direction: Option<Direction>,
