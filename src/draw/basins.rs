@@ -182,18 +182,15 @@ fn lay_out(
     };
     let frames = |outer: Rect| vec![Frame::layout(outer, &axes_spec, &theme, None)];
     let no_ink = |_: usize, frame: &Frame| Ink::new(frame.plot, &theme);
-    let titled = axes::below_title(canvas, look.title);
-    let plan = |dropped: &[bool], sizes: &[Theme]| {
-        let top = if dropped[0] { theme.pad } else { titled };
-        let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
-        placer.place(room, 0.0, sizes, &frames, &no_ink)
-    };
     // The title gives way first, then the legend's text gets smaller, as a matplotlib
     // user would set its fontsize.
-    let (placed, dropped) = legend::give_way(&[look.title.is_some()], &legend::sizes(&theme), plan);
+    let (placed, title_dropped) =
+        legend::under_title(canvas, look.title, (width, height), |room, sizes| {
+            placer.place(room, 0.0, sizes, &frames, &no_ink)
+        });
     Layout {
         placed,
-        title_dropped: dropped[0],
+        title_dropped,
         entries,
         common,
     }

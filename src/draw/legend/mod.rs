@@ -20,7 +20,7 @@ mod place;
 pub use ink::Ink;
 pub use place::{
     CLEAR_GAIN, InkOf, Inside, LayOut, Outside, Placed, Placer, Rule, below, choose, give_way,
-    is_corner, place_inside, plan_outside, roomy, sizes, smaller,
+    is_corner, place_inside, plan_outside, roomy, sizes, smaller, under_title,
 };
 
 /// What a legend entry shows beside its text.

@@ -7,7 +7,8 @@
 //! ([`give_way`]): its headings first (the title, then what the drawer adds), then the
 //! legend's text size ([`smaller`]), never an axis label.
 
-use super::super::axes::{Frame, Rect};
+use super::super::axes::{self, Frame, Rect};
+use super::super::canvas::Canvas;
 use super::super::scene::Point;
 use super::super::style::{self, Theme};
 use super::{Entry, Ink, columns_within, legend_size, legend_size_in, rows};
@@ -485,6 +486,28 @@ pub fn give_way(
         }
     }
     (plan(&dropped, sizes), dropped)
+}
+
+/// [`give_way`] for a chart of one room on a `width × height` page under an optional
+/// `title`: `place(room, sizes)` lays it out in the room below the title, or in the whole
+/// page once the title has given way. Gives the layout and whether the title went.
+pub fn under_title(
+    canvas: &Canvas,
+    title: Option<&str>,
+    (width, height): (f64, f64),
+    place: impl Fn(Rect, &[Theme]) -> Placed,
+) -> (Placed, bool) {
+    let theme = canvas.theme();
+    let titled = axes::below_title(canvas, title);
+    let plan = |dropped: &[bool], sizes: &[Theme]| {
+        let top = if dropped[0] { theme.pad } else { titled };
+        place(
+            (theme.pad, top, width - theme.pad, height - theme.pad),
+            sizes,
+        )
+    };
+    let (placed, dropped) = give_way(&[title.is_some()], &super::sizes(&theme), plan);
+    (placed, dropped[0])
 }
 
 #[cfg(test)]

@@ -195,16 +195,13 @@ pub(crate) fn draw_series(
         ink.add(&probe.take().items, true);
         ink
     };
-    let titled = axes::below_title(canvas, look.title);
-    let plan = |dropped: &[bool], sizes: &[Theme]| {
-        let top = if dropped[0] { theme.pad } else { titled };
-        let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
-        placer.place(room, 0.0, sizes, &lay_out, &ink_of)
-    };
     // The title gives way first, then the legend's size (the smaller only where it gains
     // clearly).
-    let (placed, dropped) = legend::give_way(&[look.title.is_some()], &legend::sizes(&theme), plan);
-    axes::begin_chart(canvas, look.title, dropped[0]);
+    let (placed, title_dropped) =
+        legend::under_title(canvas, look.title, (width, height), |room, sizes| {
+            placer.place(room, 0.0, sizes, &lay_out, &ink_of)
+        });
+    axes::begin_chart(canvas, look.title, title_dropped);
     if placed.left_out {
         canvas.leave_out("legend");
     }
