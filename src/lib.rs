@@ -56,6 +56,7 @@ pub mod model;
 pub mod names;
 pub mod numbers;
 pub mod ode;
+mod polyline;
 pub mod publish;
 pub mod render;
 pub mod scenario;

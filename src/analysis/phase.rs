@@ -191,11 +191,17 @@ pub fn portrait_at(
             .filter(|e| !e.stable)
             .map(|e| e.theta)
             .collect();
-        in_view(model, &saddles, (spec.theta, spec.omega), end, cancel).map_err(|reason| {
-            RunError {
-                file: scenario.path.clone(),
-                reason,
-            }
+        in_view(
+            model,
+            &saddles,
+            (spec.theta, spec.omega),
+            pixels,
+            end,
+            cancel,
+        )
+        .map_err(|reason| RunError {
+            file: scenario.path.clone(),
+            reason,
         })?
     } else {
         Vec::new()

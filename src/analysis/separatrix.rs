@@ -173,19 +173,29 @@ fn branches<'a>(
 /// than [`LEAST_HORIZON`] (a branch falling into a well spirals in for that long). Other
 /// two-state arms get the branches of `saddles`, followed until they
 /// leave the view by a quarter of its size. `Err(TimedOut)` once `cancel` says so.
+///
+/// `pixels` is the view's size in device px (θ across, θ̇ up): each piece keeps the samples
+/// that bring it within [`TOLERANCE`] px of the branch ([`thin`]), so a view of many turns
+/// costs memory for what can be drawn, not for every sample of every copy.
 pub fn in_view(
     model: &dyn ArmModel,
     saddles: &[f64],
     view: ((f64, f64), (f64, f64)),
+    pixels: (f64, f64),
     horizon: f64,
     cancel: Cancel,
 ) -> Result<Vec<Separatrix>, SolverError> {
     if model.dimension() != 2 {
         return Ok(Vec::new());
     }
+    let ((t0, t1), (w0, w1)) = view;
+    let scale = (pixels.0 / (t1 - t0), pixels.1 / (w1 - w0));
     let Some(pendulum) = Pendulum::of(model) else {
         let raw = separatrices(model, saddles, view, horizon, cancel)?;
-        return Ok(raw.iter().flat_map(|s| clip(s, 0.0, view)).collect());
+        return Ok(raw
+            .iter()
+            .flat_map(|s| clip(&thin(s, scale), 0.0, view))
+            .collect());
     };
     let Some((_, saddle)) = pendulum.equilibria() else {
         return Ok(Vec::new());
@@ -208,14 +218,13 @@ pub fn in_view(
         }
         // Two turns: a branch that leaves the well goes round to the copy of the saddle's
         // angle two turns on and no further; each copy is then drawn for one turn, or to
-        // the view's edge within the next ([`one_turn`]). Its later turns close in on the
+        // the view's edge within the next ([`turn_length`]). Its later turns close in on the
         // steady rotation, and with every copy θs + 2πk drawn they would stack into a dark
         // band; a branch that falls into the well never gets there and spirals in for the
         // whole horizon.
         Box::new(move |(theta, _), _| (theta - saddle).abs() >= 2.0 * TAU)
     };
     let raw = branches(model, saddle, horizon, &settings, cancel, &ends)?;
-    let ((t0, t1), _) = view;
     let mut pieces = Vec::new();
     for branch in &raw {
         let (low, high) = branch
@@ -226,20 +235,68 @@ pub fn in_view(
             });
         let from = ((t0 - high) / TAU).floor() as i64;
         let to = ((t1 - low) / TAU).ceil() as i64;
+        // Most copies are cut after one turn; those the view's edge comes near are cut
+        // at the edge (`turn_length`). The one-turn cut is thinned once.
+        let once = thin(&cut(branch, TAU), scale);
         for turns in from..=to {
+            cancel
+                .check()
+                .map_err(|_| SolverError::TimedOut { t: 0.0 })?;
             let shift = TAU * turns as f64;
-            pieces.extend(clip(&one_turn(branch, shift, view), shift, view));
+            let keep = turn_length(branch, shift, view);
+            if keep == TAU {
+                pieces.extend(clip(&once, shift, view));
+            } else {
+                pieces.extend(clip(&thin(&cut(branch, keep), scale), shift, view));
+            }
         }
     }
     Ok(pieces)
 }
 
-/// An unstable `branch` (followed for up to two turns) as its copy moved by `shift` is
-/// drawn: for one turn, to the next copy of its saddle's angle, unless the view's edge
-/// comes within the turn after; then on to that edge, so that the last copy in view runs
-/// out of the frame rather than stopping in mid-air. (Every copy drawn for two turns would
-/// stack near the steady rotation.) Stable branches and branches that never turn are kept.
-fn one_turn(branch: &Separatrix, shift: f64, view: ((f64, f64), (f64, f64))) -> Separatrix {
+/// The least error, device px, a thinned branch keeps from the branch: a fifth of what
+/// the drawers' own simplification allows (0.05 px), so thinning never shows.
+pub const TOLERANCE: f64 = 0.01;
+
+/// `branch` with the samples dropped that lie within [`TOLERANCE`] px of the chord through
+/// their kept neighbours, at `scale` px per rad and per rad/s.
+fn thin(branch: &Separatrix, scale: (f64, f64)) -> Separatrix {
+    Separatrix {
+        stable: branch.stable,
+        saddle: branch.saddle,
+        points: crate::polyline::thinned(&branch.points, TOLERANCE, scale),
+    }
+}
+
+/// How far an unstable `branch` (followed for up to two turns) is drawn, as its copy moved
+/// by `shift` is drawn: one turn, to the next copy of its saddle's angle, unless the view's
+/// edge comes within the turn after; then on to that edge, so that the last copy in view
+/// runs out of the frame rather than stopping in mid-air. (Every copy drawn for two turns
+/// would stack near the steady rotation.) Stable branches and branches that never turn are
+/// kept whole ([`cut`] keeps them for any length).
+fn turn_length(branch: &Separatrix, shift: f64, view: ((f64, f64), (f64, f64))) -> f64 {
+    let Some(&(last, _)) = branch.points.last() else {
+        return TAU;
+    };
+    let turned = last - branch.saddle;
+    if branch.stable || turned.abs() < TAU {
+        return TAU;
+    }
+    let direction = turned.signum();
+    let ((t0, t1), _) = view;
+    let edge = if direction > 0.0 { t1 } else { t0 };
+    // How far past the saddle's copy the view's edge stands, along the turning.
+    let to_edge = direction * (edge - (branch.saddle + shift));
+    if to_edge > TAU && to_edge <= 2.0 * TAU {
+        to_edge
+    } else {
+        TAU
+    }
+}
+
+/// An unstable `branch` up to the first sample `keep` rad past its saddle along its
+/// turning; stable branches and branches that never turn a whole turn whole.
+fn cut(branch: &Separatrix, keep: f64) -> Separatrix {
     let Some(&(last, _)) = branch.points.last() else {
         return branch.clone();
     };
@@ -248,15 +305,6 @@ fn one_turn(branch: &Separatrix, shift: f64, view: ((f64, f64), (f64, f64))) -> 
         return branch.clone();
     }
     let direction = turned.signum();
-    let ((t0, t1), _) = view;
-    let edge = if direction > 0.0 { t1 } else { t0 };
-    // How far past the saddle's copy the view's edge stands, along the turning.
-    let to_edge = direction * (edge - (branch.saddle + shift));
-    let keep = if to_edge > TAU && to_edge <= 2.0 * TAU {
-        to_edge
-    } else {
-        TAU
-    };
     let end = branch
         .points
         .iter()

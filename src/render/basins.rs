@@ -119,6 +119,7 @@ pub(crate) fn prepare(
             model.as_ref(),
             &map.nearby_saddles,
             (spec.theta, spec.omega),
+            (f64::from(width), f64::from(height)),
             spec.horizon,
             drawing.cancel,
         )

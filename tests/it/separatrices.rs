@@ -318,6 +318,7 @@ fn the_basin_map_has_every_branch_of_every_saddle_in_view() {
         model.as_ref(),
         &[],
         (spec.theta, spec.omega),
+        (900.0, 600.0),
         spec.horizon,
         armsim::deadline::Cancel::never(),
     )
@@ -342,6 +343,7 @@ fn the_last_turning_branch_in_a_basin_map_runs_out_of_the_view() {
         model.as_ref(),
         &[],
         (spec.theta, spec.omega),
+        (900.0, 600.0),
         spec.horizon,
         armsim::deadline::Cancel::never(),
     )
@@ -511,4 +513,41 @@ fn the_rendered_basin_map_draws_the_lower_edge_of_the_lower_band() {
     }
     // The upper and the lower edge of the "θ* − 2π" band.
     assert!(curves >= 2, "{curves}");
+}
+
+/// The points the separatrices of the under-powered arm's basin map keep over a view of
+/// `turns` turns drawn 900 × 600 px.
+fn points_over(turns: f64) -> usize {
+    let (_, scenario) = shipped("underpowered_basins.toml");
+    let OutputKind::Basins(spec) = &scenario.outputs[0].kind else {
+        panic!("the first output is the basin map");
+    };
+    let model = scenario.build_model();
+    let half = 0.5 * turns * TAU;
+    in_view(
+        model.as_ref(),
+        &[],
+        ((-half, half), spec.omega),
+        (900.0, 600.0),
+        spec.horizon,
+        armsim::deadline::Cancel::never(),
+    )
+    .unwrap()
+    .iter()
+    .map(|s| s.points.len())
+    .sum()
+}
+
+#[test]
+fn a_view_of_many_turns_keeps_what_can_be_drawn() {
+    // Issue 29 item 1: θ = [−1e4, 1e4] kept every 2 ms sample of every copy of every
+    // branch (6 GB). The copies' samples are thinned to what the picture resolves, so the
+    // points kept per turn in view fall as the turns narrow instead of staying ~10⁵.
+    let (few, many) = (points_over(4.0), points_over(1000.0));
+    let (per_few, per_many) = (few as f64 / 4.0, many as f64 / 1000.0);
+    assert!(per_few < 20_000.0, "{per_few} points a turn over 4 turns");
+    assert!(
+        per_many < 0.1 * per_few,
+        "{per_many} points a turn over 1000 turns, {per_few} over 4"
+    );
 }

@@ -8,6 +8,12 @@ use crate::scenario::warning::Quantity;
 
 /// Most arrows along one side of a phase-plane grid.
 pub(crate) const MAX_ARROWS: u32 = 200;
+/// The most turns (2π each) a phase plane's or basin map's θ range may span: every
+/// well, saddle and manifold repeats once a turn, and even at the widest figure
+/// ([`super::MAX_PIXEL_SIDE`] px) more would put them under 2 px apart. Work grows with the
+/// turns in view (the copies of each manifold, the equilibria drawn), so a range past
+/// this (θ = [−1e300, 1e300], say) is refused rather than left to run out of memory.
+pub(crate) const MAX_VIEW_TURNS: f64 = 10_000.0;
 /// Most trajectories on one phase plane.
 pub(crate) const MAX_TRAJECTORIES: usize = 20;
 
@@ -127,6 +133,17 @@ pub(super) fn check_plane(
             [-2.0 * std::f64::consts::PI, 2.0 * std::f64::consts::PI],
         )?,
     )?;
+    let turns = (theta.1 - theta.0) / std::f64::consts::TAU;
+    if turns > MAX_VIEW_TURNS {
+        return fail(
+            "theta",
+            format!(
+                "spans {} turns ({} rad); a plane shows at most {MAX_VIEW_TURNS:.0} turns",
+                crate::numbers::significant(turns),
+                crate::numbers::significant(theta.1 - theta.0),
+            ),
+        );
+    }
     let omega = finite_range("omega", ends("omega", &raw.omega, [-10.0, 10.0])?)?;
     let arrows = match raw.arrows {
         None => (30, 20),
