@@ -63,17 +63,54 @@ fn rows(count: usize, columns: usize) -> usize {
     count.div_ceil(columns.max(1)).max(1)
 }
 
-/// The widths of the labels of each column, px.
-fn column_widths(entries: &[Entry], theme: &Theme, columns: usize) -> Vec<f64> {
-    let rows = rows(entries.len(), columns);
+/// Each entry's label width at `theme`'s text size, px. Measured once per label and size
+/// ([`label_width`]): a legend's column search sizes the legend in every column count, and
+/// shaping 10 000 labels each time made it quadratic in shaping (issue 29 item 3).
+fn label_widths(entries: &[Entry], theme: &Theme) -> Vec<f64> {
     entries
+        .iter()
+        .map(|e| label_width(&e.label, theme.font))
+        .collect()
+}
+
+/// Labels measured so far on this thread, by text size (its bits) and label; emptied when
+/// it holds [`MEASURED`] of them, so it stays small.
+type Measured = std::collections::HashMap<(u64, String), f64>;
+const MEASURED: usize = 1 << 16;
+
+thread_local! {
+    static WIDTHS: std::cell::RefCell<Measured> = std::cell::RefCell::new(Measured::new());
+    /// How many labels this thread has shaped to measure them.
+    #[cfg(test)]
+    static SHAPED: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// `label`'s width at text size `font`, px: [`text::measure`]'s, remembered.
+fn label_width(label: &str, font: f64) -> f64 {
+    let key = (font.to_bits(), label.to_owned());
+    if let Some(width) = WIDTHS.with(|w| w.borrow().get(&key).copied()) {
+        return width;
+    }
+    let width = text::measure(label, font).0;
+    #[cfg(test)]
+    SHAPED.with(|n| n.set(n.get() + 1));
+    WIDTHS.with(|w| {
+        let mut widths = w.borrow_mut();
+        if widths.len() >= MEASURED {
+            widths.clear();
+        }
+        widths.insert(key, width);
+    });
+    width
+}
+
+/// The widths of the labels of each column of `widths` (each label's) in `columns`
+/// columns, px.
+fn column_widths(widths: &[f64], columns: usize) -> Vec<f64> {
+    let rows = rows(widths.len(), columns);
+    widths
         .chunks(rows)
-        .map(|column| {
-            column
-                .iter()
-                .map(|e| text::measure(&e.label, theme.font).0)
-                .fold(0.0, f64::max)
-        })
+        .map(|column| column.iter().copied().fold(0.0, f64::max))
         .collect()
 }
 
@@ -86,25 +123,34 @@ const COLUMN_GAP: f64 = 1.2;
 
 /// A legend's size in `columns` columns, px.
 pub(crate) fn legend_size_in(entries: &[Entry], theme: &Theme, columns: usize) -> (f64, f64) {
+    size_of(&label_widths(entries, theme), theme, columns)
+}
+
+/// The size in `columns` columns of a legend whose labels are `widths` wide, px.
+fn size_of(widths: &[f64], theme: &Theme, columns: usize) -> (f64, f64) {
     let f = theme.font;
     let line = text::line_height(f);
-    let widths = column_widths(entries, theme, columns);
-    let used = widths.len().max(1) as f64;
+    let widths_of_columns = column_widths(widths, columns);
+    let used = widths_of_columns.len().max(1) as f64;
     (
         SPACE * f
-            + widths.iter().map(|w| w + (SWATCH + SPACE) * f).sum::<f64>()
+            + widths_of_columns
+                .iter()
+                .map(|w| w + (SWATCH + SPACE) * f)
+                .sum::<f64>()
             + (used - 1.0) * COLUMN_GAP * f
             + 2.0 * SPACE * f,
-        rows(entries.len(), columns) as f64 * line + 2.0 * SPACE * f,
+        rows(widths.len(), columns) as f64 * line + 2.0 * SPACE * f,
     )
 }
 
 /// The most columns (up to one per entry) in which a legend is at most `width` px wide,
 /// or `None` if even one column is wider.
 pub(crate) fn columns_within(entries: &[Entry], theme: &Theme, width: f64) -> Option<usize> {
+    let widths = label_widths(entries, theme);
     (1..=entries.len().max(1))
         .rev()
-        .find(|&n| legend_size_in(entries, theme, n).0 <= width)
+        .find(|&n| size_of(&widths, theme, n).0 <= width)
         // Columns as filled: 5 entries asked in 4 columns fill 3 of 2 rows.
         .map(|n| entries.len().max(1).div_ceil(rows(entries.len(), n)))
 }
@@ -118,7 +164,8 @@ pub(crate) fn draw_legend_in(
     theme: &Theme,
     columns: usize,
 ) {
-    let (w, h) = legend_size_in(entries, theme, columns);
+    let widths = label_widths(entries, theme);
+    let (w, h) = size_of(&widths, theme, columns);
     canvas.note_legend(entries.iter().map(|e| e.label.as_str()));
     let line = text::line_height(theme.font);
     let box_path = Path::rect(at.0, at.1, at.0 + w, at.1 + h);
@@ -129,7 +176,7 @@ pub(crate) fn draw_legend_in(
         Stroke::round(theme.axis),
     );
     let rows = rows(entries.len(), columns);
-    let widths = column_widths(entries, theme, columns);
+    let widths = column_widths(&widths, columns);
     let mut column_x = at.0 + SPACE * theme.font;
     for (c, column) in entries.chunks(rows).enumerate() {
         let swatch_x = column_x;
@@ -249,6 +296,29 @@ mod tests {
 
     fn theme() -> Theme {
         Theme::for_size((600, 400))
+    }
+
+    #[test]
+    fn the_column_search_shapes_each_label_once() {
+        // Issue 29 item 3: a time series of N joints sized its legend in every column
+        // count, shaping every label each time (4000 joints: 105 s).
+        let entries: Vec<Entry> = (0..3000)
+            .map(|k| Entry {
+                swatch: Swatch::Disc(Color::from(style::EQUILIBRIUM)),
+                label: format!("joint {k}"),
+            })
+            .collect();
+        let theme = theme();
+        let before = SHAPED.with(std::cell::Cell::get);
+        let columns = columns_within(&entries, &theme, 2000.0).unwrap();
+        let plans = plan_outside(&entries, &theme, (0.0, 0.0, 2000.0, 8000.0));
+        let shaped = SHAPED.with(std::cell::Cell::get) - before;
+        assert!(columns > 1 && !plans.is_empty(), "{columns} columns");
+        assert!(
+            shaped <= entries.len(),
+            "{shaped} labels shaped for {}",
+            entries.len()
+        );
     }
 
     #[test]
