@@ -3,7 +3,11 @@
 
 use std::path::Path;
 
+use std::time::Duration;
+
+use crate::deadline::Cancel;
 use crate::message::count;
+use crate::publish::diff::Stopped;
 
 use super::Failure;
 
@@ -13,6 +17,7 @@ pub(super) fn diff_command(
     tolerance: crate::publish::diff::Tolerances,
     report: Option<&Path>,
     markdown: Option<&Path>,
+    timeout: Option<f64>,
 ) -> Result<(), Failure> {
     if let Some(folder) = report {
         crate::publish::diff::report::check_folder(folder)
@@ -24,9 +29,22 @@ pub(super) fn diff_command(
         crate::publish::markdown::check_target(file, &own)
             .map_err(|e| Failure::Invalid(anyhow::anyhow!(e)))?;
     }
-    let mut differences = match crate::publish::diff::compare_folders(baseline, new, tolerance) {
+    let cancel = timeout.map_or(Cancel::never(), |seconds| {
+        Cancel::after(Duration::from_secs_f64(seconds))
+    });
+    let timed_out = || {
+        Failure::Runtime(anyhow::anyhow!(
+            "timed out after {} (--timeout) comparing {} with {}",
+            crate::deadline::seconds(cancel.limit()),
+            baseline.display(),
+            new.display()
+        ))
+    };
+    let compared = crate::publish::diff::compare_folders(baseline, new, tolerance, cancel);
+    let mut differences = match compared {
         Ok(differences) => differences,
-        Err(problems) => {
+        Err(Stopped::TimedOut) => return Err(timed_out()),
+        Err(Stopped::Input(problems)) => {
             for problem in &problems {
                 eprintln!("armsim: {problem}");
             }
@@ -69,6 +87,9 @@ pub(super) fn diff_command(
         .map(|(status, n)| format!("{} {n}", status.name()))
         .collect();
     println!("{}", counts.join(", "));
+    if cancel.is_cancelled() {
+        return Err(timed_out());
+    }
     if let Some(folder) = report {
         crate::publish::diff::report::write_report(
             folder,

@@ -111,6 +111,10 @@ enum Command {
         /// standard output).
         #[arg(long, value_name = "FILE")]
         markdown: Option<PathBuf>,
+        /// Stop after this many seconds of wall-clock time (exit 1, no report written);
+        /// the search for the shortest line diff of a scenario copy also stops at 1 s.
+        #[arg(long, value_name = "SECONDS", value_parser = positive_seconds)]
+        timeout: Option<f64>,
     },
     /// Rebuild DIR/index.html from every manifest in DIR (after copying shards' outputs into
     /// one folder, say).
@@ -275,6 +279,7 @@ pub fn main() -> ExitCode {
             summary_tolerance,
             report,
             markdown,
+            timeout,
         } => diff::diff_command(
             &baseline,
             &new,
@@ -284,6 +289,7 @@ pub fn main() -> ExitCode {
             },
             report.as_deref(),
             markdown.as_deref(),
+            timeout,
         ),
         Command::Gallery { out, markdown } => diff::gallery_command(&out, markdown.as_deref()),
         Command::Check { paths } => check::check_command(&paths),

@@ -7,6 +7,7 @@ mod angles;
 mod apng;
 mod basins;
 mod basins_refined;
+mod bounded;
 mod browser;
 mod ci;
 mod cli;

@@ -26,16 +26,20 @@ pub fn change(a: Option<&Artifact>, b: Option<&Artifact>) -> Option<String> {
     Some(format!("legend: {}", words.join("; ")))
 }
 
-/// The entries of `one`, in order, that `other` does not have as many times.
+/// The entries of `one`, in order, that `other` does not have as many times. Counted by
+/// label, so 60 000 labels a side take milliseconds (a search per label took 30 s).
 fn missing_from<'a>(one: &'a [String], other: &[String]) -> Vec<&'a String> {
-    let mut left: Vec<&String> = other.iter().collect();
+    let mut left: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+    for label in other {
+        *left.entry(label).or_default() += 1;
+    }
     one.iter()
-        .filter(|label| match left.iter().position(|l| l == label) {
-            Some(k) => {
-                left.remove(k);
+        .filter(|label| match left.get_mut(label.as_str()) {
+            Some(n) if *n > 0 => {
+                *n -= 1;
                 false
             }
-            None => true,
+            _ => true,
         })
         .collect()
 }

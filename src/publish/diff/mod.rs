@@ -24,6 +24,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::deadline::Cancel;
 use crate::publish::manifest::{Artifact, ArtifactKind, read_folder};
 use crate::publish::output::sha256;
 use compare::{Comparison, Side};
@@ -269,28 +270,47 @@ pub struct InputError(pub String);
 /// Compares every artifact of the manifests of `baseline` and `new`, matched by path, in
 /// path order, holding each folder's lock shared so that no render rewrites its manifests
 /// or deletes its files meanwhile. Problems with the input are all returned, one line each.
+/// `cancel` stops the comparison between files (`Err(Stopped::TimedOut)`), and bounds the
+/// search for the shortest line diff of a scenario copy ([`text::unified`]).
 pub fn compare_folders(
     baseline: &Path,
     new: &Path,
     tolerance: Tolerances,
-) -> Result<Vec<Difference>, Vec<InputError>> {
+    cancel: Cancel,
+) -> Result<Vec<Difference>, Stopped> {
     let lock = |folder: &Path| {
-        crate::publish::lock::folder_shared(folder).map_err(|e| vec![InputError(e.to_string())])
+        crate::publish::lock::folder_shared(folder)
+            .map_err(|e| Stopped::Input(vec![InputError(e.to_string())]))
     };
     let _locks = (lock(baseline)?, lock(new)?);
-    compare_unlocked(baseline, new, tolerance)
+    compare_unlocked(baseline, new, tolerance, cancel)
+}
+
+/// Why [`compare_folders`] gave no differences.
+#[derive(Debug)]
+pub enum Stopped {
+    /// Problems with the input, one line each.
+    Input(Vec<InputError>),
+    /// The time limit ran out.
+    TimedOut,
 }
 
 fn compare_unlocked(
     baseline: &Path,
     new: &Path,
     tolerance: Tolerances,
-) -> Result<Vec<Difference>, Vec<InputError>> {
+    cancel: Cancel,
+) -> Result<Vec<Difference>, Stopped> {
     let entries = |folder: &Path| read_folder(folder).map_err(|e| InputError(e.to_string()));
     let (a, b) = match (entries(baseline), entries(new)) {
         (Ok(a), Ok(b)) => (a, b),
-        (a, b) => return Err(dedup(a.err().into_iter().chain(b.err()).collect())),
+        (a, b) => {
+            return Err(Stopped::Input(dedup(
+                a.err().into_iter().chain(b.err()).collect(),
+            )));
+        }
     };
+    let until = text::search_until(cancel);
     // Every path of either folder, in path order, with its entry on each side.
     let mut paths: BTreeMap<&str, (Option<&Artifact>, Option<&Artifact>)> = BTreeMap::new();
     for entry in &a {
@@ -302,8 +322,14 @@ fn compare_unlocked(
     let paths: Vec<_> = paths.into_iter().collect();
     let results: Vec<Result<Difference, InputError>> = paths
         .par_iter()
-        .map(|(path, (a, b))| compare_one(path, baseline, new, *a, *b, tolerance))
+        .map(|(path, (a, b))| {
+            cancel.check().map_err(|_| InputError("timed out".into()))?;
+            compare_one(path, [baseline, new], [*a, *b], tolerance, until)
+        })
         .collect();
+    if cancel.is_cancelled() {
+        return Err(Stopped::TimedOut);
+    }
     let mut differences = Vec::new();
     let mut problems = Vec::new();
     for result in results {
@@ -315,7 +341,7 @@ fn compare_unlocked(
     if problems.is_empty() {
         Ok(differences)
     } else {
-        Err(dedup(problems))
+        Err(Stopped::Input(dedup(problems)))
     }
 }
 
@@ -345,11 +371,10 @@ pub fn read(folder: &Path, path: &str) -> Result<Vec<u8>, InputError> {
 /// Compares the files at `path` of the two folders (`a`, `b`: their manifest entries).
 fn compare_one(
     path: &str,
-    baseline: &Path,
-    new: &Path,
-    a: Option<&Artifact>,
-    b: Option<&Artifact>,
+    [baseline, new]: [&Path; 2],
+    [a, b]: [Option<&Artifact>; 2],
     tolerance: Tolerances,
+    until: std::time::Instant,
 ) -> Result<Difference, InputError> {
     let bytes_a = a.map(|_| read(baseline, path)).transpose()?;
     let bytes_b = b.map(|_| read(new, path)).transpose()?;
@@ -389,7 +414,7 @@ fn compare_one(
     let bytes = [bytes_a.as_slice(), bytes_b.as_slice()];
     let (status, detail) = match difference.content {
         Content::Json => compare_values(bytes, tolerance.summary).unwrap_or_else(by_bytes),
-        Content::ScenarioText => (Status::Changed, compare_text(path, bytes)),
+        Content::ScenarioText => (Status::Changed, compare_text(path, bytes, until)),
         Content::Still | Content::Animation(_) | Content::Video => {
             let folders = [baseline, new];
             compare_pixels(path, difference.content, folders, [a, b], bytes, tolerance)?
@@ -441,7 +466,19 @@ fn compare_values(bytes: [&[u8]; 2], tolerance: f64) -> Option<(Status, Detail)>
 }
 
 /// The two scenario copies at `path`, line by line.
-fn compare_text(path: &str, bytes: [&[u8]; 2]) -> Detail {
+fn compare_text(path: &str, bytes: [&[u8]; 2], until: std::time::Instant) -> Detail {
+    // No scenario is longer (check refuses it); a copy that is was not written by armsim,
+    // and diffing it line by line could take minutes and gigabytes.
+    let most = crate::scenario::MAX_FILE_BYTES;
+    if bytes.iter().any(|b| b.len() as u64 > most) {
+        return Detail::Text {
+            reason: format!(
+                "the scenario changed (a copy over {} MiB: not compared line by line)",
+                most >> 20
+            ),
+            unified: None,
+        };
+    }
     let text = |bytes: &[u8]| String::from_utf8_lossy(bytes).into_owned();
     let name = |side: &str| format!("{side}/{path}");
     let unified = text::unified(
@@ -449,6 +486,7 @@ fn compare_text(path: &str, bytes: [&[u8]; 2]) -> Detail {
         &text(bytes[1]),
         &name("baseline"),
         &name("new"),
+        until,
     );
     let reason = if unified.is_some() {
         "the scenario changed".into()

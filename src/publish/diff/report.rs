@@ -224,25 +224,36 @@ pub(crate) fn input_change(text_diff: &str) -> Option<String> {
     fn key(line: &str) -> Option<(&str, &str)> {
         line.split_once('=').map(|(k, v)| (k.trim(), v.trim()))
     }
+    // Each removed `key = value` pairs with the first added line of the same key not yet
+    // paired (queues by key: a search per line took 140 s for 80 000 lines).
+    let mut by_key: std::collections::HashMap<&str, std::collections::VecDeque<usize>> =
+        std::collections::HashMap::new();
+    for (i, new) in added.iter().enumerate() {
+        if let Some((k, _)) = key(new) {
+            by_key.entry(k).or_default().push_back(i);
+        }
+    }
+    let mut paired = vec![false; added.len()];
     let mut changes: Vec<String> = Vec::new();
-    let mut unpaired_added: Vec<&str> = added.clone();
     for old in &removed {
-        let partner = key(old).and_then(|(k, _)| {
-            unpaired_added
-                .iter()
-                .position(|new| key(new).is_some_and(|(k2, _)| k2 == k))
-        });
+        let partner = key(old).and_then(|(k, _)| by_key.get_mut(k)?.pop_front());
         match partner {
             Some(i) => {
-                let new = unpaired_added.remove(i);
+                paired[i] = true;
                 let (k, a) = key(old).unwrap_or_default();
-                let b = key(new).map(|(_, v)| v).unwrap_or_default();
+                let b = key(added[i]).map(|(_, v)| v).unwrap_or_default();
                 changes.push(format!("{k} = {a} → {b}"));
             }
             None => changes.push(format!("−{old}")),
         }
     }
-    changes.extend(unpaired_added.iter().map(|new| format!("+{new}")));
+    changes.extend(
+        added
+            .iter()
+            .zip(&paired)
+            .filter(|(_, paired)| !**paired)
+            .map(|(new, _)| format!("+{new}")),
+    );
     if changes.is_empty() {
         return None;
     }

@@ -1,20 +1,42 @@
 //! A unified diff of two texts (`diff -u`'s format, 3 lines of context), for the
 //! `scenario.toml` copies two renders kept: what the input changed.
 //!
-//! Lines are matched by `similar`'s Myers diff (a shortest edit script, O((n+m)·d) time,
-//! no size cap); the hunks are written here so that the text reads as GNU `diff -u`'s.
+//! Lines are matched by `similar`'s Myers diff (a shortest edit script, O((n+m)·d) time);
+//! the hunks are written here so that the text reads as GNU `diff -u`'s. The search for
+//! the shortest script stops at a deadline ([`search_until`]: [`SEARCH`] or the
+//! `--timeout`, whichever comes first), and `similar` then finishes with a longer but
+//! still exact script, so that two scenario copies of 80 000 changed lines are a diff in
+//! a second, not in minutes.
 
 use similar::{Algorithm, ChangeTag, DiffOp};
 
 /// Lines of context around each change.
 const CONTEXT: usize = 3;
 
+/// The longest a search for the shortest line diff may take.
+pub const SEARCH: std::time::Duration = std::time::Duration::from_secs(1);
+
+/// When the search for the shortest line diffs of a comparison starting now stops: after
+/// [`SEARCH`], or at `cancel`'s deadline if that comes first.
+pub fn search_until(cancel: crate::deadline::Cancel) -> std::time::Instant {
+    let budget = std::time::Instant::now() + SEARCH;
+    cancel
+        .deadline()
+        .map_or(budget, |deadline| deadline.at.min(budget))
+}
+
 /// The unified diff of `old` to `new`, headed `--- {old_name}` / `+++ {new_name}`; `None`
-/// when the texts have the same lines.
-pub fn unified(old: &str, new: &str, old_name: &str, new_name: &str) -> Option<String> {
+/// when the texts have the same lines. The shortest diff is searched for until `until`.
+pub fn unified(
+    old: &str,
+    new: &str,
+    old_name: &str,
+    new_name: &str,
+    until: std::time::Instant,
+) -> Option<String> {
     let a: Vec<&str> = old.lines().collect();
     let b: Vec<&str> = new.lines().collect();
-    let operations = similar::capture_diff_slices(Algorithm::Myers, &a, &b);
+    let operations = similar::capture_diff_slices_deadline(Algorithm::Myers, &a, &b, Some(until));
     if operations
         .iter()
         .all(|operation| matches!(operation, DiffOp::Equal { .. }))
@@ -69,6 +91,29 @@ fn range(lines: std::ops::Range<usize>) -> String {
 mod tests {
     use super::*;
 
+    fn later() -> std::time::Instant {
+        std::time::Instant::now() + SEARCH
+    }
+
+    #[test]
+    fn a_search_cut_short_still_gives_an_exact_diff() {
+        // Issue 29 item 4: 80 000 changed lines took 140 s. With no time to search, the
+        // script is longer than the shortest but still turns old into new.
+        let old: String = (0..80_000).map(|i| format!("a{i} = {i}\n")).collect();
+        let new: String = (0..80_000).map(|i| format!("a{i} = {}\n", i + 1)).collect();
+        let diff = unified(&old, &new, "a", "b", std::time::Instant::now()).unwrap();
+        let (mut rebuilt, mut removed) = (Vec::new(), Vec::new());
+        for line in diff.lines().skip(2).filter(|l| !l.starts_with("@@")) {
+            match line.split_at(1) {
+                ("+" | " ", rest) => rebuilt.push(rest),
+                ("-", rest) => removed.push(rest),
+                _ => panic!("{line}"),
+            }
+        }
+        assert_eq!(rebuilt, new.lines().collect::<Vec<_>>());
+        assert_eq!(removed.len(), 80_000);
+    }
+
     #[test]
     fn one_changed_line_reads_as_diff_u_writes_it() {
         let old = "a\nb\nc\nd\ntorque = 4.0\ne\nf\ng\nh\n";
@@ -76,8 +121,11 @@ mod tests {
         // The hunk GNU diff -u prints for these two files.
         let expected = "--- old\n+++ new\n@@ -2,7 +2,7 @@\n b\n c\n d\n-torque = 4.0\n\
                         +torque = 4.5\n e\n f\n g\n";
-        assert_eq!(unified(old, new, "old", "new").as_deref(), Some(expected));
-        assert_eq!(unified(old, old, "old", "new"), None);
+        assert_eq!(
+            unified(old, new, "old", "new", later()).as_deref(),
+            Some(expected)
+        );
+        assert_eq!(unified(old, old, "old", "new", later()), None);
     }
 
     #[test]
@@ -90,7 +138,7 @@ mod tests {
                 i => format!("{i}\n"),
             })
             .collect();
-        let diff = unified(&old, &new, "a", "b").unwrap();
+        let diff = unified(&old, &new, "a", "b", later()).unwrap();
         assert_eq!(diff.matches("@@ ").count(), 2, "{diff}");
         assert!(
             diff.contains("@@ -1,5 +1,5 @@\n 1\n-2\n+two\n 3\n"),
@@ -101,7 +149,7 @@ mod tests {
             "{diff}"
         );
         // Everything added to an empty file: GNU diff writes -0,0.
-        let all = unified("", "x\ny\n", "a", "b").unwrap();
+        let all = unified("", "x\ny\n", "a", "b", later()).unwrap();
         assert!(all.contains("@@ -0,0 +1,2 @@\n+x\n+y\n"), "{all}");
     }
 }

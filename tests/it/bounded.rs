@@ -1,0 +1,53 @@
+//! Work bounded by what is drawn and by the clock (issue 29 items 1–5): each case from the
+//! input that ran away, checked by what the command says and writes, never by how long
+//! it took (the timings are in the issue's notes).
+
+use crate::common;
+
+use common::armsim;
+use predicates::prelude::*;
+
+const TINY: &str = "duration = 0.2\n[[joints]]\nlength = 1.0\nmass = 1.0\n\
+                    [[outputs]]\nkind = \"timeseries\"\nfile = \"s.png\"\nsize = [240, 180]\n";
+
+#[test]
+fn diff_takes_a_timeout_and_writes_no_report_past_it() {
+    let dir = tempfile::tempdir().unwrap();
+    for (side, torque) in [("a", "0.0"), ("b", "0.5")] {
+        let input = dir.path().join(side);
+        std::fs::create_dir(&input).unwrap();
+        let text = TINY.replace("mass = 1.0", &format!("mass = 1.0\ntorque = {torque}"));
+        std::fs::write(input.join("s.toml"), text).unwrap();
+        armsim()
+            .args(["render", "--quiet", "--out"])
+            .arg(dir.path().join(format!("out_{side}")))
+            .arg(input.join("s.toml"))
+            .assert()
+            .success();
+    }
+    // Without a limit the two folders compare: the torque changed.
+    armsim()
+        .arg("diff")
+        .arg(dir.path().join("out_a"))
+        .arg(dir.path().join("out_b"))
+        .assert()
+        .code(1)
+        .stdout(
+            predicates::str::contains("torque = 0.0 → 0.5")
+                .or(predicates::str::contains("changed")),
+        );
+    let report = dir.path().join("report");
+    let run = armsim()
+        .arg("diff")
+        .arg(dir.path().join("out_a"))
+        .arg(dir.path().join("out_b"))
+        .arg("--report")
+        .arg(&report)
+        .args(["--timeout", "0.000001"])
+        .assert()
+        .code(1);
+    let stderr = String::from_utf8_lossy(&run.get_output().stderr).into_owned();
+    assert!(stderr.contains("timed out after"), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(!report.exists(), "a report was written past the time limit");
+}
