@@ -5,7 +5,6 @@
 use crate::common;
 
 use common::armsim;
-use predicates::prelude::*;
 
 const TINY: &str = "duration = 0.2\n[[joints]]\nlength = 1.0\nmass = 1.0\n\
                     [[outputs]]\nkind = \"timeseries\"\nfile = \"s.png\"\nsize = [240, 180]\n";
@@ -32,10 +31,7 @@ fn diff_takes_a_timeout_and_writes_no_report_past_it() {
         .arg(dir.path().join("out_b"))
         .assert()
         .code(1)
-        .stdout(
-            predicates::str::contains("torque = 0.0 → 0.5")
-                .or(predicates::str::contains("changed")),
-        );
+        .stdout(predicates::str::contains("-torque = 0.0\n+torque = 0.5"));
     let report = dir.path().join("report");
     let run = armsim()
         .arg("diff")
