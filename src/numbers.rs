@@ -45,6 +45,19 @@ pub fn significant(v: f64) -> String {
     trimmed(fixed(round_to(v, decimals as i32), decimals))
 }
 
+/// `v` (> 0) rounded up to 4 significant digits, for a bound a message asks for ("set
+/// speed >= 0.00001526"): at least `v`, and as short as a person would type it.
+pub fn up_to_significant(v: f64) -> f64 {
+    if !(v.is_finite() && v > 0.0) {
+        return v;
+    }
+    let step = 10f64.powi(v.log10().floor() as i32 - 3);
+    let up = (v / step).ceil() * step;
+    // `step` is not exact in binary: the shortest decimal of `up` may read a hair low.
+    let printed: f64 = format!("{:.*e}", 3, up).parse().unwrap_or(up);
+    if printed >= v { printed } else { up }
+}
+
 /// The interval [`low`, `high`] as "9.7–9.8" (an en dash): both ends with the fewest
 /// decimals (at most 12) that write each of them to a millionth of `high − low`, so a
 /// bracket of a step 0.01 wide reads "15.69–15.70" and one of 0.25 "9.75–10.00".
@@ -124,6 +137,16 @@ mod tests {
     }
 
     use super::*;
+
+    #[test]
+    fn bounds_round_up_to_four_digits() {
+        assert_eq!(up_to_significant(1.525_878_9e-5), 1.526e-5);
+        assert_eq!(up_to_significant(30.0), 30.0);
+        assert_eq!(up_to_significant(0.123_41), 0.1235);
+        for v in [1.000_01, 7.777_777e8, 3.3e-7, 655.351] {
+            assert!(up_to_significant(v) >= v, "{v}");
+        }
+    }
 
     #[test]
     fn significant_keeps_four_digits_and_writes_powers_of_ten() {

@@ -8,6 +8,13 @@ pub(crate) const MIN_FRAME_DELAY: f64 = 0.02;
 /// Browsers show an APNG frame of 10 ms or less for 100 ms, as they do GIF frames: an APNG
 /// frame lasts more (120 fps is 8.3 ms, so `every = 2` there; 60 fps plays).
 pub(crate) const MIN_APNG_FRAME_DELAY: f64 = 0.0105;
+/// The longest GIF frame, s: a delay is a 16-bit count of centiseconds.
+pub(crate) const MAX_GIF_FRAME: f64 = 655.35;
+/// The longest APNG frame, s: `delay_num / delay_den` with both 16-bit.
+pub(crate) const MAX_APNG_FRAME: f64 = 65_535.0;
+/// The longest MP4, s: durations are 32-bit counts of 90 kHz ticks where the frame rate
+/// has no exact timescale.
+pub(crate) const MAX_MP4_SECONDS: f64 = u32::MAX as f64 / 90_000.0;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Animation {
@@ -99,7 +106,7 @@ pub(super) fn check(
         return fail(
             "every",
             format!(
-                "frames would last {:.1} ms; browsers show APNG frames of 10 ms or less for 100 ms, so set every >= {needed}",
+                "frames would last {:.2} ms; browsers show APNG frames under 10.5 ms for 100 ms, so set every >= {needed}",
                 1000.0 * delay
             ),
         );
@@ -122,6 +129,35 @@ pub(super) fn check(
             format!(
                 "frames would last {:.1} ms; GIF viewers slow down frames shorter than 20 ms, so set every >= {needed}",
                 1000.0 * delay
+            ),
+        );
+    }
+    // The longest a frame can be stored: GIF counts 10 ms in 16 bits, APNG whole seconds in
+    // 16 bits; MP4 counts 90 kHz ticks in 32 bits (the whole video, to be safe). A longer
+    // frame was silently cut (speed = 1e-5: the manifest said 50 000 s, the frames 10 486 s).
+    let (longest, played, stored) = match format {
+        Format::Gif => (MAX_GIF_FRAME, delay, "a GIF frame lasts at most 655.35 s"),
+        Format::Png => (MAX_APNG_FRAME, delay, "an APNG frame lasts at most 65535 s"),
+        // Checked above: an animation is one of those three.
+        Format::Mp4 | Format::Svg | Format::Pdf => (
+            MAX_MP4_SECONDS,
+            context.duration / speed,
+            "an MP4 plays at most 47721 s (13.3 h)",
+        ),
+    };
+    if played > longest {
+        let needed = played / longest * speed;
+        let what = if format == Format::Mp4 {
+            "the video would play"
+        } else {
+            "frames would last"
+        };
+        return fail(
+            "speed",
+            format!(
+                "{what} {} s; {stored}, so set speed >= {}",
+                crate::numbers::significant(played),
+                crate::numbers::up_to_significant(needed)
             ),
         );
     }
