@@ -48,9 +48,15 @@ pub(crate) fn is_manifest_name(name: &str) -> bool {
     number(k) && number(n)
 }
 
+/// The longest name (bytes) of a file or folder armsim writes: a file system's 255 less
+/// the 13 that `diff --report`'s pictures add (`<name>.baseline.png`) and the 13 that the
+/// temporary name each file is written under adds to that (`.<…>.XXXXXX.part`).
+pub const MAX_NAME_BYTES: usize = 255 - 13 - 13;
+
 /// Why `part` cannot be one component of a path inside an output folder, if it cannot:
-/// empty, `.` or `..`, a `/` or `\` in it (a separator here or on Windows), or a control
-/// character (a line break in a name breaks every one-line message and table row).
+/// empty, `.` or `..`, a `/` or `\` in it (a separator here or on Windows), a control
+/// character (a line break in a name breaks every one-line message and table row), or
+/// longer than [`MAX_NAME_BYTES`].
 pub fn component_problem(part: &str) -> Option<&'static str> {
     if part.is_empty() {
         Some("has an empty component")
@@ -62,6 +68,11 @@ pub fn component_problem(part: &str) -> Option<&'static str> {
         Some("has a backslash (armsim paths are separated by `/`)")
     } else if part.chars().any(char::is_control) {
         Some("has a control character (a line break, a tab, …)")
+    } else if part.len() > MAX_NAME_BYTES {
+        Some(
+            "has a name longer than 229 bytes (file systems hold 255; diff --report's \
+             `<name>.baseline.png` adds 13 and a temporary `.<…>.XXXXXX.part` 13 more)",
+        )
     } else {
         None
     }

@@ -47,3 +47,39 @@ fn diff_takes_a_timeout_and_writes_no_report_past_it() {
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
     assert!(!report.exists(), "a report was written past the time limit");
 }
+
+#[test]
+fn the_longest_name_check_takes_renders_and_reports() {
+    // Issue 29 item 8: names of 243–255 bytes passed check and failed at render (the
+    // temporary name is 13 bytes longer); 230–242 rendered and failed in diff --report.
+    let dir = tempfile::tempdir().unwrap();
+    let name = format!("{}.png", "n".repeat(armsim::names::MAX_NAME_BYTES - 4));
+    for (side, torque) in [("a", "0.0"), ("b", "0.5")] {
+        let input = dir.path().join(side);
+        std::fs::create_dir(&input).unwrap();
+        let text = TINY
+            .replace("s.png", &name)
+            .replace("mass = 1.0", &format!("mass = 1.0\ntorque = {torque}"));
+        std::fs::write(input.join("s.toml"), text).unwrap();
+        armsim()
+            .args(["render", "--quiet", "--out"])
+            .arg(dir.path().join(format!("out_{side}")))
+            .arg(input.join("s.toml"))
+            .assert()
+            .success();
+    }
+    let report = dir.path().join("report");
+    armsim()
+        .arg("diff")
+        .arg(dir.path().join("out_a"))
+        .arg(dir.path().join("out_b"))
+        .arg("--report")
+        .arg(&report)
+        .assert()
+        .code(1);
+    let picture = report
+        .join("images")
+        .join("s")
+        .join(format!("{name}.baseline.png"));
+    assert!(picture.is_file(), "no {}", picture.display());
+}
