@@ -44,9 +44,14 @@ impl<T: Copy> Rect<T> {
         (self.left, self.top, self.right, self.bottom)
     }
 
-    /// The rectangle of `(left, top, right, bottom)`.
-    pub(crate) fn from_sides((left, top, right, bottom): (T, T, T, T)) -> Self {
-        Self::new(left, top, right, bottom)
+    /// Each side through `f` (left, top, right, bottom in turn).
+    pub fn map<U>(self, mut f: impl FnMut(T) -> U) -> Rect<U> {
+        Rect {
+            left: f(self.left),
+            top: f(self.top),
+            right: f(self.right),
+            bottom: f(self.bottom),
+        }
     }
 }
 
@@ -96,6 +101,37 @@ impl Rect<f64> {
             self.top + by,
             self.right - by,
             self.bottom - by,
+        )
+    }
+
+    /// The rectangle both hold: the inner of each pair of sides (inverted when they do not
+    /// meet).
+    pub fn intersection(&self, other: &Self) -> Self {
+        Self::new(
+            self.left.max(other.left),
+            self.top.max(other.top),
+            self.right.min(other.right),
+            self.bottom.min(other.bottom),
+        )
+    }
+
+    /// Moved by `dx` across and `dy` down.
+    pub fn moved(&self, dx: f64, dy: f64) -> Self {
+        Self::new(
+            self.left + dx,
+            self.top + dy,
+            self.right + dx,
+            self.bottom + dy,
+        )
+    }
+
+    /// Every side times `factor` (logical to device px at a scale).
+    pub fn scaled(&self, factor: f64) -> Self {
+        Self::new(
+            self.left * factor,
+            self.top * factor,
+            self.right * factor,
+            self.bottom * factor,
         )
     }
 
@@ -152,7 +188,7 @@ mod tests {
         assert!(r.contains(Point::new(10.0, 70.0)));
         assert!(!r.contains(Point::new(9.9, 30.0)));
         assert_eq!(r.inset(5.0), Rect::new(15.0, 25.0, 105.0, 65.0));
-        assert_eq!(Rect::from_sides(r.sides()), r);
+        assert_eq!(r.sides(), (10.0, 20.0, 110.0, 70.0));
         assert_eq!(Rect::<u32>::new(1, 2, 5, 9).height(), 7);
         assert_eq!(pixel_side(350.39, 3.0), 1051);
         assert_eq!(pixel_side(0.1, 1.0), 1);

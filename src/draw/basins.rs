@@ -2,7 +2,7 @@
 //! direction it turns, or unsettled), the separatrices that bound the basins, and chosen
 //! trajectories on top.
 
-use super::axes::{self, AxesSpec, Frame, Rect};
+use super::axes::{self, AxesSpec, Frame};
 use super::canvas::Canvas;
 use super::legend::{self, Entry, Ink, Placed, Placer, Rule, Swatch};
 use super::phase::{angle_unit, draw_equilibrium, draw_separatrices, separatrix_entries, simplify};
@@ -12,6 +12,7 @@ use super::{DrawError, dotted};
 use crate::analysis::basins::{Attractor, BasinMap, RefinedMap};
 use crate::analysis::phase::PhaseCurve;
 use crate::analysis::separatrix::Separatrix;
+use crate::geometry::Rect;
 use crate::scenario::Legend;
 
 /// How a basin map is drawn besides its data.
@@ -144,7 +145,7 @@ pub fn plot_rect(
         .placed
         .frames
         .first()
-        .map_or((0.0, 0.0, 0.0, 0.0), |frame| frame.plot)
+        .map_or(Rect::default(), |frame| frame.plot)
 }
 
 fn lay_out(
@@ -292,8 +293,7 @@ pub fn draw_basins(
         canvas.leave_out("legend");
     }
     frame.draw_under(canvas, &theme)?;
-    let (l, t, r, b) = frame.plot;
-    canvas.clip(Some((l, t, r, b)));
+    canvas.clip(Some(frame.plot));
     match refined {
         Some(refined) => draw_pixels(canvas, refined, frame),
         None => draw_cells(canvas, map, frame, common),
@@ -366,7 +366,11 @@ fn draw_pixels(canvas: &Canvas, refined: &RefinedMap, frame: &Frame) {
     let grid = &refined.grid;
     let (left, top) = frame.to_px((grid.theta.0, grid.omega.0));
     let (right, bottom) = frame.to_px((grid.theta.1, grid.omega.1));
-    canvas.image((left, top, right, bottom), grid.size, picture(refined));
+    canvas.image(
+        Rect::new(left, top, right, bottom),
+        grid.size,
+        picture(refined),
+    );
 }
 
 /// The RGB pixels of `refined`, row by row from the top: a pixel inside a region in its
@@ -412,7 +416,7 @@ fn draw_cells(canvas: &Canvas, map: &BasinMap, frame: &Frame, common: Attractor)
     let x = |i: u32| t0 + (t1 - t0) * f64::from(i) / f64::from(columns);
     let y = |j: u32| w0 + (w1 - w0) * f64::from(j) / f64::from(rows);
     // `common` fills the whole plot first; only the other fates are drawn as cells.
-    let (l, t, r, b) = frame.plot;
+    let (l, t, r, b) = frame.plot.sides();
     canvas.fill(Path::rect(l, t, r, b), attractor_color(common));
     for j in 0..rows {
         let row = &map.fates[(j * columns) as usize..((j + 1) * columns) as usize];

@@ -19,9 +19,11 @@ use plotters_backend::{
     text_anchor::{HPos, VPos},
 };
 
-use super::scene::{Cap, Color, Item, Path, Point, Rect, Scene, Stroke};
+use super::scene::{Cap, Color, Item, Path, Point, Scene, Stroke};
 use super::style::Theme;
 use super::text::{self, Align, Baseline};
+
+use crate::geometry::Rect;
 
 /// Plotters backend units per logical pixel.
 pub const SUB: f64 = 16.0;
@@ -171,15 +173,15 @@ impl Canvas {
 
     /// Fills the rectangle (left, top, right, bottom) px with a vertical gradient through
     /// `stops` (fraction from the bottom, colour).
-    pub fn gradient(&self, rect: (f64, f64, f64, f64), stops: Vec<(f64, Color)>) {
-        if !stops.is_empty() && rect.2 > rect.0 && rect.3 > rect.1 {
+    pub fn gradient(&self, rect: Rect, stops: Vec<(f64, Color)>) {
+        if !stops.is_empty() && rect.right > rect.left && rect.bottom > rect.top {
             self.push(Item::Gradient { rect, stops });
         }
     }
 
     /// Draws a picture of `size` (width, height) pixels, RGB row by row from the top,
     /// over the rectangle (left, top, right, bottom) px.
-    pub fn image(&self, rect: (f64, f64, f64, f64), size: (u32, u32), rgb: Vec<u8>) {
+    pub fn image(&self, rect: Rect, size: (u32, u32), rgb: Vec<u8>) {
         let (width, height) = size;
         if width > 0 && height > 0 && rgb.len() == 3 * width as usize * height as usize {
             self.push(Item::Image {
@@ -200,7 +202,7 @@ impl Canvas {
     }
 
     /// Clips what follows to (left, top, right, bottom) px, or stops clipping.
-    pub fn clip(&self, rect: Option<(f64, f64, f64, f64)>) {
+    pub fn clip(&self, rect: Option<Rect>) {
         self.push(Item::Clip(rect));
     }
 

@@ -13,7 +13,9 @@ use super::scene::{Cap, Color, Path, Stroke};
 use super::style::{self, Theme};
 use super::text::{self, Align, Baseline};
 use super::ticks;
+
 pub use super::viridis::{viridis, viridis_stops};
+use crate::geometry::Rect;
 
 /// A vertical colour bar of the arrows' magnitude, right of the plot.
 #[derive(Clone)]
@@ -72,11 +74,11 @@ impl ColourBar {
 
     /// Draws the bar with its left edge at `left` px, as tall as the plot of `frame`.
     pub(super) fn draw(&self, canvas: &Canvas, frame: &Frame, left: f64, theme: &Theme) {
-        let (_, top, _, bottom) = frame.plot;
+        let Rect { top, bottom, .. } = frame.plot;
         let right = left + self.bar;
         // One continuous gradient through viridis' stops: per pixel in a PNG, one shading
         // in a PDF, one linearGradient in an SVG (no bands).
-        canvas.gradient((left, top, right, bottom), viridis_stops());
+        canvas.gradient(Rect::new(left, top, right, bottom), viridis_stops());
         let ink: Color = style::INK.into();
         canvas.stroke_snapped(
             Path::rect(left, top, right, bottom),

@@ -5,7 +5,7 @@
 //! Logical pixels are the figure's `size`; an output's `scale` multiplies them only when
 //! the scene is turned into pixels or page units, so every length scales together.
 
-use crate::geometry::Rect as Sides;
+use crate::geometry::Rect;
 
 /// A colour with straight (not premultiplied) alpha.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -276,7 +276,7 @@ pub enum Item {
     /// through `stops` (fraction from the bottom edge, 0 to 1, and colour), as a colour
     /// bar: per pixel in a PNG, one shading in a PDF, a `linearGradient` in an SVG.
     Gradient {
-        rect: (f64, f64, f64, f64),
+        rect: Rect,
         stops: Vec<(f64, Color)>,
     },
     Text(TextRun),
@@ -285,14 +285,14 @@ pub enum Item {
     /// square: blitted pixel for pixel in a PNG whose device pixels it lines up with, an
     /// `<image>` that viewers do not smooth in an SVG, an image XObject in a PDF.
     Image {
-        rect: (f64, f64, f64, f64),
+        rect: Rect,
         width: u32,
         height: u32,
         rgb: Vec<u8>,
     },
     /// Items after this are clipped to the rectangle (left, top, right, bottom), px, or no
     /// longer clipped for `None`.
-    Clip(Option<(f64, f64, f64, f64)>),
+    Clip(Option<Rect>),
 }
 
 /// A figure: its logical size (px) and what is drawn on it, first to last.
@@ -321,9 +321,6 @@ impl Scene {
     }
 }
 
-/// A rectangle (left, top, right, bottom), px.
-pub type Rect = (f64, f64, f64, f64);
-
 impl Path {
     /// The same path moved by `(dx, dy)` px.
     pub fn moved(&self, (dx, dy): Point) -> Path {
@@ -346,29 +343,13 @@ impl Path {
 
 /// The rectangle both hold; an empty one well off the page when they do not meet (a
 /// zero-area clip would clip nothing in some encoders).
-fn intersect(a: Sides, b: Sides) -> Sides {
-    let both = Sides::new(
-        a.left.max(b.left),
-        a.top.max(b.top),
-        a.right.min(b.right),
-        a.bottom.min(b.bottom),
-    );
+fn intersect(a: Rect, b: Rect) -> Rect {
+    let both = a.intersection(&b);
     if both.right > both.left && both.bottom > both.top {
         both
     } else {
-        Sides::new(-2.0, -2.0, -1.0, -1.0)
+        Rect::new(-2.0, -2.0, -1.0, -1.0)
     }
-}
-
-/// The item rectangle `rect` moved by `(dx, dy)` px.
-fn moved(rect: Rect, (dx, dy): Point) -> Sides {
-    let rect = Sides::from_sides(rect);
-    Sides::new(
-        rect.left + dx,
-        rect.top + dy,
-        rect.right + dx,
-        rect.bottom + dy,
-    )
 }
 
 impl Scene {
@@ -390,14 +371,13 @@ impl Scene {
     pub fn place(&mut self, other: Scene, offset: Point) {
         let (dx, dy) = offset;
         let outer = self.clip();
-        let own = Sides::new(dx, dy, dx + other.width, dy + other.height);
-        let within = |rect: Sides| {
+        let own = Rect::new(dx, dy, dx + other.width, dy + other.height);
+        let within = |rect: Rect| {
             let inside = intersect(rect, own);
             match outer {
-                Some(outer) => intersect(inside, Sides::from_sides(outer)),
+                Some(outer) => intersect(inside, outer),
                 None => inside,
             }
-            .sides()
         };
         self.items.push(Item::Clip(Some(within(own))));
         self.legend.extend(other.legend);
@@ -419,7 +399,7 @@ impl Scene {
                     snap,
                 },
                 Item::Gradient { rect, stops } => Item::Gradient {
-                    rect: moved(rect, offset).sides(),
+                    rect: rect.moved(dx, dy),
                     stops,
                 },
                 Item::Image {
@@ -428,7 +408,7 @@ impl Scene {
                     height,
                     rgb,
                 } => Item::Image {
-                    rect: moved(rect, offset).sides(),
+                    rect: rect.moved(dx, dy),
                     width,
                     height,
                     rgb,
@@ -437,9 +417,7 @@ impl Scene {
                     run.origin = (run.origin.0 + dx, run.origin.1 + dy);
                     Item::Text(run)
                 }
-                Item::Clip(rect) => {
-                    Item::Clip(Some(within(rect.map_or(own, |r| moved(r, offset)))))
-                }
+                Item::Clip(rect) => Item::Clip(Some(within(rect.map_or(own, |r| r.moved(dx, dy))))),
             });
         }
         self.items.push(Item::Clip(outer));
@@ -461,31 +439,41 @@ mod tests {
     fn placing_moves_everything_and_restores_the_clip() {
         let mut panel = Scene::new(10.0, 20.0);
         panel.items.push(rect_item(1.0, 2.0, 3.0, 4.0));
-        panel.items.push(Item::Clip(Some((-5.0, 5.0, 8.0, 30.0))));
+        panel
+            .items
+            .push(Item::Clip(Some(Rect::new(-5.0, 5.0, 8.0, 30.0))));
         panel.items.push(Item::Gradient {
-            rect: (0.0, 0.0, 1.0, 1.0),
+            rect: Rect::new(0.0, 0.0, 1.0, 1.0),
             stops: vec![(0.0, Color::rgb(1, 2, 3))],
         });
         panel.items.push(Item::Clip(None));
         let mut figure = Scene::new(100.0, 100.0);
-        figure.items.push(Item::Clip(Some((0.0, 0.0, 50.0, 50.0))));
+        figure
+            .items
+            .push(Item::Clip(Some(Rect::new(0.0, 0.0, 50.0, 50.0))));
         figure.place(panel, (40.0, 10.0));
         let items = &figure.items;
         // Clipped to the panel's rectangle within the figure's clip.
-        assert_eq!(items[1], Item::Clip(Some((40.0, 10.0, 50.0, 30.0))));
+        assert_eq!(
+            items[1],
+            Item::Clip(Some(Rect::new(40.0, 10.0, 50.0, 30.0)))
+        );
         assert_eq!(items[2], rect_item(41.0, 12.0, 43.0, 14.0));
         // The panel's own clip moved and intersected.
-        assert_eq!(items[3], Item::Clip(Some((40.0, 15.0, 48.0, 30.0))));
+        assert_eq!(
+            items[3],
+            Item::Clip(Some(Rect::new(40.0, 15.0, 48.0, 30.0)))
+        );
         assert!(matches!(
             items[4],
-            Item::Gradient {
-                rect: (40.0, 10.0, 41.0, 11.0),
-                ..
-            }
+            Item::Gradient { rect, .. } if rect == Rect::new(40.0, 10.0, 41.0, 11.0)
         ));
         // Its "no clip" is its rectangle, and the figure's clip is back after it.
-        assert_eq!(items[5], Item::Clip(Some((40.0, 10.0, 50.0, 30.0))));
-        assert_eq!(items[6], Item::Clip(Some((0.0, 0.0, 50.0, 50.0))));
-        assert_eq!(figure.clip(), Some((0.0, 0.0, 50.0, 50.0)));
+        assert_eq!(
+            items[5],
+            Item::Clip(Some(Rect::new(40.0, 10.0, 50.0, 30.0)))
+        );
+        assert_eq!(items[6], Item::Clip(Some(Rect::new(0.0, 0.0, 50.0, 50.0))));
+        assert_eq!(figure.clip(), Some(Rect::new(0.0, 0.0, 50.0, 50.0)));
     }
 }

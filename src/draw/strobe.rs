@@ -13,6 +13,7 @@ use super::colourbar::{ColourBar, viridis};
 use super::scene::{Color, Path, Point, Stroke};
 use super::style::{self, Theme};
 use super::text;
+use crate::geometry::Rect;
 use crate::scenario::Shading;
 
 /// Base and masses of one arm at one instant, m.
@@ -111,13 +112,14 @@ fn ink_points(picture: &StrobePicture<'_>) -> Vec<(f64, f64)> {
 
 /// Metres per pixel of `layout`'s plot, the larger of its two axes'.
 fn metres_per_px(layout: &ArmLayout) -> f64 {
-    let (l, t, r, b) = layout.frame.plot;
+    let (l, t, r, b) = layout.frame.plot.sides();
     ((layout.frame.x.range.1 - layout.frame.x.range.0) / (r - l).max(1.0))
         .max((layout.frame.y.range.1 - layout.frame.y.range.0) / (b - t).max(1.0))
 }
 
 /// Whether any of `ink` (m) lies strictly inside `(l, t, r, b)` px of `layout`.
-fn inked(ink: &[(f64, f64)], layout: &ArmLayout, (l, t, r, b): (f64, f64, f64, f64)) -> bool {
+fn inked(ink: &[(f64, f64)], layout: &ArmLayout, rect: Rect) -> bool {
+    let (l, t, r, b) = rect.sides();
     ink.iter().any(|&p| {
         let (x, y) = layout.to_px(p);
         x > l && x < r && y > t && y < b
@@ -162,7 +164,7 @@ impl StrobeLayout {
             let (w, h) = text::measure(picture.caption, font);
             for _ in 0..2 {
                 let (x, y) = arm::caption_origin(&layout);
-                let under = (x - clear, y - clear, x + w + clear, y + h + clear);
+                let under = Rect::new(x - clear, y - clear, x + w + clear, y + h + clear);
                 if !inked(&ink, &layout, under) {
                     break;
                 }
@@ -175,11 +177,11 @@ impl StrobeLayout {
         if !ghosts.is_empty() {
             let note = arm::GhostNote::new(ghosts, false, &theme);
             for _ in 0..2 {
-                let (l, _, r, b) = layout.frame.plot;
+                let (l, _, r, b) = layout.frame.plot.sides();
                 let (w, h) = (note.width, note.height);
                 let corners = [
-                    (r - theme.gap - w - clear, b - theme.gap - h - clear, r, b),
-                    (l, b - theme.gap - h - clear, l + theme.gap + w + clear, b),
+                    Rect::new(r - theme.gap - w - clear, b - theme.gap - h - clear, r, b),
+                    Rect::new(l, b - theme.gap - h - clear, l + theme.gap + w + clear, b),
                 ];
                 if corners.iter().any(|&c| !inked(&ink, &layout, c)) {
                     break;
@@ -188,7 +190,7 @@ impl StrobeLayout {
                 layout = fit(grown);
             }
         }
-        let left = layout.frame.outer.2 + 2.0 * theme.gap;
+        let left = layout.frame.outer.right + 2.0 * theme.gap;
         Self {
             bar_left_out: wanted && bar.is_none(),
             bar: bar.map(|bar| (bar, left)),
@@ -477,7 +479,7 @@ mod tests {
             };
             let layout = StrobeLayout::new((400.0, 300.0), theme, 1.0, &picture, None, &ghosts);
             let frame = &layout.arm.frame;
-            let (l, t, r, b) = frame.plot;
+            let (l, t, r, b) = frame.plot.sides();
             let x_scale = (r - l) / (frame.x.range.1 - frame.x.range.0);
             let y_scale = (b - t) / (frame.y.range.1 - frame.y.range.0);
             assert!((x_scale - y_scale).abs() < 1e-9 * x_scale);

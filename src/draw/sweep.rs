@@ -2,13 +2,14 @@
 //! downward passes in two colours with arrowheads along their way, their jumps dashed, and
 //! the paper's estimate τ/(B m L²) where it applies.
 
-use super::axes::{self, AxesSpec, Frame, Rect};
+use super::axes::{self, AxesSpec, Frame};
 use super::canvas::Canvas;
 use super::legend::{self, Entry, Ink, Placer, Rule, Swatch};
 use super::scene::{Cap, Color, Path, Point, Stroke};
 use super::style::{self, Theme};
 use super::{DrawError, dotted};
 use crate::analysis::sweep::{Step, jumps};
+use crate::geometry::Rect;
 use crate::scenario::Legend;
 
 /// What a sweep figure shows besides its steps.
@@ -194,8 +195,7 @@ fn draw_steps(
         });
     let up: Color = style::series_color(0).into();
     let down: Color = style::series_color(1).into();
-    let (l, t, r, b) = frame.plot;
-    canvas.clip(Some((l, t, r, b)));
+    canvas.clip(Some(frame.plot));
     // Down first and wider: where the passes agree, both stay visible.
     for (is_up, color) in [(false, down), (true, up)] {
         let width = branch_width(is_up, &theme);

@@ -92,9 +92,7 @@ impl<'a> PageContent<'a> {
                     content.fill_nonzero();
                     content.restore_state();
                 }
-                Item::Gradient { rect, stops } => {
-                    page.gradient(&mut content, Sides::from_sides(*rect), stops)
-                }
+                Item::Gradient { rect, stops } => page.gradient(&mut content, *rect, stops),
                 Item::Stroke {
                     path,
                     color,
@@ -120,12 +118,7 @@ impl<'a> PageContent<'a> {
                     width,
                     height,
                     rgb,
-                } => page.image(
-                    &mut content,
-                    Sides::from_sides(*rect),
-                    (*width, *height),
-                    rgb,
-                ),
+                } => page.image(&mut content, *rect, (*width, *height), rgb),
                 Item::Clip(rect) => {
                     if clipped {
                         content.restore_state();
@@ -133,7 +126,7 @@ impl<'a> PageContent<'a> {
                     }
                     if let Some(rect) = rect {
                         content.save_state();
-                        trace_rect(&mut content, Sides::from_sides(*rect));
+                        trace_rect(&mut content, *rect);
                         content.clip_nonzero();
                         content.end_path();
                         clipped = true;

@@ -11,6 +11,7 @@ use super::glyphs::draw_text;
 use super::skia::{paint, skia_cap, skia_color, skia_path};
 use crate::deadline::{Cancel, Cancelled};
 use crate::draw::scene::{Cap, Color, Item, Path, Point, Scene, Segment, Stroke};
+use crate::geometry::Rect;
 
 /// Pixel size of `scene` drawn at `scale`.
 pub fn pixel_size(scene: &Scene, scale: f64) -> (u32, u32) {
@@ -65,7 +66,8 @@ pub fn draw(
                 rgb,
             } => image(target, *rect, (*width, *height), rgb, scale, clip_now),
             Item::Clip(rect) => {
-                clip = rect.and_then(|(l, t, r, b)| {
+                clip = rect.and_then(|rect| {
+                    let (l, t, r, b) = rect.sides();
                     let mut mask = Mask::new(target.width(), target.height())?;
                     let path = skia_path(&Path::rect(l, t, r, b))?;
                     mask.fill_path(&path, FillRule::Winding, true, base);
@@ -81,11 +83,12 @@ pub fn draw(
 /// `stops` (at 0 the bottom, at 1 the top).
 fn gradient(
     target: &mut PixmapMut<'_>,
-    (l, t, r, b): (f64, f64, f64, f64),
+    rect: Rect,
     stops: &[(f64, Color)],
     base: Transform,
     clip: Option<&Mask>,
 ) {
+    let (l, t, r, b) = rect.sides();
     let stops: Vec<GradientStop> = stops
         .iter()
         .map(|&(at, c)| GradientStop::new(at as f32, skia_color(c)))
@@ -158,19 +161,24 @@ fn stroke_path(
 /// else stretched, each pixel a flat square (nearest-neighbour sampling).
 fn image(
     target: &mut PixmapMut<'_>,
-    (l, t, r, b): (f64, f64, f64, f64),
+    rect: Rect,
     (width, height): (u32, u32),
     rgb: &[u8],
     scale: f64,
     clip: Option<&Mask>,
 ) {
-    let device = [l, t, r, b].map(|v| v * scale);
+    let (l, t, r, b) = rect.sides();
+    let device = rect.scaled(scale);
     let whole = device.map(f64::round);
-    let aligned = device.iter().zip(&whole).all(|(v, w)| (v - w).abs() < 1e-6)
-        && whole[2] - whole[0] == f64::from(width)
-        && whole[3] - whole[1] == f64::from(height);
+    let near = |v: f64, w: f64| (v - w).abs() < 1e-6;
+    let aligned = near(device.left, whole.left)
+        && near(device.top, whole.top)
+        && near(device.right, whole.right)
+        && near(device.bottom, whole.bottom)
+        && whole.width() == f64::from(width)
+        && whole.height() == f64::from(height);
     if aligned {
-        let (x0, y0) = (whole[0] as i64, whole[1] as i64);
+        let (x0, y0) = (whole.left as i64, whole.top as i64);
         let (w, h) = (i64::from(width), i64::from(height));
         let (tw, th) = (i64::from(target.width()), i64::from(target.height()));
         let mask = clip.map(Mask::data);
@@ -463,7 +471,7 @@ pub fn rgb(pixmap: &Pixmap) -> Vec<u8> {
 mod tests {
     use super::*;
 
-    fn picture(rect: (f64, f64, f64, f64), scale: f64) -> Pixmap {
+    fn picture(rect: Rect, scale: f64) -> Pixmap {
         let mut scene = Scene::new(10.0, 10.0);
         // 4 × 2 pixels: a red and a blue column pair, the lower row green.
         let rgb = [
@@ -494,7 +502,7 @@ mod tests {
     #[test]
     fn an_image_on_whole_device_pixels_is_copied_pixel_for_pixel() {
         // 2 logical px at scale 2 is 4 device px: each image pixel one device pixel.
-        let pixmap = picture((1.0, 2.0, 3.0, 3.0), 2.0);
+        let pixmap = picture(Rect::new(1.0, 2.0, 3.0, 3.0), 2.0);
         assert_eq!(at(&pixmap, 2, 4), [255, 0, 0, 255]);
         assert_eq!(at(&pixmap, 4, 4), [0, 0, 255, 255]);
         assert_eq!(at(&pixmap, 5, 5), [0, 255, 0, 255]);
@@ -505,7 +513,7 @@ mod tests {
     #[test]
     fn a_stretched_image_keeps_flat_pixels() {
         // Each image pixel two device pixels wide and tall: no smoothing between them.
-        let pixmap = picture((0.0, 0.0, 8.0, 4.0), 1.0);
+        let pixmap = picture(Rect::new(0.0, 0.0, 8.0, 4.0), 1.0);
         assert_eq!(at(&pixmap, 3, 1), [255, 0, 0, 255]);
         assert_eq!(at(&pixmap, 4, 1), [0, 0, 255, 255]);
         assert_eq!(at(&pixmap, 4, 2), [0, 255, 0, 255]);
@@ -514,9 +522,11 @@ mod tests {
     #[test]
     fn a_clipped_image_is_drawn_inside_the_clip_only() {
         let mut scene = Scene::new(4.0, 4.0);
-        scene.items.push(Item::Clip(Some((0.0, 0.0, 2.0, 4.0))));
+        scene
+            .items
+            .push(Item::Clip(Some(Rect::new(0.0, 0.0, 2.0, 4.0))));
         scene.items.push(Item::Image {
-            rect: (0.0, 0.0, 4.0, 4.0),
+            rect: Rect::new(0.0, 0.0, 4.0, 4.0),
             width: 4,
             height: 4,
             rgb: vec![200; 48],

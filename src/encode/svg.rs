@@ -12,6 +12,7 @@ use std::fmt::Write;
 use crate::deadline::Cancel;
 use crate::draw::scene::{Cap, Color, Font, Item, Path, Scene, Segment, Stroke, TextRun};
 use crate::draw::text;
+use crate::geometry::Rect;
 
 /// SVG text of `scene` at `scale` device pixels per logical pixel.
 pub fn svg(scene: &Scene, scale: f64) -> String {
@@ -114,12 +115,13 @@ fn write_defs(out: &mut String, scene: &Scene) {
     }
     let mut clips = 0usize;
     for item in &scene.items {
-        if let Item::Clip(Some((l, t, r, b))) = item {
+        if let Item::Clip(Some(rect)) = item {
+            let (l, t, r, b) = rect.sides();
             let _ = writeln!(
                 out,
                 r#"<clipPath id="c{clips}"><rect x="{}" y="{}" width="{}" height="{}"/></clipPath>"#,
-                number(*l),
-                number(*t),
+                number(l),
+                number(t),
                 number(r - l),
                 number(b - t)
             );
@@ -151,12 +153,8 @@ fn write_fill(out: &mut String, path: &Path, color: Color) {
 
 /// The `index`th gradient: its `linearGradient`, bottom (fraction 0) to top in the
 /// rectangle's own box, and the rectangle filled with it.
-fn write_gradient(
-    out: &mut String,
-    index: usize,
-    (l, t, r, b): (f64, f64, f64, f64),
-    stops: &[(f64, Color)],
-) {
+fn write_gradient(out: &mut String, index: usize, rect: Rect, stops: &[(f64, Color)]) {
+    let (l, t, r, b) = rect.sides();
     let _ = writeln!(
         out,
         r#"<linearGradient id="v{index}" x1="0" y1="1" x2="0" y2="0">"#
@@ -232,12 +230,8 @@ fn write_text(out: &mut String, run: &TextRun) {
 }
 
 /// A picture as its own pixels in a PNG, each a flat square where viewers scale it.
-fn write_image(
-    out: &mut String,
-    (l, t, r, b): (f64, f64, f64, f64),
-    (width, height): (u32, u32),
-    rgb: &[u8],
-) {
+fn write_image(out: &mut String, rect: Rect, (width, height): (u32, u32), rgb: &[u8]) {
+    let (l, t, r, b) = rect.sides();
     let dpi = 100.0 * f64::from(width) / (r - l).max(f64::MIN_POSITIVE);
     // Without a limit the encoder stops only on failing, and then the picture is left out.
     let png = crate::encode::still::png(rgb, (width, height), dpi, Cancel::never());

@@ -224,7 +224,7 @@ impl<'a> AnimationPlan<'a> {
         if !self.spec.trail {
             return 1;
         }
-        let (l, _, r, _) = self.layout.frame.plot;
+        let (l, _, r, _) = self.layout.frame.plot.sides();
         let px_per_metre = (r - l) / (self.layout.frame.x.range.1 - self.layout.frame.x.range.0)
             * self.layout.scale;
         let acceleration: f64 = arm

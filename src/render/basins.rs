@@ -152,8 +152,7 @@ fn refined(
     let look = basin_look(output, title);
     let (curves, separatrices) = (&portrait.curves, &portrait.separatrices);
     let plot = crate::draw::basins::plot_rect(&sheet.canvas(), map, curves, separatrices, &look);
-    let s = sheet.scale;
-    let device = (plot.0 * s, plot.1 * s, plot.2 * s, plot.3 * s);
+    let device = plot.scaled(sheet.scale);
     let Some(grid) = PixelGrid::covering(device, spec.theta, spec.omega) else {
         return Ok(None);
     };

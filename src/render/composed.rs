@@ -11,6 +11,7 @@
 
 use crate::draw::style;
 use crate::draw::text::{self, Align, Baseline};
+use crate::geometry::Rect;
 use crate::scenario::{Composed, Output, OutputKind};
 
 use super::figure::{Drawn, Figure, Picture};
@@ -55,7 +56,7 @@ pub fn letter(k: usize) -> String {
 /// The grid of a composed figure's cells, on whole device pixels.
 struct Grid {
     /// Each panel's cell below its letter: left, top, right, bottom, px.
-    cells: Vec<(f64, f64, f64, f64)>,
+    cells: Vec<Rect>,
     /// The height of the letters' band above each cell, px (0 without letters).
     band: f64,
     rows: usize,
@@ -99,7 +100,7 @@ impl Grid {
         grid.cells = (0..spec.panels.len())
             .map(|k| {
                 let (r, c) = (k / columns, k % columns);
-                (xs[c], ys[r] + band, xs[c + 1], ys[r + 1])
+                Rect::new(xs[c], ys[r] + band, xs[c + 1], ys[r + 1])
             })
             .collect();
         grid.band = band;
@@ -113,7 +114,7 @@ impl Grid {
 
     /// The sheet of panel `k` standing `insets` in from its cell.
     fn sheet(&self, k: usize, insets: &Insets) -> Sheet {
-        let (l, t, r, b) = self.cells[k];
+        let (l, t, r, b) = self.cells[k].sides();
         Sheet {
             extent: (
                 (r - l - insets[0] - insets[2]).max(1.0),
@@ -164,11 +165,12 @@ pub fn draw(
                 .iter()
                 .map(|what| format!("{what} of {file}")),
         );
-        let (l, t, _, _) = grid.cells[k];
+        let (l, t, _, _) = grid.cells[k].sides();
         scene.place(panel.scene, (l + insets[k][0], t + insets[k][1]));
     }
     if spec.letters {
-        for (k, &(l, t, _, _)) in grid.cells.iter().enumerate() {
+        for (k, cell) in grid.cells.iter().enumerate() {
+            let (l, t, _, _) = cell.sides();
             let shaped = text::shape(&letter(k), theme.font);
             scene
                 .items
@@ -312,7 +314,7 @@ fn prepare(drawing: &Drawing<'_>, panel: &Output, sheet: &Sheet) -> Result<Prepa
 /// lowest top and highest bottom, and, with more than one row, in each column their left
 /// and right edges at the column's innermost. A panel without a plot keeps its insets.
 fn lined_up(
-    cells: &[(f64, f64, f64, f64)],
+    cells: &[Rect],
     insets: &[Insets],
     drawn: &[Drawn],
     (rows, columns): (usize, usize),
@@ -323,12 +325,14 @@ fn lined_up(
         .iter()
         .zip(cells)
         .zip(insets)
-        .map(|((panel, &(l, t, r, b)), inset)| {
+        .map(|((panel, cell), inset)| {
+            let (l, t, r, b) = cell.sides();
             let (pl, pt, pr, pb) = panel
                 .plots
                 .iter()
                 .copied()
-                .reduce(|a, p| (a.0.min(p.0), a.1.min(p.1), a.2.max(p.2), a.3.max(p.3)))?;
+                .reduce(|a, p| a.union(&p))?
+                .sides();
             let (w, h) = (r - l - inset[0] - inset[2], b - t - inset[1] - inset[3]);
             Some([
                 inset[0] + pl,

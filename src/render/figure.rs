@@ -58,7 +58,7 @@ pub struct Drawn {
     /// What the drawing could not fit and left out ("title", "legend" …), in order.
     pub left_out: Vec<&'static str>,
     /// The plots' rectangles (left, top, right, bottom), px, in drawing order.
-    pub plots: Vec<(f64, f64, f64, f64)>,
+    pub plots: Vec<crate::geometry::Rect>,
 }
 
 /// How `output` draws a basin map titled `title`.

@@ -12,6 +12,7 @@ use std::sync::atomic::AtomicU64;
 
 use armsim::analysis::basins::{Attractor, Classifier, PixelGrid, basin_map, refine_counting};
 use armsim::draw::basins::attractor_color;
+use armsim::geometry::Rect;
 use armsim::scenario::OutputKind;
 
 /// The map the reference classified: the under-powered arm (τ = 4 N·m < m g L), a small
@@ -25,7 +26,7 @@ const MAP: &str = "duration = 80.0\n[[joints]]\nlength = 1.0\nmass = 1.0\nfricti
 /// tests/data/basins_reference.txt: the rectangle the reference assumed, its pixels and
 /// each one's fate by its label (`rest:K`, `rotating:+`, or `?` where undecided).
 struct Reference {
-    rect: (f64, f64, f64, f64),
+    rect: Rect,
     /// First column and row, columns and rows.
     pixels: (usize, usize, usize, usize),
     rows: Vec<Vec<String>>,
@@ -42,7 +43,7 @@ fn reference() -> Reference {
         match word {
             "rect" => {
                 let v = numbers();
-                rect = Some((v[0], v[1], v[2], v[3]));
+                rect = Some(Rect::new(v[0], v[1], v[2], v[3]));
             }
             "pixels" => {
                 let v: Vec<usize> = numbers().iter().map(|&v| v as usize).collect();
@@ -103,7 +104,7 @@ impl Image {
     /// The plot's rectangle as the frame's lines show it: the column (row) of each of the
     /// longest dark runs down (across) the image's left and right (top and bottom)
     /// halves, a one-pixel line on a plot edge at that pixel's centre.
-    fn frame(&self) -> (f64, f64, f64, f64) {
+    fn frame(&self) -> Rect {
         let dark = |p: [u8; 3]| p.iter().map(|&v| u32::from(v)).sum::<u32>() < 200;
         let run = |n: usize, pixel: &dyn Fn(usize) -> [u8; 3]| {
             let (mut best, mut current) = (0, 0);
@@ -123,7 +124,7 @@ impl Image {
         let column = |x: usize, y: usize| self.at(x, y);
         let row = |y: usize, x: usize| self.at(x, y);
         let centre = |i: usize| i as f64 + 0.5;
-        (
+        Rect::new(
             centre(longest(0..w / 2, h, &column)),
             centre(longest(0..h / 2, w, &row)),
             centre(longest(w / 2..w, h, &column)),
@@ -166,8 +167,10 @@ fn every_pixel_of_a_refined_map_is_where_an_independent_integration_says_its_cen
     let (folder, image) = render(MAP, "map.png");
     let found = image.frame();
     assert_eq!(
-        found, reference.rect,
-        "layout changed: re-run tests/data/basins_reference.py with RECT = {found:?}"
+        found,
+        reference.rect,
+        "layout changed: re-run tests/data/basins_reference.py with RECT = {:?}",
+        found.sides()
     );
     // The layout's own rectangle, not only the pixels its lines cover.
     let scenario = common::scenario(MAP);
@@ -180,14 +183,16 @@ fn every_pixel_of_a_refined_map_is_where_an_independent_integration_says_its_cen
     let canvas = armsim::render::canvas(output);
     let plot = armsim::draw::basins::plot_rect(&canvas, &map, &[], &[], &look);
     assert_eq!(
-        plot, reference.rect,
-        "layout changed: re-run tests/data/basins_reference.py with RECT = {plot:?}"
+        plot,
+        reference.rect,
+        "layout changed: re-run tests/data/basins_reference.py with RECT = {:?}",
+        plot.sides()
     );
     // The CSV stays on the grid: a row per cell.
     let csv = std::fs::read_to_string(folder.path().join("out/map/map.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 40 * 30);
 
-    let (l, t, r, b) = reference.rect;
+    let (l, t, r, b) = reference.rect.sides();
     let to_px = |(theta, omega): (f64, f64)| {
         (
             l + (theta + 4.0) / 7.0 * (r - l),
@@ -273,7 +278,8 @@ fn the_refinement_finds_what_classifying_every_pixel_finds() {
         panic!("a basin map");
     };
     // A grid whose sides are not multiples of the coarse lattice's spacing.
-    let grid = PixelGrid::covering((0.3, 0.0, 173.3, 131.0), spec.theta, spec.omega).unwrap();
+    let grid =
+        PixelGrid::covering(Rect::new(0.3, 0.0, 173.3, 131.0), spec.theta, spec.omega).unwrap();
     let refined = refine_counting(
         &scenario,
         spec,

@@ -190,7 +190,7 @@ fn a_quarter_pixel_move_moves_the_ink_by_a_quarter_pixel() {
     let points = [(0.0, 0.0), (0.55, 0.31), (0.2, 0.83)];
     let (before, layout) = pose_image(size, &points);
     // A quarter pixel in metres, along x and along y.
-    let (left, _, right, _) = layout.frame.plot;
+    let armsim::geometry::Rect { left, right, .. } = layout.frame.plot;
     let metre = (right - left) / (layout.frame.x.range.1 - layout.frame.x.range.0);
     for (dx, dy) in [(0.25, 0.0), (0.0, 0.25), (0.25, 0.25)] {
         let moved: Vec<(f64, f64)> = points

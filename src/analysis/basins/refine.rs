@@ -25,6 +25,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use rayon::prelude::*;
 
 use crate::deadline::Cancel;
+use crate::geometry::Rect;
 use crate::ode::SolverError;
 use crate::scenario::{Basins, Scenario};
 use crate::trajectory::RunError;
@@ -51,11 +52,8 @@ impl PixelGrid {
     /// The whole device pixels that cover `plot` (left, top, right, bottom, device px, not
     /// necessarily whole) where θ from `theta.0` to `theta.1` runs left to right and θ̇
     /// from `omega.0` to `omega.1` bottom to top; `None` for an empty plot.
-    pub fn covering(
-        (l, t, r, b): (f64, f64, f64, f64),
-        theta: (f64, f64),
-        omega: (f64, f64),
-    ) -> Option<Self> {
+    pub fn covering(rect: Rect, theta: (f64, f64), omega: (f64, f64)) -> Option<Self> {
+        let (l, t, r, b) = rect.sides();
         if !(r - l > 0.0 && b - t > 0.0) {
             return None;
         }
@@ -182,8 +180,9 @@ struct Work {
     count: u64,
 }
 
-/// A lattice cell: its corner pixels' columns and rows.
-type Cell = (u32, u32, u32, u32);
+/// A lattice cell: its corner pixels' columns (left, right) and rows (top, bottom), all
+/// included.
+type Cell = Rect<u32>;
 
 impl Work {
     fn index(&self, i: u32, j: u32) -> usize {
@@ -248,7 +247,10 @@ impl Work {
         self.classify(&lattice, classify)?;
         let mut cells: Vec<Cell> = ys
             .windows(2)
-            .flat_map(|y| xs.windows(2).map(move |x| (x[0], x[1], y[0], y[1])))
+            .flat_map(|y| {
+                xs.windows(2)
+                    .map(move |x| Rect::new(x[0], y[0], x[1], y[1]))
+            })
             .collect();
         // A single row or column of pixels has no cells: its lattice line is all there is.
         if xs.len() == 1 || ys.len() == 1 {
@@ -262,11 +264,12 @@ impl Work {
         while !cells.is_empty() {
             let mut split = Vec::new();
             let mut points = Vec::new();
-            for &(x0, x1, y0, y1) in &cells {
+            for cell in &cells {
+                let (x0, y0, x1, y1) = cell.sides();
                 let corners = [(x0, y0), (x1, y0), (x0, y1), (x1, y1)]
                     .map(|(i, j)| self.fate[self.index(i, j)]);
                 if corners.iter().all(|&c| c == corners[0]) {
-                    uniform.push((x0, x1, y0, y1));
+                    uniform.push(Rect::new(x0, y0, x1, y1));
                     continue;
                 }
                 let (xm, ym) = ((x0 + x1) / 2, (y0 + y1) / 2);
@@ -290,7 +293,7 @@ impl Work {
                 }
                 for y in ys.windows(2) {
                     for x in xs.windows(2) {
-                        split.push((x[0], x[1], y[0], y[1]));
+                        split.push(Rect::new(x[0], y[0], x[1], y[1]));
                     }
                 }
             }
@@ -298,7 +301,8 @@ impl Work {
             cells = split;
         }
         // Guesses: the inside of a cell whose corners agree ends as they do.
-        for &(x0, x1, y0, y1) in &uniform {
+        for cell in &uniform {
+            let (x0, y0, x1, y1) = cell.sides();
             let guess = self.fate[self.index(x0, y0)];
             for j in y0..=y1 {
                 for i in x0..=x1 {
@@ -416,7 +420,8 @@ mod tests {
     #[test]
     fn a_grid_covers_the_whole_pixels_of_its_plot() {
         let grid =
-            PixelGrid::covering((10.5, 20.0, 110.5, 70.0), (0.0, 10.0), (-5.0, 5.0)).unwrap();
+            PixelGrid::covering(Rect::new(10.5, 20.0, 110.5, 70.0), (0.0, 10.0), (-5.0, 5.0))
+                .unwrap();
         assert_eq!(grid.size, (101, 50));
         // Column 0 starts half a pixel left of the plot: 0.05 rad before θ = 0.
         assert!((grid.theta.0 + 0.05).abs() < 1e-12 && (grid.theta.1 - 10.05).abs() < 1e-12);
@@ -424,7 +429,7 @@ mod tests {
         let (theta, omega) = grid.centre(0, 49);
         assert!((theta - 0.0).abs() < 1e-12 && (omega + 4.9).abs() < 1e-12);
         assert_eq!(
-            PixelGrid::covering((5.0, 5.0, 5.0, 9.0), (0.0, 1.0), (0.0, 1.0)),
+            PixelGrid::covering(Rect::new(5.0, 5.0, 5.0, 9.0), (0.0, 1.0), (0.0, 1.0)),
             None
         );
     }

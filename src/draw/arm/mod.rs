@@ -7,12 +7,14 @@
 //! quarter pixel.
 
 use super::DrawError;
-use super::axes::{AxesSpec, Frame, Rect};
+use super::axes::{AxesSpec, Frame};
 use super::canvas::Canvas;
 use super::phase::simplify;
 use super::scene::{Color, Path, Point, Stroke};
 use super::style::{self, Theme};
 use super::text::{self, Align, Baseline};
+
+use crate::geometry::Rect;
 
 mod note;
 
@@ -73,7 +75,7 @@ impl ArmLayout {
         let title_band = title_size
             .map(|size| text::line_height(size) + theme.gap)
             .filter(|band| *band < 0.2 * height);
-        let outer: Rect = (
+        let outer = Rect::new(
             theme.pad,
             theme.pad + title_band.unwrap_or(0.0),
             width - theme.pad - right,
@@ -128,9 +130,10 @@ impl ArmLayout {
 /// x and y ranges (m) of `plot` with one scale on both, holding `bounds` (m) with their
 /// middle at the plot's: the side `bounds` fill tightest spans them exactly.
 fn equal_aspect(
-    (l, t, r, b): Rect,
+    rect: Rect,
     ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
 ) -> ((f64, f64), (f64, f64)) {
+    let (l, t, r, b) = rect.sides();
     let (width, height) = ((r - l).max(1.0), (b - t).max(1.0));
     let metres_per_pixel = ((x1 - x0) / width).max((y1 - y0) / height);
     let (half_x, half_y) = (
@@ -273,7 +276,7 @@ pub(crate) type Extent = (usize, usize, usize, usize);
 
 /// Where the caption's top-left corner is, logical px.
 pub(super) fn caption_origin(layout: &ArmLayout) -> Point {
-    let (left, top, _, _) = layout.frame.plot;
+    let Rect { left, top, .. } = layout.frame.plot;
     (left + layout.theme.gap, top + layout.theme.gap)
 }
 
@@ -283,7 +286,7 @@ pub(super) fn caption_size(layout: &ArmLayout, caption: &str) -> Option<f64> {
     if caption.is_empty() {
         return None;
     }
-    let (left, _, right, _) = layout.frame.plot;
+    let Rect { left, right, .. } = layout.frame.plot;
     text::fitting_size(
         caption,
         layout.theme.font,
@@ -319,7 +322,7 @@ pub(crate) fn pose_extent(layout: &ArmLayout, pose: &ArmPose<'_>) -> Extent {
         include(layout.to_px(point), margin);
     }
     if let Some(size) = caption_size(layout, pose.caption) {
-        let (left, top, right, bottom) = caption_box(layout, pose.caption, size);
+        let (left, top, right, bottom) = caption_box(layout, pose.caption, size).sides();
         include((left, top), 2.0);
         include((right, bottom), 2.0);
     }
@@ -413,7 +416,7 @@ pub(super) fn caption_box(layout: &ArmLayout, caption: &str, size: f64) -> Rect 
     let (x, y) = caption_origin(layout);
     let (width, height) = text::measure(caption, size);
     let pad = 0.4 * layout.theme.gap;
-    (x - pad, y - pad, x + width + pad, y + height + pad)
+    Rect::new(x - pad, y - pad, x + width + pad, y + height + pad)
 }
 
 /// How opaque the caption's box is (matplotlib's `bbox=dict(facecolor="white",
@@ -425,7 +428,7 @@ pub(crate) const CAPTION_BOX_ALPHA: f64 = 0.85;
 pub(super) fn draw_caption(canvas: &Canvas, layout: &ArmLayout, caption: &str) {
     match caption_size(layout, caption) {
         Some(size) => {
-            let (left, top, right, bottom) = caption_box(layout, caption, size);
+            let (left, top, right, bottom) = caption_box(layout, caption, size).sides();
             canvas.fill(
                 Path::rect(left, top, right, bottom),
                 Color::from(style::BACKGROUND).alpha(CAPTION_BOX_ALPHA),
@@ -452,7 +455,7 @@ mod tests {
     fn layout_has_equal_aspect_and_centres_the_base() {
         for size in [(600, 600), (800, 400), (300, 700), (64, 64)] {
             let layout = ArmLayout::new(size, 1.0, 2.0, Some("title"));
-            let (left, top, right, bottom) = layout.frame.plot;
+            let (left, top, right, bottom) = layout.frame.plot.sides();
             let x_scale = (right - left) / (layout.frame.x.range.1 - layout.frame.x.range.0);
             let y_scale = (bottom - top) / (layout.frame.y.range.1 - layout.frame.y.range.0);
             assert!((x_scale - y_scale).abs() < 1e-9, "{size:?}");

@@ -1,7 +1,6 @@
 //! The note naming an arm figure's faint arms (other runs, the controllers' target pose):
 //! measured, placed in the corner of the plot where the poses put least ink, and drawn.
 
-use super::super::axes::Rect;
 use super::super::canvas::Canvas;
 use super::super::legend::Ink;
 use super::super::scene::{Color, Path, Point, Stroke};
@@ -10,6 +9,7 @@ use super::super::text::{self, Align, Baseline};
 use super::{
     ArmLayout, ArmPose, caption_box, caption_size, draw_pose, ghost_stroke, target_stroke,
 };
+use crate::geometry::Rect;
 
 /// The note naming the faint arms, measured: `faint:`, then a sample of each one's line
 /// style and its name.
@@ -141,7 +141,7 @@ pub(super) fn draw_note(
 fn anchor(layout: &ArmLayout, note: &GhostNote, poses: &[ArmPose<'_>]) -> Point {
     let theme = &layout.theme;
     let (width, height) = (note.width, note.height);
-    let (left, top, right, bottom) = layout.frame.plot;
+    let (left, top, right, bottom) = layout.frame.plot.sides();
     // The note's bottom-right corner in each of the corners tried, in turn.
     let corners = [
         (right - theme.gap, bottom - theme.gap),
@@ -164,10 +164,10 @@ fn anchor(layout: &ArmLayout, note: &GhostNote, poses: &[ArmPose<'_>]) -> Point 
         .collect();
     let overlaps = |(x, y): Point| {
         captions.iter().any(|c| {
-            x - width - theme.gap < c.2
-                && x + theme.gap > c.0
-                && y - height - theme.gap < c.3
-                && y + theme.gap > c.1
+            x - width - theme.gap < c.right
+                && x + theme.gap > c.left
+                && y - height - theme.gap < c.bottom
+                && y + theme.gap > c.top
         })
     };
     corners
@@ -177,8 +177,13 @@ fn anchor(layout: &ArmLayout, note: &GhostNote, poses: &[ArmPose<'_>]) -> Point 
             // With a clearance of a dot and a gap around the note: ink that only
             // touches it counts.
             let clear = theme.dot + theme.gap;
-            ink.count((x - width - clear, y - height - clear, x + clear, y + clear))
-                .0
+            ink.count(Rect::new(
+                x - width - clear,
+                y - height - clear,
+                x + clear,
+                y + clear,
+            ))
+            .0
         })
         .unwrap_or(corners[0])
 }

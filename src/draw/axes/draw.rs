@@ -27,7 +27,7 @@ impl Frame {
     /// The frame's lines (spines) round the plot: drawn after the data, they lie over it,
     /// as matplotlib's do.
     pub(crate) fn draw_spines(&self, canvas: &Canvas, theme: &Theme) {
-        let (l, t, r, b) = self.plot;
+        let (l, t, r, b) = self.plot.sides();
         canvas.note_plot(self.plot);
         canvas.stroke_snapped(
             Path::rect(l, t, r, b),
@@ -48,17 +48,17 @@ impl Frame {
         }
         let root = canvas.area();
         let (width, height) = canvas.size();
-        let (l, t, r, b) = self.plot;
+        let (l, t, r, b) = self.plot.sides();
         let u = |v: f64| units(v).max(0) as u32;
         let x_ticks = self.x.ticks.clone();
         let y_ticks = self.y.ticks.clone();
         let mut chart = ChartBuilder::on(&root)
-            .margin_left(u(self.outer.0))
+            .margin_left(u(self.outer.left))
             .margin_top(u(t))
             .margin_right(u(width - r))
-            .margin_bottom(u(height - self.outer.3))
-            .x_label_area_size(u(self.outer.3 - b))
-            .y_label_area_size(u(l - self.outer.0))
+            .margin_bottom(u(height - self.outer.bottom))
+            .x_label_area_size(u(self.outer.bottom - b))
+            .y_label_area_size(u(l - self.outer.left))
             .build_cartesian_2d(
                 Ticked::new(self.x.range, x_ticks),
                 Ticked::new(self.y.range, y_ticks),
@@ -131,7 +131,7 @@ impl Frame {
         if self.tick_labels.0 && !self.x.labels.offset.is_empty() {
             canvas.text(
                 &self.x.labels.offset,
-                (r, self.outer.3),
+                (r, self.outer.bottom),
                 theme.font,
                 ink,
                 (Align::End, Baseline::Bottom),

@@ -8,11 +8,9 @@ use super::scene::{Color, Point};
 use super::style::{self, Theme};
 use super::text::{self, Align, Baseline};
 use super::ticks::{self, Labels};
+use crate::geometry::Rect;
 
 mod draw;
-
-/// A rectangle: left, top, right, bottom, logical px.
-pub type Rect = (f64, f64, f64, f64);
 
 /// One axis of a frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -78,19 +76,19 @@ impl Frame {
         let mut frame = None;
         for (titles, labels) in attempts {
             let mut candidate = Self::try_layout(outer, spec, theme, left, titles, labels);
-            let (l, t, r, b) = candidate.plot;
+            let (l, t, r, b) = candidate.plot.sides();
             // A title is centred on its side; longer than its room, it would stand out
             // past the frame's space (into the figure's edge on thumbnails).
             let half = 0.5 * text::measure(spec.y_title, theme.font).0;
             let middle = 0.5 * (t + b);
             let title_fits = !titles
-                || (middle - half >= outer.1 - theme.gap
-                    && middle + half <= outer.3
+                || (middle - half >= outer.top - theme.gap
+                    && middle + half <= outer.bottom
                     && spec
                         .x_title
-                        .is_none_or(|x| text::measure(x, theme.font).0 <= outer.2 - l));
-            let fits = (r - l) >= LAST_PLOT_SHARE * (outer.2 - outer.0)
-                && (b - t) >= LAST_PLOT_SHARE * (outer.3 - outer.1)
+                        .is_none_or(|x| text::measure(x, theme.font).0 <= outer.right - l));
+            let fits = (r - l) >= LAST_PLOT_SHARE * (outer.right - outer.left)
+                && (b - t) >= LAST_PLOT_SHARE * (outer.bottom - outer.top)
                 && r - l >= 1.0
                 && b - t >= 1.0
                 && title_fits;
@@ -111,8 +109,8 @@ impl Frame {
     /// Whether the plot is short of room: narrower or lower than 40 % of its space, or
     /// with labels left out. A figure title goes first to make room.
     pub fn cramped(&self) -> bool {
-        let (l, t, r, b) = self.plot;
-        let (ol, ot, or, ob) = self.outer;
+        let (l, t, r, b) = self.plot.sides();
+        let (ol, ot, or, ob) = self.outer.sides();
         !self.left_out.is_empty()
             || (r - l) < MIN_PLOT_SHARE * (or - ol)
             || (b - t) < MIN_PLOT_SHARE * (ob - ot)
@@ -133,7 +131,7 @@ impl Frame {
         let x_range = (spec.x_range.0 * spec.units.0, spec.x_range.1 * spec.units.0);
         let y_range = (spec.y_range.0 * spec.units.1, spec.y_range.1 * spec.units.1);
         // Vertical: x tick labels and the x title below, half a label above.
-        let bottom = outer.3
+        let bottom = outer.bottom
             - if x_labels {
                 tick_room + line
             } else {
@@ -144,11 +142,11 @@ impl Frame {
             } else {
                 0.0
             };
-        let mut top = outer.1 + if labels { 0.5 * line } else { 0.0 };
+        let mut top = outer.top + if labels { 0.5 * line } else { 0.0 };
         let mut y = Self::axis(y_range, bottom - top, theme, (false, spec.angles.1), labels);
         if labels && !y.labels.offset.is_empty() {
             // The offset is written above the axis.
-            top = outer.1 + line + 0.5 * theme.gap;
+            top = outer.top + line + 0.5 * theme.gap;
             y = Self::axis(y_range, bottom - top, theme, (false, spec.angles.1), labels);
         }
         let widest = if labels {
@@ -161,7 +159,7 @@ impl Frame {
             0.0
         };
         let plot_left = left.unwrap_or(
-            outer.0
+            outer.left
                 + if titles { line + theme.gap } else { 0.0 }
                 + if labels {
                     widest + tick_room
@@ -170,7 +168,7 @@ impl Frame {
                 },
         );
         // Horizontal: the last x label may stand out past the plot's right edge.
-        let mut right = outer.2;
+        let mut right = outer.right;
         let mut x = Self::axis(
             x_range,
             right - plot_left,
@@ -180,7 +178,7 @@ impl Frame {
         );
         for _ in 0..3 {
             let overhang = Self::x_overhang(&x, plot_left, right, theme);
-            let wanted = outer.2 - overhang.max(0.0);
+            let wanted = outer.right - overhang.max(0.0);
             if (wanted - right).abs() < 0.25 {
                 break;
             }
@@ -200,13 +198,18 @@ impl Frame {
         // logical pixel at every scale (one device px wide at scale 1, two at scale 2).
         let centre = |v: f64| (v - 0.5).round() + 0.5;
         Self {
-            plot: (
+            plot: Rect::new(
                 centre(plot_left),
                 centre(top),
                 centre(right),
                 centre(bottom),
             ),
-            outer: (snap(outer.0), snap(outer.1), snap(outer.2), snap(outer.3)),
+            outer: Rect::new(
+                snap(outer.left),
+                snap(outer.top),
+                snap(outer.right),
+                snap(outer.bottom),
+            ),
             x,
             y,
             units: spec.units,
@@ -283,7 +286,7 @@ impl Frame {
     /// The pixel of the data point (x, y).
     pub fn to_px(&self, (x, y): (f64, f64)) -> Point {
         let (x, y) = (x * self.units.0, y * self.units.1);
-        let (l, t, r, b) = self.plot;
+        let (l, t, r, b) = self.plot.sides();
         (
             l + (x - self.x.range.0) / (self.x.range.1 - self.x.range.0) * (r - l),
             b - (y - self.y.range.0) / (self.y.range.1 - self.y.range.0) * (b - t),
@@ -407,7 +410,7 @@ mod tests {
             units: (180.0 / PI, 1.0),
             angles: (false, false),
         };
-        let frame = Frame::layout((5.0, 5.0, 595.0, 395.0), &spec, &theme, None);
+        let frame = Frame::layout(Rect::new(5.0, 5.0, 595.0, 395.0), &spec, &theme, None);
         assert_eq!(frame.x.range, (-180.0, 180.0));
         // Ticks are whole degrees, written without decimals.
         assert!(frame.x.ticks.len() >= 3);
@@ -419,7 +422,7 @@ mod tests {
             assert!(!label.contains('.'), "{label}");
         }
         // Data stay in radians: π lands on the right edge, 0 in the middle.
-        let (l, _, r, _) = frame.plot;
+        let (l, _, r, _) = frame.plot.sides();
         assert!((frame.to_px((PI, 0.0)).0 - r).abs() < 1e-9);
         assert!((frame.to_px((0.0, 0.0)).0 - 0.5 * (l + r)).abs() < 1e-9);
         assert!(frame.contains((PI, 0.0)) && !frame.contains((3.2, 0.0)));
@@ -443,7 +446,7 @@ mod tests {
                 angles: (true, false),
             };
             let (w, h) = (f64::from(size.0), f64::from(size.1));
-            let frame = Frame::layout((5.0, 5.0, w - 5.0, h - 5.0), &spec, &theme, None);
+            let frame = Frame::layout(Rect::new(5.0, 5.0, w - 5.0, h - 5.0), &spec, &theme, None);
             let x = &frame.x;
             assert!(x.ticks.len() >= 3, "{x:?}");
             for (tick, label) in x.ticks.iter().zip(&x.labels.labels) {
@@ -452,7 +455,7 @@ mod tests {
                 assert!(label == "0" || label.contains('π'), "{label}");
             }
             // Neighbouring labels stand apart by half an em at least.
-            let (l, _, r, _) = frame.plot;
+            let (l, _, r, _) = frame.plot.sides();
             let at = |t: f64| l + (t - x.range.0) / (x.range.1 - x.range.0) * (r - l);
             for k in 1..x.ticks.len() {
                 let gap = at(x.ticks[k])

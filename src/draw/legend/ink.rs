@@ -1,8 +1,9 @@
 //! A plot's ink on a coarse grid, which matplotlib's `loc="best"` scores legend spots by.
 
-use super::super::axes::Rect;
 use super::super::scene::{Item, Path, Point, Segment};
 use super::super::style::Theme;
+
+use crate::geometry::Rect;
 
 /// What has been drawn in a plot, on a coarse grid of cells: which cells hold data (lines,
 /// manifolds, markers, region edges) and which only the background field (arrows).
@@ -20,8 +21,8 @@ impl Ink {
     /// An empty grid over `plot` (px) in cells of a quarter em.
     pub fn new(plot: Rect, theme: &Theme) -> Self {
         let cell = (0.25 * theme.font).max(0.5);
-        let columns = (((plot.2 - plot.0) / cell).ceil().max(1.0) as usize).min(4096);
-        let rows = (((plot.3 - plot.1) / cell).ceil().max(1.0) as usize).min(4096);
+        let columns = ((plot.width() / cell).ceil().max(1.0) as usize).min(4096);
+        let rows = ((plot.height() / cell).ceil().max(1.0) as usize).min(4096);
         Self {
             plot,
             cell,
@@ -36,15 +37,14 @@ impl Ink {
     /// bounds; fills as large as a fifth of the plot are its background and left out),
     /// as data or as background.
     pub fn add(&mut self, items: &[Item], data: bool) {
-        let (l, t, r, b) = self.plot;
-        let area = (r - l) * (b - t);
+        let area = self.plot.width() * self.plot.height();
         for item in items {
             match item {
                 Item::Stroke { path, .. } => self.stroke(path, data),
                 Item::Fill { path, .. } => {
-                    let (x0, y0, x1, y1) = bounds(path);
-                    if (x1 - x0) * (y1 - y0) < 0.2 * area {
-                        self.fill_rect((x0, y0, x1, y1), data);
+                    let bbox = bounds(path);
+                    if bbox.width() * bbox.height() < 0.2 * area {
+                        self.fill_rect(bbox, data);
                     }
                 }
                 Item::Gradient { .. } | Item::Image { .. } | Item::Text(_) | Item::Clip(_) => {}
@@ -53,7 +53,7 @@ impl Ink {
     }
 
     fn mark(&mut self, (x, y): Point, data: bool) {
-        let (l, t, r, b) = self.plot;
+        let (l, t, r, b) = self.plot.sides();
         if !(x >= l && x <= r && y >= t && y <= b) {
             return;
         }
@@ -67,7 +67,8 @@ impl Ink {
         grid[j * self.columns + i] = true;
     }
 
-    fn fill_rect(&mut self, (x0, y0, x1, y1): Rect, data: bool) {
+    fn fill_rect(&mut self, rect: Rect, data: bool) {
+        let (x0, y0, x1, y1) = rect.sides();
         let step = 0.5 * self.cell;
         let mut y = y0;
         while y <= y1 + 1e-9 {
@@ -151,8 +152,9 @@ impl Ink {
     }
 
     /// Cells of data and of background ink in `rect` (px).
-    pub fn count(&self, (x0, y0, x1, y1): Rect) -> (usize, usize) {
-        let (l, t, _, _) = self.plot;
+    pub fn count(&self, rect: Rect) -> (usize, usize) {
+        let (x0, y0, x1, y1) = rect.sides();
+        let (l, t, _, _) = self.plot.sides();
         let clamp = |v: f64, n: usize| (v.max(0.0) as usize).min(n);
         let (i0, i1) = (
             clamp(((x0 - l) / self.cell).floor(), self.columns),
@@ -177,12 +179,12 @@ impl Ink {
 /// A path's bounding box (left, top, right, bottom), px.
 fn bounds(path: &Path) -> Rect {
     path.points().fold(
-        (
+        Rect::new(
             f64::INFINITY,
             f64::INFINITY,
             f64::NEG_INFINITY,
             f64::NEG_INFINITY,
         ),
-        |(a, b, c, d), (x, y)| (a.min(x), b.min(y), c.max(x), d.max(y)),
+        |r, (x, y)| Rect::new(r.left.min(x), r.top.min(y), r.right.max(x), r.bottom.max(y)),
     )
 }

@@ -7,17 +7,18 @@
 //! ([`give_way`]): its headings first (the title, then what the drawer adds), then the
 //! legend's text size ([`smaller`]), never an axis label.
 
-use super::super::axes::{self, Frame, Rect};
+use super::super::axes::{self, Frame};
 use super::super::canvas::Canvas;
 use super::super::scene::Point;
 use super::super::style::{self, Theme};
 use super::{Entry, Ink, columns_within, legend_size, legend_size_in, rows};
+use crate::geometry::Rect;
 use crate::scenario::Legend;
 
 /// The top-left corners of matplotlib's candidate spots for a box of `size` in `plot`,
 /// in its order (`loc` codes 1 to 10), `inset` px from the frame.
 fn candidates(plot: Rect, size: (f64, f64), inset: f64) -> [Point; 10] {
-    let (l, t, r, b) = plot;
+    let (l, t, r, b) = plot.sides();
     let (left, right, centre_x) = (l + inset, r - inset - size.0, 0.5 * (l + r - size.0));
     let (top, bottom, centre_y) = (t + inset, b - inset - size.1, 0.5 * (t + b - size.1));
     [
@@ -55,7 +56,7 @@ pub fn place_inside(
     theme: &Theme,
 ) -> Inside {
     let inset = 0.5 * theme.font;
-    let (l, t, r, b) = plot;
+    let (l, t, r, b) = plot.sides();
     if place == Legend::None {
         return Inside::None;
     }
@@ -76,7 +77,7 @@ pub fn place_inside(
     }
     let margin = 0.25 * theme.font;
     let badness = |(x, y): Point| {
-        ink.count((
+        ink.count(Rect::new(
             x - margin,
             y - margin,
             x + size.0 + margin,
@@ -107,7 +108,7 @@ pub enum Outside {
 /// take more rows), then right of them. The drawer lays the plot out beside each, keeps
 /// those that leave it [`roomy`], and [`choose`]s among them.
 pub fn plan_outside(entries: &[Entry], theme: &Theme, room: Rect) -> Vec<Outside> {
-    let (l, t, r, b) = room;
+    let (l, t, r, b) = room.sides();
     let (width, height) = (r - l, b - t);
     let mut plans = Vec::new();
     if let Some(most) = columns_within(entries, theme, width) {
@@ -203,13 +204,13 @@ pub fn sizes(theme: &Theme) -> Vec<Theme> {
 /// Whether a plot keeps enough of `room` (px) beside an outside legend: 35 % of its width
 /// and of its height, and no label left out.
 pub fn roomy(plot: Rect, room: Rect) -> bool {
-    plot.2 - plot.0 >= 0.35 * (room.2 - room.0) && plot.3 - plot.1 >= 0.35 * (room.3 - room.1)
+    plot.width() >= 0.35 * room.width() && plot.height() >= 0.35 * room.height()
 }
 
 /// The top-left corner of a legend `size` px below a plot of `plot` whose axes end at
 /// `bottom` px, centred on the plot and kept inside `width`.
 pub fn below(plot: Rect, bottom: f64, size: (f64, f64), width: f64, theme: &Theme) -> Point {
-    let x = 0.5 * (plot.0 + plot.2 - size.0);
+    let x = 0.5 * (plot.left + plot.right - size.0);
     (
         x.min(width - theme.pad - size.0).max(theme.pad),
         bottom + theme.gap,
@@ -292,7 +293,10 @@ impl Placer<'_> {
         lay_out: LayOut<'_>,
         ink_of: InkOf<'_>,
     ) -> Placed {
-        let frames = lay_out((room.0, room.1, room.2 - beside, room.3));
+        let frames = lay_out(Rect {
+            right: room.right - beside,
+            ..room
+        });
         if !self.wanted() || sizes.is_empty() {
             return self.left_out(frames, self.wanted());
         }
@@ -363,14 +367,11 @@ impl Placer<'_> {
             for plan in plan_outside(self.entries, lt, room) {
                 let (frames, at, columns) = self.outside(plan, room, beside, lt, lay_out);
                 // The panels together keep their share of the room, each its labels.
-                let heights: f64 = frames.iter().map(|f| f.plot.3 - f.plot.1).sum();
-                let widest = frames
-                    .iter()
-                    .map(|f| f.plot.2 - f.plot.0)
-                    .fold(0.0, f64::max);
+                let heights: f64 = frames.iter().map(|f| f.plot.height()).sum();
+                let widest = frames.iter().map(|f| f.plot.width()).fold(0.0, f64::max);
                 let stack = match frames.as_slice() {
                     [one] => one.plot,
-                    _ => (room.0, room.1, room.0 + widest, room.1 + heights),
+                    _ => Rect::new(room.left, room.top, room.left + widest, room.top + heights),
                 };
                 if roomy(stack, room) && frames.iter().all(|f| f.left_out.is_empty()) {
                     candidates.push((rank, widest * heights, (frames, at, columns, *lt)));
@@ -398,23 +399,32 @@ impl Placer<'_> {
         lt: &Theme,
         lay_out: LayOut<'_>,
     ) -> (Vec<Frame>, Point, usize) {
-        let outer: Rect = (room.0, room.1, room.2 - beside, room.3);
+        let outer = Rect {
+            right: room.right - beside,
+            ..room
+        };
         match plan {
             Outside::Below {
                 columns,
                 height: taken,
             } => {
-                let frames = lay_out((outer.0, outer.1, outer.2, outer.3 - taken));
+                let frames = lay_out(Rect {
+                    bottom: outer.bottom - taken,
+                    ..outer
+                });
                 let size = legend_size_in(self.entries, lt, columns);
                 let (plot, last) = frames.last().map_or((outer, outer), |f| (f.plot, f.outer));
-                let at = below(plot, last.3, size, self.width, lt);
+                let at = below(plot, last.bottom, size, self.width, lt);
                 (frames, at, columns)
             }
             Outside::Right { width: taken } => {
-                let frames = lay_out((outer.0, outer.1, outer.2 - taken, outer.3));
+                let frames = lay_out(Rect {
+                    right: outer.right - taken,
+                    ..outer
+                });
                 let (right, plot) = frames.first().map_or((outer, outer), |f| (f.outer, f.plot));
                 // Right of a colour bar: the bar stays beside the plot it explains.
-                let at = (right.2 + beside + self.theme.gap, plot.1);
+                let at = (right.right + beside + self.theme.gap, plot.top);
                 (frames, at, 1)
             }
         }
@@ -437,23 +447,29 @@ impl Placer<'_> {
         };
         for lt in sizes {
             let size = legend_size(self.entries, lt);
-            if size.0 < 0.45 * (room.2 - room.0) {
-                let beside = lay_out((room.0, room.1, room.2 - size.0 - gap, room.3));
+            if size.0 < 0.45 * room.width() {
+                let beside = lay_out(Rect {
+                    right: room.right - size.0 - gap,
+                    ..room
+                });
                 if let Some(first) = beside.first() {
                     let (plot, outer) = (first.plot, first.outer);
-                    if size.1 < plot.3 - plot.1 && roomy(plot, room) {
-                        return placed(beside, (outer.2 + gap, plot.1), 1, lt);
+                    if size.1 < plot.height() && roomy(plot, room) {
+                        return placed(beside, (outer.right + gap, plot.top), 1, lt);
                     }
                 }
             }
-            if let Some(columns) = columns_within(self.entries, lt, room.2 - room.0) {
+            if let Some(columns) = columns_within(self.entries, lt, room.width()) {
                 let size = legend_size_in(self.entries, lt, columns);
-                if size.1 + gap < 0.4 * (room.3 - room.1) {
-                    let under = lay_out((room.0, room.1, room.2, room.3 - size.1 - gap));
+                if size.1 + gap < 0.4 * room.height() {
+                    let under = lay_out(Rect {
+                        bottom: room.bottom - size.1 - gap,
+                        ..room
+                    });
                     if let Some(last) = under.last() {
                         let (plot, outer) = (last.plot, last.outer);
                         if roomy(plot, room) && under.iter().all(|f| f.left_out.is_empty()) {
-                            let at = below(plot, outer.3, size, self.width, lt);
+                            let at = below(plot, outer.bottom, size, self.width, lt);
                             return placed(under, at, columns, lt);
                         }
                     }
@@ -502,7 +518,7 @@ pub fn under_title(
     let plan = |dropped: &[bool], sizes: &[Theme]| {
         let top = if dropped[0] { theme.pad } else { titled };
         place(
-            (theme.pad, top, width - theme.pad, height - theme.pad),
+            Rect::new(theme.pad, top, width - theme.pad, height - theme.pad),
             sizes,
         )
     };
@@ -522,7 +538,7 @@ mod tests {
     #[test]
     fn best_takes_matplotlibs_first_free_spot_and_counts_every_stroke() {
         let theme = theme();
-        let plot = (50.0, 20.0, 550.0, 370.0);
+        let plot = Rect::new(50.0, 20.0, 550.0, 370.0);
         let size = (100.0, 50.0);
         let mut ink = Ink::new(plot, &theme);
         // Nothing drawn: upper right, matplotlib's first.

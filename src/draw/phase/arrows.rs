@@ -22,7 +22,7 @@ pub(super) fn draw_arrows(
     (low, high): (f64, f64),
 ) {
     let spec = &portrait.spec;
-    let (l, t, r, b) = frame.plot;
+    let (l, t, r, b) = frame.plot.sides();
     let pixels_per_theta = (r - l) / (spec.theta.1 - spec.theta.0);
     let pixels_per_omega = (b - t) / (spec.omega.1 - spec.omega.0);
     let (columns, rows) = (f64::from(spec.arrows.0), f64::from(spec.arrows.1));

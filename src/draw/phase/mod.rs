@@ -2,7 +2,7 @@
 //! magnitude with a colour bar saying so, one colour per trajectory with its start in the
 //! legend, the equilibria marked, and a note when the plane is a slice of a larger state.
 
-use super::axes::{self, AxesSpec, Frame, Rect};
+use super::axes::{self, AxesSpec, Frame};
 use super::canvas::Canvas;
 use super::colourbar::ColourBar;
 use super::legend::{self, Entry, Ink, Placed, Placer, Rule, Swatch};
@@ -15,6 +15,7 @@ use crate::analysis::separatrix::Separatrix;
 
 mod arrows;
 
+use crate::geometry::Rect;
 use crate::scenario::Legend;
 use arrows::draw_arrows;
 
@@ -164,7 +165,7 @@ fn lay_out(
     let plan = |dropped: &[bool], sizes: &[Theme]| {
         let top = top_of(dropped);
         let bar_width = bar_under(top).as_ref().map_or(0.0, |bar| bar.width);
-        let room: Rect = (theme.pad, top, width - theme.pad, height - theme.pad);
+        let room = Rect::new(theme.pad, top, width - theme.pad, height - theme.pad);
         placer.place(room, bar_width, sizes, &frames, &ink_of)
     };
     let present = [look.title.is_some(), portrait.slice.is_some()];
@@ -193,7 +194,7 @@ fn lay_out(
         canvas.leave_out("legend");
     }
     let bar = bar.zip(placed.frames.first()).map(|(bar, frame)| {
-        let left = frame.outer.2 + 2.0 * theme.gap;
+        let left = frame.outer.right + 2.0 * theme.gap;
         (bar, left)
     });
     PhaseLayout { placed, bar }
@@ -211,8 +212,7 @@ fn draw_plot(
     (low, high): (f64, f64),
     theme: &Theme,
 ) -> usize {
-    let (l, t, r, b) = frame.plot;
-    canvas.clip(Some((l, t, r, b)));
+    canvas.clip(Some(frame.plot));
     draw_arrows(canvas, portrait, frame, magnitudes, (low, high));
     let split = canvas.len();
     draw_separatrices(canvas, &portrait.separatrices, frame, theme);

@@ -3,13 +3,14 @@
 //! voltage) when asked.
 
 use super::DrawError;
-use super::axes::{self, AxesSpec, Frame, Rect};
+use super::axes::{self, AxesSpec, Frame};
 use super::canvas::Canvas;
 use super::legend::{self, Entry, Ink, Placer, Rule, Swatch};
 use super::phase::simplify;
 use super::scene::{Path, Point, Stroke};
 use super::style::{self, Theme};
 use crate::drive::Signals;
+use crate::geometry::Rect;
 use crate::scenario::Legend;
 use crate::scenario::Panel;
 
@@ -220,11 +221,12 @@ pub(crate) fn draw_series(
 /// also holds the x tick labels and title, so that every plot is as tall as the others (as
 /// matplotlib's shared-x subplots are).
 fn stack<'a>(
-    (left, top, right, bottom): Rect,
+    rect: Rect,
     panels: usize,
     spec_of: &dyn Fn(usize) -> AxesSpec<'a>,
     theme: &Theme,
 ) -> Vec<Frame> {
+    let (left, top, right, bottom) = rect.sides();
     let count = panels.max(1);
     let outer_with = |extra: f64| {
         let slot = (bottom - top - extra) / count as f64;
@@ -232,9 +234,9 @@ fn stack<'a>(
         move |k: usize| -> Rect {
             let low = (top + slot * k as f64).round();
             if k + 1 < count {
-                (left, low, right, (low + slot - theme.gap).round())
+                Rect::new(left, low, right, (low + slot - theme.gap).round())
             } else {
-                (left, low, right, bottom)
+                Rect::new(left, low, right, bottom)
             }
         }
     };
@@ -242,7 +244,7 @@ fn stack<'a>(
         .map(|k| Frame::layout(outer_with(0.0)(k), &spec_of(k), theme, None))
         .collect();
     // What the last panel needs below its plot beyond what the others need.
-    let below = |f: &Frame| f.outer.3 - f.plot.3;
+    let below = |f: &Frame| f.outer.bottom - f.plot.bottom;
     let extra = match (even.first(), even.last()) {
         (Some(first), Some(last)) if count > 1 => {
             (below(last) - below(first) - theme.gap).clamp(0.0, 0.5 * (bottom - top))
@@ -254,7 +256,7 @@ fn stack<'a>(
         .map(|k| Frame::layout(outer_of(k), &spec_of(k), theme, None))
         .collect();
     // One left edge for all, so that the panels line up.
-    let aligned = first.iter().map(|f| f.plot.0).fold(0.0, f64::max);
+    let aligned = first.iter().map(|f| f.plot.left).fold(0.0, f64::max);
     (0..panels)
         .map(|k| Frame::layout(outer_of(k), &spec_of(k), theme, Some(aligned)))
         .collect()
