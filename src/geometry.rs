@@ -151,6 +151,18 @@ impl Rect<f64> {
     }
 }
 
+impl Rect<usize> {
+    /// The smallest rectangle holding both.
+    pub fn union(&self, other: &Self) -> Self {
+        Self::new(
+            self.left.min(other.left),
+            self.top.min(other.top),
+            self.right.max(other.right),
+            self.bottom.max(other.bottom),
+        )
+    }
+}
+
 impl Point {
     /// The point `(x, y)`.
     pub const fn new(x: f64, y: f64) -> Self {

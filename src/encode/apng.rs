@@ -13,6 +13,7 @@ use std::io::Write;
 use super::EncodeError;
 use super::changes::{BYTES, Changes};
 use crate::deadline::{Cancel, Cancelled};
+use crate::geometry::Rect;
 
 /// One frame compressed: where its rectangle is, px, and its zlib stream (the `IDAT` or
 /// `fdAT` data).
@@ -41,12 +42,12 @@ pub fn encode_frame(
     previous: Option<&[u8]>,
     current: &[u8],
     (width, height): (u32, u32),
-    window: Option<(usize, usize, usize, usize)>,
+    window: Option<Rect<usize>>,
     cancel: Cancel,
 ) -> Result<ApngFrame, Cancelled> {
     let (w, h) = (width as usize, height as usize);
     let changes = Changes::find(previous, current, (w, h), window);
-    let (left, top, right, bottom) = changes.rect;
+    let (left, top, right, bottom) = changes.rect.sides();
     let row_bytes = BYTES * (right - left);
     let mut rgba = vec![0u8; row_bytes * (bottom - top)];
     for (y, out) in (top..bottom).zip(rgba.chunks_exact_mut(row_bytes)) {

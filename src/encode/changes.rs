@@ -2,6 +2,8 @@
 //! each row's first and last changed pixel, and the smallest rectangle holding them all.
 //! GIF and APNG frames after the first hold only that rectangle.
 
+use crate::geometry::Rect;
+
 /// Bytes per pixel of the frames compared: RGBA, as tiny-skia draws them.
 pub const BYTES: usize = 4;
 
@@ -11,7 +13,7 @@ pub struct Changes {
     pub rows: Vec<Option<(usize, usize)>>,
     /// (left, top, right, bottom) of every change, px; (0, 0, 1, 1) when nothing changed
     /// (formats want a frame of at least one pixel).
-    pub rect: (usize, usize, usize, usize),
+    pub rect: Rect<usize>,
 }
 
 impl Changes {
@@ -22,9 +24,10 @@ impl Changes {
         previous: Option<&[u8]>,
         current: &[u8],
         (w, h): (usize, usize),
-        window: Option<(usize, usize, usize, usize)>,
+        window: Option<Rect<usize>>,
     ) -> Self {
-        let (window_left, window_top, window_right, window_bottom) = window.unwrap_or((0, 0, w, h));
+        let (window_left, window_top, window_right, window_bottom) =
+            window.unwrap_or(Rect::new(0, 0, w, h)).sides();
         let span = |y: usize| BYTES * (y * w + window_left)..BYTES * (y * w + window_right);
         let rows: Vec<Option<(usize, usize)>> = (0..h)
             .map(|y| match previous {
@@ -40,14 +43,14 @@ impl Changes {
             .collect();
         let top = rows.iter().position(Option::is_some);
         let rect = match top {
-            None => (0, 0, 1, 1),
+            None => Rect::new(0, 0, 1, 1),
             Some(top) => {
                 let bottom = rows.iter().rposition(Option::is_some).map_or(top, |b| b) + 1;
                 let (left, right) = rows[top..bottom]
                     .iter()
                     .flatten()
                     .fold((w, 0), |(l, r), &(a, b)| (l.min(a), r.max(b)));
-                (left, top, right, bottom)
+                Rect::new(left, top, right, bottom)
             }
         };
         Self { rows, rect }

@@ -14,6 +14,7 @@ use super::changes::Changes;
 use super::changes::changed_columns;
 use super::palette::{Palette, TRANSPARENT};
 use crate::deadline::{Cancel, Cancelled};
+use crate::geometry::Rect;
 
 /// Frame delays in GIF's centiseconds, spread so that `count` frames last `total_cs` in
 /// all: frame i lasts round(T(i+1)/N) − round(Ti/N), so 30 fps gives 3, 3, 4, 3, 3, 4, …
@@ -54,14 +55,15 @@ pub fn encode_frame(
     previous: Option<&[u8]>,
     current: &[u8],
     (width, height): (u16, u16),
-    window: Option<(usize, usize, usize, usize)>,
+    window: Option<Rect<usize>>,
     cancel: Cancel,
 ) -> Result<Frame<'static>, Cancelled> {
     let (w, h) = (usize::from(width), usize::from(height));
     let Changes {
         rows: changes,
-        rect: (left, top, right, bottom),
+        rect,
     } = Changes::find(previous, current, (w, h), window);
+    let (left, top, right, bottom) = rect.sides();
     let width_in_rect = right - left;
     let mut indices = vec![TRANSPARENT; width_in_rect * (bottom - top)];
     let mut cache = ([0u8; 3], palette.index([0, 0, 0]));
@@ -248,7 +250,7 @@ mod tests {
             Some(&before),
             &after,
             (w as u16, h as u16),
-            Some((0, 0, 4, 6)),
+            Some(Rect::new(0, 0, 4, 6)),
             Cancel::never(),
         )
         .unwrap();

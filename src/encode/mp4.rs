@@ -23,6 +23,7 @@ use openh264::formats::YUVSlices;
 
 use super::EncodeError;
 use super::yuv;
+use crate::geometry::Rect;
 
 /// The bit rate given to OpenH264's rate control, bits/s: far above what a constant
 /// quantizer spends, so it never drops a frame.
@@ -155,7 +156,7 @@ impl Mp4Encoder {
         &self,
         base: &yuv::Yuv420,
         rgba: &[u8],
-        window: (usize, usize, usize, usize),
+        window: Rect<usize>,
     ) -> yuv::Yuv420 {
         let mut picture = base.clone();
         yuv::update(&mut picture, rgba, self.size, window);
@@ -323,7 +324,7 @@ impl Mp4Encoder {
         &self,
         _base: &yuv::Yuv420,
         _rgba: &[u8],
-        _window: (usize, usize, usize, usize),
+        _window: Rect<usize>,
     ) -> yuv::Yuv420 {
         match self.never {}
     }

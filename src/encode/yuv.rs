@@ -5,6 +5,7 @@
 //! bytes on every machine.
 
 use super::gif::BYTES;
+use crate::geometry::Rect;
 
 /// Fixed-point scale of the coefficients (2^16).
 const ONE: i32 = 1 << 16;
@@ -78,7 +79,7 @@ pub fn from_rgba(rgba: &[u8], size: (u32, u32)) -> Yuv420 {
         &mut picture,
         rgba,
         size,
-        (0, 0, size.0 as usize, size.1 as usize),
+        Rect::new(0, 0, size.0 as usize, size.1 as usize),
     );
     picture
 }
@@ -87,12 +88,8 @@ pub fn from_rgba(rgba: &[u8], size: (u32, u32)) -> Yuv420 {
 /// may have changed inside `(left, top, right, bottom)` px: widened to even bounds, and to
 /// the padding when it reaches the last column or row. Outside, `picture` is kept, so a
 /// frame that differs from a background only there is the background's picture updated.
-pub(crate) fn update(
-    picture: &mut Yuv420,
-    rgba: &[u8],
-    size: (u32, u32),
-    (left, top, right, bottom): (usize, usize, usize, usize),
-) {
+pub(crate) fn update(picture: &mut Yuv420, rgba: &[u8], size: (u32, u32), window: Rect<usize>) {
+    let (left, top, right, bottom) = window.sides();
     let (w, h) = (size.0 as usize, size.1 as usize);
     let (ew, eh) = (picture.size.0 as usize, picture.size.1 as usize);
     let widen = |end: usize, side: usize, padded: usize| {
@@ -211,15 +208,15 @@ mod tests {
         // A frame that differs from the background only inside each region (odd bounds,
         // the last column and row too).
         for region in [
-            (3, 5, 11, 9),
-            (30, 17, 37, 23),
-            (0, 0, 1, 1),
-            (36, 0, 37, 23),
+            Rect::new(3, 5, 11, 9),
+            Rect::new(30, 17, 37, 23),
+            Rect::new(0, 0, 1, 1),
+            Rect::new(36, 0, 37, 23),
         ] {
             let changed: Vec<u8> = background.iter().map(|v| v ^ 0x80).collect();
             let mut frame = background.clone();
-            for y in region.1..region.3 {
-                for x in region.0..region.2 {
+            for y in region.top..region.bottom {
+                for x in region.left..region.right {
                     let i = 4 * (y * size.0 as usize + x);
                     frame[i..i + 3].copy_from_slice(&changed[i..i + 3]);
                 }

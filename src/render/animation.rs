@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use tiny_skia::PixmapMut;
 
 use crate::deadline::{Cancel, Cancelled};
-use crate::draw::arm::{self, ArmLayout, ArmPose, Extent};
+use crate::draw::arm::{self, ArmLayout, ArmPose};
 use crate::draw::canvas::Canvas;
 use crate::encode::EncodeError;
 use crate::encode::apng::{self, ApngFrame, ApngWriter};
@@ -19,6 +19,7 @@ use crate::encode::mp4::{Mp4Encoder, Timing};
 use crate::encode::palette::Palette;
 use crate::encode::raster;
 use crate::encode::yuv::Yuv420;
+use crate::geometry::Rect;
 use crate::model::Arm;
 use crate::publish::output::{AtomicFile, Hashing, OutputError};
 use crate::scenario::{Animation, Format, Output};
@@ -97,19 +98,15 @@ impl PoseData {
 
 /// An RGBA frame and the extent of the pose drawn on it (`None`: all of it may differ
 /// from the background).
-type Drawn = (Vec<u8>, Option<Extent>);
+type Drawn = (Vec<u8>, Option<Rect<usize>>);
 
 /// Copies the background back into `rgba` inside `extent`.
-fn restore(rgba: &mut [u8], background: &[u8], (left, top, right, bottom): Extent, width: usize) {
+fn restore(rgba: &mut [u8], background: &[u8], extent: Rect<usize>, width: usize) {
+    let (left, top, right, bottom) = extent.sides();
     for y in top..bottom {
         let span = BYTES * (y * width + left)..BYTES * (y * width + right);
         rgba[span.clone()].copy_from_slice(&background[span]);
     }
-}
-
-/// The smallest extent holding both.
-fn union(a: Extent, b: Extent) -> Extent {
-    (a.0.min(b.0), a.1.min(b.1), a.2.max(b.2), a.3.max(b.3))
 }
 
 /// Draws `pose` onto an RGBA image of `size` device px.
@@ -523,7 +520,7 @@ impl<'a> AnimationJob<'a> {
         // where its last pose was drawn.
         let mut images = std::mem::take(&mut self.spare);
         images.resize_with(self.batch.len(), || (Vec::new(), None));
-        let extents: Vec<Extent> = self
+        let extents: Vec<Rect<usize>> = self
             .batch
             .iter()
             .map(|pose| arm::pose_extent(layout, &pose.as_pose()))
@@ -600,7 +597,7 @@ impl<'a> AnimationJob<'a> {
                 // Only where the previous pose or this one was drawn can pixels differ.
                 let window = before
                     .and_then(|(_, extent)| *extent)
-                    .map(|old| union(old, extents[i]));
+                    .map(|old| old.union(&extents[i]));
                 let previous = before.map(|(rgba, _)| rgba.as_slice());
                 if apng {
                     apng::encode_frame(previous, &images[i].0, size, window, cancel)

@@ -271,9 +271,6 @@ pub fn draw_background(
     Ok(())
 }
 
-/// A pixel rectangle in device pixels: left, top, right, bottom (exclusive).
-pub(crate) type Extent = (usize, usize, usize, usize);
-
 /// Where the caption's top-left corner is, logical px.
 pub(super) fn caption_origin(layout: &ArmLayout) -> Point {
     let Rect { left, top, .. } = layout.frame.plot;
@@ -297,7 +294,7 @@ pub(super) fn caption_size(layout: &ArmLayout, caption: &str) -> Option<f64> {
 /// A rectangle (device px) holding every pixel [`draw_pose`] can touch, clipped to the
 /// image: the points and trail with room for the dots, line widths and anti-aliasing, and
 /// the caption's box. Frames of an animation restore and compare only this much.
-pub(crate) fn pose_extent(layout: &ArmLayout, pose: &ArmPose<'_>) -> Extent {
+pub(crate) fn pose_extent(layout: &ArmLayout, pose: &ArmPose<'_>) -> Rect<usize> {
     let theme = &layout.theme;
     let margin = theme.dot.max(0.5 * theme.link) + 2.0;
     let (mut left, mut top, mut right, mut bottom) = (
@@ -330,9 +327,9 @@ pub(crate) fn pose_extent(layout: &ArmLayout, pose: &ArmPose<'_>) -> Extent {
     let (w, h) = ((layout.size.0 * s).round(), (layout.size.1 * s).round());
     let clip = |v: f64, limit: f64| v.clamp(0.0, limit) as usize;
     if left > right {
-        return (0, 0, 0, 0);
+        return Rect::default();
     }
-    (
+    Rect::new(
         clip((left * s).floor() - 1.0, w),
         clip((top * s).floor() - 1.0, h),
         clip((right * s).ceil() + 1.0, w),
@@ -528,7 +525,7 @@ mod tests {
                     Cancel::never(),
                 )
                 .unwrap();
-                let (left, top, right, bottom) = pose_extent(&layout, &pose);
+                let (left, top, right, bottom) = pose_extent(&layout, &pose).sides();
                 let (w, h) = (pixmap.width() as usize, pixmap.height() as usize);
                 for y in 0..h {
                     for x in 0..w {

@@ -20,15 +20,7 @@ use std::io::Cursor;
 use image::RgbaImage;
 
 use super::compare::{Comparison, DecodeError, MAX_SIDE, Side, Sums, check_declared, size_change};
-
-/// A rectangle of the canvas, clipped to it, px.
-#[derive(Debug, Clone, Copy)]
-struct Rect {
-    x: usize,
-    y: usize,
-    width: usize,
-    height: usize,
-}
+use crate::geometry::Rect;
 
 /// The animation formats compared frame by frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -193,12 +185,12 @@ struct Player<'a> {
     shown: Vec<u8>,
     /// What the last frame's disposal does before the next frame: the rectangle and, for
     /// `Previous`, the pixels to put back (none: clear to transparent).
-    pending: Option<(Rect, Option<Vec<u8>>)>,
+    pending: Option<(Rect<usize>, Option<Vec<u8>>)>,
 }
 
 /// A rectangle's new pixels, RGBA, row by row.
 struct Change {
-    rect: Rect,
+    rect: Rect<usize>,
     pixels: Vec<u8>,
 }
 
@@ -275,7 +267,7 @@ impl<'a> Player<'a> {
     fn next(&mut self) -> Result<Option<Vec<Change>>, DecodeError> {
         let mut changes = Vec::new();
         if let Some((rect, saved)) = self.pending.take() {
-            let pixels = saved.unwrap_or_else(|| vec![0; rect.width * rect.height * 4]);
+            let pixels = saved.unwrap_or_else(|| vec![0; rect.width() * rect.height() * 4]);
             changes.push(Change { rect, pixels });
         }
         let Some(frame) = self.decoder.next()? else {
@@ -283,12 +275,14 @@ impl<'a> Player<'a> {
         };
         let (left, top) = (frame.left, frame.top);
         let frame_width = frame.width;
-        let rect = Rect {
-            x: left.min(self.width),
-            y: top.min(self.height),
-            width: frame_width.min(self.width.saturating_sub(left)),
-            height: frame.height.min(self.height.saturating_sub(top)),
-        };
+        // Clipped to the canvas.
+        let (x, y) = (left.min(self.width), top.min(self.height));
+        let rect = Rect::new(
+            x,
+            y,
+            x + frame_width.min(self.width.saturating_sub(left)),
+            y + frame.height.min(self.height.saturating_sub(top)),
+        );
         // What is under the frame once the pending disposal is done.
         let mut under = region(&self.shown, self.width, rect);
         if let Some(first) = changes.first() {
@@ -297,10 +291,10 @@ impl<'a> Player<'a> {
         // Only `Previous` needs what was under the frame again, after it.
         let saved = (frame.dispose == Dispose::Previous).then(|| under.clone());
         let mut pixels = under;
-        for row in 0..rect.height {
-            for column in 0..rect.width {
+        for row in 0..rect.height() {
+            for column in 0..rect.width() {
                 let source = ((row * frame_width) + column) * 4;
-                let target = (row * rect.width + column) * 4;
+                let target = (row * rect.width() + column) * 4;
                 let new = &frame.rgba[source..source + 4];
                 if frame.source || new[3] == 255 {
                     pixels[target..target + 4].copy_from_slice(new);
@@ -321,9 +315,9 @@ impl<'a> Player<'a> {
     /// Puts `change` on the frame shown, without keeping any sums.
     fn show(&mut self, change: &Change) {
         let rect = change.rect;
-        let row_bytes = rect.width * 4;
-        for row in 0..rect.height {
-            let start = ((rect.y + row) * self.width + rect.x) * 4;
+        let row_bytes = rect.width() * 4;
+        for row in 0..rect.height() {
+            let start = ((rect.top + row) * self.width + rect.left) * 4;
             self.shown[start..start + row_bytes]
                 .copy_from_slice(&change.pixels[row * row_bytes..(row + 1) * row_bytes]);
         }
@@ -336,26 +330,26 @@ impl<'a> Player<'a> {
 }
 
 /// The pixels of `rect` in `shown` (an RGBA canvas `width` px wide).
-fn region(shown: &[u8], width: usize, rect: Rect) -> Vec<u8> {
-    let mut pixels = Vec::with_capacity(rect.width * rect.height * 4);
-    for row in rect.y..rect.y + rect.height {
-        let start = (row * width + rect.x) * 4;
-        pixels.extend_from_slice(&shown[start..start + rect.width * 4]);
+fn region(shown: &[u8], width: usize, rect: Rect<usize>) -> Vec<u8> {
+    let mut pixels = Vec::with_capacity(rect.width() * rect.height() * 4);
+    for row in rect.top..rect.bottom {
+        let start = (row * width + rect.left) * 4;
+        pixels.extend_from_slice(&shown[start..start + rect.width() * 4]);
     }
     pixels
 }
 
 /// Writes the part of `source` (covering `source_rect`) that falls in `rect` into `target`
 /// (covering `rect`).
-fn overlay(target: &mut [u8], rect: Rect, source: &[u8], source_rect: Rect) {
-    let x0 = rect.x.max(source_rect.x);
-    let x1 = (rect.x + rect.width).min(source_rect.x + source_rect.width);
-    let y0 = rect.y.max(source_rect.y);
-    let y1 = (rect.y + rect.height).min(source_rect.y + source_rect.height);
+fn overlay(target: &mut [u8], rect: Rect<usize>, source: &[u8], source_rect: Rect<usize>) {
+    let x0 = rect.left.max(source_rect.left);
+    let x1 = rect.right.min(source_rect.right);
+    let y0 = rect.top.max(source_rect.top);
+    let y1 = rect.bottom.min(source_rect.bottom);
     for y in y0..y1 {
         for x in x0..x1 {
-            let t = ((y - rect.y) * rect.width + (x - rect.x)) * 4;
-            let s = ((y - source_rect.y) * source_rect.width + (x - source_rect.x)) * 4;
+            let t = ((y - rect.top) * rect.width() + (x - rect.left)) * 4;
+            let s = ((y - source_rect.top) * source_rect.width() + (x - source_rect.left)) * 4;
             target[t..t + 4].copy_from_slice(&source[s..s + 4]);
         }
     }
@@ -380,10 +374,10 @@ fn apply(players: &mut [Player<'_>; 2], mine: usize, change: &Change, sums: &mut
     } else {
         (&mut second.shown, &first.shown)
     };
-    for row in 0..rect.height {
-        let start = ((rect.y + row) * width + rect.x) * 4;
-        let end = start + rect.width * 4;
-        let new = &change.pixels[row * rect.width * 4..(row + 1) * rect.width * 4];
+    for row in 0..rect.height() {
+        let start = ((rect.top + row) * width + rect.left) * 4;
+        let end = start + rect.width() * 4;
+        let new = &change.pixels[row * rect.width() * 4..(row + 1) * rect.width() * 4];
         for ((old, new), other) in shown[start..end]
             .chunks_exact_mut(4)
             .zip(new.chunks_exact(4))
