@@ -39,7 +39,7 @@ impl<T: Copy> Rect<T> {
         }
     }
 
-    /// The sides as `(left, top, right, bottom)`, for code that still takes tuples.
+    /// The sides as `(left, top, right, bottom)`, to bind all four at once.
     pub fn sides(&self) -> (T, T, T, T) {
         (self.left, self.top, self.right, self.bottom)
     }
@@ -181,6 +181,12 @@ impl Size {
 /// rounded, at least 1. Every image, panel and MP4 check rounds through this.
 pub fn pixel_side(logical: f64, scale: f64) -> u32 {
     (logical * scale).round().max(1.0) as u32
+}
+
+/// `logical` px moved to the nearest whole device pixel at `scale` device px per logical
+/// px, in logical px again: where a cut between panels or a band lands on every scale.
+pub fn on_device_pixel(logical: f64, scale: f64) -> f64 {
+    (logical * scale).round() / scale
 }
 
 /// [`pixel_side`] of a width and a height.

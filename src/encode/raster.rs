@@ -15,10 +15,7 @@ use crate::geometry::Rect;
 
 /// Pixel size of `scene` drawn at `scale`.
 pub fn pixel_size(scene: &Scene, scale: f64) -> (u32, u32) {
-    (
-        (scene.width * scale).round().max(1.0) as u32,
-        (scene.height * scale).round().max(1.0) as u32,
-    )
+    crate::geometry::pixel_size((scene.width, scene.height), scale)
 }
 
 /// `scene` drawn at `scale` device pixels per logical pixel, as straight RGBA;

@@ -109,7 +109,7 @@ impl Grid {
 
     /// `v` px on whole device pixels, so that every panel's pixels fall as they would alone.
     fn snap(&self, v: f64) -> f64 {
-        (v * self.scale).round() / self.scale
+        crate::geometry::on_device_pixel(v, self.scale)
     }
 
     /// The sheet of panel `k` standing `insets` in from its cell.
@@ -148,8 +148,7 @@ pub fn draw(
                 "title",
             );
             // The cells' own padding stands below the title, on a whole device pixel.
-            let scale = sheet.scale;
-            ((below - theme.pad).max(0.0) * scale).round() / scale
+            crate::geometry::on_device_pixel((below - theme.pad).max(0.0), sheet.scale)
         }
         None => 0.0,
     };

@@ -196,7 +196,7 @@ fn every_artifact_decodes_as_asked_and_matches_the_manifest() {
             // Device pixels: the extent (inches × 100) times the scale (dpi / 100).
             let device = {
                 let (w, h) = output.extent();
-                let side = |v: f64| (v * output.scale).round() as u32;
+                let side = |v: f64| armsim::geometry::pixel_side(v, output.scale);
                 (side(w), side(h))
             };
             assert_eq!(

@@ -324,7 +324,8 @@ pub(crate) fn pose_extent(layout: &ArmLayout, pose: &ArmPose<'_>) -> Rect<usize>
         include((right, bottom), 2.0);
     }
     let s = layout.scale;
-    let (w, h) = ((layout.size.0 * s).round(), (layout.size.1 * s).round());
+    let (w, h) = crate::geometry::pixel_size(layout.size, s);
+    let (w, h) = (f64::from(w), f64::from(h));
     let clip = |v: f64, limit: f64| v.clamp(0.0, limit) as usize;
     if left > right {
         return Rect::default();

@@ -49,7 +49,7 @@ pub(super) fn check_format(
 pub(super) fn check_mp4_size(output: &Output) -> Result<(), String> {
     let (width, height) = output.extent();
     let side = |v: f64| {
-        let px = (v * output.scale).round().max(1.0);
+        let px = f64::from(crate::geometry::pixel_side(v, output.scale));
         px + px % 2.0
     };
     let (w, h) = (side(width), side(height));

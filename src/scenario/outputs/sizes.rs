@@ -132,7 +132,7 @@ pub(super) fn check(raw: &RawOutput, field: &dyn Fn(&str) -> String) -> Result<S
             }
             sides[side] = px;
         }
-        let rounded = (sides[0].round() as u32, sides[1].round() as u32);
+        let rounded = crate::geometry::pixel_size((sides[0], sides[1]), 1.0);
         (rounded, (sides[0], sides[1]))
     } else {
         let size = match raw.size {
@@ -164,7 +164,7 @@ pub(super) fn check(raw: &RawOutput, field: &dyn Fn(&str) -> String) -> Result<S
                 } else {
                     "size / 100"
                 },
-                (longest * scale).round()
+                crate::geometry::pixel_side(longest, scale)
             )
         } else {
             format!(
