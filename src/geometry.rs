@@ -39,14 +39,19 @@ impl<T: Copy> Rect<T> {
         }
     }
 
-    /// The sides as `(left, top, right, bottom)`, for code that still takes tuples.
+    /// The sides as `(left, top, right, bottom)`, to bind all four at once.
     pub fn sides(&self) -> (T, T, T, T) {
         (self.left, self.top, self.right, self.bottom)
     }
 
-    /// The rectangle of `(left, top, right, bottom)`.
-    pub(crate) fn from_sides((left, top, right, bottom): (T, T, T, T)) -> Self {
-        Self::new(left, top, right, bottom)
+    /// Each side through `f` (left, top, right, bottom in turn).
+    pub fn map<U>(self, mut f: impl FnMut(T) -> U) -> Rect<U> {
+        Rect {
+            left: f(self.left),
+            top: f(self.top),
+            right: f(self.right),
+            bottom: f(self.bottom),
+        }
     }
 }
 
@@ -99,6 +104,37 @@ impl Rect<f64> {
         )
     }
 
+    /// The rectangle both hold: the inner of each pair of sides (inverted when they do not
+    /// meet).
+    pub fn intersection(&self, other: &Self) -> Self {
+        Self::new(
+            self.left.max(other.left),
+            self.top.max(other.top),
+            self.right.min(other.right),
+            self.bottom.min(other.bottom),
+        )
+    }
+
+    /// Moved by `dx` across and `dy` down.
+    pub fn moved(&self, dx: f64, dy: f64) -> Self {
+        Self::new(
+            self.left + dx,
+            self.top + dy,
+            self.right + dx,
+            self.bottom + dy,
+        )
+    }
+
+    /// Every side times `factor` (logical to device px at a scale).
+    pub fn scaled(&self, factor: f64) -> Self {
+        Self::new(
+            self.left * factor,
+            self.top * factor,
+            self.right * factor,
+            self.bottom * factor,
+        )
+    }
+
     /// The smallest rectangle holding both.
     pub fn union(&self, other: &Self) -> Self {
         Self::new(
@@ -112,6 +148,18 @@ impl Rect<f64> {
     /// Its area, 0 when a side is inverted.
     pub fn area(&self) -> f64 {
         self.width().max(0.0) * self.height().max(0.0)
+    }
+}
+
+impl Rect<usize> {
+    /// The smallest rectangle holding both.
+    pub fn union(&self, other: &Self) -> Self {
+        Self::new(
+            self.left.min(other.left),
+            self.top.min(other.top),
+            self.right.max(other.right),
+            self.bottom.max(other.bottom),
+        )
     }
 }
 
@@ -135,6 +183,12 @@ pub fn pixel_side(logical: f64, scale: f64) -> u32 {
     (logical * scale).round().max(1.0) as u32
 }
 
+/// `logical` px moved to the nearest whole device pixel at `scale` device px per logical
+/// px, in logical px again: where a cut between panels or a band lands on every scale.
+pub fn on_device_pixel(logical: f64, scale: f64) -> f64 {
+    (logical * scale).round() / scale
+}
+
 /// [`pixel_side`] of a width and a height.
 pub fn pixel_size((width, height): (f64, f64), scale: f64) -> (u32, u32) {
     (pixel_side(width, scale), pixel_side(height, scale))
@@ -152,7 +206,7 @@ mod tests {
         assert!(r.contains(Point::new(10.0, 70.0)));
         assert!(!r.contains(Point::new(9.9, 30.0)));
         assert_eq!(r.inset(5.0), Rect::new(15.0, 25.0, 105.0, 65.0));
-        assert_eq!(Rect::from_sides(r.sides()), r);
+        assert_eq!(r.sides(), (10.0, 20.0, 110.0, 70.0));
         assert_eq!(Rect::<u32>::new(1, 2, 5, 9).height(), 7);
         assert_eq!(pixel_side(350.39, 3.0), 1051);
         assert_eq!(pixel_side(0.1, 1.0), 1);
