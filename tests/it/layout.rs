@@ -14,6 +14,7 @@ const STAGES: &[&str] = &[
     "names",
     "numbers",
     "geometry",
+    "polyline",
     "expr",
     "arm",
     "drive",

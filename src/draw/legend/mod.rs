@@ -311,7 +311,11 @@ mod tests {
         let theme = theme();
         let before = SHAPED.with(std::cell::Cell::get);
         let columns = columns_within(&entries, &theme, 2000.0).unwrap();
-        let plans = plan_outside(&entries, &theme, (0.0, 0.0, 2000.0, 8000.0));
+        let plans = plan_outside(
+            &entries,
+            &theme,
+            crate::geometry::Rect::new(0.0, 0.0, 2000.0, 8000.0),
+        );
         let shaped = SHAPED.with(std::cell::Cell::get) - before;
         assert!(columns > 1 && !plans.is_empty(), "{columns} columns");
         assert!(

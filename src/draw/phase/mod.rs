@@ -467,45 +467,10 @@ fn finite_range(values: &[f64]) -> (f64, f64) {
 }
 
 /// `points` with those dropped that lie within `tolerance` px of the line through their
-/// kept neighbours (Douglas–Peucker): dense samples keep their shape and lose their bulk.
+/// kept neighbours (Douglas–Peucker, [`crate::polyline`]): dense samples keep their shape
+/// and lose their bulk.
 pub(crate) fn simplify(points: &[Point], tolerance: f64) -> Vec<Point> {
-    if points.len() < 3 {
-        return points.to_vec();
-    }
-    let mut keep = vec![false; points.len()];
-    keep[0] = true;
-    keep[points.len() - 1] = true;
-    let mut stack = vec![(0usize, points.len() - 1)];
-    while let Some((first, last)) = stack.pop() {
-        if last <= first + 1 {
-            continue;
-        }
-        let (a, b) = (points[first], points[last]);
-        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-        let length = dx.hypot(dy);
-        let (mut worst, mut at) = (-1.0, first);
-        for (k, p) in points.iter().enumerate().take(last).skip(first + 1) {
-            let distance = if length > 0.0 {
-                ((p.0 - a.0) * dy - (p.1 - a.1) * dx).abs() / length
-            } else {
-                (p.0 - a.0).hypot(p.1 - a.1)
-            };
-            if distance > worst {
-                (worst, at) = (distance, k);
-            }
-        }
-        if worst > tolerance {
-            keep[at] = true;
-            stack.push((first, at));
-            stack.push((at, last));
-        }
-    }
-    points
-        .iter()
-        .zip(&keep)
-        .filter(|(_, k)| **k)
-        .map(|(p, _)| *p)
-        .collect()
+    crate::polyline::thinned(points, tolerance, (1.0, 1.0))
 }
 
 #[cfg(test)]
