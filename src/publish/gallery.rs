@@ -259,7 +259,7 @@ pub fn page(cards: &[Card]) -> String {
 
 /// An id for a scenario's section: its folder name, which is unique in an output folder.
 fn anchor(folder: &str) -> String {
-    format!("scenario-{folder}")
+    crate::publish::html::id("scenario-", folder)
 }
 
 fn section(html: &mut String, card: &Card) {

@@ -17,6 +17,22 @@ pub fn escape(text: &str) -> String {
     escaped
 }
 
+/// An HTML id (and radio-group name) for `name` after `prefix`, one per name: letters,
+/// digits, `.`, `_`, `-` and `/` are kept, every other character is written `~hex~`, so
+/// `a-b.png`, `a/b.png` and `a b.png` get three ids (they got one, and one section's
+/// buttons switched another's pictures) and no id holds a space.
+pub fn id(prefix: &str, name: &str) -> String {
+    let mut out = String::from(prefix);
+    for c in name.chars() {
+        if c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-' | '/') {
+            out.push(c);
+        } else {
+            out.push_str(&format!("~{:x}~", u32::from(c)));
+        }
+    }
+    out
+}
+
 /// A `/`-separated relative path as a URL path: every byte but unreserved ones and `/`
 /// percent-encoded, so names with spaces, `#`, `?` or non-ASCII letters still link from
 /// `file://` and from an artifact viewer.
@@ -129,6 +145,22 @@ details.identical-rows>summary{cursor:pointer;color:#2a7a2a}
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ids_are_one_per_name_and_hold_no_space() {
+        let ids: Vec<String> = ["a-b.png", "a/b.png", "a b.png", "a~20~b.png", "é.png"]
+            .iter()
+            .map(|name| id("artifact-", name))
+            .collect();
+        assert_eq!(ids[0], "artifact-a-b.png");
+        assert_eq!(ids[1], "artifact-a/b.png");
+        assert_eq!(ids[2], "artifact-a~20~b.png");
+        assert_eq!(ids[3], "artifact-a~7e~20~7e~b.png");
+        assert_eq!(ids[4], "artifact-~e9~.png");
+        let distinct: std::collections::HashSet<_> = ids.iter().collect();
+        assert_eq!(distinct.len(), ids.len());
+        assert!(ids.iter().all(|id| !id.contains(char::is_whitespace)));
+    }
 
     #[test]
     fn text_and_links_are_escaped() {

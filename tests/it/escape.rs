@@ -575,3 +575,48 @@ fn a_control_character_in_a_title_leaves_the_svg_well_formed() {
         .and_then(|n| n.text());
     assert_eq!(title, Some("a\u{fffd}b \u{fffd} <c>"));
 }
+
+#[test]
+fn report_ids_are_one_per_artifact() {
+    // Issue 29 item 10: `a-b.png`, `a/b.png` and `a b.png` got one id and one radio group,
+    // so one section's buttons switched another's pictures.
+    let dir = tempfile::tempdir().unwrap();
+    let names = ["a-b.png", "a/b.png", "a b.png"];
+    for (side, torque) in [("old", 0.0), ("new", 3.0)] {
+        let mut text = tiny(torque, names[0]);
+        for name in &names[1..] {
+            text.push_str(&format!(
+                "[[outputs]]\nkind = \"frame\"\nfile = \"{name}\"\nt = 0.1\nsize = [64, 64]\n"
+            ));
+        }
+        let scenario = dir.path().join(side).join("s.toml");
+        write(&scenario, text.as_bytes());
+        render(&scenario, &dir.path().join(format!("out_{side}")))
+            .assert()
+            .success();
+    }
+    let report = dir.path().join("report");
+    armsim()
+        .arg("diff")
+        .arg(dir.path().join("out_old"))
+        .arg(dir.path().join("out_new"))
+        .arg("--report")
+        .arg(&report)
+        .assert()
+        .code(1);
+    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+    let ids: Vec<&str> = html
+        .split("<section id=\"")
+        .skip(1)
+        .map(|rest| &rest[..rest.find('"').unwrap()])
+        .collect();
+    let pictures: Vec<&str> = ids
+        .iter()
+        .copied()
+        .filter(|id| id.ends_with(".png"))
+        .collect();
+    assert_eq!(pictures.len(), 3, "{ids:?}");
+    let distinct: std::collections::HashSet<&&str> = ids.iter().collect();
+    assert_eq!(distinct.len(), ids.len(), "{ids:?}");
+    assert!(ids.iter().all(|id| !id.contains(' ')), "{ids:?}");
+}

@@ -169,7 +169,7 @@ fn the_report_and_the_markdown_put_what_changed_first_and_explain_it() {
     // The changed scenario's section first, before any picture; each changed artifact of
     // that scenario says, in its row, what its input changed.
     let scenario = page
-        .find("<section id=\"artifact-a-scenario.toml\">")
+        .find("<section id=\"artifact-a/scenario.toml\">")
         .expect("the scenario's section");
     assert!(scenario < page.find("<section").unwrap() + 1, "{page}");
     assert!(scenario < page.find("<img").unwrap(), "{page}");

@@ -404,7 +404,7 @@ fn value_table(html: &mut String, values: &[super::values::ValueChange]) {
 }
 
 fn anchor(path: &str) -> String {
-    format!("artifact-{}", path.replace(['/', ' '], "-"))
+    crate::publish::html::id("artifact-", path)
 }
 
 /// What a reader is told beside the status: the frame, or why it was not compared.
