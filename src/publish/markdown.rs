@@ -11,13 +11,25 @@ use crate::publish::gallery::{Card, is_shown};
 use crate::publish::html::{number, size};
 use crate::publish::output::OutputError;
 
-/// `text` safe in a table cell: pipes escaped, line breaks and HTML-significant `<` / `&`
-/// written as entities (GitHub renders inline HTML).
+/// `text` safe in a table cell: read as the words it is, never as Markdown. Line breaks
+/// become spaces, HTML-significant `<` / `&` entities (GitHub renders inline HTML), and the
+/// punctuation of links, images, emphasis and code is backslash-escaped (a title
+/// `![x](http://…)` or `[x](javascript:…)` showed an image or a link).
 fn cell(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('|', "\\|")
-        .replace(['\n', '\r'], " ")
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '\n' | '\r' => out.push(' '),
+            '|' | '\\' | '[' | ']' | '(' | ')' | '!' | '*' | '_' | '`' | '~' => {
+                out.push('\\');
+                out.push(c);
+            }
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 /// Inline code in a table cell (backticks inside are replaced, they cannot be escaped; a
@@ -287,6 +299,9 @@ mod tests {
     #[test]
     fn cells_cannot_break_the_table() {
         assert_eq!(cell("a | b\nc <i>"), "a \\| b c &lt;i>");
+        assert_eq!(cell("![x](http://e/p.png)"), "\\!\\[x\\]\\(http://e/p.png\\)");
+        assert_eq!(cell("[x](javascript:alert(1))"), "\\[x\\]\\(javascript:alert\\(1\\)\\)");
+        assert_eq!(cell("*a* _b_ `c` ~d~ \\"), "\\*a\\* \\_b\\_ \\`c\\` \\~d\\~ \\\\");
         assert_eq!(code("x`y|z"), "`x'y\\|z`");
         assert_eq!(code("a\nb.png"), "`a\\nb.png`");
         assert_eq!(fence("a ``` b ````x"), "`````");

@@ -216,7 +216,8 @@ fn the_report_and_the_markdown_put_what_changed_first_and_explain_it() {
     );
     assert!(md.contains("\n-torque = 4.0\n+torque = 4.5\n"), "{md}");
     assert!(
-        md.contains(&format!("- joints[0].final_angle: {a} → {b} (")),
+        // Escaped as Markdown (issue 29 item 12): it reads "joints[0].final_angle".
+        md.contains(&format!("- joints\\[0\\].final\\_angle: {a} → {b} \\(")),
         "{md}"
     );
 }
