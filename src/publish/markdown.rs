@@ -299,9 +299,18 @@ mod tests {
     #[test]
     fn cells_cannot_break_the_table() {
         assert_eq!(cell("a | b\nc <i>"), "a \\| b c &lt;i>");
-        assert_eq!(cell("![x](http://e/p.png)"), "\\!\\[x\\]\\(http://e/p.png\\)");
-        assert_eq!(cell("[x](javascript:alert(1))"), "\\[x\\]\\(javascript:alert\\(1\\)\\)");
-        assert_eq!(cell("*a* _b_ `c` ~d~ \\"), "\\*a\\* \\_b\\_ \\`c\\` \\~d\\~ \\\\");
+        assert_eq!(
+            cell("![x](http://e/p.png)"),
+            "\\!\\[x\\]\\(http://e/p.png\\)"
+        );
+        assert_eq!(
+            cell("[x](javascript:alert(1))"),
+            "\\[x\\]\\(javascript:alert\\(1\\)\\)"
+        );
+        assert_eq!(
+            cell("*a* _b_ `c` ~d~ \\"),
+            "\\*a\\* \\_b\\_ \\`c\\` \\~d\\~ \\\\"
+        );
         assert_eq!(code("x`y|z"), "`x'y\\|z`");
         assert_eq!(code("a\nb.png"), "`a\\nb.png`");
         assert_eq!(fence("a ``` b ````x"), "`````");

@@ -620,3 +620,32 @@ fn report_ids_are_one_per_artifact() {
     assert_eq!(distinct.len(), ids.len(), "{ids:?}");
     assert!(ids.iter().all(|id| !id.contains(' ')), "{ids:?}");
 }
+
+#[test]
+fn report_shows_svgs_as_images_and_never_links_them() {
+    // Issue 29 item 12: the report copies listed SVGs as they are; opened through a link,
+    // a planted script in one would run. Shown in an <img>, none does.
+    let dir = tempfile::tempdir().unwrap();
+    for (side, torque) in [("old", 0.0), ("new", 3.0)] {
+        let scenario = dir.path().join(side).join("s.toml");
+        write(&scenario, tiny(torque, "a.svg").as_bytes());
+        render(&scenario, &dir.path().join(format!("out_{side}")))
+            .assert()
+            .success();
+    }
+    let report = dir.path().join("report");
+    armsim()
+        .arg("diff")
+        .arg(dir.path().join("out_old"))
+        .arg(dir.path().join("out_new"))
+        .arg("--report")
+        .arg(&report)
+        .assert()
+        .code(1);
+    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+    assert!(
+        html.contains("<img src=\"images/s/a.svg.baseline.svg\""),
+        "{html}"
+    );
+    assert!(!html.contains(".svg\" title=\"full size\""), "{html}");
+}

@@ -349,11 +349,23 @@ fn pictures(html: &mut String, id: &str, path: &str, images: &Images) {
     // new share it half and half, the difference under them at full width.
     html.push_str("<div class=\"pictures\">\n");
     for (label, picture) in pictures {
-        html.push_str(&format!(
-            "<figure class=\"{1}\"><a href=\"{0}\" title=\"full size\"><img src=\"{0}\" alt=\"{1} of {2}\"></a><figcaption>{1}</figcaption></figure>\n",
+        let img = format!(
+            "<img src=\"{}\" alt=\"{label} of {}\">",
             href(picture),
-            label,
             escape(path)
+        );
+        // An SVG is copied as the folder holds it: shown as an image (no script runs in an
+        // <img>), never linked, since opened as a page its scripts would run.
+        let shown = if picture.ends_with(".svg") {
+            img
+        } else {
+            format!(
+                "<a href=\"{}\" title=\"full size\">{img}</a>",
+                href(picture)
+            )
+        };
+        html.push_str(&format!(
+            "<figure class=\"{label}\">{shown}<figcaption>{label}</figcaption></figure>\n"
         ));
     }
     html.push_str("</div>\n</div>\n");
