@@ -265,9 +265,24 @@ fn problems_list(md: &mut String, problems: &[String]) {
         ),
     };
     md.push_str(&format!("\n**{heading}:**\n\n"));
+    // Each as code: read as written, whatever the file or title it quotes holds.
     for problem in problems {
-        md.push_str(&format!("- {}\n", cell(problem)));
+        md.push_str(&format!("- {}\n", span(problem)));
     }
+}
+
+/// `text` as an inline code span on one line: delimited by one backtick more than its
+/// longest run of them, with a space inside each end (GitHub strips one), so nothing in
+/// it (links, emphasis, HTML) is read as Markdown.
+fn span(text: &str) -> String {
+    let text = crate::message::one_line(text);
+    let (mut longest, mut run) = (0, 0);
+    for c in text.chars() {
+        run = if c == '`' { run + 1 } else { 0 };
+        longest = longest.max(run);
+    }
+    let ticks = "`".repeat(longest + 1);
+    format!("{ticks} {text} {ticks}")
 }
 
 /// Appends `text` to `path` (created if missing), as `>> "$GITHUB_STEP_SUMMARY"` would;
@@ -315,5 +330,7 @@ mod tests {
         assert_eq!(code("a\nb.png"), "`a\\nb.png`");
         assert_eq!(fence("a ``` b ````x"), "`````");
         assert_eq!(fence("plain"), "```");
+        assert_eq!(span("a `b` [c](d)"), "`` a `b` [c](d) ``");
+        assert_eq!(span("plain"), "` plain `");
     }
 }

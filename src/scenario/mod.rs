@@ -15,7 +15,7 @@ use std::path::PathBuf;
 use serde::Deserialize;
 
 use crate::drive::{Drive, JointDrive};
-use crate::message::one_line;
+use crate::message::{brief, one_line};
 use crate::model::{Arm, ArmModel, PaperModel, RigidModel};
 use crate::ode::Settings;
 use crate::trajectory::FrameClock;
@@ -64,9 +64,9 @@ impl fmt::Display for ScenarioError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}: ", one_line(&self.file.display().to_string()))?;
         if !self.field.is_empty() {
-            write!(f, "{}: ", one_line(&self.field))?;
+            write!(f, "{}: ", brief(&self.field))?;
         }
-        write!(f, "{}", one_line(&self.message))
+        write!(f, "{}", brief(&self.message))
     }
 }
 

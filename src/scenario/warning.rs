@@ -39,8 +39,8 @@ impl fmt::Display for ScenarioWarning {
             f,
             "{}: {} {}",
             one_line(&self.file.display().to_string()),
-            one_line(&self.field),
-            one_line(&self.message)
+            crate::message::brief(&self.field),
+            crate::message::brief(&self.message)
         )
     }
 }

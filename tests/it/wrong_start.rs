@@ -75,7 +75,8 @@ fn a_plain_angle_past_a_turn_warns_and_the_run_goes_on() {
     assert!(text.contains("**1 warning:**"), "{text}");
     let tail = line.trim_start_matches("armsim: ");
     assert!(
-        text.contains(&format!("- {tail}")),
+        // As code, so that nothing in it reads as Markdown (issue 29 item 12).
+        text.contains(&format!("- ` {tail} `")),
         "{tail:?} not in {text}"
     );
 }
