@@ -15,7 +15,8 @@ use std::time::{Duration, Instant};
 
 use crate::publish::output::OutputError;
 
-/// The folder of an output folder's lock files, so scenario folders hold only outputs.
+/// The folder of an output folder's lock files (and of the entries a render has taken out
+/// of the manifests while it replaces their files), so scenario folders hold only outputs.
 pub(crate) const LOCKS: &str = ".armsim-locks";
 
 /// How often a waiting render tries the lock again.

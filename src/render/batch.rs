@@ -162,10 +162,13 @@ fn write_gallery_locked(
     Ok(crate::publish::gallery::write_gallery(out)?)
 }
 
-/// Renders one scenario under its folder's lock: leftover `.part` files are removed, the
+/// Renders one scenario under its folder's lock: the folder's entries are taken out of the
+/// manifests before any of its files is replaced (kept aside in [`set_aside`]'s file, so
+/// that a render after a kill still knows them), leftover `.part` files are removed, the
 /// outputs and `summary.json` written, the manifests updated, and only then files the
-/// previous render of this folder wrote and this one did not deleted, so a manifest never
-/// lists a file that is gone. After a failure the folder keeps the previous entries whose
+/// previous render of this folder wrote and this one did not deleted. So a manifest never
+/// lists a file that is gone or that differs from its entry, whenever the render is killed
+/// (it may miss entries). After a failure the folder keeps the previous entries whose
 /// files are still on disk as listed. Waits for other renders' locks end when `cancel`
 /// says so, as the rendering does.
 fn render_locked(
@@ -188,9 +191,18 @@ fn render_locked(
     let _lock = lock::scenario(out, &relative, deadline, |folder| {
         progress(ProgressEvent::Waiting(folder))
     })?;
+    let aside = set_aside(out, &relative);
     let previous = {
         let _lock = lock::folder(out, deadline)?;
-        folder_entries(out, &relative)?
+        let previous = previous_entries(out, &relative, &aside)?;
+        if !previous.is_empty() {
+            // Before any file is replaced, under the lock: the entries go from the
+            // manifests (a render killed from here on leaves none that lies), and what
+            // they listed stays known, for the stale files' deletion.
+            write_manifest(&aside, &previous)?;
+            drop_folder(out, &relative)?;
+        }
+        previous
     };
     let result = render_scenario_warned(scenario, &folder, &relative, cancel, &|done| {
         progress(ProgressEvent::Done(done))
@@ -209,7 +221,55 @@ fn render_locked(
     let _lock = lock::folder(out, None)?;
     update_manifests(out, own_manifest, &relative, &listed)?;
     remove_stale_files(out, &folder, &previous, &listed)?;
+    confined::remove_file(out, &aside).map_err(|reason| OutputError {
+        path: aside.clone(),
+        reason,
+    })?;
     result
+}
+
+/// Where a render keeps the entries it took out of the manifests of `out` for scenario
+/// folder `relative` while it replaces their files (a manifest's format, in the folder of
+/// the locks); removed once the render has put its own entries in place and deleted the
+/// stale files. Its 11 bytes after the name and the 13 of its temporary name fit the
+/// longest name ([`crate::names::MAX_NAME_BYTES`]) in 255.
+fn set_aside(out: &Path, relative: &str) -> PathBuf {
+    out.join(lock::LOCKS).join(format!("{relative}.prior.json"))
+}
+
+/// The entries of scenario folder `relative` in every manifest of `out`, then those a
+/// killed render set aside in `aside` that no manifest lists: every file a previous render
+/// of the folder may have left.
+fn previous_entries(
+    out: &Path,
+    relative: &str,
+    aside: &Path,
+) -> Result<Vec<Artifact>, RenderError> {
+    let mut entries = folder_entries(out, relative)?;
+    let listed: std::collections::HashSet<String> =
+        entries.iter().map(|e| e.path.clone()).collect();
+    let kept = read_manifest(aside)?
+        .into_iter()
+        .filter(|e| e.folder() == relative && !listed.contains(&e.path));
+    entries.extend(kept);
+    Ok(entries)
+}
+
+/// Takes scenario folder `relative` out of every manifest of `out` that lists it.
+fn drop_folder(out: &Path, relative: &str) -> Result<(), RenderError> {
+    for file in manifest_files(out)? {
+        let entries = read_manifest(&file)?;
+        let kept: Vec<Artifact> = entries
+            .iter()
+            .filter(|e| e.folder() != relative)
+            .cloned()
+            .collect();
+        if kept.len() != entries.len() {
+            remove_stale_parts(&file);
+            write_manifest(&file, &kept)?;
+        }
+    }
+    Ok(())
 }
 
 /// The entries of `previous` whose files are still in `out` as listed (same size and
