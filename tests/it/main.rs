@@ -20,6 +20,7 @@ mod faults;
 mod figures;
 mod formulas;
 mod italic;
+mod kill;
 mod layout;
 mod legends;
 mod limits;
