@@ -220,11 +220,15 @@ fn render_locked(
     // (it is only as long as another render's manifest update or a `diff` reading).
     let _lock = lock::folder(out, None)?;
     update_manifests(out, own_manifest, &relative, &listed)?;
-    remove_stale_files(out, &folder, &previous, &listed)?;
-    confined::remove_file(out, &aside).map_err(|reason| OutputError {
+    let stale = remove_stale_files(out, &folder, &previous, &listed);
+    // Kept until now for a kill; a deletion refused (under a linked folder) is forgotten,
+    // as the manifest forgot it, or every next render would fail on it again.
+    let forgotten = confined::remove_file(out, &aside).map_err(|reason| OutputError {
         path: aside.clone(),
         reason,
-    })?;
+    });
+    stale?;
+    forgotten?;
     result
 }
 
