@@ -120,8 +120,19 @@ pub(super) fn check(
                     format!("must be times within the run, 0 to {end} s (got {bad})"),
                 );
             }
-            sorted.sort_by(f64::total_cmp);
-            sorted.dedup();
+            // Listed as the README asks, rising and each once: a list out of order or with a
+            // repeat is a slip (strobe.times = [1.0, 0.5, 0.5] was sorted and thinned
+            // silently).
+            if let Some(k) = (1..times.len()).find(|&k| times[k] <= times[k - 1]) {
+                return fail(
+                    &format!("times[{k}]"),
+                    format!(
+                        "must be later than the time before it (got {} after {}); list times rising, each once",
+                        times[k],
+                        times[k - 1]
+                    ),
+                );
+            }
             sorted.retain(|t| (window.0..=window.1 + 1e-9).contains(t));
             if sorted.is_empty() {
                 return fail(
