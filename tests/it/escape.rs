@@ -649,3 +649,39 @@ fn report_shows_svgs_as_images_and_never_links_them() {
     );
     assert!(!html.contains(".svg\" title=\"full size\""), "{html}");
 }
+
+#[test]
+fn a_report_is_not_written_over_a_file_or_inside_an_output_folder() {
+    // Issue 29 item 12: --report on an existing file exited 1, and --report new/<scenario>
+    // left pictures no manifest lists inside the output folder.
+    let dir = tempfile::tempdir().unwrap();
+    for (side, torque) in [("old", 0.0), ("new", 3.0)] {
+        let scenario = dir.path().join(side).join("s.toml");
+        write(&scenario, tiny(torque, "a.png").as_bytes());
+        render(&scenario, &dir.path().join(format!("out_{side}")))
+            .assert()
+            .success();
+    }
+    let file = dir.path().join("a_file");
+    write(&file, b"x");
+    let inside = dir.path().join("out_new").join("s");
+    let before = listing(&dir.path().join("out_new"));
+    for (report, says) in [
+        (&file, "is a file, not a folder"),
+        (&inside, "is inside the output folder"),
+    ] {
+        let run = armsim()
+            .arg("diff")
+            .arg(dir.path().join("out_old"))
+            .arg(dir.path().join("out_new"))
+            .arg("--report")
+            .arg(report)
+            .assert()
+            .code(2);
+        let stderr = String::from_utf8_lossy(&run.get_output().stderr).into_owned();
+        assert!(stderr.contains(says), "{stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    }
+    assert_eq!(std::fs::read(&file).unwrap(), b"x");
+    assert_eq!(listing(&dir.path().join("out_new")), before);
+}

@@ -83,6 +83,30 @@ fn write_inside(folder: &Path, relative: &str, bytes: &[u8]) -> Result<(), Outpu
 /// Why `folder` cannot take a report, if it cannot: it is an output folder (it has a
 /// manifest), whose `index.html` is its gallery.
 pub(crate) fn check_folder(folder: &Path) -> Result<(), String> {
+    let named = crate::message::one_line(&folder.display().to_string()).into_owned();
+    if folder.exists() && !folder.is_dir() {
+        return Err(format!(
+            "{named}: is a file, not a folder; choose a --report folder"
+        ));
+    }
+    // Nor inside an output folder: its pictures would be files no manifest lists
+    // (--report out/<scenario> left them there).
+    let absolute = std::path::absolute(folder).unwrap_or_else(|_| folder.to_path_buf());
+    for above in absolute.ancestors().skip(1) {
+        // An armsim manifest (another program's manifest.json is not one).
+        let listed = crate::publish::manifest::manifest_files(above).is_ok_and(|files| {
+            files
+                .iter()
+                .any(|file| crate::publish::manifest::read_manifest(file).is_ok())
+        });
+        if listed {
+            return Err(format!(
+                "{named}: is inside the output folder {}; its pictures would be files no \
+                 manifest lists; choose a --report folder outside it",
+                crate::message::one_line(&above.display().to_string())
+            ));
+        }
+    }
     match crate::publish::manifest::manifest_files(folder) {
         Ok(files) if !files.is_empty() => Err(format!(
             "{}: is an output folder (it has {}); a report there would replace its gallery \
