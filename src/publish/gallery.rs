@@ -230,11 +230,12 @@ pub enum GalleryError {
 /// The whole page.
 pub fn page(cards: &[Card]) -> String {
     let files: usize = cards.iter().map(|c| c.artifacts.len()).sum();
+    // Saturating: sizes come from manifests, and a hand-made one may list u64::MAX (the
+    // total wrapped round).
     let bytes: u64 = cards
         .iter()
         .flat_map(|c| &c.artifacts)
-        .map(|a| a.bytes)
-        .sum();
+        .fold(0u64, |total, a| total.saturating_add(a.bytes));
     let mut html = crate::publish::html::head("armsim gallery");
     html.push_str(&format!(
         "<p class=\"meta\">{}, {}, {}</p>\n<nav><ul>\n",
