@@ -277,11 +277,59 @@ pub(super) struct RawOutput {
     quality: Option<toml::Value>,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
+/// A trajectory's start: `{ angle = …, velocity = … }`, or the pair `[angle, velocity]`
+/// (serde's reading of a struct from a list, kept), exactly two: `[0, 1, 2]` was read as
+/// its first two without a word.
 struct RawInitial {
     angle: Constant,
     velocity: Constant,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInitialTable {
+    angle: Constant,
+    velocity: Constant,
+}
+
+impl<'de> Deserialize<'de> for RawInitial {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Start;
+        impl<'de> serde::de::Visitor<'de> for Start {
+            type Value = RawInitial;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a table { angle = …, velocity = … }")
+            }
+            fn visit_map<M: serde::de::MapAccess<'de>>(
+                self,
+                map: M,
+            ) -> Result<RawInitial, M::Error> {
+                let RawInitialTable { angle, velocity } = RawInitialTable::deserialize(
+                    serde::de::value::MapAccessDeserializer::new(map),
+                )?;
+                Ok(RawInitial { angle, velocity })
+            }
+            fn visit_seq<S: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: S,
+            ) -> Result<RawInitial, S::Error> {
+                use serde::de::Error;
+                let mut values = Vec::new();
+                while let Some(value) = seq.next_element::<Constant>()? {
+                    values.push(value);
+                }
+                let length = values.len();
+                let mut values = values.into_iter();
+                match (values.next(), values.next(), length) {
+                    (Some(angle), Some(velocity), 2) => Ok(RawInitial { angle, velocity }),
+                    _ => Err(S::Error::custom(format!(
+                        "must be {{ angle = …, velocity = … }} or a list of 2 (got {length})"
+                    ))),
+                }
+            }
+        }
+        deserializer.deserialize_any(Start)
+    }
 }
 
 /// What `check_outputs` needs to know of the rest of the scenario.
