@@ -389,10 +389,9 @@ fn bad_fields_are_refused_in_one_line_naming_file_and_field() {
 }
 
 #[test]
-fn times_are_sorted_and_kept_once() {
-    let scenario = common::scenario(
-        "duration = 2.0\n[[joints]]\nlength = 1.0\nmass = 1.0\n[[outputs]]\nkind = \"strobe\"\nfile = \"s.png\"\ntimes = [1.5, 0.5, 1.5, 1]\n",
-    );
+fn times_must_rise_each_once() {
+    let text = "duration = 2.0\n[[joints]]\nlength = 1.0\nmass = 1.0\n[[outputs]]\nkind = \"strobe\"\nfile = \"s.png\"\ntimes = TIMES\n";
+    let scenario = common::scenario(&text.replace("TIMES", "[0.5, 1, 1.5]"));
     match &scenario.outputs[0].kind {
         armsim::scenario::OutputKind::Strobe(strobe) => {
             assert_eq!(strobe.times, [0.5, 1.0, 1.5]);
@@ -400,6 +399,19 @@ fn times_are_sorted_and_kept_once() {
             assert_eq!(strobe.shading, armsim::scenario::Shading::Fade);
         }
         other => panic!("{other:?}"),
+    }
+    // Issue 29 item 12: out of order or repeated, they were sorted and thinned silently.
+    for times in ["[1.5, 0.5, 1.5, 1]", "[0.5, 0.5]"] {
+        let error = armsim::scenario::Scenario::parse(
+            &text.replace("TIMES", times),
+            std::path::Path::new("s.toml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            error.contains("must be later than the time before it"),
+            "{error}"
+        );
     }
 }
 
