@@ -138,8 +138,11 @@ fn sample_curve(
     }
     Ok((times, points))
 }
-/// Points on θ' = 0 scanned for sign changes of θ''.
+/// Points on θ' = 0 scanned for sign changes of θ'': at least this many, and at least
+/// [`SCAN_PER_TURN`] a turn, so a view of many turns finds every well and saddle (a fixed
+/// 4000 missed most of them over 10 000 turns).
 const EQUILIBRIUM_SCAN: usize = 4000;
+const SCAN_PER_TURN: f64 = 64.0;
 
 /// Computes the portrait `spec` asks for, at t = 0 of `scenario`; `Err(TimedOut)` once
 /// `cancel` says so.
@@ -368,10 +371,13 @@ fn cell_centre((low, high): (f64, f64), i: u32, count: u32) -> f64 {
 
 /// Zeros of `f` on `range`, by a scan for sign changes refined by bisection.
 fn equilibria_on_axis((low, high): (f64, f64), mut f: impl FnMut(f64) -> f64) -> Vec<Equilibrium> {
-    let at = |k: usize| low + (high - low) * k as f64 / EQUILIBRIUM_SCAN as f64;
+    // A view spans at most 10 000 turns (checked), so at most 640 000 points.
+    let turns = (high - low) / std::f64::consts::TAU;
+    let scan = EQUILIBRIUM_SCAN.max((SCAN_PER_TURN * turns).ceil() as usize);
+    let at = |k: usize| low + (high - low) * k as f64 / scan as f64;
     let mut found = Vec::new();
     let mut previous = f(at(0));
-    for k in 1..=EQUILIBRIUM_SCAN {
+    for k in 1..=scan {
         let (a, b) = (at(k - 1), at(k));
         let value = f(b);
         if previous == 0.0 && k == 1 {
@@ -460,6 +466,22 @@ mod tests {
         }
         // A motor stronger than m g L has none.
         assert!(portrait_of(one_joint(50.0)).equilibria.is_empty());
+    }
+
+    #[test]
+    fn a_view_of_the_most_turns_finds_both_equilibria_of_every_turn() {
+        let scenario = one_joint(4.0);
+        let half = 10_000.0 * PI;
+        let mut plane = spec((-half, half));
+        plane.separatrices = false;
+        let portrait = portrait(&scenario, &plane, Cancel::never()).unwrap();
+        // ±arccos(τ / m g L) + 2πk inside ±10 000π: 10 000 of each (a fixed scan of 4000
+        // points, 15.7 rad apart, missed most).
+        let stable = portrait.equilibria.iter().filter(|e| e.stable).count();
+        assert_eq!(
+            (stable, portrait.equilibria.len() - stable),
+            (10_000, 10_000)
+        );
     }
 
     fn portrait_of(scenario: Scenario) -> PhasePortrait {
