@@ -36,7 +36,7 @@ struct Cli {
 enum Command {
     /// Simulate one scenario: frames as CSV, and a JSON summary of the run.
     Simulate {
-        /// The scenario file (TOML).
+        /// The scenario file (TOML; `-` reads it from standard input).
         scenario: PathBuf,
         /// Write every frame as CSV to FILE (`-` for standard output).
         #[arg(long, value_name = "FILE")]

@@ -12,6 +12,28 @@ use super::hints::{
 use super::raw::RawScenario;
 use super::{MAX_FILE_BYTES, Scenario, ScenarioError};
 
+/// A scenario given as `-`: standard input, read once, at most [`MAX_FILE_BYTES`], as UTF-8.
+fn read_standard_input() -> Result<String, String> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    std::io::stdin()
+        .lock()
+        .take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("cannot read standard input: {e}"))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(format!(
+            "is more than the {MAX_FILE_BYTES} bytes a scenario file may have"
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        format!(
+            "is not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        )
+    })
+}
+
 impl Scenario {
     /// Reads and checks a scenario file.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
@@ -20,6 +42,9 @@ impl Scenario {
             field: String::new(),
             message,
         };
+        if path == Path::new("-") {
+            return Self::parse(&read_standard_input().map_err(fail)?, path);
+        }
         let metadata = std::fs::metadata(path).map_err(|e| fail(format!("cannot read: {e}")))?;
         if metadata.is_dir() {
             return Err(fail("is a folder, not a scenario file".into()));

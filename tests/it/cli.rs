@@ -395,3 +395,28 @@ fn check_reports_every_independent_problem_of_a_file() {
         "armsim: 3 problems in 1 scenario file\n"
     );
 }
+
+#[test]
+fn simulate_reads_a_scenario_from_standard_input() {
+    // Issue 33 item 3: `simulate -` said "-: cannot read: No such file or directory".
+    let text = "duration = 1.0\n[[joints]]\nlength = 1.0\nmass = 1.0\n";
+    let run = armsim()
+        .args(["simulate", "-"])
+        .write_stdin(text)
+        .assert()
+        .success();
+    let summary: serde_json::Value = serde_json::from_slice(&run.get_output().stdout).unwrap();
+    assert_eq!(summary["scenario"], "-");
+    assert_eq!(summary["end_time"], 1.0);
+    // Bad input from standard input is bad input: one line naming the field, exit 2.
+    let run = armsim()
+        .args(["simulate", "-"])
+        .write_stdin("[[joints]]\nlength = 1.0\nmass = 1.0\n")
+        .assert()
+        .code(2);
+    let stderr = String::from_utf8_lossy(&run.get_output().stderr).into_owned();
+    assert_eq!(
+        stderr.trim(),
+        "armsim: -: duration: is required but missing"
+    );
+}
