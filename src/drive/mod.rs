@@ -156,15 +156,29 @@ impl JointDrive {
     /// The actuators at `state`, with `gravity` the model's gravity torque at the joint (N·m,
     /// used when the controller compensates it). A controller alone adds a torque; with a
     /// motor it commands the motor's voltage (a servo).
+    ///
+    /// `input`, when given, is an outside command (a learning agent's action): the motor's
+    /// voltage (V) where the joint has a motor, whose `torque` formula stays a load, and the
+    /// joint's torque (N·m) in place of the formula otherwise; the controller is not used.
     #[inline]
-    fn actuate(&self, context: &[f64], state: JointState, gravity: f64) -> Actuation {
+    fn actuate(
+        &self,
+        context: &[f64],
+        state: JointState,
+        gravity: f64,
+        input: Option<f64>,
+    ) -> Actuation {
+        let torque = match (input, &self.motor) {
+            (Some(input), None) => input,
+            _ => self.torque.eval(context),
+        };
         let mut actuation = Actuation {
-            torque: self.torque.eval(context),
+            torque,
             ..Actuation::default()
         };
         let measured = (state.angle, state.rate, state.integral);
-        let mut command = None;
-        if let Some(controller) = &self.controller {
+        let mut command = input.filter(|_| self.motor.is_some());
+        if let Some(controller) = self.controller.as_ref().filter(|_| input.is_none()) {
             let output = match &self.motor {
                 Some(motor) => controller.output(
                     context,
@@ -221,6 +235,9 @@ pub struct Drive {
     reads_state: bool,
     /// Some controller compensates gravity.
     gravity: bool,
+    /// No motor, controller or friction beyond viscous: commanded joint torques are the net
+    /// torques ([`Self::rhs_commanded`]).
+    torques_only: bool,
 }
 
 /// Scratch of the right-hand side, reused across calls.
@@ -272,10 +289,10 @@ impl Drive {
                             .is_some_and(Expression::reads_beyond_time)
                 })
         });
-        let plain = !reads_state
-            && joints.iter().all(|j| {
-                j.motor.is_none() && j.controller.is_none() && j.friction.is_viscous_only()
-            });
+        let torques_only = joints
+            .iter()
+            .all(|j| j.motor.is_none() && j.controller.is_none() && j.friction.is_viscous_only());
+        let plain = !reads_state && torques_only;
         let constants = if plain {
             joints.iter().map(|j| j.torque.as_constant()).collect()
         } else {
@@ -294,6 +311,7 @@ impl Drive {
             dimension: next,
             plain,
             reads_state,
+            torques_only,
         }
     }
 
@@ -336,8 +354,32 @@ impl Drive {
             return;
         }
         WORK.with(|work| match work.try_borrow_mut() {
-            Ok(mut work) => self.evaluate(model, t, y, dy, &mut work, None),
-            Err(_) => self.evaluate(model, t, y, dy, &mut Work::default(), None),
+            Ok(mut work) => self.evaluate(model, (t, y, None), dy, &mut work, None),
+            Err(_) => self.evaluate(model, (t, y, None), dy, &mut Work::default(), None),
+        });
+    }
+
+    /// The state derivative of `model` with each joint commanded from outside: `inputs` (one
+    /// per joint) are motor voltages (V) at joints with a motor and joint torques (N·m) in
+    /// place of the `torque` formula elsewhere; controllers are not used. Friction, motor
+    /// dynamics and the loads of motor joints' formulas act as in [`Self::rhs`]. This is how
+    /// an environment's action drives the arm ([`crate::env`]).
+    pub fn rhs_commanded<D: Dynamics + ?Sized>(
+        &self,
+        model: &D,
+        t: f64,
+        y: &[f64],
+        inputs: &[f64],
+        dy: &mut [f64],
+    ) {
+        debug_assert_eq!(inputs.len(), self.joints.len());
+        if self.torques_only {
+            model.accelerations(y, inputs, dy);
+            return;
+        }
+        WORK.with(|work| match work.try_borrow_mut() {
+            Ok(mut work) => self.evaluate(model, (t, y, Some(inputs)), dy, &mut work, None),
+            Err(_) => self.evaluate(model, (t, y, Some(inputs)), dy, &mut Work::default(), None),
         });
     }
 
@@ -347,8 +389,7 @@ impl Drive {
         let mut dy = vec![0.0; self.dimension];
         self.evaluate(
             model,
-            t,
-            y,
+            (t, y, None),
             &mut dy,
             &mut Work::default(),
             Some(&mut signals),
@@ -356,11 +397,12 @@ impl Drive {
         signals
     }
 
+    /// The state derivative at (t, y), the joints commanded by `inputs` if given
+    /// ([`Self::rhs_commanded`]), with each joint's signals written if asked for.
     fn evaluate<D: Dynamics + ?Sized>(
         &self,
         model: &D,
-        t: f64,
-        y: &[f64],
+        (t, y, inputs): (f64, &[f64], Option<&[f64]>),
         dy: &mut [f64],
         work: &mut Work,
         mut signals: Option<&mut [Signals]>,
@@ -388,7 +430,7 @@ impl Drive {
                 integral: self.integral_index[i].map_or(0.0, |k| y[k]),
                 current: self.current_index[i].map(|k| y[k]),
             };
-            let actuation = joint.actuate(context, measured, gravity);
+            let actuation = joint.actuate(context, measured, gravity, inputs.map(|u| u[i]));
             if let Some(k) = self.integral_index[i] {
                 dy[k] = actuation.integral_rate;
             }

@@ -18,7 +18,7 @@ mod tableau;
 pub use controller::{Controller, Decision};
 pub use dop853::Dop853;
 pub use events::{Events, Impact, locate};
-pub use rk4::Rk4;
+pub use rk4::{Rk4, Stages as Rk4Stages, step as rk4_step};
 pub use rk45::Rk45;
 
 /// The right-hand side of y' = f(t, y).

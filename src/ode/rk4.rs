@@ -59,6 +59,50 @@ impl Rk4 {
     }
 }
 
+/// Scratch of [`step`]: four stages and a stage state, reused from step to step.
+#[derive(Debug, Clone, Default)]
+pub struct Stages {
+    k: [Vec<f64>; 4],
+    stage: Vec<f64>,
+}
+
+/// One classical RK4 step of length `h` from (`t`, `y`) in place, for `rhs(t, y, dy)`: the
+/// same tableau as [`Rk4`], without its dense output or allocation (an environment's control
+/// step runs several of these with the input held).
+pub fn step(
+    mut rhs: impl FnMut(f64, &[f64], &mut [f64]),
+    t: f64,
+    h: f64,
+    y: &mut [f64],
+    stages: &mut Stages,
+) {
+    let n = y.len();
+    for k in &mut stages.k {
+        k.resize(n, 0.0);
+    }
+    stages.stage.resize(n, 0.0);
+    let Stages {
+        k: [k1, k2, k3, k4],
+        stage,
+    } = stages;
+    rhs(t, y, k1);
+    for i in 0..n {
+        stage[i] = y[i] + 0.5 * h * k1[i];
+    }
+    rhs(t + 0.5 * h, stage, k2);
+    for i in 0..n {
+        stage[i] = y[i] + 0.5 * h * k2[i];
+    }
+    rhs(t + 0.5 * h, stage, k3);
+    for i in 0..n {
+        stage[i] = y[i] + h * k3[i];
+    }
+    rhs(t + h, stage, k4);
+    for i in 0..n {
+        y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+}
+
 impl<S: System + ?Sized> Stepper<S> for Rk4 {
     fn t(&self) -> f64 {
         self.t
