@@ -152,9 +152,9 @@ pub struct AnimationPlan<'a> {
     pub index: usize,
     pub output: &'a Output,
     spec: &'a Animation,
-    layout: ArmLayout,
+    pub(super) layout: ArmLayout,
     /// Device pixel size.
-    size: (u32, u32),
+    pub(super) size: (u32, u32),
     /// Frames drawn together.
     batch: usize,
     /// The controllers' aim, when the target pose is shown.

@@ -83,32 +83,125 @@ pub fn still(drawing: &Drawing<'_>, output: &Output) -> Result<Figure, RenderErr
 /// ```
 pub fn draw_frame(scenario: &Scenario, t: f64, size: (u32, u32)) -> Result<Rgba, RenderError> {
     let drawing = Drawing::new(scenario, Cancel::never());
+    let output = frame_look(scenario, size);
+    check_frame_size(&drawing, &output, size)?;
+    if !t.is_finite() {
+        return Err(drawing.failure(&output, format!("t must be a number of seconds (got {t})")));
+    }
+    super::animation::frame_at(&drawing, &output, t)
+}
+
+/// An arm drawn in any state, as an animation frame of the scenario draws it, on a
+/// background rasterized once: for states that do not come from the scenario's own run (an
+/// environment stepped by an agent, a state computed elsewhere). Its frames are
+/// [`draw_frame`]'s, without the scenario's variants.
+pub struct ArmPainter {
+    arm: crate::model::Arm,
+    layout: crate::draw::arm::ArmLayout,
+    size: (u32, u32),
+    background: Vec<u8>,
+    caption: bool,
+    degrees: bool,
+}
+
+impl ArmPainter {
+    /// Frames of `size` (width, height) device px in the look of the scenario's first
+    /// animation (the default animation's without one); `target` names a target pose in
+    /// the figure's note.
+    pub fn new(scenario: &Scenario, size: (u32, u32), target: bool) -> Result<Self, RenderError> {
+        let drawing = Drawing::new(scenario, Cancel::never());
+        let mut output = frame_look(scenario, size);
+        check_frame_size(&drawing, &output, size)?;
+        let OutputKind::Animation(spec) = &mut output.kind else {
+            unreachable!("frame_look gives an animation");
+        };
+        spec.show_target = target;
+        // Only the background's note reads the variants: a painter draws none.
+        let mut alone = scenario.clone();
+        alone.variants.clear();
+        let drawing = Drawing::new(&alone, Cancel::never());
+        let OutputKind::Animation(spec) = &output.kind else {
+            unreachable!("frame_look gives an animation");
+        };
+        let plan = super::animation::AnimationPlan::new(&drawing, 0, &output, spec);
+        let background = plan.background(&drawing)?;
+        Ok(Self {
+            arm: scenario.arm.clone(),
+            layout: plan.layout.clone(),
+            size: plan.size,
+            background,
+            caption: output.caption,
+            degrees: output.degrees,
+        })
+    }
+
+    /// The arm in `state` ([θ₁, θ₁', …], absolute angles) at `t` (s, for the caption), with
+    /// the faint dashed pose `target` (base first, m; empty for none).
+    pub fn paint(&self, t: f64, state: &[f64], target: &[(f64, f64)]) -> Rgba {
+        let points = super::run::arm_points(&self.arm, state);
+        let caption = if self.caption {
+            crate::draw::arm::caption(
+                t,
+                state[..2 * self.arm.joint_count()]
+                    .iter()
+                    .skip(1)
+                    .step_by(2)
+                    .copied(),
+                self.degrees,
+            )
+        } else {
+            String::new()
+        };
+        let pose = crate::draw::arm::ArmPose {
+            points: &points,
+            caption: &caption,
+            target,
+            ..Default::default()
+        };
+        let mut data = self.background.clone();
+        super::animation::draw_pose_pixels(&mut data, self.size, &self.layout, &pose);
+        Rgba {
+            width: self.size.0,
+            height: self.size.1,
+            data,
+        }
+    }
+}
+
+/// The look of a frame of `size`: the scenario's first animation's (the default
+/// animation's without one) at scale 1.
+fn frame_look(scenario: &Scenario, size: (u32, u32)) -> Output {
     let look = scenario
         .outputs
         .iter()
         .find(|o| matches!(o.kind, OutputKind::Animation(_)))
         .cloned()
         .unwrap_or_else(Output::default_animation);
-    let output = Output {
+    Output {
         size,
         scale: 1.0,
         physical: None,
         ..look
-    };
+    }
+}
+
+fn check_frame_size(
+    drawing: &Drawing<'_>,
+    output: &Output,
+    size: (u32, u32),
+) -> Result<(), RenderError> {
     let side = |v: u32| v >= 1 && f64::from(v) <= MAX_PIXEL_SIDE;
-    if !(side(size.0) && side(size.1)) {
-        return Err(drawing.failure(
-            &output,
+    if side(size.0) && side(size.1) {
+        Ok(())
+    } else {
+        Err(drawing.failure(
+            output,
             format!(
                 "a frame is 1 to {MAX_PIXEL_SIDE} px a side (got {} × {})",
                 size.0, size.1
             ),
-        ));
+        ))
     }
-    if !t.is_finite() {
-        return Err(drawing.failure(&output, format!("t must be a number of seconds (got {t})")));
-    }
-    super::animation::frame_at(&drawing, &output, t)
 }
 
 /// Hands every frame of the animation `output` of `scenario` to `on_frame`, in order, as
@@ -172,6 +265,39 @@ mod tests {
             && rgba.data.chunks(4).zip(frame.pixels()).all(|(p, got)| {
                 palette.color(palette.index([p[0], p[1], p[2]])) == [got[0], got[1], got[2]]
             })
+    }
+
+    #[test]
+    fn a_painter_draws_what_draw_frame_draws_in_the_same_state() {
+        let text = "duration = 2\nfps = 10\ntitle = \"Two links\"\n\
+            [[joints]]\nlength = 1\nmass = 1\nangle = 0.3\n\
+            [[joints]]\nlength = 0.6\nmass = 0.5\nangle = -1\nvelocity = 2\n";
+        let scenario = Scenario::parse(text, Path::new("p.toml")).unwrap();
+        let t = 1.3;
+        let expected = draw_frame(&scenario, t, (240, 180)).unwrap();
+        // The state at t from an independent run of the same scenario.
+        let mut state = Vec::new();
+        crate::simulate::simulate::<crate::trajectory::RunError>(
+            &scenario,
+            0.0,
+            Cancel::never(),
+            |frame| {
+                if frame.index == 13 {
+                    state = frame.state.to_vec();
+                }
+                Ok(())
+            },
+        )
+        .unwrap();
+        let painter = ArmPainter::new(&scenario, (240, 180), false).unwrap();
+        let painted = painter.paint(t, &state, &[]);
+        assert_eq!((painted.width, painted.height), (240, 180));
+        assert!(painted.data == expected.data, "the painted frame differs");
+        // A target pose adds faint pixels; a bad size is refused.
+        let with_target = ArmPainter::new(&scenario, (240, 180), true).unwrap();
+        let marked = with_target.paint(t, &state, &[(0.0, 0.0), (0.5, 0.5)]);
+        assert!(marked.data != painted.data);
+        assert!(ArmPainter::new(&scenario, (0, 10), false).is_err());
     }
 
     #[test]

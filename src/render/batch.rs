@@ -101,6 +101,37 @@ pub fn render_batch(
             }
         }
     }
+    render_loaded(&scenarios, out, shard, timeout, progress, report)
+}
+
+/// Renders scenarios already loaded (from files or from text) into `out` as
+/// [`render_batch`] renders files: each into its folder (named after its file's stem), with
+/// its summary, its kept scenario text, the manifest entries and the gallery. Scenarios
+/// whose folders coincide are the caller's to keep apart.
+pub fn render_scenarios(
+    scenarios: &[Scenario],
+    out: &Path,
+    timeout: Option<std::time::Duration>,
+    progress: &(dyn Fn(ProgressEvent<'_>) + Sync),
+) -> Result<BatchReport, RenderError> {
+    render_loaded(
+        scenarios,
+        out,
+        None,
+        timeout,
+        progress,
+        BatchReport::default(),
+    )
+}
+
+fn render_loaded(
+    scenarios: &[Scenario],
+    out: &Path,
+    shard: Option<Shard>,
+    timeout: Option<std::time::Duration>,
+    progress: &(dyn Fn(ProgressEvent<'_>) + Sync),
+    mut report: BatchReport,
+) -> Result<BatchReport, RenderError> {
     if scenarios.is_empty() {
         // Nothing valid to render: nothing is written, not even a manifest.
         return Ok(report);

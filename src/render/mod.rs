@@ -28,7 +28,7 @@ pub mod target;
 use std::path::{Path, PathBuf};
 
 pub use crate::publish::manifest::{Artifact, ArtifactKind};
-pub use batch::{BatchReport, ProgressEvent, Shard, manifest_name, render_batch};
+pub use batch::{BatchReport, ProgressEvent, Shard, manifest_name, render_batch, render_scenarios};
 pub use scenario::{render_scenario, render_scenario_warned, work_units};
 
 use crate::publish::output::OutputError;

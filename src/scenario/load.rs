@@ -74,15 +74,33 @@ impl Scenario {
             Ok(scenario) => return Ok(scenario),
             Err(error) => error,
         };
+        match std::fs::read_to_string(path) {
+            Ok(text) => Self::problems_after(first, &text, path),
+            Err(_) => Err(vec![first]),
+        }
+    }
+
+    /// [`parse`](Self::parse), reporting every independent problem of `text` as
+    /// [`load_all`](Self::load_all) does for a file.
+    pub fn parse_all(text: &str, path: &Path) -> Result<Self, Vec<ScenarioError>> {
+        match Self::parse(text, path) {
+            Ok(scenario) => Ok(scenario),
+            Err(first) => Self::problems_after(first, text, path),
+        }
+    }
+
+    /// The problems of `text` after its first, `first`.
+    fn problems_after(
+        first: ScenarioError,
+        text: &str,
+        path: &Path,
+    ) -> Result<Self, Vec<ScenarioError>> {
         // Only a file that reads as TOML can be taken apart.
-        let Some((mut value, text)) = std::fs::read_to_string(path).ok().and_then(|text| {
-            let value = text.parse::<toml::Table>().ok()?;
-            Some((value, text))
-        }) else {
+        let Ok(mut value) = text.parse::<toml::Table>() else {
             return Err(vec![first]);
         };
         // The first problem again, with its cause (`load` read the same text).
-        let mut problem = match Self::parse_problem(&text, path) {
+        let mut problem = match Self::parse_problem(text, path) {
             Err(problem) if problem.error == first => problem,
             _ => return Err(vec![first]),
         };

@@ -145,7 +145,7 @@ pub(crate) enum AngleTicks {
 
 impl Output {
     /// The animation a scenario without `[[outputs]]` renders: `arm.gif`, 600 × 600 px.
-    pub(crate) fn default_animation() -> Self {
+    pub fn default_animation() -> Self {
         Output {
             file: PathBuf::from("arm.gif"),
             format: Format::Gif,
