@@ -8,7 +8,8 @@
 //!     ──► physics: arm/ (geometry) · drive/ (torques: formulas, motors, controllers,
 //!                  friction) · model/ (equations of motion) · ode/ (DOP853 / RK45 / RK4,
 //!                  dense output) · trajectory (states at t_k = k/fps) · simulate (frames,
-//!                  summary)
+//!                  summary) · env/ (tasks and vectorised environments for learning to
+//!                  control an arm: the Python package's gymnasium environments)
 //!     ──► analysis/ (phase portraits, separatrices, basins, sweeps, rotations, windows)
 //!     ──► draw/ (plotters charts and f64 data onto one scene of paths and glyph outlines)
 //!     ──► encode/ (tiny-skia pixels → PNG / GIF; the same scene → SVG / PDF)
@@ -23,7 +24,7 @@
 //! messages, the time limit, the names inside an output folder, numbers as a figure prints
 //! them, rectangles and the rounding to device pixels),
 //! `expr`, `arm`, `drive`, `ode`, `trajectory`,
-//! `model`, `scenario` (it builds the models it names), `analysis`, `simulate`, `publish`,
+//! `model`, `scenario` (it builds the models it names), `analysis`, `simulate`, `env`, `publish`,
 //! `draw`, `encode`, `render`, `cli`.
 //!
 //! As a library, armsim draws without an output folder: [`draw_frame`] gives the arm at a
@@ -49,6 +50,7 @@ pub mod deadline;
 pub mod draw;
 pub mod drive;
 pub mod encode;
+pub mod env;
 pub mod expr;
 pub mod geometry;
 pub mod message;
@@ -63,6 +65,6 @@ pub mod scenario;
 pub mod simulate;
 pub mod trajectory;
 
-pub use render::api::{animation_frames, draw_frame, draw_still};
+pub use render::api::{ArmPainter, animation_frames, draw_frame, draw_still};
 pub use render::figure::Figure;
 pub use render::{RenderError, Rgba};

@@ -24,6 +24,7 @@ const STAGES: &[&str] = &[
     "scenario",
     "analysis",
     "simulate",
+    "env",
     "publish",
     "draw",
     "encode",

@@ -1,0 +1,534 @@
+//! Environments for learning to control an arm: a [`Task`] (an arm from a scenario, what
+//! the agent is rewarded for, the control step), an [`Env`] stepping one arm under an
+//! agent's actions, and a [`VecEnv`] stepping many at once over the cores. The Python
+//! package's gymnasium environments are these, stepped here.
+//!
+//! # Stepping
+//!
+//! An action holds each joint's command for one control step of `dt` seconds (a zero-order
+//! hold): the joint torque (N·m), or the motor voltage (V) where the joint has a motor,
+//! clipped to the task's bounds. The arm moves through `substeps` classical RK4 steps of
+//! dt / substeps ([`crate::ode::rk4_step`]) of the scenario's own model, drives and
+//! friction ([`Drive::rhs_commanded`](crate::drive::Drive::rhs_commanded)). Nothing is
+//! allocated per step.
+//!
+//! # Observations
+//!
+//! For an n-joint arm, `f32`: cos qᵢ and sin qᵢ of each joint coordinate (interleaved:
+//! cos q₁, sin q₁, cos q₂, …), then each joint rate q̇ᵢ (rad/s); a reaching task adds the
+//! target (x, y) and the tip's offset from it (x − x*, y − y*), m. The joint coordinate is
+//! the angle a joint's encoder reads: for the rigid model the angle between a link and the
+//! one before (q₁ = θ₁), for the paper model each link's absolute angle.
+//!
+//! # Rewards
+//!
+//! With uᵢ the command and Uᵢ its bound, effort = Σ (uᵢ/Uᵢ)² / n:
+//!
+//! * swing-up: r = y_tip / R − 0.1 effort − 0.001 Σ q̇ᵢ² / n, R the arm's reach: 1 per step
+//!   with the tip straight up and still, −1 hanging. Never terminates.
+//! * reach: r = −|p_tip − p*| / R − 0.1 effort; terminates when the tip is within
+//!   `tolerance` × R of the target (5 % by default).
+//!
+//! # Seeding
+//!
+//! Each environment draws from its own SplitMix64 stream ([`Random`]): `reset(Some(s))`
+//! starts it at s, `reset(None)` continues it, so a seeded episode is the same on every
+//! machine. A [`VecEnv`] seeded with s seeds environment i with s + i, as gymnasium does.
+
+mod random;
+mod vector;
+
+use std::path::Path;
+use std::sync::Arc;
+
+pub use random::Random;
+pub use vector::{Autoreset, Batch, VecEnv};
+
+use crate::drive::Coordinates;
+use crate::model::ArmModel;
+use crate::ode::{Rk4Stages, rk4_step};
+use crate::scenario::{Scenario, ScenarioError};
+
+/// What the agent is rewarded for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Goal {
+    /// Bring the tip up above the base and hold it there.
+    SwingUp,
+    /// Bring the tip to a target drawn at random in the arm's reach each episode, within
+    /// `tolerance` × the reach.
+    Reach { tolerance: f64 },
+}
+
+/// How a [`Task`] is made from a scenario; every field has a default ([`Options::default`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    pub goal: Goal,
+    /// The control step, s.
+    pub dt: f64,
+    /// RK4 steps per control step.
+    pub substeps: u32,
+    /// Each action's bound, per joint (N·m, or V at a motor); `None`: as the drives allow
+    /// ([`Task::from_scenario`]).
+    pub action_limits: Option<Vec<f64>>,
+    /// The start: the scenario's joint coordinates and rates, each moved by a uniform draw
+    /// in ±`angle_noise` (rad) and ±`rate_noise` (rad/s).
+    pub angle_noise: f64,
+    pub rate_noise: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            goal: Goal::SwingUp,
+            dt: 0.05,
+            substeps: 5,
+            action_limits: None,
+            angle_noise: 0.0,
+            rate_noise: 0.0,
+        }
+    }
+}
+
+/// Why a task could not be made or an environment could not go on.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EnvError {
+    /// The scenario itself is wrong (as `armsim check` says it).
+    #[error("{0}")]
+    Scenario(#[from] ScenarioError),
+    /// The scenario is fine, but not as an environment, or an option is out of range.
+    #[error("{0}")]
+    Invalid(String),
+    /// The arm's state stopped being finite.
+    #[error(
+        "the state became non-finite at t = {t} s (step {step} of the episode); a shorter dt or more substeps may help"
+    )]
+    NonFinite { t: f64, step: u32 },
+}
+
+/// An arm, what it is rewarded for and how it is stepped; shared by every environment made
+/// from it.
+pub struct Task {
+    scenario: Scenario,
+    model: Box<dyn ArmModel>,
+    goal: Goal,
+    dt: f64,
+    substeps: u32,
+    limits: Vec<f64>,
+    start: Vec<f64>,
+    angle_noise: f64,
+    rate_noise: f64,
+    /// The target's distance from the base is drawn between these, m.
+    target_radii: (f64, f64),
+}
+
+/// The scenario of `armsim/SwingUp-v0`.
+pub const SWING_UP: &str = include_str!("swing_up.toml");
+/// The scenario of `armsim/Reach-v0`.
+pub const REACH: &str = include_str!("reach.toml");
+
+impl Task {
+    /// `armsim/SwingUp-v0`: a double pendulum (rigid model, 1 m and 1 kg a link) hanging at
+    /// rest, start ±0.1 rad and ±0.1 rad/s, ±8 N·m a joint, dt 0.05 s in 5 substeps.
+    pub fn swing_up() -> Task {
+        let scenario = Scenario::parse(SWING_UP, Path::new("SwingUp-v0.toml"))
+            .expect("the shipped swing-up scenario is valid");
+        Task::from_scenario(
+            scenario,
+            Options {
+                action_limits: Some(vec![8.0, 8.0]),
+                angle_noise: 0.1,
+                rate_noise: 0.1,
+                ..Options::default()
+            },
+        )
+        .expect("the shipped swing-up task is valid")
+    }
+
+    /// `armsim/Reach-v0`: two 0.5 m links in a horizontal plane (rigid model, no gravity),
+    /// any pose at rest to start, ±1 N·m a joint, a target 5 % of the reach wide.
+    pub fn reach() -> Task {
+        let scenario = Scenario::parse(REACH, Path::new("Reach-v0.toml"))
+            .expect("the shipped reach scenario is valid");
+        Task::from_scenario(
+            scenario,
+            Options {
+                goal: Goal::Reach { tolerance: 0.05 },
+                action_limits: Some(vec![1.0, 1.0]),
+                angle_noise: std::f64::consts::PI,
+                ..Options::default()
+            },
+        )
+        .expect("the shipped reach task is valid")
+    }
+
+    /// A task on the arm of `scenario`. Its joints' actions are bounded as their drives
+    /// allow, unless `options.action_limits` says otherwise: a motor's `voltage_limit` (or,
+    /// without one, its current limit times its resistance, or else 12 V), and at a torque
+    /// joint the torque gravity puts on it with the arm stretched out level (at least
+    /// 1 N·m). A scenario whose joints have controllers (the agent is the controller) or
+    /// stops (a fixed-step integration cannot place their impacts) is refused.
+    pub fn from_scenario(scenario: Scenario, options: Options) -> Result<Task, EnvError> {
+        let n = scenario.joints.len();
+        for (i, joint) in scenario.joints.iter().enumerate() {
+            if joint.drive.controller.is_some() {
+                return Err(EnvError::Invalid(format!(
+                    "{}: joints[{i}].controller: an environment's agent is the controller; remove it",
+                    scenario.path.display()
+                )));
+            }
+            if joint.stop.is_some() {
+                return Err(EnvError::Invalid(format!(
+                    "{}: joints[{i}].limits: environments step with fixed RK4 steps, which cannot place a stop's impacts yet; remove the limits",
+                    scenario.path.display()
+                )));
+            }
+        }
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(EnvError::Invalid(format!(
+                    "{name} must be a positive number (got {v})"
+                )))
+            }
+        };
+        positive("dt", options.dt)?;
+        if options.substeps == 0 || options.substeps > 10_000 {
+            return Err(EnvError::Invalid(format!(
+                "substeps must be 1 to 10000 (got {})",
+                options.substeps
+            )));
+        }
+        for (name, v) in [
+            ("angle_noise", options.angle_noise),
+            ("rate_noise", options.rate_noise),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(EnvError::Invalid(format!(
+                    "{name} must be a number ≥ 0 (got {v})"
+                )));
+            }
+        }
+        if let Goal::Reach { tolerance } = options.goal {
+            positive("tolerance", tolerance)?;
+        }
+        let limits = match options.action_limits {
+            Some(limits) => {
+                if limits.len() != n {
+                    return Err(EnvError::Invalid(format!(
+                        "action_limits has {} entries for {n} joints",
+                        limits.len()
+                    )));
+                }
+                for &limit in &limits {
+                    positive("each action limit", limit)?;
+                }
+                limits
+            }
+            None => default_limits(&scenario),
+        };
+        let model = scenario.build_model();
+        let reach = scenario.arm.reach();
+        let longest = scenario
+            .arm
+            .links
+            .iter()
+            .map(|l| l.length)
+            .fold(0.0, f64::max);
+        let inner = (2.0 * longest - reach).max(0.0);
+        Ok(Task {
+            start: scenario.initial_state(),
+            model,
+            goal: options.goal,
+            dt: options.dt,
+            substeps: options.substeps,
+            limits,
+            angle_noise: options.angle_noise,
+            rate_noise: options.rate_noise,
+            target_radii: ((0.2 * reach).max(inner + 0.05 * reach), 0.9 * reach),
+            scenario,
+        })
+    }
+
+    /// The scenario the arm comes from (its look is the frames').
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    pub fn goal(&self) -> Goal {
+        self.goal
+    }
+
+    /// The control step, s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    pub fn joint_count(&self) -> usize {
+        self.scenario.joints.len()
+    }
+
+    /// Each action's bound, |uᵢ| ≤ Uᵢ (N·m, or V at a motor).
+    pub fn action_limits(&self) -> &[f64] {
+        &self.limits
+    }
+
+    /// Whether joint i's action is a motor voltage (else a torque).
+    pub fn is_motor(&self, i: usize) -> bool {
+        self.scenario.joints[i].drive.motor.is_some()
+    }
+
+    /// The length of an observation.
+    pub fn observation_len(&self) -> usize {
+        let n = self.joint_count();
+        3 * n
+            + match self.goal {
+                Goal::SwingUp => 0,
+                Goal::Reach { .. } => 4,
+            }
+    }
+
+    fn coordinates(&self) -> Coordinates {
+        self.model.coordinates()
+    }
+}
+
+/// The bounds a scenario's drives allow (see [`Task::from_scenario`]).
+fn default_limits(scenario: &Scenario) -> Vec<f64> {
+    let arm = &scenario.arm;
+    // Stretched out level: every absolute angle 0.
+    let level = vec![0.0; 2 * arm.joint_count()];
+    let mut gravity = Vec::new();
+    arm.gravity_torques(&level, &mut gravity);
+    scenario
+        .joints
+        .iter()
+        .zip(gravity)
+        .map(|(joint, hold)| match &joint.drive.motor {
+            Some(motor) => motor
+                .voltage_limit
+                .or(motor.current_limit.map(|i| i * motor.resistance))
+                .unwrap_or(12.0),
+            None => hold.abs().max(1.0),
+        })
+        .collect()
+}
+
+/// What one step gave.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outcome {
+    pub reward: f64,
+    pub terminated: bool,
+    pub truncated: bool,
+}
+
+/// One arm under an agent.
+#[derive(Clone)]
+pub struct Env {
+    task: Arc<Task>,
+    /// The whole state: [θ₁, θ₁', …] and the drives' entries.
+    y: Vec<f64>,
+    t: f64,
+    /// Steps since the last reset.
+    steps: u32,
+    /// Truncate after this many steps (`None`: never; gymnasium's `TimeLimit` may).
+    max_steps: Option<u32>,
+    /// The reaching target, m.
+    target: (f64, f64),
+    random: Random,
+    /// The command held over the current step.
+    input: Vec<f64>,
+    stages: Rk4Stages,
+}
+
+impl Env {
+    /// An environment of `task`, reset from an unpredictable seed (call [`Env::reset`] with
+    /// a seed for a reproducible one), truncating after `max_steps` steps if given.
+    pub fn new(task: Arc<Task>, max_steps: Option<u32>) -> Env {
+        let n = task.joint_count();
+        let mut env = Env {
+            y: task.start.clone(),
+            task,
+            t: 0.0,
+            steps: 0,
+            max_steps,
+            target: (0.0, 0.0),
+            random: Random::unpredictable(),
+            input: vec![0.0; n],
+            stages: Rk4Stages::default(),
+        };
+        env.reset(None);
+        env
+    }
+
+    pub fn task(&self) -> &Arc<Task> {
+        &self.task
+    }
+
+    /// Starts an episode: from seed `seed`, or continuing this environment's stream.
+    pub fn reset(&mut self, seed: Option<u64>) {
+        if let Some(seed) = seed {
+            self.random = Random::new(seed);
+        }
+        let task = &*self.task;
+        let n = task.joint_count();
+        let coordinates = task.coordinates();
+        self.y.copy_from_slice(&task.start);
+        // Noise on the joint coordinates, then back to absolute angles and rates.
+        let mut previous = (0.0, 0.0);
+        for i in 0..n {
+            let q = coordinates.angle(&task.start, i) + task.angle_noise * self.random.signed();
+            let q_dot = coordinates.rate(&task.start, i) + task.rate_noise * self.random.signed();
+            let (theta, omega) = match coordinates {
+                Coordinates::Absolute => (q, q_dot),
+                Coordinates::Relative => (previous.0 + q, previous.1 + q_dot),
+            };
+            self.y[2 * i] = theta;
+            self.y[2 * i + 1] = omega;
+            previous = (theta, omega);
+        }
+        if let Goal::Reach { .. } = task.goal {
+            let (inner, outer) = task.target_radii;
+            // Uniform over the annulus's area.
+            let r = (inner * inner + (outer * outer - inner * inner) * self.random.unit()).sqrt();
+            let phi = std::f64::consts::PI * self.random.signed();
+            self.target = (r * phi.cos(), r * phi.sin());
+        }
+        self.t = 0.0;
+        self.steps = 0;
+        self.input.fill(0.0);
+    }
+
+    /// Moves the arm one control step under `action` (one entry per joint, clipped to the
+    /// task's bounds; NaN is taken as 0).
+    pub fn step(&mut self, action: &[f32]) -> Result<Outcome, EnvError> {
+        let task = &*self.task;
+        for ((input, &a), &limit) in self.input.iter_mut().zip(action).zip(&task.limits) {
+            let a = f64::from(a);
+            *input = if a.is_nan() {
+                0.0
+            } else {
+                a.clamp(-limit, limit)
+            };
+        }
+        let h = task.dt / f64::from(task.substeps);
+        let model = task.model.as_ref();
+        let drive = model.drive();
+        let input = &self.input;
+        for k in 0..task.substeps {
+            let t = self.t + f64::from(k) * h;
+            rk4_step(
+                |t, y, dy| drive.rhs_commanded(model, t, y, input, dy),
+                t,
+                h,
+                &mut self.y,
+                &mut self.stages,
+            );
+        }
+        self.steps += 1;
+        self.t = f64::from(self.steps) * task.dt;
+        if self.y.iter().any(|v| !v.is_finite()) {
+            return Err(EnvError::NonFinite {
+                t: self.t,
+                step: self.steps,
+            });
+        }
+        let (reward, terminated) = self.reward();
+        Ok(Outcome {
+            reward,
+            terminated,
+            truncated: !terminated && self.max_steps.is_some_and(|m| self.steps >= m),
+        })
+    }
+
+    fn reward(&self) -> (f64, bool) {
+        let task = &*self.task;
+        let n = task.joint_count();
+        let effort = self
+            .input
+            .iter()
+            .zip(&task.limits)
+            .map(|(u, limit)| (u / limit).powi(2))
+            .sum::<f64>()
+            / n as f64;
+        let reach = task.scenario.arm.reach();
+        let tip = self.tip();
+        match task.goal {
+            Goal::SwingUp => {
+                let coordinates = task.coordinates();
+                let rates = (0..n)
+                    .map(|i| coordinates.rate(&self.y, i).powi(2))
+                    .sum::<f64>()
+                    / n as f64;
+                (tip.1 / reach - 0.1 * effort - 0.001 * rates, false)
+            }
+            Goal::Reach { tolerance } => {
+                let distance = (tip.0 - self.target.0).hypot(tip.1 - self.target.1);
+                (
+                    -distance / reach - 0.1 * effort,
+                    distance < tolerance * reach,
+                )
+            }
+        }
+    }
+
+    /// Writes the observation ([module documentation](self)) into `out`
+    /// ([`Task::observation_len`] long).
+    pub fn observe(&self, out: &mut [f32]) {
+        let task = &*self.task;
+        let n = task.joint_count();
+        let coordinates = task.coordinates();
+        for i in 0..n {
+            let (sin, cos) = coordinates.angle(&self.y, i).sin_cos();
+            out[2 * i] = cos as f32;
+            out[2 * i + 1] = sin as f32;
+            out[2 * n + i] = coordinates.rate(&self.y, i) as f32;
+        }
+        if let Goal::Reach { .. } = task.goal {
+            let tip = self.tip();
+            let extra = &mut out[3 * n..3 * n + 4];
+            extra[0] = self.target.0 as f32;
+            extra[1] = self.target.1 as f32;
+            extra[2] = (tip.0 - self.target.0) as f32;
+            extra[3] = (tip.1 - self.target.1) as f32;
+        }
+    }
+
+    /// The tip's position, m.
+    pub fn tip(&self) -> (f64, f64) {
+        self.task
+            .scenario
+            .arm
+            .mass_positions(&self.y)
+            .last()
+            .unwrap_or((0.0, 0.0))
+    }
+
+    /// The whole state: [θ₁, θ₁', …] (absolute angles, rad and rad/s), then the drives'.
+    pub fn state(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// Time since the reset, s.
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// Steps since the reset.
+    pub fn steps(&self) -> u32 {
+        self.steps
+    }
+
+    /// The reaching target, m (the origin for other goals).
+    pub fn target(&self) -> (f64, f64) {
+        self.target
+    }
+
+    /// The commands held over the last step (N·m or V).
+    pub fn input(&self) -> &[f64] {
+        &self.input
+    }
+}
+
+#[cfg(test)]
+mod tests;
