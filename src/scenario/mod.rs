@@ -2,8 +2,9 @@
 //! drives, the solver settings, the outputs to render and the variants), or one-line errors
 //! that name the file and the field. Rooms: the checked types (here), the file as serde
 //! reads it (`raw.rs`), loading and the retry loop that reports every problem (`load.rs`),
-//! hints and suggestions (`hints.rs`), the Checker (`fields.rs`, `check.rs`, `joints.rs`)
-//! and the `[[outputs]]` by kind (`outputs/`). Formulas are [`crate::expr`]'s.
+//! hints and suggestions (`hints.rs`), the Checker (`fields.rs`, `check.rs`, `joints.rs`),
+//! the `[[outputs]]` by kind (`outputs/`) and the `--set PATH=VALUE` assignments applied to
+//! the text before it is read (`set.rs`). Formulas are [`crate::expr`]'s.
 //!
 //! Scenario files (TOML): what is simulated. The raw file is read by serde into `Raw*`
 //! structs (unknown fields are errors), then checked field by field into a [`Scenario`].
@@ -30,6 +31,7 @@ mod lists;
 mod load;
 mod outputs;
 mod raw;
+pub mod set;
 mod warning;
 
 pub use load::MAX_PROBLEMS;
