@@ -9,11 +9,12 @@ use crate::render;
 use super::Failure;
 use super::inputs::collect_scenario_files;
 
-pub(super) fn check_command(paths: &[PathBuf]) -> Result<(), Failure> {
+pub(super) fn check_command(paths: &[PathBuf], sets: &[&str]) -> Result<(), Failure> {
+    super::check_sets(sets)?;
     let (files, mut problems) = collect_scenario_files(paths);
     let mut warnings = Vec::new();
     for file in &files {
-        match render::load_for_render(file) {
+        match render::load_for_render(file, sets) {
             Ok(scenario) => warnings.extend(scenario.warnings.iter().map(ToString::to_string)),
             Err(errors) => {
                 let shown = errors.len().min(crate::scenario::MAX_PROBLEMS);

@@ -55,6 +55,12 @@ enum Command {
         /// motor current (A) and voltage (V), as torque1,friction1,current1,voltage1,….
         #[arg(long, requires = "csv")]
         signals: bool,
+        /// Set a field of the scenario before it is checked, as if the file said so
+        /// (repeatable, applied in order): joints[0].torque=7, duration=20, title=My arm.
+        /// VALUE is TOML (7, 7.0, "text", [1, 2], {a = 1}), or else text; a missing key is
+        /// added. The kept scenario.toml is the text after the sets.
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        sets: Vec<String>,
     },
     /// Render every output of scenario files, or of every .toml file in folders, into
     /// OUT/<scenario file stem>/, with OUT/manifest.json listing what was written.
@@ -86,6 +92,12 @@ enum Command {
         /// output).
         #[arg(long, value_name = "FILE")]
         markdown: Option<PathBuf>,
+        /// Set a field of the scenario before it is checked, as if the file said so
+        /// (repeatable, applied in order): joints[0].torque=7, duration=20, title=My arm.
+        /// VALUE is TOML (7, 7.0, "text", [1, 2], {a = 1}), or else text; a missing key is
+        /// added. The kept scenario.toml is the text after the sets.
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        sets: Vec<String>,
     },
     /// Compare two output folders through their manifests: identical, within-tolerance,
     /// changed, missing or added, per artifact. Exit 0 when nothing is changed or missing,
@@ -131,6 +143,12 @@ enum Command {
         /// Scenario files or folders.
         #[arg(default_value = "scenarios")]
         paths: Vec<PathBuf>,
+        /// Set a field of the scenario before it is checked, as if the file said so
+        /// (repeatable, applied in order): joints[0].torque=7, duration=20, title=My arm.
+        /// VALUE is TOML (7, 7.0, "text", [1, 2], {a = 1}), or else text; a missing key is
+        /// added. The kept scenario.toml is the text after the sets.
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        sets: Vec<String>,
     },
 }
 
@@ -172,6 +190,17 @@ fn positive_seconds(text: &str) -> Result<f64, String> {
             "must be a number of seconds, > 0 and at most 1e9 (got {text})"
         )),
     }
+}
+
+/// The `--set` arguments as the library takes them.
+fn assignments(sets: &[String]) -> Vec<&str> {
+    sets.iter().map(String::as_str).collect()
+}
+
+/// Refuses a `--set` assignment that is not `PATH=VALUE` (no `=`, no field, a malformed
+/// path or value) before any file is read: bad input, one line.
+fn check_sets(sets: &[&str]) -> Result<(), Failure> {
+    crate::scenario::set::check(sets).map_err(|error| Failure::Invalid(error.into()))
 }
 
 /// How a command failed.
@@ -247,6 +276,7 @@ pub fn main() -> ExitCode {
             window,
             timeout,
             signals,
+            sets,
         } => simulate::simulate_command(
             &scenario,
             csv.as_deref(),
@@ -254,6 +284,7 @@ pub fn main() -> ExitCode {
             window,
             timeout,
             signals,
+            &assignments(&sets),
         ),
         Command::Render {
             paths,
@@ -263,8 +294,10 @@ pub fn main() -> ExitCode {
             timeout,
             quiet,
             markdown,
+            sets,
         } => render::render_command(
             &paths,
+            &assignments(&sets),
             &out,
             jobs,
             shard,
@@ -292,7 +325,7 @@ pub fn main() -> ExitCode {
             timeout,
         ),
         Command::Gallery { out, markdown } => diff::gallery_command(&out, markdown.as_deref()),
-        Command::Check { paths } => check::check_command(&paths),
+        Command::Check { paths, sets } => check::check_command(&paths, &assignments(&sets)),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

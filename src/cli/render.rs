@@ -12,11 +12,14 @@ use crate::render::{self, BatchReport, ProgressEvent, Shard};
 use super::inputs::collect_scenario_files;
 use super::{Failure, capped_jobs};
 
-/// Renders the scenario files and folders `paths` into `out` on `jobs` threads (capped at
-/// the cores), with a progress bar unless `quiet`, then says what came of it and appends
-/// the Markdown summary to `markdown`. Exit 2 when a scenario was invalid, 1 when one failed.
+/// Renders the scenario files and folders `paths`, each with the `--set` assignments
+/// `sets` applied, into `out` on `jobs` threads (capped at the cores), with a progress bar
+/// unless `quiet`, then says what came of it and appends the Markdown summary to
+/// `markdown`. Exit 2 when a scenario was invalid (or an assignment malformed), 1 when one
+/// failed.
 pub(super) fn render_command(
     paths: &[PathBuf],
+    sets: &[&str],
     out: &Path,
     jobs: Option<u16>,
     shard: Option<Shard>,
@@ -24,6 +27,7 @@ pub(super) fn render_command(
     quiet: bool,
     markdown: Option<&Path>,
 ) -> Result<(), Failure> {
+    super::check_sets(sets)?;
     if let Some(file) = markdown {
         crate::publish::markdown::check_target(file, &[out])
             .map_err(|e| Failure::Invalid(anyhow::anyhow!(e)))?;
@@ -42,7 +46,11 @@ pub(super) fn render_command(
         .map_err(Failure::Runtime)?;
     let progress = Progress::new(quiet);
     let report = pool
-        .install(|| render::render_batch(&files, out, shard, timeout, &|event| progress.on(event)))
+        .install(|| {
+            render::render_batch(&files, sets, out, shard, timeout, &|event| {
+                progress.on(event)
+            })
+        })
         .map_err(|e| Failure::Runtime(e.into()))?;
     progress.bar.finish_and_clear();
     invalid.extend(report.invalid.iter().cloned());

@@ -36,8 +36,10 @@ pub(super) fn simulate_command(
     window: f64,
     timeout: Option<f64>,
     signals: bool,
+    sets: &[&str],
 ) -> Result<(), Failure> {
-    let scenario = Scenario::load(scenario_path)?;
+    super::check_sets(sets)?;
+    let scenario = Scenario::load_with(scenario_path, sets)?;
     for warning in &scenario.warnings {
         eprintln!("armsim: warning: {warning}");
     }

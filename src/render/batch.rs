@@ -53,10 +53,12 @@ pub struct BatchReport {
     pub gallery: crate::publish::gallery::GalleryReport,
 }
 
-/// Renders `files` (sorted, then sliced by `shard`) into `out`, `jobs` at a time, and
-/// updates the manifests and the gallery. `progress` receives the total work once, then each unit done.
+/// Renders `files` (sorted, then sliced by `shard`), each with the `--set` assignments
+/// `sets` applied, into `out`, `jobs` at a time, and updates the manifests and the gallery.
+/// `progress` receives the total work once, then each unit done.
 pub fn render_batch(
     files: &[PathBuf],
+    sets: &[&str],
     out: &Path,
     shard: Option<Shard>,
     timeout: Option<std::time::Duration>,
@@ -75,7 +77,7 @@ pub fn render_batch(
     let mut scenarios = Vec::new();
     let mut folders: HashMap<PathBuf, PathBuf> = HashMap::new();
     for file in &selected {
-        match super::load_for_render(file) {
+        match super::load_for_render(file, sets) {
             Err(errors) => report
                 .invalid
                 .extend(errors.iter().map(ToString::to_string)),

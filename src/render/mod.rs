@@ -64,10 +64,14 @@ pub enum RenderError {
     },
 }
 
-/// Loads a scenario file to render (what `check` and `render` both do): its own problems
-/// ([`Scenario::load_all`]), and whether its stem can name its folder in the output folder
-/// ([`crate::names::check_stem`]), that problem first.
-pub fn load_for_render(file: &Path) -> Result<Scenario, Vec<crate::scenario::ScenarioError>> {
+/// Loads a scenario file to render (what `check` and `render` both do), with the `--set`
+/// assignments `sets` applied: its own problems ([`Scenario::load_all_with`]), and whether
+/// its stem can name its folder in the output folder ([`crate::names::check_stem`]), that
+/// problem first.
+pub fn load_for_render(
+    file: &Path,
+    sets: &[&str],
+) -> Result<Scenario, Vec<crate::scenario::ScenarioError>> {
     let stem = crate::names::check_stem(file.file_stem()).map_err(|message| {
         crate::scenario::ScenarioError {
             file: file.to_path_buf(),
@@ -75,7 +79,7 @@ pub fn load_for_render(file: &Path) -> Result<Scenario, Vec<crate::scenario::Sce
             message,
         }
     });
-    match (stem, Scenario::load_all(file)) {
+    match (stem, Scenario::load_all_with(file, sets)) {
         (Ok(_), result) => result,
         (Err(problem), Ok(_)) => Err(vec![problem]),
         (Err(problem), Err(mut problems)) => {

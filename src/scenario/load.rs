@@ -34,34 +34,68 @@ fn read_standard_input() -> Result<String, String> {
     })
 }
 
+/// The text of scenario file `path` (`-`: standard input): at most [`MAX_FILE_BYTES`], UTF-8.
+fn read_text(path: &Path) -> Result<String, ScenarioError> {
+    let fail = |message: String| ScenarioError {
+        file: path.to_path_buf(),
+        field: String::new(),
+        message,
+    };
+    if path == Path::new("-") {
+        return read_standard_input().map_err(fail);
+    }
+    let metadata = std::fs::metadata(path).map_err(|e| fail(format!("cannot read: {e}")))?;
+    if metadata.is_dir() {
+        return Err(fail("is a folder, not a scenario file".into()));
+    }
+    if metadata.len() > MAX_FILE_BYTES {
+        return Err(fail(format!(
+            "is {} bytes, more than the {MAX_FILE_BYTES} a scenario file may have",
+            metadata.len()
+        )));
+    }
+    let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read: {e}")))?;
+    String::from_utf8(bytes).map_err(|e| {
+        fail(format!(
+            "is not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        ))
+    })
+}
+
+/// `text` with the `--set` assignments `sets` applied ([`super::set::apply`]); an
+/// assignment that does not fit names the file. A text that is not TOML gets its own
+/// located error, as without `--set`.
+fn with_sets(text: String, sets: &[&str], path: &Path) -> Result<String, ScenarioError> {
+    if sets.is_empty() {
+        return Ok(text);
+    }
+    super::set::apply(&text, sets).map_err(|error| {
+        if matches!(error.reason, super::set::SetProblem::Unreadable(_))
+            && text.parse::<toml::Table>().is_err()
+            && let Err(own) = Scenario::parse(&text, path)
+        {
+            return own;
+        }
+        ScenarioError {
+            file: path.to_path_buf(),
+            field: String::new(),
+            message: error.to_string(),
+        }
+    })
+}
+
 impl Scenario {
     /// Reads and checks a scenario file.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let fail = |message: String| ScenarioError {
-            file: path.to_path_buf(),
-            field: String::new(),
-            message,
-        };
-        if path == Path::new("-") {
-            return Self::parse(&read_standard_input().map_err(fail)?, path);
-        }
-        let metadata = std::fs::metadata(path).map_err(|e| fail(format!("cannot read: {e}")))?;
-        if metadata.is_dir() {
-            return Err(fail("is a folder, not a scenario file".into()));
-        }
-        if metadata.len() > MAX_FILE_BYTES {
-            return Err(fail(format!(
-                "is {} bytes, more than the {MAX_FILE_BYTES} a scenario file may have",
-                metadata.len()
-            )));
-        }
-        let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read: {e}")))?;
-        let text = String::from_utf8(bytes).map_err(|e| {
-            fail(format!(
-                "is not UTF-8 text (invalid byte at offset {})",
-                e.utf8_error().valid_up_to()
-            ))
-        })?;
+        Self::load_with(path, &[])
+    }
+
+    /// [`load`](Self::load), with the `--set PATH=VALUE` assignments `sets` applied to the
+    /// file's text before it is checked ([`super::set`]): the checked text, kept as
+    /// [`Scenario::text`], is the text after them.
+    pub fn load_with(path: &Path, sets: &[&str]) -> Result<Self, ScenarioError> {
+        let text = with_sets(read_text(path)?, sets, path)?;
         Self::parse(&text, path)
     }
 
@@ -70,21 +104,29 @@ impl Scenario {
     /// out and the file checked again, until it loads or a problem would only follow from
     /// an earlier one (a required field taken out, a problem with no field).
     pub fn load_all(path: &Path) -> Result<Self, Vec<ScenarioError>> {
-        let first = match Self::load(path) {
+        Self::load_all_with(path, &[])
+    }
+
+    /// [`load_all`](Self::load_all), with the `--set` assignments `sets` applied first, as
+    /// [`load_with`](Self::load_with) does.
+    pub fn load_all_with(path: &Path, sets: &[&str]) -> Result<Self, Vec<ScenarioError>> {
+        let text = read_text(path)
+            .and_then(|text| with_sets(text, sets, path))
+            .map_err(|error| vec![error])?;
+        Self::parse_all(&text, path)
+    }
+
+    /// [`parse`](Self::parse), reporting every independent problem as
+    /// [`load_all`](Self::load_all) does.
+    fn parse_all(text: &str, path: &Path) -> Result<Self, Vec<ScenarioError>> {
+        let mut problem = match Self::parse_problem(text, path) {
             Ok(scenario) => return Ok(scenario),
-            Err(error) => error,
+            Err(problem) => problem,
         };
-        // Only a file that reads as TOML can be taken apart.
-        let Some((mut value, text)) = std::fs::read_to_string(path).ok().and_then(|text| {
-            let value = text.parse::<toml::Table>().ok()?;
-            Some((value, text))
-        }) else {
+        let first = problem.error.clone();
+        // Only a text that reads as TOML can be taken apart.
+        let Ok(mut value) = text.parse::<toml::Table>() else {
             return Err(vec![first]);
-        };
-        // The first problem again, with its cause (`load` read the same text).
-        let mut problem = match Self::parse_problem(&text, path) {
-            Err(problem) if problem.error == first => problem,
-            _ => return Err(vec![first]),
         };
         let mut problems = vec![first];
         while problems.len() <= MAX_PROBLEMS {
