@@ -34,6 +34,7 @@ mod reliability;
 mod render;
 mod rigid;
 mod separatrices;
+mod set;
 mod shipped;
 mod sizes;
 mod snapping;
