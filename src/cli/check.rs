@@ -1,15 +1,13 @@
 //! `armsim check`: every problem of each scenario file, one line each on stdout; the
 //! warnings of valid ones ([`crate::scenario::Scenario::warnings`]) on stderr.
 
-use std::path::PathBuf;
-
 use crate::message::count;
 use crate::render;
 
 use super::Failure;
-use super::inputs::collect_scenario_files;
+use super::inputs::{Inputs, collect_scenario_files};
 
-pub(super) fn check_command(paths: &[PathBuf], sets: &[&str]) -> Result<(), Failure> {
+pub(super) fn check_command(Inputs { paths, sets }: Inputs<'_>) -> Result<(), Failure> {
     super::check_sets(sets)?;
     let (files, mut problems) = collect_scenario_files(paths);
     let mut warnings = Vec::new();

@@ -3,6 +3,13 @@
 
 use std::path::{Path, PathBuf};
 
+/// The scenarios a command reads: the files and folders given, and the `--set`
+/// assignments applied to each.
+pub(super) struct Inputs<'a> {
+    pub paths: &'a [PathBuf],
+    pub sets: &'a [&'a str],
+}
+
 /// The scenario files that `paths` name, and one line per path that names none.
 pub(super) fn collect_scenario_files(paths: &[PathBuf]) -> (Vec<PathBuf>, Vec<String>) {
     let mut files = Vec::new();

@@ -296,8 +296,10 @@ pub fn main() -> ExitCode {
             markdown,
             sets,
         } => render::render_command(
-            &paths,
-            &assignments(&sets),
+            inputs::Inputs {
+                paths: &paths,
+                sets: &assignments(&sets),
+            },
             &out,
             jobs,
             shard,
@@ -325,7 +327,10 @@ pub fn main() -> ExitCode {
             timeout,
         ),
         Command::Gallery { out, markdown } => diff::gallery_command(&out, markdown.as_deref()),
-        Command::Check { paths, sets } => check::check_command(&paths, &assignments(&sets)),
+        Command::Check { paths, sets } => check::check_command(inputs::Inputs {
+            paths: &paths,
+            sets: &assignments(&sets),
+        }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

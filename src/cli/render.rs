@@ -1,7 +1,7 @@
 //! `armsim render`: scenario files and folders rendered into an output folder, with
 //! progress, shards, the time limit and the Markdown summary.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use anyhow::Context;
@@ -9,17 +9,16 @@ use anyhow::Context;
 use crate::message::count;
 use crate::render::{self, BatchReport, ProgressEvent, Shard};
 
-use super::inputs::collect_scenario_files;
+use super::inputs::{Inputs, collect_scenario_files};
 use super::{Failure, capped_jobs};
 
-/// Renders the scenario files and folders `paths`, each with the `--set` assignments
-/// `sets` applied, into `out` on `jobs` threads (capped at the cores), with a progress bar
+/// Renders the scenario files and folders of `inputs`, each with its `--set` assignments
+/// applied, into `out` on `jobs` threads (capped at the cores), with a progress bar
 /// unless `quiet`, then says what came of it and appends the Markdown summary to
 /// `markdown`. Exit 2 when a scenario was invalid (or an assignment malformed), 1 when one
 /// failed.
 pub(super) fn render_command(
-    paths: &[PathBuf],
-    sets: &[&str],
+    Inputs { paths, sets }: Inputs<'_>,
     out: &Path,
     jobs: Option<u16>,
     shard: Option<Shard>,
