@@ -63,6 +63,27 @@ impl Scenario {
             .map_err(scenario_error)
     }
 
+    /// `base` with the `--set PATH=VALUE` assignments applied to its text, checked again.
+    #[staticmethod]
+    fn with_set(py: Python<'_>, base: &Scenario, assignments: Vec<String>) -> PyResult<Self> {
+        let scenario = Arc::clone(&base.inner);
+        py.detach(move || {
+            let sets: Vec<&str> = assignments.iter().map(String::as_str).collect();
+            let text = armsim::scenario::set::apply(&scenario.text, &sets).map_err(|error| {
+                vec![armsim::scenario::ScenarioError {
+                    file: scenario.path.clone(),
+                    field: String::new(),
+                    message: error.to_string(),
+                }]
+            })?;
+            Checked::parse_all(&text, &scenario.path)
+        })
+        .map(|inner| Self {
+            inner: Arc::new(inner),
+        })
+        .map_err(scenario_error)
+    }
+
     #[getter]
     fn text(&self) -> &str {
         &self.inner.text

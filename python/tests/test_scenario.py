@@ -117,11 +117,11 @@ def test_jupyter_shows_an_animation_or_a_still():
 
 def test_with_changes_a_copy_as_the_file_would():
     base = armsim.load(SCENARIOS / "damped_driven.toml")
-    changed = base.with_(**{"joints[0].torque": 40.0, "duration": 5})
+    changed = base.with_(**{"joints[0].torque": 40.0, "duration": 12})
     edited = armsim.load(
-        base.text.replace("torque = 50.0", "torque = 40.0").replace("duration = 20.0", "duration = 5")
+        base.text.replace("torque = 50.0", "torque = 40.0").replace("duration = 20.0", "duration = 12")
     )
-    assert changed.duration == 5 and base.duration != 5
+    assert changed.duration == 12 and base.duration == 20
     a, b = changed.simulate(), edited.simulate()
     assert np.array_equal(a.theta, b.theta)
     with pytest.raises(armsim.ScenarioError, match="torqe"):

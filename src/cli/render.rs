@@ -1,7 +1,7 @@
 //! `armsim render`: scenario files and folders rendered into an output folder, with
 //! progress, shards, the time limit and the Markdown summary.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use anyhow::Context;
@@ -9,14 +9,16 @@ use anyhow::Context;
 use crate::message::count;
 use crate::render::{self, BatchReport, ProgressEvent, Shard};
 
-use super::inputs::collect_scenario_files;
+use super::inputs::{Inputs, collect_scenario_files};
 use super::{Failure, capped_jobs};
 
-/// Renders the scenario files and folders `paths` into `out` on `jobs` threads (capped at
-/// the cores), with a progress bar unless `quiet`, then says what came of it and appends
-/// the Markdown summary to `markdown`. Exit 2 when a scenario was invalid, 1 when one failed.
+/// Renders the scenario files and folders of `inputs`, each with its `--set` assignments
+/// applied, into `out` on `jobs` threads (capped at the cores), with a progress bar
+/// unless `quiet`, then says what came of it and appends the Markdown summary to
+/// `markdown`. Exit 2 when a scenario was invalid (or an assignment malformed), 1 when one
+/// failed.
 pub(super) fn render_command(
-    paths: &[PathBuf],
+    Inputs { paths, sets }: Inputs<'_>,
     out: &Path,
     jobs: Option<u16>,
     shard: Option<Shard>,
@@ -24,6 +26,7 @@ pub(super) fn render_command(
     quiet: bool,
     markdown: Option<&Path>,
 ) -> Result<(), Failure> {
+    super::check_sets(sets)?;
     if let Some(file) = markdown {
         crate::publish::markdown::check_target(file, &[out])
             .map_err(|e| Failure::Invalid(anyhow::anyhow!(e)))?;
@@ -42,7 +45,11 @@ pub(super) fn render_command(
         .map_err(Failure::Runtime)?;
     let progress = Progress::new(quiet);
     let report = pool
-        .install(|| render::render_batch(&files, out, shard, timeout, &|event| progress.on(event)))
+        .install(|| {
+            render::render_batch(&files, sets, out, shard, timeout, &|event| {
+                progress.on(event)
+            })
+        })
         .map_err(|e| Failure::Runtime(e.into()))?;
     progress.bar.finish_and_clear();
     invalid.extend(report.invalid.iter().cloned());

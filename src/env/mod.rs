@@ -117,7 +117,8 @@ pub struct Task {
     start: Vec<f64>,
     angle_noise: f64,
     rate_noise: f64,
-    /// The target's distance from the base is drawn between these, m.
+    /// The target's distance from the base is drawn between these, m: 0.2 to 0.9 of the
+    /// reach, and beyond what the tip cannot reach near the base.
     target_radii: (f64, f64),
 }
 
@@ -245,7 +246,11 @@ impl Task {
             limits,
             angle_noise: options.angle_noise,
             rate_noise: options.rate_noise,
-            target_radii: ((0.2 * reach).max(inner + 0.05 * reach), 0.9 * reach),
+            target_radii: {
+                // Within what the tip can reach (for one link, the circle it moves on).
+                let near = (0.2 * reach).max(inner + 0.05 * reach).min(reach);
+                (near, (0.9 * reach).max(near))
+            },
             scenario,
         })
     }

@@ -159,6 +159,18 @@ fn reach_ends_at_the_target_and_draws_targets_within_reach() {
         let r = x.hypot(y);
         assert!((0.2..=0.9).contains(&r), "{r}");
     }
+    // One link reaches only its circle: the targets lie on it.
+    let options = Options {
+        goal: Goal::Reach { tolerance: 0.05 },
+        ..Options::default()
+    };
+    let one = Arc::new(task("[[joints]]\nlength = 0.4\nmass = 1\n", options).unwrap());
+    let mut single = Env::new(one, None);
+    for seed in 0..20 {
+        single.reset(Some(seed));
+        let (x, y) = single.target();
+        assert!((x.hypot(y) - 0.4).abs() < 1e-12, "{x}, {y}");
+    }
     // Put the target where the tip is: the next step ends the episode.
     env.reset(Some(9));
     env.target = env.tip();
