@@ -164,7 +164,8 @@ fn reach_ends_at_the_target_and_draws_targets_within_reach() {
         goal: Goal::Reach { tolerance: 0.05 },
         ..Options::default()
     };
-    let one = Arc::new(task("[[joints]]\nlength = 0.4\nmass = 1\n", options).unwrap());
+    let one =
+        Arc::new(super::tests::task("[[joints]]\nlength = 0.4\nmass = 1\n", options).unwrap());
     let mut single = Env::new(one, None);
     for seed in 0..20 {
         single.reset(Some(seed));
