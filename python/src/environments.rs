@@ -129,9 +129,7 @@ impl Task {
 
     #[getter]
     fn scenario(&self) -> Scenario {
-        Scenario {
-            inner: Arc::new(self.inner.scenario().clone()),
-        }
+        Scenario::new(self.inner.scenario().clone())
     }
 }
 

@@ -1,8 +1,9 @@
 //! A checked scenario in Python: its run as numpy arrays, its frames, its renders.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
+use armsim::ArmPainter;
 use armsim::deadline::Cancel;
 use armsim::render::ProgressEvent;
 use armsim::scenario::{OutputKind, Scenario as Checked};
@@ -16,6 +17,40 @@ use crate::{ScenarioError, SimulationError};
 #[pyclass(module = "armsim._armsim", frozen)]
 pub struct Scenario {
     pub(crate) inner: Arc<Checked>,
+    /// The last frame size's painter (its background rasterized once), for scenarios whose
+    /// frames have no variants or target pose to draw (see [`Scenario::frame`]).
+    painter: Mutex<Option<((u32, u32), Arc<ArmPainter>)>>,
+}
+
+impl Scenario {
+    pub(crate) fn new(inner: Checked) -> Self {
+        Self {
+            inner: Arc::new(inner),
+            painter: Mutex::new(None),
+        }
+    }
+
+    /// Whether [`ArmPainter`] draws this scenario's frames as `draw_frame` does: no
+    /// variants (ghosts) and no target pose in its first animation.
+    fn paints_alone(&self) -> bool {
+        let target = self.inner.outputs.iter().find_map(|o| match &o.kind {
+            OutputKind::Animation(spec) => Some(spec.show_target),
+            _ => None,
+        });
+        self.inner.variants.is_empty() && !target.unwrap_or(false)
+    }
+
+    fn painter(&self, size: (u32, u32)) -> PyResult<Arc<ArmPainter>> {
+        let mut slot = self.painter.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((s, painter)) = slot.as_ref()
+            && *s == size
+        {
+            return Ok(Arc::clone(painter));
+        }
+        let painter = Arc::new(ArmPainter::new(&self.inner, size, false).map_err(failure)?);
+        *slot = Some((size, Arc::clone(&painter)));
+        Ok(painter)
+    }
 }
 
 fn scenario_error(errors: Vec<armsim::scenario::ScenarioError>) -> PyErr {
@@ -47,9 +82,7 @@ impl Scenario {
     fn parse(py: Python<'_>, text: &str, path: PathBuf) -> PyResult<Self> {
         let text = text.to_owned();
         py.detach(|| Checked::parse_all(&text, &path))
-            .map(|inner| Self {
-                inner: Arc::new(inner),
-            })
+            .map(Self::new)
             .map_err(scenario_error)
     }
 
@@ -57,9 +90,7 @@ impl Scenario {
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         py.detach(|| Checked::load_all(&path))
-            .map(|inner| Self {
-                inner: Arc::new(inner),
-            })
+            .map(Self::new)
             .map_err(scenario_error)
     }
 
@@ -78,9 +109,7 @@ impl Scenario {
             })?;
             Checked::parse_all(&text, &scenario.path)
         })
-        .map(|inner| Self {
-            inner: Arc::new(inner),
-        })
+        .map(Self::new)
         .map_err(scenario_error)
     }
 
@@ -192,9 +221,32 @@ impl Scenario {
         height: u32,
     ) -> PyResult<Bound<'py, PyArray3<u8>>> {
         let scenario = Arc::clone(&self.inner);
-        let frame = py
-            .detach(move || armsim::draw_frame(&scenario, t, (width, height)))
-            .map_err(failure)?;
+        let frame = if self.paints_alone() && t.is_finite() {
+            // The same pixels as draw_frame (the library's tests compare them), without
+            // rasterizing the background again for every frame.
+            let painter = self.painter((width, height))?;
+            py.detach(move || -> PyResult<armsim::Rgba> {
+                let model = scenario.build_model();
+                let mut trajectory = armsim::trajectory::Trajectory::new(
+                    model.as_ref(),
+                    &scenario.solver,
+                    Cancel::never(),
+                    0.0,
+                    &scenario.initial_state(),
+                    scenario.frame_clock().end(),
+                );
+                let state = trajectory.state_at(t).map_err(|reason| {
+                    failure(armsim::simulate::RunError {
+                        file: scenario.path.clone(),
+                        reason,
+                    })
+                })?;
+                Ok(painter.paint(t, state, &[]))
+            })?
+        } else {
+            py.detach(move || armsim::draw_frame(&scenario, t, (width, height)))
+                .map_err(failure)?
+        };
         rgba_array(py, frame)
     }
 
