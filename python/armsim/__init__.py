@@ -54,7 +54,9 @@ class Run:
     controller integrals, shape (k, dimension)); the drive signals ``torque`` (actuator,
     N·m), ``friction`` (N·m), ``current`` (A) and ``voltage`` (V), each (k, joints);
     ``kinetic``, ``potential`` and ``energy`` (J, shape (k,)); and ``summary``, the keys
-    of ``summary.json`` (None when sampled at times of your own).
+    of ``summary.json`` (None when sampled at times of your own). ``friction`` is the
+    drives' friction beyond the model's own viscous term (Coulomb, static, drag), as in
+    the CSV.
     """
 
     t: np.ndarray
@@ -74,6 +76,22 @@ class Run:
         """Kinetic plus potential energy, J."""
         return self.kinetic + self.potential
 
+    def __repr__(self) -> str:
+        k, joints = self.theta.shape
+        span = f"{self.t[0]:g} to {self.t[-1]:g} s" if k else "no samples"
+        return f"<armsim.Run {k} samples, {span}, {joints} joint(s), state of {self.state.shape[1]}>"
+
+    def to_dict(self) -> dict[str, np.ndarray]:
+        """Columns for a table (``pandas.DataFrame(run.to_dict())``): t, then theta1,
+        omega1, torque1, … per joint (1-based, as the CSV names them), then the energies."""
+        columns: dict[str, np.ndarray] = {"t": self.t}
+        for name in ("theta", "omega", "torque", "friction", "current", "voltage"):
+            values = getattr(self, name)
+            for j in range(values.shape[1]):
+                columns[f"{name}{j + 1}"] = values[:, j]
+        columns.update(kinetic=self.kinetic, potential=self.potential, energy=self.energy)
+        return columns
+
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -84,6 +102,15 @@ class Scenario:
     def __init__(self, inner: _armsim.Scenario, overrides: tuple[str, ...] = ()):
         self._inner = inner
         self._overrides = overrides
+
+    def __reduce__(self):
+        # Pickled and copied as its text (checked again when loaded).
+        return (_from_text, (self.text, str(self.path), self._overrides))
+
+    @property
+    def outputs(self) -> list[str]:
+        """Each output's file, in order (``png(output=i)`` takes the index)."""
+        return [file for _, file in self._inner.outputs]
 
     # What it is -----------------------------------------------------------------------
 
@@ -144,10 +171,15 @@ class Scenario:
         width, height = size
         return self._inner.frame(float(t), int(width), int(height))
 
-    def render(self, out: PathLike = "out") -> list[dict]:
-        """Renders every output into ``out`` as ``armsim render`` does; gives the
-        manifest entries written (one dict each, the keys of ``manifest.json``)."""
-        entries, found = self._inner.render(os.fspath(out))
+    def render(self, out: PathLike = "out", name: str | None = None) -> list[dict]:
+        """Renders every output into ``out`` as ``armsim render`` does, into the folder
+        named after the scenario's file (``name`` instead, when given: a sweep of
+        :meth:`with_` copies needs one each; a scenario from text is "scenario"); gives
+        the manifest entries written (one dict each, the keys of ``manifest.json``)."""
+        inner = self._inner
+        if name is not None or str(self.path) == _TEXT:
+            inner = _armsim.Scenario.parse(self.text, f"{name or 'scenario'}.toml")
+        entries, found = inner.render(os.fspath(out))
         for line in found:
             warnings.warn(line, ScenarioWarning, stacklevel=2)
         return json.loads(entries)
@@ -179,8 +211,8 @@ class Scenario:
         animations = [i for i, (animated, _) in enumerate(self._inner.outputs) if animated]
         if animations or not self._inner.outputs:
             index = animations[0] if animations else None
-            size = None if animations else (480, 360)
-            data, extension = self._inner.animation_bytes(index, size)
+            # A preview within 480 × 480 px: the notebook keeps what it shows.
+            data, extension = self._inner.animation_bytes(index, (480, 480))
             encoded = base64.b64encode(data).decode("ascii")
             if extension == "mp4":
                 return (
@@ -222,16 +254,24 @@ def _warn(inner: _armsim.Scenario) -> None:
         warnings.warn(line, ScenarioWarning, stacklevel=3)
 
 
+_TEXT = "<string>"
+
+
+def _from_text(text: str, path: str, overrides: tuple[str, ...] = ()) -> Scenario:
+    return Scenario(_armsim.Scenario.parse(text, path), overrides)
+
+
 def load(source: PathLike) -> Scenario:
-    """A scenario from a file (a path) or from TOML text (a string holding a newline or
-    an ``=``). Raises :class:`ScenarioError` with the text ``armsim check`` prints, every
-    independent problem on its own line."""
-    if isinstance(source, os.PathLike) or (
-        isinstance(source, str) and "\n" not in source and "=" not in source
+    """A scenario from a file (a path, or a string naming a file that exists) or from TOML
+    text (any other string holding a newline or an ``=``). Raises :class:`ScenarioError`
+    with the text ``armsim check`` prints, every independent problem on its own line;
+    a scenario from text is named ``<string>`` in them."""
+    if isinstance(source, str) and ("\n" in source or "=" in source) and not os.path.isfile(
+        os.path.expanduser(source)
     ):
-        inner = _armsim.Scenario.load(os.fspath(source))
-    elif isinstance(source, str):
-        inner = _armsim.Scenario.parse(source, "<string>")
+        inner = _armsim.Scenario.parse(source, _TEXT)
+    elif isinstance(source, (str, os.PathLike)):
+        inner = _armsim.Scenario.load(os.path.expanduser(os.fspath(source)))
     else:
         raise TypeError(f"load takes a path or TOML text (got {type(source).__name__})")
     _warn(inner)

@@ -17,7 +17,8 @@ Registered on ``import armsim``:
 ``armsim/Arm-v0``
     Any arm a scenario describes: ``gymnasium.make("armsim/Arm-v0", scenario=path)``
     (a path, TOML text or an :class:`armsim.Scenario`), with ``goal`` "swing_up" or
-    "reach" and the options of :class:`ArmEnv`. Actions are joint torques (N·m), motor
+    "reach" and the options of :class:`ArmEnv`. An episode lasts the scenario's
+    ``duration`` (``max_episode_steps`` may shorten it). Actions are joint torques (N·m), motor
     voltages (V) at joints with a motor; bounded by the motor's ``voltage_limit``, or at
     a torque joint by the torque that holds the arm out level, unless ``action_limits``
     is given. Joints with controllers or stops are refused.
@@ -29,7 +30,15 @@ model, each link's absolute angle for the paper model. Each action is held for t
 control step ``dt`` (0.05 s) while RK4 takes ``substeps`` (5) steps inside. Actions
 outside the bounds are clipped. ``reset(seed=s)`` gives the same episode on every
 machine (SplitMix64 streams); ``render_mode="rgb_array"`` frames come from armsim's
-rasterizer (``render_size``, default 400 × 400).
+rasterizer (``render_size``, default 400 × 400). The registered tasks take the options
+``dt``, ``substeps``, ``action_limits``, ``angle_noise``, ``rate_noise`` and
+``tolerance`` to change their own (``gymnasium.make("armsim/SwingUp-v0", dt=0.02)``).
+``substeps`` defaults to steps of at most 10 ms, shorter where a motor's current or a
+strongly damped joint decays faster (a DC motor with L/R = 0.5 ms takes 100 a step).
+A NaN action raises ValueError; a state that stops being finite raises
+``armsim.SimulationError``. Vector environments use every core; ``RAYON_NUM_THREADS=k``
+limits them to k (set it before ``import armsim``; under a trainer with several env
+runners on one machine, divide the cores among them).
 
 Vector environments (``gymnasium.make_vec(id, num_envs=N)``) step all N arms in one
 call in Rust, over the cores, with gymnasium's autoreset modes: ``NEXT_STEP`` (default),
@@ -39,7 +48,7 @@ call in Rust, over the cores, with gymnasium's autoreset modes: ``NEXT_STEP`` (d
 
 from __future__ import annotations
 
-import os
+import operator
 from typing import Any, Sequence
 
 import gymnasium
@@ -52,37 +61,49 @@ from . import _armsim
 
 __all__ = ["ArmEnv", "ArmVectorEnv"]
 
-def _task(
-    task: str | None,
-    scenario: Any = None,
-    goal: str = "swing_up",
-    dt: float = 0.05,
-    substeps: int = 5,
-    action_limits: Sequence[float] | None = None,
-    angle_noise: float = 0.0,
-    rate_noise: float = 0.0,
-    tolerance: float = 0.05,
-) -> _armsim.Task:
-    if task == "swing_up":
-        return _armsim.Task.swing_up()
-    if task == "reach":
-        return _armsim.Task.reach()
-    if scenario is None:
-        raise ValueError("armsim/Arm-v0 needs scenario= (a path, TOML text or armsim.Scenario)")
+# The registered tasks' own settings; any of them may be given to gymnasium.make to change
+# it (armsim's Rust side holds the same, Task::swing_up and Task::reach; a test compares).
+_DEFAULTS = {
+    "swing_up": {"goal": "swing_up", "action_limits": [8.0, 8.0], "angle_noise": 0.1, "rate_noise": 0.1},
+    "reach": {"goal": "reach", "action_limits": [1.0, 1.0], "angle_noise": float(np.pi), "tolerance": 0.05},
+}
+_OPTIONS = ("dt", "substeps", "action_limits", "angle_noise", "rate_noise", "tolerance")
+
+
+def _task(task: str | None, scenario: Any = None, goal: str | None = None, **options: Any) -> _armsim.Task:
+    unknown = sorted(set(options) - set(_OPTIONS))
+    if unknown:
+        raise TypeError(f"unknown option(s) {', '.join(unknown)}; options are scenario, goal, {', '.join(_OPTIONS)}")
     from . import Scenario, load
 
-    if not isinstance(scenario, Scenario):
-        scenario = load(scenario)
-    limits = None if action_limits is None else [float(v) for v in np.atleast_1d(action_limits)]
+    if task is not None:
+        if scenario is not None or goal is not None:
+            raise TypeError(f"the {task} task has its own arm and goal; use armsim/Arm-v0 for scenario= and goal=")
+        if not options:
+            return _armsim.Task.swing_up() if task == "swing_up" else _armsim.Task.reach()
+        base = (_armsim.Task.swing_up() if task == "swing_up" else _armsim.Task.reach()).scenario
+        settings = {**_DEFAULTS[task], **options}
+        goal = settings.pop("goal")
+        inner = base
+    else:
+        if scenario is None:
+            raise ValueError("armsim/Arm-v0 needs scenario= (a path, TOML text or armsim.Scenario)")
+        if not isinstance(scenario, Scenario):
+            scenario = load(scenario)
+        inner = scenario._inner
+        settings = dict(options)
+        goal = "swing_up" if goal is None else goal
+    limits = settings.get("action_limits")
+    substeps = settings.get("substeps")
     return _armsim.Task.from_scenario(
-        scenario._inner,
+        inner,
         goal,
-        float(dt),
-        int(substeps),
-        limits,
-        float(angle_noise),
-        float(rate_noise),
-        float(tolerance),
+        float(settings.get("dt", 0.05)),
+        None if substeps is None else operator.index(substeps),
+        None if limits is None else [float(v) for v in np.atleast_1d(limits)],
+        float(settings.get("angle_noise", 0.0)),
+        float(settings.get("rate_noise", 0.0)),
+        float(settings.get("tolerance", 0.05)),
     )
 
 
@@ -175,12 +196,16 @@ class ArmVectorEnv(VectorEnv):
             raise ValueError(f"render_mode must be None or 'rgb_array' (got {render_mode!r})")
         mode = AutoresetMode(autoreset_mode)
         self._task = _task(task, **options)
-        self.num_envs = int(num_envs)
+        self.num_envs = operator.index(num_envs)
+        if self.num_envs < 1:
+            raise ValueError(f"num_envs must be at least 1 (got {self.num_envs})")
         self.single_action_space, self.single_observation_space = _spaces(self._task)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
-        if max_episode_steps is None and not task:
-            max_episode_steps = _scenario_steps(self._task)
+        if not task:
+            # As a single Arm-v0: the scenario's duration, or less if asked.
+            steps = _scenario_steps(self._task)
+            max_episode_steps = steps if max_episode_steps is None else min(steps, max_episode_steps)
         self._core = _armsim.VecEnv(self._task, self.num_envs, max_episode_steps, mode.value)
         self.render_mode = render_mode
         self.render_size = (int(render_size[0]), int(render_size[1]))

@@ -21,7 +21,9 @@ fn env_error(error: EnvError) -> PyErr {
     match error {
         EnvError::Scenario(e) => crate::ScenarioError::new_err(e.to_string()),
         EnvError::Invalid(message) => PyValueError::new_err(message),
-        e @ EnvError::NonFinite { .. } => SimulationError::new_err(e.to_string()),
+        e @ (EnvError::NonFinite { .. } | EnvError::Failed(_)) => {
+            SimulationError::new_err(e.to_string())
+        }
     }
 }
 
@@ -51,13 +53,13 @@ impl Task {
 
     /// A task on the arm of `scenario` (see `armsim.envs.ArmEnv`).
     #[staticmethod]
-    #[pyo3(signature = (scenario, goal="swing_up", dt=0.05, substeps=5, action_limits=None, angle_noise=0.0, rate_noise=0.0, tolerance=0.05))]
+    #[pyo3(signature = (scenario, goal="swing_up", dt=0.05, substeps=None, action_limits=None, angle_noise=0.0, rate_noise=0.0, tolerance=0.05))]
     #[allow(clippy::too_many_arguments)]
     fn from_scenario(
         scenario: &Scenario,
         goal: &str,
         dt: f64,
-        substeps: u32,
+        substeps: Option<u32>,
         action_limits: Option<Vec<f64>>,
         angle_noise: f64,
         rate_noise: f64,
@@ -115,6 +117,11 @@ impl Task {
     }
 
     #[getter]
+    fn substeps(&self) -> u32 {
+        self.inner.substeps()
+    }
+
+    #[getter]
     fn arm_reach(&self) -> f64 {
         self.inner.scenario().arm.reach()
     }
@@ -137,10 +144,8 @@ impl Task {
 fn action_values(action: &Bound<'_, PyAny>, joints: usize, out: &mut [f32]) -> PyResult<()> {
     if let Ok(array) = action.cast::<PyArray1<f32>>() {
         let array = array.readonly();
-        let values = array
-            .as_slice()
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        return copy_action(values.iter().copied(), values.len(), joints, out);
+        let view = array.as_array();
+        return copy_action(view.iter().copied(), view.len(), joints, out);
     }
     if let Ok(array) = action.extract::<PyReadonlyArray1<'_, f64>>() {
         let view = array.as_array();
@@ -193,6 +198,10 @@ fn seed_value(seed: Option<&Bound<'_, PyAny>>) -> PyResult<Option<u64>> {
     let Some(seed) = seed.filter(|s| !s.is_none()) else {
         return Ok(None);
     };
+    // An int, or anything that is one (numpy's integers): `__index__`, as `operator.index`.
+    let seed = seed
+        .call_method0("__index__")
+        .map_err(|_| PyTypeError::new_err(format!("a seed is an int ≥ 0 (got {seed})")))?;
     if seed.lt(0)? {
         return Err(PyValueError::new_err(format!(
             "a seed is an int ≥ 0 (got {seed})"

@@ -292,8 +292,8 @@ impl Scenario {
     }
 
     /// The animation output `index` as its file's bytes (GIF, APNG or MP4), rendered alone
-    /// in a temporary folder; for a scenario without outputs (`index` None), its default
-    /// animation at `size`.
+    /// in a temporary folder (the default animation for `index` None), shrunk to fit
+    /// within `size` if given.
     #[pyo3(signature = (index=None, size=None))]
     fn animation_bytes<'py>(
         &self,
@@ -329,8 +329,21 @@ fn animation_alone(
             output.file.display()
         ));
     }
-    if let Some(size) = size {
-        output.size = size;
+    if let Some((width, height)) = size {
+        // A preview: at most this size, the animation's shape kept.
+        let (w, h) = output.size;
+        let shrink = f64::min(
+            1.0,
+            f64::min(
+                f64::from(width) / f64::from(w),
+                f64::from(height) / f64::from(h),
+            ),
+        );
+        output.size = (
+            ((f64::from(w) * shrink).round() as u32).max(1),
+            ((f64::from(h) * shrink).round() as u32).max(1),
+        );
+        output.physical = None;
     }
     let mut alone = scenario.clone();
     alone.outputs = vec![output.clone()];

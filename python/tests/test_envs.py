@@ -161,6 +161,54 @@ def test_bad_actions_raise_exceptions_not_aborts():
         env._core.reset(-1)
     with pytest.raises(gym.error.Error, match="Seed"):
         env.reset(seed=-1)
-    # NaN is no torque; out of range is clipped to the bound.
-    obs, reward, *_ = env.step(np.array([np.nan, 1e9], dtype=np.float32))
+    # A NaN is a policy gone wrong: refused. Out of range is clipped to the bound.
+    with pytest.raises(ValueError, match=r"action\[0\] is NaN"):
+        env.step(np.array([np.nan, 1.0], dtype=np.float32))
+    obs, reward, *_ = env.step(np.array([-1e9, 1e9], dtype=np.float32))
     assert np.isfinite(obs).all() and np.isfinite(reward)
+    # Any int-like seed; a non-contiguous action.
+    env._core.reset(np.int64(3))
+    env.step(np.zeros((2, 2), dtype=np.float32)[:, 0])
+
+
+def test_the_registered_tasks_take_options_and_refuse_others():
+    env = gym.make("armsim/SwingUp-v0", dt=0.02, action_limits=[2.0, 3.0])
+    assert env.unwrapped.task.dt == 0.02 and np.allclose(env.action_space.high, [2, 3])
+    with pytest.raises(TypeError, match="Arm-v0"):
+        gym.make("armsim/SwingUp-v0", goal="reach")
+    with pytest.raises(TypeError, match="unknown option"):
+        gym.make("armsim/Reach-v0", tolerence=0.1)
+    # With no option given, the same task as the defaults written out.
+    plain = gym.make("armsim/Reach-v0").unwrapped.task
+    spelled = gym.make("armsim/Reach-v0", dt=0.05).unwrapped.task
+    for name in ("dt", "substeps", "action_limits", "goal", "observation_len"):
+        assert getattr(plain, name) == getattr(spelled, name), name
+    a, b = gym.make("armsim/Reach-v0"), gym.make("armsim/Reach-v0", dt=0.05)
+    assert np.array_equal(a.reset(seed=4)[0], b.reset(seed=4)[0])
+
+
+def test_an_inductive_motor_arm_survives_random_actions():
+    env = gym.make("armsim/Arm-v0", scenario=SCENARIOS / "dc_motor_spinup.toml")
+    assert env.unwrapped.task.substeps >= 50
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    for _ in range(100):
+        obs, *_ = env.step(env.action_space.sample())
+    assert np.isfinite(obs).all()
+
+
+def test_scenarios_pickle_and_arm_v0_runs_for_the_scenario_duration():
+    import pickle
+
+    scenario = armsim.load(SCENARIOS / "one_joint.toml")
+    again = pickle.loads(pickle.dumps(scenario))
+    assert again.text == scenario.text and again.path == scenario.path
+    steps = int(np.ceil(scenario.duration / 0.05))
+    single = gym.make("armsim/Arm-v0", scenario=scenario, max_episode_steps=10 * steps)
+    vector = gym.make_vec("armsim/Arm-v0", num_envs=2, scenario=scenario, max_episode_steps=10 * steps)
+    single.reset(seed=0)
+    vector.reset(seed=0)
+    for k in range(1, steps + 1):
+        *_, truncated, _ = single.step(single.action_space.sample() * 0)
+        _, _, _, truncated_vector, _ = vector.step(np.zeros((2, 1), dtype=np.float32))
+        assert truncated == (k == steps) and truncated_vector.all() == (k == steps), k

@@ -105,6 +105,15 @@ def test_a_frame_is_rgba_of_the_asked_size():
         scenario.frame(1.0, size=(0, 10))
 
 
+def test_a_scenario_from_text_renders_into_a_folder_of_its_own_name(tmp_path):
+    scenario = armsim.load(PENDULUM.replace("duration = 4", "duration = 0.2"))
+    entries = scenario.render(tmp_path)
+    assert {e["path"].split("/")[0] for e in entries} == {"scenario"}
+    swept = scenario.with_(**{"joints[0].angle": 0.5}).render(tmp_path, name="angle_0.5")
+    assert {e["path"].split("/")[0] for e in swept} == {"angle_0.5"}
+    assert repr(scenario.simulate()).startswith("<armsim.Run 6 samples")
+
+
 def test_jupyter_shows_an_animation_or_a_still():
     html = armsim.load(PENDULUM.replace("duration = 4", "duration = 0.4"))._repr_html_()
     assert html.startswith('<img src="data:image/gif;base64,')

@@ -8,7 +8,8 @@
 //! An action holds each joint's command for one control step of `dt` seconds (a zero-order
 //! hold): the joint torque (N·m), or the motor voltage (V) where the joint has a motor,
 //! clipped to the task's bounds. The arm moves through `substeps` classical RK4 steps of
-//! dt / substeps ([`crate::ode::rk4_step`]) of the scenario's own model, drives and
+//! dt / substeps (by default at most 10 ms, and shorter where a motor's current or a
+//! strongly damped joint decays faster) ([`crate::ode::rk4_step`]) of the scenario's own model, drives and
 //! friction ([`Drive::rhs_commanded`](crate::drive::Drive::rhs_commanded)). Nothing is
 //! allocated per step.
 //!
@@ -65,8 +66,8 @@ pub struct Options {
     pub goal: Goal,
     /// The control step, s.
     pub dt: f64,
-    /// RK4 steps per control step.
-    pub substeps: u32,
+    /// RK4 steps per control step; `None`: enough for the arm ([`Task::substeps`]).
+    pub substeps: Option<u32>,
     /// Each action's bound, per joint (N·m, or V at a motor); `None`: as the drives allow
     /// ([`Task::from_scenario`]).
     pub action_limits: Option<Vec<f64>>,
@@ -81,7 +82,7 @@ impl Default for Options {
         Self {
             goal: Goal::SwingUp,
             dt: 0.05,
-            substeps: 5,
+            substeps: None,
             action_limits: None,
             angle_noise: 0.0,
             rate_noise: 0.0,
@@ -103,6 +104,27 @@ pub enum EnvError {
         "the state became non-finite at t = {t} s (step {step} of the episode); a shorter dt or more substeps may help"
     )]
     NonFinite { t: f64, step: u32 },
+    /// A run that failed, said in full (one environment of a [`VecEnv`]).
+    #[error("{0}")]
+    Failed(String),
+}
+
+impl EnvError {
+    /// The same error, naming environment `index` of a vector.
+    pub(crate) fn in_environment(self, index: usize) -> EnvError {
+        match self {
+            EnvError::Invalid(message) => {
+                EnvError::Invalid(format!("environment {index}: {message}"))
+            }
+            EnvError::Failed(message) => {
+                EnvError::Failed(format!("environment {index}: {message}"))
+            }
+            error @ EnvError::NonFinite { .. } => {
+                EnvError::Failed(format!("environment {index}: {error}"))
+            }
+            error @ EnvError::Scenario(_) => error,
+        }
+    }
 }
 
 /// An arm, what it is rewarded for and how it is stepped; shared by every environment made
@@ -194,10 +216,12 @@ impl Task {
             }
         };
         positive("dt", options.dt)?;
-        if options.substeps == 0 || options.substeps > 10_000 {
+        let substeps = options
+            .substeps
+            .unwrap_or_else(|| automatic_substeps(&scenario, options.dt));
+        if substeps == 0 || substeps > MAX_SUBSTEPS {
             return Err(EnvError::Invalid(format!(
-                "substeps must be 1 to 10000 (got {})",
-                options.substeps
+                "substeps must be 1 to {MAX_SUBSTEPS} (got {substeps})"
             )));
         }
         for (name, v) in [
@@ -242,7 +266,7 @@ impl Task {
             model,
             goal: options.goal,
             dt: options.dt,
-            substeps: options.substeps,
+            substeps,
             limits,
             angle_noise: options.angle_noise,
             rate_noise: options.rate_noise,
@@ -267,6 +291,11 @@ impl Task {
     /// The control step, s.
     pub fn dt(&self) -> f64 {
         self.dt
+    }
+
+    /// RK4 steps per control step.
+    pub fn substeps(&self) -> u32 {
+        self.substeps
     }
 
     pub fn joint_count(&self) -> usize {
@@ -295,6 +324,47 @@ impl Task {
 
     fn coordinates(&self) -> Coordinates {
         self.model.coordinates()
+    }
+}
+
+/// The most RK4 steps a control step may take.
+pub const MAX_SUBSTEPS: u32 = 10_000;
+
+/// RK4 steps of at most 10 ms, and short enough for the arm's fastest decay: a motor's
+/// electrical time constant L/R, and the damping of a joint by its motor's back EMF and its
+/// viscous friction, (b + N² k_t k_e / R) / J with J the joint's own link and rotor (less
+/// than the arm beyond it ever adds, so the bound is safe). RK4 is stable on a decay rate
+/// λ while λ h < 2.78; the step is kept to λ h ≤ 1.
+fn automatic_substeps(scenario: &Scenario, dt: f64) -> u32 {
+    let mut fastest = 100.0; // 1/s: the 10 ms step
+    for (joint, link) in scenario.joints.iter().zip(&scenario.arm.links) {
+        let rotor = joint
+            .drive
+            .motor
+            .as_ref()
+            .map_or(0.0, |m| m.reflected_inertia());
+        let inertia = link.pivot_inertia() + rotor;
+        let mut damping = joint.damping.max(0.0);
+        if let Some(motor) = &joint.drive.motor {
+            if let Some(inductance) = motor.inductance.filter(|l| *l > 0.0) {
+                fastest = f64::max(fastest, motor.resistance / inductance);
+            } else {
+                damping += motor.gear_ratio.powi(2) * motor.torque_constant * motor.back_emf
+                    / motor.resistance;
+            }
+        }
+        if inertia > 0.0 {
+            fastest = f64::max(fastest, damping / inertia);
+        }
+        // The paper model's B is a rate already, 1/s.
+        fastest = f64::max(fastest, joint.friction.max(0.0));
+    }
+    // Less a hair, so that 0.05 s at 100/s is 5 steps, not 6 by rounding.
+    let steps = (dt * fastest * (1.0 - 1e-12)).ceil();
+    if steps.is_finite() {
+        steps.clamp(1.0, f64::from(MAX_SUBSTEPS)) as u32
+    } else {
+        MAX_SUBSTEPS
     }
 }
 
@@ -405,16 +475,17 @@ impl Env {
     }
 
     /// Moves the arm one control step under `action` (one entry per joint, clipped to the
-    /// task's bounds; NaN is taken as 0).
+    /// task's bounds; a NaN is refused, as a policy gone wrong).
     pub fn step(&mut self, action: &[f32]) -> Result<Outcome, EnvError> {
         let task = &*self.task;
+        if let Some(i) = action.iter().position(|a| a.is_nan()) {
+            return Err(EnvError::Invalid(format!(
+                "action[{i}] is NaN (step {} of the episode)",
+                self.steps + 1
+            )));
+        }
         for ((input, &a), &limit) in self.input.iter_mut().zip(action).zip(&task.limits) {
-            let a = f64::from(a);
-            *input = if a.is_nan() {
-                0.0
-            } else {
-                a.clamp(-limit, limit)
-            };
+            *input = f64::from(a).clamp(-limit, limit);
         }
         let h = task.dt / f64::from(task.substeps);
         let model = task.model.as_ref();

@@ -59,7 +59,7 @@ fn reference(mut y: [f64; 4], torque: [f64; 2], duration: f64) -> [f64; 4] {
 fn steps_follow_the_textbook_double_pendulum_with_the_torque_held() {
     let options = Options {
         action_limits: Some(vec![5.0, 5.0]),
-        substeps: 20,
+        substeps: Some(20),
         ..Options::default()
     };
     let mut env = Env::new(Arc::new(task(DOUBLE, options).unwrap()), None);
@@ -93,7 +93,7 @@ fn an_undamped_free_arm_keeps_its_energy_to_the_order_of_rk4() {
         .replace("damping = 0.2", "damping = 0");
     let drift = |substeps: u32| {
         let options = Options {
-            substeps,
+            substeps: Some(substeps),
             ..Options::default()
         };
         let mut env = Env::new(Arc::new(task(&text, options).unwrap()), None);
@@ -192,7 +192,7 @@ fn a_motor_joint_takes_a_voltage() {
         [joints.motor]\nvoltage = 0\nresistance = 2\ntorque_constant = 0.1\n\
         back_emf = 0.1\ngear_ratio = 10\nvoltage_limit = 6\n";
     let options = Options {
-        substeps: 1,
+        substeps: Some(1),
         dt: 1e-4,
         ..Options::default()
     };
@@ -208,6 +208,43 @@ fn a_motor_joint_takes_a_voltage() {
         (acceleration - expected).abs() < 1e-3 * expected,
         "{acceleration}"
     );
+}
+
+#[test]
+fn an_inductive_motor_gets_steps_shorter_than_its_time_constant() {
+    // L/R = 0.5 ms: 10 ms steps make RK4 blow up on the current within a second.
+    let text = "gravity = 0\n[[joints]]\nlength = 0.4\nmass = 0.5\n\
+        [joints.motor]\nvoltage = 0\nresistance = 2\ntorque_constant = 0.05\n\
+        back_emf = 0.05\ngear_ratio = 10\ninductance = 1e-3\n";
+    let automatic = task(text, Options::default()).unwrap();
+    assert_eq!(automatic.substeps(), 100);
+    let mut env = Env::new(Arc::new(automatic), None);
+    env.reset(Some(0));
+    let mut random = Random::new(3);
+    for _ in 0..200 {
+        let volts = 12.0 * random.signed() as f32;
+        env.step(&[volts]).unwrap();
+    }
+    // Too few steps, asked for: the state goes non-finite and says so.
+    let options = Options {
+        substeps: Some(5),
+        ..Options::default()
+    };
+    let mut coarse = Env::new(Arc::new(task(text, options).unwrap()), None);
+    let error = (0..200)
+        .find_map(|_| coarse.step(&[12.0]).err())
+        .expect("blows up");
+    assert!(error.to_string().contains("non-finite"), "{error}");
+    // The shipped tasks keep 10 ms steps.
+    assert_eq!(Task::swing_up().substeps(), 5);
+    assert_eq!(Task::reach().substeps(), 5);
+}
+
+#[test]
+fn a_nan_action_is_refused() {
+    let mut env = Env::new(Arc::new(Task::swing_up()), None);
+    let error = env.step(&[0.0, f32::NAN]).unwrap_err().to_string();
+    assert!(error.contains("action[1] is NaN"), "{error}");
 }
 
 #[test]
@@ -232,7 +269,7 @@ fn controllers_stops_and_bad_options_are_refused() {
         ),
         (
             Options {
-                substeps: 0,
+                substeps: Some(0),
                 ..Options::default()
             },
             "substeps",

@@ -188,14 +188,8 @@ impl VecEnv {
             .enumerate()
             .try_for_each(|(c, rows)| {
                 for (k, row) in rows.iter_mut().enumerate() {
-                    row.step(mode).map_err(|e| match e {
-                        EnvError::NonFinite { t, step } => EnvError::Invalid(format!(
-                            "environment {}: {}",
-                            c * chunk + k,
-                            EnvError::NonFinite { t, step }
-                        )),
-                        other => other,
-                    })?;
+                    row.step(mode)
+                        .map_err(|e| e.in_environment(c * chunk + k))?;
                 }
                 Ok(())
             })
