@@ -13,13 +13,16 @@ use pyo3::types::{PyBytes, PyDict};
 
 use crate::{ScenarioError, SimulationError};
 
+/// A painter and the frame size it paints.
+type SizedPainter = ((u32, u32), Arc<ArmPainter>);
+
 /// A scenario checked as `armsim check` checks it.
 #[pyclass(module = "armsim._armsim", frozen)]
 pub struct Scenario {
     pub(crate) inner: Arc<Checked>,
     /// The last frame size's painter (its background rasterized once), for scenarios whose
     /// frames have no variants or target pose to draw (see [`Scenario::frame`]).
-    painter: Mutex<Option<((u32, u32), Arc<ArmPainter>)>>,
+    painter: Mutex<Option<SizedPainter>>,
 }
 
 impl Scenario {
