@@ -142,6 +142,7 @@ class ArmEnv(gymnasium.Env):
     ):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or 'rgb_array' (got {render_mode!r})")
+        self._arguments = (task, render_mode, tuple(render_size), dict(options))
         self._task = _task(task, **options)
         self.action_space, self.observation_space = _spaces(self._task)
         # An arm of a scenario runs for the scenario's duration (the registered tasks are
@@ -175,6 +176,17 @@ class ArmEnv(gymnasium.Env):
     def state(self) -> np.ndarray:
         """The whole state [θ₁, θ̇₁, …] (absolute angles, rad and rad/s)."""
         return self._core.state
+
+    # A copy or a pickle is made afresh from the arguments and continues from the
+    # original's snapshot: the same episode, step for step.
+    def __getstate__(self):
+        return {"arguments": self._arguments, "core": self._core.snapshot(), "np_random": self._np_random}
+
+    def __setstate__(self, saved):
+        task, render_mode, render_size, options = saved["arguments"]
+        self.__init__(task, render_mode=render_mode, render_size=render_size, **options)
+        self._core.restore(saved["core"])
+        self._np_random = saved["np_random"]
 
 
 class ArmVectorEnv(VectorEnv):

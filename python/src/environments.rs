@@ -256,6 +256,9 @@ fn rgb_array(py: Python<'_>, frame: armsim::Rgba) -> PyResult<Bound<'_, PyArray3
         .map_err(|e| SimulationError::new_err(e.to_string()))
 }
 
+/// An [`env::Snapshot`] as Python sees it.
+type SnapshotTuple = (Vec<f64>, f64, u32, (f64, f64), u64, Vec<f64>);
+
 /// One arm under an agent; `step` gives gymnasium's 5-tuple.
 #[pyclass(module = "armsim._armsim")]
 pub struct Env {
@@ -335,6 +338,27 @@ impl Env {
             .frames
             .paint(self.inner.task(), &self.inner, (width, height))?;
         rgba_array(py, frame)
+    }
+
+    /// (state, t, steps, target, random stream, input): all the environment holds.
+    fn snapshot(&self) -> SnapshotTuple {
+        let s = self.inner.snapshot();
+        (s.state, s.t, s.steps, s.target, s.random, s.input)
+    }
+
+    /// Continues from a `snapshot()` of an environment of the same task.
+    fn restore(&mut self, snapshot: SnapshotTuple) -> PyResult<()> {
+        let (state, t, steps, target, random, input) = snapshot;
+        self.inner
+            .restore(&env::Snapshot {
+                state,
+                t,
+                steps,
+                target,
+                random,
+                input,
+            })
+            .map_err(env_error)
     }
 
     /// The whole state [θ₁, θ₁', …] (absolute angles) and the drives' entries.

@@ -212,3 +212,22 @@ def test_scenarios_pickle_and_arm_v0_runs_for_the_scenario_duration():
         *_, truncated, _ = single.step(single.action_space.sample() * 0)
         _, _, _, truncated_vector, _ = vector.step(np.zeros((2, 1), dtype=np.float32))
         assert truncated == (k == steps) and truncated_vector.all() == (k == steps), k
+
+
+def test_an_env_copies_and_pickles_and_continues_the_same_episode():
+    import copy
+    import pickle
+
+    env = gym.make("armsim/Arm-v0", scenario=armsim.load(SCENARIOS / "double_pendulum.toml"), angle_noise=0.1)
+    env.reset(seed=2)
+    for _ in range(3):
+        env.step(np.array([1.0, -1.0], dtype=np.float32))
+    for twin in (copy.deepcopy(env), pickle.loads(pickle.dumps(env))):
+        original = copy.deepcopy(env)
+        for _ in range(10):
+            a = np.array([0.5, 0.25], dtype=np.float32)
+            assert np.array_equal(original.step(a)[0], twin.step(a)[0])
+    # A shallow copy would share the Rust core: a deep one does not.
+    deep = copy.deepcopy(env.unwrapped)
+    deep.step(np.zeros(2, dtype=np.float32))
+    assert not np.array_equal(deep.state, env.unwrapped.state)

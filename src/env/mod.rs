@@ -43,6 +43,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 pub use random::Random;
+
 pub use vector::{Autoreset, Batch, VecEnv};
 
 use crate::drive::Coordinates;
@@ -397,6 +398,19 @@ pub struct Outcome {
     pub truncated: bool,
 }
 
+/// Everything an [`Env`] of a given task holds between steps: with [`Env::restore`] an
+/// environment continues exactly where the snapshot was taken (a copy, a pickle, a
+/// planner's rollout).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshot {
+    pub state: Vec<f64>,
+    pub t: f64,
+    pub steps: u32,
+    pub target: (f64, f64),
+    pub random: u64,
+    pub input: Vec<f64>,
+}
+
 /// One arm under an agent.
 #[derive(Clone)]
 pub struct Env {
@@ -603,6 +617,37 @@ impl Env {
     /// The commands held over the last step (N·m or V).
     pub fn input(&self) -> &[f64] {
         &self.input
+    }
+
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            state: self.y.clone(),
+            t: self.t,
+            steps: self.steps,
+            target: self.target,
+            random: self.random.state(),
+            input: self.input.clone(),
+        }
+    }
+
+    /// Continues from `snapshot` (one of an environment of the same task).
+    pub fn restore(&mut self, snapshot: &Snapshot) -> Result<(), EnvError> {
+        if snapshot.state.len() != self.y.len() || snapshot.input.len() != self.input.len() {
+            return Err(EnvError::Invalid(format!(
+                "a snapshot of {} state and {} input values does not fit this task's {} and {}",
+                snapshot.state.len(),
+                snapshot.input.len(),
+                self.y.len(),
+                self.input.len()
+            )));
+        }
+        self.y.copy_from_slice(&snapshot.state);
+        self.input.copy_from_slice(&snapshot.input);
+        self.t = snapshot.t;
+        self.steps = snapshot.steps;
+        self.target = snapshot.target;
+        self.random = Random::new(snapshot.random);
+        Ok(())
     }
 }
 

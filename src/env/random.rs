@@ -24,6 +24,11 @@ impl Random {
         Self::new(hasher.finish())
     }
 
+    /// Where the stream is: [`Random::new`] of it continues it.
+    pub fn state(&self) -> u64 {
+        self.state
+    }
+
     pub fn next_u64(&mut self) -> u64 {
         self.state = self.state.wrapping_add(0x9e37_79b9_7f4a_7c15);
         let mut z = self.state;

@@ -423,3 +423,42 @@ fn a_vector_refuses_buffers_of_the_wrong_size() {
         "{error}"
     );
 }
+
+#[test]
+fn a_restored_snapshot_continues_the_same_episode() {
+    let task = Arc::new(Task::reach());
+    let mut env = Env::new(Arc::clone(&task), Some(100));
+    env.reset(Some(8));
+    for _ in 0..5 {
+        env.step(&[0.3, -0.2]).unwrap();
+    }
+    let snapshot = env.snapshot();
+    let mut copy = Env::new(Arc::clone(&task), Some(100));
+    copy.restore(&snapshot).unwrap();
+    for k in 0..30 {
+        let a = [(k as f32).sin(), 0.5];
+        assert_eq!(env.step(&a).unwrap(), copy.step(&a).unwrap());
+        if k == 10 {
+            // The streams go on alike too.
+            env.reset(None);
+            copy.reset(None);
+        }
+        assert_eq!(env.state(), copy.state());
+        assert_eq!(env.target(), copy.target());
+    }
+    let other = Env::new(
+        Arc::new(
+            Task::from_scenario(
+                Scenario::parse(
+                    "duration = 1\n[[joints]]\nlength = 1\nmass = 1\n",
+                    Path::new("o.toml"),
+                )
+                .unwrap(),
+                Options::default(),
+            )
+            .unwrap(),
+        ),
+        None,
+    );
+    assert!(copy.restore(&other.snapshot()).is_err());
+}
