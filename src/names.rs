@@ -94,6 +94,19 @@ pub fn check_relative(path: &str) -> Result<(), String> {
     }
 }
 
+/// The scenario path that names standard input (`check -`, `render -`, `simulate -`).
+pub const STANDARD_INPUT: &str = "-";
+
+/// The stem of the scenario file `path`, which names its folder in an output folder:
+/// `stdin` for standard input ([`STANDARD_INPUT`]), else the file's own stem.
+pub fn scenario_stem(path: &std::path::Path) -> Option<&OsStr> {
+    if path.as_os_str() == STANDARD_INPUT {
+        Some(OsStr::new("stdin"))
+    } else {
+        path.file_stem()
+    }
+}
+
 /// Checks a scenario file's stem as the name of its folder inside the output folder, and
 /// returns it: UTF-8, a plain name ([`component_problem`]), not hidden (`.` first: the lock
 /// folder and temporary files are hidden), and none of the names the output folder itself

@@ -29,8 +29,12 @@ pub(super) fn collect_scenario_files(paths: &[PathBuf]) -> (Vec<PathBuf>, Vec<St
 /// `path` itself if it is a file, else every `.toml` file below it, sorted. Folders below it
 /// that are output folders (they hold a manifest) are skipped: the `scenario.toml` copies a
 /// render keeps there are records of earlier renders, not scenarios to render again. Links
-/// to folders below it are not followed, so each file is found once.
+/// to folders below it are not followed, so each file is found once. `-` is standard input
+/// ([`crate::names::STANDARD_INPUT`]), whatever the current directory holds.
 pub fn scenario_files(path: &Path) -> Result<Vec<PathBuf>, String> {
+    if path.as_os_str() == crate::names::STANDARD_INPUT {
+        return Ok(vec![path.to_path_buf()]);
+    }
     let metadata =
         std::fs::metadata(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
     if !metadata.is_dir() {

@@ -298,6 +298,10 @@ pub(crate) fn write_manifest(path: &Path, entries: &[Artifact]) -> Result<(), Ou
 /// separators, no `.` components, whatever was typed (an absolute path inside the current
 /// directory becomes relative; one outside it keeps its `..` steps).
 pub fn scenario_name(path: &Path) -> String {
+    if path.as_os_str() == crate::names::STANDARD_INPUT {
+        // Standard input, even with a file named `-` in the current directory.
+        return crate::names::STANDARD_INPUT.to_string();
+    }
     let absolute = std::fs::canonicalize(path).ok();
     let here = std::env::current_dir()
         .ok()

@@ -72,7 +72,7 @@ pub fn load_for_render(
     file: &Path,
     sets: &[&str],
 ) -> Result<Scenario, Vec<crate::scenario::ScenarioError>> {
-    let stem = crate::names::check_stem(file.file_stem()).map_err(|message| {
+    let stem = crate::names::check_stem(crate::names::scenario_stem(file)).map_err(|message| {
         crate::scenario::ScenarioError {
             file: file.to_path_buf(),
             field: String::new(),
@@ -89,10 +89,10 @@ pub fn load_for_render(
     }
 }
 
-/// Where a scenario's artifacts go: `out/<file stem>/` (a stem [`load_for_render`] checked).
+/// Where a scenario's artifacts go: `out/<file stem>/` (a stem [`load_for_render`] checked;
+/// `out/stdin/` for standard input, `-`).
 pub(crate) fn scenario_folder(out: &Path, scenario_file: &Path) -> PathBuf {
-    let stem = scenario_file
-        .file_stem()
+    let stem = crate::names::scenario_stem(scenario_file)
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
     out.join(stem)

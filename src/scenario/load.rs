@@ -12,8 +12,14 @@ use super::hints::{
 use super::raw::RawScenario;
 use super::{MAX_FILE_BYTES, Scenario, ScenarioError};
 
-/// A scenario given as `-`: standard input, read once, at most [`MAX_FILE_BYTES`], as UTF-8.
+/// A scenario given as `-`: standard input, at most [`MAX_FILE_BYTES`], as UTF-8. Read once
+/// per process: `-` given twice (`check - -`) or loaded again reads the same text.
 fn read_standard_input() -> Result<String, String> {
+    static TEXT: std::sync::OnceLock<Result<String, String>> = std::sync::OnceLock::new();
+    TEXT.get_or_init(read_standard_input_once).clone()
+}
+
+fn read_standard_input_once() -> Result<String, String> {
     use std::io::Read;
     let mut bytes = Vec::new();
     std::io::stdin()
@@ -41,7 +47,7 @@ fn read_text(path: &Path) -> Result<String, ScenarioError> {
         field: String::new(),
         message,
     };
-    if path == Path::new("-") {
+    if path.as_os_str() == crate::names::STANDARD_INPUT {
         return read_standard_input().map_err(fail);
     }
     let metadata = std::fs::metadata(path).map_err(|e| fail(format!("cannot read: {e}")))?;

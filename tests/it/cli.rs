@@ -420,3 +420,105 @@ fn simulate_reads_a_scenario_from_standard_input() {
         "armsim: -: duration: is required but missing"
     );
 }
+
+/// A small valid scenario for the standard-input tests: one joint, one SVG.
+const STDIN_SCENARIO: &str = "duration = 1.0\n[[joints]]\nlength = 1.0\nmass = 1.0\n\
+    [[outputs]]\nkind = \"timeseries\"\nfile = \"series.svg\"\n";
+
+#[test]
+fn check_reads_a_scenario_from_standard_input() {
+    // Issue 33 item 3: `-` wherever a scenario path is taken.
+    let run = armsim()
+        .args(["check", "-"])
+        .write_stdin(STDIN_SCENARIO)
+        .assert()
+        .success();
+    assert_eq!(
+        String::from_utf8_lossy(&run.get_output().stderr),
+        "armsim: 1 scenario file is valid\n"
+    );
+    // `-` twice reads standard input once: both are the same valid text.
+    armsim()
+        .args(["check", "-", "-"])
+        .write_stdin(STDIN_SCENARIO)
+        .assert()
+        .success()
+        .stderr("armsim: 2 scenario files are valid\n");
+    // Bad input: the one line names `-` as `simulate -` does, exit 2.
+    let run = armsim()
+        .args(["check", "-"])
+        .write_stdin("[[joints]]\nlength = 1.0\nmass = 1.0\n")
+        .assert()
+        .code(2);
+    assert_eq!(
+        String::from_utf8_lossy(&run.get_output().stdout),
+        "-: duration: is required but missing\n"
+    );
+    assert_eq!(
+        String::from_utf8_lossy(&run.get_output().stderr),
+        "armsim: 1 problem in 1 scenario file\n"
+    );
+}
+
+#[test]
+fn render_reads_a_scenario_from_standard_input() {
+    let out = tempfile::tempdir().unwrap();
+    armsim()
+        .args(["render", "-", "--quiet", "--out"])
+        .arg(out.path())
+        .write_stdin(STDIN_SCENARIO)
+        .assert()
+        .success();
+    assert_eq!(
+        files_in(out.path()),
+        [".armsim-locks", "index.html", "manifest.json", "stdin"]
+    );
+    assert_eq!(
+        files_in(&out.path().join("stdin")),
+        ["scenario.toml", "series.svg", "summary.json"]
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.path().join("stdin/scenario.toml")).unwrap(),
+        STDIN_SCENARIO
+    );
+    let manifest: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.path().join("manifest.json")).unwrap()).unwrap();
+    let mut paths: Vec<&str> = manifest
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["path"].as_str().unwrap())
+        .collect();
+    paths.sort();
+    assert_eq!(
+        paths,
+        [
+            "stdin/scenario.toml",
+            "stdin/series.svg",
+            "stdin/summary.json"
+        ]
+    );
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.path().join("stdin/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["scenario"], "-");
+}
+
+#[test]
+fn render_of_bad_standard_input_writes_nothing() {
+    let folder = tempfile::tempdir().unwrap();
+    let out = folder.path().join("out");
+    let run = armsim()
+        .args(["render", "-", "--quiet", "--out"])
+        .arg(&out)
+        .write_stdin("[[joints]]\nlength = 1.0\nmass = 1.0\n")
+        .assert()
+        .code(2);
+    assert!(
+        String::from_utf8_lossy(&run.get_output().stderr)
+            .contains("-: duration: is required but missing"),
+        "{}",
+        String::from_utf8_lossy(&run.get_output().stderr)
+    );
+    assert!(!out.exists(), "{:?}", files_in(folder.path()));
+}
