@@ -62,8 +62,9 @@ impl<'m> Failure<'m> {
         Failure::Other
     }
 
-    /// The expected name closest to an unknown field's or variant's, when one is near
-    /// (Levenshtein distance at most 2, or a third of the name's length).
+    /// The expected name for an unknown field's or variant's: the field a common other name
+    /// stands for ([`ALIASES`]: `center_of_mass` is `com`), else the closest expected name
+    /// when one is near (Levenshtein distance at most 2, or a third of the name's length).
     pub(super) fn suggestion(&self) -> Option<&'m str> {
         let (Failure::UnknownField { name, expected } | Failure::UnknownVariant { name, expected }) =
             self
@@ -71,6 +72,13 @@ impl<'m> Failure<'m> {
             return None;
         };
         let unknown = name.to_lowercase();
+        if let Some(field) = ALIASES
+            .iter()
+            .find(|(_, names)| names.contains(&unknown.as_str()))
+            .and_then(|(field, _)| expected.iter().find(|e| *e == field))
+        {
+            return Some(field);
+        }
         let (distance, candidate) = expected
             .iter()
             .map(|candidate| (strsim::levenshtein(&unknown, candidate), *candidate))
@@ -78,6 +86,42 @@ impl<'m> Failure<'m> {
         (distance <= 2.max(name.len() / 3)).then_some(candidate)
     }
 }
+
+/// Other names people give fields, by the field they mean: suggested when the field is one
+/// the table takes (a joint's `payload` is its `mass`, the point mass at the far end).
+const ALIASES: [(&str, &[&str]); 5] = [
+    (
+        "com",
+        &[
+            "center_of_mass",
+            "centre_of_mass",
+            "centerofmass",
+            "centreofmass",
+            "cm",
+            "cog",
+            "center_of_gravity",
+            "centre_of_gravity",
+        ],
+    ),
+    ("mass", &["payload", "tip_mass", "end_mass", "point_mass"]),
+    ("link_mass", &["rod_mass", "arm_mass", "linkmass"]),
+    (
+        "inertia",
+        &["moment_of_inertia", "rotational_inertia", "link_inertia"],
+    ),
+    (
+        "limits",
+        &[
+            "limit",
+            "lower_limit",
+            "upper_limit",
+            "min_angle",
+            "max_angle",
+            "angle_limits",
+            "joint_limits",
+        ],
+    ),
+];
 
 /// A hint for the TOML layout slips people make: a top-level field written after a
 /// `[[joints]]` header (TOML reads it as part of that joint), or `[outputs]` with single
@@ -299,6 +343,35 @@ mod tests {
             &"a sequence",
         ));
         assert_eq!(Failure::read(&sequence), Failure::NotASequence);
+    }
+
+    #[test]
+    fn other_names_of_joint_fields_are_suggested() {
+        use serde::de::Error;
+        let suggested = |name: &str| {
+            let message = toml::de::Error::unknown_field(name, &JOINT_FIELDS)
+                .message()
+                .to_string();
+            Failure::read(&message).suggestion().map(str::to_string)
+        };
+        for (name, field) in [
+            ("center_of_mass", "com"),
+            ("centre_of_mass", "com"),
+            ("Center_Of_Mass", "com"),
+            ("payload", "mass"),
+            ("lower_limit", "limits"),
+            ("upper_limit", "limits"),
+            ("rod_mass", "link_mass"),
+            ("moment_of_inertia", "inertia"),
+            ("lenght", "length"),
+        ] {
+            assert_eq!(suggested(name).as_deref(), Some(field), "{name}");
+        }
+        // Only for a field the table takes: a top-level `payload` gets no `mass`.
+        let message = toml::de::Error::unknown_field("payload", &TOP_LEVEL)
+            .message()
+            .to_string();
+        assert_eq!(Failure::read(&message).suggestion(), None);
     }
 
     #[test]

@@ -123,7 +123,7 @@ impl Scenario {
     }
 
     /// [`parse`](Self::parse), reporting every independent problem as
-    /// [`load_all`](Self::load_all) does.
+    /// [`load_all`](Self::load_all) does, in the order of the fields in the file.
     pub fn parse_all(text: &str, path: &Path) -> Result<Self, Vec<ScenarioError>> {
         let mut problem = match Self::parse_problem(text, path) {
             Ok(scenario) => return Ok(scenario),
@@ -135,10 +135,20 @@ impl Scenario {
             return Err(vec![first]);
         };
         let mut problems = vec![first];
-        while problems.len() <= MAX_PROBLEMS {
-            let last = problem.error.field.clone();
-            if last.is_empty() || !set_aside(&mut value, &last, &problem.cause) {
+        // The fields a misspelt one was renamed to, and the names written in the file.
+        let mut renamed: Vec<(String, String)> = Vec::new();
+        // Each pass takes one field out or renames one: a bound on the passes, so that a
+        // check that keeps failing cannot loop.
+        for _ in 0..4 * MAX_PROBLEMS {
+            if problems.len() > MAX_PROBLEMS {
                 break;
+            }
+            let last = problem.error.field.clone();
+            let Some(aside) = set_aside(&mut value, &last, &problem.cause) else {
+                break;
+            };
+            if let Some(to) = aside {
+                renamed.push((to, last.clone()));
             }
             let Ok(text) = toml::to_string(&value) else {
                 break;
@@ -146,12 +156,23 @@ impl Scenario {
             match Self::parse_problem(&text, path) {
                 Ok(_) => break,
                 Err(next) => {
+                    let field = &next.error.field;
+                    // A problem of a field only there because a misspelt one was renamed
+                    // to it (`lower_limit = -1.0` as `limits`) follows from the misspelling:
+                    // taken out without a word, the rest checked.
+                    if *field != last && renamed.iter().any(|(to, _)| to == field) {
+                        problem = Problem {
+                            cause: Cause::Renamed,
+                            ..next
+                        };
+                        continue;
+                    }
                     // A check after reading that fails on the field just set aside, or on
                     // the list or table holding it (a figure's `panels` when one panel was
                     // taken out), follows from it too.
                     let follows = matches!(next.cause, Cause::Located | Cause::Missing)
-                        || next.error.field.is_empty()
-                        || holds(&next.error.field, &last);
+                        || field.is_empty()
+                        || holds(field, &last);
                     if follows {
                         break;
                     }
@@ -160,6 +181,17 @@ impl Scenario {
                 }
             }
         }
+        // serde reads a table's fields in the order of their names: the problems in the
+        // order of their fields in the file (a renamed field where its misspelling was).
+        let places = FieldPlaces::read(text);
+        let place = |error: &ScenarioError| {
+            let field = renamed
+                .iter()
+                .find(|(to, _)| *to == error.field)
+                .map_or(error.field.as_str(), |(_, from)| from.as_str());
+            places.at(field)
+        };
+        problems.sort_by_key(|error| place(error).unwrap_or(usize::MAX));
         Err(problems)
     }
 
@@ -255,6 +287,8 @@ enum Cause {
     Value,
     /// A check after reading (`Checker`).
     Checked,
+    /// A problem of a field a misspelt one was renamed to: removed.
+    Renamed,
 }
 
 /// Whether the field at `outer` is the one at `inner` or holds it (`outputs[2].panels`
@@ -269,20 +303,27 @@ fn holds(outer: &str, inner: &str) -> bool {
 pub const MAX_PROBLEMS: usize = 50;
 
 /// Takes the problem at `path` out of `table` so that the rest can be checked: a misspelt
-/// key with a suggestion is renamed to it, a bad number becomes 1, an output's bad `file`
-/// a valid name, anything else is removed. Whether anything changed.
-fn set_aside(table: &mut toml::Table, path: &str, cause: &Cause) -> bool {
-    let Some((parent, key)) = field_parent(table, path) else {
-        return false;
-    };
+/// key with a suggestion is renamed to it (unless the table has that key already: then it
+/// is removed), a bad number becomes 1, an output's bad `file` a valid name, anything else
+/// is removed. `None` if nothing changed, else the path of the key renamed to, if any.
+fn set_aside(table: &mut toml::Table, path: &str, cause: &Cause) -> Option<Option<String>> {
+    let (parent, key) = field_parent(table, path)?;
     if let Cause::Misspelt(suggested) = cause {
-        if let Some(value) = parent.remove(&key) {
-            parent.insert(suggested.clone(), value);
-            return true;
+        let value = parent.remove(&key)?;
+        if parent.contains_key(suggested) {
+            return Some(None);
         }
-        return false;
+        parent.insert(suggested.clone(), value);
+        let to = match path.rsplit_once('.') {
+            Some((holder, _)) => format!("{holder}.{suggested}"),
+            None => suggested.clone(),
+        };
+        return Some(Some(to));
     }
-    match parent.get(&key) {
+    if *cause == Cause::Renamed {
+        return parent.remove(&key).map(|_| None);
+    }
+    let changed = match parent.get(&key) {
         Some(toml::Value::Integer(_) | toml::Value::Float(_)) => {
             parent.insert(key, toml::Value::Float(1.0));
             true
@@ -298,6 +339,57 @@ fn set_aside(table: &mut toml::Table, path: &str, cause: &Cause) -> bool {
         }
         Some(_) => parent.remove(&key).is_some(),
         None => false,
+    };
+    changed.then_some(None)
+}
+
+/// Where each field of a scenario's text starts (the byte offset of its key), to put its
+/// problems in file order.
+struct FieldPlaces<'t> {
+    table: Option<toml::de::DeTable<'t>>,
+}
+
+impl<'t> FieldPlaces<'t> {
+    fn read(text: &'t str) -> Self {
+        Self {
+            table: toml::de::DeTable::parse(text)
+                .ok()
+                .map(toml::Spanned::into_inner),
+        }
+    }
+
+    /// The offset of the field at `path` ("joints[0].torque"), or of the innermost table or
+    /// list entry holding it that the text has; `None` for a path that names no field (a
+    /// line and column).
+    fn at(&self, path: &str) -> Option<usize> {
+        let mut table = self.table.as_ref()?;
+        let mut place = None;
+        for part in path.split('.') {
+            let (key, index) = match part.split_once('[') {
+                Some((key, rest)) => (key, rest.trim_end_matches(']').parse::<usize>().ok()),
+                None => (part, None),
+            };
+            let Some((name, value)) = table.iter().find(|(name, _)| name.get_ref() == key) else {
+                return place;
+            };
+            place = Some(name.span().start);
+            let mut value = value;
+            if let Some(i) = index {
+                let toml::de::DeValue::Array(items) = value.get_ref() else {
+                    return place;
+                };
+                let Some(item) = items.get(i) else {
+                    return place;
+                };
+                place = Some(item.span().start);
+                value = item;
+            }
+            match value.get_ref() {
+                toml::de::DeValue::Table(inner) => table = inner,
+                _ => return place,
+            }
+        }
+        place
     }
 }
 

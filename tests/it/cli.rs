@@ -522,3 +522,63 @@ fn render_of_bad_standard_input_writes_nothing() {
     );
     assert!(!out.exists(), "{:?}", files_in(folder.path()));
 }
+
+#[test]
+fn check_reports_every_unknown_field_in_one_pass_in_file_order() {
+    // Issue 33 item 4: these took four `check` runs, `titel` came last and two unknown
+    // fields of one table gave one line; now one run, in file order, each with its
+    // suggestion.
+    let folder = tempfile::tempdir().unwrap();
+    let file = folder.path().join("typos.toml");
+    std::fs::write(
+        &file,
+        "titel = \"six typos\"\nduration = 2.0\nmodel = \"rigid\"\n\
+         [[joints]]\nlength = 1.0\nmass = 1.0\nlink_mass = 1.0\n\
+         upper_limit = 1.0\ncenter_of_mass = 0.5\npayload = 0.5\nlower_limit = -1.0\n\
+         [[joints]]\nlength = 1.0\nmass = 1.0\nlink_mass = 1.0\ncentre_of_mass = 0.5\n",
+    )
+    .unwrap();
+    let output = armsim()
+        .current_dir(folder.path())
+        .args(["check", "typos.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    let joint = "expected one of `length`, `mass`, `link_mass`, `com`, `inertia`, `friction`, \
+                 `damping`, `torque`, `angle`, `velocity`, `limits`, `restitution`, \
+                 `capture_speed`, `coulomb`, `breakaway`, `stribeck_velocity`, `drag`, \
+                 `stick_velocity`, `motor`, `controller`";
+    let top = "expected one of `title`, `model`, `gravity`, `duration`, `fps`, `solver`, \
+               `joints`, `outputs`, `compare`, `variants`";
+    let expected = [
+        format!("typos.toml: titel: unknown field `titel`, {top}; did you mean `title`?"),
+        format!(
+            "typos.toml: joints[0].upper_limit: unknown field `upper_limit`, {joint}; \
+             did you mean `limits`?"
+        ),
+        format!(
+            "typos.toml: joints[0].center_of_mass: unknown field `center_of_mass`, {joint}; \
+             did you mean `com`?"
+        ),
+        format!(
+            "typos.toml: joints[0].payload: unknown field `payload`, {joint}; \
+             did you mean `mass`?"
+        ),
+        format!(
+            "typos.toml: joints[0].lower_limit: unknown field `lower_limit`, {joint}; \
+             did you mean `limits`?"
+        ),
+        format!(
+            "typos.toml: joints[1].centre_of_mass: unknown field `centre_of_mass`, {joint}; \
+             did you mean `com`?"
+        ),
+    ];
+    assert_eq!(
+        String::from_utf8(output.stdout).unwrap(),
+        expected.join("\n") + "\n"
+    );
+    assert_eq!(
+        String::from_utf8(output.stderr).unwrap(),
+        "armsim: 6 problems in 1 scenario file\n"
+    );
+}
