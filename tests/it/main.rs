@@ -30,6 +30,7 @@ mod panels;
 mod pdf_text;
 mod physics;
 mod properties;
+mod quickstart;
 mod reliability;
 mod render;
 mod rigid;
