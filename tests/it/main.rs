@@ -30,6 +30,7 @@ mod panels;
 mod pdf_text;
 mod physics;
 mod properties;
+#[cfg(feature = "mp4")] // Its MP4 step needs the encoder.
 mod quickstart;
 mod reliability;
 mod render;

@@ -70,7 +70,6 @@ fn quick_start_words_split_as_a_shell_splits_them() {
     );
 }
 
-#[cfg(feature = "mp4")]
 #[test]
 fn the_quick_start_runs_as_written() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
