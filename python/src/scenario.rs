@@ -33,16 +33,6 @@ impl Scenario {
         }
     }
 
-    /// Whether [`ArmPainter`] draws this scenario's frames as `draw_frame` does: no
-    /// variants (ghosts) and no target pose in its first animation.
-    fn paints_alone(&self) -> bool {
-        let target = self.inner.outputs.iter().find_map(|o| match &o.kind {
-            OutputKind::Animation(spec) => Some(spec.show_target),
-            _ => None,
-        });
-        self.inner.variants.is_empty() && !target.unwrap_or(false)
-    }
-
     fn painter(&self, size: (u32, u32)) -> PyResult<Arc<ArmPainter>> {
         let mut slot = self.painter.lock().unwrap_or_else(|e| e.into_inner());
         if let Some((s, painter)) = slot.as_ref()
@@ -224,28 +214,12 @@ impl Scenario {
         height: u32,
     ) -> PyResult<Bound<'py, PyArray3<u8>>> {
         let scenario = Arc::clone(&self.inner);
-        let frame = if self.paints_alone() && t.is_finite() {
+        let frame = if ArmPainter::draws_alone(&scenario) && t.is_finite() {
             // The same pixels as draw_frame (the library's tests compare them), without
             // rasterizing the background again for every frame.
             let painter = self.painter((width, height))?;
-            py.detach(move || -> PyResult<armsim::Rgba> {
-                let model = scenario.build_model();
-                let mut trajectory = armsim::trajectory::Trajectory::new(
-                    model.as_ref(),
-                    &scenario.solver,
-                    Cancel::never(),
-                    0.0,
-                    &scenario.initial_state(),
-                    scenario.frame_clock().end(),
-                );
-                let state = trajectory.state_at(t).map_err(|reason| {
-                    failure(armsim::simulate::RunError {
-                        file: scenario.path.clone(),
-                        reason,
-                    })
-                })?;
-                Ok(painter.paint(t, state, &[]))
-            })?
+            py.detach(move || painter.frame_of(&scenario, t))
+                .map_err(failure)?
         } else {
             py.detach(move || armsim::draw_frame(&scenario, t, (width, height)))
                 .map_err(failure)?

@@ -2,6 +2,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use super::*;
+use crate::scenario::Scenario;
 
 fn task(text: &str, options: Options) -> Result<Task, EnvError> {
     let text = format!("duration = 1\n{text}");

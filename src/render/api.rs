@@ -135,6 +135,34 @@ impl ArmPainter {
         })
     }
 
+    /// Whether this painter's frames of `scenario` are [`draw_frame`]'s: the scenario has
+    /// no variants to draw faint and its animation no target pose.
+    pub fn draws_alone(scenario: &Scenario) -> bool {
+        let target = scenario.outputs.iter().find_map(|o| match &o.kind {
+            OutputKind::Animation(spec) => Some(spec.show_target),
+            _ => None,
+        });
+        scenario.variants.is_empty() && !target.unwrap_or(false)
+    }
+
+    /// The arm of `scenario` (the one this painter was made for) at `t` (s), run there as
+    /// [`draw_frame`] runs it: its pixels for a scenario that [`Self::draws_alone`].
+    pub fn frame_of(&self, scenario: &Scenario, t: f64) -> Result<Rgba, RenderError> {
+        let model = scenario.build_model();
+        let state = super::run::state_at(
+            scenario,
+            model.as_ref(),
+            &scenario.initial_state(),
+            t,
+            Cancel::never(),
+        )
+        .map_err(|reason| crate::trajectory::RunError {
+            file: scenario.path.clone(),
+            reason,
+        })?;
+        Ok(self.paint(t, &state, &[]))
+    }
+
     /// The arm in `state` ([θ₁, θ₁', …], absolute angles) at `t` (s, for the caption), with
     /// the faint dashed pose `target` (base first, m; empty for none).
     pub fn paint(&self, t: f64, state: &[f64], target: &[(f64, f64)]) -> Rgba {
@@ -291,6 +319,8 @@ mod tests {
         .unwrap();
         let painter = ArmPainter::new(&scenario, (240, 180), false).unwrap();
         let painted = painter.paint(t, &state, &[]);
+        assert!(ArmPainter::draws_alone(&scenario));
+        assert!(painter.frame_of(&scenario, t).unwrap().data == expected.data);
         assert_eq!((painted.width, painted.height), (240, 180));
         assert!(painted.data == expected.data, "the painted frame differs");
         // A target pose adds faint pixels; a bad size is refused.

@@ -346,11 +346,7 @@ fn set(root: &mut Item, steps: &[Step], value: Value) -> Result<(), SetProblem> 
                             kind: value.type_name(),
                         });
                     };
-                    let old = tables.get_mut(*index).expect("index checked");
-                    let mut table = inline.into_table();
-                    table.set_position(old.position());
-                    *table.decor_mut() = old.decor().clone();
-                    *old = table;
+                    put_table(tables.get_mut(*index).expect("index checked"), inline);
                     return Ok(());
                 }
                 node = node.get_mut(*index).expect("index checked");
@@ -373,14 +369,18 @@ fn replace(slot: &mut Item, value: Value) {
             *value.decor_mut() = old.decor().clone();
             *old = value;
         }
-        (Item::Table(old), Value::InlineTable(inline)) => {
-            let mut table = inline.into_table();
-            table.set_position(old.position());
-            *table.decor_mut() = old.decor().clone();
-            *old = table;
-        }
+        (Item::Table(old), Value::InlineTable(inline)) => put_table(old, inline),
         (slot, value) => *slot = Item::Value(value),
     }
+}
+
+/// Puts the table `inline` in place of `old`, a `[table]` or an element of `[[tables]]`,
+/// where it was and with the comment above it.
+fn put_table(old: &mut toml_edit::Table, inline: InlineTable) {
+    let mut table = inline.into_table();
+    table.set_position(old.position());
+    *table.decor_mut() = old.decor().clone();
+    *old = table;
 }
 
 #[cfg(test)]
