@@ -246,7 +246,11 @@ pub fn frame_at(drawing: &Drawing<'_>, output: &Output, t: f64) -> Result<Rgba, 
     let scenario = drawing.scenario;
     let title = output.title.as_ref().or(scenario.title.as_ref()).cloned();
     let sheet = Sheet::of(output);
-    let pose = super::frame::prepare(drawing, output, (t, spec.show_target), &sheet, title)?;
+    let frame = crate::scenario::Frame {
+        t,
+        show_target: spec.show_target,
+    };
+    let pose = super::frame::prepare(drawing, output, &frame, &sheet, title)?;
     draw_pose_pixels(&mut data, plan.size, &plan.layout, &pose.pose());
     Ok(Rgba {
         width: plan.size.0,

@@ -7,6 +7,8 @@
 use crate::deadline::Cancel;
 use crate::scenario::{MAX_PIXEL_SIDE, Output, OutputKind, Scenario};
 
+use super::still::still_of;
+
 use super::figure::Figure;
 use super::{Drawing, RenderError, Rgba};
 
@@ -43,23 +45,13 @@ pub fn draw_still(scenario: &Scenario, output: &Output) -> Result<Figure, Render
 
 /// [`draw_still`] with `drawing`'s warnings: those noted while drawing go with the figure.
 pub fn still(drawing: &Drawing<'_>, output: &Output) -> Result<Figure, RenderError> {
-    let mut figure = match &output.kind {
-        OutputKind::Animation(_) => {
-            return Err(drawing.failure(
-                output,
-                "an animation is not a still (its frames: animation_frames)",
-            ));
-        }
-        OutputKind::TimeSeries { .. } => super::pass::series_figure(drawing, output)?,
-        OutputKind::Frame { t, show_target } => {
-            super::frame::draw(drawing, output, *t, *show_target)?
-        }
-        OutputKind::Basins(spec) => super::basins::draw(drawing, output, spec)?,
-        OutputKind::Sweep(spec) => super::sweep::draw(drawing, output, spec)?,
-        OutputKind::Strobe(spec) => super::strobe::draw(drawing, output, spec)?,
-        OutputKind::Phase(spec) => super::phase::draw(drawing, output, spec)?,
-        OutputKind::Figure(spec) => super::composed::draw(drawing, output, spec)?,
+    let Some(still) = still_of(&output.kind) else {
+        return Err(drawing.failure(
+            output,
+            "an animation is not a still (its frames: animation_frames)",
+        ));
     };
+    let mut figure = still.draw(drawing, output)?;
     figure.noted = drawing.take_noted();
     Ok(figure)
 }

@@ -10,20 +10,21 @@ use crate::analysis::separatrix::in_view;
 use crate::deadline::percent;
 use crate::scenario::{Basins, Output, Phase};
 
-use super::figure::{Figure, Picture, basin_look};
+use super::figure::{Picture, basin_look};
+use super::still::{self, Still};
 use super::{Drawing, RenderError, Sheet};
 
 /// A basin map and its trajectories computed for one sheet, ready to draw; refined to the
-/// device pixels of its plot on a sheet by [`Prepared::refine`].
-pub struct Prepared {
+/// device pixels of its plot where the figure finally stands.
+struct Prepared {
     map: BasinMap,
     portrait: PhasePortrait,
     title: Option<String>,
     refined: Option<RefinedMap>,
 }
 
-impl Prepared {
-    pub fn figure(&self) -> Picture<'_> {
+impl still::Prepared for Prepared {
+    fn figure(&self) -> Picture<'_> {
         Picture::Basins(
             &self.map,
             &self.portrait,
@@ -34,12 +35,12 @@ impl Prepared {
 
     /// Refines the map to the device pixels its plot covers on `sheet` (laid out as the
     /// figure will be drawn there with `output`'s fields), unless its cells are as fine.
-    pub fn refine(
+    fn finish(
         &mut self,
         drawing: &Drawing<'_>,
         output: &Output,
         sheet: &Sheet,
-    ) -> Result<(), RenderError> {
+    ) -> Result<bool, RenderError> {
         self.refined = refined(
             drawing,
             output,
@@ -48,29 +49,37 @@ impl Prepared {
             &self.portrait,
             self.title.as_deref(),
         )?;
-        Ok(())
+        Ok(true)
     }
-}
 
-/// Computes and draws the basin map `spec` of `drawing`'s scenario, with its grid as a
-/// CSV beside it when it names a `data` file.
-pub fn draw(drawing: &Drawing<'_>, output: &Output, spec: &Basins) -> Result<Figure, RenderError> {
-    let title = output.title.as_ref().or(drawing.scenario.title.as_ref());
-    let sheet = Sheet::of(output);
-    let mut prepared = prepare(drawing, output, spec, &sheet, title.cloned())?;
-    prepared.refine(drawing, output, &sheet)?;
-    let mut figure = drawing.figure(output, &prepared.figure())?;
-    if let Some(data) = &spec.data {
-        figure
+    /// The map's grid as a CSV, when the map names a `data` file.
+    fn data(&self) -> Vec<(std::path::PathBuf, Vec<u8>)> {
+        let csv = || basins::csv(&self.map).into_bytes();
+        self.map
+            .spec
             .data
-            .push((data.clone(), basins::csv(&prepared.map).into_bytes()));
+            .iter()
+            .map(|data| (data.clone(), csv()))
+            .collect()
     }
-    Ok(figure)
 }
 
-/// Computes the basin map `spec` of `drawing`'s scenario, with its trajectories and
-/// separatrices, for `sheet` (at its device pixels), titled `title`.
-pub(crate) fn prepare(
+impl Still for Basins {
+    /// The basin map with its trajectories and separatrices for `sheet`, at its device
+    /// pixels.
+    fn prepare(
+        &self,
+        drawing: &Drawing<'_>,
+        output: &Output,
+        sheet: &Sheet,
+        title: Option<String>,
+    ) -> Result<Box<dyn still::Prepared>, RenderError> {
+        Ok(Box::new(prepare(drawing, output, self, sheet, title)?))
+    }
+}
+
+/// Computes the basin map `spec` of `drawing`'s scenario for `sheet`, titled `title`.
+fn prepare(
     drawing: &Drawing<'_>,
     output: &Output,
     spec: &Basins,

@@ -12,31 +12,29 @@
 use crate::draw::style;
 use crate::draw::text::{self, Align, Baseline};
 use crate::geometry::Rect;
-use crate::scenario::{Composed, Output, OutputKind};
+use crate::scenario::{Composed, Output};
 
-use super::figure::{Drawn, Figure, Picture};
+use super::figure::{Drawn, Figure};
+use super::still::{Prepared, Still, still_of};
 use super::{Drawing, RenderError, Sheet};
 
 /// One panel's figure data, prepared by its kind's room.
-enum Prepared {
-    Phase(super::phase::Prepared),
-    Basins(super::basins::Prepared),
-    Sweep(super::sweep::Prepared),
-    Frame(super::frame::Prepared),
-    Series(super::series::Prepared),
-    Strobe(super::strobe::Prepared),
-}
+type Panel = Box<dyn Prepared>;
 
-impl Prepared {
-    fn figure(&self) -> Picture<'_> {
-        match self {
-            Prepared::Phase(p) => p.figure(),
-            Prepared::Basins(p) => p.figure(),
-            Prepared::Sweep(p) => p.figure(),
-            Prepared::Frame(p) => p.figure(),
-            Prepared::Series(p) => p.figure(),
-            Prepared::Strobe(p) => p.figure(),
-        }
+impl Still for Composed {
+    /// A composed figure is not a panel (the scenario's check lets only other stills be).
+    fn prepare(
+        &self,
+        drawing: &Drawing<'_>,
+        output: &Output,
+        _sheet: &Sheet,
+        _title: Option<String>,
+    ) -> Result<Panel, RenderError> {
+        Err(drawing.failure(output, "a panel must be a still"))
+    }
+
+    fn draw(&self, drawing: &Drawing<'_>, output: &Output) -> Result<Figure, RenderError> {
+        draw(drawing, output, self)
     }
 }
 
@@ -200,7 +198,7 @@ fn lay_out(
         let panel = &drawing.scenario.outputs[index];
         prepared.push(prepare(drawing, panel, &grid.sheet(k, &unset))?);
     }
-    let draw = |prepared: &[Prepared], k: usize, insets: &Insets| {
+    let draw = |prepared: &[Panel], k: usize, insets: &Insets| {
         draw_panel(drawing, output, spec, grid, &prepared[k], k, insets)
     };
     let count = grid.cells.len();
@@ -229,9 +227,8 @@ fn lay_out(
     // Basin maps refined at the device pixels of their plots where they finally stand
     // (the layout does not depend on the refinement, so lining up could use the cells).
     for k in 0..count {
-        if let Prepared::Basins(map) = &mut prepared[k] {
-            let panel = &drawing.scenario.outputs[spec.panels[k]];
-            map.refine(drawing, panel, &grid.sheet(k, &insets[k]))?;
+        let panel = &drawing.scenario.outputs[spec.panels[k]];
+        if prepared[k].finish(drawing, panel, &grid.sheet(k, &insets[k]))? {
             drawn[k] = draw(&prepared, k, &insets[k])?;
         }
     }
@@ -244,69 +241,29 @@ fn draw_panel(
     output: &Output,
     spec: &Composed,
     grid: &Grid,
-    prepared: &Prepared,
+    prepared: &Panel,
     k: usize,
     insets: &Insets,
 ) -> Result<Drawn, RenderError> {
     let panel = &drawing.scenario.outputs[spec.panels[k]];
     let panel_sheet = grid.sheet(k, insets);
     // An arm's layout is its sheet's: laid out again on the panel's.
-    let relaid;
-    let ready = match prepared {
-        Prepared::Frame(arm) => {
-            relaid = Prepared::Frame(arm.on(&panel_sheet));
-            &relaid
-        }
-        Prepared::Strobe(strobe) => {
-            relaid = Prepared::Strobe(strobe.on(&panel_sheet));
-            &relaid
-        }
-        other => other,
-    };
-    ready
+    let relaid = prepared.on(&panel_sheet);
+    relaid
+        .as_ref()
+        .unwrap_or(prepared)
         .figure()
         .drawn_on(panel, &panel_sheet)
         .map_err(|e| drawing.failure(output, format!("panel {}: {e}", panel.file.display())))
 }
 
 /// The data of `panel`'s figure for `sheet`, untitled (its letter names it).
-fn prepare(drawing: &Drawing<'_>, panel: &Output, sheet: &Sheet) -> Result<Prepared, RenderError> {
-    Ok(match &panel.kind {
-        OutputKind::Phase(spec) => {
-            Prepared::Phase(super::phase::prepare(drawing, panel, spec, sheet, None)?)
-        }
-        OutputKind::Basins(spec) => {
-            Prepared::Basins(super::basins::prepare(drawing, panel, spec, sheet, None)?)
-        }
-        OutputKind::Sweep(spec) => {
-            Prepared::Sweep(super::sweep::prepare(drawing, panel, spec, None)?)
-        }
-        OutputKind::Frame { t, show_target } => Prepared::Frame(super::frame::prepare(
-            drawing,
-            panel,
-            (*t, *show_target),
-            sheet,
-            None,
-        )?),
-        OutputKind::Strobe(spec) => {
-            Prepared::Strobe(super::strobe::prepare(drawing, panel, spec, sheet, None)?)
-        }
-        OutputKind::TimeSeries {
-            panels,
-            joints,
-            span,
-        } => Prepared::Series(super::pass::prepare_series(
-            drawing,
-            panel,
-            (panels, joints, *span),
-            sheet,
-            None,
-        )?),
+fn prepare(drawing: &Drawing<'_>, panel: &Output, sheet: &Sheet) -> Result<Panel, RenderError> {
+    match still_of(&panel.kind) {
+        Some(still) => still.prepare(drawing, panel, sheet, None),
         // The scenario's check lets only stills be panels.
-        OutputKind::Animation(_) | OutputKind::Figure(_) => {
-            return Err(drawing.failure(panel, "a panel must be a still"));
-        }
-    })
+        None => Err(drawing.failure(panel, "a panel must be a still")),
+    }
 }
 
 /// The insets that line the plots up: in each row their tops and bottoms at the row's

@@ -2,17 +2,18 @@
 
 use crate::draw::arm::{self, ArmLayout, ArmPose};
 use crate::ode::SolverError;
-use crate::scenario::Output;
+use crate::scenario::{Frame, Output};
 use crate::trajectory::RunError;
 
-use super::figure::{Figure, Picture};
+use super::figure::Picture;
 use super::run::{arm_points, ghost_labels, state_at, variant_failure, variant_models};
+use super::still::{self, Still};
 use super::target::TargetPose;
 use super::{Drawing, RenderError, Sheet};
 
 /// The arm at one time laid out on one sheet, ready to draw.
 #[derive(Clone)]
-pub struct Prepared {
+pub(crate) struct Prepared {
     layout: ArmLayout,
     /// The arm's reach, m.
     reach: f64,
@@ -26,16 +27,8 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    /// The same arm laid out on `sheet` instead (a panel shrunk to line its plot up).
-    pub fn on(&self, sheet: &Sheet) -> Prepared {
-        Prepared {
-            layout: sheet.arm_layout(self.reach, self.title.as_deref()),
-            ..self.clone()
-        }
-    }
-
     /// The arm's pose as an animation frame draws it (no trail).
-    pub fn pose(&self) -> ArmPose<'_> {
+    pub(crate) fn pose(&self) -> ArmPose<'_> {
         ArmPose {
             points: &self.points,
             trail: &[],
@@ -45,8 +38,10 @@ impl Prepared {
             ..ArmPose::default()
         }
     }
+}
 
-    pub fn figure(&self) -> Picture<'_> {
+impl still::Prepared for Prepared {
+    fn figure(&self) -> Picture<'_> {
         Picture::Arm {
             layout: &self.layout,
             title: self.title.as_deref(),
@@ -54,33 +49,35 @@ impl Prepared {
             pose: self.pose(),
         }
     }
+
+    /// The same arm laid out on `sheet` instead (a panel shrunk to line its plot up).
+    fn on(&self, sheet: &Sheet) -> Option<Box<dyn still::Prepared>> {
+        Some(Box::new(Prepared {
+            layout: sheet.arm_layout(self.reach, self.title.as_deref()),
+            ..self.clone()
+        }))
+    }
 }
 
-/// Draws the arm of `drawing`'s scenario at `t` (s) as `output` asks, with the target pose
-/// when `show_target`.
-pub fn draw(
-    drawing: &Drawing<'_>,
-    output: &Output,
-    t: f64,
-    show_target: bool,
-) -> Result<Figure, RenderError> {
-    let title = output.title.as_ref().or(drawing.scenario.title.as_ref());
-    let prepared = prepare(
-        drawing,
-        output,
-        (t, show_target),
-        &Sheet::of(output),
-        title.cloned(),
-    )?;
-    drawing.figure(output, &prepared.figure())
+impl Still for Frame {
+    /// The arm simulated to the frame's time and laid out on `sheet`.
+    fn prepare(
+        &self,
+        drawing: &Drawing<'_>,
+        output: &Output,
+        sheet: &Sheet,
+        title: Option<String>,
+    ) -> Result<Box<dyn still::Prepared>, RenderError> {
+        Ok(Box::new(prepare(drawing, output, self, sheet, title)?))
+    }
 }
 
-/// Simulates the arm of `drawing`'s scenario to `t` (s) and lays it out on `sheet`, titled
-/// `title`, with the controllers' target pose when `show_target`.
+/// Simulates the arm of `drawing`'s scenario to the frame's `t` (s) and lays it out on
+/// `sheet`, titled `title`, with the controllers' target pose when `show_target`.
 pub(crate) fn prepare(
     drawing: &Drawing<'_>,
     output: &Output,
-    (t, show_target): (f64, bool),
+    &Frame { t, show_target }: &Frame,
     sheet: &Sheet,
     title: Option<String>,
 ) -> Result<Prepared, RenderError> {

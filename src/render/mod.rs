@@ -21,6 +21,7 @@ pub mod phase;
 pub mod run;
 pub mod scenario;
 pub mod series;
+pub(crate) mod still;
 pub mod strobe;
 pub mod sweep;
 pub mod target;

@@ -5,14 +5,15 @@
 
 use crate::ode::SolverError;
 use crate::publish::output::AtomicFile;
-use crate::scenario::{Output, OutputKind};
+use crate::scenario::{Output, OutputKind, Series};
 use crate::trajectory::{RunError, Trajectory};
 
 use super::animation::{AnimationJob, AnimationPlan, Sink, budgets, groups};
 use super::figure::{Figure, Picture};
 use super::run::{RunSample, variant_failure, variant_models};
 use super::series::SeriesJob;
-use super::{Artifact, Context, Drawing, RenderError, Rgba};
+use super::still::{self, Still};
+use super::{Artifact, Context, Drawing, RenderError, Rgba, Sheet};
 
 /// The plans of every animation of `drawing`'s scenario and the jobs of every time series.
 fn moving<'a>(drawing: &Drawing<'a>) -> (Vec<AnimationPlan<'a>>, Vec<SeriesJob<'a>>) {
@@ -22,11 +23,14 @@ fn moving<'a>(drawing: &Drawing<'a>) -> (Vec<AnimationPlan<'a>>, Vec<SeriesJob<'
     for (i, output) in scenario.outputs.iter().enumerate() {
         match &output.kind {
             OutputKind::Animation(spec) => plans.push(AnimationPlan::new(drawing, i, output, spec)),
-            OutputKind::TimeSeries {
-                panels,
-                joints,
-                span,
-            } => series.push(SeriesJob::new(i, output, panels, joints, *span, scenario)),
+            OutputKind::TimeSeries(spec) => series.push(SeriesJob::new(
+                i,
+                output,
+                &spec.panels,
+                &spec.joints,
+                spec.span,
+                scenario,
+            )),
             _ => {}
         }
     }
@@ -84,10 +88,29 @@ pub fn render_moving(
     Ok(())
 }
 
-/// The time series `output` of `drawing`'s scenario drawn alone, sampled as
-/// [`render_moving`] samples it (every animation and time series asking), so that its
-/// bytes are those of the file `render_moving` writes.
-pub(crate) fn series_figure(drawing: &Drawing<'_>, output: &Output) -> Result<Figure, RenderError> {
+impl Still for Series {
+    fn prepare(
+        &self,
+        drawing: &Drawing<'_>,
+        output: &Output,
+        sheet: &Sheet,
+        title: Option<String>,
+    ) -> Result<Box<dyn still::Prepared>, RenderError> {
+        Ok(Box::new(prepare_series(
+            drawing, output, self, sheet, title,
+        )?))
+    }
+
+    /// The time series drawn alone, sampled as [`render_moving`] samples it (every
+    /// animation and time series asking), so that its bytes are those of the file
+    /// `render_moving` writes.
+    fn draw(&self, drawing: &Drawing<'_>, output: &Output) -> Result<Figure, RenderError> {
+        series_figure(drawing, output)
+    }
+}
+
+/// The time series `output` of `drawing`'s scenario drawn alone.
+fn series_figure(drawing: &Drawing<'_>, output: &Output) -> Result<Figure, RenderError> {
     let (plans, mut series) = moving(drawing);
     run(drawing, &plans, &mut [], &mut series, &|_| {})?;
     let job = series
@@ -132,11 +155,15 @@ pub fn frames(
 /// figure) by a run of its own, titled `title`: the shared runs of [`render_moving`] are
 /// over by the time composed figures are drawn, and one more run of the simulation costs
 /// far less than keeping every time series' samples at every panel's size.
-pub(crate) fn prepare_series(
+fn prepare_series(
     drawing: &Drawing<'_>,
-    output: &crate::scenario::Output,
-    (panels, joints, span): (&[crate::scenario::Panel], &[usize], Option<(f64, f64)>),
-    sheet: &super::Sheet,
+    output: &Output,
+    Series {
+        panels,
+        joints,
+        span,
+    }: &Series,
+    sheet: &Sheet,
     title: Option<String>,
 ) -> Result<super::series::Prepared, RenderError> {
     let scenario = drawing.scenario;
@@ -145,8 +172,8 @@ pub(crate) fn prepare_series(
         .iter()
         .position(|o| std::ptr::eq(o, output))
         .unwrap_or(0);
-    let job =
-        SeriesJob::new(index, output, panels, joints, span, scenario).for_columns(sheet.pixels().0);
+    let job = SeriesJob::new(index, output, panels, joints, *span, scenario)
+        .for_columns(sheet.pixels().0);
     let mut jobs = [job];
     run(drawing, &[], &mut [], &mut jobs, &|_| {})?;
     let [job] = jobs;

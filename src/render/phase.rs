@@ -4,24 +4,37 @@
 use crate::analysis::phase::{PhasePortrait, portrait_at};
 use crate::scenario::{Output, Phase};
 
-use super::figure::{Figure, Picture};
+use super::figure::Picture;
+use super::still::{self, Still};
 use super::{Drawing, RenderError, Sheet};
 
 /// A phase portrait computed for one sheet, ready to draw.
-pub struct Prepared {
+struct Prepared {
     portrait: PhasePortrait,
     title: Option<String>,
 }
 
-impl Prepared {
-    pub fn figure(&self) -> Picture<'_> {
+impl still::Prepared for Prepared {
+    fn figure(&self) -> Picture<'_> {
         Picture::Phase(&self.portrait, self.title.as_deref())
     }
 }
 
-/// Computes the phase portrait `spec` of `drawing`'s scenario for `sheet` (its field and
-/// curves at the sheet's device pixels), titled `title`.
-pub(crate) fn prepare(
+impl Still for Phase {
+    /// The phase portrait for `sheet`: its field and curves at the sheet's device pixels.
+    fn prepare(
+        &self,
+        drawing: &Drawing<'_>,
+        output: &Output,
+        sheet: &Sheet,
+        title: Option<String>,
+    ) -> Result<Box<dyn still::Prepared>, RenderError> {
+        Ok(Box::new(prepare(drawing, output, self, sheet, title)?))
+    }
+}
+
+/// Computes the phase portrait `spec` of `drawing`'s scenario for `sheet`, titled `title`.
+fn prepare(
     drawing: &Drawing<'_>,
     output: &Output,
     spec: &Phase,
@@ -71,11 +84,4 @@ fn warn_rotations_out_of_view(drawing: &Drawing<'_>, output: &Output, portrait: 
             ),
         );
     }
-}
-
-/// Computes and draws the phase portrait `spec` of `drawing`'s scenario.
-pub fn draw(drawing: &Drawing<'_>, output: &Output, spec: &Phase) -> Result<Figure, RenderError> {
-    let title = output.title.as_ref().or(drawing.scenario.title.as_ref());
-    let prepared = prepare(drawing, output, spec, &Sheet::of(output), title.cloned())?;
-    drawing.figure(output, &prepared.figure())
 }

@@ -59,7 +59,7 @@ pub fn render_scenario_warned(
     for (i, output) in scenario.outputs.iter().enumerate() {
         if matches!(
             output.kind,
-            OutputKind::Animation(_) | OutputKind::TimeSeries { .. }
+            OutputKind::Animation(_) | OutputKind::TimeSeries(_)
         ) {
             continue;
         }

@@ -10,14 +10,14 @@ use super::pixel_size;
 use super::run::{RunSample, run_labels, variant_models};
 
 /// A time series collected for one sheet, ready to draw.
-pub struct Prepared {
+pub(crate) struct Prepared {
     pub data: TimeSeries,
     pub panels: Vec<Panel>,
     pub title: Option<String>,
 }
 
-impl Prepared {
-    pub fn figure(&self) -> super::figure::Picture<'_> {
+impl super::still::Prepared for Prepared {
+    fn figure(&self) -> super::figure::Picture<'_> {
         super::figure::Picture::Series(&self.data, &self.panels, self.title.as_deref())
     }
 }

@@ -8,8 +8,9 @@ use crate::ode::SolverError;
 use crate::scenario::{Output, Scenario, Strobe};
 use crate::trajectory::{RunError, Trajectory};
 
-use super::figure::{Figure, Picture};
+use super::figure::Picture;
 use super::run::{arm_points, ghost_labels, variant_failure, variant_models};
+use super::still::{self, Still};
 use super::{Drawing, RenderError, Sheet};
 
 /// Points of the tip's path over the window.
@@ -75,7 +76,7 @@ fn caption(times: &[f64]) -> String {
 }
 
 /// A strobe's poses and paths, sampled, and laid out on one sheet.
-pub struct Prepared {
+struct Prepared {
     layout: StrobeLayout,
     title: Option<String>,
     labels: Vec<String>,
@@ -99,9 +100,20 @@ impl Prepared {
             caption: &self.caption,
         }
     }
+}
+
+impl still::Prepared for Prepared {
+    fn figure(&self) -> Picture<'_> {
+        Picture::Strobe {
+            layout: &self.layout,
+            title: self.title.as_deref(),
+            ghosts: &self.labels,
+            picture: self.picture(),
+        }
+    }
 
     /// The same poses laid out on `sheet` instead (a panel shrunk to line its plot up).
-    pub fn on(&self, sheet: &Sheet) -> Prepared {
+    fn on(&self, sheet: &Sheet) -> Option<Box<dyn still::Prepared>> {
         let layout = StrobeLayout::new(
             sheet.extent,
             sheet.theme,
@@ -110,7 +122,7 @@ impl Prepared {
             self.title.as_deref(),
             &self.labels,
         );
-        Prepared {
+        Some(Box::new(Prepared {
             layout,
             title: self.title.clone(),
             labels: self.labels.clone(),
@@ -120,29 +132,26 @@ impl Prepared {
             caption: self.caption.clone(),
             own: self.own.clone(),
             ghosts: self.ghosts.clone(),
-        }
-    }
-
-    pub fn figure(&self) -> Picture<'_> {
-        Picture::Strobe {
-            layout: &self.layout,
-            title: self.title.as_deref(),
-            ghosts: &self.labels,
-            picture: self.picture(),
-        }
+        }))
     }
 }
 
-/// Draws `spec`'s poses of `drawing`'s scenario as `output` asks.
-pub fn draw(drawing: &Drawing<'_>, output: &Output, spec: &Strobe) -> Result<Figure, RenderError> {
-    let title = output.title.as_ref().or(drawing.scenario.title.as_ref());
-    let prepared = prepare(drawing, output, spec, &Sheet::of(output), title.cloned())?;
-    drawing.figure(output, &prepared.figure())
+impl Still for Strobe {
+    /// The poses sampled and laid out on `sheet`.
+    fn prepare(
+        &self,
+        drawing: &Drawing<'_>,
+        output: &Output,
+        sheet: &Sheet,
+        title: Option<String>,
+    ) -> Result<Box<dyn still::Prepared>, RenderError> {
+        Ok(Box::new(prepare(drawing, output, self, sheet, title)?))
+    }
 }
 
 /// Samples `spec`'s poses of `drawing`'s scenario and lays them out on `sheet`, titled
 /// `title`.
-pub(crate) fn prepare(
+fn prepare(
     drawing: &Drawing<'_>,
     output: &Output,
     spec: &Strobe,

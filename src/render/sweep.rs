@@ -8,11 +8,13 @@ use crate::draw::sweep::SweepLook;
 use crate::scenario::Legend;
 use crate::scenario::{Output, Parameter, Scenario, Sweep};
 
-use super::figure::{Figure, Picture};
-use super::{Drawing, RenderError};
+use super::figure::Picture;
+use super::still::{self, Still};
+use super::{Drawing, RenderError, Sheet};
 
 /// A sweep's steps and labels, ready to draw.
-pub struct Prepared {
+struct Prepared {
+    spec: Sweep,
     steps: Vec<Step>,
     title: Option<String>,
     parameter: String,
@@ -20,8 +22,8 @@ pub struct Prepared {
     estimate_slope: Option<f64>,
 }
 
-impl Prepared {
-    pub fn figure(&self) -> Picture<'_> {
+impl still::Prepared for Prepared {
+    fn figure(&self) -> Picture<'_> {
         Picture::Sweep(
             &self.steps,
             SweepLook {
@@ -33,27 +35,34 @@ impl Prepared {
             },
         )
     }
-}
 
-/// Runs and draws the sweep `spec` of `drawing`'s scenario, with its CSV and the jumps
-/// beside it when it names a `data` file.
-pub fn draw(drawing: &Drawing<'_>, output: &Output, spec: &Sweep) -> Result<Figure, RenderError> {
-    let title = output.title.as_ref().or(drawing.scenario.title.as_ref());
-    let prepared = prepare(drawing, output, spec, title.cloned())?;
-    let mut figure = drawing.figure(output, &prepared.figure())?;
-    // The CSV, and the jumps beside it (`sweep.csv` → `sweep.jumps.json`).
-    if let (Some(csv), Some(jumps)) = (&spec.data, spec.jumps_file()) {
-        let rows = crate::analysis::sweep::csv(&prepared.steps);
-        figure.data.push((csv.clone(), rows.into_bytes()));
-        let json = crate::analysis::sweep::jumps_json(spec, &prepared.steps);
-        figure.data.push((jumps, json.into_bytes()));
+    /// The CSV, and the jumps beside it (`sweep.csv` → `sweep.jumps.json`), when the sweep
+    /// names a `data` file.
+    fn data(&self) -> Vec<(std::path::PathBuf, Vec<u8>)> {
+        let (Some(csv), Some(jumps)) = (&self.spec.data, self.spec.jumps_file()) else {
+            return Vec::new();
+        };
+        let rows = crate::analysis::sweep::csv(&self.steps);
+        let json = crate::analysis::sweep::jumps_json(&self.spec, &self.steps);
+        vec![(csv.clone(), rows.into_bytes()), (jumps, json.into_bytes())]
     }
-    Ok(figure)
 }
 
-/// Runs the sweep `spec` of `drawing`'s scenario (nothing of it depends on a size), titled
-/// `title`.
-pub(crate) fn prepare(
+impl Still for Sweep {
+    /// The sweep's steps (nothing of them depends on the sheet).
+    fn prepare(
+        &self,
+        drawing: &Drawing<'_>,
+        output: &Output,
+        _sheet: &Sheet,
+        title: Option<String>,
+    ) -> Result<Box<dyn still::Prepared>, RenderError> {
+        Ok(Box::new(prepare(drawing, output, self, title)?))
+    }
+}
+
+/// Runs the sweep `spec` of `drawing`'s scenario, titled `title`.
+fn prepare(
     drawing: &Drawing<'_>,
     output: &Output,
     spec: &Sweep,
@@ -72,6 +81,7 @@ pub(crate) fn prepare(
         })
     })?;
     Ok(Prepared {
+        spec: spec.clone(),
         steps,
         title,
         parameter: format!(

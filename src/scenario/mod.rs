@@ -38,9 +38,9 @@ pub use load::MAX_PROBLEMS;
 pub use warning::{MAX_PLAIN_ANGLE, MAX_PLAIN_RATE, MAX_PLAIN_VIEW_ANGLE, ScenarioWarning};
 
 pub use outputs::{
-    Animation, Basins, Composed, DEFAULT_MP4_QUALITY, Direction, Format, Legend, MAX_PIXEL_SIDE,
-    OUTPUT_KINDS, Output, OutputKind, Panel, Parameter, Phase, Shading, Start, Strobe, Sweep,
-    mp4_quantizer,
+    Animation, Basins, Composed, DEFAULT_MP4_QUALITY, Direction, Format, Frame, Legend,
+    MAX_PIXEL_SIDE, OUTPUT_KINDS, Output, OutputKind, Panel, Parameter, Phase, Series, Shading,
+    Start, Strobe, Sweep, mp4_quantizer,
 };
 
 /// The most frames one run may have.

@@ -243,14 +243,14 @@ fn still_outputs() -> (Scenario, Vec<(&'static str, Output)>) {
     let series = scenario
         .outputs
         .iter()
-        .find(|o| matches!(o.kind, OutputKind::TimeSeries { .. }))
+        .find(|o| matches!(o.kind, OutputKind::TimeSeries(_)))
         .unwrap()
         .clone();
     let frame = Output {
-        kind: OutputKind::Frame {
+        kind: OutputKind::Frame(armsim::scenario::Frame {
             t: 7.3,
             show_target: false,
-        },
+        }),
         ..series.clone()
     };
     (

@@ -472,8 +472,8 @@ fn a_time_series_still_takes_its_quantities_as_panels() {
          [[outputs]]\nkind = \"figure\"\nfile = \"f.pdf\"\npanels = [\"s.png\"]\n",
     );
     match &scenario.outputs[0].kind {
-        armsim::scenario::OutputKind::TimeSeries { panels, .. } => assert_eq!(
-            panels,
+        armsim::scenario::OutputKind::TimeSeries(series) => assert_eq!(
+            &series.panels,
             &[
                 armsim::scenario::Panel::Energy,
                 armsim::scenario::Panel::Angle

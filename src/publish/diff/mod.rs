@@ -413,8 +413,8 @@ fn compare_one(
     difference.legend = legend::change(a, b);
     let bytes = [bytes_a.as_slice(), bytes_b.as_slice()];
     let (status, detail) = match difference.content {
-        Content::Json => compare_values(bytes, tolerance.summary).unwrap_or_else(by_bytes),
-        Content::ScenarioText => (Status::Changed, compare_text(path, bytes, until)),
+        Content::Json => values::compare_files(bytes, tolerance.summary).unwrap_or_else(by_bytes),
+        Content::ScenarioText => (Status::Changed, text::compare_copies(path, bytes, until)),
         Content::Still | Content::Animation(_) | Content::Video => {
             let folders = [baseline, new];
             compare_pixels(path, difference.content, folders, [a, b], bytes, tolerance)?
@@ -430,70 +430,6 @@ fn compare_one(
 fn by_bytes() -> (Status, Detail) {
     let reason = "not a raster: only byte-equal files match".into();
     (Status::Changed, Detail::Bytes { reason })
-}
-
-/// Two JSON files, value by value; `None` when either does not read as JSON.
-fn compare_values(bytes: [&[u8]; 2], tolerance: f64) -> Option<(Status, Detail)> {
-    let read = |bytes: &[u8]| serde_json::from_slice::<serde_json::Value>(bytes).ok();
-    let changes = values::compare(&read(bytes[0])?, &read(bytes[1])?, tolerance);
-    if changes.is_empty() {
-        let reason = if tolerance == 0.0 {
-            "the same values, written differently".into()
-        } else {
-            "every number within the summary tolerance".into()
-        };
-        return Some((
-            Status::WithinTolerance,
-            Detail::Values {
-                reason,
-                changes: None,
-            },
-        ));
-    }
-    let verb = if changes.len() == 1 {
-        "differs"
-    } else {
-        "differ"
-    };
-    let reason = format!("{} {verb}", crate::message::count(changes.len(), "value"));
-    Some((
-        Status::Changed,
-        Detail::Values {
-            reason,
-            changes: Some(changes),
-        },
-    ))
-}
-
-/// The two scenario copies at `path`, line by line.
-fn compare_text(path: &str, bytes: [&[u8]; 2], until: std::time::Instant) -> Detail {
-    // No scenario is longer (check refuses it); a copy that is was not written by armsim,
-    // and diffing it line by line could take minutes and gigabytes.
-    let most = crate::scenario::MAX_FILE_BYTES;
-    if bytes.iter().any(|b| b.len() as u64 > most) {
-        return Detail::Text {
-            reason: format!(
-                "the scenario changed (a copy over {} MiB: not compared line by line)",
-                most >> 20
-            ),
-            unified: None,
-        };
-    }
-    let text = |bytes: &[u8]| String::from_utf8_lossy(bytes).into_owned();
-    let name = |side: &str| format!("{side}/{path}");
-    let unified = text::unified(
-        &text(bytes[0]),
-        &text(bytes[1]),
-        &name("baseline"),
-        &name("new"),
-        until,
-    );
-    let reason = if unified.is_some() {
-        "the scenario changed".into()
-    } else {
-        "the scenario's lines are the same, its bytes not (line endings?)".into()
-    };
-    Detail::Text { reason, unified }
 }
 
 /// Two rasters of `content` at `path`, pixel by pixel (frame by frame for an animation or

@@ -87,6 +87,41 @@ fn range(lines: std::ops::Range<usize>) -> String {
         format!("{first},{count}")
     }
 }
+/// The two scenario copies at `path`, line by line.
+pub(super) fn compare_copies(
+    path: &str,
+    bytes: [&[u8]; 2],
+    until: std::time::Instant,
+) -> super::Detail {
+    // No scenario is longer (check refuses it); a copy that is was not written by armsim,
+    // and diffing it line by line could take minutes and gigabytes.
+    let most = crate::scenario::MAX_FILE_BYTES;
+    if bytes.iter().any(|b| b.len() as u64 > most) {
+        return super::Detail::Text {
+            reason: format!(
+                "the scenario changed (a copy over {} MiB: not compared line by line)",
+                most >> 20
+            ),
+            unified: None,
+        };
+    }
+    let text = |bytes: &[u8]| String::from_utf8_lossy(bytes).into_owned();
+    let name = |side: &str| format!("{side}/{path}");
+    let unified = unified(
+        &text(bytes[0]),
+        &text(bytes[1]),
+        &name("baseline"),
+        &name("new"),
+        until,
+    );
+    let reason = if unified.is_some() {
+        "the scenario changed".into()
+    } else {
+        "the scenario's lines are the same, its bytes not (line endings?)".into()
+    };
+    super::Detail::Text { reason, unified }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

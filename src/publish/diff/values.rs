@@ -160,6 +160,42 @@ fn walk(old: &Value, new: &Value, path: String, tolerance: f64, out: &mut Vec<Va
     }
 }
 
+/// Two JSON files, value by value; `None` when either does not read as JSON.
+pub(super) fn compare_files(
+    bytes: [&[u8]; 2],
+    tolerance: f64,
+) -> Option<(super::Status, super::Detail)> {
+    let read = |bytes: &[u8]| serde_json::from_slice::<serde_json::Value>(bytes).ok();
+    let changes = compare(&read(bytes[0])?, &read(bytes[1])?, tolerance);
+    if changes.is_empty() {
+        let reason = if tolerance == 0.0 {
+            "the same values, written differently".into()
+        } else {
+            "every number within the summary tolerance".into()
+        };
+        return Some((
+            super::Status::WithinTolerance,
+            super::Detail::Values {
+                reason,
+                changes: None,
+            },
+        ));
+    }
+    let verb = if changes.len() == 1 {
+        "differs"
+    } else {
+        "differ"
+    };
+    let reason = format!("{} {verb}", crate::message::count(changes.len(), "value"));
+    Some((
+        super::Status::Changed,
+        super::Detail::Values {
+            reason,
+            changes: Some(changes),
+        },
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,6 +3,15 @@
 use super::kind::{Kind, STILL_FORMATS};
 use super::{Context, FieldError, OutputKind, RawOutput, number};
 
+/// A `frame` output: the arm at one time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// The time, s.
+    pub t: f64,
+    /// Whether the controllers' target pose is drawn faint.
+    pub show_target: bool,
+}
+
 /// `kind = "frame"`.
 pub(super) const KIND: Kind = Kind {
     name: "frame",
@@ -40,7 +49,7 @@ pub(super) fn check(
         );
     }
     let show_target = check_show_target(raw, context, field)?;
-    Ok(OutputKind::Frame { t, show_target })
+    Ok(OutputKind::Frame(Frame { t, show_target }))
 }
 
 /// `show_target` of an animation or frame: only where some joint has a controller, whose

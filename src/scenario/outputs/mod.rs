@@ -27,10 +27,11 @@ pub use animation::{
 };
 pub use basins::Basins;
 pub use figure::Composed;
+pub use frame::Frame;
 pub use phase::Phase;
 pub use strobe::{Shading, Strobe};
 pub use sweep::{Direction, Parameter, Start, Sweep};
-pub use timeseries::Panel;
+pub use timeseries::{Panel, Series};
 
 /// Smallest and largest image side, px.
 pub(crate) const IMAGE_SIDE: (u32, u32) = (64, 4096);
@@ -105,16 +106,9 @@ pub enum OutputKind {
     /// θ' against θ for one joint: a vector field with trajectories.
     Phase(Phase),
     /// Quantities against time, one panel each (θᵢ, θᵢ' and energy unless `panels` says).
-    TimeSeries {
-        panels: Vec<Panel>,
-        /// The joints drawn (0-based, in the order given); all when empty.
-        joints: Vec<usize>,
-        /// The stretch of time shown, s; the whole run when `None`.
-        span: Option<(f64, f64)>,
-    },
-    /// One still of the arm at time `t`, s, with the controllers' target pose drawn faint
-    /// when `show_target`.
-    Frame { t: f64, show_target: bool },
+    TimeSeries(Series),
+    /// One still of the arm at one time.
+    Frame(Frame),
     /// Where each start (θ₀, θ̇₀) of one joint ends, as a map coloured by attractor.
     Basins(Basins),
     /// Terminal velocity of one joint against a parameter, by continuation.
@@ -207,8 +201,8 @@ impl OutputKind {
         match self {
             OutputKind::Animation(_) => animation::KIND.name,
             OutputKind::Phase(_) => phase::KIND.name,
-            OutputKind::TimeSeries { .. } => timeseries::KIND.name,
-            OutputKind::Frame { .. } => frame::KIND.name,
+            OutputKind::TimeSeries(_) => timeseries::KIND.name,
+            OutputKind::Frame(_) => frame::KIND.name,
             OutputKind::Basins(_) => basins::KIND.name,
             OutputKind::Sweep(_) => sweep::KIND.name,
             OutputKind::Strobe(_) => strobe::KIND.name,

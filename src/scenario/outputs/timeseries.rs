@@ -5,6 +5,16 @@ use serde::Deserialize;
 use super::kind::{Kind, STILL_FORMATS};
 use super::{Context, FieldError, OutputKind, RawOutput, check_joint, number};
 
+/// A `timeseries` output: quantities against time, one panel each.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    pub panels: Vec<Panel>,
+    /// The joints drawn (0-based, in the order given); all when empty.
+    pub joints: Vec<usize>,
+    /// The stretch of time shown, s; the whole run when `None`.
+    pub span: Option<(f64, f64)>,
+}
+
 /// One panel of a time series: a quantity per joint (or of the whole arm) against t.
 #[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
@@ -147,9 +157,9 @@ pub(super) fn check(
             }
         }
     };
-    Ok(OutputKind::TimeSeries {
+    Ok(OutputKind::TimeSeries(Series {
         panels,
         joints,
         span,
-    })
+    }))
 }
