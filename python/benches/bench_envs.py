@@ -28,6 +28,25 @@ def single(env_id: str, steps: int, action) -> float:
     return best
 
 
+class _Idle(gym.Env):
+    """An environment that does nothing: what gymnasium's wrappers (OrderEnforcing,
+    PassiveEnvChecker, TimeLimit) and the Python call cost alone, the ceiling of any single
+    environment made by ``gym.make`` on this machine."""
+
+    observation_space = gym.spaces.Box(-1.0, 1.0, (6,), np.float32)
+    action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        return np.zeros(6, np.float32), {}
+
+    def step(self, action):
+        return np.zeros(6, np.float32), 0.0, False, False, {}
+
+
+gym.register("bench/Idle-v0", entry_point=_Idle, max_episode_steps=200)
+
+
 def vector(env_id: str, num_envs: int, steps: int) -> float:
     env = gym.make_vec(env_id, num_envs=num_envs)
     env.reset(seed=0)
@@ -49,10 +68,12 @@ def main() -> None:
     n = 2_000 if quick else 20_000
     acrobot = single("Acrobot-v1", n // 4, 1)
     pendulum = single("Pendulum-v1", n // 4, np.array([1.0], dtype=np.float32))
+    idle = single("bench/Idle-v0", n, np.zeros(2, dtype=np.float32))
     swing_up = single("armsim/SwingUp-v0", n, np.array([1.0, 0.0], dtype=np.float32))
     reach = single("armsim/Reach-v0", n, np.array([0.5, -0.5], dtype=np.float32))
     print(f"Acrobot-v1            {acrobot:12,.0f} steps/s")
     print(f"Pendulum-v1           {pendulum:12,.0f} steps/s")
+    print(f"an idle env (ceiling) {idle:12,.0f} steps/s  ({idle / acrobot:.0f}× Acrobot-v1)")
     print(f"armsim/SwingUp-v0     {swing_up:12,.0f} steps/s  ({swing_up / acrobot:.0f}× Acrobot-v1)")
     print(f"armsim/Reach-v0       {reach:12,.0f} steps/s")
     for num_envs in (1, 16, 256, 1024, 4096):
