@@ -211,6 +211,12 @@ impl Scenario {
             error: error(field, message),
             cause,
         };
+        // `arm = "robot.urdf"` written out into the joints' tables, checked as they are.
+        let expanded = super::urdf::expand(text, path).map_err(|error| Problem {
+            error,
+            cause: Cause::Value,
+        })?;
+        let text = expanded.as_deref().unwrap_or(text);
         let deserializer = toml::Deserializer::parse(text).map_err(|e| {
             let hint = degrees_hint(text, e.span());
             let message = e.message().to_string() + &hint;

@@ -32,6 +32,7 @@ mod load;
 mod outputs;
 mod raw;
 pub mod set;
+mod urdf;
 mod warning;
 
 pub use load::MAX_PROBLEMS;

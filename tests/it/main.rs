@@ -43,6 +43,7 @@ mod snapping;
 mod stops;
 mod strobe;
 mod sweep;
+mod urdf;
 mod words;
 mod workflow;
 mod wrong_start;
