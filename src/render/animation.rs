@@ -81,6 +81,7 @@ struct PoseData {
     /// Each trail point's age, a fraction of the trail's length (empty: no fading).
     trail_age: Vec<f64>,
     target: Vec<(f64, f64)>,
+    stops: Vec<Option<(f64, f64)>>,
 }
 
 impl PoseData {
@@ -92,6 +93,7 @@ impl PoseData {
             ghosts: &self.ghosts,
             trail_age: &self.trail_age,
             target: &self.target,
+            stops: &self.stops,
         }
     }
 }
@@ -485,6 +487,7 @@ impl<'a> AnimationJob<'a> {
             aim.points(drawing.scenario, sample.t, sample.state)
         });
         self.batch.push(PoseData {
+            stops: super::run::joint_stops(drawing.scenario),
             points,
             trail,
             caption: if self.plan.output.caption {

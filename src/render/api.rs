@@ -94,6 +94,7 @@ pub struct ArmPainter {
     background: Vec<u8>,
     caption: bool,
     degrees: bool,
+    stops: Vec<Option<(f64, f64)>>,
 }
 
 impl ArmPainter {
@@ -124,6 +125,7 @@ impl ArmPainter {
             background,
             caption: output.caption,
             degrees: output.degrees,
+            stops: super::run::joint_stops(scenario),
         })
     }
 
@@ -176,6 +178,7 @@ impl ArmPainter {
             points: &points,
             caption: &caption,
             target,
+            stops: &self.stops,
             ..Default::default()
         };
         let mut data = self.background.clone();

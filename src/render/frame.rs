@@ -24,6 +24,7 @@ pub(crate) struct Prepared {
     ghosts: Vec<Vec<(f64, f64)>>,
     /// The controllers' target pose (empty unless asked for).
     target: Vec<(f64, f64)>,
+    stops: Vec<Option<(f64, f64)>>,
 }
 
 impl Prepared {
@@ -35,6 +36,7 @@ impl Prepared {
             caption: &self.caption,
             ghosts: &self.ghosts,
             target: &self.target,
+            stops: &self.stops,
             ..ArmPose::default()
         }
     }
@@ -141,5 +143,6 @@ pub(crate) fn prepare(
         caption,
         ghosts,
         target,
+        stops: super::run::joint_stops(scenario),
     })
 }

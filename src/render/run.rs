@@ -101,3 +101,12 @@ pub(crate) fn run_labels(scenario: &Scenario) -> Vec<String> {
         .chain(scenario.variants.iter().map(|v| v.label.clone()))
         .collect()
 }
+
+/// Each joint's stops, lo and hi of its joint coordinate, rad, as the arm drawings show them.
+pub(crate) fn joint_stops(scenario: &Scenario) -> Vec<Option<(f64, f64)>> {
+    scenario
+        .joints
+        .iter()
+        .map(|joint| joint.stop.as_ref().map(|stop| (stop.lower, stop.upper)))
+        .collect()
+}

@@ -654,6 +654,9 @@ theta = [-3.0, 3.0]
         let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
         for entry in std::fs::read_dir(folder).unwrap() {
             let path = entry.unwrap().path();
+            if path.extension().is_none_or(|e| e != "toml") {
+                continue;
+            }
             let text = std::fs::read_to_string(&path).unwrap();
             let name = path.display();
             assert_eq!(

@@ -114,11 +114,15 @@ fn every_artifact_decodes_as_asked_and_matches_the_manifest() {
         expected_paths.insert(relative);
         // Beside it, the very bytes the scenario was rendered from.
         let input = format!("{stem}/scenario.toml");
-        assert_eq!(
-            std::fs::read(out.join(&input)).unwrap(),
-            std::fs::read(&scenario.path).unwrap(),
-            "{input}"
-        );
+        // (A URDF arm's copy has the file's joints written out, and checks alone.)
+        let file = std::fs::read_to_string(&scenario.path).unwrap();
+        let kept = std::fs::read_to_string(out.join(&input)).unwrap();
+        if file.lines().any(|line| line.starts_with("arm = ")) {
+            assert_eq!(kept, scenario.text, "{input}");
+            assert!(Scenario::parse(&kept, Path::new("kept.toml")).is_ok());
+        } else {
+            assert_eq!(kept, file, "{input}");
+        }
         let entry = entries
             .iter()
             .find(|e| e["path"] == input.as_str())

@@ -164,6 +164,35 @@ pub struct ArmPose<'a> {
     /// The pose the controllers aim at, base and masses, m, drawn faint and dashed under
     /// the arm (empty for none).
     pub target: &'a [(f64, f64)],
+    /// Each joint's stops, lo and hi of its joint coordinate (the angle from the link before;
+    /// from the horizontal for the first), rad: drawn as two short grey strokes at the joint
+    /// (empty, or `None` for a joint, for none).
+    pub stops: &'a [Option<(f64, f64)>],
+}
+
+/// The strokes of `pose`'s stops, m: from each joint with stops out along its two limits,
+/// 0.3 of its link's length.
+fn stop_strokes(pose: &ArmPose<'_>) -> Vec<[(f64, f64); 2]> {
+    let points = pose.points;
+    let mut strokes = Vec::new();
+    for (i, stop) in pose.stops.iter().enumerate() {
+        let (Some((lower, upper)), Some(&joint), Some(&next)) =
+            (stop, points.get(i), points.get(i + 1))
+        else {
+            continue;
+        };
+        let before = match i.checked_sub(1).and_then(|k| points.get(k)) {
+            Some(&(x, y)) => (joint.1 - y).atan2(joint.0 - x),
+            None => 0.0,
+        };
+        let reach = 0.3 * (next.0 - joint.0).hypot(next.1 - joint.1);
+        for limit in [lower, upper] {
+            let angle = before + limit;
+            let end = (joint.0 + reach * angle.cos(), joint.1 + reach * angle.sin());
+            strokes.push([joint, end]);
+        }
+    }
+    strokes
 }
 
 /// The caption the paper shows: time and each joint's angular velocity (rad/s; shown in °/s
@@ -315,6 +344,7 @@ pub(crate) fn pose_extent(layout: &ArmLayout, pose: &ArmPose<'_>) -> Rect<usize>
         .chain(pose.trail)
         .chain(pose.ghosts.iter().flatten())
         .chain(pose.target)
+        .chain(stop_strokes(pose).iter().flatten())
     {
         include(layout.to_px(point), margin);
     }
@@ -394,6 +424,13 @@ pub fn draw_pose(canvas: &Canvas, layout: &ArmLayout, pose: &ArmPose<'_>) {
         for &pixel in &pixels[1..] {
             canvas.fill(Path::circle(pixel, 0.67 * theme.dot), style::GHOST.into());
         }
+    }
+    for stroke in stop_strokes(pose) {
+        canvas.stroke(
+            Path::polyline(stroke.iter().map(|&p| layout.to_px(p))),
+            style::MANIFOLD.into(),
+            Stroke::round(0.5 * theme.link),
+        );
     }
     let pixels: Vec<Point> = pose.points.iter().map(|&p| layout.to_px(p)).collect();
     canvas.stroke(
@@ -515,6 +552,7 @@ mod tests {
                     ghosts: &ghosts,
                     trail_age: &ages,
                     target: &target,
+                    stops: &[Some((-2.0, 2.0)), None, Some((-0.5, 0.5))],
                 };
                 let mut pixmap = background.clone();
                 let canvas = Canvas::new(size);
