@@ -5,6 +5,7 @@ use serde::Serialize;
 use crate::analysis::AveragingWindow;
 use crate::analysis::rotation::{Rotation, steady_rotation};
 use crate::arm::statics::Equilibrium;
+use crate::ode::SolverError;
 use crate::scenario::Scenario;
 pub use crate::trajectory::RunError;
 use crate::trajectory::Trajectory;
@@ -87,10 +88,17 @@ pub fn simulate<E: From<RunError>>(
     let clock = scenario.frame_clock();
     let y0 = scenario.initial_state();
     let averaging = AveragingWindow::last(window, 0.0, clock.end());
-    let mut trajectory = Trajectory::new(system, &scenario.solver, cancel, 0.0, &y0, clock.end());
+    let mut trajectory = Trajectory::new(
+        system,
+        &scenario.solver,
+        cancel.clone(),
+        0.0,
+        &y0,
+        clock.end(),
+    );
     let fail = |reason| RunError {
         file: scenario.path.clone(),
-        reason,
+        reason: explained(scenario, cancel.clone(), reason),
     };
     let mut window_start_angles: Option<Vec<f64>> = None;
     let arm_length = 2 * scenario.joints.len();
@@ -157,4 +165,122 @@ pub fn simulate<E: From<RunError>>(
         },
         equilibria: scenario.equilibria(),
     })
+}
+
+/// `reason` with its cause where it can be found: for a state that became non-finite, the
+/// first of the joints' formulas (torque, motor voltage, controller target and rate) that
+/// is NaN or infinite at the last finite state of the run, or just after it along the
+/// motion (the formula went out of its domain: `sqrt(theta1)` as θ₁ passes 0), named with
+/// its text and the values it read there. The run is taken again to that time with the
+/// same steps (`cancel` bounds it), so the failing run itself pays nothing.
+pub(crate) fn explained(
+    scenario: &Scenario,
+    cancel: crate::deadline::Cancel,
+    reason: SolverError,
+) -> SolverError {
+    let SolverError::NonFinite { t } = reason else {
+        return reason;
+    };
+    let model = scenario.build_model();
+    let y0 = scenario.initial_state();
+    let end = scenario.frame_clock().end();
+    let mut run = Trajectory::new(model.as_ref(), &scenario.solver, cancel, 0.0, &y0, end);
+    let Ok(state) = run.state_at(t) else {
+        return reason;
+    };
+    match formula_cause(scenario, model.as_ref(), t, state) {
+        Some(cause) => SolverError::NonFiniteCause { t, cause },
+        None => reason,
+    }
+}
+
+/// The formula of `scenario` that is not finite at (`t`, `state`) or at a probe a little
+/// along the motion from there, said in one line.
+fn formula_cause(
+    scenario: &Scenario,
+    model: &dyn crate::model::ArmModel,
+    t: f64,
+    state: &[f64],
+) -> Option<String> {
+    let joints = scenario.joints.len();
+    let mut rate = vec![0.0; state.len()];
+    model.rhs(t, state, &mut rate);
+    let texts: Option<toml::Table> = scenario.text.parse().ok();
+    let text_of = |i: usize, path: &[&str]| -> Option<String> {
+        let mut value = texts.as_ref()?.get("joints")?.as_array()?.get(i)?;
+        for key in path {
+            value = value.as_table()?.get(*key)?;
+        }
+        value.as_str().map(str::to_owned)
+    };
+    // Along the motion by s seconds: s = 0, then from 1e-12 s up to 1 ms.
+    let probes = std::iter::once(0.0).chain((0..=9).map(|k| 10f64.powi(k - 12)));
+    for step in probes {
+        let mut context = vec![t + step];
+        for k in 0..2 * joints {
+            let value = state[k] + step * rate[k];
+            if !value.is_finite() {
+                return None;
+            }
+            context.push(value);
+        }
+        for (i, joint) in scenario.joints.iter().enumerate() {
+            let drive = &joint.drive;
+            let controller = drive.controller.as_ref();
+            let formulas = [
+                ("torque", Some(&drive.torque), vec!["torque"]),
+                (
+                    "motor.voltage",
+                    drive.motor.as_ref().map(|m| &m.voltage),
+                    vec!["motor", "voltage"],
+                ),
+                (
+                    "controller.target",
+                    controller.map(|c| &c.target),
+                    vec!["controller", "target"],
+                ),
+                (
+                    "controller.target_rate",
+                    controller.and_then(|c| c.target_rate.as_ref()),
+                    vec!["controller", "target_rate"],
+                ),
+            ];
+            for (field, formula, path) in formulas {
+                let Some(formula) = formula else { continue };
+                let value = formula.eval(&context);
+                if value.is_finite() {
+                    continue;
+                }
+                let text = text_of(i, &path)
+                    .map(|text| format!(" = \"{}\"", crate::message::one_line(&text)))
+                    .unwrap_or_default();
+                let read: Vec<String> = formula
+                    .variables()
+                    .into_iter()
+                    .map(|index| variable(index, context[index]))
+                    .collect();
+                let kind = if value.is_nan() { "NaN" } else { "infinite" };
+                let when = if step == 0.0 { "there" } else { "just after" };
+                let values = if read.is_empty() {
+                    String::new()
+                } else {
+                    format!(", where {}", read.join(", "))
+                };
+                return Some(format!(
+                    "joints[{i}].{field}{text} is {kind} {when}{values}"
+                ));
+            }
+        }
+    }
+    None
+}
+
+/// Context variable `index` (t, θ₁, θ̇₁, …) with its `value` and unit, as formulas name it.
+fn variable(index: usize, value: f64) -> String {
+    let n = crate::numbers::significant;
+    match index {
+        0 => format!("t = {} s", n(value)),
+        k if k % 2 == 1 => format!("theta{} = {} rad", k.div_ceil(2), n(value)),
+        k => format!("omega{} = {} rad/s", k / 2, n(value)),
+    }
 }

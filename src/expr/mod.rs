@@ -132,6 +132,17 @@ impl Expression {
         }
     }
 
+    /// The indices of the variables the formula reads, each once, in order.
+    pub(crate) fn variables(&self) -> Vec<usize> {
+        let mut read: Vec<usize> = match &self.kind {
+            Kind::Constant(_) => Vec::new(),
+            Kind::Formula(program) => program.variables().collect(),
+        };
+        read.sort_unstable();
+        read.dedup();
+        read
+    }
+
     /// Whether the formula reads a variable after the first (for torques: anything but `t`).
     pub(crate) fn reads_beyond_time(&self) -> bool {
         match &self.kind {

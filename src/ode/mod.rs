@@ -108,6 +108,10 @@ pub enum SolverError {
     StepSizeUnderflow { t: f64, h: f64 },
     #[error("the state became non-finite (NaN or infinite) at t = {t} s")]
     NonFinite { t: f64 },
+    /// [`SolverError::NonFinite`] with what made it so, as the scenario found it (a formula
+    /// and the values it was given).
+    #[error("the state became non-finite (NaN or infinite) at t = {t} s: {cause}")]
+    NonFiniteCause { t: f64, cause: String },
     #[error("gave up at t = {t} s after {max_steps} steps (solver.max_steps)")]
     TooManySteps { t: f64, max_steps: u64 },
     /// The wall-clock limit ran out; `t` is where the run had got to (simulated time).

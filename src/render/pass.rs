@@ -272,7 +272,11 @@ fn run(
                 drawing.stopped(
                     RunError {
                         file: scenario.path.clone(),
-                        reason,
+                        reason: crate::simulate::explained(
+                            scenario,
+                            drawing.cancel.clone(),
+                            reason,
+                        ),
                     },
                     || doing(k),
                 )

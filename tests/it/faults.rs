@@ -175,3 +175,41 @@ fn destinations_are_named_as_given_never_by_their_temporary_names() {
     );
     assert_eq!(std::fs::read_to_string(&afile).unwrap(), "not a folder");
 }
+
+#[test]
+fn a_formula_that_goes_nan_is_named_with_the_values_that_made_it() {
+    // sqrt(θ₁) of a pendulum falling from 0.5 rad: θ₁ passes 0 on the way down, where the
+    // square root leaves its domain. The message names the joint's field, the formula and
+    // θ₁ there (at or just below 0), for `simulate` and `render` alike.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("nan.toml");
+    std::fs::write(
+        &file,
+        "duration = 2\n[[joints]]\nlength = 1\nmass = 1\nangle = 0.5\ntorque = \"sqrt(theta1)\"\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    for args in [
+        vec!["simulate".as_ref(), file.as_os_str()],
+        vec![
+            "render".as_ref(),
+            file.as_os_str(),
+            "--out".as_ref(),
+            out.as_os_str(),
+        ],
+    ] {
+        let assert = armsim().args(&args).assert().code(1);
+        let stderr = String::from_utf8_lossy(&assert.get_output().stderr).into_owned();
+        let line = stderr.lines().next().unwrap_or_default();
+        assert!(
+            line.contains("the state became non-finite (NaN or infinite) at t = ")
+                && line.contains(
+                    ": joints[0].torque = \"sqrt(theta1)\" is NaN just after, where theta1 = "
+                ),
+            "{stderr}"
+        );
+        let theta: String = line.rsplit("theta1 = ").next().unwrap().replace(" rad", "");
+        // −2.982×10⁻¹² as the message writes numbers: negative and tiny.
+        assert!(theta.starts_with('−') && theta.contains("×10⁻"), "{theta}");
+    }
+}
