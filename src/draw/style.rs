@@ -136,6 +136,12 @@ pub fn hue_distance(a: f64, b: f64) -> f64 {
 /// The edge of legend boxes (matplotlib's 0.8 grey).
 pub const LEGEND_EDGE: RGBColor = RGBColor(204, 204, 204);
 
+/// How tall a video's digits are, as a fraction of its height.
+pub const VIDEO_DIGITS: f64 = 0.025;
+
+/// The height of DejaVu Sans's digits, in em (1493 of its 2048 units).
+pub(crate) const DIGIT_HEIGHT: f64 = 1493.0 / 2048.0;
+
 /// Sizes of everything drawn on one figure, logical px. They follow matplotlib's defaults
 /// at 100 dpi (10 pt text, 1.5 pt lines) on a figure whose shorter side is 600 px, and grow
 /// or shrink with the square root of that side, so that text stays readable on small
@@ -178,6 +184,16 @@ impl Theme {
             .sqrt()
             .clamp(0.7, 2.0);
         Self::fitted(fit)
+    }
+
+    /// The sizes of a video of `size` logical px: text that scales with the frame, its
+    /// digits [`VIDEO_DIGITS`] of the frame's height (at 1280 × 720, 18 px digits in a
+    /// 24.7 px em), so that tick labels read on a projector; everything else grows with the
+    /// text. Never smaller than a still's of that size.
+    pub(crate) fn for_video(size: (u32, u32)) -> Self {
+        let still = Self::for_size(size);
+        let wanted = VIDEO_DIGITS * f64::from(size.1) / DIGIT_HEIGHT;
+        Self::fitted((wanted / Self::fitted(1.0).font).max(still.font / Self::fitted(1.0).font))
     }
 
     /// The sizes of an output: of its logical `size` (px), or matplotlib's in pt when

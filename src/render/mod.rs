@@ -104,9 +104,16 @@ pub fn pixel_size(output: &Output) -> (u32, u32) {
     crate::geometry::pixel_size(output.extent(), output.scale)
 }
 
-/// The sizes `output`'s figure is drawn with (of its size, or in pt for a physical size).
+/// The sizes `output`'s figure is drawn with (of its size, or in pt for a physical size); a
+/// video's ([`Theme::for_video`](crate::draw::style::Theme::for_video)) unless its
+/// `font_size` or physical size says otherwise.
 pub fn theme(output: &Output) -> crate::draw::style::Theme {
-    crate::draw::style::Theme::for_output(output.size, output.physical.is_some(), output.font_size)
+    use crate::draw::style::Theme;
+    let sized = output.physical.is_some() || output.font_size.is_some();
+    if output.format == crate::scenario::Format::Mp4 && !sized {
+        return Theme::for_video(output.size);
+    }
+    Theme::for_output(output.size, output.physical.is_some(), output.font_size)
 }
 
 /// Where a figure is drawn: an output's whole image, or a panel of a composed figure.

@@ -8,7 +8,8 @@ use std::f64::consts::{PI, TAU};
 
 use armsim::analysis::basins::{Attractor, Classifier, basin_map, csv, start};
 use armsim::analysis::separatrix::separatrices;
-use armsim::scenario::{Basins, OutputKind};
+use armsim::scenario::{Basins, OutputKind, Scenario};
+use std::path::Path;
 
 /// Figures 3–5's arm: L = 1 m, m = 1 kg, B = 0.2, τ = 4 N·m.
 const UNDERPOWERED: &str =
@@ -259,4 +260,25 @@ fn a_negative_torque_mirrors_the_map() {
         compared += 1;
     }
     assert!(compared >= 35, "{compared}");
+}
+
+#[test]
+fn a_basin_map_draws_no_trajectory_unless_asked() {
+    // A phase plane draws the joint's own start by default; a basin map, as the README says,
+    // none (issue 33: one was drawn that nobody asked for).
+    let text = |extra: &str| {
+        format!(
+            "duration = 5\n[[joints]]\nlength = 1\nmass = 1\nfriction = 0.5\nangle = 1\n\
+             [[outputs]]\nkind = \"basins\"\nfile = \"b.png\"\nresolution = [4, 3]\n{extra}"
+        )
+    };
+    let spec = |extra: &str| {
+        let scenario = Scenario::parse(&text(extra), Path::new("b.toml")).unwrap();
+        let OutputKind::Basins(spec) = &scenario.outputs[0].kind else {
+            panic!("a basin map");
+        };
+        spec.trajectories.clone()
+    };
+    assert_eq!(spec(""), Vec::<(f64, f64)>::new());
+    assert_eq!(spec("trajectories = [[0.5, 1.0]]\n"), vec![(0.5, 1.0)]);
 }

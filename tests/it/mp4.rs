@@ -541,3 +541,64 @@ fn diff_decodes_mp4_frames_as_ffmpeg_does_and_judges_them_beyond_the_coding_erro
         "frame {mp4}: lossless RMS {at:.2} of {lossless:.2}"
     );
 }
+
+/// Heights of the runs of rows holding ink (grey < 128) in columns `columns` of `frame`.
+fn ink_bands(frame: &armsim::render::Rgba, columns: std::ops::Range<usize>) -> Vec<usize> {
+    let width = frame.width as usize;
+    let dark = |x: usize, y: usize| {
+        let p = &frame.data[4 * (y * width + x)..][..3];
+        (u32::from(p[0]) + u32::from(p[1]) + u32::from(p[2])) < 3 * 128
+    };
+    let mut bands = Vec::new();
+    let mut run = 0;
+    for y in 0..frame.height as usize {
+        if columns.clone().any(|x| dark(x, y)) {
+            run += 1;
+        } else if run > 0 {
+            bands.push(run);
+            run = 0;
+        }
+    }
+    bands
+}
+
+#[test]
+fn video_tick_digits_are_a_fortieth_of_the_frame_height() {
+    // A 1280 × 720 MP4 (issue 33): the y tick labels' digits, measured in the frame's
+    // pixels (the runs of dark rows just left of the plot's frame), at least 2.5 % of the
+    // height, 18 px; a GIF of that size keeps a still's smaller text, and `font_size`
+    // still rules a video.
+    let text = |file: &str, extra: &str| {
+        format!(
+            "duration = 0.1\n[[joints]]\nlength = 1\nmass = 1\nangle = 0.5\n\
+             [[outputs]]\nkind = \"animation\"\nfile = \"{file}\"\nsize = [1280, 720]\n{extra}"
+        )
+    };
+    let digits = |text: String| {
+        let scenario = armsim::scenario::Scenario::parse(&text, Path::new("video.toml")).unwrap();
+        let mut first = None;
+        armsim::animation_frames(&scenario, &scenario.outputs[0], &mut |frame| {
+            first.get_or_insert_with(|| frame.clone());
+        })
+        .unwrap();
+        let frame = first.unwrap();
+        let width = frame.width as usize;
+        // The plot's left edge: the first column dark over half the height.
+        let left = (0..width)
+            .find(|&x| {
+                let dark = (0..frame.height as usize)
+                    .filter(|&y| frame.data[4 * (y * width + x)] < 128)
+                    .count();
+                dark > frame.height as usize / 2
+            })
+            .unwrap();
+        let mut bands = ink_bands(&frame, left.saturating_sub(70)..left - 8);
+        bands.retain(|&h| h < 40);
+        bands.sort_unstable();
+        assert!(bands.len() >= 5, "{bands:?}");
+        bands[bands.len() / 2]
+    };
+    assert!(digits(text("v.mp4", "")) >= 18);
+    assert!(digits(text("v.gif", "")) < 15);
+    assert!(digits(text("v.mp4", "font_size = 8\n")) < 15);
+}

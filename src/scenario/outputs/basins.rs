@@ -88,7 +88,13 @@ pub(super) fn check(
         omega: plane.omega,
         resolution,
         horizon,
-        trajectories: plane.trajectories,
+        // A phase plane draws the joint's own start by default; a basin map none, unless
+        // asked (the map shows where every start goes).
+        trajectories: if raw.trajectories.is_some() {
+            plane.trajectories
+        } else {
+            Vec::new()
+        },
         data,
         separatrices: plane.separatrices,
     }))
