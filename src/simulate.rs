@@ -88,17 +88,10 @@ pub fn simulate<E: From<RunError>>(
     let clock = scenario.frame_clock();
     let y0 = scenario.initial_state();
     let averaging = AveragingWindow::last(window, 0.0, clock.end());
-    let mut trajectory = Trajectory::new(
-        system,
-        &scenario.solver,
-        cancel.clone(),
-        0.0,
-        &y0,
-        clock.end(),
-    );
+    let mut trajectory = Trajectory::new(system, &scenario.solver, cancel, 0.0, &y0, clock.end());
     let fail = |reason| RunError {
         file: scenario.path.clone(),
-        reason: explained(scenario, cancel.clone(), reason),
+        reason: explained(scenario, cancel, reason),
     };
     let mut window_start_angles: Option<Vec<f64>> = None;
     let arm_length = 2 * scenario.joints.len();

@@ -239,6 +239,7 @@ fn blow_up_is_an_error_at_the_singularity() {
         let t = match error {
             SolverError::StepSizeUnderflow { t, .. } | SolverError::NonFinite { t } => t,
             SolverError::TooManySteps { t, .. } | SolverError::TimedOut { t } => t,
+            SolverError::NonFiniteCause { t, .. } => t,
         };
         assert!((t - 1.0).abs() < 1e-3, "{method:?} stopped at {t}: {error}");
     }

@@ -272,11 +272,7 @@ fn run(
                 drawing.stopped(
                     RunError {
                         file: scenario.path.clone(),
-                        reason: crate::simulate::explained(
-                            scenario,
-                            drawing.cancel.clone(),
-                            reason,
-                        ),
+                        reason: crate::simulate::explained(scenario, drawing.cancel, reason),
                     },
                     || doing(k),
                 )
