@@ -78,8 +78,8 @@ pub(super) fn diff_command(
         if let Some(layout) = d.layout() {
             println!("    {layout}");
         }
-        if let Some(legend) = &d.legend {
-            println!("    {legend}");
+        for note in [&d.legend, &d.warnings].into_iter().flatten() {
+            println!("    {note}");
         }
     }
     let counts: Vec<String> = crate::publish::diff::counts(&differences)

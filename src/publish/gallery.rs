@@ -465,6 +465,7 @@ mod tests {
             duration: None,
             quality: None,
             legend: None,
+            warnings: Vec::new(),
             sha256: String::new(),
         }
     }

@@ -40,6 +40,12 @@ pub struct Artifact {
     /// loses one. Absent for other files (and from renders before the field).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub legend: Option<Vec<String>>,
+    /// What the render warned of this output (a legend left out, a rotation outside the
+    /// view), one message each without the file and field the printed line starts with; for
+    /// the scenario's copy, the scenario's own warnings. Absent when none: what `diff`
+    /// names when one appears or goes away.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
     /// SHA-256 of the file, lowercase hex.
     pub sha256: String,
 }
@@ -123,6 +129,7 @@ impl Artifact {
             duration: None,
             quality: None,
             legend: None,
+            warnings: Vec::new(),
             sha256: crate::publish::output::sha256(bytes),
         }
     }

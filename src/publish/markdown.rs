@@ -211,7 +211,7 @@ pub(crate) fn diff_summary(differences: &[Difference], tolerance: Tolerances) ->
 /// What changed inside one artifact: the layout and legend notes, the scenario's unified diff (a
 /// `diff` code block) and each value that moved, old → new.
 fn explained(md: &mut String, d: &Difference) {
-    let notes: Vec<&str> = [d.layout(), d.legend.as_deref()]
+    let notes: Vec<&str> = [d.layout(), d.legend.as_deref(), d.warnings.as_deref()]
         .into_iter()
         .flatten()
         .collect();

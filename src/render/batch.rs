@@ -379,12 +379,23 @@ fn write_input(
     let bytes = scenario.text.as_bytes();
     let name = crate::names::INPUT_FILE;
     write_inside(out, &folder.join(name), bytes)?;
-    Ok(Artifact::file(
+    let mut artifact = Artifact::file(
         scenario_name(&scenario.path),
         ArtifactKind::Scenario,
         format!("{relative}/{name}"),
         bytes,
-    ))
+    );
+    // The scenario's own warnings, without the file their printed lines start with.
+    let prefix = format!("{}: ", scenario.path.display());
+    artifact.warnings = scenario
+        .warnings
+        .iter()
+        .map(|w| {
+            let line = w.to_string();
+            line.strip_prefix(&prefix).unwrap_or(&line).to_string()
+        })
+        .collect();
+    Ok(artifact)
 }
 
 /// The file every render writes beside a scenario's outputs.

@@ -373,6 +373,7 @@ impl Context<'_> {
             duration,
             quality,
             legend: None,
+            warnings: Vec::new(),
             sha256,
         }
     }

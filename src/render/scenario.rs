@@ -70,6 +70,16 @@ pub fn render_scenario_warned(
         data_artifacts.extend(rendered.data);
         progress(1);
     }
+    // Each output's warnings kept in its manifest entry, as messages.
+    for (index, line) in &warnings {
+        if let Some(artifact) = artifacts.get_mut(*index).and_then(Option::as_mut) {
+            let prefix = format!("{}: outputs[{index}]: ", scenario.path.display());
+            let message = line.strip_prefix(&prefix).unwrap_or(line).to_string();
+            if !artifact.warnings.contains(&message) {
+                artifact.warnings.push(message);
+            }
+        }
+    }
     let artifacts = artifacts
         .into_iter()
         .flatten()

@@ -81,7 +81,7 @@ fn the_gallery_and_the_diff_report_load_every_image_and_resolve_every_link() {
     let scenarios = root.join("scenarios");
     std::fs::create_dir_all(&scenarios).unwrap();
     // Every kind of artifact, a title to escape and file names that need percent-encoding.
-    let text = "title = \"Arm <b>&</b> #1\"\nduration = 2\nfps = 10\n[[joints]]\nlength = 1\nmass = 1\ntorque = 30\nfriction = 2\n[[outputs]]\nkind = \"animation\"\nfile = \"arm.gif\"\nsize = [160, 120]\n[[outputs]]\nkind = \"phase\"\nfile = \"plane #1.svg\"\nsize = [240, 180]\n[[outputs]]\nkind = \"phase\"\nfile = \"plane.pdf\"\nsize = [240, 180]\n[[outputs]]\nkind = \"timeseries\"\nfile = \"séries 50%.png\"\nsize = [240, 180]\n[[outputs]]\nkind = \"basins\"\nfile = \"basins.png\"\nsize = [160, 120]\nresolution = [16, 12]\nhorizon = 10\ndata = \"basins.csv\"\n";
+    let text = "title = \"Arm <b>&</b> #1\"\nduration = 2\nfps = 10\n[[joints]]\nlength = 1\nmass = 1\ntorque = 30\nfriction = 2\n[[outputs]]\nkind = \"animation\"\nfile = \"arm.gif\"\nsize = [160, 120]\n[[outputs]]\nkind = \"phase\"\nfile = \"plane #1.svg\"\nsize = [240, 180]\n[[outputs]]\nkind = \"phase\"\nfile = \"plane.pdf\"\nsize = [240, 180]\n[[outputs]]\nkind = \"timeseries\"\nfile = \"séries 50%.png\"\nsize = [240, 180]\n[[outputs]]\nkind = \"basins\"\nfile = \"basins.png\"\nsize = [160, 120]\nresolution = [16, 12]\nhorizon = 10\ndata = \"basins.csv\"\ntrajectories = [[0, 0]]\n";
     std::fs::write(scenarios.join("arm.toml"), text).unwrap();
     std::fs::write(
         scenarios.join("other.toml"),

@@ -376,4 +376,43 @@ fn diff_names_the_legend_entries_a_figure_gained_or_lost() {
     );
     let md = std::fs::read_to_string(md).unwrap();
     assert!(md.contains(&format!("legend: − \"{rotation}\"")), "{md}");
+    // Why (issue 33): the render's own warning, kept in the new manifest's entry and shown
+    // by every form of the diff as one that appeared.
+    let warnings = |folder: &Path| -> Vec<String> {
+        let entry = common::by_path(&json(&folder.join("manifest.json")), "arm/plane.png");
+        serde_json::from_value(entry["warnings"].clone()).unwrap_or_default()
+    };
+    assert_eq!(warnings(&base), Vec::<String>::new());
+    let warned = warnings(&new);
+    assert!(
+        warned.len() == 1
+            && warned[0].starts_with("steady rotation (T = ")
+            && warned[0].contains("is outside omega = [−6, 22]")
+            && warned[0].ends_with("widen omega to show it"),
+        "{warned:?}"
+    );
+    let note = format!("warnings: + \"{}\"", warned[0]);
+    assert!(text.contains(&format!("    {note}\n")), "{text}");
+    assert_eq!(row["warnings"], note);
+    assert!(
+        page.contains(&format!(
+            "<p class=\"layout\">{}</p>",
+            note.replace('"', "&quot;")
+        )),
+        "{page}"
+    );
+    // (Markdown escapes the brackets and parentheses of the message.)
+    assert!(md.contains("warnings: + \"steady rotation \\(T = "), "{md}");
+    // The plot moved (its legend lost a line): the pictures side by side from the start.
+    assert!(
+        row["layout"]
+            .as_str()
+            .unwrap()
+            .starts_with("layout changed"),
+        "{row}"
+    );
+    assert!(
+        page.contains("class=\"show-side-by-side\" checked>"),
+        "{page}"
+    );
 }

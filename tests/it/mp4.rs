@@ -440,10 +440,11 @@ fn the_coding_error_diff_allows_bounds_every_decoded_frame() {
     for quality in [100, 60, 40, 20, 0] {
         outputs += &format!(
             "[[outputs]]\nkind = \"animation\"\nfile = \"q{quality}.mp4\"\nsize = [300, 300]\n\
-             trail = true\nquality = {quality}\n"
+             trail = true\nquality = {quality}\nfont_size = 8\n"
         );
     }
-    outputs += "[[outputs]]\nkind = \"animation\"\nfile = \"lossless.png\"\nsize = [300, 300]\ntrail = true\n";
+    // One font size for all (a video's text would otherwise scale with its frame).
+    outputs += "[[outputs]]\nkind = \"animation\"\nfile = \"lossless.png\"\nsize = [300, 300]\ntrail = true\nfont_size = 8\n";
     let out = render_text(root.path(), &spin(3.0, 30, &outputs));
     let lossless = all_frames(&out.join("lossless.png"), size);
     assert_eq!(lossless.len(), 91);
@@ -478,8 +479,9 @@ fn diff_decodes_mp4_frames_as_ffmpeg_does_and_judges_them_beyond_the_coding_erro
     }
     let root = tempfile::tempdir().unwrap();
     let size = (240u32, 240u32);
-    let outputs = "[[outputs]]\nkind = \"animation\"\nfile = \"arm.mp4\"\nsize = [240, 240]\n\
-                   [[outputs]]\nkind = \"animation\"\nfile = \"arm.png\"\nsize = [240, 240]\n";
+    // One font size for both (a video's text would otherwise scale with its frame).
+    let outputs = "[[outputs]]\nkind = \"animation\"\nfile = \"arm.mp4\"\nsize = [240, 240]\nfont_size = 8\n\
+                   [[outputs]]\nkind = \"animation\"\nfile = \"arm.png\"\nsize = [240, 240]\nfont_size = 8\n";
     let render_torque = |name: &str, torque: &str| {
         let folder = root.path().join(name);
         std::fs::create_dir_all(&folder).unwrap();

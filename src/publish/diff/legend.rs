@@ -1,5 +1,6 @@
-//! What a figure's legend gained or lost, from the entries the manifests list (renders
-//! before the manifest's `legend` field have none, and get no note).
+//! What a figure's legend gained or lost, and which of the render's warnings about an
+//! artifact appeared or went away, from the lists the manifests keep (renders before the
+//! manifest's `legend` field have none, and get no legend note).
 
 use crate::publish::manifest::Artifact;
 
@@ -10,6 +11,19 @@ use crate::publish::manifest::Artifact;
 pub fn change(a: Option<&Artifact>, b: Option<&Artifact>) -> Option<String> {
     let old = a?.legend.as_deref()?;
     let new = b?.legend.as_deref()?;
+    listed("legend", old, new)
+}
+
+/// `warnings: + "…"; − "…"` for the render's warnings about the artifact that only the new
+/// render gave (+, appeared) or only the baseline's (−, went away), or `None` when both
+/// gave the same. A warning is often why a figure changed: a rotation that left the view
+/// takes its curve and its legend entry with it.
+pub fn warnings(a: Option<&Artifact>, b: Option<&Artifact>) -> Option<String> {
+    listed("warnings", &a?.warnings, &b?.warnings)
+}
+
+/// `name: − "…"; + "…"` for the items only `old` or only `new` holds, counted.
+fn listed(name: &str, old: &[String], new: &[String]) -> Option<String> {
     let removed = missing_from(old, new);
     let added = missing_from(new, old);
     if removed.is_empty() && added.is_empty() {
@@ -23,7 +37,7 @@ pub fn change(a: Option<&Artifact>, b: Option<&Artifact>) -> Option<String> {
     };
     let mut words = quoted('−', &removed);
     words.extend(quoted('+', &added));
-    Some(format!("legend: {}", words.join("; ")))
+    Some(format!("{name}: {}", words.join("; ")))
 }
 
 /// The entries of `one`, in order, that `other` does not have as many times. Counted by

@@ -97,6 +97,9 @@ pub struct Difference {
     /// The legend entries a figure gained or lost (`legend: − "…"; + "…"`), from the
     /// manifests.
     pub legend: Option<String>,
+    /// The render's warnings about the artifact that appeared or went away
+    /// (`warnings: + "…"; − "…"`), from the manifests.
+    pub warnings: Option<String>,
     /// What comparing the two files found, by their content.
     pub(crate) detail: Detail,
 }
@@ -230,6 +233,8 @@ struct Entry<'a> {
     layout: Option<&'a str>,
     #[serde(skip_serializing_if = "Option::is_none")]
     legend: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    warnings: Option<&'a str>,
 }
 
 impl Serialize for Difference {
@@ -248,6 +253,7 @@ impl Serialize for Difference {
             values: self.values(),
             layout: self.layout(),
             legend: self.legend.as_deref(),
+            warnings: self.warnings.as_deref(),
         }
         .serialize(serializer)
     }
@@ -393,6 +399,7 @@ fn compare_one(
         new_sha256: bytes_b.as_deref().map(sha256),
         images: None,
         legend: None,
+        warnings: legend::warnings(a, b),
         detail: Detail::Absent,
     };
     let (bytes_a, bytes_b) = match (bytes_a, bytes_b) {

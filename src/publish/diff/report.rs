@@ -225,6 +225,7 @@ fn has_section(d: &Difference) -> bool {
         || d.values().is_some()
         || d.layout().is_some()
         || d.legend.is_some()
+        || d.warnings.is_some()
 }
 
 /// The folder of a `/`-separated artifact path ("" at the top).
@@ -333,11 +334,16 @@ fn section(html: &mut String, d: &Difference) {
         escape(&d.path),
         escape(&note(d))
     ));
-    for note in [d.layout(), d.legend.as_deref()].into_iter().flatten() {
+    for note in [d.layout(), d.legend.as_deref(), d.warnings.as_deref()]
+        .into_iter()
+        .flatten()
+    {
         html.push_str(&format!("<p class=\"layout\">{}</p>\n", escape(note)));
     }
     if let Some(images) = &d.images {
-        pictures(html, &id, &d.path, images);
+        // A picture whose layout changed is best seen beside the other: the boxes moved.
+        let moved = d.layout().is_some_and(|l| l.starts_with("layout changed"));
+        pictures(html, &id, &d.path, images, moved);
     }
     if let Some(text) = d.text_diff() {
         unified(html, text);
@@ -350,7 +356,7 @@ fn section(html: &mut String, d: &Difference) {
 
 /// The pictures of artifact `path` (section `id`): one at a time at full size, baseline /
 /// new / difference swapped by radio buttons, no script; or side by side.
-fn pictures(html: &mut String, id: &str, path: &str, images: &Images) {
+fn pictures(html: &mut String, id: &str, path: &str, images: &Images, side_by_side: bool) {
     let mut pictures = vec![("baseline", &images.baseline), ("new", &images.new)];
     if let Some(diff) = &images.diff {
         pictures.push(("difference", diff));
@@ -358,14 +364,16 @@ fn pictures(html: &mut String, id: &str, path: &str, images: &Images) {
     html.push_str("<div class=\"swap\">\n");
     let mut choices: Vec<&str> = pictures.iter().map(|(label, _)| *label).collect();
     choices.push("side by side");
+    // The new picture first, full size (the buttons swap it in place); both side by side
+    // when the layout changed.
+    let shown = if side_by_side { choices.len() - 1 } else { 1 };
     for (k, label) in choices.iter().enumerate() {
         let key = label.replace(' ', "-");
         html.push_str(&format!(
             "<input type=\"radio\" name=\"{0}\" id=\"{0}-{1}\" class=\"show-{1}\"{2}><label for=\"{0}-{1}\">{3}</label>\n",
             escape(id),
             key,
-            // The new picture first, full size; the buttons swap it in place.
-            if k == 1 { " checked" } else { "" },
+            if k == shown { " checked" } else { "" },
             label
         ));
     }
