@@ -56,13 +56,15 @@ pub fn locate(low: f64, high: f64, bins: usize) -> Vec<f64> {
 /// worse than round numbers.
 pub const PI_TICKS_UP_TO: f64 = 40.0 * std::f64::consts::PI;
 
-/// Ticks of an angle axis in radians over `low..high` at multiples of π/4, π/2, π, 2π, 4π …
-/// (π/4 times a power of two), at most `bins` intervals apart, chosen as
-/// [`locate`] chooses its steps (the smallest step that covers the axis in `bins`, smaller
-/// while fewer than two ticks are in view); `None` where π multiples do not help: fewer
-/// than two multiples of π/4 in view, or a span beyond [`PI_TICKS_UP_TO`].
+/// Ticks of an angle axis in radians over `low..high` at multiples of π, at most `bins`
+/// intervals apart: where a step of π or less covers the axis, π/4, π/2 or π (the smallest
+/// that covers it, smaller while fewer than two ticks are in view); beyond, [`locate`]'s
+/// steps in units of π (2π, 2.5π, 5π, 10π, 20π …, matplotlib's `MaxNLocator` on the axis
+/// divided by π), so that 0–14.5π reads 0, 5π, 10π rather than 0, 8π. `None` where π
+/// multiples do not help: fewer than two multiples of π/4 in view, or a span beyond
+/// [`PI_TICKS_UP_TO`].
 pub fn locate_pi(low: f64, high: f64, bins: usize) -> Option<Vec<f64>> {
-    use std::f64::consts::FRAC_PI_4;
+    use std::f64::consts::{FRAC_PI_4, PI};
     let (low, high) = if low <= high {
         (low, high)
     } else {
@@ -79,9 +81,19 @@ pub fn locate_pi(low: f64, high: f64, bins: usize) -> Option<Vec<f64>> {
         (from..=to).map(|k| k as f64 * step).collect()
     };
     let raw = span / bins.max(1) as f64;
-    // The first step at least `raw`, then smaller ones until two ticks are in view.
+    if raw > PI {
+        let ticks: Vec<f64> = locate(low / PI, high / PI, bins)
+            .into_iter()
+            // Whole multiples of the step, exactly (k × step × π, not a sum's rounding).
+            .map(|t| (t * 4.0).round() / 4.0 * PI)
+            .collect();
+        if ticks.len() >= 2 {
+            return Some(ticks);
+        }
+    }
+    // The first of π/4, π/2, π at least `raw`, then smaller ones until two are in view.
     let mut power = 0;
-    while FRAC_PI_4 * f64::from(1u32 << power) < raw && power < 8 {
+    while FRAC_PI_4 * f64::from(1u32 << power) < raw && power < 2 {
         power += 1;
     }
     (0..=power)
@@ -417,8 +429,22 @@ mod tests {
             format_pi(&locate_pi(-2.0, 30.0, 9).unwrap()).labels,
             ["0", "2π", "4π", "6π", "8π"]
         );
-        // Fewer bins, larger steps.
-        assert_eq!(pi(locate_pi(-2.0, 30.0, 3).unwrap()), vec![0.0, 4.0, 8.0]);
+        // Fewer bins, larger steps: MaxNLocator's 1, 2, 2.5, 5, 10 in units of π. The
+        // numbers below are matplotlib 3.11's MaxNLocator(nbins, steps=[1, 2, 2.5, 5, 10])
+        // on the same axes divided by π: −0.64..9.55 in 3 bins gives 0, 5; 0..14.5 in 3
+        // bins 0, 5, 10 and in 2 bins 0, 10.
+        assert_eq!(pi(locate_pi(-2.0, 30.0, 3).unwrap()), vec![0.0, 5.0]);
+        assert_eq!(
+            format_pi(&locate_pi(-2.0, 30.0, 3).unwrap()).labels,
+            ["0", "5π"]
+        );
+        // The damped-driven series at 89 mm (issue 32): 0–14.5π in 3 bins is 0, 5π, 10π,
+        // not 0, 8π; in 2 bins (matplotlib: 0, 10) still two labels.
+        assert_eq!(
+            pi(locate_pi(0.0, 14.5 * PI, 3).unwrap()),
+            vec![0.0, 5.0, 10.0]
+        );
+        assert_eq!(pi(locate_pi(0.0, 14.5 * PI, 2).unwrap()), vec![0.0, 10.0]);
         // A span of less than π/4 has no two multiples: decimal ticks instead.
         assert_eq!(locate_pi(0.1, 0.7, 5), None);
         // Past 40π, round numbers.
