@@ -208,8 +208,8 @@ fn lighten(color: Color, strength: f64) -> Color {
     Color::rgb(mix(color.r), mix(color.g), mix(color.b))
 }
 
-/// Strength of the oldest pose when fading.
-const OLDEST: f64 = 0.22;
+/// Strength of the oldest pose when fading: 35 %, which print keeps (22 % washed out).
+const OLDEST: f64 = 0.35;
 /// Link width and dot radius of the earlier poses, as fractions of the frame's.
 const THIN: (f64, f64) = (0.4, 0.4);
 /// Dot radius of the last pose, as a fraction of the frame's: many poses share the

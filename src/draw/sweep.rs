@@ -122,7 +122,7 @@ fn legend_entries(
                     width,
                     dash: None,
                     dot: Some(step_dot(width, theme)),
-                    arrow: Some(ARROW * theme.line),
+                    arrow: Some(ARROW * width),
                 },
                 label: label.into(),
             });
@@ -221,7 +221,7 @@ fn draw_steps(
                 frame.to_px((a.value, a.terminal_velocity)),
                 frame.to_px((b.value, b.terminal_velocity)),
             );
-            legend::arrowhead(canvas, p, q, color, ARROW * theme.line);
+            legend::arrowhead(canvas, p, q, color, ARROW * width);
         }
         for step in &branch {
             let at = frame.to_px((step.value, step.terminal_velocity));
@@ -258,12 +258,15 @@ fn draw_steps(
     canvas.clip(None);
 }
 
-/// Arrowheads' length, in line widths.
+/// Arrowheads' length, in widths of the line they sit on (their width is 0.9 of it: 2.7
+/// line widths across, so a head stands clear of its line on both sides).
 const ARROW: f64 = 3.0;
 
-/// A pass's line width, px: down wider, so that where the passes agree both show.
+/// A pass's line width, px: down a little wider, so that where the passes agree its edges
+/// show on both sides of the up line (1.6 × 1.5 pt = 2.4 pt, not the 3.3 pt that swallowed
+/// its arrowheads).
 fn branch_width(up: bool, theme: &Theme) -> f64 {
-    if up { theme.line } else { 2.2 * theme.line }
+    if up { theme.line } else { 1.6 * theme.line }
 }
 
 /// The radius of a step's dot on a line `width` px wide, px.
