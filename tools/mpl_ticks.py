@@ -26,3 +26,15 @@ print(fmt(-0.1,1.1,[-2e-17,1.0]))
 lo,hi=-24.52500003,-24.52499997
 print(fmt(lo,hi,loc(lo,hi,5)))
 print(fmt(99999.5,100002.5,[100000,100001,100002]))
+
+# Power limits (-4, 4), as armsim sets them (ticks.rs's POWER_LIMITS).
+def fmt4(lo,hi,ticks):
+    ax.set_ylim(lo,hi)
+    f=ScalarFormatter(useMathText=True); f.set_powerlimits((-4, 4))
+    ax.yaxis.set_major_formatter(f)
+    ax.yaxis.set_major_locator(matplotlib.ticker.FixedLocator(ticks))
+    return f.format_ticks(ticks), f.get_offset()
+print(fmt4(0,52000,[0,10000,20000,30000,40000,50000]))
+print(fmt4(0,9000,[0,2000,4000,6000,8000]))
+print(fmt4(0,0.0005,[0,0.0001,0.0002,0.0003,0.0004,0.0005]))
+print(fmt4(0,0.005,[0,0.001,0.002,0.003,0.004,0.005]))

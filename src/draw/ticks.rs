@@ -176,7 +176,7 @@ pub struct Labels {
 }
 
 /// Labels of `ticks` on an axis showing `low..high`, as matplotlib's `ScalarFormatter`
-/// with its defaults (offset threshold 4, power limits −5 and 6, Unicode minus).
+/// with its defaults (offset threshold 4, Unicode minus) but [`POWER_LIMITS`].
 pub fn format(ticks: &[f64], low: f64, high: f64) -> Labels {
     if ticks.is_empty() {
         return Labels {
@@ -273,7 +273,13 @@ fn compute_offset(ticks: &[f64]) -> f64 {
     }
 }
 
-/// matplotlib's `_compute_order_of_magnitude` (power limits −5 and 6).
+/// The powers of ten at and beyond which an axis's numbers are written as a factor
+/// (`×10⁴` at its end): matplotlib's `set_powerlimits((-4, 4))` rather than its default
+/// (−5, 6), whose energy axes read 10000 … 50000 (issue 32: big numbers), as journal
+/// styles set it.
+const POWER_LIMITS: (i32, i32) = (-4, 4);
+
+/// matplotlib's `_compute_order_of_magnitude` with [`POWER_LIMITS`].
 fn order_of_magnitude(ticks: &[f64], offset: f64, low: f64, high: f64) -> i32 {
     let magnitude = if offset != 0.0 {
         (high - low).abs().log10().floor() as i32
@@ -285,7 +291,7 @@ fn order_of_magnitude(ticks: &[f64], offset: f64, low: f64, high: f64) -> i32 {
             largest.log10().floor() as i32
         }
     };
-    if magnitude <= -5 || magnitude >= 6 {
+    if magnitude <= POWER_LIMITS.0 || magnitude >= POWER_LIMITS.1 {
         magnitude
     } else {
         0
@@ -377,6 +383,30 @@ mod tests {
         assert_eq!(
             labels(&[-1.0, -0.5, 0.0, 0.5, 1.0], -1.1, 1.1),
             ["\u{2212}1.0", "\u{2212}0.5", "0.0", "0.5", "1.0"]
+        );
+    }
+
+    #[test]
+    fn big_and_small_numbers_get_a_factor_at_ten_to_the_fourth() {
+        // matplotlib 3.11's ScalarFormatter(useMathText=True) with set_powerlimits((-4, 4))
+        // (tools/mpl_ticks.py): 0 … 50000 as 0 … 5 ×10⁴, 0 … 8000 as written, 0 … 0.0005
+        // as 0 … 5 ×10⁻⁴, 0 … 0.005 as written.
+        let ticks = [0.0, 10000.0, 20000.0, 30000.0, 40000.0, 50000.0];
+        let written = format(&ticks, 0.0, 52000.0);
+        assert_eq!(written.labels, ["0", "1", "2", "3", "4", "5"]);
+        assert_eq!(written.offset, "×10⁴");
+        let ticks = [0.0, 2000.0, 4000.0, 6000.0, 8000.0];
+        let written = format(&ticks, 0.0, 9000.0);
+        assert_eq!(written.labels, ["0", "2000", "4000", "6000", "8000"]);
+        assert_eq!(written.offset, "");
+        let ticks = [0.0, 1e-4, 2e-4, 3e-4, 4e-4, 5e-4];
+        let written = format(&ticks, 0.0, 5e-4);
+        assert_eq!(written.labels, ["0", "1", "2", "3", "4", "5"]);
+        assert_eq!(written.offset, "×10⁻⁴");
+        let ticks = [0.0, 1e-3, 2e-3, 3e-3, 4e-3, 5e-3];
+        assert_eq!(
+            format(&ticks, 0.0, 5e-3).labels,
+            ["0.000", "0.001", "0.002", "0.003", "0.004", "0.005"]
         );
     }
 
