@@ -135,9 +135,11 @@ fn legend_entries(
         dot: None,
         arrow: Some(ARROW * theme.line),
     };
-    for label in jump_labels(found, &look.unit) {
+    // One entry for every jump: they share one sample (issue 32: two entries with one
+    // sample told nothing apart).
+    if let Some(label) = jump_label(found, &look.unit) {
         entries.push(Entry {
-            swatch: jump_swatch.clone(),
+            swatch: jump_swatch,
             label,
         });
     }
@@ -157,25 +159,37 @@ fn legend_entries(
 /// Most jumps the legend names one by one; beyond, the first few and how many more.
 const NAMED_JUMPS: usize = 4;
 
-/// The legend's words for the jumps `found`: "jump up at 9.7–9.8 N·m" each (bracketed to
-/// the step: the jump lies somewhere between the two values), or for more than
-/// [`NAMED_JUMPS`] the first three and "4 more jumps".
-fn jump_labels(found: &[(Step, Step)], unit: &str) -> Vec<String> {
-    let label = |(a, b): &(Step, Step)| {
+/// The legend's words for the jumps `found`, in one entry: "jump up at 9.7–9.8 N·m", or
+/// "jumps up at 9.7–9.8, down at 0.7–0.8 N·m" (each bracketed to the step: the jump lies
+/// somewhere between the two values), and past [`NAMED_JUMPS`] the first three and
+/// "4 more"; `None` without jumps.
+fn jump_label(found: &[(Step, Step)], unit: &str) -> Option<String> {
+    let one = |(a, b): &(Step, Step)| {
         format!(
-            "jump {} at {} {}",
+            "{} at {}",
             if a.up { "up" } else { "down" },
             crate::numbers::bracket(a.value.min(b.value), a.value.max(b.value)),
-            super::text::literal(unit)
         )
     };
-    if found.len() <= NAMED_JUMPS {
-        return found.iter().map(label).collect();
+    let named = if found.len() <= NAMED_JUMPS {
+        found.len()
+    } else {
+        NAMED_JUMPS - 1
+    };
+    let mut parts: Vec<String> = found[..named].iter().map(one).collect();
+    if found.len() > named {
+        parts.push(format!("{} more", found.len() - named));
     }
-    let named = NAMED_JUMPS - 1;
-    let mut labels: Vec<String> = found[..named].iter().map(label).collect();
-    labels.push(format!("{} more jumps", found.len() - named));
-    labels
+    let noun = match found.len() {
+        0 => return None,
+        1 => "jump",
+        _ => "jumps",
+    };
+    Some(format!(
+        "{noun} {} {}",
+        parts.join(", "),
+        super::text::literal(unit)
+    ))
 }
 
 /// The steps, the jumps and the estimate over them, clipped to the plot.

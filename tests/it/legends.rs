@@ -307,7 +307,7 @@ fn a_time_series_has_one_legend_for_the_figure_or_none() {
     ));
     for (index, (file, _)) in copies.iter().enumerate() {
         let (words, page) = words(&out.join(file));
-        let given = find(&words, "given)");
+        let given = find(&words, "given");
         if given.is_empty() {
             let warned = warnings_of(&stderr, index);
             assert!(
@@ -324,9 +324,11 @@ fn a_time_series_has_one_legend_for_the_figure_or_none() {
             bottom - top,
             page.1
         );
-        // Factored (2 runs of 2 joints): each joint once, each run once, and the energy
-        // line of the run "as given" once.
+        // Factored (2 runs of 2 joints): each joint once and each run once; the energy
+        // lines, ink in their run's line style, are those entries' very samples and have
+        // none of their own (issue 32: no two entries share a sample).
         assert_eq!(given.len(), 1, "{file}: {given:?}");
+        assert!(find(&words, "(as").is_empty(), "{file}: {words:?}");
         assert_eq!(find(&words, "joint").len(), 2, "{file}");
     }
     // One joint, one run: every panel's one line is named by its axis title.
@@ -573,7 +575,7 @@ fn an_outside_legend_at_column_size_leaves_the_plot_most_of_the_figure() {
     let copies = vec![("column.pdf".to_string(), column.to_string())];
     let (_folder, out, _) = render(&variants("four_joint_compare", "series.png", &copies));
     let (series, page) = words(&out.join("column.pdf"));
-    let model: Vec<&Word> = find(&series, "model)")
+    let model: Vec<&Word> = find(&series, "model,")
         .into_iter()
         .chain(find(&series, "model"))
         .chain(find(&series, "joint"))
@@ -620,12 +622,15 @@ fn several_runs_of_several_joints_share_a_factored_legend() {
             );
             continue;
         }
-        // One entry per joint and one per run: "joint" four times, each run's name once
-        // beside the energy lines' (E (rigid model), E, not conserved (paper model)).
+        // One entry per joint and one per run: "joint" four times, each run's name once,
+        // the paper model's with its energy's note ("paper model, E not conserved"); the
+        // energy lines have no entries of their own (their samples are the runs').
         assert_eq!(find(&words, "joint").len(), 4, "{file}: {words:?}");
-        for run in ["model", "model)"] {
-            assert_eq!(find(&words, run).len(), 2, "{file}: {run:?}");
+        for run in ["model", "model,"] {
+            assert_eq!(find(&words, run).len(), 1, "{file}: {run:?}");
         }
+        assert_eq!(find(&words, "conserved").len(), 1, "{file}");
+        assert!(find(&words, "(rigid").is_empty(), "{file}: {words:?}");
     }
 }
 
@@ -674,7 +679,7 @@ fn the_sweep_legend_tells_a_jump_from_the_papers_estimate_and_shows_arrowheads()
     };
     // The jump: short ink dashes over the swatch's first half, an arrowhead after them
     // (rows above and below the line's middle dark there too).
-    let (y, left, right) = swatch("jump");
+    let (y, left, right) = swatch("jumps");
     let middle = (left + right) / 2;
     let (jump, jump_dark) = runs(&png, y, (left, middle), 128);
     assert!(jump.len() >= 2 && jump_dark < 70, "{jump:?} {jump_dark}");

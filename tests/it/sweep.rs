@@ -139,10 +139,13 @@ fn the_jumps_json_and_the_legend_bracket_the_independent_thresholds() {
         .find(|pair| pair[0] < homoclinic && homoclinic < pair[1])
         .map(|pair| (pair[0], pair[1]))
         .unwrap();
-    for (direction, (low, high)) in [("up", expected), ("down", around)] {
-        let wanted = format!("jump{direction}at{low:.1}–{high:.1}N·m");
-        assert!(line.contains(&wanted), "{wanted:?} not in {line:?}");
-    }
+    // One entry for both: "jumps up at 9.7–9.8, down at 0.7–0.8 N·m".
+    let (up, down) = (expected, around);
+    let wanted = format!(
+        "jumpsupat{:.1}–{:.1},downat{:.1}–{:.1}N·m",
+        up.0, up.1, down.0, down.1
+    );
+    assert!(line.contains(&wanted), "{wanted:?} not in {line:?}");
 }
 
 #[test]

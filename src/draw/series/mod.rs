@@ -348,21 +348,37 @@ fn figure_entries(data: &[PanelData<'_>], runs: &[SeriesRun], theme: &Theme) -> 
             label: format!("joint {}", j + 1),
         })
         .collect();
-    entries.extend(drawn_runs.iter().map(|&r| Entry {
-        swatch: Swatch::Line(
-            style::INK.into(),
-            theme.line,
-            style::line_dash(r, theme.line),
-        ),
-        label: runs.get(r).map_or_else(
+    // A run's energy line is drawn in ink in the run's line style: its entry's very sample.
+    // It is that entry (the energy panel's axis names it), with the energy's note.
+    let energy_of = |r: usize| {
+        keys.iter()
+            .any(|((joint, run, _), _, _)| joint.is_none() && *run == r)
+    };
+    entries.extend(drawn_runs.iter().map(|&r| {
+        let mut label = runs.get(r).map_or_else(
             || format!("run {}", r + 1),
             |run| super::text::literal(&run.label),
-        ),
+        );
+        if let Some(note) = runs.get(r).and_then(|run| run.energy_note.as_ref())
+            && energy_of(r)
+        {
+            label = format!("{label}, $E$ {note}");
+        }
+        Entry {
+            swatch: Swatch::Line(
+                style::INK.into(),
+                theme.line,
+                style::line_dash(r, theme.line),
+            ),
+            label,
+        }
     }));
-    // Targets and energy lines keep their own entries.
+    // Targets keep their own entries, and energy lines of runs drawn nowhere else.
     entries.extend(
         keys.into_iter()
-            .filter(|((joint, _, target), _, _)| *target || joint.is_none())
+            .filter(|((joint, run, target), _, _)| {
+                *target || (joint.is_none() && !drawn_runs.contains(run))
+            })
             .map(|(_, entry, _)| entry),
     );
     entries
