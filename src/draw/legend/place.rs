@@ -181,18 +181,22 @@ pub fn is_corner(place: Legend) -> bool {
 }
 
 /// The legend's sizes to try, in turn, when it fits nowhere at the figure's: its text at
-/// matplotlib's "small" (5/6) and then at 3/4 of the figure's, never under 6 pt (the
-/// least most journals print). Only the text shrinks; swatches keep their line widths.
+/// matplotlib's "small" (5/6) and then at 3/4 of the figure's, a step that would fall under
+/// 6 pt (the least most journals print) stopping at 6 pt instead, so that a 7 pt figure's
+/// legend can still shrink once (issue 32: it skipped both steps, and a figure kept its
+/// legend at 8 pt but lost it at 7). Only the text shrinks; swatches keep their line widths.
 pub fn smaller(theme: &Theme) -> Vec<Theme> {
     const LEAST_PT: f64 = 6.0;
-    [5.0 / 6.0, 0.75]
-        .into_iter()
-        .map(|scale| Theme {
-            font: scale * theme.font,
-            ..*theme
-        })
-        .filter(|t| t.font * style::POINTS_PER_PIXEL >= LEAST_PT - 1e-9)
-        .collect()
+    let least = LEAST_PT / style::POINTS_PER_PIXEL;
+    let mut sizes: Vec<Theme> = Vec::new();
+    for scale in [5.0 / 6.0, 0.75] {
+        let font = (scale * theme.font).max(least);
+        let smaller_than_last = sizes.last().map_or(theme.font, |t| t.font) - font > 1e-9;
+        if smaller_than_last {
+            sizes.push(Theme { font, ..*theme });
+        }
+    }
+    sizes
 }
 
 /// Every size a legend may take, largest first: the figure's text size, then
@@ -533,6 +537,24 @@ mod tests {
 
     fn theme() -> Theme {
         Theme::for_size((600, 400))
+    }
+
+    #[test]
+    fn shrink_steps_stop_at_six_points() {
+        let pt = |theme: &Theme| theme.font * style::POINTS_PER_PIXEL;
+        let at = |points: f64| {
+            let theme = Theme::for_output((350, 260), true, Some(points));
+            smaller(&theme).iter().map(pt).collect::<Vec<f64>>()
+        };
+        let near = |got: Vec<f64>, want: &[f64]| {
+            got.len() == want.len() && got.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-9)
+        };
+        // 10 pt: 5/6 and 3/4 of it; 8 pt: 6.67 and 6; 7 pt: 5.83 stops at 6, once; 6 pt:
+        // nothing smaller.
+        assert!(near(at(10.0), &[10.0 * 5.0 / 6.0, 7.5]), "{:?}", at(10.0));
+        assert!(near(at(8.0), &[8.0 * 5.0 / 6.0, 6.0]), "{:?}", at(8.0));
+        assert!(near(at(7.0), &[6.0]), "{:?}", at(7.0));
+        assert!(at(6.0).is_empty(), "{:?}", at(6.0));
     }
 
     #[test]
