@@ -159,15 +159,16 @@ fn legend_entries(
 /// Most jumps the legend names one by one; beyond, the first few and how many more.
 const NAMED_JUMPS: usize = 4;
 
-/// The legend's words for the jumps `found`, in one entry: "jump up at 9.7–9.8 N·m", or
-/// "jumps up at 9.7–9.8, down at 0.7–0.8 N·m" (each bracketed to the step: the jump lies
-/// somewhere between the two values), and past [`NAMED_JUMPS`] the first three and
-/// "4 more"; `None` without jumps.
+/// The legend's words for the jumps `found`, in one entry as short as two were wide:
+/// "jump ↑ 9.7–9.8 N·m", or "jumps ↑ 9.7–9.8, ↓ 0.7–0.8 N·m" (each bracketed to the step:
+/// the jump lies somewhere between the two values; the arrow is the way it jumps, as the
+/// plot's arrowheads point), and past [`NAMED_JUMPS`] the first three and "4 more"; `None`
+/// without jumps.
 fn jump_label(found: &[(Step, Step)], unit: &str) -> Option<String> {
     let one = |(a, b): &(Step, Step)| {
         format!(
-            "{} at {}",
-            if a.up { "up" } else { "down" },
+            "{} {}",
+            if a.up { "↑" } else { "↓" },
             crate::numbers::bracket(a.value.min(b.value), a.value.max(b.value)),
         )
     };

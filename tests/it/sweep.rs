@@ -139,10 +139,10 @@ fn the_jumps_json_and_the_legend_bracket_the_independent_thresholds() {
         .find(|pair| pair[0] < homoclinic && homoclinic < pair[1])
         .map(|pair| (pair[0], pair[1]))
         .unwrap();
-    // One entry for both: "jumps up at 9.7–9.8, down at 0.7–0.8 N·m".
+    // One entry for both: "jumps ↑ 9.7–9.8, ↓ 0.7–0.8 N·m".
     let (up, down) = (expected, around);
     let wanted = format!(
-        "jumpsupat{:.1}–{:.1},downat{:.1}–{:.1}N·m",
+        "jumps↑{:.1}–{:.1},↓{:.1}–{:.1}N·m",
         up.0, up.1, down.0, down.1
     );
     assert!(line.contains(&wanted), "{wanted:?} not in {line:?}");

@@ -229,16 +229,43 @@ impl Frame {
 
     /// Ticks for an axis `length` px long, `horizontal` or not, showing an `angle` in
     /// radians or not: matplotlib's count for the length and font, fewer while
-    /// neighbouring labels would touch.
+    /// neighbouring labels would touch. An axis of 20 mm or more that would keep fewer than
+    /// three labelled ticks takes more, with labels closer (a fifth of an em apart) where
+    /// that gives three (issue 32: a 0–900 rad axis read "0, 500").
     fn axis(
+        range: (f64, f64),
+        length: f64,
+        theme: &Theme,
+        kind: (bool, bool),
+        labels: bool,
+    ) -> Axis {
+        let axis = Self::axis_spaced(range, length, theme, kind, labels, 0.5);
+        // 20 mm in logical px (1/100 in).
+        let long = length >= 20.0 / 25.4 * 100.0;
+        if long && labels && axis.ticks.len() < 3 {
+            let closer = Self::axis_spaced(range, length, theme, kind, labels, 0.2);
+            if closer.ticks.len() >= 3 {
+                return closer;
+            }
+        }
+        axis
+    }
+
+    /// [`Self::axis`] with neighbouring horizontal labels at least `gap` em apart.
+    fn axis_spaced(
         range: (f64, f64),
         length: f64,
         theme: &Theme,
         (horizontal, angle): (bool, bool),
         labels: bool,
+        gap: f64,
     ) -> Axis {
         let per_tick = if horizontal { 3.0 } else { 2.0 } * theme.font;
         let mut bins = ((length / per_tick).floor() as usize).clamp(1, 9);
+        if gap < 0.5 {
+            // Closer labels: from as many bins as could fit at all.
+            bins = 9;
+        }
         loop {
             let (ticks, written) = match angle
                 .then(|| ticks::locate_pi(range.0, range.1, bins))
@@ -267,7 +294,7 @@ impl Frame {
                     .iter()
                     .map(|l| text::measure(l, theme.font).0)
                     .fold(0.0, f64::max)
-                    + 0.5 * theme.font
+                    + gap * theme.font
             } else {
                 text::line_height(theme.font) + 0.2 * theme.font
             };
@@ -467,5 +494,32 @@ mod tests {
             // The velocity axis keeps round numbers.
             assert!(frame.y.labels.labels.iter().all(|l| !l.contains('π')));
         }
+    }
+
+    #[test]
+    fn an_axis_of_twenty_millimetres_keeps_three_labelled_ticks() {
+        // 0–900 rad along 22 mm at 8 pt (issue 32): "0, 500" before; three labels now,
+        // still apart.
+        let theme = Theme::for_output((350, 260), true, Some(8.0));
+        let length = 22.0 / 25.4 * 100.0;
+        let axis = Frame::axis((0.0, 900.0), length, &theme, (true, false), true);
+        assert!(axis.ticks.len() >= 3, "{:?}", axis.labels.labels);
+        let at = |t: f64| t / 900.0 * length;
+        for k in 1..axis.ticks.len() {
+            let gap = at(axis.ticks[k])
+                - at(axis.ticks[k - 1])
+                - 0.5 * text::measure(&axis.labels.labels[k], theme.font).0
+                - 0.5 * text::measure(&axis.labels.labels[k - 1], theme.font).0;
+            assert!(gap >= 0.2 * theme.font - 1e-9, "{:?}", axis.labels.labels);
+        }
+        // Shorter than 20 mm, matplotlib's count and spacing alone.
+        let short = Frame::axis(
+            (0.0, 900.0),
+            15.0 / 25.4 * 100.0,
+            &theme,
+            (true, false),
+            true,
+        );
+        assert!(short.ticks.len() <= 2, "{:?}", short.labels.labels);
     }
 }
