@@ -113,7 +113,8 @@ const LAYOUT: (usize, usize) = (2, 3);
 /// tick, the frame's caption (its time and velocity) and the strobe's colour bar's title.
 const OWN_WORDS: [(&str, usize); 7] = [
     ("speed", 0),
-    ("−π", 1),
+    // (−π is panel (a)'s too, since an axis of 20 mm keeps three labelled ticks.)
+    ("π/2", 1),
     ("terminal", 2),
     ("−π/4", 3),
     ("Time", 4),
