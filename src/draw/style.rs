@@ -191,9 +191,9 @@ impl Theme {
     /// 24.7 px em), so that tick labels read on a projector; everything else grows with the
     /// text. Never smaller than a still's of that size.
     pub(crate) fn for_video(size: (u32, u32)) -> Self {
-        let still = Self::for_size(size);
-        let wanted = VIDEO_DIGITS * f64::from(size.1) / DIGIT_HEIGHT;
-        Self::fitted((wanted / Self::fitted(1.0).font).max(still.font / Self::fitted(1.0).font))
+        let still_fit = Self::for_size(size).font / Self::fitted(1.0).font;
+        let font = VIDEO_DIGITS * f64::from(size.1) / DIGIT_HEIGHT;
+        Self::fitted((font / Self::fitted(1.0).font).max(still_fit))
     }
 
     /// The sizes of an output: of its logical `size` (px), or matplotlib's in pt when

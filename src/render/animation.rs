@@ -81,11 +81,11 @@ struct PoseData {
     /// Each trail point's age, a fraction of the trail's length (empty: no fading).
     trail_age: Vec<f64>,
     target: Vec<(f64, f64)>,
-    stops: Vec<Option<(f64, f64)>>,
 }
 
 impl PoseData {
-    fn as_pose(&self) -> ArmPose<'_> {
+    /// The pose, with the joints' `stops` (the same in every frame).
+    fn as_pose<'a>(&'a self, stops: &'a [Option<(f64, f64)>]) -> ArmPose<'a> {
         ArmPose {
             points: &self.points,
             trail: &self.trail,
@@ -93,7 +93,7 @@ impl PoseData {
             ghosts: &self.ghosts,
             trail_age: &self.trail_age,
             target: &self.target,
-            stops: &self.stops,
+            stops,
         }
     }
 }
@@ -340,6 +340,8 @@ pub struct AnimationJob<'a> {
     /// An MP4's background as the coder's picture, converted once.
     background_picture: Option<Yuv420>,
     batch: Vec<PoseData>,
+    /// Each joint's stops, drawn in every frame (found once, not per frame).
+    stops: Vec<Option<(f64, f64)>>,
     /// The last frame written and where its pose was drawn.
     previous: Option<Drawn>,
     /// RGBA buffers to draw the next batch into.
@@ -367,6 +369,7 @@ impl<'a> AnimationJob<'a> {
         let count = (drawing.scenario.frame_clock().count - 1) / plan.spec.every + 1;
         Ok(Self {
             batch: Vec::with_capacity(plan.batch),
+            stops: super::run::joint_stops(drawing.scenario),
             background_picture: None,
             plan,
             background,
@@ -487,7 +490,6 @@ impl<'a> AnimationJob<'a> {
             aim.points(drawing.scenario, sample.t, sample.state)
         });
         self.batch.push(PoseData {
-            stops: super::run::joint_stops(drawing.scenario),
             points,
             trail,
             caption: if self.plan.output.caption {
@@ -523,6 +525,7 @@ impl<'a> AnimationJob<'a> {
             return Ok(());
         }
         let (layout, background, size) = (&self.plan.layout, &self.background, self.plan.size);
+        let stops = &self.stops;
         // Buffers are reused from batch to batch: each is restored to the background only
         // where its last pose was drawn.
         let mut images = std::mem::take(&mut self.spare);
@@ -530,7 +533,7 @@ impl<'a> AnimationJob<'a> {
         let extents: Vec<Rect<usize>> = self
             .batch
             .iter()
-            .map(|pose| arm::pose_extent(layout, &pose.as_pose()))
+            .map(|pose| arm::pose_extent(layout, &pose.as_pose(&self.stops)))
             .collect();
         images
             .par_iter_mut()
@@ -546,7 +549,7 @@ impl<'a> AnimationJob<'a> {
                         rgba.extend_from_slice(background);
                     }
                 }
-                draw_pose_pixels(rgba, size, layout, &pose.as_pose());
+                draw_pose_pixels(rgba, size, layout, &pose.as_pose(stops));
             });
         if let Writer::Frames(on_frame) = &mut self.writer {
             for (rgba, _) in images.iter_mut() {
